@@ -1,0 +1,34 @@
+//! `ridelab`: thin command-line glue over the ridelab library crates.
+
+use clap::{Parser, Subcommand};
+
+mod cmd;
+
+/// ridelab: ride vibration of construction machinery, and whole-body
+/// vibration to ISO 2631-1.
+#[derive(Parser)]
+#[command(name = "ridelab", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Simulate one vehicle on one terrain and report the ride responses.
+    Simulate(cmd::simulate::Args),
+}
+
+fn main() -> std::process::ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Simulate(a) => cmd::simulate::run(a),
+    };
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,2 @@
+//! ridelab-comfort (see the crate description).
+#![deny(missing_docs)]

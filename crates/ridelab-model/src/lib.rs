@@ -1,0 +1,2 @@
+//! ridelab-model (see the crate description).
+#![deny(missing_docs)]

@@ -1,0 +1,2 @@
+//! ridelab-report (see the crate description).
+#![deny(missing_docs)]

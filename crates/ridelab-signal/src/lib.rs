@@ -1,0 +1,2 @@
+//! ridelab-signal (see the crate description).
+#![deny(missing_docs)]

@@ -1,0 +1,280 @@
+//! Sampled two-track profiles: construction, CSV input/output and linear
+//! interpolation.
+//!
+//! The CSV format is the one of the model specification section 6: a header
+//! `x_m,left_m,right_m` and one row per sample, `x_m` strictly increasing,
+//! all values finite, in metres.
+
+use crate::TerrainError;
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+
+/// One of the two wheel tracks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Track {
+    /// The left track (y > 0).
+    Left,
+    /// The right track (y < 0).
+    Right,
+}
+
+/// A two-track elevation profile sampled at increasing distances.
+///
+/// Interpolation is linear; when the samples are uniformly spaced (to 1e-9
+/// relative) a look-up is O(1), otherwise a binary search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Profile {
+    x_m: Vec<f64>,
+    left_m: Vec<f64>,
+    right_m: Vec<f64>,
+    /// `Some(dx)` when the samples are uniformly spaced by `dx` metres.
+    uniform_dx_m: Option<f64>,
+}
+
+impl Profile {
+    /// Builds a profile from sample distances (m, strictly increasing, at
+    /// least two) and the left and right elevations (m) at them.
+    pub fn new(x_m: Vec<f64>, left_m: Vec<f64>, right_m: Vec<f64>) -> Result<Self, TerrainError> {
+        if x_m.len() < 2 {
+            return Err(TerrainError::Invalid(format!(
+                "a profile needs at least 2 samples, got {}",
+                x_m.len()
+            )));
+        }
+        if left_m.len() != x_m.len() || right_m.len() != x_m.len() {
+            return Err(TerrainError::Invalid(format!(
+                "x has {} samples but left has {} and right {}",
+                x_m.len(),
+                left_m.len(),
+                right_m.len()
+            )));
+        }
+        for (i, ((x, l), r)) in x_m.iter().zip(&left_m).zip(&right_m).enumerate() {
+            if !(x.is_finite() && l.is_finite() && r.is_finite()) {
+                return Err(TerrainError::Invalid(format!("sample {i} is not finite")));
+            }
+            if i > 0 && *x <= x_m[i - 1] {
+                return Err(TerrainError::Invalid(format!(
+                    "x must increase strictly: sample {i} has x = {x} after {}",
+                    x_m[i - 1]
+                )));
+            }
+        }
+        let uniform_dx_m = uniform_spacing(&x_m);
+        Ok(Self { x_m, left_m, right_m, uniform_dx_m })
+    }
+
+    /// A uniformly sampled profile: sample `i` is at `x0_m + i*dx_m`.
+    pub fn uniform(x0_m: f64, dx_m: f64, left_m: Vec<f64>, right_m: Vec<f64>) -> Result<Self, TerrainError> {
+        if !(dx_m.is_finite() && dx_m > 0.0) {
+            return Err(TerrainError::Invalid(format!("spacing must be positive, got {dx_m} m")));
+        }
+        let x = (0..left_m.len()).map(|i| x0_m + i as f64 * dx_m).collect();
+        let mut p = Self::new(x, left_m, right_m)?;
+        p.uniform_dx_m = Some(dx_m);
+        Ok(p)
+    }
+
+    /// A flat (zero-elevation) profile over `[start_m, end_m]`.
+    pub fn flat(start_m: f64, end_m: f64) -> Result<Self, TerrainError> {
+        Self::new(vec![start_m, end_m], vec![0.0; 2], vec![0.0; 2])
+    }
+
+    /// Sample distances, m.
+    pub fn x_m(&self) -> &[f64] {
+        &self.x_m
+    }
+
+    /// Elevations of one track at the sample distances, m.
+    pub fn track_m(&self, track: Track) -> &[f64] {
+        match track {
+            Track::Left => &self.left_m,
+            Track::Right => &self.right_m,
+        }
+    }
+
+    /// Sampled range `(first, last)` distance, m.
+    pub fn range_m(&self) -> (f64, f64) {
+        (self.x_m[0], self.x_m[self.x_m.len() - 1])
+    }
+
+    /// Uniform sample spacing, m, if the profile is uniformly sampled.
+    pub fn uniform_spacing_m(&self) -> Option<f64> {
+        self.uniform_dx_m
+    }
+
+    /// Errors unless the profile covers `[need_start_m, need_end_m]`.
+    pub fn check_covers(&self, need_start_m: f64, need_end_m: f64) -> Result<(), TerrainError> {
+        let (start_m, end_m) = self.range_m();
+        let tol = 1e-9 * (1.0 + end_m.abs().max(start_m.abs()));
+        if need_start_m < start_m - tol || need_end_m > end_m + tol {
+            return Err(TerrainError::TooShort { start_m, end_m, need_start_m, need_end_m });
+        }
+        Ok(())
+    }
+
+    /// Elevation (m) and slope (m/m) of `track` at distance `x` (m).
+    ///
+    /// Linear interpolation; outside the range the end value is held (runs
+    /// check coverage beforehand, so this never happens in a checked run).
+    /// At a sample the slope is that of the segment to the right. Does not
+    /// allocate.
+    #[inline]
+    pub fn elevation_and_slope(&self, track: Track, x: f64) -> (f64, f64) {
+        let z = self.track_m(track);
+        let n = self.x_m.len();
+        let i = match self.uniform_dx_m {
+            Some(dx) => {
+                let f = (x - self.x_m[0]) / dx;
+                if f <= 0.0 {
+                    0
+                } else {
+                    (f as usize).min(n - 2)
+                }
+            }
+            None => self.x_m.partition_point(|&xi| xi <= x).saturating_sub(1).min(n - 2),
+        };
+        let (x0, x1) = (self.x_m[i], self.x_m[i + 1]);
+        let slope = (z[i + 1] - z[i]) / (x1 - x0);
+        let xc = x.clamp(self.x_m[0], self.x_m[n - 1]);
+        (z[i] + slope * (xc - x0), if x == xc { slope } else { 0.0 })
+    }
+
+    /// Reads a profile CSV (`x_m,left_m,right_m`) from a file.
+    pub fn read_csv_path(path: &Path) -> Result<Self, TerrainError> {
+        let file = std::fs::File::open(path)
+            .map_err(|source| TerrainError::Io { path: path.to_path_buf(), source })?;
+        Self::read_csv(std::io::BufReader::new(file), path)
+    }
+
+    /// Reads a profile CSV from any reader; `path` names it in errors.
+    pub fn read_csv<R: Read>(reader: R, path: &Path) -> Result<Self, TerrainError> {
+        let err = |reason: String| TerrainError::Csv { path: path.to_path_buf(), reason };
+        let mut rdr = csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).from_reader(reader);
+        let header = rdr.headers().map_err(|e| err(format!("cannot read header: {e}")))?.clone();
+        let expected = ["x_m", "left_m", "right_m"];
+        if header.len() != 3 || header.iter().zip(expected).any(|(h, e)| h != e) {
+            return Err(err(format!(
+                "header must be `x_m,left_m,right_m` (distance and elevations in metres), found `{}`",
+                header.iter().collect::<Vec<_>>().join(",")
+            )));
+        }
+        let (mut x, mut l, mut r) = (Vec::new(), Vec::new(), Vec::new());
+        for (k, rec) in rdr.records().enumerate() {
+            let line = k + 2;
+            let rec = rec.map_err(|e| err(format!("line {line}: {e}")))?;
+            if rec.len() != 3 {
+                return Err(err(format!("line {line}: expected 3 columns, found {}", rec.len())));
+            }
+            let mut vals = [0.0; 3];
+            for (j, cell) in rec.iter().enumerate() {
+                let v: f64 = cell.parse().map_err(|_| {
+                    err(format!("line {line}, column `{}`: `{cell}` is not a number", expected[j]))
+                })?;
+                if !v.is_finite() {
+                    return Err(err(format!(
+                        "line {line}, column `{}`: value `{cell}` is not finite",
+                        expected[j]
+                    )));
+                }
+                vals[j] = v;
+            }
+            if let Some(&prev) = x.last() {
+                if vals[0] <= prev {
+                    return Err(err(format!(
+                        "line {line}, column `x_m`: x must increase strictly, but {} follows {prev}",
+                        vals[0]
+                    )));
+                }
+            }
+            x.push(vals[0]);
+            l.push(vals[1]);
+            r.push(vals[2]);
+        }
+        if x.len() < 2 {
+            return Err(err(format!("a profile needs at least 2 data rows, found {}", x.len())));
+        }
+        Self::new(x, l, r).map_err(|e| err(e.to_string()))
+    }
+
+    /// Writes the profile as CSV (`x_m,left_m,right_m`), full precision so
+    /// that reading it back gives the same numbers bit for bit.
+    pub fn write_csv<W: Write>(&self, mut w: W) -> std::io::Result<()> {
+        writeln!(w, "x_m,left_m,right_m")?;
+        for i in 0..self.x_m.len() {
+            writeln!(w, "{:?},{:?},{:?}", self.x_m[i], self.left_m[i], self.right_m[i])?;
+        }
+        Ok(())
+    }
+
+    /// Writes the profile to `path` atomically (temporary file, then rename).
+    pub fn write_csv_path(&self, path: &Path) -> Result<(), TerrainError> {
+        let tmp: PathBuf = path.with_extension("csv.partial");
+        let io = |source| TerrainError::Io { path: path.to_path_buf(), source };
+        {
+            let f = std::fs::File::create(&tmp).map_err(io)?;
+            let mut bw = std::io::BufWriter::new(f);
+            self.write_csv(&mut bw).map_err(io)?;
+            bw.flush().map_err(io)?;
+        }
+        std::fs::rename(&tmp, path).map_err(io)
+    }
+}
+
+fn uniform_spacing(x: &[f64]) -> Option<f64> {
+    let n = x.len();
+    let dx = (x[n - 1] - x[0]) / (n - 1) as f64;
+    let tol = 1e-9 * dx.abs().max(f64::MIN_POSITIVE);
+    x.windows(2).all(|w| ((w[1] - w[0]) - dx).abs() <= tol.max(1e-12 * w[1].abs())).then_some(dx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolates_linearly_on_uniform_and_irregular_grids() {
+        let u = Profile::uniform(0.0, 0.5, vec![0.0, 1.0, 3.0], vec![0.0, -1.0, -3.0]).unwrap();
+        assert_eq!(u.elevation_and_slope(Track::Left, 0.25), (0.5, 2.0));
+        assert_eq!(u.elevation_and_slope(Track::Right, 0.75), (-2.0, -4.0));
+        let g = Profile::new(vec![0.0, 0.1, 1.1], vec![0.0, 1.0, 2.0], vec![0.0; 3]).unwrap();
+        assert!(g.uniform_spacing_m().is_none());
+        let (z, s) = g.elevation_and_slope(Track::Left, 0.6);
+        assert!((z - 1.5).abs() < 1e-15 && (s - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn csv_round_trip_is_bit_exact() {
+        let p = Profile::uniform(1.0, 0.1, vec![0.1, 1.0 / 3.0, -2e-7], vec![1e-3, 0.0, 5.5]).unwrap();
+        let mut buf = Vec::new();
+        p.write_csv(&mut buf).unwrap();
+        let q = Profile::read_csv(&buf[..], Path::new("mem.csv")).unwrap();
+        assert_eq!(p.track_m(Track::Left), q.track_m(Track::Left));
+        assert_eq!(p.x_m(), q.x_m());
+    }
+
+    #[test]
+    fn bad_csv_names_line_and_column() {
+        let bad = "x_m,left_m,right_m\n0,0,0\n0,1,1\n";
+        let e = Profile::read_csv(bad.as_bytes(), Path::new("t.csv")).unwrap_err().to_string();
+        assert!(e.contains("t.csv") && e.contains("line 3") && e.contains("increase"), "{e}");
+        let nan = "x_m,left_m,right_m\n0,0,0\n1,NaN,1\n";
+        let e = Profile::read_csv(nan.as_bytes(), Path::new("t.csv")).unwrap_err().to_string();
+        assert!(e.contains("line 3") && e.contains("left_m") && e.contains("not finite"), "{e}");
+        let hdr = "x,l,r\n0,0,0\n1,1,1\n";
+        let e = Profile::read_csv(hdr.as_bytes(), Path::new("t.csv")).unwrap_err().to_string();
+        assert!(e.contains("header"), "{e}");
+        let cell = "x_m,left_m,right_m\n0,0,0\n1,abc,1\n";
+        let e = Profile::read_csv(cell.as_bytes(), Path::new("t.csv")).unwrap_err().to_string();
+        assert!(e.contains("`abc` is not a number"), "{e}");
+    }
+
+    #[test]
+    fn coverage_check_refuses_short_profiles() {
+        let p = Profile::flat(0.0, 10.0).unwrap();
+        assert!(p.check_covers(0.0, 10.0).is_ok());
+        assert!(matches!(p.check_covers(-0.1, 5.0), Err(TerrainError::TooShort { .. })));
+        assert!(matches!(p.check_covers(0.0, 10.5), Err(TerrainError::TooShort { .. })));
+    }
+}
