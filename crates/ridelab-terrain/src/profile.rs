@@ -124,7 +124,7 @@ impl Profile {
     pub fn elevation_and_slope(&self, track: Track, x: f64) -> (f64, f64) {
         let z = self.track_m(track);
         let n = self.x_m.len();
-        let i = match self.uniform_dx_m {
+        let mut i = match self.uniform_dx_m {
             Some(dx) => {
                 let f = (x - self.x_m[0]) / dx;
                 if f <= 0.0 {
@@ -135,6 +135,14 @@ impl Profile {
             }
             None => self.x_m.partition_point(|&xi| xi <= x).saturating_sub(1).min(n - 2),
         };
+        // The segment is fixed by the sample distances alone (not by how the
+        // spacing was computed), so equal samples give bit-equal look-ups.
+        while i > 0 && x < self.x_m[i] {
+            i -= 1;
+        }
+        while i + 2 < n && x >= self.x_m[i + 1] {
+            i += 1;
+        }
         let (x0, x1) = (self.x_m[i], self.x_m[i + 1]);
         let slope = (z[i + 1] - z[i]) / (x1 - x0);
         let xc = x.clamp(self.x_m[0], self.x_m[n - 1]);
