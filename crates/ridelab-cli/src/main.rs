@@ -17,12 +17,18 @@ struct Cli {
 enum Command {
     /// Simulate one vehicle on one terrain and report the ride responses.
     Simulate(cmd::simulate::Args),
+    /// Evaluate measured accelerations (CSV) to ISO 2631-1 and 2002/44/EC.
+    Evaluate(cmd::evaluate::Args),
+    /// List or export the built-in vehicles.
+    Preset(cmd::preset::Args),
 }
 
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Simulate(a) => cmd::simulate::run(a),
+        Command::Evaluate(a) => cmd::evaluate::run(a),
+        Command::Preset(a) => cmd::preset::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

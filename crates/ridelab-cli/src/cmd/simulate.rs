@@ -1,10 +1,222 @@
-//! `ridelab simulate`.
+//! `ridelab simulate`: one vehicle, one terrain, one run.
+
+use super::vehicle_args::VehicleArgs;
+use anyhow::Context;
+use ridelab_model::solver::Stepping;
+use ridelab_model::vehicle::LoadLaw;
+use ridelab_model::{Assembly, RunConfig};
+use ridelab_terrain::Profile;
+use serde_json::json;
+use std::path::PathBuf;
 
 /// Arguments of `ridelab simulate`.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    #[command(flatten)]
+    vehicle: VehicleArgs,
+    /// Simulated time, s.
+    #[arg(long, default_value_t = 60.0, value_name = "S")]
+    duration: f64,
+    /// Travel speed, m/s.
+    #[arg(long, default_value_t = 0.83, value_name = "M_PER_S")]
+    speed: f64,
+    /// Frequency of every rotating eccentric, Hz (default: the vehicle's; jiao2020: 35).
+    #[arg(long, value_name = "HZ")]
+    drum_frequency: Option<f64>,
+    /// Eccentric moment m_e*e of every rotating eccentric, kg m (default: the vehicle's; jiao2020: 3.93).
+    #[arg(long, value_name = "KG_M")]
+    eccentric_moment: Option<f64>,
+    /// Terrain profile CSV `x_m,left_m,right_m` (default: flat).
+    #[arg(long, value_name = "FILE")]
+    terrain_csv: Option<PathBuf>,
+    /// Output sample rate, Hz.
+    #[arg(long, default_value_t = 512.0, value_name = "HZ")]
+    sample_rate: f64,
+    /// Statistics start at this time, s (the start-up transient before it is ignored).
+    #[arg(long, default_value_t = 5.0, value_name = "S")]
+    settle: f64,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-6)]
+    rtol: f64,
+    /// Absolute tolerance of the integrator (state units).
+    #[arg(long, default_value_t = 1e-9)]
+    atol: f64,
+    /// Write the time series (CSV, units in the header) and summary.json into DIR.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Print the summary as JSON on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Applies `--drum-frequency` / `--eccentric-moment` to every rotating eccentric.
+pub fn apply_eccentric(
+    v: &mut ridelab_model::VehicleFile,
+    frequency_hz: Option<f64>,
+    moment_kg_m: Option<f64>,
+) -> anyhow::Result<()> {
+    if (frequency_hz.is_some() || moment_kg_m.is_some()) && v.loads.is_empty() {
+        anyhow::bail!("--drum-frequency/--eccentric-moment: this vehicle has no rotating eccentric load");
+    }
+    for (name, val) in [("--drum-frequency", frequency_hz), ("--eccentric-moment", moment_kg_m)] {
+        if let Some(x) = val {
+            if !(x.is_finite() && x >= 0.0) {
+                anyhow::bail!("{name}: must be finite and >= 0, got {x}");
+            }
+        }
+    }
+    for l in &mut v.loads {
+        let LoadLaw::RotatingEccentric(e) = &mut l.law;
+        if let Some(f) = frequency_hz {
+            e.frequency_hz = f;
+        }
+        if let Some(m) = moment_kg_m {
+            e.eccentric_moment_kg_m = m;
+        }
+    }
+    Ok(())
+}
 
 /// Runs `ridelab simulate`.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("not implemented yet")
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let (mut vehicle, label) = args.vehicle.load()?;
+    apply_eccentric(&mut vehicle, args.drum_frequency, args.eccentric_moment)?;
+    let asm = Assembly::new(&vehicle, args.vehicle.mount.as_deref(), &label)?;
+    if !(args.settle >= 0.0 && args.settle < args.duration) {
+        anyhow::bail!(
+            "--settle: must be >= 0 and below --duration ({} s), got {} s",
+            args.duration,
+            args.settle
+        );
+    }
+    let terrain = match &args.terrain_csv {
+        Some(p) => Some(Profile::read_csv_path(p)?),
+        None => None,
+    };
+    let config = RunConfig {
+        duration_s: args.duration,
+        speed_m_per_s: args.speed,
+        sample_rate_hz: args.sample_rate,
+        stepping: Stepping::Adaptive { rtol: args.rtol, atol: args.atol },
+        ..Default::default()
+    };
+    let wall = std::time::Instant::now();
+    let out = ridelab_model::simulate(&asm, terrain.as_ref(), &config)?;
+    let wall_s = wall.elapsed().as_secs_f64();
+    let responses = ridelab_study::summarize_responses(&asm, &vehicle.responses, &out, args.settle)?;
+    let n = asm.n_dof();
+    let mut eq = serde_json::Map::new();
+    for i in 0..n {
+        eq.insert(asm.dof_names[i].clone(), json!(out.equilibrium.state[i]));
+    }
+    let internal: serde_json::Map<String, serde_json::Value> = asm
+        .state_names
+        .iter()
+        .enumerate()
+        .map(|(j, (s, _))| (s.clone(), json!(out.equilibrium.state[2 * n + j])))
+        .collect();
+    let (rtol, atol) = (args.rtol, args.atol);
+    let summary = json!({
+        "ridelab_version": env!("CARGO_PKG_VERSION"),
+        "vehicle": asm.name,
+        "mount": asm.mount.clone().or_else(|| vehicle.mounts.as_ref().map(|m| m.default.clone())),
+        "config": {
+            "duration_s": args.duration,
+            "speed_m_per_s": args.speed,
+            "sample_rate_hz": args.sample_rate,
+            "settle_s": args.settle,
+            "terrain": args.terrain_csv.as_ref().map(|p| p.display().to_string()).unwrap_or_else(|| "flat".into()),
+            "loads": vehicle.loads.iter().map(|l| { let LoadLaw::RotatingEccentric(e) = &l.law; json!({"name": l.name, "frequency_hz": e.frequency_hz, "eccentric_moment_kg_m": e.eccentric_moment_kg_m, "amplitude_n": e.amplitude_n()}) }).collect::<Vec<_>>(),
+        },
+        "equilibrium": eq,
+        "equilibrium_internal_states": internal,
+        "equilibrium_newton_iterations": out.equilibrium.iterations,
+        "responses": responses,
+        "solver": {
+            "method": "dopri5 (Dormand-Prince 5(4), adaptive, dense output)",
+            "rtol": rtol, "atol": atol,
+            "steps": out.stats.steps, "accepted": out.stats.accepted, "rejected": out.stats.rejected,
+            "rhs_evaluations": out.stats.rhs_evaluations,
+            "wall_time_s": wall_s,
+        },
+    });
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("--out {}: cannot create directory", dir.display()))?;
+        super::output::write_atomic(&dir.join("timeseries.csv"), |w| write_timeseries(w, &asm, &out))?;
+        super::output::write_atomic(&dir.join("summary.json"), |w| {
+            serde_json::to_writer_pretty(&mut *w, &summary)?;
+            Ok(writeln!(w)?)
+        })?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        print_human(&summary);
+    }
+    Ok(())
+}
+
+use std::io::Write;
+
+fn write_timeseries(w: &mut dyn Write, asm: &Assembly, out: &ridelab_model::RunOutput) -> anyhow::Result<()> {
+    let unit = |base: &str, suffix: &str| match (base, suffix) {
+        ("m", "") => "m".to_string(),
+        ("rad", "") => "rad".to_string(),
+        (b, "d") => format!("{b}_per_s"),
+        (b, _) => format!("{b}_per_s2"),
+    };
+    let mut header = vec!["time_s".to_string()];
+    for s in &out.series {
+        let (name, base) = (&asm.dof_names[s.dof], asm.dof_units[s.dof]);
+        header.push(format!("{name}_{}", unit(base, "")));
+        header.push(format!("{name}_dot_{}", unit(base, "d")));
+        header.push(format!("{name}_ddot_{}", unit(base, "dd")));
+    }
+    writeln!(w, "{}", header.join(","))?;
+    for k in 0..out.time_s.len() {
+        write!(w, "{}", out.time_s[k])?;
+        for s in &out.series {
+            write!(w, ",{:e},{:e},{:e}", s.displacement[k], s.velocity[k], s.acceleration[k])?;
+        }
+        writeln!(w)?;
+    }
+    Ok(())
+}
+
+fn print_human(s: &serde_json::Value) {
+    println!(
+        "ridelab simulate: vehicle {}, mount {}",
+        s["vehicle"].as_str().unwrap_or("?"),
+        s["mount"].as_str().unwrap_or("-")
+    );
+    let c = &s["config"];
+    println!(
+        "  {} s at {} m/s, terrain {}, sampled at {} Hz, statistics from {} s",
+        c["duration_s"],
+        c["speed_m_per_s"],
+        c["terrain"].as_str().unwrap_or("?"),
+        c["sample_rate_hz"],
+        c["settle_s"]
+    );
+    println!("  {:<14} {:>8} {:>14} {:>10}", "response", "dof", "rms", "unit");
+    if let Some(r) = s["responses"].as_object() {
+        for (name, v) in r {
+            println!(
+                "  {:<14} {:>8} {:>14.5} {:>10}",
+                name,
+                v["dof"].as_str().unwrap_or(""),
+                v["rms"].as_f64().unwrap_or(f64::NAN),
+                v["unit"].as_str().unwrap_or("")
+            );
+        }
+    }
+    let sv = &s["solver"];
+    println!(
+        "  solver: {} steps ({} rejected), {} RHS evaluations, {:.3} s wall",
+        sv["steps"],
+        sv["rejected"],
+        sv["rhs_evaluations"],
+        sv["wall_time_s"].as_f64().unwrap_or(0.0)
+    );
 }

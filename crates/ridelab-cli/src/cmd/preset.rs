@@ -1,0 +1,48 @@
+//! `ridelab preset list|export NAME`.
+
+use ridelab_model::presets;
+
+/// Arguments of `ridelab preset`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    action: Action,
+}
+
+#[derive(clap::Subcommand)]
+enum Action {
+    /// List the built-in vehicles.
+    List,
+    /// Print a built-in vehicle as a TOML file that `--vehicle FILE` reads back.
+    Export {
+        /// Preset name.
+        name: String,
+    },
+}
+
+/// Runs `ridelab preset`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    match args.action {
+        Action::List => {
+            for n in presets::NAMES {
+                let v = presets::by_name(n)?;
+                println!("{n}\t{}\tmounts: {}", v.vehicle.description, v.mount_kinds().join(", "));
+            }
+        }
+        Action::Export { name } => {
+            let v = presets::by_name(&name)?;
+            println!(
+                "# ridelab vehicle file: preset `{name}`, exported by ridelab {}.",
+                env!("CARGO_PKG_VERSION")
+            );
+            println!("# Units are in the key names (m, kg, s, N, rad). `source` fields give provenance:");
+            println!("# [T1]-[T3] the paper's tables, [Eq n] its equations, [A] assumptions of the model");
+            println!(
+                "# specification roller-11dof.md, spec §n its sections. Edit and load with --vehicle FILE."
+            );
+            println!();
+            print!("{}", v.to_toml_string());
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,34 @@
+//! Choosing the vehicle: `--preset NAME` (default `jiao2020`) or `--vehicle FILE`, and `--mount KIND`.
+
+use anyhow::Context;
+use ridelab_model::presets;
+use ridelab_model::VehicleFile;
+use std::path::PathBuf;
+
+/// Vehicle selection options shared by the run commands.
+#[derive(clap::Args, Clone, Debug)]
+pub struct VehicleArgs {
+    /// Built-in vehicle (see `ridelab preset list`).
+    #[arg(long, default_value = "jiao2020", conflicts_with = "vehicle")]
+    pub preset: String,
+    /// Vehicle description file (TOML; `ridelab preset export jiao2020` shows the format).
+    #[arg(long, value_name = "FILE")]
+    pub vehicle: Option<PathBuf>,
+    /// Mount kind (a variant of the vehicle's element sets; jiao2020: tri, pi, hi, ahi, hpi).
+    #[arg(long, value_name = "KIND")]
+    pub mount: Option<String>,
+}
+
+impl VehicleArgs {
+    /// Loads the vehicle and returns it with the label that names it in errors.
+    pub fn load(&self) -> anyhow::Result<(VehicleFile, PathBuf)> {
+        match &self.vehicle {
+            Some(p) => Ok((VehicleFile::from_path(p)?, p.clone())),
+            None => {
+                let v =
+                    presets::by_name(&self.preset).with_context(|| format!("--preset {}", self.preset))?;
+                Ok((v, VehicleFile::preset_label(&self.preset)))
+            }
+        }
+    }
+}

@@ -1,0 +1,413 @@
+//! The compiled model: flat arrays of DOFs, connection rows and elements,
+//! and the right-hand side of the first-order equations of motion.
+//!
+//! # State vector
+//! `y = [q (n), q_dot (n), e (m)]`: the `n` DOF displacements (m or rad) in
+//! DOF order, their velocities, then the `m` internal element states in
+//! connection order. The right-hand side is `y' = [q_dot, M^-1*Q, e']`
+//! with `M` diagonal (mass or inertia) and `Q` the generalized forces.
+//!
+//! # Kinematics
+//! A connection end on a body is a row `w = sum(c_j*q_j)` of at most three
+//! coefficients: `(1, -x, +y)` on the body's `(z, pitch, roll)` for a point
+//! `(x, y)`, or a single `1` on an angle for a rotation end; the same row
+//! maps the element force back: `Q_j += c_j*F` at U, `Q_j -= c_j*F` at L. A
+//! DOF the body lacks is simply absent from the row (held at zero).
+
+use crate::elements::{Element, Kinematics};
+use crate::error::VehicleError;
+use crate::loads::RotatingEccentric;
+use crate::vehicle::{EndDef, LoadLaw, Rotation, VehicleFile};
+use ridelab_terrain::{Profile, Track};
+use std::collections::HashMap;
+use std::path::Path;
+
+/// A linear combination of at most three DOFs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Row {
+    idx: [usize; 3],
+    coef: [f64; 3],
+    len: usize,
+}
+
+impl Row {
+    fn new() -> Self {
+        Self { idx: [0; 3], coef: [0.0; 3], len: 0 }
+    }
+    fn push(&mut self, i: usize, c: f64) {
+        self.idx[self.len] = i;
+        self.coef[self.len] = c;
+        self.len += 1;
+    }
+    /// `sum(c_j*v[j])`.
+    #[inline]
+    pub fn dot(&self, v: &[f64]) -> f64 {
+        let mut s = 0.0;
+        for k in 0..self.len {
+            s += self.coef[k] * v[self.idx[k]];
+        }
+        s
+    }
+    /// `out[j] += f*c_j`.
+    #[inline]
+    pub fn scatter(&self, f: f64, out: &mut [f64]) {
+        for k in 0..self.len {
+            out[self.idx[k]] += self.coef[k] * f;
+        }
+    }
+    /// The (DOF index, coefficient) pairs.
+    pub fn terms(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
+        (0..self.len).map(|k| (self.idx[k], self.coef[k]))
+    }
+}
+
+/// One end of a compiled connection.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum End {
+    /// A body point or rotation.
+    Body(Row),
+    /// A terrain point at longitudinal position `x_m` (vehicle frame).
+    Terrain {
+        /// Track.
+        track: Track,
+        /// Longitudinal position, m.
+        x_m: f64,
+    },
+}
+
+/// A compiled connection.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Connection {
+    /// Name (from the file).
+    pub name: String,
+    /// Upper end (always a body).
+    pub upper: Row,
+    /// Lower end.
+    pub lower: End,
+    /// Force element.
+    pub element: Element,
+    /// Offset of the element's internal states in the internal-state block.
+    pub state_offset: usize,
+}
+
+/// A compiled load.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Load {
+    /// Name.
+    pub name: String,
+    /// Point row on the body.
+    pub row: Row,
+    /// Law.
+    pub eccentric: RotatingEccentric,
+}
+
+/// What drives the model besides its state: the terrain, the travel speed,
+/// the time and whether loads are on.
+#[derive(Debug, Clone, Copy)]
+pub struct Inputs<'a> {
+    /// Terrain profile (None: flat, zero elevation).
+    pub terrain: Option<&'a Profile>,
+    /// Travel speed along the tracks, m/s.
+    pub speed_m_per_s: f64,
+    /// Whether time-dependent loads act (false for the static equilibrium).
+    pub loads_on: bool,
+}
+
+/// The compiled vehicle.
+#[derive(Debug, Clone)]
+pub struct Assembly {
+    /// Vehicle name.
+    pub name: String,
+    /// Mount kind compiled (None: the file's base connections).
+    pub mount: Option<String>,
+    /// DOF names in state order.
+    pub dof_names: Vec<String>,
+    /// Unit of each DOF (`m` or `rad`).
+    pub dof_units: Vec<&'static str>,
+    /// Body that owns each DOF.
+    pub dof_body: Vec<String>,
+    inv_mass: Vec<f64>,
+    /// Mass or inertia of each DOF, kg or kg m^2.
+    pub mass: Vec<f64>,
+    gravity_q: Vec<f64>,
+    /// Connections.
+    pub connections: Vec<Connection>,
+    /// Loads.
+    pub loads: Vec<Load>,
+    /// Internal-state names (`connection.state`) and units.
+    pub state_names: Vec<(String, &'static str)>,
+    /// Distance along the track of the vehicle origin at t = 0, m.
+    pub track_start_m: f64,
+}
+
+impl Assembly {
+    /// Compiles a validated vehicle with mount kind `mount` (None: default).
+    pub fn new(v: &VehicleFile, mount: Option<&str>, path: &Path) -> Result<Self, VehicleError> {
+        let conns = v.connections_for(mount, path)?;
+        // DOF order.
+        let mut dofs: Vec<(String, &'static str, usize, u8)> = Vec::new(); // name, unit, body, axis
+        for (bi, b) in v.bodies.iter().enumerate() {
+            for (axis, n, unit) in
+                [(0u8, &b.dofs.z, "m"), (1, &b.dofs.pitch, "rad"), (2, &b.dofs.roll, "rad")]
+            {
+                if let Some(n) = n {
+                    dofs.push((n.clone(), unit, bi, axis));
+                }
+            }
+        }
+        if !v.vehicle.dof_order.is_empty() {
+            let pos: HashMap<&str, usize> =
+                v.vehicle.dof_order.iter().enumerate().map(|(i, n)| (n.as_str(), i)).collect();
+            dofs.sort_by_key(|d| pos[d.0.as_str()]);
+        }
+        let index: HashMap<(usize, u8), usize> =
+            dofs.iter().enumerate().map(|(i, d)| ((d.2, d.3), i)).collect();
+        let body_index: HashMap<&str, usize> =
+            v.bodies.iter().enumerate().map(|(i, b)| (b.name.as_str(), i)).collect();
+        let g = v.vehicle.gravity_m_per_s2;
+        let mass: Vec<f64> = dofs
+            .iter()
+            .map(|d| {
+                let b = &v.bodies[d.2];
+                [b.mass_kg, b.pitch_inertia_kg_m2, b.roll_inertia_kg_m2][d.3 as usize]
+            })
+            .collect();
+        let gravity_q = dofs.iter().zip(&mass).map(|(d, m)| if d.3 == 0 { -m * g } else { 0.0 }).collect();
+        let point_row = |body: usize, x: f64, y: f64| {
+            let mut r = Row::new();
+            for (axis, c) in [(0u8, 1.0), (1, -x), (2, y)] {
+                if let Some(&i) = index.get(&(body, axis)) {
+                    if c != 0.0 || axis == 0 {
+                        r.push(i, c);
+                    }
+                }
+            }
+            r
+        };
+        let end_row = |e: &EndDef| -> End {
+            match (&e.body, e.track) {
+                (Some(b), _) => {
+                    let bi = body_index[b.as_str()];
+                    match e.rotation {
+                        Some(rot) => {
+                            let mut r = Row::new();
+                            let axis = if rot == Rotation::Pitch { 1 } else { 2 };
+                            r.push(index[&(bi, axis)], 1.0);
+                            End::Body(r)
+                        }
+                        None => End::Body(point_row(bi, e.x_m.unwrap_or(0.0), e.y_m.unwrap_or(0.0))),
+                    }
+                }
+                (None, Some(track)) => End::Terrain { track, x_m: e.x_m.unwrap_or(0.0) },
+                (None, None) => unreachable!("validated"),
+            }
+        };
+        let mut connections = Vec::with_capacity(conns.len());
+        let mut state_names = Vec::new();
+        for c in &conns {
+            let End::Body(upper) = end_row(&c.upper) else { unreachable!("validated: upper is a body") };
+            let offset = state_names.len();
+            for (sn, unit) in c.element.state_names() {
+                state_names.push((format!("{}.{}", c.name, sn), *unit));
+            }
+            connections.push(Connection {
+                name: c.name.clone(),
+                upper,
+                lower: end_row(&c.lower),
+                element: c.element.clone(),
+                state_offset: offset,
+            });
+        }
+        let loads = v
+            .loads
+            .iter()
+            .map(|l| {
+                let LoadLaw::RotatingEccentric(e) = &l.law;
+                Load {
+                    name: l.name.clone(),
+                    row: point_row(body_index[l.body.as_str()], l.x_m, l.y_m),
+                    eccentric: *e,
+                }
+            })
+            .collect();
+        Ok(Self {
+            name: v.vehicle.name.clone(),
+            mount: mount.map(str::to_string),
+            dof_names: dofs.iter().map(|d| d.0.clone()).collect(),
+            dof_units: dofs.iter().map(|d| d.1).collect(),
+            dof_body: dofs.iter().map(|d| v.bodies[d.2].name.clone()).collect(),
+            inv_mass: mass.iter().map(|m| 1.0 / m).collect(),
+            mass,
+            gravity_q,
+            connections,
+            loads,
+            state_names,
+            track_start_m: v.vehicle.track_start_m,
+        })
+    }
+
+    /// Number of DOFs n.
+    pub fn n_dof(&self) -> usize {
+        self.dof_names.len()
+    }
+
+    /// Number of internal element states m.
+    pub fn n_internal(&self) -> usize {
+        self.state_names.len()
+    }
+
+    /// Length of the state vector, 2n + m.
+    pub fn n_state(&self) -> usize {
+        2 * self.n_dof() + self.n_internal()
+    }
+
+    /// Name of state `i` of the full state vector (`z_s`, `z_s'`, `mount.v` ...).
+    pub fn state_name(&self, i: usize) -> String {
+        let n = self.n_dof();
+        if i < n {
+            self.dof_names[i].clone()
+        } else if i < 2 * n {
+            format!("{}_dot", self.dof_names[i - n])
+        } else {
+            self.state_names[i - 2 * n].0.clone()
+        }
+    }
+
+    /// Index of a DOF by name.
+    pub fn dof_index(&self, name: &str) -> Option<usize> {
+        self.dof_names.iter().position(|d| d == name)
+    }
+
+    /// The track distance range `[min, max]` (m) read by a run of `duration_s` at `speed`.
+    pub fn terrain_range_m(&self, speed_m_per_s: f64, duration_s: f64) -> Option<(f64, f64)> {
+        let xs = self.connections.iter().filter_map(|c| match c.lower {
+            End::Terrain { x_m, .. } => Some(self.track_start_m + x_m),
+            End::Body(_) => None,
+        });
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for x in xs {
+            lo = lo.min(x);
+            hi = hi.max(x);
+        }
+        if lo > hi {
+            return None;
+        }
+        let travel = speed_m_per_s * duration_s;
+        Some((lo.min(lo + travel), hi.max(hi + travel)))
+    }
+
+    /// Lower-end kinematics of a connection.
+    #[inline]
+    fn lower_kinematics(&self, end: &End, q: &[f64], qd: &[f64], t: f64, inp: &Inputs) -> (f64, f64) {
+        match *end {
+            End::Body(r) => (r.dot(q), r.dot(qd)),
+            End::Terrain { track, x_m } => match inp.terrain {
+                None => (0.0, 0.0),
+                Some(p) => {
+                    let x = self.track_start_m + x_m + inp.speed_m_per_s * t;
+                    let (z, slope) = p.elevation_and_slope(track, x);
+                    (z, slope * inp.speed_m_per_s)
+                }
+            },
+        }
+    }
+
+    /// The right-hand side `dy = f(t, y)`. Does not allocate.
+    pub fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64], inp: &Inputs) {
+        let n = self.n_dof();
+        let (q, rest) = y.split_at(n);
+        let (qd, ev) = rest.split_at(n);
+        let (dq, drest) = dy.split_at_mut(n);
+        let (acc, dev) = drest.split_at_mut(n);
+        dq.copy_from_slice(qd);
+        acc.copy_from_slice(&self.gravity_q);
+        for c in &self.connections {
+            let (wl, wld) = self.lower_kinematics(&c.lower, q, qd, t, inp);
+            let k = Kinematics {
+                w_upper: c.upper.dot(q),
+                w_upper_dot: c.upper.dot(qd),
+                w_lower: wl,
+                w_lower_dot: wld,
+            };
+            let ns = c.element.n_states();
+            let o = c.state_offset;
+            let f = c.element.force(&k, &ev[o..o + ns], &mut dev[o..o + ns]);
+            c.upper.scatter(f, acc);
+            if let End::Body(r) = &c.lower {
+                r.scatter(-f, acc);
+            }
+        }
+        if inp.loads_on {
+            for l in &self.loads {
+                l.row.scatter(l.eccentric.force(t), acc);
+            }
+        }
+        for (a, im) in acc.iter_mut().zip(&self.inv_mass) {
+            *a *= im;
+        }
+    }
+
+    /// Element forces (N or N m) of every connection at state `y`.
+    pub fn connection_forces(&self, t: f64, y: &[f64], inp: &Inputs) -> Vec<f64> {
+        let n = self.n_dof();
+        let (q, qd, ev) = (&y[..n], &y[n..2 * n], &y[2 * n..]);
+        let mut scratch = vec![0.0; self.n_internal().max(1)];
+        self.connections
+            .iter()
+            .map(|c| {
+                let (wl, wld) = self.lower_kinematics(&c.lower, q, qd, t, inp);
+                let k = Kinematics {
+                    w_upper: c.upper.dot(q),
+                    w_upper_dot: c.upper.dot(qd),
+                    w_lower: wl,
+                    w_lower_dot: wld,
+                };
+                let ns = c.element.n_states();
+                let o = c.state_offset;
+                c.element.force(&k, &ev[o..o + ns], &mut scratch[..ns])
+            })
+            .collect()
+    }
+
+    /// A starting state for the equilibrium iteration: q = 0, velocities 0,
+    /// internal states from each element's guess.
+    pub fn initial_guess(&self, inp: &Inputs) -> Vec<f64> {
+        let n = self.n_dof();
+        let mut y = vec![0.0; self.n_state()];
+        let q = vec![0.0; n];
+        for c in &self.connections {
+            let (wl, _) = self.lower_kinematics(&c.lower, &q, &q, 0.0, inp);
+            let k = Kinematics { w_upper: 0.0, w_upper_dot: 0.0, w_lower: wl, w_lower_dot: 0.0 };
+            let ns = c.element.n_states();
+            let o = 2 * n + c.state_offset;
+            c.element.initial_states(&k, &mut y[o..o + ns]);
+        }
+        y
+    }
+
+    /// Total mechanical energy of a passive model: kinetic + gravitational +
+    /// elastic energy of the linear springs (J). Only meaningful for models
+    /// whose elements are all Kelvin-Voigt (it ignores the others).
+    pub fn linear_energy(&self, y: &[f64]) -> f64 {
+        let n = self.n_dof();
+        let (q, qd) = (&y[..n], &y[n..2 * n]);
+        let mut e = 0.0;
+        for i in 0..n {
+            e += 0.5 * self.mass[i] * qd[i] * qd[i] - self.gravity_q[i] * q[i];
+        }
+        for c in &self.connections {
+            let wl = match c.lower {
+                End::Body(r) => r.dot(q),
+                End::Terrain { .. } => 0.0,
+            };
+            let d = wl - c.upper.dot(q);
+            let k = match &c.element {
+                Element::KelvinVoigt(kv) => kv.stiffness_n_per_m,
+                Element::TorsionalKelvinVoigt(kv) => kv.stiffness_n_m_per_rad,
+                _ => 0.0,
+            };
+            e += 0.5 * k * d * d;
+        }
+        e
+    }
+}

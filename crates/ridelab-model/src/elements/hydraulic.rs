@@ -1,0 +1,54 @@
+//! Hydraulic mount (HI): rubber main spring with linear damping and
+//! quadratic orifice damping.
+//!
+//! `F = k*delta + c*delta_dot + c_h*|delta_dot|*delta_dot` (paper Eq. 7-8 for
+//! the orifice term; the model specification section 4.3 for the HI mount).
+
+use super::Kinematics;
+
+/// Hydraulic mount parameters.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HydraulicMount {
+    /// Main (rubber) spring stiffness k, N/m (>= 0).
+    pub stiffness_n_per_m: f64,
+    /// Linear damping c, N s/m (>= 0).
+    pub damping_n_s_per_m: f64,
+    /// Quadratic orifice damping c_h, N s^2/m^2 (>= 0).
+    pub orifice_damping_n_s2_per_m2: f64,
+}
+
+impl HydraulicMount {
+    /// The force law, N.
+    #[inline]
+    pub fn force(&self, k: &Kinematics) -> f64 {
+        let dd = k.delta_dot();
+        self.stiffness_n_per_m * k.delta()
+            + self.damping_n_s_per_m * dd
+            + self.orifice_damping_n_s2_per_m2 * dd.abs() * dd
+    }
+
+    /// Parameter check.
+    pub fn validate(&self) -> Result<(), String> {
+        super::non_negative("stiffness_n_per_m", self.stiffness_n_per_m)?;
+        super::non_negative("damping_n_s_per_m", self.damping_n_s_per_m)?;
+        super::non_negative("orifice_damping_n_s2_per_m2", self.orifice_damping_n_s2_per_m2)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn force_matches_hand_value() {
+        let e = HydraulicMount {
+            stiffness_n_per_m: 9.1e5,
+            damping_n_s_per_m: 218.0,
+            orifice_damping_n_s2_per_m2: 20e3,
+        };
+        // delta = 0.002, delta_dot = -0.3: 1820 - 65.4 - 1800 = -45.4 N
+        let k = Kinematics { w_upper: 0.0, w_upper_dot: 0.3, w_lower: 0.002, w_lower_dot: 0.0 };
+        assert!((e.force(&k) - (-45.4)).abs() < 1e-9, "{}", e.force(&k));
+    }
+}

@@ -1,0 +1,118 @@
+//! Hydro-pneumatic isolation mount (HPI), and the pneumatic mount (PI) as its
+//! special case `c_h = 0`.
+//!
+//! Paper Eq. 2-9 in the reading of the model specification section 4.2. The
+//! air bag is a static spring `k_e` in parallel with a viscous-stiffness
+//! branch `k_v` that drives the air column in the surge pipe (displacement
+//! `v`, effective mass `M`, loss `c_beta*|v_dot|^beta*sign(v_dot)`), plus
+//! the hydraulic damper's orifice loss `c_h*|delta_dot|*delta_dot`:
+//!
+//! ```text
+//! F     = k_e*delta + k_v*(delta - v) + c_h*|delta_dot|*delta_dot
+//! M*v'' = k_v*(delta - v) - c_beta*|v'|^beta*sign(v')
+//! ```
+//! Internal states: `v` (m) and `v_dot` (m/s). Gravity does not act on `M`
+//! (an area-ratio effective inertia), so at rest `v = delta`.
+
+use super::Kinematics;
+
+/// Internal-state names and units.
+pub const STATE_NAMES: &[(&str, &str)] = &[("v", "m"), ("v_dot", "m/s")];
+
+fn default_beta() -> f64 {
+    2.0
+}
+
+/// Hydro-pneumatic mount parameters.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HydroPneumatic {
+    /// Effective air mass in the surge pipe M, kg (> 0).
+    pub surge_mass_kg: f64,
+    /// Static (elastic) stiffness k_e, N/m (>= 0).
+    pub static_stiffness_n_per_m: f64,
+    /// Viscous stiffness k_v, N/m (> 0).
+    pub viscous_stiffness_n_per_m: f64,
+    /// Surge-pipe loss coefficient c_beta, N (s/m)^beta (N s^2/m^2 for beta = 2), >= 0.
+    pub surge_damping: f64,
+    /// Exponent beta of the surge-pipe loss, dimensionless (default 2:
+    /// turbulent loss; model specification section 4.2).
+    #[serde(default = "default_beta")]
+    pub surge_damping_exponent: f64,
+    /// Hydraulic orifice damping c_h, N s^2/m^2 (>= 0; 0 gives the pneumatic mount PI).
+    pub orifice_damping_n_s2_per_m2: f64,
+}
+
+impl HydroPneumatic {
+    /// The force law, N, and the surge-pipe state derivatives.
+    #[inline]
+    pub fn force(&self, k: &Kinematics, states: &[f64], rates: &mut [f64]) -> f64 {
+        let (v, v_dot) = (states[0], states[1]);
+        let delta = k.delta();
+        let dd = k.delta_dot();
+        let viscous = self.viscous_stiffness_n_per_m * (delta - v);
+        let loss = if self.surge_damping_exponent == 2.0 {
+            self.surge_damping * v_dot.abs() * v_dot
+        } else {
+            self.surge_damping * v_dot.abs().powf(self.surge_damping_exponent) * v_dot.signum()
+        };
+        rates[0] = v_dot;
+        rates[1] = (viscous - loss) / self.surge_mass_kg;
+        self.static_stiffness_n_per_m * delta + viscous + self.orifice_damping_n_s2_per_m2 * dd.abs() * dd
+    }
+
+    /// Parameter check.
+    pub fn validate(&self) -> Result<(), String> {
+        super::positive("surge_mass_kg", self.surge_mass_kg)?;
+        super::non_negative("static_stiffness_n_per_m", self.static_stiffness_n_per_m)?;
+        super::positive("viscous_stiffness_n_per_m", self.viscous_stiffness_n_per_m)?;
+        super::non_negative("surge_damping", self.surge_damping)?;
+        super::positive("surge_damping_exponent", self.surge_damping_exponent)?;
+        super::non_negative("orifice_damping_n_s2_per_m2", self.orifice_damping_n_s2_per_m2)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn front_hpi() -> HydroPneumatic {
+        HydroPneumatic {
+            surge_mass_kg: 98.0,
+            static_stiffness_n_per_m: 9.1e5,
+            viscous_stiffness_n_per_m: 15.3e5,
+            surge_damping: 12.4e3,
+            surge_damping_exponent: 2.0,
+            orifice_damping_n_s2_per_m2: 20e3,
+        }
+    }
+
+    #[test]
+    fn force_and_surge_equation_match_hand_values() {
+        let e = front_hpi();
+        // delta = 0.01, delta_dot = 0.2; v = 0.008, v_dot = -0.5
+        let k = Kinematics { w_upper: 0.0, w_upper_dot: 0.0, w_lower: 0.01, w_lower_dot: 0.2 };
+        let mut r = [0.0; 2];
+        let f = e.force(&k, &[0.008, -0.5], &mut r);
+        // 9100 + 1.53e6*0.002 + 20e3*0.04 = 9100 + 3060 + 800
+        assert!((f - 12960.0).abs() < 1e-9, "{f}");
+        assert_eq!(r[0], -0.5);
+        // (3060 - 12.4e3*(-0.25)) / 98 = (3060 + 3100)/98
+        assert!((r[1] - 6160.0 / 98.0).abs() < 1e-12);
+        // A general exponent reduces to the same value at beta = 2.
+        let g = HydroPneumatic { surge_damping_exponent: 2.0 + 1e-15, ..e };
+        let mut r2 = [0.0; 2];
+        g.force(&k, &[0.008, -0.5], &mut r2);
+        assert!((r2[1] - r[1]).abs() < 1e-9);
+    }
+
+    #[test]
+    fn at_rest_surge_column_follows_the_bag() {
+        let e = front_hpi();
+        let k = Kinematics { w_upper: -0.02, w_upper_dot: 0.0, w_lower: 0.0, w_lower_dot: 0.0 };
+        let mut r = [1.0; 2];
+        let f = e.force(&k, &[0.02, 0.0], &mut r);
+        assert_eq!(r, [0.0, 0.0]);
+        assert!((f - 9.1e5 * 0.02).abs() < 1e-9);
+    }
+}

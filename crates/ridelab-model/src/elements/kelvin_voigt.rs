@@ -1,0 +1,71 @@
+//! Linear Kelvin-Voigt element: spring and dashpot in parallel.
+//!
+//! `F = k*delta + c*delta_dot` (paper Eq. 1; rubber mounts TRI, the seat
+//! suspension, drum rubber mounts and the articulation joint bushing).
+
+use super::Kinematics;
+
+/// Translational Kelvin-Voigt parameters.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct KelvinVoigt {
+    /// Stiffness k, N/m (>= 0).
+    pub stiffness_n_per_m: f64,
+    /// Viscous damping c, N s/m (>= 0).
+    pub damping_n_s_per_m: f64,
+}
+
+impl KelvinVoigt {
+    /// The force law, N.
+    #[inline]
+    pub fn force(&self, k: &Kinematics) -> f64 {
+        self.stiffness_n_per_m * k.delta() + self.damping_n_s_per_m * k.delta_dot()
+    }
+
+    /// Parameter check.
+    pub fn validate(&self) -> Result<(), String> {
+        super::non_negative("stiffness_n_per_m", self.stiffness_n_per_m)?;
+        super::non_negative("damping_n_s_per_m", self.damping_n_s_per_m)
+    }
+}
+
+/// Torsional Kelvin-Voigt parameters: `M = k*delta + c*delta_dot` on an
+/// angle difference `delta = angle_L - angle_U` (rad).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TorsionalKelvinVoigt {
+    /// Torsional stiffness, N m/rad (>= 0).
+    pub stiffness_n_m_per_rad: f64,
+    /// Torsional damping, N m s/rad (>= 0).
+    pub damping_n_m_s_per_rad: f64,
+}
+
+impl TorsionalKelvinVoigt {
+    /// The moment law, N m.
+    #[inline]
+    pub fn moment(&self, k: &Kinematics) -> f64 {
+        self.stiffness_n_m_per_rad * k.delta() + self.damping_n_m_s_per_rad * k.delta_dot()
+    }
+
+    /// Parameter check.
+    pub fn validate(&self) -> Result<(), String> {
+        super::non_negative("stiffness_n_m_per_rad", self.stiffness_n_m_per_rad)?;
+        super::non_negative("damping_n_m_s_per_rad", self.damping_n_m_s_per_rad)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn force_matches_hand_value() {
+        // delta = 0.01 - (-0.02) = 0.03 m, delta_dot = -0.1 - 0.4 = -0.5 m/s
+        let k = Kinematics { w_upper: -0.02, w_upper_dot: 0.4, w_lower: 0.01, w_lower_dot: -0.1 };
+        let e = KelvinVoigt { stiffness_n_per_m: 9.1e5, damping_n_s_per_m: 218.0 };
+        assert!((e.force(&k) - (9.1e5 * 0.03 - 218.0 * 0.5)).abs() < 1e-9);
+        let t = TorsionalKelvinVoigt { stiffness_n_m_per_rad: 2e8, damping_n_m_s_per_rad: 1e5 };
+        assert!((t.moment(&k) - (2e8 * 0.03 - 1e5 * 0.5)).abs() < 1e-6);
+        assert!(KelvinVoigt { stiffness_n_per_m: -1.0, damping_n_s_per_m: 0.0 }.validate().is_err());
+    }
+}

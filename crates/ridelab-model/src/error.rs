@@ -1,0 +1,108 @@
+//! Errors of the model crate.
+
+use std::path::PathBuf;
+
+/// A vehicle description that cannot be read or is not valid.
+#[derive(Debug, thiserror::Error)]
+pub enum VehicleError {
+    /// The file could not be read.
+    #[error("{path}: cannot read vehicle file: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// TOML syntax error, unknown key or wrong type (the message has line and key).
+    #[error("{path}: {message}")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message, with line, column and key.
+        message: String,
+    },
+    /// The description parses but is not a valid model.
+    #[error("{path}: {field}: {reason}")]
+    Invalid {
+        /// The file (or `<preset NAME>`).
+        path: PathBuf,
+        /// Dotted path of the offending field, e.g. `body[2].mass_kg`.
+        field: String,
+        /// Why it is invalid.
+        reason: String,
+    },
+    /// The requested mount kind (variant) does not exist.
+    #[error("{path}: unknown mount kind `{requested}`; this vehicle has: {available}")]
+    UnknownMount {
+        /// The file (or `<preset NAME>`).
+        path: PathBuf,
+        /// What was asked for.
+        requested: String,
+        /// Comma-separated list of the kinds the vehicle defines.
+        available: String,
+    },
+}
+
+/// A run (equilibrium or integration) that failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The static-equilibrium Newton iteration did not converge.
+    #[error(
+        "static equilibrium not found: Newton did not converge in {iterations} iterations (largest residual {residual:.3e} in `{state}`); the vehicle may have no support or a negative-stiffness path"
+    )]
+    EquilibriumNotConverged {
+        /// Iterations made.
+        iterations: usize,
+        /// Largest scaled residual at the end.
+        residual: f64,
+        /// State with the largest residual.
+        state: String,
+    },
+    /// The static Jacobian is singular: some DOF is not supported.
+    #[error("static equilibrium impossible: the stiffness is singular (no support for `{state}`)")]
+    Singular {
+        /// A state involved in the singular direction.
+        state: String,
+    },
+    /// The solution blew up.
+    #[error("simulation diverged at t = {t_s:.6} s: state `{state}` = {value:e}{hint}")]
+    Diverged {
+        /// Time of the failure, s.
+        t_s: f64,
+        /// Name of the offending state.
+        state: String,
+        /// Its value.
+        value: f64,
+        /// Element most involved, if known (leading text).
+        hint: String,
+    },
+    /// The step size fell below its floor.
+    #[error("step size underflow at t = {t_s:.6} s (h = {h_s:e} s): the problem is too stiff or discontinuous for the tolerances; largest error in `{state}`")]
+    StepUnderflow {
+        /// Time, s.
+        t_s: f64,
+        /// Step size, s.
+        h_s: f64,
+        /// State with the largest error estimate.
+        state: String,
+    },
+    /// The step budget ran out.
+    #[error("step limit of {max_steps} reached at t = {t_s:.6} s")]
+    StepLimit {
+        /// The limit.
+        max_steps: u64,
+        /// Time reached, s.
+        t_s: f64,
+    },
+    /// The terrain does not cover the run.
+    #[error(transparent)]
+    Terrain(#[from] ridelab_terrain::TerrainError),
+    /// A run parameter is invalid.
+    #[error("invalid run parameter `{name}`: {reason}")]
+    Parameter {
+        /// Option or field name.
+        name: String,
+        /// Why.
+        reason: String,
+    },
+}

@@ -1,0 +1,263 @@
+//! The single-drum vibratory roller of Jiao, Nguyen, Le (2020), "Ride comfort
+//! performance of hydro pneumatic isolation for soil compactors cab in low
+//! frequency region", J. Vibroengineering, doi 10.21595/jve.2020.21345,
+//! exactly as the model specification `roller-11dof.md` reads it.
+//!
+//! Provenance tags in the `source` fields: `[T1]`-`[T3]` the paper's
+//! Tables 1-3, `[Eq n]` derived from the paper's equation n, `[A]` an
+//! assumption of the specification (with its reason there), `spec §n` the
+//! specification's section.
+
+use crate::elements::{
+    BekkerTyre, ElastoplasticSoil, Element, HydraulicMount, HydroPneumatic, KelvinVoigt, TorsionalKelvinVoigt,
+};
+use crate::loads::RotatingEccentric;
+use crate::vehicle::*;
+use ridelab_terrain::Track;
+use std::collections::BTreeMap;
+
+/// Cab mount connection names, front set first.
+pub const CAB_MOUNTS: [&str; 4] = [
+    "cab mount 1 (front left)",
+    "cab mount 2 (front right)",
+    "cab mount 3 (rear left)",
+    "cab mount 4 (rear right)",
+];
+
+/// The five cab isolation kinds, in the paper's order.
+pub const MOUNT_KINDS: [&str; 5] = ["tri", "pi", "hi", "ahi", "hpi"];
+
+fn body(name: &str, mass: f64, pitch: f64, roll: f64, z: &str, p: Option<&str>, r: Option<&str>) -> BodyDef {
+    BodyDef {
+        name: name.into(),
+        mass_kg: mass,
+        pitch_inertia_kg_m2: pitch,
+        roll_inertia_kg_m2: roll,
+        dofs: DofNames { z: Some(z.into()), pitch: p.map(Into::into), roll: r.map(Into::into) },
+        source: "[T1]; spec §2".into(),
+    }
+}
+
+fn pt(body: &str, x: f64, y: f64) -> EndDef {
+    EndDef { body: Some(body.into()), x_m: Some(x), y_m: Some(y), ..Default::default() }
+}
+
+fn ground(track: Track, x: f64) -> EndDef {
+    EndDef { track: Some(track), x_m: Some(x), ..Default::default() }
+}
+
+fn roll_of(body: &str) -> EndDef {
+    EndDef { body: Some(body.into()), rotation: Some(Rotation::Roll), ..Default::default() }
+}
+
+fn kv(k: f64, c: f64) -> Element {
+    Element::KelvinVoigt(KelvinVoigt { stiffness_n_per_m: k, damping_n_s_per_m: c })
+}
+
+fn conn(name: &str, upper: EndDef, lower: EndDef, element: Element, source: &str) -> ConnectionDef {
+    ConnectionDef { name: name.into(), upper, lower, element, source: source.into() }
+}
+
+/// TRI front/rear: [T2].
+const TRI: [(f64, f64); 2] = [(9.1e5, 218.0), (1.2e5, 29.0)];
+
+fn hpi(front: bool, orifice: bool) -> Element {
+    // [T2]: front set M = 98, k_e = 9.1e5, k_v = 15.3e5, c_beta = 12.4e3, c_h = 20e3;
+    // rear set M = 33, k_e = 1.2e5, k_v = 2.01e5, c_beta = 10.7e3, c_h = 4.5e3.
+    let (m, ke, kvv, cb, ch) =
+        if front { (98.0, 9.1e5, 15.3e5, 12.4e3, 20e3) } else { (33.0, 1.2e5, 2.01e5, 10.7e3, 4.5e3) };
+    Element::HydroPneumatic(HydroPneumatic {
+        surge_mass_kg: m,
+        static_stiffness_n_per_m: ke,
+        viscous_stiffness_n_per_m: kvv,
+        surge_damping: cb,
+        surge_damping_exponent: 2.0,
+        orifice_damping_n_s2_per_m2: if orifice { ch } else { 0.0 },
+    })
+}
+
+fn variant(description: &str, source: &str, f: impl Fn(bool) -> Element) -> MountVariant {
+    let elements: BTreeMap<String, Element> =
+        CAB_MOUNTS.iter().enumerate().map(|(i, n)| (n.to_string(), f(i < 2))).collect();
+    MountVariant { description: description.into(), source: source.into(), elements }
+}
+
+/// Soil half: [T3] via spec §4.4 (each half k_sp/2, k_se/2, c_se/2).
+fn soil_half() -> Element {
+    Element::ElastoplasticSoil(ElastoplasticSoil {
+        plastic_stiffness_n_per_m: 141.5e6,
+        elastic_stiffness_n_per_m: 21.15e6,
+        elastic_damping_n_s_per_m: 18.55e3,
+        unilateral: false,
+    })
+}
+
+/// Tyre on Grenville loam: [T1] k_t, c_t; [T3] Bekker n, k_c, k_phi; [A] b_t, A_t (spec §3 note B).
+fn tyre() -> Element {
+    Element::BekkerTyre(BekkerTyre {
+        tyre_stiffness_n_per_m: 0.5e6,
+        tyre_damping_n_s_per_m: 4.0e3,
+        sinkage_exponent: 1.01,
+        cohesive_modulus: 0.06e3,
+        frictional_modulus: 5880e3,
+        contact_width_m: 0.58,
+        contact_area_m2: 0.2,
+    })
+}
+
+/// The preset vehicle, default mount kind `tri`.
+pub fn vehicle() -> VehicleFile {
+    let bodies = vec![
+        body("seat", 85.0, 0.0, 0.0, "z_s", None, None),
+        body("cab", 891.0, 523.0, 560.0, "z_c", Some("phi_c"), Some("theta_c")),
+        body("front_frame", 2822.0, 0.0, 1.9e3, "z_ff", None, Some("theta_ff")),
+        body("rear_frame", 4464.0, 1.2e4, 3.1e3, "z_rf", Some("phi_rf"), Some("theta_rf")),
+        body("drum", 4378.0, 0.0, 3.0e3, "z_d", None, Some("theta_d")),
+    ];
+    let s14 = "spec §3 (Eq 14, 15); element per spec §4.3 (default: TRI [T2])";
+    let connections = vec![
+        conn(
+            "seat suspension",
+            pt("seat", 0.0, 0.0),
+            pt("cab", 0.383, 0.55),
+            kv(1.2e4, 1.2e2),
+            "[T1] k_s, c_s; spec §3 (Eq 12, 14, 15)",
+        ),
+        conn(CAB_MOUNTS[0], pt("cab", 0.1, 0.7), pt("rear_frame", 0.9, 0.7), kv(TRI[0].0, TRI[0].1), s14),
+        conn(CAB_MOUNTS[1], pt("cab", 0.1, -0.68), pt("rear_frame", 0.9, -0.68), kv(TRI[0].0, TRI[0].1), s14),
+        conn(
+            CAB_MOUNTS[2],
+            pt("cab", -0.524, 0.7),
+            pt("rear_frame", 0.136, 0.7),
+            kv(TRI[1].0, TRI[1].1),
+            s14,
+        ),
+        conn(
+            CAB_MOUNTS[3],
+            pt("cab", -0.524, -0.68),
+            pt("rear_frame", 0.136, -0.68),
+            kv(TRI[1].0, TRI[1].1),
+            s14,
+        ),
+        conn(
+            "drum mount left",
+            pt("front_frame", 0.0, 0.945),
+            pt("drum", 0.0, 0.945),
+            kv(3.9e6, 2.9e3),
+            "[T1] k_d, c_d; spec §3 (Eq 16)",
+        ),
+        conn(
+            "drum mount right",
+            pt("front_frame", 0.0, -0.945),
+            pt("drum", 0.0, -0.945),
+            kv(3.9e6, 2.9e3),
+            "[T1] k_d, c_d; spec §3 (Eq 16)",
+        ),
+        conn(
+            "articulation joint, vertical",
+            pt("front_frame", -0.6, 0.0),
+            pt("rear_frame", 1.5, 0.0),
+            kv(2.0e8, 2.0e5),
+            "[A] spec §3 note J",
+        ),
+        conn(
+            "articulation joint, roll",
+            roll_of("front_frame"),
+            roll_of("rear_frame"),
+            Element::TorsionalKelvinVoigt(TorsionalKelvinVoigt {
+                stiffness_n_m_per_rad: 2.0e8,
+                damping_n_m_s_per_rad: 1.0e5,
+            }),
+            "[A] spec §3 note J",
+        ),
+        conn(
+            "soil under drum, left half",
+            pt("drum", 0.0, 0.615),
+            ground(Track::Left, 2.1),
+            soil_half(),
+            "[T3], [Eq 16]; spec §3 note S, §4.4",
+        ),
+        conn(
+            "soil under drum, right half",
+            pt("drum", 0.0, -0.615),
+            ground(Track::Right, 2.1),
+            soil_half(),
+            "[T3], [Eq 16]; spec §3 note S, §4.4",
+        ),
+        conn(
+            "rear tyre left",
+            pt("rear_frame", -0.76, 0.945),
+            ground(Track::Left, -0.76),
+            tyre(),
+            "[T1], [T3], [Eq 17]; spec §3 note B, §4.5",
+        ),
+        conn(
+            "rear tyre right",
+            pt("rear_frame", -0.76, -0.945),
+            ground(Track::Right, -0.76),
+            tyre(),
+            "[T1], [T3], [Eq 17]; spec §3 note B, §4.5",
+        ),
+    ];
+    let mut variants = BTreeMap::new();
+    variants.insert(
+        "hpi".to_string(),
+        variant("hydro-pneumatic isolation", "[T2]; spec §4.2, §4.3", |f| hpi(f, true)),
+    );
+    variants.insert(
+        "pi".to_string(),
+        variant("pneumatic isolation: HPI with c_h = 0", "[A] spec §4.3", |f| hpi(f, false)),
+    );
+    variants.insert(
+        "hi".to_string(),
+        variant(
+            "hydraulic isolation: TRI spring and damping plus HPI orifice damping",
+            "[A] spec §4.3",
+            |f| {
+                let (k, c) = if f { TRI[0] } else { TRI[1] };
+                Element::HydraulicMount(HydraulicMount {
+                    stiffness_n_per_m: k,
+                    damping_n_s_per_m: c,
+                    orifice_damping_n_s2_per_m2: if f { 20e3 } else { 4.5e3 },
+                })
+            },
+        ),
+    );
+    variants.insert(
+        "ahi".to_string(),
+        variant(
+            "TRI plus an auxiliary linear hydraulic damper c_aux = 1.8e3 N s/m on the rear mounts (29 + 1800 N s/m)",
+            "[A] spec §4.3",
+            |f| if f { kv(TRI[0].0, TRI[0].1) } else { kv(TRI[1].0, TRI[1].1 + 1.8e3) },
+        ),
+    );
+    VehicleFile {
+        vehicle: VehicleInfo {
+            name: "jiao2020".into(),
+            description: "11-DOF single-drum vibratory soil compactor with cab isolation mounts (Jiao, Nguyen, Le 2020)".into(),
+            source: "Jiao, Nguyen, Le, J. Vibroengineering 2020, doi 10.21595/jve.2020.21345, read per the ridelab model specification roller-11dof.md".into(),
+            gravity_m_per_s2: 9.81,
+            track_start_m: 0.76,
+            dof_order: ["z_s", "z_c", "z_ff", "z_rf", "z_d", "phi_c", "phi_rf", "theta_c", "theta_ff", "theta_rf", "theta_d"]
+                .map(String::from)
+                .to_vec(),
+        },
+        bodies,
+        connections,
+        loads: vec![LoadDef {
+            name: "drum eccentric".into(),
+            body: "drum".into(),
+            x_m: 0.0,
+            y_m: 0.0,
+            law: LoadLaw::RotatingEccentric(RotatingEccentric { eccentric_moment_kg_m: 3.93, frequency_hz: 35.0, phase_rad: 0.0 }),
+            source: "[T1] f = 35 Hz; [A] m_e*e = 3.93 kg m (190 kN at 35 Hz); spec §4.6".into(),
+        }],
+        responses: vec![
+            ResponseDef { name: "seat_heave".into(), dof: "z_s".into(), quantity: Quantity::Acceleration, weighting: Some("Wk".into()) },
+            ResponseDef { name: "cab_pitch".into(), dof: "phi_c".into(), quantity: Quantity::Acceleration, weighting: Some("We".into()) },
+            ResponseDef { name: "cab_roll".into(), dof: "theta_c".into(), quantity: Quantity::Acceleration, weighting: Some("We".into()) },
+        ],
+        mounts: Some(MountVariants { default: "tri".into(), variants }),
+        terrain: None,
+    }
+}

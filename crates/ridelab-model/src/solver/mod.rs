@@ -1,0 +1,37 @@
+//! Time integration.
+//!
+//! [`dopri5`] is the explicit Dormand-Prince 5(4) Runge-Kutta pair with
+//! Hairer's PI step-size control and its 4th-order continuous extension
+//! (dense output), used to sample the solution at a user rate without
+//! bending the step sequence. It runs adaptively (error control on every
+//! state with `atol + rtol*|y|`) or, for convergence studies, at a fixed
+//! step. The loop allocates its work arrays once, before the first step.
+
+pub mod dopri5;
+
+pub use dopri5::{integrate, Dopri5Options, Stepping};
+
+/// A first-order system `y' = f(t, y)`.
+pub trait OdeSystem {
+    /// Length of the state vector.
+    fn state_len(&self) -> usize;
+    /// Writes `f(t, y)` into `dy`. Must not allocate.
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]);
+    /// A readable name for state `i` (for error messages).
+    fn state_name(&self, i: usize) -> String {
+        format!("y[{i}]")
+    }
+}
+
+/// Counters of one integration.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct SolverStats {
+    /// Steps attempted (accepted + rejected).
+    pub steps: u64,
+    /// Steps accepted.
+    pub accepted: u64,
+    /// Steps rejected by the error test.
+    pub rejected: u64,
+    /// Right-hand-side evaluations by the integrator (dense-output samples excluded).
+    pub rhs_evaluations: u64,
+}

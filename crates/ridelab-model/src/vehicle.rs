@@ -1,0 +1,519 @@
+//! The vehicle description file (TOML): bodies, connections with their
+//! elements, loads, mount variants and named responses.
+//!
+//! Every key carries its unit in its name (`mass_kg`, `x_m`,
+//! `stiffness_n_per_m` ...). Unknown keys are rejected, with the file, line
+//! and key in the message. A file is parsed into [`VehicleFile`] and then
+//! checked by [`VehicleFile::validate`]; [`crate::Assembly::new`] compiles a
+//! valid description into the flat arrays the solver uses.
+//!
+//! ```toml
+//! [vehicle]
+//! name = "quarter-car"
+//! gravity_m_per_s2 = 9.81
+//! track_start_m = 0.0
+//!
+//! [[body]]
+//! name = "sprung"
+//! mass_kg = 250.0
+//! dofs = { z = "z_s" }
+//!
+//! [[connection]]
+//! name = "suspension"
+//! upper = { body = "sprung" }
+//! lower = { track = "left", x_m = 0.0 }
+//! element = { kind = "kelvin_voigt", stiffness_n_per_m = 16000.0, damping_n_s_per_m = 1000.0 }
+//! ```
+
+use crate::elements::Element;
+use crate::error::VehicleError;
+use ridelab_terrain::Track;
+use serde::{Deserialize, Serialize};
+use std::collections::{BTreeMap, HashMap, HashSet};
+use std::path::{Path, PathBuf};
+
+/// A whole vehicle file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleFile {
+    /// General data.
+    pub vehicle: VehicleInfo,
+    /// Rigid bodies.
+    #[serde(rename = "body")]
+    pub bodies: Vec<BodyDef>,
+    /// Connections between body points, rotations or terrain points.
+    #[serde(rename = "connection", default)]
+    pub connections: Vec<ConnectionDef>,
+    /// Time-dependent loads (e.g. a drum's rotating eccentric).
+    #[serde(rename = "load", default, skip_serializing_if = "Vec::is_empty")]
+    pub loads: Vec<LoadDef>,
+    /// Named responses reported by runs.
+    #[serde(rename = "response", default, skip_serializing_if = "Vec::is_empty")]
+    pub responses: Vec<ResponseDef>,
+    /// Alternative element sets (e.g. cab mount kinds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mounts: Option<MountVariants>,
+    /// Default terrain of the vehicle (used when a run names none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub terrain: Option<TerrainDefault>,
+}
+
+/// The `[terrain]` table: the terrain a run uses unless told otherwise.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TerrainDefault {
+    /// The default terrain, as `ridelab terrain` options would describe it
+    /// (checked when a run builds its terrain).
+    pub default: toml::Table,
+}
+
+/// The `[vehicle]` table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleInfo {
+    /// Short name.
+    pub name: String,
+    /// What the vehicle is.
+    #[serde(default)]
+    pub description: String,
+    /// Where the data come from.
+    #[serde(default)]
+    pub source: String,
+    /// Gravitational acceleration, m/s^2 (default 9.81).
+    #[serde(default = "default_gravity")]
+    pub gravity_m_per_s2: f64,
+    /// Distance along the terrain tracks of the vehicle frame origin (x = 0)
+    /// at t = 0, m. A ground point at longitudinal position x reads the track
+    /// at `track_start_m + x + v*t`.
+    #[serde(default)]
+    pub track_start_m: f64,
+    /// Optional order of the DOFs in the state vector (DOF names); default:
+    /// bodies in file order, each body's z, pitch, roll.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub dof_order: Vec<String>,
+}
+
+fn default_gravity() -> f64 {
+    9.81
+}
+
+/// One rigid body.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyDef {
+    /// Unique body name.
+    pub name: String,
+    /// Mass, kg (> 0).
+    pub mass_kg: f64,
+    /// Pitch inertia about the CG (y axis), kg m^2 (> 0 when the body pitches).
+    #[serde(default)]
+    pub pitch_inertia_kg_m2: f64,
+    /// Roll inertia about the CG (x axis), kg m^2 (> 0 when the body rolls).
+    #[serde(default)]
+    pub roll_inertia_kg_m2: f64,
+    /// The DOFs the body has, each with its name: any subset of `z` (heave,
+    /// m), `pitch` (rad, about +y) and `roll` (rad, about +x). A DOF not
+    /// listed is held at zero.
+    pub dofs: DofNames,
+    /// Where the data come from.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub source: String,
+}
+
+/// DOF names of a body (`None`: the body does not have that DOF).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DofNames {
+    /// Heave DOF name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub z: Option<String>,
+    /// Pitch DOF name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pitch: Option<String>,
+    /// Roll DOF name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roll: Option<String>,
+}
+
+/// Rotation axis of a torsional connection end.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Rotation {
+    /// About +y.
+    Pitch,
+    /// About +x.
+    Roll,
+}
+
+/// One end of a connection: a body point (`body`, `x_m`, `y_m`), a body
+/// rotation (`body`, `rotation`) or a terrain point (`track`, `x_m`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EndDef {
+    /// Body name (body point or rotation).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body: Option<String>,
+    /// Terrain track (terrain point).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub track: Option<Track>,
+    /// Longitudinal position from the body's CG (body point), or in the
+    /// vehicle frame (terrain point), m. Default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x_m: Option<f64>,
+    /// Lateral position from the body's CG, m, +y left. Default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub y_m: Option<f64>,
+    /// Rotation of the body (torsional connections).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation: Option<Rotation>,
+}
+
+/// A connection.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConnectionDef {
+    /// Unique name (variants refer to it).
+    pub name: String,
+    /// Upper end U.
+    pub upper: EndDef,
+    /// Lower end L.
+    pub lower: EndDef,
+    /// The force element.
+    pub element: Element,
+    /// Where the data come from.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub source: String,
+}
+
+/// A time-dependent load on a body.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadDef {
+    /// Unique name.
+    pub name: String,
+    /// The body it acts on.
+    pub body: String,
+    /// Point of application from the CG, m (default 0).
+    #[serde(default)]
+    pub x_m: f64,
+    /// Point of application from the CG, m (default 0).
+    #[serde(default)]
+    pub y_m: f64,
+    /// The load law (`law = { kind = "rotating_eccentric", ... }`).
+    pub law: LoadLaw,
+    /// Where the data come from.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub source: String,
+}
+
+/// Load laws.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum LoadLaw {
+    /// Rotating eccentric: vertical force `m_e*e*omega^2*sin(omega*t + phase)`, omega = 2*pi*f.
+    RotatingEccentric(crate::loads::RotatingEccentric),
+}
+
+/// What a response measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Quantity {
+    /// DOF displacement (m or rad).
+    Displacement,
+    /// DOF velocity (m/s or rad/s).
+    Velocity,
+    /// DOF acceleration (m/s^2 or rad/s^2).
+    Acceleration,
+}
+
+/// A named response: one DOF's displacement, velocity or acceleration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResponseDef {
+    /// Name in reports (e.g. `seat_heave`).
+    pub name: String,
+    /// DOF name.
+    pub dof: String,
+    /// Quantity (default acceleration).
+    #[serde(default = "default_quantity")]
+    pub quantity: Quantity,
+    /// ISO 2631-1 frequency weighting for evaluation (e.g. `Wk`, `We`); none: unweighted only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weighting: Option<String>,
+}
+
+fn default_quantity() -> Quantity {
+    Quantity::Acceleration
+}
+
+/// Alternative element sets, chosen by name at run time (`--mount KIND`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MountVariants {
+    /// Name of the variant that the base connections represent.
+    pub default: String,
+    /// Variants other than the default: each replaces the elements of named connections.
+    #[serde(default)]
+    pub variants: BTreeMap<String, MountVariant>,
+}
+
+/// One variant.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MountVariant {
+    /// What it is.
+    #[serde(default)]
+    pub description: String,
+    /// Where its data come from.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub source: String,
+    /// Connection name -> replacement element.
+    pub elements: BTreeMap<String, Element>,
+}
+
+impl VehicleFile {
+    /// Reads and validates a vehicle file.
+    pub fn from_path(path: &Path) -> Result<Self, VehicleError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|source| VehicleError::Io { path: path.to_path_buf(), source })?;
+        Self::from_toml_str(&text, path)
+    }
+
+    /// Parses and validates TOML text; `path` names it in errors.
+    pub fn from_toml_str(text: &str, path: &Path) -> Result<Self, VehicleError> {
+        let v: VehicleFile = toml::from_str(text)
+            .map_err(|e| VehicleError::Parse { path: path.to_path_buf(), message: e.to_string() })?;
+        v.validate(path)?;
+        Ok(v)
+    }
+
+    /// Serializes to TOML text that [`VehicleFile::from_toml_str`] reads back.
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string_pretty(self).expect("a vehicle always serializes to TOML")
+    }
+
+    /// Names of the mount kinds: the default first, then the variants.
+    pub fn mount_kinds(&self) -> Vec<String> {
+        match &self.mounts {
+            None => Vec::new(),
+            Some(m) => std::iter::once(m.default.clone()).chain(m.variants.keys().cloned()).collect(),
+        }
+    }
+
+    /// The connections with the elements of mount kind `mount` (None: the default).
+    pub fn connections_for(
+        &self,
+        mount: Option<&str>,
+        path: &Path,
+    ) -> Result<Vec<ConnectionDef>, VehicleError> {
+        let mut conns = self.connections.clone();
+        let Some(kind) = mount else { return Ok(conns) };
+        let unknown = || VehicleError::UnknownMount {
+            path: path.to_path_buf(),
+            requested: kind.to_string(),
+            available: if self.mount_kinds().is_empty() {
+                "(no mount variants)".into()
+            } else {
+                self.mount_kinds().join(", ")
+            },
+        };
+        let m = self.mounts.as_ref().ok_or_else(unknown)?;
+        if kind == m.default {
+            return Ok(conns);
+        }
+        let var = m.variants.get(kind).ok_or_else(unknown)?;
+        for c in &mut conns {
+            if let Some(e) = var.elements.get(&c.name) {
+                c.element = e.clone();
+            }
+        }
+        Ok(conns)
+    }
+
+    /// Checks everything that serde cannot: references, signs, ranges.
+    pub fn validate(&self, path: &Path) -> Result<(), VehicleError> {
+        let bad =
+            |field: String, reason: String| VehicleError::Invalid { path: path.to_path_buf(), field, reason };
+        let g = self.vehicle.gravity_m_per_s2;
+        if !(g.is_finite() && g >= 0.0) {
+            return Err(bad("vehicle.gravity_m_per_s2".into(), format!("must be finite and >= 0, got {g}")));
+        }
+        if !self.vehicle.track_start_m.is_finite() {
+            return Err(bad("vehicle.track_start_m".into(), "must be finite".into()));
+        }
+        if self.bodies.is_empty() {
+            return Err(bad("body".into(), "the vehicle has no body".into()));
+        }
+        let mut body_names = HashMap::new();
+        let mut dof_names = HashSet::new();
+        for (i, b) in self.bodies.iter().enumerate() {
+            let f = |k: &str| format!("body[{i}] `{}`.{k}", b.name);
+            if body_names.insert(b.name.as_str(), b).is_some() {
+                return Err(bad(f("name"), "duplicate body name".into()));
+            }
+            if !(b.mass_kg.is_finite() && b.mass_kg > 0.0) {
+                return Err(bad(f("mass_kg"), format!("mass must be finite and > 0, got {}", b.mass_kg)));
+            }
+            for (key, val, has) in [
+                ("pitch_inertia_kg_m2", b.pitch_inertia_kg_m2, b.dofs.pitch.is_some()),
+                ("roll_inertia_kg_m2", b.roll_inertia_kg_m2, b.dofs.roll.is_some()),
+            ] {
+                if !val.is_finite() || val < 0.0 || (has && val <= 0.0) {
+                    return Err(bad(
+                        f(key),
+                        format!("must be finite, >= 0, and > 0 when the body has that DOF; got {val}"),
+                    ));
+                }
+            }
+            let names = [&b.dofs.z, &b.dofs.pitch, &b.dofs.roll];
+            if names.iter().all(|n| n.is_none()) {
+                return Err(bad(f("dofs"), "a body needs at least one of z, pitch, roll".into()));
+            }
+            for n in names.into_iter().flatten() {
+                if n.is_empty() || !dof_names.insert(n.clone()) {
+                    return Err(bad(f("dofs"), format!("DOF name `{n}` is empty or used twice")));
+                }
+            }
+        }
+        if !self.vehicle.dof_order.is_empty() {
+            let listed: HashSet<_> = self.vehicle.dof_order.iter().cloned().collect();
+            if listed != dof_names || listed.len() != self.vehicle.dof_order.len() {
+                return Err(bad("vehicle.dof_order".into(), "must list every DOF name exactly once".into()));
+            }
+        }
+        let mut conn_names = HashSet::new();
+        let mount_kinds = self.mount_kinds();
+        let mut all_sets = vec![(None, self.connections.clone())];
+        for k in mount_kinds.iter().skip(1) {
+            all_sets.push((Some(k.as_str()), self.connections_for(Some(k), path)?));
+        }
+        for (i, c) in self.connections.iter().enumerate() {
+            if !conn_names.insert(c.name.as_str()) {
+                return Err(bad(
+                    format!("connection[{i}].name"),
+                    format!("duplicate connection name `{}`", c.name),
+                ));
+            }
+        }
+        for (variant, conns) in &all_sets {
+            for (i, c) in conns.iter().enumerate() {
+                let at = match variant {
+                    None => format!("connection[{i}] `{}`", c.name),
+                    Some(v) => format!("mounts.variants.{v}.elements.\"{}\"", c.name),
+                };
+                c.element.validate().map_err(|r| bad(format!("{at}.element"), r))?;
+                let torsional = c.element.motion() == crate::elements::Motion::Torsional;
+                for (end_name, end) in [("upper", &c.upper), ("lower", &c.lower)] {
+                    check_end(end, torsional, &body_names).map_err(|r| bad(format!("{at}.{end_name}"), r))?;
+                }
+                if c.upper.track.is_some() {
+                    return Err(bad(
+                        format!("{at}.upper"),
+                        "the upper end must be a body; put the terrain at the lower end".into(),
+                    ));
+                }
+                if matches!(c.element, Element::BekkerTyre(_)) && c.lower.track.is_none() {
+                    return Err(bad(
+                        format!("{at}.lower"),
+                        "a bekker_tyre connection must end on the terrain (`track`)".into(),
+                    ));
+                }
+            }
+        }
+        if let Some(m) = &self.mounts {
+            for (k, v) in &m.variants {
+                if *k == m.default {
+                    return Err(bad(
+                        format!("mounts.variants.{k}"),
+                        "a variant may not repeat the default's name".into(),
+                    ));
+                }
+                for name in v.elements.keys() {
+                    if !conn_names.contains(name.as_str()) {
+                        return Err(bad(
+                            format!("mounts.variants.{k}.elements"),
+                            format!("no connection named `{name}`"),
+                        ));
+                    }
+                }
+            }
+        }
+        let mut load_names = HashSet::new();
+        for (i, l) in self.loads.iter().enumerate() {
+            let f = |k: &str| format!("load[{i}] `{}`.{k}", l.name);
+            if !load_names.insert(l.name.as_str()) {
+                return Err(bad(f("name"), "duplicate load name".into()));
+            }
+            if !body_names.contains_key(l.body.as_str()) {
+                return Err(bad(f("body"), format!("no body named `{}`", l.body)));
+            }
+            if !(l.x_m.is_finite() && l.y_m.is_finite()) {
+                return Err(bad(f("x_m"), "position must be finite".into()));
+            }
+            let LoadLaw::RotatingEccentric(e) = &l.law;
+            e.validate().map_err(|r| bad(f("law"), r))?;
+        }
+        let mut resp_names = HashSet::new();
+        for (i, r) in self.responses.iter().enumerate() {
+            if !resp_names.insert(r.name.as_str()) {
+                return Err(bad(format!("response[{i}].name"), format!("duplicate response `{}`", r.name)));
+            }
+            if !dof_names.contains(&r.dof) {
+                return Err(bad(format!("response[{i}].dof"), format!("no DOF named `{}`", r.dof)));
+            }
+        }
+        Ok(())
+    }
+
+    /// A path-like label for errors about a preset.
+    pub fn preset_label(name: &str) -> PathBuf {
+        PathBuf::from(format!("<preset {name}>"))
+    }
+}
+
+fn check_end(end: &EndDef, torsional: bool, bodies: &HashMap<&str, &BodyDef>) -> Result<(), String> {
+    for (k, v) in [("x_m", end.x_m), ("y_m", end.y_m)] {
+        if let Some(v) = v {
+            if !v.is_finite() {
+                return Err(format!("`{k}` must be finite, got {v}"));
+            }
+        }
+    }
+    match (&end.body, &end.track) {
+        (Some(_), Some(_)) => Err("give either `body` or `track`, not both".into()),
+        (None, None) => Err("needs `body` (a body point or rotation) or `track` (a terrain point)".into()),
+        (None, Some(_)) => {
+            if torsional {
+                return Err("a torsional element cannot end on the terrain".into());
+            }
+            if end.y_m.is_some() || end.rotation.is_some() {
+                return Err("a terrain point takes only `track` and `x_m`".into());
+            }
+            Ok(())
+        }
+        (Some(name), None) => {
+            let b = bodies.get(name.as_str()).ok_or_else(|| format!("no body named `{name}`"))?;
+            match (torsional, end.rotation) {
+                (true, None) => {
+                    Err("a torsional element needs `rotation = \"pitch\"|\"roll\"` at both ends".into())
+                }
+                (false, Some(_)) => Err("`rotation` is only for torsional elements".into()),
+                (true, Some(r)) => {
+                    if end.x_m.is_some() || end.y_m.is_some() {
+                        return Err("a rotation end takes no `x_m`/`y_m`".into());
+                    }
+                    let has = match r {
+                        Rotation::Pitch => b.dofs.pitch.is_some(),
+                        Rotation::Roll => b.dofs.roll.is_some(),
+                    };
+                    if has {
+                        Ok(())
+                    } else {
+                        Err(format!("body `{name}` has no {r:?} DOF"))
+                    }
+                }
+                (false, None) => Ok(()),
+            }
+        }
+    }
+}
