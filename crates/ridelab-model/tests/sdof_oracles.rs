@@ -1,0 +1,141 @@
+//! Single-DOF oracles: static sag, free vibration period and energy, and
+//! base-excitation transmissibility, through the vehicle-file path.
+
+use ridelab_model::assembly::Inputs;
+use ridelab_model::equilibrium::static_equilibrium;
+use ridelab_model::solver::Stepping;
+use ridelab_model::{simulate, Assembly, RunConfig, VehicleFile};
+use ridelab_terrain::Profile;
+use std::f64::consts::PI;
+use std::path::Path;
+
+fn sdof(m: f64, k: f64, c: f64, g: f64) -> Assembly {
+    let text = format!(
+        r#"
+[vehicle]
+name = "sdof"
+gravity_m_per_s2 = {g:?}
+
+[[body]]
+name = "mass"
+mass_kg = {m:?}
+dofs = {{ z = "z" }}
+
+[[connection]]
+name = "spring"
+upper = {{ body = "mass" }}
+lower = {{ track = "left", x_m = 0.0 }}
+element = {{ kind = "kelvin_voigt", stiffness_n_per_m = {k:?}, damping_n_s_per_m = {c:?} }}
+"#
+    );
+    let v = VehicleFile::from_toml_str(&text, Path::new("sdof.toml")).unwrap();
+    Assembly::new(&v, None, Path::new("sdof.toml")).unwrap()
+}
+
+#[test]
+fn static_sag_is_mg_over_k() {
+    let (m, k) = (350.0, 2.3e5);
+    let asm = sdof(m, k, 1e3, 9.81);
+    let eq =
+        static_equilibrium(&asm, &Inputs { terrain: None, speed_m_per_s: 0.0, loads_on: false }).unwrap();
+    let sag = -m * 9.81 / k;
+    assert!(((eq.state[0] - sag) / sag).abs() < 1e-9, "{} vs {sag}", eq.state[0]);
+}
+
+#[test]
+fn undamped_period_and_energy_over_100_periods() {
+    let (m, k) = (10.0, 4000.0);
+    let asm = sdof(m, k, 0.0, 0.0);
+    let omega = (k / m).sqrt();
+    let period = 2.0 * PI / omega;
+    // Start displaced by 1 cm, at rest: integrate with the engine's integrator directly.
+    use ridelab_model::solver::{integrate, Dopri5Options, OdeSystem};
+    struct S<'a>(&'a Assembly);
+    impl OdeSystem for S<'_> {
+        fn state_len(&self) -> usize {
+            self.0.n_state()
+        }
+        fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+            self.0.rhs(t, y, dy, &Inputs { terrain: None, speed_m_per_s: 0.0, loads_on: false });
+        }
+    }
+    let (rtol, atol) = (1e-10, 1e-13);
+    let opts = Dopri5Options { stepping: Stepping::Adaptive { rtol, atol }, ..Default::default() };
+    let mut y = vec![0.01, 0.0];
+    let e0 = asm.linear_energy(&y);
+    let mut worst_energy = 0.0f64;
+    let mut crossings = Vec::new();
+    let mut prev = (0.0, 0.01);
+    let dt = period / 200.0;
+    integrate(&S(&asm), 0.0, &mut y, 100.0 * period, dt, &opts, |t, ys| {
+        worst_energy = worst_energy.max(((asm.linear_energy(ys) - e0) / e0).abs());
+        // Upward zero crossings of the velocity sign change: use displacement maxima via
+        // downward zero crossings of z, interpolated linearly.
+        if prev.1 > 0.0 && ys[0] <= 0.0 {
+            crossings.push(prev.0 + (t - prev.0) * prev.1 / (prev.1 - ys[0]));
+        }
+        prev = (t, ys[0]);
+        Ok(())
+    })
+    .unwrap();
+    assert_eq!(crossings.len(), 100);
+    let measured = (crossings[99] - crossings[0]) / 99.0;
+    assert!(((measured - period) / period).abs() < 1e-6, "period {measured} vs {period}");
+    // Energy is conserved to the tolerance level accumulated over 100 periods.
+    assert!(worst_energy < 1e-7, "relative energy drift {worst_energy:e}");
+}
+
+/// Least-squares amplitude of the fundamental at omega over the samples.
+fn amplitude(t: &[f64], x: &[f64], omega: f64) -> f64 {
+    let (mut s, mut c, mut ss, mut cc, mut sc) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (&ti, &xi) in t.iter().zip(x) {
+        let (si, ci) = (omega * ti).sin_cos();
+        s += xi * si;
+        c += xi * ci;
+        ss += si * si;
+        cc += ci * ci;
+        sc += si * ci;
+    }
+    let det = ss * cc - sc * sc;
+    let a = (s * cc - c * sc) / det;
+    let b = (c * ss - s * sc) / det;
+    a.hypot(b)
+}
+
+#[test]
+fn base_excitation_matches_transmissibility() {
+    // m = 100 kg, k = 1e5 N/m (f_n = 5.03 Hz), zeta = 0.1; base sine 1 cm at 3 Hz
+    // made by driving at 1 m/s over a profile of wavelength 1/3 m.
+    let (m, k) = (100.0, 1e5);
+    let wn = (k / m as f64).sqrt();
+    let zeta = 0.1;
+    let c = 2.0 * zeta * m * wn;
+    let asm = sdof(m, k, c, 9.81);
+    let (f, a0, v) = (3.0, 0.01, 1.0);
+    let wavelength = v / f;
+    let dx = wavelength / 600.0; // linear interpolation loses (k*dx)^2/12 = 9e-6 of the amplitude
+    let n = (30.0 / dx) as usize + 10;
+    let z: Vec<f64> = (0..n).map(|i| a0 * (2.0 * PI * i as f64 * dx / wavelength).sin()).collect();
+    let profile = Profile::uniform(0.0, dx, z.clone(), z).unwrap();
+    let cfg = RunConfig {
+        duration_s: 25.0,
+        speed_m_per_s: v,
+        sample_rate_hz: 600.0,
+        stepping: Stepping::Adaptive { rtol: 1e-8, atol: 1e-11 },
+        ..Default::default()
+    };
+    let out = simulate(&asm, Some(&profile), &cfg).unwrap();
+    // Steady state: the last 15 s (45 whole periods).
+    let start = out.time_s.iter().position(|&t| t >= 10.0).unwrap();
+    let t = &out.time_s[start..];
+    let zs = &out.series[0].displacement[start..];
+    let w = 2.0 * PI * f;
+    let r = w / wn;
+    let transmissibility =
+        ((1.0 + (2.0 * zeta * r).powi(2)) / ((1.0 - r * r).powi(2) + (2.0 * zeta * r).powi(2))).sqrt();
+    let measured = amplitude(t, zs, w) / a0;
+    assert!(
+        ((measured - transmissibility) / transmissibility).abs() < 1e-4,
+        "T measured {measured}, analytic {transmissibility}"
+    );
+}
