@@ -21,6 +21,8 @@ enum Command {
     Evaluate(cmd::evaluate::Args),
     /// List or export the built-in vehicles.
     Preset(cmd::preset::Args),
+    /// Generate a two-track terrain profile (CSV) and optionally check its PSD.
+    Terrain(cmd::terrain::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -29,12 +31,13 @@ fn main() -> std::process::ExitCode {
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Evaluate(a) => cmd::evaluate::run(a),
         Command::Preset(a) => cmd::preset::run(a),
+        Command::Terrain(a) => cmd::terrain::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            std::process::ExitCode::from(1)
+            std::process::ExitCode::from(cmd::exit_code(&e))
         }
     }
 }

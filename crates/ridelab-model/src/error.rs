@@ -6,7 +6,7 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum VehicleError {
     /// The file could not be read.
-    #[error("{path}: cannot read vehicle file: {source}")]
+    #[error("{path}: cannot read vehicle file")]
     Io {
         /// The file.
         path: PathBuf,

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum TerrainError {
     /// The profile file could not be opened or read.
-    #[error("{path}: cannot read terrain profile: {source}")]
+    #[error("{path}: cannot read or write terrain profile")]
     Io {
         /// File that failed.
         path: PathBuf,
@@ -26,7 +26,7 @@ pub enum TerrainError {
     Invalid(String),
     /// A run needs elevations outside the sampled range.
     #[error(
-        "terrain profile covers x = {start_m} .. {end_m} m but the run needs x = {need_start_m} .. {need_end_m} m; supply a longer profile or shorten the run"
+        "terrain profile covers x = {start_m:.3} .. {end_m:.3} m but the run needs x = {need_start_m:.3} .. {need_end_m:.3} m; supply a longer profile or shorten the run"
     )]
     TooShort {
         /// First sampled distance, m.
@@ -38,4 +38,19 @@ pub enum TerrainError {
         /// Last distance the run needs, m.
         need_end_m: f64,
     },
+    /// A terrain specification, option or argument is invalid.
+    #[error("{option}: {reason}")]
+    Spec {
+        /// The option or key at fault (CLI flag and/or TOML key).
+        option: String,
+        /// What is wrong and what is expected.
+        reason: String,
+    },
+}
+
+impl TerrainError {
+    /// A [`TerrainError::Spec`] naming `option`.
+    pub fn spec(option: impl Into<String>, reason: impl Into<String>) -> Self {
+        Self::Spec { option: option.into(), reason: reason.into() }
+    }
 }

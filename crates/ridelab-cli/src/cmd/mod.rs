@@ -1,7 +1,48 @@
 //! One module per subcommand: its clap arguments and its `run`.
+//!
+//! Exit codes: 0 success, 1 runtime error (a run that failed: no
+//! equilibrium, divergence, an I/O failure while writing), 2 usage or input
+//! error (bad option, unreadable or invalid vehicle, terrain or signal file).
 
 pub mod evaluate;
 pub mod output;
 pub mod preset;
 pub mod simulate;
+pub mod terrain;
 pub mod vehicle_args;
+
+/// A bad option value or combination (exit code 2).
+#[derive(Debug)]
+pub struct UsageError(pub String);
+
+impl std::fmt::Display for UsageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for UsageError {}
+
+/// Returns early with a [`UsageError`].
+#[macro_export]
+macro_rules! usage {
+    ($($t:tt)*) => { return Err(anyhow::Error::new($crate::cmd::UsageError(format!($($t)*)))) };
+}
+
+/// The process exit code for an error: 2 for bad input, 1 otherwise.
+pub fn exit_code(e: &anyhow::Error) -> u8 {
+    use ridelab_model::RunError;
+    for cause in e.chain() {
+        if cause.is::<UsageError>()
+            || cause.is::<ridelab_model::VehicleError>()
+            || cause.is::<ridelab_terrain::TerrainError>()
+            || matches!(
+                cause.downcast_ref::<RunError>(),
+                Some(RunError::Parameter { .. } | RunError::Terrain(_))
+            )
+        {
+            return 2;
+        }
+    }
+    1
+}

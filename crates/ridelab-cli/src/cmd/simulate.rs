@@ -56,12 +56,12 @@ pub fn apply_eccentric(
     moment_kg_m: Option<f64>,
 ) -> anyhow::Result<()> {
     if (frequency_hz.is_some() || moment_kg_m.is_some()) && v.loads.is_empty() {
-        anyhow::bail!("--drum-frequency/--eccentric-moment: this vehicle has no rotating eccentric load");
+        crate::usage!("--drum-frequency/--eccentric-moment: this vehicle has no rotating eccentric load");
     }
     for (name, val) in [("--drum-frequency", frequency_hz), ("--eccentric-moment", moment_kg_m)] {
         if let Some(x) = val {
             if !(x.is_finite() && x >= 0.0) {
-                anyhow::bail!("{name}: must be finite and >= 0, got {x}");
+                crate::usage!("{name}: must be finite and >= 0, got {x}");
             }
         }
     }
