@@ -1,2 +1,33 @@
-//! ridelab-comfort (see the crate description).
+//! ridelab-comfort: whole-body vibration evaluation to ISO 2631-1:1997, with the frequency
+//! weightings of ISO 8041-1:2017 and the daily exposure of directive 2002/44/EC.
+//!
+//! # Conventions (stated once)
+//! - Frequencies in Hz (`s = j 2π f` inside the analog definitions), times in s unless a
+//!   name says hours, sample rates in Hz.
+//! - Translational accelerations in m/s², rotational in rad/s²; VDV in m/s^1.75, MSDV in
+//!   m/s^1.5. Weighting factors are dimensionless.
+//! - r.m.s. is `sqrt(mean(a²))` with the mean **not** removed.
+//! - Both filter realisations start from rest (zero initial state) at the first sample.
+//! - PSDs are one-sided ((m/s²)²/Hz), see `ridelab_signal`.
+//!
+//! # Modules
+//! [`weighting`] (analog definition), [`filter_exact`], [`filter_iir`], [`metrics`],
+//! [`judgement`], [`total_value`], [`csv_input`], and [`evaluate_channel`].
 #![deny(missing_docs)]
+
+mod error;
+mod evaluation;
+
+pub mod csv_input;
+pub mod filter_exact;
+pub mod filter_iir;
+pub mod judgement;
+pub mod metrics;
+pub mod total_value;
+pub mod weighting;
+
+pub use error::ComfortError;
+pub use evaluation::{evaluate_channel, ChannelEvaluation, EvaluationOptions, Realisation};
+pub use filter_exact::weight_exact;
+pub use filter_iir::{weight_iir, Biquad, IirWeightingFilter};
+pub use weighting::{AnalogStage, Weighting, WeightingParameters};

@@ -1,5 +1,5 @@
 //! Engine benchmarks: one RHS evaluation of the preset, and one 60 s run per
-//! mount kind (`tri`, `hpi`) on a random-looking CSV-like terrain profile.
+//! mount kind (`tri`, `hpi`) on the preset's random terrain read from CSV.
 //!
 //! `cargo bench -p ridelab-model --bench engine`
 
@@ -11,31 +11,13 @@ use ridelab_model::{simulate, Assembly, RunConfig, VehicleFile};
 use ridelab_terrain::Profile;
 use std::hint::black_box;
 
-/// A deterministic rough two-track profile (sum of sines with fixed
-/// pseudo-random phases), 2 cm spacing, 0..80 m.
+/// The preset's default random terrain (spec section 6, seed 1), written to
+/// CSV and read back, as a user's `--terrain-csv` run would see it.
 fn rough_profile() -> Profile {
-    let dx = 0.02;
-    let n = (80.0 / dx) as usize;
-    let mut state: u64 = 0x2545F4914F6CDD1D;
-    let mut next = || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let waves: Vec<(f64, f64, f64, f64)> = (0..40)
-        .map(|i| {
-            let n_c = 0.02 * 1.18f64.powi(i); // cycles/m, 0.02 .. 12
-            let amp = 2e-3 * (0.1 / n_c).powf(1.07).min(30.0);
-            (n_c, amp, 6.283 * next(), 6.283 * next())
-        })
-        .collect();
-    let track = |k: usize, x: f64| -> f64 {
-        waves.iter().map(|&(nc, a, pl, pr)| a * (6.283185307 * nc * x + if k == 0 { pl } else { pr }).sin()).sum()
-    };
-    let left = (0..n).map(|i| track(0, i as f64 * dx)).collect();
-    let right = (0..n).map(|i| track(1, i as f64 * dx)).collect();
-    Profile::uniform(0.0, dx, left, right).unwrap()
+    let p = ridelab_terrain::generate(&ridelab_terrain::TerrainSpec::jiao2020(), 0.0, 60.0).unwrap();
+    let mut csv = Vec::new();
+    p.write_csv(&mut csv).unwrap();
+    Profile::read_csv(&csv[..], std::path::Path::new("bench.csv")).unwrap()
 }
 
 fn assembly(kind: &str) -> Assembly {

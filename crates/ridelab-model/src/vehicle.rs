@@ -62,9 +62,9 @@ pub struct VehicleFile {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TerrainDefault {
-    /// The default terrain, as `ridelab terrain` options would describe it
-    /// (checked when a run builds its terrain).
-    pub default: toml::Table,
+    /// The default terrain (`[terrain.default]`, keys of
+    /// [`ridelab_terrain::TerrainSpec`]): used when a run names no terrain.
+    pub default: ridelab_terrain::TerrainSpec,
 }
 
 /// The `[vehicle]` table.
@@ -330,10 +330,18 @@ impl VehicleFile {
         Ok(conns)
     }
 
+    /// The default terrain: the file's `[terrain.default]`, or flat.
+    pub fn default_terrain(&self) -> ridelab_terrain::TerrainSpec {
+        self.terrain.as_ref().map(|t| t.default).unwrap_or_else(ridelab_terrain::TerrainSpec::flat)
+    }
+
     /// Checks everything that serde cannot: references, signs, ranges.
     pub fn validate(&self, path: &Path) -> Result<(), VehicleError> {
         let bad =
             |field: String, reason: String| VehicleError::Invalid { path: path.to_path_buf(), field, reason };
+        if let Some(t) = &self.terrain {
+            t.default.validate().map_err(|e| bad("terrain.default".into(), e.to_string()))?;
+        }
         let g = self.vehicle.gravity_m_per_s2;
         if !(g.is_finite() && g >= 0.0) {
             return Err(bad("vehicle.gravity_m_per_s2".into(), format!("must be finite and >= 0, got {g}")));

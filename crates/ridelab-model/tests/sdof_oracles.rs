@@ -106,8 +106,8 @@ fn amplitude(t: &[f64], x: &[f64], omega: f64) -> f64 {
 fn base_excitation_matches_transmissibility() {
     // m = 100 kg, k = 1e5 N/m (f_n = 5.03 Hz), zeta = 0.1; base sine 1 cm at 3 Hz
     // made by driving at 1 m/s over a profile of wavelength 1/3 m.
-    let (m, k) = (100.0, 1e5);
-    let wn = (k / m as f64).sqrt();
+    let (m, k): (f64, f64) = (100.0, 1e5);
+    let wn = (k / m).sqrt();
     let zeta = 0.1;
     let c = 2.0 * zeta * m * wn;
     let asm = sdof(m, k, c, 9.81);

@@ -1,9 +1,23 @@
 //! Studies over ridelab runs.
 //!
-//! - [`response`]: one run's named responses and their statistics over the
-//!   statistics window (unweighted r.m.s.; ISO 2631-1 evaluation).
+//! - [`response`]: one run's named responses, their statistics over the
+//!   statistics window (unweighted r.m.s.) and ISO 2631-1 evaluation.
+//! - [`compare`]: mount kinds on the same vehicle and terrain, in parallel,
+//!   with reductions against the baseline and the gap to the paper.
+//! - [`paper`]: the values the paper publishes.
+//! - [`calibrate`]: the roughness scale that makes the baseline hit a measured value.
+//! - [`seeds`]: mean and spread over terrain realisations.
 #![deny(missing_docs)]
+// `!(x > 0.0)` is used on purpose: it rejects NaN along with non-positive values.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod calibrate;
+pub mod compare;
+pub mod paper;
 pub mod response;
+pub mod seeds;
 
-pub use response::{summarize_responses, ResponseSummary, StudyError};
+pub use response::{
+    evaluate_responses, summarize_responses, EvaluationError, EvaluationSettings, ResponseReport,
+    ResponseSummary, StudyError,
+};

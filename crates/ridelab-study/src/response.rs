@@ -110,3 +110,142 @@ pub fn summarize_responses(
     }
     Ok(map)
 }
+
+/// Options of the response evaluation.
+#[derive(Debug, Clone, Default)]
+pub struct EvaluationSettings {
+    /// ISO 2631-1 evaluation options (realisation, averaging time, Welch and peak options);
+    /// `stats_start_s` is overwritten by the settle time.
+    pub comfort: ridelab_comfort::EvaluationOptions,
+}
+
+/// Statistics and ISO 2631-1 evaluation of one response.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ResponseReport {
+    /// Unweighted statistics.
+    #[serde(flatten)]
+    pub summary: ResponseSummary,
+    /// ISO 2631-1 weighting applied (None: the response names none).
+    pub weighting: Option<String>,
+    /// Weighted r.m.s. a_w over the window, in `unit`.
+    pub weighted_rms: Option<f64>,
+    /// Vibration dose value of the weighted signal over the window, `unit`*s^0.25.
+    pub vdv: Option<f64>,
+    /// Motion sickness dose value, `unit`*s^0.5.
+    pub msdv: Option<f64>,
+    /// Maximum transient vibration value (linear running r.m.s., 1 s), in `unit`.
+    pub mtvv: Option<f64>,
+    /// MTVV with exponential averaging (1 s), in `unit`.
+    pub mtvv_exponential: Option<f64>,
+    /// Crest factor of the weighted signal (peak / a_w), dimensionless.
+    pub crest_factor: Option<f64>,
+    /// Whether ISO 2631-1 6.3's basic method suffices (MTVV/a_w <= 1.5 and VDV/(a_w T^1/4) <= 1.75).
+    pub basic_method_sufficient: Option<bool>,
+    /// Resonance peaks of the unweighted PSD (Welch, Hann, 50 % overlap, one-sided).
+    pub peaks: Vec<ridelab_signal::Peak>,
+    /// Largest PSD value at 0 < f < 4 Hz: `[frequency Hz, density unit^2/Hz]`.
+    pub max_psd_below_4hz: Option<[f64; 2]>,
+    /// The unweighted PSD (for figures; not serialised).
+    #[serde(skip)]
+    pub psd: ridelab_signal::Psd,
+}
+
+/// Errors of the evaluation step.
+#[derive(Debug, thiserror::Error)]
+pub enum EvaluationError {
+    /// Statistics failed.
+    #[error(transparent)]
+    Study(#[from] StudyError),
+    /// The weighting name is unknown.
+    #[error("response `{response}`: unknown weighting `{weighting}`")]
+    UnknownWeighting {
+        /// Response name.
+        response: String,
+        /// The name given.
+        weighting: String,
+    },
+    /// The comfort evaluation failed.
+    #[error("response `{response}`: {source}")]
+    Comfort {
+        /// Response name.
+        response: String,
+        /// Cause.
+        source: ridelab_comfort::ComfortError,
+    },
+    /// The PSD failed.
+    #[error("response `{response}`: {source}")]
+    Signal {
+        /// Response name.
+        response: String,
+        /// Cause.
+        source: ridelab_signal::SignalError,
+    },
+}
+
+/// Statistics, PSD peaks and (where the response names a weighting) the
+/// ISO 2631-1 evaluation of every response, keyed by response name.
+pub fn evaluate_responses(
+    asm: &Assembly,
+    responses: &[ResponseDef],
+    out: &RunOutput,
+    settle_s: f64,
+    sample_rate_hz: f64,
+    settings: &EvaluationSettings,
+) -> Result<BTreeMap<String, ResponseReport>, EvaluationError> {
+    let summaries = summarize_responses(asm, responses, out, settle_s)?;
+    let start = window_start(&out.time_s, settle_s);
+    let mut opts = settings.comfort.clone();
+    opts.stats_start_s = out.time_s[start];
+    let mut map = BTreeMap::new();
+    for r in responses {
+        let all = response_samples(asm, out, r)?;
+        let window = &all[start..];
+        let name = r.name.clone();
+        let mut welch_opts = opts.welch.clone();
+        if welch_opts.segment_length > window.len() {
+            welch_opts.segment_length = window.len().next_power_of_two() / 2;
+        }
+        let psd = ridelab_signal::welch(window, sample_rate_hz, &welch_opts)
+            .map_err(|source| EvaluationError::Signal { response: name.clone(), source })?;
+        let peaks = ridelab_signal::find_peaks(&psd, &opts.peaks);
+        let max_psd_below_4hz =
+            psd.frequency_hz.iter().zip(&psd.density).filter(|(f, _)| **f > 0.0 && **f < 4.0).fold(
+                None,
+                |best: Option<[f64; 2]>, (f, d)| match best {
+                    Some(b) if b[1] >= *d => Some(b),
+                    _ => Some([*f, *d]),
+                },
+            );
+        let mut rep = ResponseReport {
+            summary: summaries[&r.name].clone(),
+            weighting: None,
+            weighted_rms: None,
+            vdv: None,
+            msdv: None,
+            mtvv: None,
+            mtvv_exponential: None,
+            crest_factor: None,
+            basic_method_sufficient: None,
+            peaks,
+            max_psd_below_4hz,
+            psd,
+        };
+        if let Some(wname) = &r.weighting {
+            let w: ridelab_comfort::Weighting = wname.parse().map_err(|_| {
+                EvaluationError::UnknownWeighting { response: name.clone(), weighting: wname.clone() }
+            })?;
+            let ev = ridelab_comfort::evaluate_channel(all, sample_rate_hz, w, &opts)
+                .map_err(|source| EvaluationError::Comfort { response: name.clone(), source })?;
+            rep.weighting = Some(w.to_string());
+            rep.weighted_rms = Some(ev.weighted_rms);
+            rep.vdv = Some(ev.vdv);
+            rep.msdv = Some(ev.msdv);
+            rep.mtvv = Some(ev.mtvv_linear);
+            rep.mtvv_exponential = Some(ev.mtvv_exponential);
+            rep.crest_factor = Some(ev.crest_factor);
+            rep.basic_method_sufficient = Some(ev.basic_method_sufficient);
+        }
+        map.insert(name, rep);
+    }
+    Ok(map)
+}

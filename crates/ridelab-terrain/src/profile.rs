@@ -81,6 +81,19 @@ impl Profile {
         Self::new(vec![start_m, end_m], vec![0.0; 2], vec![0.0; 2])
     }
 
+    /// The same profile with every elevation multiplied by `factor`
+    /// (dimensionless, finite; distances unchanged). Multiplying by 1 gives
+    /// the same numbers bit for bit.
+    pub fn scaled(mut self, factor: f64) -> Result<Self, TerrainError> {
+        if !factor.is_finite() {
+            return Err(TerrainError::Invalid(format!("roughness scale must be finite, got {factor}")));
+        }
+        for z in self.left_m.iter_mut().chain(self.right_m.iter_mut()) {
+            *z *= factor;
+        }
+        Ok(self)
+    }
+
     /// Sample distances, m.
     pub fn x_m(&self) -> &[f64] {
         &self.x_m

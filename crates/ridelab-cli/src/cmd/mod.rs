@@ -9,6 +9,7 @@ pub mod output;
 pub mod preset;
 pub mod simulate;
 pub mod terrain;
+pub mod terrain_describe;
 pub mod vehicle_args;
 
 /// A bad option value or combination (exit code 2).

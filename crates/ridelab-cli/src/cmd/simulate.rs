@@ -5,7 +5,6 @@ use anyhow::Context;
 use ridelab_model::solver::Stepping;
 use ridelab_model::vehicle::LoadLaw;
 use ridelab_model::{Assembly, RunConfig};
-use ridelab_terrain::Profile;
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -26,9 +25,8 @@ pub struct Args {
     /// Eccentric moment m_e*e of every rotating eccentric, kg m (default: the vehicle's; jiao2020: 3.93).
     #[arg(long, value_name = "KG_M")]
     eccentric_moment: Option<f64>,
-    /// Terrain profile CSV `x_m,left_m,right_m` (default: flat).
-    #[arg(long, value_name = "FILE")]
-    terrain_csv: Option<PathBuf>,
+    #[command(flatten)]
+    terrain: super::terrain::TerrainOptions,
     /// Output sample rate, Hz.
     #[arg(long, default_value_t = 512.0, value_name = "HZ")]
     sample_rate: f64,
@@ -89,8 +87,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             args.settle
         );
     }
-    let terrain = match &args.terrain_csv {
-        Some(p) => Some(Profile::read_csv_path(p)?),
+    let default_terrain = vehicle.default_terrain();
+    let terrain = match asm.terrain_range_m(args.speed, args.duration) {
+        Some((lo, hi)) => Some(args.terrain.build_profile(&default_terrain, lo, hi)?),
         None => None,
     };
     let config = RunConfig {
@@ -103,7 +102,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let wall = std::time::Instant::now();
     let out = ridelab_model::simulate(&asm, terrain.as_ref(), &config)?;
     let wall_s = wall.elapsed().as_secs_f64();
-    let responses = ridelab_study::summarize_responses(&asm, &vehicle.responses, &out, args.settle)?;
+    let responses = ridelab_study::evaluate_responses(
+        &asm,
+        &vehicle.responses,
+        &out,
+        args.settle,
+        args.sample_rate,
+        &Default::default(),
+    )?;
     let n = asm.n_dof();
     let mut eq = serde_json::Map::new();
     for i in 0..n {
@@ -125,7 +131,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "speed_m_per_s": args.speed,
             "sample_rate_hz": args.sample_rate,
             "settle_s": args.settle,
-            "terrain": args.terrain_csv.as_ref().map(|p| p.display().to_string()).unwrap_or_else(|| "flat".into()),
+            "terrain": args.terrain.describe(&default_terrain),
             "loads": vehicle.loads.iter().map(|l| { let LoadLaw::RotatingEccentric(e) = &l.law; json!({"name": l.name, "frequency_hz": e.frequency_hz, "eccentric_moment_kg_m": e.eccentric_moment_kg_m, "amplitude_n": e.amplitude_n()}) }).collect::<Vec<_>>(),
         },
         "equilibrium": eq,
@@ -199,14 +205,19 @@ fn print_human(s: &serde_json::Value) {
         c["sample_rate_hz"],
         c["settle_s"]
     );
-    println!("  {:<14} {:>8} {:>14} {:>10}", "response", "dof", "rms", "unit");
+    println!(
+        "  {:<14} {:>8} {:>12} {:>12} {:>9} {:>10}",
+        "response", "dof", "rms", "weighted", "weighting", "unit"
+    );
     if let Some(r) = s["responses"].as_object() {
         for (name, v) in r {
             println!(
-                "  {:<14} {:>8} {:>14.5} {:>10}",
+                "  {:<14} {:>8} {:>12.5} {:>12.5} {:>9} {:>10}",
                 name,
                 v["dof"].as_str().unwrap_or(""),
                 v["rms"].as_f64().unwrap_or(f64::NAN),
+                v["weighted_rms"].as_f64().unwrap_or(f64::NAN),
+                v["weighting"].as_str().unwrap_or("-"),
                 v["unit"].as_str().unwrap_or("")
             );
         }

@@ -258,6 +258,8 @@ pub fn vehicle() -> VehicleFile {
             ResponseDef { name: "cab_roll".into(), dof: "theta_c".into(), quantity: Quantity::Acceleration, weighting: Some("We".into()) },
         ],
         mounts: Some(MountVariants { default: "tri".into(), variants }),
-        terrain: None,
+        // spec §6: ISO 8608 form, G_d(n0) = 3782.5e-6 m^3 [T3], w = 2.14 [T3], band
+        // 0.01-10 cycle/m, independent tracks, seeded.
+        terrain: Some(TerrainDefault { default: ridelab_terrain::TerrainSpec::jiao2020() }),
     }
 }

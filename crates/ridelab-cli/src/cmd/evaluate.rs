@@ -1,0 +1,233 @@
+//! `ridelab evaluate FILE`: ISO 2631-1 evaluation of measured accelerations in a CSV file.
+
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::{bail, Context};
+use ridelab_comfort::csv_input::{read_csv, TimeBase};
+use ridelab_comfort::judgement::{comfort_judgement, directive_judgement, health_judgement, MeasuredVdv};
+use ridelab_comfort::total_value::{vibration_total_value, Axis, ChannelPlace, Location, Purpose};
+use ridelab_comfort::{evaluate_channel, ChannelEvaluation, EvaluationOptions, Realisation, Weighting};
+use serde_json::{json, Value};
+
+/// Arguments of `ridelab evaluate`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// CSV file: a header row of channel names, one row per sample (m/s², rad/s² rotational).
+    file: PathBuf,
+    /// Map a column to a location and axis, e.g. `az=seat:z`, `rx=seat:rx`, `bx=backrest:x`
+    /// (locations: seat, backrest, feet, floor; axes: x, y, z, rx, ry, rz). Repeatable.
+    #[arg(long = "channel", value_name = "NAME=LOCATION:AXIS", required = true)]
+    channels: Vec<String>,
+    /// Sample rate, Hz, when the file has no time column (t, time or time_s).
+    #[arg(long, value_name = "HZ")]
+    sample_rate: Option<f64>,
+    /// Name of the time column (s), if it is not t, time or time_s.
+    #[arg(long, value_name = "NAME")]
+    time_column: Option<String>,
+    /// Daily exposure time for the health zone and A(8), h.
+    #[arg(long, default_value_t = 8.0, value_name = "H")]
+    exposure_hours: f64,
+    /// Statistics start at this time, s.
+    #[arg(long, default_value_t = 0.0, value_name = "S")]
+    stats_start: f64,
+    /// Print the result as JSON on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Write the PSD of every channel (CSV, units in the header) to this file.
+    #[arg(long, value_name = "OUT.csv")]
+    psd: Option<PathBuf>,
+    /// Override the weighting a channel's axis implies, e.g. `az=Wb`. Repeatable.
+    #[arg(long = "weighting", value_name = "NAME=W")]
+    weightings: Vec<String>,
+    /// Weighting filter realisation: exact (frequency domain) or iir (causal).
+    #[arg(long, default_value = "exact", value_name = "exact|iir")]
+    realisation: String,
+}
+
+struct Channel {
+    name: String,
+    place: ChannelPlace,
+    eval: ChannelEvaluation,
+}
+
+/// Runs `ridelab evaluate`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let realisation: Realisation = args.realisation.parse().context("option --realisation")?;
+    if !(args.exposure_hours.is_finite() && args.exposure_hours > 0.0) {
+        bail!("option --exposure-hours: must be positive, got {}", args.exposure_hours);
+    }
+    let time = match (&args.time_column, args.sample_rate) {
+        (Some(_), Some(_)) => bail!("options --time-column and --sample-rate exclude each other"),
+        (Some(c), None) => TimeBase::Column(c.clone()),
+        (None, Some(fs)) => TimeBase::SampleRate(fs),
+        (None, None) => TimeBase::Auto,
+    };
+    let mut overrides: BTreeMap<String, Weighting> = BTreeMap::new();
+    for spec in &args.weightings {
+        let (name, w) =
+            spec.split_once('=').with_context(|| format!("option --weighting: `{spec}` is not NAME=W"))?;
+        let w: Weighting = w.parse().with_context(|| format!("option --weighting `{spec}`"))?;
+        overrides.insert(name.trim().to_string(), w);
+    }
+    let mut places = Vec::new();
+    for spec in &args.channels {
+        let (name, place) = spec
+            .split_once('=')
+            .with_context(|| format!("option --channel: `{spec}` is not NAME=LOCATION:AXIS"))?;
+        let place: ChannelPlace = place.parse().with_context(|| format!("option --channel `{spec}`"))?;
+        places.push((name.trim().to_string(), place));
+    }
+    for name in overrides.keys() {
+        if !places.iter().any(|(n, _)| n == name) {
+            bail!("option --weighting: `{name}` is not a channel given with --channel");
+        }
+    }
+    let signals = read_csv(&args.file, &time)?;
+    let opts = EvaluationOptions { realisation, stats_start_s: args.stats_start, ..Default::default() };
+    let mut channels = Vec::new();
+    for (name, place) in places {
+        let samples = signals.channel(&name).with_context(|| {
+            format!(
+                "option --channel: column `{name}` is not in {} (columns: {})",
+                args.file.display(),
+                signals.names.join(", ")
+            )
+        })?;
+        let weighting = match overrides.get(&name) {
+            Some(w) => *w,
+            None => place.default_weighting().with_context(|| format!("option --channel `{name}`"))?,
+        };
+        let eval = evaluate_channel(samples, signals.sample_rate_hz, weighting, &opts)
+            .with_context(|| format!("{}: channel `{name}`", args.file.display()))?;
+        channels.push(Channel { name, place, eval });
+    }
+
+    // Comfort: total over every channel with its comfort k.
+    let mut comfort_terms = Vec::new();
+    for c in &channels {
+        comfort_terms.push((c.place.k_factor(Purpose::Comfort)?, c.eval.weighted_rms));
+    }
+    let comfort_total = vibration_total_value(&comfort_terms);
+    let comfort = comfort_judgement(comfort_total)?;
+    // Health and directive: seat translational channels.
+    let seat =
+        |axis: Axis| channels.iter().find(|c| c.place == ChannelPlace { location: Location::Seat, axis });
+    let seat_xyz = [seat(Axis::X), seat(Axis::Y), seat(Axis::Z)];
+    let has_seat = seat_xyz.iter().any(Option::is_some);
+    let a_w = seat_xyz.map(|c| c.map_or(0.0, |c| c.eval.weighted_rms));
+    let (health_total, health, directive) = if has_seat {
+        let health_terms: Vec<(f64, f64)> = [1.4, 1.4, 1.0].into_iter().zip(a_w).collect();
+        let highest = health_terms.iter().map(|(k, a)| k * a).fold(0.0, f64::max);
+        let vdv = MeasuredVdv {
+            xyz: seat_xyz.map(|c| c.map_or(0.0, |c| c.eval.vdv)),
+            duration_s: channels[0].eval.duration_s,
+        };
+        (
+            Some(vibration_total_value(&health_terms)),
+            Some(health_judgement(highest, args.exposure_hours)?),
+            Some(directive_judgement(a_w, args.exposure_hours, Some(vdv))?),
+        )
+    } else {
+        (None, None, None)
+    };
+
+    if let Some(path) = &args.psd {
+        write_psd(path, &channels).with_context(|| format!("option --psd: writing {}", path.display()))?;
+    }
+
+    if args.json {
+        let mut map = serde_json::Map::new();
+        for c in &channels {
+            let mut v = serde_json::to_value(&c.eval)?;
+            if let Value::Object(o) = &mut v {
+                o.insert("location".into(), json!(c.place.location));
+                o.insert("axis".into(), json!(c.place.axis));
+                o.insert("k_comfort".into(), json!(c.place.k_factor(Purpose::Comfort)?));
+            }
+            map.insert(c.name.clone(), v);
+        }
+        let out = json!({
+            "file": args.file.display().to_string(),
+            "sample_rate_hz": signals.sample_rate_hz,
+            "realisation": realisation,
+            "exposure_hours": args.exposure_hours,
+            "channels": map,
+            "total_value": { "comfort": comfort_total, "health": health_total },
+            "comfort": comfort,
+            "health": health,
+            "directive": directive,
+        });
+        return emit(&format!("{}\n", serde_json::to_string_pretty(&out)?));
+    }
+
+    use std::fmt::Write as _;
+    let mut r = String::new();
+    writeln!(r, "{}: {} Hz, realisation {}", args.file.display(), signals.sample_rate_hz, args.realisation)?;
+    for c in &channels {
+        let e = &c.eval;
+        let unit = if c.place.axis.is_rotational() { "rad/s^2" } else { "m/s^2" };
+        writeln!(
+            r,
+            "  {:<10} {:<11} {}  rms {:.4} {unit}  a_w {:.4}  VDV {:.4}  MTVV lin {:.4} exp {:.4}  crest {:.2}{}{}",
+            c.name,
+            c.place.to_string(),
+            e.weighting,
+            e.rms,
+            e.weighted_rms,
+            e.vdv,
+            e.mtvv_linear,
+            e.mtvv_exponential,
+            e.crest_factor,
+            if e.mtvv_ratio_exceeded { "  [MTVV/a_w > 1.5]" } else { "" },
+            if e.vdv_ratio_exceeded { "  [VDV/(a_w T^1/4) > 1.75]" } else { "" },
+        )?;
+        for p in &e.peaks {
+            writeln!(r, "      peak {:.3} Hz  {:.4e} ({unit})^2/Hz", p.frequency_hz, p.density)?;
+        }
+    }
+    writeln!(r, "  comfort: total value {:.4} m/s^2 -> {:?}", comfort_total, comfort.class)?;
+    if let (Some(h), Some(d)) = (&health, &directive) {
+        writeln!(
+            r,
+            "  health ({} h): {:.4} m/s^2, caution zone {:.3}..{:.3} -> {:?}",
+            h.exposure_hours, h.weighted_acceleration, h.lower_bound, h.upper_bound, h.zone
+        )?;
+        writeln!(
+            r,
+            "  2002/44/EC: A(8) {:.4} m/s^2 ({}), action value after {:.2} h, limit value after {:.2} h",
+            d.a8, d.dominant_axis, d.hours_to_action_value, d.hours_to_limit_value
+        )?;
+    } else {
+        writeln!(r, "  health / 2002/44/EC: no seat channel given")?;
+    }
+    emit(&r)
+}
+
+fn write_psd(path: &PathBuf, channels: &[Channel]) -> anyhow::Result<()> {
+    let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
+    let mut header = vec!["frequency [Hz]".to_string()];
+    for c in channels {
+        let unit = if c.place.axis.is_rotational() { "(rad/s^2)^2/Hz" } else { "(m/s^2)^2/Hz" };
+        header.push(format!("{} [{unit}]", c.name));
+    }
+    writeln!(f, "{}", header.join(","))?;
+    let n = channels.iter().map(|c| c.eval.psd.frequency_hz.len()).min().unwrap_or(0);
+    for k in 0..n {
+        let mut row = vec![format!("{}", channels[0].eval.psd.frequency_hz[k])];
+        row.extend(channels.iter().map(|c| format!("{:e}", c.eval.psd.density[k])));
+        writeln!(f, "{}", row.join(","))?;
+    }
+    f.flush()?;
+    Ok(())
+}
+
+/// Writes to stdout; a closed pipe (e.g. `| head`) is not an error.
+fn emit(text: &str) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => Ok(other?),
+    }
+}

@@ -1,0 +1,247 @@
+//! `ridelab terrain`, and the terrain options shared by the run commands
+//! ([`TerrainOptions`], flattened into `simulate` and `compare`).
+
+use anyhow::Context;
+use ridelab_terrain::spec_parse::{parse_band, parse_coherence, parse_roughness};
+use ridelab_terrain::{check, generate, Coherence, Profile, TerrainSpec};
+use std::path::PathBuf;
+
+/// Terrain options of a run. Unset options keep the vehicle's default
+/// terrain; `--terrain-csv` replaces generation by a profile file.
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct TerrainOptions {
+    /// Terrain roughness: `flat`, `iso8608:CLASS` (A..H, w = 2) or
+    /// `psd:gd=G,w=W` (G = G_d(n0) in m^3 at n0 = 0.1 cycle/m, W = waviness).
+    #[arg(long, value_name = "SPEC")]
+    pub terrain: Option<String>,
+    /// Read the terrain from a CSV profile (`x_m,left_m,right_m`, metres)
+    /// instead of generating it.
+    #[arg(
+        long,
+        value_name = "FILE",
+        conflicts_with_all = ["terrain", "terrain_band", "track_coherence", "track_width", "seed", "terrain_spacing"]
+    )]
+    pub terrain_csv: Option<PathBuf>,
+    /// Spatial band of generated roughness, N_MIN,N_MAX in cycles/m (e.g. 0.01,10).
+    #[arg(long, value_name = "N_MIN,N_MAX")]
+    pub terrain_band: Option<String>,
+    /// Roughness scale: multiplies every elevation (generated or read), dimensionless.
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub roughness_scale: Option<f64>,
+    /// Coherence between the left and right tracks: independent, identical or
+    /// isotropic (isotropic surface, Dodds & Robson 1973; needs --track-width).
+    #[arg(long, value_name = "MODEL")]
+    pub track_coherence: Option<String>,
+    /// Lateral distance between the two tracks, m (for --track-coherence isotropic).
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub track_width: Option<f64>,
+    /// Seed of the terrain's random stream (non-negative integer).
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = parse_seed)]
+    pub seed: Option<u64>,
+    /// Sample spacing of generated terrain, m (default: the vehicle's, 0.01 m
+    /// for the preset).
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub terrain_spacing: Option<f64>,
+}
+
+impl TerrainOptions {
+    /// The terrain specification: `default` (the vehicle's default terrain)
+    /// with the given options applied. Errors name the option at fault.
+    pub fn spec(&self, default: &TerrainSpec) -> anyhow::Result<TerrainSpec> {
+        let mut s = *default;
+        if let Some(t) = &self.terrain {
+            s.roughness = parse_roughness(t)?;
+        }
+        if let Some(b) = &self.terrain_band {
+            s.band = parse_band(b)?;
+        }
+        if let Some(k) = self.roughness_scale {
+            if !(k.is_finite() && k >= 0.0) {
+                anyhow::bail!("--roughness-scale: must be a finite number >= 0, got {k}");
+            }
+            s.scale = k;
+        }
+        match (&self.track_coherence, self.track_width) {
+            (Some(c), w) => {
+                let inherited = match default.coherence {
+                    Coherence::Isotropic { track_width_m } => Some(track_width_m),
+                    _ => None,
+                };
+                s.coherence = parse_coherence(c, w.or(inherited))?;
+                if w.is_some() && !matches!(s.coherence, Coherence::Isotropic { .. }) {
+                    anyhow::bail!("--track-width: only used with --track-coherence isotropic");
+                }
+            }
+            (None, Some(w)) => match s.coherence {
+                Coherence::Isotropic { .. } => {
+                    s.coherence = Coherence::Isotropic { track_width_m: w };
+                    s.coherence.validate()?;
+                }
+                _ => anyhow::bail!("--track-width: only used with --track-coherence isotropic"),
+            },
+            (None, None) => {}
+        }
+        if let Some(seed) = self.seed {
+            s.seed = seed;
+        }
+        if let Some(dx) = self.terrain_spacing {
+            s.spacing_m = dx;
+        }
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// The profile of a run that needs `need_start_m .. need_end_m` (m along
+    /// the tracks): the CSV file, checked to cover the range and scaled; or
+    /// the generated terrain covering it (flat: a flat profile). A profile
+    /// written by `ridelab terrain` and read back gives the same look-ups bit
+    /// for bit as generating it here.
+    pub fn build_profile(
+        &self,
+        default: &TerrainSpec,
+        need_start_m: f64,
+        need_end_m: f64,
+    ) -> anyhow::Result<Profile> {
+        if let Some(path) = &self.terrain_csv {
+            let p =
+                Profile::read_csv_path(path).with_context(|| format!("--terrain-csv {}", path.display()))?;
+            p.check_covers(need_start_m, need_end_m)
+                .with_context(|| format!("--terrain-csv {}", path.display()))?;
+            let k = self.roughness_scale.unwrap_or(1.0);
+            if !(k.is_finite() && k >= 0.0) {
+                anyhow::bail!("--roughness-scale: must be a finite number >= 0, got {k}");
+            }
+            return Ok(p.scaled(k)?);
+        }
+        let spec = self.spec(default)?;
+        Ok(generate(&spec, need_start_m, need_end_m)?)
+    }
+}
+
+fn parse_seed(s: &str) -> Result<u64, String> {
+    s.trim()
+        .parse::<u64>()
+        .map_err(|_| format!("`{s}` is not a seed: expected an integer 0 ..= {}", u64::MAX))
+}
+
+/// Arguments of `ridelab terrain`.
+#[derive(clap::Args, Clone, Debug)]
+pub struct Args {
+    /// Length of the profile, m (samples from x = 0 to at least the length).
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub length: f64,
+    /// Sample spacing, m (default: the preset terrain's, 0.01 m).
+    #[arg(long, value_name = "M", conflicts_with = "terrain_spacing", allow_negative_numbers = true)]
+    pub spacing: Option<f64>,
+    /// Output CSV file (`x_m,left_m,right_m`, metres).
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Print the estimated PSD against the target, the r.m.s. and the ISO 8608 class.
+    #[arg(long)]
+    pub check: bool,
+    /// Terrain options.
+    #[command(flatten)]
+    pub terrain: TerrainOptions,
+}
+
+/// Runs `ridelab terrain`: generates (or reads and rescales) a profile over
+/// `0 .. length` and writes it as CSV.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    if !(args.length.is_finite() && args.length > 0.0) {
+        anyhow::bail!("--length: must be a positive number of metres, got {}", args.length);
+    }
+    let mut opts = args.terrain.clone();
+    if let Some(dx) = args.spacing {
+        opts.terrain_spacing = Some(dx);
+    }
+    let default = TerrainSpec::jiao2020();
+    let profile = opts.build_profile(&default, 0.0, args.length)?;
+    profile.write_csv_path(&args.out).with_context(|| format!("--out {}", args.out.display()))?;
+    let (a, b) = profile.range_m();
+    eprintln!("wrote {} samples, x = {a} .. {b} m, to {}", profile.x_m().len(), args.out.display());
+    if args.check {
+        let spec = opts.spec(&default)?;
+        match spec.psd() {
+            Some(mut psd) if spec.scale > 0.0 => {
+                // Elevations times `scale`: the PSD times `scale^2`.
+                psd.gd_n0_m3 *= spec.scale * spec.scale;
+                if opts.terrain_csv.is_some() {
+                    println!("(checked against the default terrain spectrum)");
+                }
+                let report = check::check_profile(&profile, &psd).context("--check")?;
+                print!("{report}");
+            }
+            _ => println!("flat terrain: nothing to check"),
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ridelab_terrain::Track;
+
+    /// `ridelab terrain` then `--terrain-csv` gives the same profile look-ups,
+    /// bit for bit, as generating the terrain inside the run.
+    #[test]
+    fn written_profile_read_back_equals_in_run_generation() {
+        let dir = std::env::temp_dir().join(format!("ridelab-terrain-cli-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let out = dir.join("t.csv");
+        let opts = TerrainOptions {
+            terrain: Some("psd:gd=3782.5e-6,w=2.14".into()),
+            seed: Some(42),
+            roughness_scale: Some(0.5),
+            terrain_spacing: Some(0.02),
+            ..Default::default()
+        };
+        // Written unscaled, scaled when read (and the reverse: written scaled, read at scale 1).
+        let unscaled = TerrainOptions { roughness_scale: None, ..opts.clone() };
+        run(Args { length: 200.0, spacing: None, out: out.clone(), check: false, terrain: unscaled })
+            .unwrap();
+        let default = TerrainSpec::jiao2020();
+        let need = 2.86 + 0.83 * 100.0;
+        let in_run = opts.build_profile(&default, 0.0, need).unwrap();
+        let csv = TerrainOptions {
+            terrain_csv: Some(out.clone()),
+            roughness_scale: Some(0.5),
+            ..Default::default()
+        };
+        let read = csv.build_profile(&default, 0.0, need).unwrap();
+        for k in 0..3000 {
+            let x = need * k as f64 / 2999.0;
+            for t in [Track::Left, Track::Right] {
+                assert_eq!(in_run.elevation_and_slope(t, x), read.elevation_and_slope(t, x));
+            }
+        }
+        // Too short a file is refused, naming the option.
+        let e = csv.build_profile(&default, 0.0, 250.0).unwrap_err();
+        assert!(format!("{e:#}").contains("--terrain-csv"), "{e:#}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn options_override_the_default_and_name_bad_values() {
+        let d = TerrainSpec::jiao2020();
+        assert_eq!(TerrainOptions::default().spec(&d).unwrap(), d);
+        let o = TerrainOptions {
+            terrain: Some("iso8608:C".into()),
+            terrain_band: Some("0.05,5".into()),
+            track_coherence: Some("isotropic".into()),
+            track_width: Some(1.89),
+            seed: Some(7),
+            ..Default::default()
+        };
+        let s = o.spec(&d).unwrap();
+        assert_eq!(s.roughness, ridelab_terrain::Roughness::Iso8608(ridelab_terrain::IsoClass::C));
+        assert_eq!(s.coherence, Coherence::Isotropic { track_width_m: 1.89 });
+        assert_eq!((s.seed, s.band.n_min, s.band.n_max), (7, 0.05, 5.0));
+        let bad = TerrainOptions { track_width: Some(1.0), ..Default::default() };
+        assert!(bad.spec(&d).unwrap_err().to_string().contains("--track-width"));
+        let bad = TerrainOptions { roughness_scale: Some(f64::NAN), ..Default::default() };
+        assert!(bad.spec(&d).unwrap_err().to_string().contains("--roughness-scale"));
+        assert!(parse_seed("-1").unwrap_err().contains("seed"));
+        assert_eq!(parse_seed("18446744073709551615"), Ok(u64::MAX));
+    }
+}

@@ -1,0 +1,71 @@
+//! Errors of the evaluation.
+
+use crate::Weighting;
+
+/// Why an evaluation could not be carried out.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ComfortError {
+    /// The sample rate is too low for the weighting's band.
+    #[error(
+        "sample rate {sample_rate_hz} Hz is too low for weighting {weighting}: at least {minimum_hz} Hz is needed"
+    )]
+    SampleRateTooLow {
+        /// The weighting asked for.
+        weighting: Weighting,
+        /// The sample rate given, Hz.
+        sample_rate_hz: f64,
+        /// The lowest sample rate accepted, Hz.
+        minimum_hz: f64,
+    },
+    /// A weighting name that is none of Wk, Wd, Wf, Wc, We, Wj, Wb.
+    #[error("unknown weighting `{0}` (expected one of Wk, Wd, Wf, Wc, We, Wj, Wb)")]
+    UnknownWeighting(String),
+    /// A location name that is none of seat, backrest, feet, floor.
+    #[error("unknown location `{0}` (expected one of seat, backrest, feet, floor)")]
+    UnknownLocation(String),
+    /// An axis name that is none of x, y, z, rx, ry, rz.
+    #[error("unknown axis `{0}` (expected one of x, y, z, rx, ry, rz)")]
+    UnknownAxis(String),
+    /// No multiplying factor is defined for this location, axis and purpose.
+    #[error("ISO 2631-1 defines no {purpose} factor k for axis {axis} at the {location}")]
+    NoFactor {
+        /// Purpose asked for.
+        purpose: String,
+        /// Location.
+        location: String,
+        /// Axis.
+        axis: String,
+    },
+    /// The signal is empty or holds no sample in the statistics window.
+    #[error("no samples to evaluate ({0})")]
+    NoSamples(String),
+    /// A sample is NaN or infinite.
+    #[error("sample {index} is not finite ({value})")]
+    NonFinite {
+        /// Zero-based index.
+        index: usize,
+        /// Offending value.
+        value: f64,
+    },
+    /// An option is out of range.
+    #[error("option `{option}`: {reason}")]
+    BadOption {
+        /// Option name.
+        option: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The IIR design failed (should not happen for sample rates the weighting accepts).
+    #[error("IIR design of {weighting} at {sample_rate_hz} Hz failed: {reason}")]
+    DesignFailed {
+        /// Weighting.
+        weighting: Weighting,
+        /// Sample rate, Hz.
+        sample_rate_hz: f64,
+        /// Why.
+        reason: String,
+    },
+    /// Spectral analysis failed.
+    #[error("spectral analysis: {0}")]
+    Signal(#[from] ridelab_signal::SignalError),
+}

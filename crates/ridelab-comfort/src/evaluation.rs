@@ -1,0 +1,168 @@
+//! Evaluation of one channel: weighting, metrics, PSD and peaks.
+
+use serde::{Deserialize, Serialize};
+
+use crate::metrics::compute_metrics;
+use crate::{weight_exact, weight_iir, ComfortError, Weighting};
+
+/// Which realisation of the weighting filter to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Realisation {
+    /// Frequency-domain, zero-padded (see [`weight_exact`]). Default.
+    #[default]
+    Exact,
+    /// Causal IIR cascade (see [`crate::IirWeightingFilter`]).
+    Iir,
+}
+
+impl std::str::FromStr for Realisation {
+    type Err = ComfortError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "exact" => Ok(Realisation::Exact),
+            "iir" => Ok(Realisation::Iir),
+            _ => Err(ComfortError::BadOption {
+                option: "realisation",
+                reason: format!("`{s}` is neither `exact` nor `iir`"),
+            }),
+        }
+    }
+}
+
+/// Options of [`evaluate_channel`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EvaluationOptions {
+    /// Filter realisation. Default [`Realisation::Exact`].
+    pub realisation: Realisation,
+    /// Statistics use samples with `t_k = k / fs ≥ stats_start_s`, s. Default 0 (the engine
+    /// passes 5 s for its 60 s records).
+    pub stats_start_s: f64,
+    /// Integration time τ of the running r.m.s. (MTVV), s. Default 1 s.
+    pub integration_time_s: f64,
+    /// Peak detection in the PSD of the unweighted statistics window.
+    pub peaks: ridelab_signal::PeakOptions,
+    /// Welch options of that PSD (segment length is shortened to the largest power of two
+    /// that fits when the window is shorter than one segment).
+    pub welch: ridelab_signal::WelchOptions,
+}
+
+impl Default for EvaluationOptions {
+    fn default() -> Self {
+        Self {
+            realisation: Realisation::Exact,
+            stats_start_s: 0.0,
+            integration_time_s: 1.0,
+            peaks: Default::default(),
+            welch: Default::default(),
+        }
+    }
+}
+
+/// Evaluation of one channel. Accelerations in m/s² (rad/s² for rotational channels).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ChannelEvaluation {
+    /// Weighting applied.
+    pub weighting: Weighting,
+    /// Realisation used.
+    pub realisation: Realisation,
+    /// Sample rate, Hz.
+    pub sample_rate_hz: f64,
+    /// Start of the statistics window, s.
+    pub stats_start_s: f64,
+    /// Duration of the statistics window, s.
+    pub duration_s: f64,
+    /// Unweighted r.m.s. (mean not removed), m/s².
+    pub rms: f64,
+    /// Weighted r.m.s. a_w, m/s².
+    pub weighted_rms: f64,
+    /// Vibration dose value, m/s^1.75.
+    pub vdv: f64,
+    /// Motion sickness dose value, m/s^1.5.
+    pub msdv: f64,
+    /// MTVV, linear integration over τ, m/s².
+    pub mtvv_linear: f64,
+    /// MTVV, exponential averaging with τ, m/s².
+    pub mtvv_exponential: f64,
+    /// Peak of the weighted signal, m/s².
+    pub peak: f64,
+    /// Crest factor (weighted peak / a_w), dimensionless.
+    pub crest_factor: f64,
+    /// `MTVV_linear / a_w` (ISO 2631-1 6.3), dimensionless.
+    pub mtvv_ratio: f64,
+    /// `VDV / (a_w T^{1/4})` (ISO 2631-1 6.3), dimensionless.
+    pub vdv_ratio: f64,
+    /// `mtvv_ratio > 1.5`.
+    pub mtvv_ratio_exceeded: bool,
+    /// `vdv_ratio > 1.75`.
+    pub vdv_ratio_exceeded: bool,
+    /// Neither ratio exceeded: the basic (r.m.s.) method is sufficient.
+    pub basic_method_sufficient: bool,
+    /// Resonance peaks of the PSD of the unweighted statistics window.
+    pub peaks: Vec<ridelab_signal::Peak>,
+    /// That PSD ((m/s²)²/Hz); not serialised.
+    #[serde(skip)]
+    pub psd: ridelab_signal::Psd,
+}
+
+/// Weights the whole record (so filter start-up lies before `stats_start_s`), then takes
+/// every statistic over samples with `t_k = k/fs ≥ stats_start_s` (both ends included).
+pub fn evaluate_channel(
+    samples: &[f64],
+    sample_rate_hz: f64,
+    weighting: Weighting,
+    opts: &EvaluationOptions,
+) -> Result<ChannelEvaluation, ComfortError> {
+    weighting.check_sample_rate(sample_rate_hz)?;
+    if let Some((index, &value)) = samples.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(ComfortError::NonFinite { index, value });
+    }
+    if !(opts.stats_start_s.is_finite() && opts.stats_start_s >= 0.0) {
+        return Err(ComfortError::BadOption {
+            option: "stats_start_s",
+            reason: format!("must be finite and >= 0, got {}", opts.stats_start_s),
+        });
+    }
+    let k0 = (opts.stats_start_s * sample_rate_hz - 1e-9).ceil().max(0.0) as usize;
+    if k0 >= samples.len() {
+        return Err(ComfortError::NoSamples(format!(
+            "{} samples at {sample_rate_hz} Hz end before stats_start_s = {} s",
+            samples.len(),
+            opts.stats_start_s
+        )));
+    }
+    let weighted = match opts.realisation {
+        Realisation::Exact => weight_exact(samples, sample_rate_hz, weighting)?,
+        Realisation::Iir => weight_iir(samples, sample_rate_hz, weighting)?,
+    };
+    let window = &samples[k0..];
+    let m = compute_metrics(&weighted[k0..], sample_rate_hz, opts.integration_time_s)?;
+    let mut welch_opts = opts.welch.clone();
+    if window.len() < welch_opts.segment_length {
+        welch_opts.segment_length = 1usize << (usize::BITS - 1 - window.len().max(2).leading_zeros());
+    }
+    let psd = ridelab_signal::welch(window, sample_rate_hz, &welch_opts)?;
+    let peaks = ridelab_signal::find_peaks(&psd, &opts.peaks);
+    Ok(ChannelEvaluation {
+        weighting,
+        realisation: opts.realisation,
+        sample_rate_hz,
+        stats_start_s: opts.stats_start_s,
+        duration_s: m.duration_s,
+        rms: crate::metrics::rms(window),
+        weighted_rms: m.rms,
+        vdv: m.vdv,
+        msdv: m.msdv,
+        mtvv_linear: m.mtvv_linear,
+        mtvv_exponential: m.mtvv_exponential,
+        peak: m.peak,
+        crest_factor: m.crest_factor,
+        mtvv_ratio: m.mtvv_ratio,
+        vdv_ratio: m.vdv_ratio,
+        mtvv_ratio_exceeded: m.mtvv_ratio_exceeded,
+        vdv_ratio_exceeded: m.vdv_ratio_exceeded,
+        basic_method_sufficient: !(m.mtvv_ratio_exceeded || m.vdv_ratio_exceeded),
+        peaks,
+        psd,
+    })
+}

@@ -1,0 +1,249 @@
+//! Judgements: the ISO 2631-1 Annex C comfort scale, the Annex B health guidance caution
+//! zone, and the daily exposure of directive 2002/44/EC.
+//!
+//! Accelerations are in m/s², VDV in m/s^1.75, times in hours unless a name says `_s`.
+
+use serde::Serialize;
+
+use crate::ComfortError;
+
+/// Reactions of ISO 2631-1 Annex C (C.2.3), in increasing order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ComfortClass {
+    /// Less than 0.315 m/s².
+    NotUncomfortable,
+    /// 0.315 m/s² to 0.63 m/s².
+    ALittleUncomfortable,
+    /// 0.5 m/s² to 1 m/s².
+    FairlyUncomfortable,
+    /// 0.8 m/s² to 1.6 m/s².
+    Uncomfortable,
+    /// 1.25 m/s² to 2.5 m/s².
+    VeryUncomfortable,
+    /// Greater than 2 m/s².
+    ExtremelyUncomfortable,
+}
+
+/// `(class, lower, upper)` of Annex C, m/s².
+pub const COMFORT_BANDS: [(ComfortClass, f64, f64); 6] = [
+    (ComfortClass::NotUncomfortable, 0.0, 0.315),
+    (ComfortClass::ALittleUncomfortable, 0.315, 0.63),
+    (ComfortClass::FairlyUncomfortable, 0.5, 1.0),
+    (ComfortClass::Uncomfortable, 0.8, 1.6),
+    (ComfortClass::VeryUncomfortable, 1.25, 2.5),
+    (ComfortClass::ExtremelyUncomfortable, 2.0, f64::INFINITY),
+];
+
+/// A comfort judgement.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ComfortJudgement {
+    /// Total value judged, m/s².
+    pub total_value: f64,
+    /// The single class by this crate's convention: the **highest** class whose lower limit
+    /// the value has reached (lower limits inclusive), so that overlaps resolve to the more
+    /// severe reaction: `< 0.315` not, `[0.315, 0.5)` a little, `[0.5, 0.8)` fairly,
+    /// `[0.8, 1.25)` uncomfortable, `[1.25, 2)` very, `≥ 2` extremely uncomfortable.
+    pub class: ComfortClass,
+    /// Every Annex C band containing the value (lower inclusive, upper exclusive).
+    pub overlapping: Vec<ComfortClass>,
+}
+
+/// Judges a total value `a_v` (m/s²) on the Annex C scale.
+pub fn comfort_judgement(total_value: f64) -> Result<ComfortJudgement, ComfortError> {
+    check_non_negative("total_value", total_value)?;
+    let class = COMFORT_BANDS
+        .iter()
+        .rev()
+        .find(|(_, lo, _)| total_value >= *lo)
+        .map(|b| b.0)
+        .unwrap_or(ComfortClass::NotUncomfortable);
+    let overlapping = COMFORT_BANDS
+        .iter()
+        .filter(|(_, lo, hi)| total_value >= *lo && total_value < *hi)
+        .map(|b| b.0)
+        .collect();
+    Ok(ComfortJudgement { total_value, class, overlapping })
+}
+
+/// Position relative to the health guidance caution zone.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HealthZone {
+    /// Below the zone: health effects not clearly documented.
+    Below,
+    /// In the zone: caution with respect to potential health risks.
+    Caution,
+    /// Above the zone: health risks likely.
+    Above,
+}
+
+/// Lower bound of the zone at 8 h, m/s² (eq. (B.1) line through 4 h to 8 h).
+pub const HEALTH_LOWER_8H: f64 = 0.45;
+/// Upper bound of the zone at 8 h, m/s².
+pub const HEALTH_UPPER_8H: f64 = 0.9;
+
+/// A health guidance judgement (ISO 2631-1 Annex B, eq. (B.1)).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HealthJudgement {
+    /// Weighted acceleration judged (highest `k · a_w` of the seat axes), m/s².
+    pub weighted_acceleration: f64,
+    /// Daily exposure time, h.
+    pub exposure_hours: f64,
+    /// Lower zone bound at this exposure, `0.45 · sqrt(8 h / T)`, m/s².
+    pub lower_bound: f64,
+    /// Upper zone bound at this exposure, `0.9 · sqrt(8 h / T)`, m/s².
+    pub upper_bound: f64,
+    /// Where the value lies (bounds belong to the zone).
+    pub zone: HealthZone,
+    /// Whether `T` lies outside the 10 min to 24 h range of Figure B.1 (extrapolated).
+    pub extrapolated: bool,
+}
+
+/// Health guidance caution zone for weighted acceleration `a_w` (m/s²) and daily exposure
+/// `exposure_hours` (h), by eq. (B.1) (`a_w1 T1^{1/2} = a_w2 T2^{1/2}`) anchored at
+/// 0.45 m/s² and 0.9 m/s² for 8 h.
+pub fn health_judgement(a_w: f64, exposure_hours: f64) -> Result<HealthJudgement, ComfortError> {
+    check_non_negative("weighted_acceleration", a_w)?;
+    check_positive("exposure_hours", exposure_hours)?;
+    let scale = (8.0 / exposure_hours).sqrt();
+    let (lower_bound, upper_bound) = (HEALTH_LOWER_8H * scale, HEALTH_UPPER_8H * scale);
+    let zone = if a_w < lower_bound {
+        HealthZone::Below
+    } else if a_w <= upper_bound {
+        HealthZone::Caution
+    } else {
+        HealthZone::Above
+    };
+    Ok(HealthJudgement {
+        weighted_acceleration: a_w,
+        exposure_hours,
+        lower_bound,
+        upper_bound,
+        zone,
+        extrapolated: !(10.0 / 60.0..=24.0).contains(&exposure_hours),
+    })
+}
+
+/// Directive 2002/44/EC exposure action value A(8), m/s².
+pub const A8_ACTION: f64 = 0.5;
+/// Directive 2002/44/EC exposure limit value A(8), m/s².
+pub const A8_LIMIT: f64 = 1.15;
+/// Directive 2002/44/EC exposure action value as VDV, m/s^1.75.
+pub const VDV_ACTION: f64 = 9.1;
+/// Directive 2002/44/EC exposure limit value as VDV, m/s^1.75.
+pub const VDV_LIMIT: f64 = 21.0;
+
+/// Daily exposure by directive 2002/44/EC.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DirectiveJudgement {
+    /// Daily exposure time, h.
+    pub exposure_hours: f64,
+    /// Axis giving the highest of `1.4 a_wx, 1.4 a_wy, a_wz` ("x", "y" or "z").
+    pub dominant_axis: &'static str,
+    /// `A(8) = max(1.4 a_wx, 1.4 a_wy, a_wz) · sqrt(T / 8 h)`, m/s².
+    pub a8: f64,
+    /// `A(8) ≥ 0.5 m/s²`.
+    pub exceeds_action_value: bool,
+    /// `A(8) ≥ 1.15 m/s²`.
+    pub exceeds_limit_value: bool,
+    /// Exposure time at which A(8) reaches 0.5 m/s², h (infinite for zero vibration).
+    pub hours_to_action_value: f64,
+    /// Exposure time at which A(8) reaches 1.15 m/s², h.
+    pub hours_to_limit_value: f64,
+    /// Daily VDV `max(1.4 VDV_x, 1.4 VDV_y, VDV_z) · (T / T_meas)^{1/4}`, m/s^1.75
+    /// (`None` without VDVs).
+    pub daily_vdv: Option<f64>,
+    /// Daily VDV ≥ 9.1 m/s^1.75.
+    pub vdv_exceeds_action_value: Option<bool>,
+    /// Daily VDV ≥ 21 m/s^1.75.
+    pub vdv_exceeds_limit_value: Option<bool>,
+    /// Exposure time at which the daily VDV reaches 9.1 m/s^1.75, h.
+    pub hours_to_vdv_action_value: Option<f64>,
+    /// Exposure time at which the daily VDV reaches 21 m/s^1.75, h.
+    pub hours_to_vdv_limit_value: Option<f64>,
+}
+
+/// Seat VDVs of one measurement for [`directive_judgement`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeasuredVdv {
+    /// VDV of x, y, z (m/s^1.75; 0 for an axis not measured).
+    pub xyz: [f64; 3],
+    /// Duration over which they were measured, s.
+    pub duration_s: f64,
+}
+
+/// A(8) (and optionally the daily VDV) from seat accelerations `[a_wx, a_wy, a_wz]` (m/s²;
+/// 0 for an axis not measured) for a daily exposure of `exposure_hours`.
+pub fn directive_judgement(
+    a_w_xyz: [f64; 3],
+    exposure_hours: f64,
+    vdv: Option<MeasuredVdv>,
+) -> Result<DirectiveJudgement, ComfortError> {
+    for (i, a) in a_w_xyz.iter().enumerate() {
+        check_non_negative(["a_wx", "a_wy", "a_wz"][i], *a)?;
+    }
+    check_positive("exposure_hours", exposure_hours)?;
+    let scaled = [1.4 * a_w_xyz[0], 1.4 * a_w_xyz[1], a_w_xyz[2]];
+    let (idx, top) = argmax(scaled);
+    let a8 = top * (exposure_hours / 8.0).sqrt();
+    let hours_to = |value: f64| if top > 0.0 { 8.0 * (value / top).powi(2) } else { f64::INFINITY };
+    let mut j = DirectiveJudgement {
+        exposure_hours,
+        dominant_axis: ["x", "y", "z"][idx],
+        a8,
+        exceeds_action_value: a8 >= A8_ACTION,
+        exceeds_limit_value: a8 >= A8_LIMIT,
+        hours_to_action_value: hours_to(A8_ACTION),
+        hours_to_limit_value: hours_to(A8_LIMIT),
+        daily_vdv: None,
+        vdv_exceeds_action_value: None,
+        vdv_exceeds_limit_value: None,
+        hours_to_vdv_action_value: None,
+        hours_to_vdv_limit_value: None,
+    };
+    if let Some(m) = vdv {
+        check_positive("vdv.duration_s", m.duration_s)?;
+        let (_, v) = argmax([1.4 * m.xyz[0], 1.4 * m.xyz[1], m.xyz[2]]);
+        let daily = v * (exposure_hours * 3600.0 / m.duration_s).powf(0.25);
+        let to = |value: f64| {
+            if v > 0.0 {
+                m.duration_s / 3600.0 * (value / v).powi(4)
+            } else {
+                f64::INFINITY
+            }
+        };
+        j.daily_vdv = Some(daily);
+        j.vdv_exceeds_action_value = Some(daily >= VDV_ACTION);
+        j.vdv_exceeds_limit_value = Some(daily >= VDV_LIMIT);
+        j.hours_to_vdv_action_value = Some(to(VDV_ACTION));
+        j.hours_to_vdv_limit_value = Some(to(VDV_LIMIT));
+    }
+    Ok(j)
+}
+
+fn argmax(v: [f64; 3]) -> (usize, f64) {
+    let mut best = (2, v[2]);
+    for (i, &x) in v.iter().enumerate().take(2) {
+        if x > best.1 {
+            best = (i, x);
+        }
+    }
+    best
+}
+
+fn check_non_negative(option: &'static str, v: f64) -> Result<(), ComfortError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(ComfortError::BadOption { option, reason: format!("must be finite and >= 0, got {v}") })
+    }
+}
+
+fn check_positive(option: &'static str, v: f64) -> Result<(), ComfortError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(ComfortError::BadOption { option, reason: format!("must be finite and > 0, got {v}") })
+    }
+}

@@ -1,0 +1,166 @@
+//! Metrics of a weighted acceleration (ISO 2631-1 clause 6, ISO 8041-1 clause 3).
+//!
+//! All functions take samples at a uniform sample rate `fs` (Hz). Accelerations are in m/s²
+//! (rad/s² for rotational axes); results carry the units stated on each function. The mean is
+//! never removed.
+
+use serde::Serialize;
+
+use crate::ComfortError;
+
+/// r.m.s. value `sqrt(mean(a²))`, in the unit of `a` (0 for an empty slice).
+pub fn rms(a: &[f64]) -> f64 {
+    if a.is_empty() {
+        return 0.0;
+    }
+    (a.iter().map(|x| x * x).sum::<f64>() / a.len() as f64).sqrt()
+}
+
+/// Running r.m.s. with linear integration (ISO 2631-1 eq. (2)):
+/// `a(t) = sqrt((1/τ) ∫_{t-τ}^{t} a²(ξ) dξ)`, one value per sample, in the unit of `a`; the
+/// signal is taken as zero before its first sample. `tau_s` in s.
+pub fn running_rms_linear(a: &[f64], fs: f64, tau_s: f64) -> Vec<f64> {
+    let window = ((tau_s * fs).round() as usize).max(1);
+    let inv = 1.0 / (window as f64);
+    let mut out = Vec::with_capacity(a.len());
+    let mut sum = 0.0;
+    for (k, &x) in a.iter().enumerate() {
+        sum += x * x;
+        if k >= window {
+            let old = a[k - window];
+            sum -= old * old;
+        }
+        // Recompute now and then so that the running sum does not drift.
+        if k % 65536 == 65535 {
+            let start = (k + 1).saturating_sub(window);
+            sum = a[start..=k].iter().map(|v| v * v).sum();
+        }
+        out.push((sum.max(0.0) * inv).sqrt());
+    }
+    out
+}
+
+/// Running r.m.s. with exponential averaging (ISO 8041-1):
+/// `a(t) = sqrt((1/τ) ∫_{-∞}^{t} a²(ξ) e^{(ξ-t)/τ} dξ)`, one value per sample, realised as
+/// `y_k = α y_{k-1} + (1-α) a_k²` with `α = exp(-1/(τ fs))`. Unit of `a`; `tau_s` in s.
+pub fn running_rms_exponential(a: &[f64], fs: f64, tau_s: f64) -> Vec<f64> {
+    let alpha = (-1.0 / (tau_s * fs)).exp();
+    let mut y = 0.0;
+    a.iter()
+        .map(|&x| {
+            y = alpha * y + (1.0 - alpha) * x * x;
+            y.sqrt()
+        })
+        .collect()
+}
+
+/// Vibration dose value `(∫ a⁴ dt)^{1/4}`, in m/s^1.75 for `a` in m/s².
+pub fn vdv(a: &[f64], fs: f64) -> f64 {
+    (a.iter().map(|x| (x * x) * (x * x)).sum::<f64>() / fs).powf(0.25)
+}
+
+/// Motion sickness dose value `(∫ a² dt)^{1/2}`, in m/s^1.5 for `a` in m/s².
+pub fn msdv(a: &[f64], fs: f64) -> f64 {
+    (a.iter().map(|x| x * x).sum::<f64>() / fs).sqrt()
+}
+
+/// Peak value `max |a|`, in the unit of `a`.
+pub fn peak(a: &[f64]) -> f64 {
+    a.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+/// All metrics of one weighted signal.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Metrics {
+    /// r.m.s. value a_w, m/s² (rad/s² rotational).
+    pub rms: f64,
+    /// Vibration dose value, m/s^1.75 (rad/s^1.75).
+    pub vdv: f64,
+    /// Motion sickness dose value, m/s^1.5 (rad/s^1.5).
+    pub msdv: f64,
+    /// Maximum transient vibration value, linear integration, m/s² (rad/s²).
+    pub mtvv_linear: f64,
+    /// Maximum transient vibration value, exponential averaging, m/s² (rad/s²).
+    pub mtvv_exponential: f64,
+    /// Peak `max |a_w|`, m/s² (rad/s²).
+    pub peak: f64,
+    /// Crest factor `peak / a_w` (dimensionless; 0 when a_w is 0).
+    pub crest_factor: f64,
+    /// Duration of the signal `n / fs`, s.
+    pub duration_s: f64,
+    /// ISO 2631-1 6.3 ratio `MTVV / a_w` (linear MTVV; dimensionless).
+    pub mtvv_ratio: f64,
+    /// ISO 2631-1 6.3 ratio `VDV / (a_w T^{1/4})` (dimensionless).
+    pub vdv_ratio: f64,
+    /// `mtvv_ratio > 1.5`: the basic method may underestimate (ISO 2631-1 6.3).
+    pub mtvv_ratio_exceeded: bool,
+    /// `vdv_ratio > 1.75`: the basic method may underestimate (ISO 2631-1 6.3).
+    pub vdv_ratio_exceeded: bool,
+}
+
+/// Computes every metric of the weighted signal `a` at `fs` (Hz) with running-r.m.s.
+/// integration time `tau_s` (s).
+pub fn compute_metrics(a: &[f64], fs: f64, tau_s: f64) -> Result<Metrics, ComfortError> {
+    if !(fs.is_finite() && fs > 0.0) {
+        return Err(ComfortError::BadOption {
+            option: "sample_rate_hz",
+            reason: format!("must be > 0, got {fs}"),
+        });
+    }
+    if !(tau_s.is_finite() && tau_s > 0.0) {
+        return Err(ComfortError::BadOption {
+            option: "integration_time_s",
+            reason: format!("must be > 0, got {tau_s}"),
+        });
+    }
+    if a.is_empty() {
+        return Err(ComfortError::NoSamples("empty signal".into()));
+    }
+    if let Some((index, &value)) = a.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(ComfortError::NonFinite { index, value });
+    }
+    // One pass for the sums, the linear window and the exponential average.
+    let window = ((tau_s * fs).round() as usize).max(1);
+    let alpha = (-1.0 / (tau_s * fs)).exp();
+    let (mut s2, mut s4, mut pk) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut lin, mut lin_max, mut ex, mut ex_max) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for (k, &x) in a.iter().enumerate() {
+        let x2 = x * x;
+        s2 += x2;
+        s4 += x2 * x2;
+        pk = pk.max(x.abs());
+        lin += x2;
+        if k >= window {
+            let o = a[k - window];
+            lin -= o * o;
+        }
+        if k % 65536 == 65535 {
+            lin = a[(k + 1).saturating_sub(window)..=k].iter().map(|v| v * v).sum();
+        }
+        lin_max = lin_max.max(lin);
+        ex = alpha * ex + (1.0 - alpha) * x2;
+        ex_max = ex_max.max(ex);
+    }
+    let n = a.len() as f64;
+    let rms = (s2 / n).sqrt();
+    let duration_s = n / fs;
+    let vdv = (s4 / fs).powf(0.25);
+    let mtvv_linear = (lin_max.max(0.0) / window as f64).sqrt();
+    let ratio = |num: f64, den: f64| if den > 0.0 { num / den } else { 0.0 };
+    let mtvv_ratio = ratio(mtvv_linear, rms);
+    let vdv_ratio = ratio(vdv, rms * duration_s.powf(0.25));
+    Ok(Metrics {
+        rms,
+        vdv,
+        msdv: (s2 / fs).sqrt(),
+        mtvv_linear,
+        mtvv_exponential: ex_max.sqrt(),
+        peak: pk,
+        crest_factor: ratio(pk, rms),
+        duration_s,
+        mtvv_ratio,
+        vdv_ratio,
+        mtvv_ratio_exceeded: mtvv_ratio > 1.5,
+        vdv_ratio_exceeded: vdv_ratio > 1.75,
+    })
+}

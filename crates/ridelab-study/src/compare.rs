@@ -1,0 +1,296 @@
+//! Comparing mount kinds on the same vehicle and terrain (the paper's
+//! section 5), in parallel across cores.
+//!
+//! Every mount runs on the same terrain realisation. Runs are independent
+//! and each is single-threaded, so the numbers do not depend on the number
+//! of threads. A mount that fails does not take the others with it: its
+//! error is kept beside the finished results and the comparison is marked
+//! incomplete.
+
+use crate::paper;
+use crate::response::{evaluate_responses, EvaluationError, EvaluationSettings, ResponseReport};
+use rayon::prelude::*;
+use ridelab_model::solver::SolverStats;
+use ridelab_model::{Assembly, RunConfig, RunError, VehicleError, VehicleFile};
+use ridelab_terrain::Profile;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// What to compare.
+#[derive(Debug, Clone)]
+pub struct CompareSpec {
+    /// Mount kinds, in display order (the baseline first).
+    pub mounts: Vec<String>,
+    /// Run parameters shared by every mount.
+    pub run: RunConfig,
+    /// Statistics start, s.
+    pub settle_s: f64,
+    /// Evaluation options.
+    pub evaluation: EvaluationSettings,
+    /// Keep the response time series (for figures).
+    pub keep_series: bool,
+}
+
+/// Errors of one mount's run.
+#[derive(Debug, thiserror::Error)]
+pub enum CompareError {
+    /// The vehicle or mount kind is invalid.
+    #[error(transparent)]
+    Vehicle(#[from] VehicleError),
+    /// The run failed.
+    #[error("mount `{mount}`: {source}")]
+    Run {
+        /// Mount kind.
+        mount: String,
+        /// Cause.
+        source: RunError,
+    },
+    /// The evaluation failed.
+    #[error("mount `{mount}`: {source}")]
+    Evaluation {
+        /// Mount kind.
+        mount: String,
+        /// Cause.
+        source: EvaluationError,
+    },
+}
+
+/// One mount's results.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct MountRun {
+    /// Mount kind.
+    pub mount: String,
+    /// Named responses with their statistics and evaluation.
+    #[serde(flatten)]
+    pub responses: BTreeMap<String, ResponseReport>,
+    /// Integrator counters.
+    pub solver: SolverStats,
+    /// Wall time of the integration, s (not reproducible; excluded from comparisons of runs).
+    pub wall_time_s: f64,
+    /// Sample times, s (empty unless series were kept).
+    #[serde(skip)]
+    pub time_s: Vec<f64>,
+    /// Response samples by response name (empty unless series were kept).
+    #[serde(skip)]
+    pub series: BTreeMap<String, Vec<f64>>,
+}
+
+/// Runs one mount kind.
+pub fn run_mount(
+    vehicle: &VehicleFile,
+    label: &Path,
+    mount: &str,
+    profile: Option<&Profile>,
+    spec: &CompareSpec,
+) -> Result<MountRun, CompareError> {
+    let asm = Assembly::new(vehicle, Some(mount), label)?;
+    let mut cfg = spec.run.clone();
+    let dofs: Vec<usize> = vehicle.responses.iter().filter_map(|r| asm.dof_index(&r.dof)).collect();
+    cfg.record_dofs = Some(dofs);
+    let wall = std::time::Instant::now();
+    let out = ridelab_model::simulate(&asm, profile, &cfg)
+        .map_err(|source| CompareError::Run { mount: mount.to_string(), source })?;
+    let wall_time_s = wall.elapsed().as_secs_f64();
+    let responses = evaluate_responses(
+        &asm,
+        &vehicle.responses,
+        &out,
+        spec.settle_s,
+        cfg.sample_rate_hz,
+        &spec.evaluation,
+    )
+    .map_err(|source| CompareError::Evaluation { mount: mount.to_string(), source })?;
+    let mut series = BTreeMap::new();
+    if spec.keep_series {
+        for r in &vehicle.responses {
+            if let Ok(x) = crate::response::response_samples(&asm, &out, r) {
+                series.insert(r.name.clone(), x.to_vec());
+            }
+        }
+    }
+    Ok(MountRun {
+        mount: mount.to_string(),
+        responses,
+        solver: out.stats,
+        wall_time_s,
+        time_s: if spec.keep_series { out.time_s } else { Vec::new() },
+        series,
+    })
+}
+
+/// Runs every mount of `spec` in parallel (rayon's global pool); results in
+/// `spec.mounts` order. `on_done(mount, ok)` is called as each finishes.
+pub fn run_mounts(
+    vehicle: &VehicleFile,
+    label: &Path,
+    profile: Option<&Profile>,
+    spec: &CompareSpec,
+    on_done: &(dyn Fn(&str, bool) + Sync),
+) -> Vec<(String, Result<MountRun, CompareError>)> {
+    spec.mounts
+        .par_iter()
+        .map(|m| {
+            let r = run_mount(vehicle, label, m, profile, spec);
+            on_done(m, r.is_ok());
+            (m.clone(), r)
+        })
+        .collect()
+}
+
+/// Percent reductions of one response against the baseline: `100*(1 - x/x_base)`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Reduction {
+    /// Of the weighted r.m.s., percent.
+    pub weighted_rms_percent: Option<f64>,
+    /// Of the unweighted r.m.s., percent.
+    pub rms_percent: f64,
+    /// Of the maximum PSD below 4 Hz, percent.
+    pub max_psd_below_4hz_percent: Option<f64>,
+}
+
+/// Ours against the paper for one number.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Gap {
+    /// ridelab's value.
+    pub ours: f64,
+    /// The paper's value.
+    pub paper: f64,
+    /// ours - paper (same unit).
+    pub difference: f64,
+    /// 100*(ours - paper)/paper, percent.
+    pub relative_percent: f64,
+}
+
+impl Gap {
+    fn new(ours: f64, paper: f64) -> Self {
+        Self { ours, paper, difference: ours - paper, relative_percent: 100.0 * (ours - paper) / paper }
+    }
+}
+
+/// The `gap` block: ours against the paper.
+#[derive(Debug, Clone, Default, serde::Serialize)]
+pub struct Gaps {
+    /// mount -> response -> weighted r.m.s. gap (Table 5).
+    pub weighted_rms: BTreeMap<String, BTreeMap<String, Gap>>,
+    /// response -> HPI-vs-TRI reduction of the max PSD below 4 Hz, percentage points.
+    pub hpi_max_psd_below_4hz_reduction_percent: BTreeMap<String, Gap>,
+    /// response -> HPI-vs-TRI reduction of the weighted r.m.s., percentage points.
+    pub hpi_weighted_rms_reduction_percent: BTreeMap<String, Gap>,
+}
+
+/// A whole comparison, as reported (JSON and tables).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Comparison {
+    /// Mount kinds in display order.
+    pub order: Vec<String>,
+    /// Results of the mounts that finished.
+    pub mounts: BTreeMap<String, MountRun>,
+    /// Mounts that failed, with their error.
+    pub failed: BTreeMap<String, String>,
+    /// Every mount finished.
+    pub complete: bool,
+    /// The baseline mount of the reductions.
+    pub baseline: String,
+    /// mount -> response -> reductions against the baseline.
+    pub reductions_vs_tri: BTreeMap<String, BTreeMap<String, Reduction>>,
+    /// mount -> resonance frequencies, Hz: the PSD peaks of all responses,
+    /// merged where closer than 0.15 Hz, ascending.
+    pub resonances_hz: BTreeMap<String, Vec<f64>>,
+    /// The paper's published values.
+    pub paper: paper::PaperValues,
+    /// Ours against the paper.
+    pub gap: Gaps,
+}
+
+fn pct(x: f64, base: f64) -> f64 {
+    100.0 * (1.0 - x / base)
+}
+
+fn resonances(run: &MountRun) -> Vec<f64> {
+    let mut f: Vec<f64> =
+        run.responses.values().flat_map(|r| r.peaks.iter().map(|p| p.frequency_hz)).collect();
+    f.sort_by(|a, b| a.total_cmp(b));
+    let mut merged: Vec<f64> = Vec::new();
+    for x in f {
+        match merged.last() {
+            Some(&last) if x - last < 0.15 => {}
+            _ => merged.push(x),
+        }
+    }
+    merged
+}
+
+/// Builds the comparison from the per-mount results; `baseline` is the
+/// mount the reductions are taken against (the paper's `tri`).
+pub fn compare(results: Vec<(String, Result<MountRun, CompareError>)>, baseline: &str) -> Comparison {
+    let order: Vec<String> = results.iter().map(|(m, _)| m.clone()).collect();
+    let mut mounts = BTreeMap::new();
+    let mut failed = BTreeMap::new();
+    for (m, r) in results {
+        match r {
+            Ok(run) => {
+                mounts.insert(m, run);
+            }
+            Err(e) => {
+                failed.insert(m, e.to_string());
+            }
+        }
+    }
+    let mut reductions = BTreeMap::new();
+    if let Some(base) = mounts.get(baseline) {
+        for (m, run) in &mounts {
+            let mut per = BTreeMap::new();
+            for (name, r) in &run.responses {
+                let b = &base.responses[name];
+                per.insert(
+                    name.clone(),
+                    Reduction {
+                        weighted_rms_percent: r.weighted_rms.zip(b.weighted_rms).map(|(x, y)| pct(x, y)),
+                        rms_percent: pct(r.summary.rms, b.summary.rms),
+                        max_psd_below_4hz_percent: r
+                            .max_psd_below_4hz
+                            .zip(b.max_psd_below_4hz)
+                            .map(|(x, y)| pct(x[1], y[1])),
+                    },
+                );
+            }
+            reductions.insert(m.clone(), per);
+        }
+    }
+    let mut gap = Gaps::default();
+    for (m, run) in &mounts {
+        let mut per = BTreeMap::new();
+        for (name, r) in &run.responses {
+            if let (Some(ours), Some(p)) = (r.weighted_rms, paper::weighted_rms(m, name)) {
+                per.insert(name.clone(), Gap::new(ours, p));
+            }
+        }
+        if !per.is_empty() {
+            gap.weighted_rms.insert(m.clone(), per);
+        }
+    }
+    if let Some(hpi) = reductions.get("hpi") {
+        for (name, red) in hpi {
+            if let Some((psd_p, rms_p)) = paper::hpi_reductions(name) {
+                if let Some(x) = red.max_psd_below_4hz_percent {
+                    gap.hpi_max_psd_below_4hz_reduction_percent.insert(name.clone(), Gap::new(x, psd_p));
+                }
+                if let Some(x) = red.weighted_rms_percent {
+                    gap.hpi_weighted_rms_reduction_percent.insert(name.clone(), Gap::new(x, rms_p));
+                }
+            }
+        }
+    }
+    let resonances_hz = mounts.iter().map(|(m, r)| (m.clone(), resonances(r))).collect();
+    Comparison {
+        order,
+        complete: failed.is_empty(),
+        mounts,
+        failed,
+        baseline: baseline.to_string(),
+        reductions_vs_tri: reductions,
+        resonances_hz,
+        paper: paper::values(),
+        gap,
+    }
+}
