@@ -77,6 +77,93 @@ impl Biquad {
     }
 }
 
+/// Below this multiple of the band edge `f2` the cascade runs at twice the sample rate
+/// behind a half-band interpolator (see the module docs).
+const OVERSAMPLE_BELOW_F2_RATIO: f64 = 3.0;
+
+/// Half of the non-trivial polyphase length of the half-band interpolator: the prototype has
+/// `4 L - 1` taps, `2 L` of them in the polyphase branch that is not a pure delay.
+const HALFBAND_L: usize = 10;
+
+/// Kaiser window parameter of the half-band interpolator (about 70 dB design attenuation).
+const HALFBAND_KAISER_BETA: f64 = 6.76;
+
+/// Linear-phase half-band FIR interpolator by 2 (zero-stuffing followed by the FIR), in its
+/// polyphase form: of each pair of output samples one is the FIR branch `taps` applied to
+/// the input history, the other the input delayed by `L - 1` samples (the centre tap is 1,
+/// every other odd-offset tap of a half-band filter is 0).
+#[derive(Debug, Clone, PartialEq)]
+struct HalfbandInterpolator {
+    /// The even-indexed prototype taps `h[0], h[2], ..., h[4 L - 2]` (sum 1).
+    taps: Vec<f64>,
+    /// Input history, newest first, `2 L` samples.
+    history: Vec<f64>,
+}
+
+impl HalfbandInterpolator {
+    fn new() -> Self {
+        let l = HALFBAND_L;
+        let n_taps = 4 * l - 1;
+        let centre = (2 * l - 1) as f64;
+        let half_len = centre;
+        let i0_beta = bessel_i0(HALFBAND_KAISER_BETA);
+        let mut taps: Vec<f64> = (0..2 * l)
+            .map(|i| {
+                let n = (2 * i) as f64;
+                let x = 0.5 * (n - centre);
+                let sinc = (std::f64::consts::PI * x).sin() / (std::f64::consts::PI * x);
+                let r = (n - centre) / half_len;
+                let window = bessel_i0(HALFBAND_KAISER_BETA * (1.0 - r * r).max(0.0).sqrt()) / i0_beta;
+                sinc * window
+            })
+            .collect();
+        debug_assert_eq!(taps.len() * 2, n_taps + 1);
+        // Each polyphase branch has DC gain exactly 1 (the prototype's DC gain is 2).
+        let sum: f64 = taps.iter().sum();
+        taps.iter_mut().for_each(|t| *t /= sum);
+        Self { taps, history: vec![0.0; 2 * l] }
+    }
+
+    /// Takes one input sample and returns the two output samples at twice the rate, in order.
+    #[inline]
+    fn push(&mut self, x: f64) -> (f64, f64) {
+        self.history.rotate_right(1);
+        self.history[0] = x;
+        let a = self.taps.iter().zip(&self.history).map(|(t, h)| t * h).sum();
+        (a, self.history[HALFBAND_L - 1])
+    }
+
+    /// Response of the prototype (zero-stuffed input, DC gain 2) at `theta` rad/sample of the
+    /// doubled rate.
+    fn response(&self, theta: f64) -> Complex64 {
+        let centre = (2 * HALFBAND_L - 1) as f64;
+        self.taps
+            .iter()
+            .enumerate()
+            .fold(Complex64::from_polar(1.0, -theta * centre), |acc, (i, t)| {
+                acc + Complex64::from_polar(*t, -theta * (2 * i) as f64)
+            })
+    }
+
+    fn reset(&mut self) {
+        self.history.iter_mut().for_each(|h| *h = 0.0);
+    }
+}
+
+/// Modified Bessel function of the first kind, order 0 (power series; `x` up to ~20).
+fn bessel_i0(x: f64) -> f64 {
+    let q = 0.25 * x * x;
+    let (mut term, mut sum) = (1.0, 1.0);
+    for k in 1..200 {
+        term *= q / (k * k) as f64;
+        sum += term;
+        if term < 1e-17 * sum {
+            break;
+        }
+    }
+    sum
+}
+
 /// A streaming weighting filter (zero initial state).
 #[derive(Debug, Clone, PartialEq)]
 pub struct IirWeightingFilter {
@@ -84,6 +171,8 @@ pub struct IirWeightingFilter {
     sample_rate_hz: f64,
     sections: Vec<Biquad>,
     gain: f64,
+    /// Present when the cascade runs at twice the sample rate.
+    interpolator: Option<HalfbandInterpolator>,
 }
 
 impl IirWeightingFilter {
@@ -91,15 +180,18 @@ impl IirWeightingFilter {
     /// docs. Fails if the sample rate is below [`Weighting::min_sample_rate_hz`].
     pub fn new(weighting: Weighting, sample_rate_hz: f64) -> Result<Self, ComfortError> {
         weighting.check_sample_rate(sample_rate_hz)?;
-        let fit_limit_hz = (0.5 * sample_rate_hz).min(1.05 * weighting.band_edge_hz());
-        let sections = design_searched(weighting, sample_rate_hz, fit_limit_hz).ok_or_else(|| {
+        let oversample = sample_rate_hz < OVERSAMPLE_BELOW_F2_RATIO * weighting.band_edge_hz();
+        let internal_hz = if oversample { 2.0 * sample_rate_hz } else { sample_rate_hz };
+        let fit_limit_hz = (0.5 * internal_hz).min(1.05 * weighting.band_edge_hz());
+        let sections = design_searched(weighting, internal_hz, fit_limit_hz).ok_or_else(|| {
             ComfortError::DesignFailed {
                 weighting,
                 sample_rate_hz,
                 reason: "numerator magnitude not factorisable".into(),
             }
         })?;
-        Ok(Self { weighting, sample_rate_hz, sections, gain: weighting.parameters().k })
+        let interpolator = oversample.then(HalfbandInterpolator::new);
+        Ok(Self { weighting, sample_rate_hz, sections, gain: weighting.parameters().k, interpolator })
     }
 
     /// The plain bilinear transform (no pre-warping) of every stage, for comparison only: it
@@ -123,7 +215,7 @@ impl IirWeightingFilter {
                 Biquad::new([n[0] / d[0], n[1] / d[0], n[2] / d[0]], [d[1] / d[0], d[2] / d[0]])
             })
             .collect();
-        Ok(Self { weighting, sample_rate_hz, sections, gain: weighting.parameters().k })
+        Ok(Self { weighting, sample_rate_hz, sections, gain: weighting.parameters().k, interpolator: None })
     }
 
     /// The weighting realised.
@@ -136,23 +228,53 @@ impl IirWeightingFilter {
         self.sample_rate_hz
     }
 
-    /// The second-order sections in cascade order (the gain `K` is applied after them).
+    /// The second-order sections in cascade order (the gain `K` is applied after them). They
+    /// run at [`IirWeightingFilter::internal_rate_hz`].
     pub fn sections(&self) -> &[Biquad] {
         &self.sections
+    }
+
+    /// Rate at which the sections run, Hz: twice the sample rate when the filter oversamples
+    /// (sample rates below `3 f2`, see the module docs), else the sample rate.
+    pub fn internal_rate_hz(&self) -> f64 {
+        if self.interpolator.is_some() {
+            2.0 * self.sample_rate_hz
+        } else {
+            self.sample_rate_hz
+        }
+    }
+
+    #[inline]
+    fn cascade(&mut self, x: f64) -> f64 {
+        let mut y = x;
+        for s in &mut self.sections {
+            y = s.process(y);
+        }
+        y
     }
 
     /// Filters one sample.
     #[inline]
     pub fn process(&mut self, x: f64) -> f64 {
-        let mut y = x;
-        for s in &mut self.sections {
-            y = s.process(y);
-        }
+        let y = match self.interpolator.as_mut() {
+            Some(interp) => {
+                let (first, second) = interp.push(x);
+                self.cascade(first);
+                self.cascade(second)
+            }
+            None => self.cascade(x),
+        };
         y * self.gain
     }
 
     /// Filters a block in place.
     pub fn process_in_place(&mut self, samples: &mut [f64]) {
+        if self.interpolator.is_some() {
+            for x in samples.iter_mut() {
+                *x = self.process(*x);
+            }
+            return;
+        }
         for s in &mut self.sections {
             for x in samples.iter_mut() {
                 *x = s.process(*x);
@@ -166,12 +288,31 @@ impl IirWeightingFilter {
     /// Resets the state to zero.
     pub fn reset(&mut self) {
         self.sections.iter_mut().for_each(Biquad::reset);
+        if let Some(interp) = self.interpolator.as_mut() {
+            interp.reset();
+        }
     }
 
-    /// Complex response of the digital filter at `f_hz` (Hz).
+    /// Complex response of the whole digital chain (interpolator, sections and decimation
+    /// when oversampling) at `f_hz` (Hz), as an LTI filter at the sample rate.
+    ///
+    /// When oversampling, the output keeps the second of each pair of internal samples, so the
+    /// chain is the odd polyphase branch of `G = H_interp · H_sections` at `2 fs`:
+    /// `R(ω) = e^{jω/2} (G(ω/2) - G(ω/2 + π)) / 2`, `ω` in rad/sample at `fs` — the passband
+    /// term and the residual image folded back by the decimation.
     pub fn response(&self, f_hz: f64) -> Complex64 {
         let omega = 2.0 * std::f64::consts::PI * f_hz / self.sample_rate_hz;
-        self.sections.iter().fold(Complex64::new(self.gain, 0.0), |acc, s| acc * s.response(omega))
+        let cascade = |w: f64| {
+            self.sections.iter().fold(Complex64::new(self.gain, 0.0), |acc, s| acc * s.response(w))
+        };
+        match &self.interpolator {
+            Some(interp) => {
+                let g = |t: f64| interp.response(t) * cascade(t);
+                let theta = 0.5 * omega;
+                Complex64::from_polar(0.5, theta) * (g(theta) - g(theta + std::f64::consts::PI))
+            }
+            None => cascade(omega),
+        }
     }
 
     /// Magnitude of the digital filter at `f_hz` (Hz).

@@ -20,7 +20,7 @@ fn worst_error(filter: &IirWeightingFilter, w: Weighting, f_hi: f64) -> (f64, f6
     worst
 }
 
-const RATES: [f64; 11] = [300.0, 400.0, 500.0, 512.0, 640.0, 800.0, 1000.0, 1024.0, 2000.0, 4096.0, 10000.0];
+const RATES: [f64; 14] = [256.0, 260.0, 280.0, 300.0, 400.0, 500.0, 512.0, 640.0, 800.0, 1000.0, 1024.0, 2000.0, 4096.0, 10000.0];
 
 #[test]
 fn iir_within_1_percent_up_to_band_edge_at_every_rate() {

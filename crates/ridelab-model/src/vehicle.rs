@@ -252,6 +252,10 @@ fn default_quantity() -> Quantity {
 pub struct MountVariants {
     /// Name of the variant that the base connections represent.
     pub default: String,
+    /// Display order of the kinds (default first); empty: the default, then
+    /// the variants alphabetically.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub order: Vec<String>,
     /// Variants other than the default: each replaces the elements of named connections.
     #[serde(default)]
     pub variants: BTreeMap<String, MountVariant>,
@@ -296,6 +300,7 @@ impl VehicleFile {
     pub fn mount_kinds(&self) -> Vec<String> {
         match &self.mounts {
             None => Vec::new(),
+            Some(m) if !m.order.is_empty() => m.order.clone(),
             Some(m) => std::iter::once(m.default.clone()).chain(m.variants.keys().cloned()).collect(),
         }
     }
@@ -436,6 +441,9 @@ impl VehicleFile {
                         "a variant may not repeat the default's name".into(),
                     ));
                 }
+                if !m.order.is_empty() && !m.order.contains(k) {
+                    return Err(bad("mounts.order".into(), format!("does not list variant `{k}`")));
+                }
                 for name in v.elements.keys() {
                     if !conn_names.contains(name.as_str()) {
                         return Err(bad(
@@ -443,6 +451,16 @@ impl VehicleFile {
                             format!("no connection named `{name}`"),
                         ));
                     }
+                }
+            }
+        }
+        if let Some(m) = &self.mounts {
+            for k in &m.order {
+                if *k != m.default && !m.variants.contains_key(k) {
+                    return Err(bad(
+                        "mounts.order".into(),
+                        format!("names `{k}`, which is neither the default nor a variant"),
+                    ));
                 }
             }
         }

@@ -84,7 +84,7 @@ fn unknown_mount_kind_lists_the_available_ones() {
     let v = ridelab_model::presets::by_name("jiao2020").unwrap();
     let e =
         Assembly::new(&v, Some("magnetic"), &VehicleFile::preset_label("jiao2020")).unwrap_err().to_string();
-    assert!(e.contains("unknown mount kind `magnetic`") && e.contains("tri, ahi, hi, hpi, pi"), "{e}");
+    assert!(e.contains("unknown mount kind `magnetic`") && e.contains("tri, pi, hi, ahi, hpi"), "{e}");
 }
 
 #[test]

@@ -13,6 +13,7 @@
 
 pub mod calibrate;
 pub mod compare;
+pub mod compare_report;
 pub mod paper;
 pub mod response;
 pub mod seeds;

@@ -37,6 +37,7 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
         if cause.is::<UsageError>()
             || cause.is::<ridelab_model::VehicleError>()
             || cause.is::<ridelab_terrain::TerrainError>()
+            || cause.is::<ridelab_comfort::ComfortError>()
             || matches!(
                 cause.downcast_ref::<RunError>(),
                 Some(RunError::Parameter { .. } | RunError::Terrain(_))

@@ -13,6 +13,9 @@ use std::path::PathBuf;
 pub struct Args {
     #[command(flatten)]
     vehicle: VehicleArgs,
+    /// Mount kind (a variant of the vehicle's element sets; jiao2020: tri, pi, hi, ahi, hpi).
+    #[arg(long, value_name = "KIND")]
+    mount: Option<String>,
     /// Simulated time, s.
     #[arg(long, default_value_t = 60.0, value_name = "S")]
     duration: f64,
@@ -79,7 +82,7 @@ pub fn apply_eccentric(
 pub fn run(args: Args) -> anyhow::Result<()> {
     let (mut vehicle, label) = args.vehicle.load()?;
     apply_eccentric(&mut vehicle, args.drum_frequency, args.eccentric_moment)?;
-    let asm = Assembly::new(&vehicle, args.vehicle.mount.as_deref(), &label)?;
+    let asm = Assembly::new(&vehicle, args.mount.as_deref(), &label)?;
     if !(args.settle >= 0.0 && args.settle < args.duration) {
         anyhow::bail!(
             "--settle: must be >= 0 and below --duration ({} s), got {} s",

@@ -1,4 +1,4 @@
-//! Choosing the vehicle: `--preset NAME` (default `jiao2020`) or `--vehicle FILE`, and `--mount KIND`.
+//! Choosing the vehicle: `--preset NAME` (default `jiao2020`) or `--vehicle FILE`.
 
 use anyhow::Context;
 use ridelab_model::presets;
@@ -14,9 +14,6 @@ pub struct VehicleArgs {
     /// Vehicle description file (TOML; `ridelab preset export jiao2020` shows the format).
     #[arg(long, value_name = "FILE")]
     pub vehicle: Option<PathBuf>,
-    /// Mount kind (a variant of the vehicle's element sets; jiao2020: tri, pi, hi, ahi, hpi).
-    #[arg(long, value_name = "KIND")]
-    pub mount: Option<String>,
 }
 
 impl VehicleArgs {

@@ -257,7 +257,11 @@ pub fn vehicle() -> VehicleFile {
             ResponseDef { name: "cab_pitch".into(), dof: "phi_c".into(), quantity: Quantity::Acceleration, weighting: Some("We".into()) },
             ResponseDef { name: "cab_roll".into(), dof: "theta_c".into(), quantity: Quantity::Acceleration, weighting: Some("We".into()) },
         ],
-        mounts: Some(MountVariants { default: "tri".into(), variants }),
+        mounts: Some(MountVariants {
+            default: "tri".into(),
+            order: MOUNT_KINDS.map(String::from).to_vec(),
+            variants,
+        }),
         // spec §6: ISO 8608 form, G_d(n0) = 3782.5e-6 m^3 [T3], w = 2.14 [T3], band
         // 0.01-10 cycle/m, independent tracks, seeded.
         terrain: Some(TerrainDefault { default: ridelab_terrain::TerrainSpec::jiao2020() }),
