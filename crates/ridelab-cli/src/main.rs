@@ -15,6 +15,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Compare every cab mount kind on the same machine and ground (the main job).
+    Compare(cmd::compare::Args),
     /// Simulate one vehicle on one terrain and report the ride responses.
     Simulate(cmd::simulate::Args),
     /// Evaluate measured accelerations (CSV) to ISO 2631-1 and 2002/44/EC.
@@ -28,6 +30,7 @@ enum Command {
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Compare(a) => cmd::compare::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Evaluate(a) => cmd::evaluate::run(a),
         Command::Preset(a) => cmd::preset::run(a),

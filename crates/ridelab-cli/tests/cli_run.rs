@@ -236,7 +236,7 @@ fn out_dir_holds_timeseries_and_summary() {
     let dir = Scratch::new("out");
     let out = dir.path("run1");
     let out_s = out.to_str().unwrap();
-    let mut args = vec!["simulate", "--json", "--out", out_s, "--mount", "hi"];
+    let mut args = vec!["simulate", "--json", "--out", out_s, "--mount", "hi", "--terrain", "flat"];
     args.extend_from_slice(&SHORT);
     let stdout: Value = serde_json::from_str(&ok_stdout(&args)).unwrap();
 
@@ -411,13 +411,14 @@ fn terrain_csv_with_bad_header() {
 #[test]
 fn terrain_csv_too_short_for_the_run() {
     let dir = Scratch::new("csv-short");
-    let o = ridelab_in(Some(&dir.0), &["terrain", "--length", "1", "--out", "short.csv"]);
+    let o =
+        ridelab_in(Some(&dir.0), &["terrain", "--length", "1", "--terrain", "flat", "--out", "short.csv"]);
     assert!(o.status.success(), "{}", describe(&["terrain"], &o));
     // Needs 2.86 + 0.83 * 1 = 3.69 m.
     assert_input_error(
         Some(&dir.0),
         &["simulate", "--terrain-csv", "short.csv", "--duration", "1", "--settle", "0.5"],
-        &["--terrain-csv", "short.csv", "1.010", "3.690", "longer"],
+        &["--terrain-csv", "short.csv", "covers", "3.690", "longer"],
     );
 }
 

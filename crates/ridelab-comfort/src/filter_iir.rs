@@ -16,21 +16,47 @@
 //! - when that band reaches beyond 0.5 rad/sample (fs below about 1.3 kHz for the whole-body
 //!   weightings), a pole-free equaliser section is appended and the numerators (`B1`, `B2`)
 //!   of all sections are refitted jointly, Gauss-Seidel fashion, against the analog weighting
-//!   divided by the other sections' current response.
-//!
-//! - if that still misses by more than 0.8 % (sample rates below about 280 Hz), the
-//!   equaliser gets a pole pair too, chosen by a coarse-to-fine search over radius and angle
-//!   that minimises the worst relative error from 0.1 Hz to f2 (about 1 s of design time in a
-//!   debug build, a few ms in release; only at those low rates).
-//!
+//!   divided by the other sections' current response;
 //! - finally the overall gain is centred on the error band (equal positive and negative
 //!   extremes of the relative error over 0.1 Hz to f2).
 //!
-//! The phase therefore differs from the analog phase (magnitude is what the standards ask of
-//! an r.m.s. instrument). Measured (`tests/iir_accuracy.rs`, 0.1 Hz to f2 = 100 Hz; Wf
-//! 0.02 Hz to 0.63 Hz): within 1 % at every sample rate from 300 Hz up (worst 0.55 % at
-//! 300 Hz, below 0.2 % from 400 Hz, 0.11 % at 512 Hz). **At 256 Hz the requirement is not
-//! met for Wk (1.04 %) and Wb (1.09 %)**; Wc reaches 0.95 %, Wd and We 0.84 %, Wj 0.31 %.
+//! # Oversampling below `4 f2` (256 Hz to 400 Hz for the whole-body weightings)
+//! Designed directly at `fs` (an earlier version did so, with a searched pole pair added to the
+//! equaliser below about 280 Hz), the cascade missed 1 % at 256 Hz (Wk 1.04 %, Wb 1.09 %: the
+//! band edge is at 0.78 of Nyquist) and reached 0.55 % at 300 Hz. Below `4 f2` the cascade is
+//! designed for, and run at, `2 fs` behind an interpolator, and every second output sample is
+//! kept (no decimation filter is needed: the interpolator has already removed the images):
+//! - the interpolator is a linear-phase half-band FIR (Kaiser-windowed sinc, 39 taps, run in
+//!   polyphase form: 20 multiplies per input sample, the other branch is a pure delay of 9
+//!   samples); it delays the output by 9 samples at `fs` (35 ms at 256 Hz);
+//! - its passband ripple and its rejection of the image band `fs - f2` to `fs` are both 4.9e-4
+//!   (66 dB) at the worst case `fs = 2.56 f2` (unit test below);
+//! - the chain (zero-stuffing, FIR, cascade, keeping every second sample) is linear and
+//!   time-invariant at `fs`, and [`IirWeightingFilter::response`] returns its exact response
+//!   including the residual image folded back by the decimation; `tests/iir_accuracy.rs`
+//!   measures that response and checks it against the DFT of the impulse response of
+//!   [`IirWeightingFilter::process`] (agreement to 1e-12).
+//!
+//! The cost is about twice the cascade's plus the FIR, only below `4 f2`.
+//!
+//! The phase differs from the analog phase (magnitude is what the standards ask of an r.m.s.
+//! instrument).
+//!
+//! # Measured accuracy
+//! Worst relative magnitude error of the whole chain from 0.1 Hz to f2 = 100 Hz (Wf: 0.02 Hz
+//! to 0.63 Hz, at the same multiples of its band edge), `tests/iir_accuracy.rs`:
+//!
+//! | fs (Hz) | Wk     | Wd     | Wc     | We     | Wj     | Wb     |
+//! |---------|--------|--------|--------|--------|--------|--------|
+//! | 256     | 0.10 % | 0.08 % | 0.08 % | 0.08 % | 0.05 % | 0.11 % |
+//! | 260     | 0.11 % | 0.09 % | 0.09 % | 0.09 % | 0.05 % | 0.11 % |
+//! | 280     | 0.08 % | 0.04 % | 0.06 % | 0.04 % | 0.03 % | 0.09 % |
+//! | 300     | 0.07 % | 0.04 % | 0.06 % | 0.04 % | 0.02 % | 0.09 % |
+//! | 400     | 0.17 % | 0.12 % | 0.14 % | 0.11 % | 0.01 % | 0.20 % |
+//! | 512     | 0.10 % | 0.05 % | 0.07 % | 0.05 % | 0.00 % | 0.11 % |
+//!
+//! The largest anywhere in the sweep (256 Hz to 10 kHz) is 0.20 % (Wb at 400 Hz, the lowest
+//! directly designed rate); Wf stays below 0.06 % (0.05 % at its lowest rate, 1.6128 Hz).
 
 use realfft::num_complex::Complex64;
 
@@ -79,14 +105,15 @@ impl Biquad {
 
 /// Below this multiple of the band edge `f2` the cascade runs at twice the sample rate
 /// behind a half-band interpolator (see the module docs).
-const OVERSAMPLE_BELOW_F2_RATIO: f64 = 3.0;
+const OVERSAMPLE_BELOW_F2_RATIO: f64 = 4.0;
 
 /// Half of the non-trivial polyphase length of the half-band interpolator: the prototype has
 /// `4 L - 1` taps, `2 L` of them in the polyphase branch that is not a pure delay.
 const HALFBAND_L: usize = 10;
 
-/// Kaiser window parameter of the half-band interpolator (about 70 dB design attenuation).
-const HALFBAND_KAISER_BETA: f64 = 6.76;
+/// Kaiser window parameter of the half-band interpolator (measured: ripple and image
+/// rejection 4.9e-4, about 66 dB, at the worst-case edges of `fs = 2.56 f2`).
+const HALFBAND_KAISER_BETA: f64 = 6.5;
 
 /// Linear-phase half-band FIR interpolator by 2 (zero-stuffing followed by the FIR), in its
 /// polyphase form: of each pair of output samples one is the FIR branch `taps` applied to
@@ -102,26 +129,24 @@ struct HalfbandInterpolator {
 
 impl HalfbandInterpolator {
     fn new() -> Self {
-        let l = HALFBAND_L;
-        let n_taps = 4 * l - 1;
-        let centre = (2 * l - 1) as f64;
-        let half_len = centre;
+        // Prototype h[n], n = 0 ..= 4 L - 2, centred on c = 2 L - 1: a sinc of half the rate
+        // times a Kaiser window of half-length c. Only the even n (odd distance from the
+        // centre) are stored; the odd ones are 0 except h[c] = 1.
+        let centre = (2 * HALFBAND_L - 1) as f64;
         let i0_beta = bessel_i0(HALFBAND_KAISER_BETA);
-        let mut taps: Vec<f64> = (0..2 * l)
+        let mut taps: Vec<f64> = (0..2 * HALFBAND_L)
             .map(|i| {
-                let n = (2 * i) as f64;
-                let x = 0.5 * (n - centre);
-                let sinc = (std::f64::consts::PI * x).sin() / (std::f64::consts::PI * x);
-                let r = (n - centre) / half_len;
+                let offset = (2 * i) as f64 - centre;
+                let x = std::f64::consts::PI * 0.5 * offset;
+                let r = offset / centre;
                 let window = bessel_i0(HALFBAND_KAISER_BETA * (1.0 - r * r).max(0.0).sqrt()) / i0_beta;
-                sinc * window
+                x.sin() / x * window
             })
             .collect();
-        debug_assert_eq!(taps.len() * 2, n_taps + 1);
         // Each polyphase branch has DC gain exactly 1 (the prototype's DC gain is 2).
         let sum: f64 = taps.iter().sum();
         taps.iter_mut().for_each(|t| *t /= sum);
-        Self { taps, history: vec![0.0; 2 * l] }
+        Self { taps, history: vec![0.0; 2 * HALFBAND_L] }
     }
 
     /// Takes one input sample and returns the two output samples at twice the rate, in order.
@@ -137,12 +162,9 @@ impl HalfbandInterpolator {
     /// doubled rate.
     fn response(&self, theta: f64) -> Complex64 {
         let centre = (2 * HALFBAND_L - 1) as f64;
-        self.taps
-            .iter()
-            .enumerate()
-            .fold(Complex64::from_polar(1.0, -theta * centre), |acc, (i, t)| {
-                acc + Complex64::from_polar(*t, -theta * (2 * i) as f64)
-            })
+        self.taps.iter().enumerate().fold(Complex64::from_polar(1.0, -theta * centre), |acc, (i, t)| {
+            acc + Complex64::from_polar(*t, -theta * (2 * i) as f64)
+        })
     }
 
     fn reset(&mut self) {
@@ -183,7 +205,7 @@ impl IirWeightingFilter {
         let oversample = sample_rate_hz < OVERSAMPLE_BELOW_F2_RATIO * weighting.band_edge_hz();
         let internal_hz = if oversample { 2.0 * sample_rate_hz } else { sample_rate_hz };
         let fit_limit_hz = (0.5 * internal_hz).min(1.05 * weighting.band_edge_hz());
-        let sections = design_searched(weighting, internal_hz, fit_limit_hz).ok_or_else(|| {
+        let sections = design_centred(weighting, internal_hz, fit_limit_hz).ok_or_else(|| {
             ComfortError::DesignFailed {
                 weighting,
                 sample_rate_hz,
@@ -302,9 +324,8 @@ impl IirWeightingFilter {
     /// term and the residual image folded back by the decimation.
     pub fn response(&self, f_hz: f64) -> Complex64 {
         let omega = 2.0 * std::f64::consts::PI * f_hz / self.sample_rate_hz;
-        let cascade = |w: f64| {
-            self.sections.iter().fold(Complex64::new(self.gain, 0.0), |acc, s| acc * s.response(w))
-        };
+        let cascade =
+            |w: f64| self.sections.iter().fold(Complex64::new(self.gain, 0.0), |acc, s| acc * s.response(w));
         match &self.interpolator {
             Some(interp) => {
                 let g = |t: f64| interp.response(t) * cascade(t);
@@ -335,8 +356,8 @@ pub fn weight_iir(
 
 /// Rescales the first section so that the relative magnitude error against the analog
 /// weighting, from 0.1 Hz (Wf 0.02 Hz) to the band edge, is centred (equal positive and
-/// negative extremes), and returns the worst relative error after that.
-fn centre_gain(weighting: Weighting, fs: f64, sections: &mut [Biquad]) -> f64 {
+/// negative extremes).
+fn centre_gain(weighting: Weighting, fs: f64, sections: &mut [Biquad]) {
     let k = weighting.parameters().k;
     let f_lo = if weighting == Weighting::Wf { 0.02 } else { 0.1 };
     let f_hi = weighting.band_edge_hz().min(0.5 * fs);
@@ -353,43 +374,14 @@ fn centre_gain(weighting: Weighting, fs: f64, sections: &mut [Biquad]) -> f64 {
     if let Some(first) = sections.first_mut() {
         first.b.iter_mut().for_each(|b| *b *= c);
     }
-    (hi - lo) / (hi + lo)
 }
 
-/// The cascade with a pole-free equaliser, or, when that misses by more than 0.8 % (sample
-/// rates below about 280 Hz), the best of a search over the equaliser's pole pair
-/// (radius and angle), refined twice around the best point. The overall gain is centred on
-/// the error band (see `centre_gain`) for every candidate.
-fn design_searched(weighting: Weighting, fs: f64, fit_limit_hz: f64) -> Option<Vec<Biquad>> {
-    let stages = weighting.stages();
-    let mut best = design_cascade(&stages, fs, fit_limit_hz, (0.0, 0.0))?;
-    let mut best_err = centre_gain(weighting, fs, &mut best);
-    if best_err <= 0.008 || 2.0 * std::f64::consts::PI * fit_limit_hz / fs <= 0.5 {
-        return Some(best);
-    }
-    let poles = |r: f64, th: f64| (-2.0 * r * th.cos(), r * r);
-    let mut centre = (0.5, 0.7 * std::f64::consts::PI);
-    let mut span = (0.45, 0.3 * std::f64::consts::PI);
-    for _round in 0..3 {
-        let mut improved = centre;
-        for i in 0..5 {
-            for j in 0..5 {
-                let r = (centre.0 + span.0 * (i as f64 / 2.0 - 1.0)).clamp(0.0, 0.97);
-                let th = (centre.1 + span.1 * (j as f64 / 2.0 - 1.0)).clamp(0.05, std::f64::consts::PI);
-                if let Some(mut s) = design_cascade(&stages, fs, fit_limit_hz, poles(r, th)) {
-                    let e = centre_gain(weighting, fs, &mut s);
-                    if e < best_err {
-                        best_err = e;
-                        best = s;
-                        improved = (r, th);
-                    }
-                }
-            }
-        }
-        centre = improved;
-        span = (span.0 * 0.4, span.1 * 0.4);
-    }
-    Some(best)
+/// The cascade with a pole-free equaliser (see `design_cascade`), its overall gain centred on
+/// the error band (see `centre_gain`).
+fn design_centred(weighting: Weighting, fs: f64, fit_limit_hz: f64) -> Option<Vec<Biquad>> {
+    let mut sections = design_cascade(&weighting.stages(), fs, fit_limit_hz)?;
+    centre_gain(weighting, fs, &mut sections);
+    Some(sections)
 }
 
 /// Matched poles of one analog stage: `(a1, a2)` of `1 + a1 z⁻¹ + a2 z⁻²`.
@@ -433,12 +425,7 @@ fn factor_numerator(big: [f64; 3]) -> Option<[f64; 3]> {
 /// `B2`; `B0` keeps the stage's exact DC gain) refitted in turn, Gauss-Seidel fashion, to the
 /// analog weighting divided by the current response of the other stages, so that the stages
 /// compensate each other's residuals.
-fn design_cascade(
-    analog_stages: &[AnalogStage],
-    fs: f64,
-    fit_limit_hz: f64,
-    eq_poles: (f64, f64),
-) -> Option<Vec<Biquad>> {
+fn design_cascade(analog_stages: &[AnalogStage], fs: f64, fit_limit_hz: f64) -> Option<Vec<Biquad>> {
     let stages = analog_stages;
     let two_pi = 2.0 * std::f64::consts::PI;
     let w_max = two_pi * fit_limit_hz / fs;
@@ -484,8 +471,7 @@ fn design_cascade(
         // A pole-free equaliser section (analog response 1) absorbs the common residual.
         stages.push(AnalogStage { num: [1.0, 0.0, 0.0], den: [1.0, 0.0, 0.0] });
         kinds.push(false);
-        let dc = Biquad::new([1.0, 0.0, 0.0], [eq_poles.0, eq_poles.1]).response(0.0).norm();
-        sections.push(Biquad::new([1.0 / dc, 0.0, 0.0], [eq_poles.0, eq_poles.1]));
+        sections.push(Biquad::new([1.0, 0.0, 0.0], [0.0, 0.0]));
     }
     // Joint refinement (only where the band reaches near Nyquist; at high rates the
     // per-stage design is already far inside the tolerance and the 2-parameter fit would be
@@ -556,4 +542,24 @@ fn design_cascade(
         }
     }
     Some(sections)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn halfband_interpolator_ripple_and_attenuation() {
+        let h = HalfbandInterpolator::new();
+        // Worst case fs = 2.56 f2: passband to f2 / (2 fs), images from (fs - f2) / (2 fs).
+        let pass_edge = 2.0 * std::f64::consts::PI / 5.12;
+        let (mut ripple, mut stop) = (0.0f64, 0.0f64);
+        for i in 0..=1000 {
+            let t = pass_edge * i as f64 / 1000.0;
+            ripple = ripple.max((0.5 * h.response(t).norm() - 1.0).abs());
+            stop = stop.max(0.5 * h.response(std::f64::consts::PI - t).norm());
+        }
+        println!("half-band: passband ripple {ripple:.2e}, stopband {stop:.2e}");
+        assert!(ripple < 6e-4 && stop < 6e-4, "{ripple} {stop}");
+    }
 }

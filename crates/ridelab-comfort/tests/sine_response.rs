@@ -38,9 +38,20 @@ fn whole_body_weightings_at_512_hz() {
 
 #[test]
 fn wk_at_a_low_and_a_high_rate() {
-    // At 300 Hz the IIR is 0.55 % low at 80 Hz (see iir_accuracy), outside this 0.5 % test.
-    check(Weighting::Wk, 400.0, &[1.0, 6.3, 80.0], 15.0, 10.0);
-    check(Weighting::Wk, 2000.0, &[1.0, 6.3, 80.0], 15.0, 10.0);
+    // 256 Hz and 300 Hz run the oversampled chain, 400 Hz the lowest directly designed rate.
+    for fs in [256.0, 300.0, 400.0, 2000.0] {
+        check(Weighting::Wk, fs, &[1.0, 6.3, 80.0, 100.0], 15.0, 10.0);
+    }
+}
+
+#[test]
+fn whole_body_weightings_at_the_lowest_rate() {
+    // fs = 2.56 f2 = 256 Hz: the IIR oversamples internally (interpolator, cascade at 512 Hz,
+    // every second sample kept); this measures that whole chain in the time domain.
+    let freqs = [0.5, 1.0, 4.0, 16.0, 63.0, 80.0, 100.0];
+    for w in [Weighting::Wd, Weighting::Wc, Weighting::We, Weighting::Wj, Weighting::Wb] {
+        check(w, 256.0, &freqs, 10.0, 5.0);
+    }
 }
 
 #[test]

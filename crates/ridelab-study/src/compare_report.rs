@@ -18,7 +18,8 @@ const RESPONSES: [(&str, &str, &str, &str); 3] = [
 
 fn fmt(x: Option<f64>, digits: usize) -> String {
     match x {
-        Some(v) if v.is_finite() => format!("{v:.digits$}"),
+        // `+ 0.0` turns -0.0 into 0.0 so that a zero change prints without a sign.
+        Some(v) if v.is_finite() => format!("{:.digits$}", v + 0.0),
         _ => "-".into(),
     }
 }

@@ -4,6 +4,7 @@
 //! equilibrium, divergence, an I/O failure while writing), 2 usage or input
 //! error (bad option, unreadable or invalid vehicle, terrain or signal file).
 
+pub mod compare;
 pub mod evaluate;
 pub mod output;
 pub mod preset;

@@ -1,0 +1,405 @@
+//! `ridelab compare`: every mount kind on the same machine and ground (the
+//! paper's section 5), in parallel; tables beside the paper's; figures and
+//! report.html in `--out DIR`; optional calibration of the roughness scale.
+
+use super::output::write_atomic;
+use super::simulate::apply_eccentric;
+use super::terrain::TerrainOptions;
+use super::vehicle_args::VehicleArgs;
+use anyhow::Context;
+use ridelab_model::solver::Stepping;
+use ridelab_model::{Assembly, RunConfig};
+use ridelab_study::calibrate::{calibrate_scale, Calibration};
+use ridelab_study::compare::{compare, run_mount, run_mounts, CompareSpec, Comparison};
+use ridelab_study::compare_report::{self, ReportContext};
+use ridelab_terrain::Profile;
+use serde_json::json;
+use std::path::PathBuf;
+
+/// Arguments of `ridelab compare`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    vehicle: VehicleArgs,
+    /// Mount kinds to compare, comma-separated (default: all of the vehicle's, jiao2020: tri,pi,hi,ahi,hpi).
+    #[arg(long, value_delimiter = ',', value_name = "KINDS")]
+    mounts: Option<Vec<String>>,
+    /// Baseline of the reductions and of --calibrate (default: the vehicle's default mount, jiao2020: tri).
+    #[arg(long, value_name = "KIND")]
+    baseline: Option<String>,
+    /// Repeat over N terrain realisations (seeds SEED .. SEED+N-1) and report mean and spread.
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    seeds: u64,
+    /// Simulated time per run, s.
+    #[arg(long, default_value_t = 60.0, value_name = "S")]
+    duration: f64,
+    /// Travel speed, m/s.
+    #[arg(long, default_value_t = 0.83, value_name = "M_PER_S")]
+    speed: f64,
+    /// Frequency of every rotating eccentric, Hz (default: the vehicle's; jiao2020: 35).
+    #[arg(long, value_name = "HZ")]
+    drum_frequency: Option<f64>,
+    /// Eccentric moment of every rotating eccentric, kg m (default: the vehicle's; jiao2020: 3.93).
+    #[arg(long, value_name = "KG_M")]
+    eccentric_moment: Option<f64>,
+    #[command(flatten)]
+    terrain: TerrainOptions,
+    /// Output sample rate, Hz.
+    #[arg(long, default_value_t = 512.0, value_name = "HZ")]
+    sample_rate: f64,
+    /// Statistics start at this time, s.
+    #[arg(long, default_value_t = 5.0, value_name = "S")]
+    settle: f64,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-6)]
+    rtol: f64,
+    /// Absolute tolerance of the integrator (state units).
+    #[arg(long, default_value_t = 1e-9)]
+    atol: f64,
+    /// Calibrate the roughness scale so that the baseline's RESPONSE.METRIC equals VALUE
+    /// (metrics: rms, weighted_rms, vdv, mtvv), e.g. `seat_heave.weighted_rms=0.65`.
+    #[arg(long, value_name = "RESPONSE.METRIC=VALUE")]
+    calibrate: Option<String>,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// Write comparison.json, figures (SVG, PNG) and report.html into DIR (nothing is written without it).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Print the comparison as JSON on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+struct CalibrationTarget {
+    response: String,
+    metric: String,
+    value: f64,
+}
+
+fn parse_calibration(s: &str) -> anyhow::Result<CalibrationTarget> {
+    let bad = || {
+        anyhow::Error::new(super::UsageError(format!(
+            "--calibrate `{s}`: expected RESPONSE.METRIC=VALUE, e.g. seat_heave.weighted_rms=0.65"
+        )))
+    };
+    let (lhs, rhs) = s.split_once('=').ok_or_else(bad)?;
+    let (response, metric) = lhs.trim().split_once('.').ok_or_else(bad)?;
+    let value: f64 = rhs.trim().parse().map_err(|_| bad())?;
+    if !["rms", "weighted_rms", "vdv", "mtvv"].contains(&metric) {
+        crate::usage!("--calibrate: unknown metric `{metric}`; use rms, weighted_rms, vdv or mtvv");
+    }
+    if !(value.is_finite() && value > 0.0) {
+        crate::usage!("--calibrate: the target must be a finite number > 0, got {value}");
+    }
+    Ok(CalibrationTarget { response: response.to_string(), metric: metric.to_string(), value })
+}
+
+fn metric_of(run: &ridelab_study::compare::MountRun, t: &CalibrationTarget) -> Result<f64, String> {
+    let r = run.responses.get(&t.response).ok_or_else(|| format!("no response `{}`", t.response))?;
+    let v = match t.metric.as_str() {
+        "rms" => Some(r.summary.rms),
+        "weighted_rms" => r.weighted_rms,
+        "vdv" => r.vdv,
+        _ => r.mtvv,
+    };
+    v.ok_or_else(|| format!("response `{}` has no weighting, so no {}", t.response, t.metric))
+}
+
+/// Runs `ridelab compare`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    if let Some(n) = args.threads {
+        if n == 0 {
+            crate::usage!("--threads: must be at least 1");
+        }
+        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("--threads")?;
+    }
+    let (mut vehicle, label) = args.vehicle.load()?;
+    apply_eccentric(&mut vehicle, args.drum_frequency, args.eccentric_moment)?;
+    let kinds = vehicle.mount_kinds();
+    if kinds.is_empty() {
+        crate::usage!(
+            "{}: this vehicle defines no mount kinds ([mounts]); nothing to compare",
+            label.display()
+        );
+    }
+    let mounts = args.mounts.clone().unwrap_or_else(|| kinds.clone());
+    for m in &mounts {
+        if !kinds.contains(m) {
+            crate::usage!("--mounts: unknown mount kind `{m}`; this vehicle has: {}", kinds.join(", "));
+        }
+    }
+    let baseline = args.baseline.clone().unwrap_or_else(|| kinds[0].clone());
+    if !kinds.contains(&baseline) {
+        crate::usage!("--baseline: unknown mount kind `{baseline}`; this vehicle has: {}", kinds.join(", "));
+    }
+    if !(args.settle >= 0.0 && args.settle < args.duration) {
+        crate::usage!(
+            "--settle: must be >= 0 and below --duration ({} s), got {} s",
+            args.duration,
+            args.settle
+        );
+    }
+    if args.seeds == 0 {
+        crate::usage!("--seeds: must be at least 1");
+    }
+    if args.seeds > 1 && args.terrain.terrain_csv.is_some() {
+        crate::usage!("--seeds: a CSV terrain has one realisation; drop --seeds or --terrain-csv");
+    }
+    let calibration_target = args.calibrate.as_deref().map(parse_calibration).transpose()?;
+    let default_terrain = vehicle.default_terrain();
+    let base_spec = args.terrain.spec(&default_terrain)?;
+    let asm = Assembly::new(&vehicle, Some(&baseline), &label)?;
+    let range = asm.terrain_range_m(args.speed, args.duration);
+    let spec = CompareSpec {
+        mounts: mounts.clone(),
+        run: RunConfig {
+            duration_s: args.duration,
+            speed_m_per_s: args.speed,
+            sample_rate_hz: args.sample_rate,
+            stepping: Stepping::Adaptive { rtol: args.rtol, atol: args.atol },
+            ..Default::default()
+        },
+        settle_s: args.settle,
+        evaluation: Default::default(),
+        keep_series: args.out.is_some(),
+    };
+    // The terrain of seed k (scale 1 relative to the options; calibration rescales it).
+    let profile_for = |k: u64| -> anyhow::Result<Option<Profile>> {
+        let Some((lo, hi)) = range else { return Ok(None) };
+        if args.terrain.terrain_csv.is_some() {
+            return Ok(Some(args.terrain.build_profile(&default_terrain, lo, hi)?));
+        }
+        let mut s = base_spec;
+        s.seed = base_spec.seed.wrapping_add(k);
+        Ok(Some(ridelab_terrain::generate(&s, lo, hi)?))
+    };
+    let wall = std::time::Instant::now();
+    let mut calibration: Option<Calibration> = None;
+    let mut scale = 1.0;
+    if let Some(t) = &calibration_target {
+        let p0 = profile_for(0)?;
+        let mut single = spec.clone();
+        single.keep_series = false;
+        let c = calibrate_scale(t.value, 1e-4, 12, |s| {
+            let p = match &p0 {
+                Some(p) => Some(p.clone().scaled(s).map_err(|e| e.to_string())?),
+                None => None,
+            };
+            let r = run_mount(&vehicle, &label, &baseline, p.as_ref(), &single).map_err(|e| e.to_string())?;
+            metric_of(&r, t)
+        })
+        .context("--calibrate")?;
+        scale = c.scale;
+        calibration = Some(c);
+    }
+    let bar = progress_bar((mounts.len() as u64) * args.seeds);
+    let mut comparisons: Vec<Comparison> = Vec::new();
+    for k in 0..args.seeds {
+        let p = profile_for(k)?.map(|p| p.scaled(scale)).transpose()?;
+        let on_done = |m: &str, ok: bool| {
+            bar.inc(1);
+            bar.set_message(format!("{m} {}", if ok { "done" } else { "FAILED" }));
+        };
+        let results = run_mounts(&vehicle, &label, p.as_ref(), &spec, &on_done);
+        comparisons.push(compare(results, &baseline));
+    }
+    bar.finish_and_clear();
+    let wall_s = wall.elapsed().as_secs_f64();
+    let first = &comparisons[0];
+    let seeds_block = (args.seeds > 1).then(|| {
+        json!({
+            "seeds": (0..args.seeds).map(|k| base_spec.seed.wrapping_add(k)).collect::<Vec<_>>(),
+            "spread": ridelab_study::seeds::spread(&comparisons),
+        })
+    });
+    let terrain_json = if args.terrain.terrain_csv.is_some() {
+        args.terrain.describe(&default_terrain)
+    } else {
+        let mut s = base_spec;
+        s.scale *= scale;
+        json!({"summary": super::terrain_describe::summary(&s), "spec": s})
+    };
+    let mut doc = serde_json::to_value(first)?;
+    let obj = doc.as_object_mut().expect("a comparison is an object");
+    obj.insert("ridelab_version".into(), json!(env!("CARGO_PKG_VERSION")));
+    obj.insert("vehicle".into(), json!(vehicle.vehicle.name));
+    obj.insert(
+        "config".into(),
+        json!({
+            "duration_s": args.duration, "speed_m_per_s": args.speed, "sample_rate_hz": args.sample_rate,
+            "settle_s": args.settle, "rtol": args.rtol, "atol": args.atol,
+            "loads": vehicle.loads.iter().map(|l| { let ridelab_model::vehicle::LoadLaw::RotatingEccentric(e) = &l.law; json!({"name": l.name, "frequency_hz": e.frequency_hz, "eccentric_moment_kg_m": e.eccentric_moment_kg_m}) }).collect::<Vec<_>>(),
+            "terrain": terrain_json,
+        }),
+    );
+    obj.insert("calibration".into(), json!(calibration));
+    if let Some(s) = &seeds_block {
+        obj.insert("seeds".into(), s.clone());
+    }
+    obj.insert("wall_time_s".into(), json!(wall_s));
+    if let Some(dir) = &args.out {
+        write_outputs(dir, &doc, first, &args, &vehicle, calibration.as_ref(), &terrain_json)?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&doc)?);
+    } else {
+        print_tables(first, &doc, calibration.as_ref(), seeds_block.as_ref());
+    }
+    if !first.complete {
+        anyhow::bail!(
+            "comparison incomplete: {} of {} mounts failed ({})",
+            first.failed.len(),
+            first.order.len(),
+            first.failed.iter().map(|(m, e)| format!("{m}: {e}")).collect::<Vec<_>>().join("; ")
+        );
+    }
+    Ok(())
+}
+
+fn progress_bar(n: u64) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(n);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} runs {msg}",
+        )
+        .expect("valid template"),
+    );
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    bar
+}
+
+fn write_outputs(
+    dir: &std::path::Path,
+    doc: &serde_json::Value,
+    c: &Comparison,
+    args: &Args,
+    vehicle: &ridelab_model::VehicleFile,
+    calibration: Option<&Calibration>,
+    terrain: &serde_json::Value,
+) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("--out {}: cannot create directory", dir.display()))?;
+    write_atomic(&dir.join("comparison.json"), |w| {
+        serde_json::to_writer_pretty(&mut *w, doc)?;
+        Ok(writeln!(w)?)
+    })?;
+    let t0 = args.settle;
+    let window = (t0, (t0 + 5.0).min(args.duration));
+    let figures = compare_report::write_figures(c, dir, window)?;
+    let mut notes = Vec::new();
+    if let Some(cal) = calibration {
+        notes.push(format!(
+            "Calibrated: roughness scale {:.5} makes the baseline's {} = {:.5} (target {}, residual {:+.3} %, {} runs).",
+            cal.scale,
+            args.calibrate.as_deref().unwrap_or("").split('=').next().unwrap_or(""),
+            cal.value,
+            cal.target,
+            cal.relative_residual_percent,
+            cal.iterates.len()
+        ));
+    } else {
+        notes.push("Uncalibrated: the terrain is the vehicle's default roughness at scale 1 (see the parameters); the paper tuned its model to a TRI measurement, see README.".into());
+    }
+    let parameters = vec![
+        ("vehicle".to_string(), vehicle.vehicle.name.clone()),
+        ("mounts".into(), c.order.join(", ")),
+        ("duration".into(), format!("{} s", args.duration)),
+        ("speed".into(), format!("{} m/s", args.speed)),
+        ("sample rate".into(), format!("{} Hz", args.sample_rate)),
+        ("statistics window".into(), format!("{} s to {} s", args.settle, args.duration)),
+        ("terrain".into(), terrain["summary"].as_str().unwrap_or("").to_string()),
+        ("integrator".into(), format!("Dormand-Prince 5(4), rtol {}, atol {}", args.rtol, args.atol)),
+        ("seeds".into(), args.seeds.to_string()),
+    ];
+    let provenance = vec![
+        ("paper".to_string(), "Jiao, Nguyen, Le (2020), J. Vibroengineering, doi 10.21595/jve.2020.21345".to_string()),
+        ("model".into(), "model specification roller-11dof.md; every parameter's source is in `ridelab preset export jiao2020`".into()),
+        ("vehicle source".into(), vehicle.vehicle.source.clone()),
+        ("weighting".into(), "ISO 2631-1:1997 / ISO 8041-1 (Wk seat heave, We pitch and roll), exact frequency-domain realisation".into()),
+    ];
+    let ctx = ReportContext { parameters, provenance, notes, version: env!("CARGO_PKG_VERSION").into() };
+    compare_report::write_report(c, figures, &ctx, dir)?;
+    Ok(())
+}
+
+fn print_tables(
+    c: &Comparison,
+    doc: &serde_json::Value,
+    calibration: Option<&Calibration>,
+    seeds: Option<&serde_json::Value>,
+) {
+    let cfg = &doc["config"];
+    println!(
+        "ridelab compare: {} on {}, {} s at {} m/s, statistics from {} s",
+        doc["vehicle"].as_str().unwrap_or("?"),
+        cfg["terrain"]["summary"].as_str().unwrap_or("?"),
+        cfg["duration_s"],
+        cfg["speed_m_per_s"],
+        cfg["settle_s"]
+    );
+    if let Some(cal) = calibration {
+        println!(
+            "calibrated roughness scale {:.5}: baseline value {:.5} (target {}, residual {:+.4} %, {} runs)",
+            cal.scale,
+            cal.value,
+            cal.target,
+            cal.relative_residual_percent,
+            cal.iterates.len()
+        );
+    }
+    for t in [
+        compare_report::weighted_rms_table(c),
+        compare_report::hpi_table(c),
+        compare_report::resonance_table(c),
+        compare_report::details_table(c),
+    ] {
+        println!();
+        println!("{}", t.caption);
+        print_table(&t.header, &t.rows);
+    }
+    if let Some(s) = seeds {
+        println!();
+        println!("Spread over seeds {}: weighted r.m.s. mean ± std", s["seeds"]);
+        if let Some(m) = s["spread"].as_object() {
+            for kind in &c.order {
+                if let Some(per) = m.get(kind).and_then(|v| v.as_object()) {
+                    let cells: Vec<String> = per
+                        .iter()
+                        .map(|(r, v)| {
+                            format!(
+                                "{r} {:.4} ± {:.4}",
+                                v["weighted_rms"]["mean"].as_f64().unwrap_or(f64::NAN),
+                                v["weighted_rms"]["std"].as_f64().unwrap_or(f64::NAN)
+                            )
+                        })
+                        .collect();
+                    println!("  {kind:<6} {}", cells.join("   "));
+                }
+            }
+        }
+    }
+    for (m, e) in &c.failed {
+        println!("FAILED {m}: {e}");
+    }
+}
+
+fn print_table(header: &[String], rows: &[Vec<String>]) {
+    let n = header.len();
+    let width: Vec<usize> = (0..n)
+        .map(|j| rows.iter().map(|r| r[j].len()).chain([header[j].chars().count()]).max().unwrap_or(0))
+        .collect();
+    let line = |cells: &[String]| {
+        let s: Vec<String> =
+            cells.iter().enumerate().map(|(j, c)| format!("{c:>w$}", w = width[j])).collect();
+        println!("  {}", s.join("  "));
+    };
+    line(header);
+    for r in rows {
+        line(r);
+    }
+}
