@@ -423,19 +423,18 @@ fn terrain_csv_too_short_for_the_run() {
 }
 
 #[test]
-#[ignore = "defect: `--settle >= --duration` exits 1 (runtime error) instead of 2 (usage error)"]
+
 fn settle_not_below_duration() {
     assert_input_error(None, &["simulate", "--duration", "1", "--settle", "1"], &["--settle", "--duration"]);
 }
 
 #[test]
-#[ignore = "defect: `--duration -1` is rejected by clap as \"unexpected argument '-1'\" without naming --duration"]
 fn negative_duration() {
     assert_input_error(None, &["simulate", "--duration", "-1", "--settle", "0"], &["--duration", "-1"]);
 }
 
 #[test]
-#[ignore = "defect: `--duration=-1` exits 1 and the message blames --settle, not the negative duration"]
+
 fn negative_duration_with_equals() {
     let o = ridelab(&["simulate", "--duration=-1", "--settle", "0"]);
     let stderr = String::from_utf8_lossy(&o.stderr);
@@ -462,7 +461,7 @@ fn negative_psd_level() {
 }
 
 #[test]
-#[ignore = "defect: `terrain --length -5` exits 1 (runtime error) instead of 2 (usage error)"]
+
 fn terrain_negative_length() {
     let dir = Scratch::new("neg-length");
     assert_input_error(

@@ -31,24 +31,24 @@ pub struct Args {
     #[arg(long, default_value_t = 1, value_name = "N")]
     seeds: u64,
     /// Simulated time per run, s.
-    #[arg(long, default_value_t = 60.0, value_name = "S")]
+    #[arg(long, default_value_t = 60.0, value_name = "S", allow_negative_numbers = true)]
     duration: f64,
     /// Travel speed, m/s.
-    #[arg(long, default_value_t = 0.83, value_name = "M_PER_S")]
+    #[arg(long, default_value_t = 0.83, value_name = "M_PER_S", allow_negative_numbers = true)]
     speed: f64,
     /// Frequency of every rotating eccentric, Hz (default: the vehicle's; jiao2020: 35).
-    #[arg(long, value_name = "HZ")]
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     drum_frequency: Option<f64>,
     /// Eccentric moment of every rotating eccentric, kg m (default: the vehicle's; jiao2020: 3.93).
-    #[arg(long, value_name = "KG_M")]
+    #[arg(long, value_name = "KG_M", allow_negative_numbers = true)]
     eccentric_moment: Option<f64>,
     #[command(flatten)]
     terrain: TerrainOptions,
     /// Output sample rate, Hz.
-    #[arg(long, default_value_t = 512.0, value_name = "HZ")]
+    #[arg(long, default_value_t = 512.0, value_name = "HZ", allow_negative_numbers = true)]
     sample_rate: f64,
     /// Statistics start at this time, s.
-    #[arg(long, default_value_t = 5.0, value_name = "S")]
+    #[arg(long, default_value_t = 5.0, value_name = "S", allow_negative_numbers = true)]
     settle: f64,
     /// Relative tolerance of the integrator.
     #[arg(long, default_value_t = 1e-6)]
@@ -133,13 +133,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if !kinds.contains(&baseline) {
         crate::usage!("--baseline: unknown mount kind `{baseline}`; this vehicle has: {}", kinds.join(", "));
     }
-    if !(args.settle >= 0.0 && args.settle < args.duration) {
-        crate::usage!(
-            "--settle: must be >= 0 and below --duration ({} s), got {} s",
-            args.duration,
-            args.settle
-        );
-    }
+    super::simulate::check_run_options(args.duration, args.speed, args.sample_rate, args.settle)?;
     if args.seeds == 0 {
         crate::usage!("--seeds: must be at least 1");
     }

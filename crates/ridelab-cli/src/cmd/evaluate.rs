@@ -56,10 +56,10 @@ struct Channel {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let realisation: Realisation = args.realisation.parse().context("option --realisation")?;
     if !(args.exposure_hours.is_finite() && args.exposure_hours > 0.0) {
-        bail!("option --exposure-hours: must be positive, got {}", args.exposure_hours);
+        crate::usage!("option --exposure-hours: must be positive, got {}", args.exposure_hours);
     }
     let time = match (&args.time_column, args.sample_rate) {
-        (Some(_), Some(_)) => bail!("options --time-column and --sample-rate exclude each other"),
+        (Some(_), Some(_)) => crate::usage!("options --time-column and --sample-rate exclude each other"),
         (Some(c), None) => TimeBase::Column(c.clone()),
         (None, Some(fs)) => TimeBase::SampleRate(fs),
         (None, None) => TimeBase::Auto,
@@ -81,7 +81,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     for name in overrides.keys() {
         if !places.iter().any(|(n, _)| n == name) {
-            bail!("option --weighting: `{name}` is not a channel given with --channel");
+            crate::usage!("option --weighting: `{name}` is not a channel given with --channel");
         }
     }
     let signals = read_csv(&args.file, &time)?;

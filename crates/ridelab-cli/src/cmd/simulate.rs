@@ -17,24 +17,24 @@ pub struct Args {
     #[arg(long, value_name = "KIND")]
     mount: Option<String>,
     /// Simulated time, s.
-    #[arg(long, default_value_t = 60.0, value_name = "S")]
+    #[arg(long, default_value_t = 60.0, value_name = "S", allow_negative_numbers = true)]
     duration: f64,
     /// Travel speed, m/s.
-    #[arg(long, default_value_t = 0.83, value_name = "M_PER_S")]
+    #[arg(long, default_value_t = 0.83, value_name = "M_PER_S", allow_negative_numbers = true)]
     speed: f64,
     /// Frequency of every rotating eccentric, Hz (default: the vehicle's; jiao2020: 35).
-    #[arg(long, value_name = "HZ")]
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     drum_frequency: Option<f64>,
     /// Eccentric moment m_e*e of every rotating eccentric, kg m (default: the vehicle's; jiao2020: 3.93).
-    #[arg(long, value_name = "KG_M")]
+    #[arg(long, value_name = "KG_M", allow_negative_numbers = true)]
     eccentric_moment: Option<f64>,
     #[command(flatten)]
     terrain: super::terrain::TerrainOptions,
     /// Output sample rate, Hz.
-    #[arg(long, default_value_t = 512.0, value_name = "HZ")]
+    #[arg(long, default_value_t = 512.0, value_name = "HZ", allow_negative_numbers = true)]
     sample_rate: f64,
     /// Statistics start at this time, s (the start-up transient before it is ignored).
-    #[arg(long, default_value_t = 5.0, value_name = "S")]
+    #[arg(long, default_value_t = 5.0, value_name = "S", allow_negative_numbers = true)]
     settle: f64,
     /// Relative tolerance of the integrator.
     #[arg(long, default_value_t = 1e-6)]
@@ -78,18 +78,29 @@ pub fn apply_eccentric(
     Ok(())
 }
 
+/// Checks the run options shared by `simulate` and `compare` (usage errors).
+pub fn check_run_options(duration: f64, speed: f64, sample_rate: f64, settle: f64) -> anyhow::Result<()> {
+    if !(duration.is_finite() && duration > 0.0) {
+        crate::usage!("--duration: must be a finite number of seconds > 0, got {duration}");
+    }
+    if !(speed.is_finite() && speed >= 0.0) {
+        crate::usage!("--speed: must be a finite number of m/s >= 0, got {speed}");
+    }
+    if !(sample_rate.is_finite() && sample_rate > 0.0) {
+        crate::usage!("--sample-rate: must be a finite number of Hz > 0, got {sample_rate}");
+    }
+    if !(settle >= 0.0 && settle < duration) {
+        crate::usage!("--settle: must be >= 0 and below --duration ({duration} s), got {settle} s");
+    }
+    Ok(())
+}
+
 /// Runs `ridelab simulate`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let (mut vehicle, label) = args.vehicle.load()?;
     apply_eccentric(&mut vehicle, args.drum_frequency, args.eccentric_moment)?;
     let asm = Assembly::new(&vehicle, args.mount.as_deref(), &label)?;
-    if !(args.settle >= 0.0 && args.settle < args.duration) {
-        anyhow::bail!(
-            "--settle: must be >= 0 and below --duration ({} s), got {} s",
-            args.duration,
-            args.settle
-        );
-    }
+    check_run_options(args.duration, args.speed, args.sample_rate, args.settle)?;
     let default_terrain = vehicle.default_terrain();
     let terrain = match asm.terrain_range_m(args.speed, args.duration) {
         Some((lo, hi)) => Some(args.terrain.build_profile(&default_terrain, lo, hi)?),

@@ -57,7 +57,7 @@ impl TerrainOptions {
         }
         if let Some(k) = self.roughness_scale {
             if !(k.is_finite() && k >= 0.0) {
-                anyhow::bail!("--roughness-scale: must be a finite number >= 0, got {k}");
+                crate::usage!("--roughness-scale: must be a finite number >= 0, got {k}");
             }
             s.scale = k;
         }
@@ -69,7 +69,7 @@ impl TerrainOptions {
                 };
                 s.coherence = parse_coherence(c, w.or(inherited))?;
                 if w.is_some() && !matches!(s.coherence, Coherence::Isotropic { .. }) {
-                    anyhow::bail!("--track-width: only used with --track-coherence isotropic");
+                    crate::usage!("--track-width: only used with --track-coherence isotropic");
                 }
             }
             (None, Some(w)) => match s.coherence {
@@ -77,7 +77,7 @@ impl TerrainOptions {
                     s.coherence = Coherence::Isotropic { track_width_m: w };
                     s.coherence.validate()?;
                 }
-                _ => anyhow::bail!("--track-width: only used with --track-coherence isotropic"),
+                _ => crate::usage!("--track-width: only used with --track-coherence isotropic"),
             },
             (None, None) => {}
         }
@@ -109,7 +109,7 @@ impl TerrainOptions {
                 .with_context(|| format!("--terrain-csv {}", path.display()))?;
             let k = self.roughness_scale.unwrap_or(1.0);
             if !(k.is_finite() && k >= 0.0) {
-                anyhow::bail!("--roughness-scale: must be a finite number >= 0, got {k}");
+                crate::usage!("--roughness-scale: must be a finite number >= 0, got {k}");
             }
             return Ok(p.scaled(k)?);
         }
@@ -148,7 +148,7 @@ pub struct Args {
 /// `0 .. length` and writes it as CSV.
 pub fn run(args: Args) -> anyhow::Result<()> {
     if !(args.length.is_finite() && args.length > 0.0) {
-        anyhow::bail!("--length: must be a positive number of metres, got {}", args.length);
+        crate::usage!("--length: must be a positive number of metres, got {}", args.length);
     }
     let mut opts = args.terrain.clone();
     if let Some(dx) = args.spacing {
