@@ -423,7 +423,6 @@ fn terrain_csv_too_short_for_the_run() {
 }
 
 #[test]
-
 fn settle_not_below_duration() {
     assert_input_error(None, &["simulate", "--duration", "1", "--settle", "1"], &["--settle", "--duration"]);
 }
@@ -434,7 +433,6 @@ fn negative_duration() {
 }
 
 #[test]
-
 fn negative_duration_with_equals() {
     let o = ridelab(&["simulate", "--duration=-1", "--settle", "0"]);
     let stderr = String::from_utf8_lossy(&o.stderr);
@@ -461,7 +459,6 @@ fn negative_psd_level() {
 }
 
 #[test]
-
 fn terrain_negative_length() {
     let dir = Scratch::new("neg-length");
     assert_input_error(

@@ -4,7 +4,7 @@ use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::PathBuf;
 
-use anyhow::{bail, Context};
+use anyhow::Context;
 use ridelab_comfort::csv_input::{read_csv, TimeBase};
 use ridelab_comfort::judgement::{comfort_judgement, directive_judgement, health_judgement, MeasuredVdv};
 use ridelab_comfort::total_value::{vibration_total_value, Axis, ChannelPlace, Location, Purpose};
