@@ -135,14 +135,15 @@ fn numeric_leaves(v: &Value, path: &str, out: &mut Vec<(String, f64)>) {
     }
 }
 
-/// Asserts that the numeric leaves of `a` and `b` (wall times aside) are the same, bit for bit.
-fn assert_same_numbers(a: &Value, b: &Value, what: &str) {
+/// Asserts that the numeric leaves of `a` and `b` (wall times aside) are the
+/// same, bit for bit, and that there are at least `min_leaves` of them.
+fn assert_same_numbers(a: &Value, b: &Value, min_leaves: usize, what: &str) {
     let (mut la, mut lb) = (Vec::new(), Vec::new());
     numeric_leaves(a, "", &mut la);
     numeric_leaves(b, "", &mut lb);
     let paths = |l: &[(String, f64)]| l.iter().map(|(p, _)| p.clone()).collect::<Vec<_>>();
     assert_eq!(paths(&la), paths(&lb), "{what}: different keys");
-    assert!(la.len() > 50, "{what}: suspiciously few numbers ({})", la.len());
+    assert!(la.len() >= min_leaves, "{what}: only {} numbers, expected >= {min_leaves}", la.len());
     for ((p, x), (_, y)) in la.iter().zip(&lb) {
         assert!(x.to_bits() == y.to_bits(), "{what}: `{p}` differs: {x:e} vs {y:e}");
     }
@@ -183,10 +184,11 @@ fn one_and_two_threads_give_identical_numbers() {
     let base = ["--mounts", "tri,hi,hpi", "--seed", "3"];
     let one = compare_json(&[&base[..], &["--threads", "1"]].concat());
     let two = compare_json(&[&base[..], &["--threads", "2"]].concat());
-    assert_same_numbers(&one["mounts"], &two["mounts"], "mounts, --threads 1 vs 2");
+    assert_same_numbers(&one["mounts"], &two["mounts"], 3 * 40, "mounts, --threads 1 vs 2");
     assert_same_numbers(
         &one["reductions_vs_tri"],
         &two["reductions_vs_tri"],
+        3 * 3 * 3,
         "reductions_vs_tri, --threads 1 vs 2",
     );
 }
@@ -212,7 +214,7 @@ fn seeds_differ_and_seeds_block_is_the_mean_of_single_seed_runs() {
     assert_eq!(both["seeds"]["seeds"], serde_json::json!([7, 8]));
     assert!(s7.get("seeds").is_none(), "a single seed has no `seeds` block");
     // The reported comparison of a repeated run is the first seed's.
-    assert_same_numbers(&both["mounts"], &s7["mounts"], "mounts, --seeds 2 vs --seed 7");
+    assert_same_numbers(&both["mounts"], &s7["mounts"], 2 * 40, "mounts, --seeds 2 vs --seed 7");
 }
 
 #[test]
