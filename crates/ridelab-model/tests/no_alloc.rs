@@ -1,0 +1,73 @@
+//! The right-hand side does not allocate, and the integration loop allocates
+//! only its work arrays, once: counted with a counting global allocator.
+
+use ridelab_model::assembly::Inputs;
+use ridelab_model::equilibrium::static_equilibrium;
+use ridelab_model::presets::by_name;
+use ridelab_model::solver::{integrate, Dopri5Options, OdeSystem};
+use ridelab_model::{Assembly, VehicleFile};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+struct Sys<'a>(&'a Assembly, Inputs<'a>);
+impl OdeSystem for Sys<'_> {
+    fn state_len(&self) -> usize {
+        self.0.n_state()
+    }
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.0.rhs(t, y, dy, &self.1);
+    }
+}
+
+fn allocations_during(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    f();
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+// One test function only: the counter is global, and tests run in parallel threads.
+#[test]
+fn rhs_and_integration_loop_do_not_allocate() {
+    let v = by_name("jiao2020").unwrap();
+    for kind in ["tri", "hpi"] {
+        let asm = Assembly::new(&v, Some(kind), &VehicleFile::preset_label("jiao2020")).unwrap();
+        let profile = ridelab_terrain::generate(&v.default_terrain(), 0.0, 8.0).unwrap();
+        let inp = Inputs { terrain: Some(&profile), speed_m_per_s: 0.83, loads_on: true };
+        let y = static_equilibrium(&asm, &inp).unwrap().state;
+        let mut dy = vec![0.0; y.len()];
+        let n = allocations_during(|| {
+            for k in 0..1000 {
+                asm.rhs(k as f64 * 1e-3, &y, &mut dy, &inp);
+            }
+        });
+        assert_eq!(n, 0, "{kind}: the RHS allocated {n} times in 1000 calls");
+        // The integrator allocates its work arrays once: the count does not grow with the duration.
+        let sys = Sys(&asm, inp);
+        let count = |t_end: f64| {
+            let mut y0 = y.clone();
+            allocations_during(|| {
+                integrate(&sys, 0.0, &mut y0, t_end, 1.0 / 512.0, &Dopri5Options::default(), |_, _| Ok(()))
+                    .unwrap();
+            })
+        };
+        let (short, long) = (count(0.3), count(1.5));
+        assert_eq!(short, long, "{kind}: allocations grow with the duration ({short} vs {long})");
+        assert!(short <= 16, "{kind}: {short} allocations for the work arrays");
+    }
+}
