@@ -3,12 +3,9 @@
 //! report.html in `--out DIR`; optional calibration of the roughness scale.
 
 use super::output::write_atomic;
-use super::simulate::apply_eccentric;
-use super::terrain::TerrainOptions;
 use super::vehicle_args::VehicleArgs;
 use anyhow::Context;
-use ridelab_model::solver::Stepping;
-use ridelab_model::{Assembly, RunConfig};
+use ridelab_model::Assembly;
 use ridelab_study::calibrate::{calibrate_scale, Calibration};
 use ridelab_study::compare::{compare, run_mount, run_mounts, CompareSpec, Comparison};
 use ridelab_study::compare_report::{self, ReportContext};
@@ -30,32 +27,8 @@ pub struct Args {
     /// Repeat over N terrain realisations (seeds SEED .. SEED+N-1) and report mean and spread.
     #[arg(long, default_value_t = 1, value_name = "N")]
     seeds: u64,
-    /// Simulated time per run, s.
-    #[arg(long, default_value_t = 60.0, value_name = "S", allow_negative_numbers = true)]
-    duration: f64,
-    /// Travel speed, m/s.
-    #[arg(long, default_value_t = 0.83, value_name = "M_PER_S", allow_negative_numbers = true)]
-    speed: f64,
-    /// Frequency of every rotating eccentric, Hz (default: the vehicle's; jiao2020: 35).
-    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
-    drum_frequency: Option<f64>,
-    /// Eccentric moment of every rotating eccentric, kg m (default: the vehicle's; jiao2020: 3.93).
-    #[arg(long, value_name = "KG_M", allow_negative_numbers = true)]
-    eccentric_moment: Option<f64>,
     #[command(flatten)]
-    terrain: TerrainOptions,
-    /// Output sample rate, Hz.
-    #[arg(long, default_value_t = 512.0, value_name = "HZ", allow_negative_numbers = true)]
-    sample_rate: f64,
-    /// Statistics start at this time, s.
-    #[arg(long, default_value_t = 5.0, value_name = "S", allow_negative_numbers = true)]
-    settle: f64,
-    /// Relative tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-6)]
-    rtol: f64,
-    /// Absolute tolerance of the integrator (state units).
-    #[arg(long, default_value_t = 1e-9)]
-    atol: f64,
+    run: super::run_args::RunArgs,
     /// Calibrate the roughness scale so that the baseline's RESPONSE.METRIC equals VALUE
     /// (metrics: rms, weighted_rms, vdv, mtvv), e.g. `seat_heave.weighted_rms=0.65`.
     #[arg(long, value_name = "RESPONSE.METRIC=VALUE")]
@@ -115,7 +88,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("--threads")?;
     }
     let (mut vehicle, label) = args.vehicle.load()?;
-    apply_eccentric(&mut vehicle, args.drum_frequency, args.eccentric_moment)?;
+    args.run.apply_eccentric(&mut vehicle)?;
     let kinds = vehicle.mount_kinds();
     if kinds.is_empty() {
         crate::usage!(
@@ -133,36 +106,30 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if !kinds.contains(&baseline) {
         crate::usage!("--baseline: unknown mount kind `{baseline}`; this vehicle has: {}", kinds.join(", "));
     }
-    super::simulate::check_run_options(args.duration, args.speed, args.sample_rate, args.settle)?;
+    args.run.check()?;
     if args.seeds == 0 {
         crate::usage!("--seeds: must be at least 1");
     }
-    if args.seeds > 1 && args.terrain.terrain_csv.is_some() {
+    if args.seeds > 1 && args.run.terrain.terrain_csv.is_some() {
         crate::usage!("--seeds: a CSV terrain has one realisation; drop --seeds or --terrain-csv");
     }
     let calibration_target = args.calibrate.as_deref().map(parse_calibration).transpose()?;
     let default_terrain = vehicle.default_terrain();
-    let base_spec = args.terrain.spec(&default_terrain)?;
+    let base_spec = args.run.terrain.spec(&default_terrain)?;
     let asm = Assembly::new(&vehicle, Some(&baseline), &label)?;
-    let range = asm.terrain_range_m(args.speed, args.duration);
+    let range = asm.terrain_range_m(args.run.speed, args.run.duration);
     let spec = CompareSpec {
         mounts: mounts.clone(),
-        run: RunConfig {
-            duration_s: args.duration,
-            speed_m_per_s: args.speed,
-            sample_rate_hz: args.sample_rate,
-            stepping: Stepping::Adaptive { rtol: args.rtol, atol: args.atol },
-            ..Default::default()
-        },
-        settle_s: args.settle,
+        run: args.run.config(),
+        settle_s: args.run.settle,
         evaluation: Default::default(),
         keep_series: args.out.is_some(),
     };
     // The terrain of seed k (scale 1 relative to the options; calibration rescales it).
     let profile_for = |k: u64| -> anyhow::Result<Option<Profile>> {
         let Some((lo, hi)) = range else { return Ok(None) };
-        if args.terrain.terrain_csv.is_some() {
-            return Ok(Some(args.terrain.build_profile(&default_terrain, lo, hi)?));
+        if args.run.terrain.terrain_csv.is_some() {
+            return Ok(Some(args.run.terrain.build_profile(&default_terrain, lo, hi)?));
         }
         let mut s = base_spec;
         s.seed = base_spec.seed.wrapping_add(k);
@@ -207,8 +174,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "spread": ridelab_study::seeds::spread(&comparisons),
         })
     });
-    let terrain_json = if args.terrain.terrain_csv.is_some() {
-        args.terrain.describe(&default_terrain)
+    let terrain_json = if args.run.terrain.terrain_csv.is_some() {
+        args.run.terrain.describe(&default_terrain)
     } else {
         let mut s = base_spec;
         s.scale *= scale;
@@ -221,9 +188,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     obj.insert(
         "config".into(),
         json!({
-            "duration_s": args.duration, "speed_m_per_s": args.speed, "sample_rate_hz": args.sample_rate,
-            "settle_s": args.settle, "rtol": args.rtol, "atol": args.atol,
-            "loads": vehicle.loads.iter().map(|l| { let ridelab_model::vehicle::LoadLaw::RotatingEccentric(e) = &l.law; json!({"name": l.name, "frequency_hz": e.frequency_hz, "eccentric_moment_kg_m": e.eccentric_moment_kg_m}) }).collect::<Vec<_>>(),
+            "duration_s": args.run.duration, "speed_m_per_s": args.run.speed, "sample_rate_hz": args.run.sample_rate,
+            "settle_s": args.run.settle, "rtol": args.run.rtol, "atol": args.run.atol,
+            "loads": super::run_args::RunArgs::loads_json(&vehicle),
             "terrain": terrain_json,
         }),
     );
@@ -282,8 +249,8 @@ fn write_outputs(
         serde_json::to_writer_pretty(&mut *w, doc)?;
         Ok(writeln!(w)?)
     })?;
-    let t0 = args.settle;
-    let window = (t0, (t0 + 5.0).min(args.duration));
+    let t0 = args.run.settle;
+    let window = (t0, (t0 + 5.0).min(args.run.duration));
     let figures = compare_report::write_figures(c, dir, window)?;
     let mut notes = Vec::new();
     if let Some(cal) = calibration {
@@ -302,12 +269,12 @@ fn write_outputs(
     let parameters = vec![
         ("vehicle".to_string(), vehicle.vehicle.name.clone()),
         ("mounts".into(), c.order.join(", ")),
-        ("duration".into(), format!("{} s", args.duration)),
-        ("speed".into(), format!("{} m/s", args.speed)),
-        ("sample rate".into(), format!("{} Hz", args.sample_rate)),
-        ("statistics window".into(), format!("{} s to {} s", args.settle, args.duration)),
+        ("duration".into(), format!("{} s", args.run.duration)),
+        ("speed".into(), format!("{} m/s", args.run.speed)),
+        ("sample rate".into(), format!("{} Hz", args.run.sample_rate)),
+        ("statistics window".into(), format!("{} s to {} s", args.run.settle, args.run.duration)),
         ("terrain".into(), terrain["summary"].as_str().unwrap_or("").to_string()),
-        ("integrator".into(), format!("Dormand-Prince 5(4), rtol {}, atol {}", args.rtol, args.atol)),
+        ("integrator".into(), format!("Dormand-Prince 5(4), rtol {}, atol {}", args.run.rtol, args.run.atol)),
         ("seeds".into(), args.seeds.to_string()),
     ];
     let provenance = vec![

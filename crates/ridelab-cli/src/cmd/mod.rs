@@ -8,6 +8,7 @@ pub mod compare;
 pub mod evaluate;
 pub mod output;
 pub mod preset;
+pub mod run_args;
 pub mod simulate;
 pub mod terrain;
 pub mod terrain_describe;

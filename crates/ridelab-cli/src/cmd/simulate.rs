@@ -2,9 +2,7 @@
 
 use super::vehicle_args::VehicleArgs;
 use anyhow::Context;
-use ridelab_model::solver::Stepping;
-use ridelab_model::vehicle::LoadLaw;
-use ridelab_model::{Assembly, RunConfig};
+use ridelab_model::Assembly;
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -16,32 +14,8 @@ pub struct Args {
     /// Mount kind (a variant of the vehicle's element sets; jiao2020: tri, pi, hi, ahi, hpi).
     #[arg(long, value_name = "KIND")]
     mount: Option<String>,
-    /// Simulated time, s.
-    #[arg(long, default_value_t = 60.0, value_name = "S", allow_negative_numbers = true)]
-    duration: f64,
-    /// Travel speed, m/s.
-    #[arg(long, default_value_t = 0.83, value_name = "M_PER_S", allow_negative_numbers = true)]
-    speed: f64,
-    /// Frequency of every rotating eccentric, Hz (default: the vehicle's; jiao2020: 35).
-    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
-    drum_frequency: Option<f64>,
-    /// Eccentric moment m_e*e of every rotating eccentric, kg m (default: the vehicle's; jiao2020: 3.93).
-    #[arg(long, value_name = "KG_M", allow_negative_numbers = true)]
-    eccentric_moment: Option<f64>,
     #[command(flatten)]
-    terrain: super::terrain::TerrainOptions,
-    /// Output sample rate, Hz.
-    #[arg(long, default_value_t = 512.0, value_name = "HZ", allow_negative_numbers = true)]
-    sample_rate: f64,
-    /// Statistics start at this time, s (the start-up transient before it is ignored).
-    #[arg(long, default_value_t = 5.0, value_name = "S", allow_negative_numbers = true)]
-    settle: f64,
-    /// Relative tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-6)]
-    rtol: f64,
-    /// Absolute tolerance of the integrator (state units).
-    #[arg(long, default_value_t = 1e-9)]
-    atol: f64,
+    run: super::run_args::RunArgs,
     /// Write the time series (CSV, units in the header) and summary.json into DIR.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
@@ -50,69 +24,18 @@ pub struct Args {
     json: bool,
 }
 
-/// Applies `--drum-frequency` / `--eccentric-moment` to every rotating eccentric.
-pub fn apply_eccentric(
-    v: &mut ridelab_model::VehicleFile,
-    frequency_hz: Option<f64>,
-    moment_kg_m: Option<f64>,
-) -> anyhow::Result<()> {
-    if (frequency_hz.is_some() || moment_kg_m.is_some()) && v.loads.is_empty() {
-        crate::usage!("--drum-frequency/--eccentric-moment: this vehicle has no rotating eccentric load");
-    }
-    for (name, val) in [("--drum-frequency", frequency_hz), ("--eccentric-moment", moment_kg_m)] {
-        if let Some(x) = val {
-            if !(x.is_finite() && x >= 0.0) {
-                crate::usage!("{name}: must be finite and >= 0, got {x}");
-            }
-        }
-    }
-    for l in &mut v.loads {
-        let LoadLaw::RotatingEccentric(e) = &mut l.law;
-        if let Some(f) = frequency_hz {
-            e.frequency_hz = f;
-        }
-        if let Some(m) = moment_kg_m {
-            e.eccentric_moment_kg_m = m;
-        }
-    }
-    Ok(())
-}
-
-/// Checks the run options shared by `simulate` and `compare` (usage errors).
-pub fn check_run_options(duration: f64, speed: f64, sample_rate: f64, settle: f64) -> anyhow::Result<()> {
-    if !(duration.is_finite() && duration > 0.0) {
-        crate::usage!("--duration: must be a finite number of seconds > 0, got {duration}");
-    }
-    if !(speed.is_finite() && speed >= 0.0) {
-        crate::usage!("--speed: must be a finite number of m/s >= 0, got {speed}");
-    }
-    if !(sample_rate.is_finite() && sample_rate > 0.0) {
-        crate::usage!("--sample-rate: must be a finite number of Hz > 0, got {sample_rate}");
-    }
-    if !(settle >= 0.0 && settle < duration) {
-        crate::usage!("--settle: must be >= 0 and below --duration ({duration} s), got {settle} s");
-    }
-    Ok(())
-}
-
 /// Runs `ridelab simulate`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let (mut vehicle, label) = args.vehicle.load()?;
-    apply_eccentric(&mut vehicle, args.drum_frequency, args.eccentric_moment)?;
+    args.run.apply_eccentric(&mut vehicle)?;
     let asm = Assembly::new(&vehicle, args.mount.as_deref(), &label)?;
-    check_run_options(args.duration, args.speed, args.sample_rate, args.settle)?;
+    args.run.check()?;
     let default_terrain = vehicle.default_terrain();
-    let terrain = match asm.terrain_range_m(args.speed, args.duration) {
-        Some((lo, hi)) => Some(args.terrain.build_profile(&default_terrain, lo, hi)?),
+    let terrain = match asm.terrain_range_m(args.run.speed, args.run.duration) {
+        Some((lo, hi)) => Some(args.run.terrain.build_profile(&default_terrain, lo, hi)?),
         None => None,
     };
-    let config = RunConfig {
-        duration_s: args.duration,
-        speed_m_per_s: args.speed,
-        sample_rate_hz: args.sample_rate,
-        stepping: Stepping::Adaptive { rtol: args.rtol, atol: args.atol },
-        ..Default::default()
-    };
+    let config = args.run.config();
     let wall = std::time::Instant::now();
     let out = ridelab_model::simulate(&asm, terrain.as_ref(), &config)?;
     let wall_s = wall.elapsed().as_secs_f64();
@@ -120,8 +43,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         &asm,
         &vehicle.responses,
         &out,
-        args.settle,
-        args.sample_rate,
+        args.run.settle,
+        args.run.sample_rate,
         &Default::default(),
     )?;
     let n = asm.n_dof();
@@ -135,18 +58,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .enumerate()
         .map(|(j, (s, _))| (s.clone(), json!(out.equilibrium.state[2 * n + j])))
         .collect();
-    let (rtol, atol) = (args.rtol, args.atol);
+    let (rtol, atol) = (args.run.rtol, args.run.atol);
     let summary = json!({
         "ridelab_version": env!("CARGO_PKG_VERSION"),
         "vehicle": asm.name,
         "mount": asm.mount.clone().or_else(|| vehicle.mounts.as_ref().map(|m| m.default.clone())),
         "config": {
-            "duration_s": args.duration,
-            "speed_m_per_s": args.speed,
-            "sample_rate_hz": args.sample_rate,
-            "settle_s": args.settle,
-            "terrain": args.terrain.describe(&default_terrain),
-            "loads": vehicle.loads.iter().map(|l| { let LoadLaw::RotatingEccentric(e) = &l.law; json!({"name": l.name, "frequency_hz": e.frequency_hz, "eccentric_moment_kg_m": e.eccentric_moment_kg_m, "amplitude_n": e.amplitude_n()}) }).collect::<Vec<_>>(),
+            "duration_s": args.run.duration,
+            "speed_m_per_s": args.run.speed,
+            "sample_rate_hz": args.run.sample_rate,
+            "settle_s": args.run.settle,
+            "terrain": args.run.terrain.describe(&default_terrain),
+            "loads": super::run_args::RunArgs::loads_json(&vehicle),
         },
         "equilibrium": eq,
         "equilibrium_internal_states": internal,

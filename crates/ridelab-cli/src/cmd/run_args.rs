@@ -1,0 +1,106 @@
+//! Run options shared by `simulate` and `compare`.
+
+use super::terrain::TerrainOptions;
+use ridelab_model::solver::Stepping;
+use ridelab_model::vehicle::LoadLaw;
+use ridelab_model::{RunConfig, VehicleFile};
+
+/// Duration, speed, excitation, terrain, sampling, statistics window and tolerances.
+#[derive(clap::Args, Clone, Debug)]
+pub struct RunArgs {
+    /// Simulated time, s.
+    #[arg(long, default_value_t = 60.0, value_name = "S", allow_negative_numbers = true)]
+    pub duration: f64,
+    /// Travel speed, m/s.
+    #[arg(long, default_value_t = 0.83, value_name = "M_PER_S", allow_negative_numbers = true)]
+    pub speed: f64,
+    /// Frequency of every rotating eccentric, Hz (default: the vehicle's; jiao2020: 35).
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
+    pub drum_frequency: Option<f64>,
+    /// Eccentric moment m_e*e of every rotating eccentric, kg m (default: the vehicle's; jiao2020: 3.93).
+    #[arg(long, value_name = "KG_M", allow_negative_numbers = true)]
+    pub eccentric_moment: Option<f64>,
+    #[command(flatten)]
+    pub terrain: TerrainOptions,
+    /// Output sample rate, Hz.
+    #[arg(long, default_value_t = 512.0, value_name = "HZ", allow_negative_numbers = true)]
+    pub sample_rate: f64,
+    /// Statistics start at this time, s (the start-up transient before it is ignored).
+    #[arg(long, default_value_t = 5.0, value_name = "S", allow_negative_numbers = true)]
+    pub settle: f64,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-6)]
+    pub rtol: f64,
+    /// Absolute tolerance of the integrator (state units).
+    #[arg(long, default_value_t = 1e-9)]
+    pub atol: f64,
+}
+
+impl RunArgs {
+    /// Checks the options (usage errors, exit code 2).
+    pub fn check(&self) -> anyhow::Result<()> {
+        let (duration, speed, sample_rate, settle) =
+            (self.duration, self.speed, self.sample_rate, self.settle);
+        if !(duration.is_finite() && duration > 0.0) {
+            crate::usage!("--duration: must be a finite number of seconds > 0, got {duration}");
+        }
+        if !(speed.is_finite() && speed >= 0.0) {
+            crate::usage!("--speed: must be a finite number of m/s >= 0, got {speed}");
+        }
+        if !(sample_rate.is_finite() && sample_rate > 0.0) {
+            crate::usage!("--sample-rate: must be a finite number of Hz > 0, got {sample_rate}");
+        }
+        if !(settle >= 0.0 && settle < duration) {
+            crate::usage!("--settle: must be >= 0 and below --duration ({duration} s), got {settle} s");
+        }
+        Ok(())
+    }
+
+    /// The engine's run configuration.
+    pub fn config(&self) -> RunConfig {
+        RunConfig {
+            duration_s: self.duration,
+            speed_m_per_s: self.speed,
+            sample_rate_hz: self.sample_rate,
+            stepping: Stepping::Adaptive { rtol: self.rtol, atol: self.atol },
+            ..Default::default()
+        }
+    }
+
+    /// Applies `--drum-frequency` / `--eccentric-moment` to every rotating eccentric.
+    pub fn apply_eccentric(&self, v: &mut VehicleFile) -> anyhow::Result<()> {
+        let (frequency_hz, moment_kg_m) = (self.drum_frequency, self.eccentric_moment);
+        if (frequency_hz.is_some() || moment_kg_m.is_some()) && v.loads.is_empty() {
+            crate::usage!("--drum-frequency/--eccentric-moment: this vehicle has no rotating eccentric load");
+        }
+        for (name, val) in [("--drum-frequency", frequency_hz), ("--eccentric-moment", moment_kg_m)] {
+            if let Some(x) = val {
+                if !(x.is_finite() && x >= 0.0) {
+                    crate::usage!("{name}: must be finite and >= 0, got {x}");
+                }
+            }
+        }
+        for l in &mut v.loads {
+            let LoadLaw::RotatingEccentric(e) = &mut l.law;
+            if let Some(f) = frequency_hz {
+                e.frequency_hz = f;
+            }
+            if let Some(m) = moment_kg_m {
+                e.eccentric_moment_kg_m = m;
+            }
+        }
+        Ok(())
+    }
+
+    /// The loads as JSON (name, frequency, eccentric moment, amplitude).
+    pub fn loads_json(v: &VehicleFile) -> serde_json::Value {
+        v.loads
+            .iter()
+            .map(|l| {
+                let LoadLaw::RotatingEccentric(e) = &l.law;
+                serde_json::json!({"name": l.name, "frequency_hz": e.frequency_hz,
+                    "eccentric_moment_kg_m": e.eccentric_moment_kg_m, "amplitude_n": e.amplitude_n()})
+            })
+            .collect()
+    }
+}
