@@ -21,6 +21,10 @@ enum Command {
     Simulate(cmd::simulate::Args),
     /// Evaluate measured accelerations (CSV) to ISO 2631-1 and 2002/44/EC.
     Evaluate(cmd::evaluate::Args),
+    /// Frequency responses (magnitude, phase) of the linearised vehicle: CSV and plots.
+    Frf(cmd::frf::Args),
+    /// Natural frequencies, damping and mode shapes of the linearised vehicle.
+    Modes(cmd::modes::Args),
     /// List or export the built-in vehicles.
     Preset(cmd::preset::Args),
     /// Generate a two-track terrain profile (CSV) and optionally check its PSD.
@@ -28,11 +32,20 @@ enum Command {
 }
 
 fn main() -> std::process::ExitCode {
+    #[cfg(unix)]
+    // SAFETY: called first thing in main, before any thread exists; resets
+    // SIGPIPE to its default action (Rust ignores it, which turns a closed
+    // pipe into a panic in println!).
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Compare(a) => cmd::compare::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Evaluate(a) => cmd::evaluate::run(a),
+        Command::Frf(a) => cmd::frf::run(a),
+        Command::Modes(a) => cmd::modes::run(a),
         Command::Preset(a) => cmd::preset::run(a),
         Command::Terrain(a) => cmd::terrain::run(a),
     };

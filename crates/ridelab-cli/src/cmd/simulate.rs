@@ -138,7 +138,7 @@ fn print_human(s: &serde_json::Value) {
         "  {} s at {} m/s, terrain {}, sampled at {} Hz, statistics from {} s",
         c["duration_s"],
         c["speed_m_per_s"],
-        c["terrain"].as_str().unwrap_or("?"),
+        c["terrain"]["summary"].as_str().unwrap_or("?"),
         c["sample_rate_hz"],
         c["settle_s"]
     );
