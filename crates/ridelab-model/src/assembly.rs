@@ -14,7 +14,7 @@
 //! maps the element force back: `Q_j += c_j*F` at U, `Q_j -= c_j*F` at L. A
 //! DOF the body lacks is simply absent from the row (held at zero).
 
-use crate::elements::{Element, Kinematics};
+use crate::elements::{Element, ElementJacobian, Kinematics, Linearisation};
 use crate::error::VehicleError;
 use crate::loads::RotatingEccentric;
 use crate::vehicle::{EndDef, LoadLaw, Rotation, VehicleFile};
@@ -312,6 +312,13 @@ impl Assembly {
         }
     }
 
+    /// Displacements and velocities of both ends of connection `c`.
+    #[inline]
+    fn kinematics(&self, c: &Connection, q: &[f64], qd: &[f64], t: f64, inp: &Inputs) -> Kinematics {
+        let (w_lower, w_lower_dot) = self.lower_kinematics(&c.lower, q, qd, t, inp);
+        Kinematics { w_upper: c.upper.dot(q), w_upper_dot: c.upper.dot(qd), w_lower, w_lower_dot }
+    }
+
     /// The right-hand side `dy = f(t, y)`. Does not allocate.
     pub fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64], inp: &Inputs) {
         let n = self.n_dof();
@@ -322,13 +329,7 @@ impl Assembly {
         dq.copy_from_slice(qd);
         acc.copy_from_slice(&self.gravity_q);
         for c in &self.connections {
-            let (wl, wld) = self.lower_kinematics(&c.lower, q, qd, t, inp);
-            let k = Kinematics {
-                w_upper: c.upper.dot(q),
-                w_upper_dot: c.upper.dot(qd),
-                w_lower: wl,
-                w_lower_dot: wld,
-            };
+            let k = self.kinematics(c, q, qd, t, inp);
             let ns = c.element.n_states();
             let o = c.state_offset;
             let f = c.element.force(&k, &ev[o..o + ns], &mut dev[o..o + ns]);
@@ -347,6 +348,108 @@ impl Assembly {
         }
     }
 
+    /// Kinematics of connection `ci` (index into [`Assembly::connections`])
+    /// at state `y`: body-point displacements and velocities (m, m/s or rad,
+    /// rad/s), or the terrain elevation and its rate under a ground end.
+    pub fn connection_kinematics(&self, ci: usize, t: f64, y: &[f64], inp: &Inputs) -> Kinematics {
+        let n = self.n_dof();
+        self.kinematics(&self.connections[ci], &y[..n], &y[n..2 * n], t, inp)
+    }
+
+    /// The element Jacobian of connection `ci` at state `y` (see
+    /// [`ElementJacobian`]).
+    pub fn connection_jacobian(&self, ci: usize, t: f64, y: &[f64], inp: &Inputs) -> ElementJacobian {
+        self.connection_jacobian_with(ci, t, y, inp, Linearisation::Tangent)
+    }
+
+    /// As [`Assembly::connection_jacobian`], with the amplitude-dependent
+    /// dampers linearised by `lin`.
+    pub fn connection_jacobian_with(
+        &self,
+        ci: usize,
+        t: f64,
+        y: &[f64],
+        inp: &Inputs,
+        lin: Linearisation,
+    ) -> ElementJacobian {
+        let c = &self.connections[ci];
+        let k = self.connection_kinematics(ci, t, y, inp);
+        let o = 2 * self.n_dof() + c.state_offset;
+        c.element.jacobian_with(&k, &y[o..o + c.element.n_states()], lin)
+    }
+
+    /// Inverse mass or inertia of each DOF, 1/kg or 1/(kg m^2).
+    pub fn inverse_mass(&self) -> &[f64] {
+        &self.inv_mass
+    }
+
+    /// The analytic Jacobian `J = df/dy` (row-major, `n_state x n_state`)
+    /// of [`Assembly::rhs`] at `(t, y)`, assembled from every element's
+    /// [`ElementJacobian`]. Terrain elevations are inputs, not states: a
+    /// ground end contributes nothing to `J`. Time-dependent loads do not
+    /// depend on the state. Units of `J[i][j]`: rate unit of state i per
+    /// unit of state j.
+    pub fn jacobian(&self, t: f64, y: &[f64], inp: &Inputs) -> Vec<Vec<f64>> {
+        self.jacobian_with(t, y, inp, Linearisation::Tangent)
+    }
+
+    /// As [`Assembly::jacobian`], with the amplitude-dependent dampers
+    /// linearised by `lin` (statistical linearisation replaces their tangent
+    /// by the Gaussian equivalent damping).
+    pub fn jacobian_with(&self, t: f64, y: &[f64], inp: &Inputs, lin: Linearisation) -> Vec<Vec<f64>> {
+        let n = self.n_dof();
+        let ns = self.n_state();
+        let mut jac = vec![vec![0.0; ns]; ns];
+        for (i, row) in jac.iter_mut().enumerate().take(n) {
+            row[n + i] = 1.0;
+        }
+        // A sparse gradient: (state index, d/dy) of one scalar (force or rate).
+        let mut grad: Vec<(usize, f64)> = Vec::with_capacity(16);
+        for (ci, c) in self.connections.iter().enumerate() {
+            let ej = self.connection_jacobian_with(ci, t, y, inp, lin);
+            let nst = c.element.n_states();
+            let o = 2 * n + c.state_offset;
+            let fill = |grad: &mut Vec<(usize, f64)>, kin: &[f64; 4], st: &[f64; 2]| {
+                grad.clear();
+                for (j, cj) in c.upper.terms() {
+                    grad.push((j, kin[0] * cj));
+                    grad.push((n + j, kin[1] * cj));
+                }
+                if let End::Body(r) = &c.lower {
+                    for (j, cj) in r.terms() {
+                        grad.push((j, kin[2] * cj));
+                        grad.push((n + j, kin[3] * cj));
+                    }
+                }
+                for (k, &v) in st.iter().enumerate().take(nst) {
+                    grad.push((o + k, v));
+                }
+            };
+            // Force rows: acc_i += c_i*F/m_i at U, -= at L.
+            fill(&mut grad, &ej.force_kin, &ej.force_states);
+            for (i, ci_) in c.upper.terms() {
+                for &(j, g) in &grad {
+                    jac[n + i][j] += ci_ * g * self.inv_mass[i];
+                }
+            }
+            if let End::Body(r) = &c.lower {
+                for (i, ci_) in r.terms() {
+                    for &(j, g) in &grad {
+                        jac[n + i][j] -= ci_ * g * self.inv_mass[i];
+                    }
+                }
+            }
+            // Internal-state rows.
+            for s in 0..nst {
+                fill(&mut grad, &ej.rates_kin[s], &ej.rates_states[s]);
+                for &(j, g) in &grad {
+                    jac[o + s][j] += g;
+                }
+            }
+        }
+        jac
+    }
+
     /// Element forces (N or N m) of every connection at state `y`.
     pub fn connection_forces(&self, t: f64, y: &[f64], inp: &Inputs) -> Vec<f64> {
         let n = self.n_dof();
@@ -355,13 +458,7 @@ impl Assembly {
         self.connections
             .iter()
             .map(|c| {
-                let (wl, wld) = self.lower_kinematics(&c.lower, q, qd, t, inp);
-                let k = Kinematics {
-                    w_upper: c.upper.dot(q),
-                    w_upper_dot: c.upper.dot(qd),
-                    w_lower: wl,
-                    w_lower_dot: wld,
-                };
+                let k = self.kinematics(c, q, qd, t, inp);
                 let ns = c.element.n_states();
                 let o = c.state_offset;
                 c.element.force(&k, &ev[o..o + ns], &mut scratch[..ns])

@@ -4,7 +4,8 @@
 //! The Jacobian `J = df/dy` is computed by central differences with step
 //! `h_j = 1e-6*max(|y_j|, 1e-3)`; eigenvalues `lambda` of `J` give natural
 //! frequencies `|lambda|/(2*pi)` (Hz) and damping ratios `-Re(lambda)/|lambda|`
-//! for the oscillatory pairs (`Im(lambda) > 0`).
+//! for the oscillatory pairs (`Im(lambda) > 0`). [`analytic_jacobian`] gives
+//! the same matrix from the elements' analytic partial derivatives.
 
 use crate::assembly::{Assembly, Inputs};
 use faer::Mat;
@@ -27,6 +28,13 @@ pub fn jacobian(asm: &Assembly, t: f64, y: &[f64], inp: &Inputs) -> Mat<f64> {
         }
     }
     jac
+}
+
+/// Analytic Jacobian of the right-hand side at `(t, y)` as a faer matrix
+/// (see [`Assembly::jacobian`]; terrain elevations are inputs, not states).
+pub fn analytic_jacobian(asm: &Assembly, t: f64, y: &[f64], inp: &Inputs) -> Mat<f64> {
+    let j = asm.jacobian(t, y, inp);
+    Mat::from_fn(j.len(), j.len(), |r, c| j[r][c])
 }
 
 /// One eigenvalue of the linearised system.

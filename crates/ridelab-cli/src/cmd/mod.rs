@@ -6,6 +6,8 @@
 
 pub mod compare;
 pub mod evaluate;
+pub mod frf;
+pub mod modes;
 pub mod output;
 pub mod preset;
 pub mod run_args;

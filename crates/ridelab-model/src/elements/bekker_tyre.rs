@@ -55,6 +55,31 @@ impl BekkerTyre {
         }
     }
 
+    /// dF_soil/ds, N/m: `n*K_B*s^(n-1)` for s > 0; 0 for s <= 0 (the
+    /// lifted-off side, as the force law treats s = 0).
+    #[inline]
+    pub fn soil_stiffness(&self, sinkage_m: f64) -> f64 {
+        if sinkage_m > 0.0 {
+            self.sinkage_exponent * self.bekker_stiffness() * sinkage_m.powf(self.sinkage_exponent - 1.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// Partial derivatives of the force and of the node rate `u'` (see
+    /// [`super::ElementJacobian`]; at s = 0 the lifted-off value 0 is used
+    /// for dF_soil/ds).
+    pub fn jacobian(&self, k: &Kinematics, states: &[f64]) -> super::ElementJacobian {
+        let ks = self.soil_stiffness(k.w_lower - states[0]);
+        let (kt, ct) = (self.tyre_stiffness_n_per_m, self.tyre_damping_n_s_per_m);
+        super::ElementJacobian {
+            force_kin: [0.0, 0.0, ks, 0.0],
+            force_states: [-ks, 0.0],
+            rates_kin: [[kt / ct, 1.0, ks / ct, 0.0], [0.0; 4]],
+            rates_states: [[(-ks - kt) / ct, 0.0], [0.0; 2]],
+        }
+    }
+
     /// The force law, N, and the node rate `u'`.
     #[inline]
     pub fn force(&self, k: &Kinematics, states: &[f64], rates: &mut [f64]) -> f64 {

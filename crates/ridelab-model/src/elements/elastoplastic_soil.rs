@@ -46,6 +46,23 @@ impl ElastoplasticSoil {
         f
     }
 
+    /// Partial derivatives of the force and of the rate `s'`. With
+    /// `unilateral`, the lifted-off branch (zero force partials) is used
+    /// where `k_sp*(Delta - s) < 0`, the contact branch otherwise (also at
+    /// exactly 0), as in [`Self::force`].
+    pub fn jacobian(&self, k: &Kinematics, states: &[f64]) -> super::ElementJacobian {
+        let ksp = self.plastic_stiffness_n_per_m;
+        let lifted = self.unilateral && ksp * (k.delta() - states[0]) < 0.0;
+        let g = if lifted { 0.0 } else { ksp };
+        let c = self.elastic_damping_n_s_per_m;
+        super::ElementJacobian {
+            force_kin: [-g, 0.0, g, 0.0],
+            force_states: [-g, 0.0],
+            rates_kin: [[-g / c, 0.0, g / c, 0.0], [0.0; 4]],
+            rates_states: [[(-g - self.elastic_stiffness_n_per_m) / c, 0.0], [0.0; 2]],
+        }
+    }
+
     /// Static compression of the Kelvin-Voigt element at penetration `delta`, m.
     pub fn static_kv_compression(&self, delta: f64) -> f64 {
         let (ksp, kse) = (self.plastic_stiffness_n_per_m, self.elastic_stiffness_n_per_m);

@@ -28,6 +28,23 @@ impl HydraulicMount {
             + self.orifice_damping_n_s2_per_m2 * dd.abs() * dd
     }
 
+    /// Partial derivatives of the force: `dF/d(delta) = k`,
+    /// `dF/d(delta_dot) = c + 2*c_h*|delta_dot|` (the orifice term `|v|*v` is
+    /// differentiable, with derivative 0 at v = 0); with
+    /// [`super::Linearisation::Statistical`] the orifice term gives
+    /// `c_h*sigma*sqrt(8/pi)` instead.
+    pub fn jacobian(&self, k: &Kinematics, lin: super::Linearisation) -> super::ElementJacobian {
+        let ch = self.orifice_damping_n_s2_per_m2;
+        let orifice = match lin {
+            super::Linearisation::Tangent => 2.0 * ch * k.delta_dot().abs(),
+            super::Linearisation::Statistical { velocity_rms_m_per_s: s } => {
+                super::gaussian_equivalent_damping(ch, 2.0, s)
+            }
+        };
+        let c = self.damping_n_s_per_m + orifice;
+        super::ElementJacobian::spring_damper(self.stiffness_n_per_m, c)
+    }
+
     /// Parameter check.
     pub fn validate(&self) -> Result<(), String> {
         super::non_negative("stiffness_n_per_m", self.stiffness_n_per_m)?;

@@ -61,6 +61,50 @@ impl HydroPneumatic {
         self.static_stiffness_n_per_m * delta + viscous + self.orifice_damping_n_s2_per_m2 * dd.abs() * dd
     }
 
+    /// d(loss)/d(v_dot) of the surge-pipe loss `c_beta*|v'|^beta*sign(v')`,
+    /// N s/m: `beta*c_beta*|v'|^(beta-1)`; at v' = 0 this is 0 for beta > 1,
+    /// `c_beta` for beta = 1 and unbounded for beta < 1, where 0 is used.
+    pub fn surge_loss_derivative(&self, v_dot: f64) -> f64 {
+        let beta = self.surge_damping_exponent;
+        if beta == 2.0 {
+            2.0 * self.surge_damping * v_dot.abs()
+        } else if v_dot == 0.0 && beta < 1.0 {
+            0.0
+        } else {
+            beta * self.surge_damping * v_dot.abs().powf(beta - 1.0)
+        }
+    }
+
+    /// Partial derivatives of the force and of the surge-pipe rates
+    /// `(v', v_dot')` (see [`super::ElementJacobian`]); with
+    /// [`super::Linearisation::Statistical`] both the orifice and the
+    /// surge-pipe loss use their Gaussian equivalent damping at the given
+    /// velocity r.m.s.
+    pub fn jacobian(
+        &self,
+        k: &Kinematics,
+        states: &[f64],
+        lin: super::Linearisation,
+    ) -> super::ElementJacobian {
+        let (ke, kv, m) = (self.static_stiffness_n_per_m, self.viscous_stiffness_n_per_m, self.surge_mass_kg);
+        let (cd, loss_d) = match lin {
+            super::Linearisation::Tangent => (
+                2.0 * self.orifice_damping_n_s2_per_m2 * k.delta_dot().abs(),
+                self.surge_loss_derivative(states[1]),
+            ),
+            super::Linearisation::Statistical { velocity_rms_m_per_s: s } => (
+                super::gaussian_equivalent_damping(self.orifice_damping_n_s2_per_m2, 2.0, s),
+                super::gaussian_equivalent_damping(self.surge_damping, self.surge_damping_exponent, s),
+            ),
+        };
+        super::ElementJacobian {
+            force_kin: [-(ke + kv), -cd, ke + kv, cd],
+            force_states: [-kv, 0.0],
+            rates_kin: [[0.0; 4], [-kv / m, 0.0, kv / m, 0.0]],
+            rates_states: [[0.0, 1.0], [-kv / m, -loss_d / m]],
+        }
+    }
+
     /// Parameter check.
     pub fn validate(&self) -> Result<(), String> {
         super::positive("surge_mass_kg", self.surge_mass_kg)?;

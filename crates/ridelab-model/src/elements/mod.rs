@@ -50,6 +50,135 @@ impl Kinematics {
     }
 }
 
+/// Partial derivatives of an element's force and internal-state rates at a
+/// state (the element's contribution to the analytic Jacobian).
+///
+/// Kinematic partials are ordered `(w_U, w_U', w_L, w_L')`; force partials
+/// are in N/m, N s/m (translational) or N m/rad, N m s/rad (torsional), and
+/// N per state unit for the internal states; rate partials are in
+/// (state unit/s) per unit of the variable. Entries beyond
+/// [`Element::n_states`] are zero.
+///
+/// Where a law is not differentiable the value used is stated by the
+/// element's `jacobian` method: `|v|*v` is differentiable everywhere
+/// (derivative `2|v|`, 0 at v = 0); `|v|^beta*sign(v)` with beta < 1 has an
+/// unbounded derivative at v = 0, where 0 is used; the unilateral soil and
+/// the Bekker contact use the in-contact branch where the force is strictly
+/// compressive (soil: `k_sp*(Delta - s) >= 0`; Bekker: `s > 0`) and the
+/// lifted-off branch (zero force partials) otherwise, exactly as the force
+/// laws pick their branch.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ElementJacobian {
+    /// dF/d(w_U, w_U', w_L, w_L').
+    pub force_kin: [f64; 4],
+    /// dF/d(e_0, e_1).
+    pub force_states: [f64; 2],
+    /// d(e_i')/d(w_U, w_U', w_L, w_L') for i = 0, 1.
+    pub rates_kin: [[f64; 4]; 2],
+    /// d(e_i')/d(e_k) for i, k = 0, 1.
+    pub rates_states: [[f64; 2]; 2],
+}
+
+impl ElementJacobian {
+    /// A linear spring-dashpot law `F = k*delta + c*delta_dot`.
+    pub fn spring_damper(k: f64, c: f64) -> Self {
+        Self { force_kin: [-k, -c, k, c], ..Default::default() }
+    }
+
+    /// Quasi-static stiffness dF/d(delta) with the internal states at rest
+    /// (their rates held at zero), N/m or N m/rad: `F_wL - F_e*R_e^-1*R_wL`
+    /// with the upper point held fixed. Falls back to `F_wL` when the state
+    /// block is singular.
+    pub fn static_stiffness(&self, n_states: usize) -> f64 {
+        let fd = self.force_kin[2];
+        match n_states {
+            1 => {
+                let r = self.rates_states[0][0];
+                if r != 0.0 && r.is_finite() {
+                    fd - self.force_states[0] * self.rates_kin[0][2] / r
+                } else {
+                    fd
+                }
+            }
+            2 => {
+                let [[a, b], [c, d]] = self.rates_states;
+                let det = a * d - b * c;
+                if det == 0.0 || !det.is_finite() {
+                    return fd;
+                }
+                let (r0, r1) = (self.rates_kin[0][2], self.rates_kin[1][2]);
+                // x = R_e^-1 * R_wL
+                let x0 = (d * r0 - b * r1) / det;
+                let x1 = (-c * r0 + a * r1) / det;
+                fd - self.force_states[0] * x0 - self.force_states[1] * x1
+            }
+            _ => fd,
+        }
+    }
+}
+
+/// How the amplitude-dependent damping laws (`c_h*|v|*v`,
+/// `c_beta*|v|^beta*sign(v)`) are linearised.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Linearisation {
+    /// The tangent: the exact derivative at the state (at rest the
+    /// quadratic dampers contribute nothing).
+    #[default]
+    Tangent,
+    /// Statistical (equivalent) linearisation for a zero-mean Gaussian
+    /// velocity of r.m.s. `velocity_rms_m_per_s` (m/s) across every such
+    /// damper: the derivative is replaced by its expectation,
+    /// `c_eq = E[d/dv(c*|v|^beta*sign(v))] = beta*c*sigma^(beta-1)*2^((beta-1)/2)*Gamma(beta/2)/sqrt(pi)`
+    /// ([`gaussian_equivalent_damping`]; `c*sigma*sqrt(8/pi)` for beta = 2).
+    Statistical {
+        /// Velocity r.m.s. sigma, m/s (>= 0; 0 gives the tangent at rest).
+        velocity_rms_m_per_s: f64,
+    },
+}
+
+/// Equivalent linear damping (N s/m) of the law `c*|v|^beta*sign(v)` for a
+/// zero-mean Gaussian velocity of r.m.s. `sigma` (m/s):
+/// `beta*c*sigma^(beta-1)*2^((beta-1)/2)*Gamma(beta/2)/sqrt(pi)`
+/// (the expectation of the derivative, which equals the Booton/Caughey
+/// least-squares coefficient `E[F*v]/sigma^2` by Gaussian integration by
+/// parts). For `sigma = 0` the tangent at v = 0 is returned (0 for beta > 1,
+/// `c` for beta = 1, 0 where it is unbounded, beta < 1).
+pub fn gaussian_equivalent_damping(c: f64, beta: f64, sigma: f64) -> f64 {
+    if !(sigma > 0.0) {
+        return if beta == 1.0 { c } else { 0.0 };
+    }
+    if beta == 2.0 {
+        return c * sigma * (8.0 / std::f64::consts::PI).sqrt();
+    }
+    beta * c * sigma.powf(beta - 1.0) * 2f64.powf((beta - 1.0) / 2.0) * gamma(beta / 2.0)
+        / std::f64::consts::PI.sqrt()
+}
+
+/// The gamma function for x > 0 (Lanczos, g = 7, 9 terms; relative error ~1e-15).
+fn gamma(x: f64) -> f64 {
+    const P: [f64; 9] = [
+        0.999_999_999_999_809_9,
+        676.520_368_121_885_1,
+        -1_259.139_216_722_402_8,
+        771.323_428_777_653_1,
+        -176.615_029_162_140_6,
+        12.507_343_278_686_905,
+        -0.138_571_095_265_720_12,
+        9.984_369_578_019_572e-6,
+        1.505_632_735_149_311_6e-7,
+    ];
+    if x < 0.5 {
+        return std::f64::consts::PI / ((std::f64::consts::PI * x).sin() * gamma(1.0 - x));
+    }
+    let x = x - 1.0;
+    let mut a = P[0];
+    let t = x + 7.5;
+    for (i, &p) in P.iter().enumerate().skip(1) {
+        a += p / (x + i as f64);
+    }
+    (2.0 * std::f64::consts::PI).sqrt() * t.powf(x + 0.5) * (-t).exp() * a
+}
+
 /// Whether an element acts along the vertical (translational) or about an
 /// axis (torsional). A torsional element must join two rotations.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -143,6 +272,30 @@ impl Element {
             Element::HydraulicMount(e) => e.force(k),
             Element::ElastoplasticSoil(e) => e.force(k, states, rates),
             Element::BekkerTyre(e) => e.force(k, states, rates),
+        }
+    }
+
+    /// Partial derivatives of the force and the internal-state rates at
+    /// kinematics `k` and internal states `states` (see [`ElementJacobian`]
+    /// for the order, units and the one-sided values at non-smooth points).
+    pub fn jacobian(&self, k: &Kinematics, states: &[f64]) -> ElementJacobian {
+        self.jacobian_with(k, states, Linearisation::Tangent)
+    }
+
+    /// As [`Element::jacobian`], with the amplitude-dependent dampers
+    /// linearised by `lin`.
+    pub fn jacobian_with(&self, k: &Kinematics, states: &[f64], lin: Linearisation) -> ElementJacobian {
+        match self {
+            Element::KelvinVoigt(e) => {
+                ElementJacobian::spring_damper(e.stiffness_n_per_m, e.damping_n_s_per_m)
+            }
+            Element::TorsionalKelvinVoigt(e) => {
+                ElementJacobian::spring_damper(e.stiffness_n_m_per_rad, e.damping_n_m_s_per_rad)
+            }
+            Element::HydroPneumatic(e) => e.jacobian(k, states, lin),
+            Element::HydraulicMount(e) => e.jacobian(k, lin),
+            Element::ElastoplasticSoil(e) => e.jacobian(k, states),
+            Element::BekkerTyre(e) => e.jacobian(k, states),
         }
     }
 

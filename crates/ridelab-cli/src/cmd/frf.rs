@@ -1,0 +1,180 @@
+//! `ridelab frf`: frequency responses of the linearised vehicle from each
+//! input (terrain under each ground contact, each load's force, and each
+//! track with the wheelbase delay) to the vehicle's responses; a CSV and a
+//! magnitude plot per output into `--out DIR`.
+
+use super::vehicle_args::VehicleArgs;
+use anyhow::Context;
+use ridelab_model::frf::{default_outputs, frf_with, log_frequencies, Complex, Frf};
+use ridelab_model::Assembly;
+use ridelab_report::{write_figure, Figure, FigureKind, LinePlot, Scale, Series};
+use ridelab_terrain::Track;
+use std::path::PathBuf;
+
+/// Arguments of `ridelab frf`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    vehicle: VehicleArgs,
+    /// Mount kind (a variant of the vehicle's element sets; jiao2020: tri, pi, hi, ahi, hpi).
+    #[arg(long, value_name = "KIND")]
+    mount: Option<String>,
+    /// Statistical linearisation of the quadratic and |v|^beta dampers for a
+    /// Gaussian velocity of this r.m.s. across each damper, m/s (default:
+    /// the tangent at rest, where they give no damping).
+    #[arg(long, value_name = "M_PER_S", allow_negative_numbers = true)]
+    velocity_rms: Option<f64>,
+    /// Output directory (created if missing): frf.csv and one plot per output.
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Lowest frequency, Hz.
+    #[arg(long, default_value_t = 0.1, value_name = "HZ", allow_negative_numbers = true)]
+    f_min: f64,
+    /// Highest frequency, Hz.
+    #[arg(long, default_value_t = 60.0, value_name = "HZ", allow_negative_numbers = true)]
+    f_max: f64,
+    /// Number of frequencies (logarithmically spaced).
+    #[arg(long, default_value_t = 400, value_name = "N")]
+    points: usize,
+    /// Travel speed for the wheelbase delay of the per-track responses, m/s.
+    #[arg(long, default_value_t = 0.83, value_name = "M_PER_S", allow_negative_numbers = true)]
+    speed: f64,
+}
+
+fn mag_phase(c: Complex) -> (f64, f64) {
+    (c.0.hypot(c.1), c.1.atan2(c.0).to_degrees())
+}
+
+/// One column group: a name, the input's unit and the response per frequency and output.
+struct Column {
+    name: String,
+    unit: &'static str,
+    /// `[frequency][output]`.
+    h: Vec<Vec<Complex>>,
+}
+
+fn columns(r: &Frf, speed: f64) -> anyhow::Result<Vec<Column>> {
+    let mut cols: Vec<Column> = r
+        .inputs
+        .iter()
+        .enumerate()
+        .map(|(i, inp)| Column {
+            name: inp.name.clone(),
+            unit: inp.unit,
+            h: r.h.iter().map(|hf| hf.iter().map(|ho| ho[i]).collect()).collect(),
+        })
+        .collect();
+    for (track, label) in [(Track::Left, "left"), (Track::Right, "right")] {
+        if let Some(h) = r.track(track, speed)? {
+            cols.push(Column {
+                name: format!("{label} track at {speed} m/s (wheelbase delay)"),
+                unit: "m",
+                h,
+            });
+        }
+    }
+    Ok(cols)
+}
+
+/// Runs `ridelab frf`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let (vehicle, label) = args.vehicle.load()?;
+    let asm = Assembly::new(&vehicle, args.mount.as_deref(), &label)?;
+    if !(args.f_min.is_finite() && args.f_min > 0.0) {
+        crate::usage!("--f-min: must be a finite number of Hz > 0, got {}", args.f_min);
+    }
+    if !(args.f_max.is_finite() && args.f_max > args.f_min) {
+        crate::usage!("--f-max: must be finite and above --f-min ({} Hz), got {}", args.f_min, args.f_max);
+    }
+    if !(2..=100_000).contains(&args.points) {
+        crate::usage!("--points: must be between 2 and 100000, got {}", args.points);
+    }
+    if !(args.speed.is_finite() && args.speed > 0.0) {
+        crate::usage!("--speed: must be a finite number of m/s > 0, got {}", args.speed);
+    }
+    let outputs = default_outputs(&vehicle);
+    if outputs.is_empty() {
+        crate::usage!("the vehicle defines no responses: nothing to compute");
+    }
+    let freqs = log_frequencies(args.f_min, args.f_max, args.points);
+    let lin = super::modes::linearisation(args.velocity_rms)?;
+    let r = frf_with(&asm, &outputs, &freqs, lin)?;
+    let cols = columns(&r, args.speed)?;
+    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
+    let csv_path = args.out.join("frf.csv");
+    super::output::write_atomic(&csv_path, |w| {
+        let mut cw = csv::Writer::from_writer(w);
+        let mut header = vec!["frequency [Hz]".to_string()];
+        for (o, out) in r.outputs.iter().enumerate() {
+            for c in &cols {
+                let unit = format!("({})/{}", r.output_units[o], c.unit);
+                header.push(format!("{} / {} magnitude [{unit}]", out.name, c.name));
+                header.push(format!("{} / {} phase [deg]", out.name, c.name));
+            }
+        }
+        cw.write_record(&header)?;
+        for (k, f) in freqs.iter().enumerate() {
+            let mut rec = vec![format!("{f:.6e}")];
+            for o in 0..r.outputs.len() {
+                for c in &cols {
+                    let (m, p) = mag_phase(c.h[k][o]);
+                    rec.push(format!("{m:.9e}"));
+                    rec.push(format!("{p:.6}"));
+                }
+            }
+            cw.write_record(&rec)?;
+        }
+        cw.flush()?;
+        Ok(())
+    })?;
+    // One magnitude plot per output and input unit (terrain m; force N).
+    let mut written = vec![csv_path.display().to_string()];
+    for (o, out) in r.outputs.iter().enumerate() {
+        for unit in ["m", "N"] {
+            let series: Vec<Series> = cols
+                .iter()
+                .filter(|c| c.unit == unit)
+                .map(|c| {
+                    let y: Vec<f64> = c.h.iter().map(|hf| mag_phase(hf[o]).0).collect();
+                    Series::new(c.name.clone(), freqs.clone(), y)
+                })
+                .collect();
+            if series.is_empty() {
+                continue;
+            }
+            let what = if unit == "m" { "terrain" } else { "force" };
+            let fig = Figure {
+                file_stem: format!("frf_{}_{what}", out.name),
+                kind: FigureKind::Line(LinePlot {
+                    title: format!(
+                        "{}: response to {what} ({})",
+                        out.name,
+                        asm.mount.as_deref().unwrap_or("default")
+                    ),
+                    x_label: "Frequency (Hz)".into(),
+                    y_label: format!("|H| (({})/{unit})", r.output_units[o]),
+                    x_scale: Scale::Log10,
+                    y_scale: Scale::Log10,
+                    x_range: Some((args.f_min, args.f_max)),
+                    series,
+                }),
+            };
+            let wf = write_figure(&fig, &args.out).with_context(|| format!("plot {}", fig.file_stem))?;
+            written.push(format!("{} (and .png)", wf.svg_path.display()));
+        }
+    }
+    println!(
+        "ridelab frf: {} ({}), {} inputs x {} outputs at {} frequencies {}-{} Hz",
+        asm.name,
+        asm.mount.as_deref().unwrap_or("default mounts"),
+        cols.len(),
+        r.outputs.len(),
+        freqs.len(),
+        args.f_min,
+        args.f_max
+    );
+    for w in written {
+        println!("  wrote {w}");
+    }
+    Ok(())
+}

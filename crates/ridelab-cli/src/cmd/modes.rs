@@ -1,0 +1,177 @@
+//! `ridelab modes`: natural frequencies, damping ratios, mode shapes and
+//! energy shares of the vehicle linearised about its static equilibrium
+//! (flat ground, eccentric off).
+
+use super::vehicle_args::VehicleArgs;
+use ridelab_model::modal::{modal_analysis_with, Linearisation, ModalAnalysis, Mode};
+use ridelab_model::{Assembly, VehicleFile};
+use serde_json::json;
+use std::collections::HashMap;
+
+/// Arguments of `ridelab modes`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    vehicle: VehicleArgs,
+    /// Mount kind (a variant of the vehicle's element sets; jiao2020: tri, pi, hi, ahi, hpi).
+    #[arg(long, value_name = "KIND")]
+    mount: Option<String>,
+    /// Statistical linearisation of the quadratic and |v|^beta dampers for a
+    /// Gaussian velocity of this r.m.s. across each damper, m/s (default:
+    /// the tangent at rest, where they give no damping).
+    #[arg(long, value_name = "M_PER_S", allow_negative_numbers = true)]
+    velocity_rms: Option<f64>,
+    /// Print the modes as JSON on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Readable DOF labels: `cab pitch`, `seat heave`, ... by DOF name.
+pub fn dof_labels(v: &VehicleFile) -> HashMap<String, String> {
+    let mut m = HashMap::new();
+    for b in &v.bodies {
+        for (n, axis) in [(&b.dofs.z, "heave"), (&b.dofs.pitch, "pitch"), (&b.dofs.roll, "roll")] {
+            if let Some(n) = n {
+                m.insert(n.clone(), format!("{} {axis}", b.name));
+            }
+        }
+    }
+    m
+}
+
+/// Runs `ridelab modes`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let (vehicle, label) = args.vehicle.load()?;
+    let asm = Assembly::new(&vehicle, args.mount.as_deref(), &label)?;
+    let lin = linearisation(args.velocity_rms)?;
+    let m = modal_analysis_with(&asm, lin)?;
+    let labels = dof_labels(&vehicle);
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&to_json(&asm, &m, lin))?);
+    } else {
+        print_human(&asm, &m, &labels, lin);
+    }
+    Ok(())
+}
+
+fn lin_text(lin: Linearisation) -> String {
+    match lin {
+        Linearisation::Tangent => "tangent".into(),
+        Linearisation::Statistical { velocity_rms_m_per_s: s } => {
+            format!("statistical, Gaussian velocity r.m.s. {s} m/s across each nonlinear damper")
+        }
+    }
+}
+
+fn to_json(asm: &Assembly, m: &ModalAnalysis, lin: Linearisation) -> serde_json::Value {
+    let modes: Vec<serde_json::Value> = m
+        .modes
+        .iter()
+        .map(|md| {
+            let map = |f: &dyn Fn(usize) -> (String, f64)| -> serde_json::Map<String, serde_json::Value> {
+                (0..md.shape.len()).map(f).map(|(k, v)| (k, json!(v))).collect()
+            };
+            let shape = map(&|i| (md.shape[i].dof.clone(), md.shape[i].re));
+            let shape_im = map(&|i| (md.shape[i].dof.clone(), md.shape[i].im));
+            let ke_dof = map(&|i| (md.shape[i].dof.clone(), md.shape[i].kinetic_share));
+            let body: serde_json::Map<String, serde_json::Value> =
+                md.kinetic_energy.iter().map(|s| (s.name.clone(), json!(s.share))).collect();
+            let strain: serde_json::Map<String, serde_json::Value> =
+                md.strain_energy.iter().map(|s| (s.name.clone(), json!(s.share))).collect();
+            json!({
+                "frequency_hz": md.frequency_hz,
+                "damping_ratio": md.damping_ratio,
+                "eigenvalue": { "re_per_s": md.eigenvalue.re, "im_rad_per_s": md.eigenvalue.im },
+                "shape": shape,
+                "shape_imag": shape_im,
+                "energy_share": body,
+                "kinetic_energy_share_by_dof": ke_dof,
+                "strain_energy_share": strain,
+            })
+        })
+        .collect();
+    let first: Vec<serde_json::Value> = m
+        .first_order
+        .iter()
+        .map(|f| {
+            json!({
+                "lambda_per_s": f.lambda_per_s,
+                "time_constant_s": f.time_constant_s,
+                "dominant_state": f.dominant_state,
+            })
+        })
+        .collect();
+    json!({
+        "vehicle": asm.name,
+        "mount": asm.mount,
+        "linearised_about": "static equilibrium, flat ground, loads off",
+        "linearisation": lin_text(lin),
+        "units": {
+            "frequency_hz": "Hz",
+            "damping_ratio": "1",
+            "shape": "m or rad per unit of the largest entry (normalised to 1)",
+            "energy_share": "fraction of the mode's kinetic energy per body",
+            "strain_energy_share": "fraction of the mode's strain energy per connection",
+            "time_constant_s": "s",
+        },
+        "modes": modes,
+        "first_order": first,
+    })
+}
+
+fn pct(x: f64) -> String {
+    format!("{:.0} %", 100.0 * x)
+}
+
+/// Dominant DOFs (|phi| >= 0.3), kinetic shares >= 5 % and strain shares >= 10 %, in words.
+fn describe(md: &Mode, labels: &HashMap<String, String>) -> (String, String, String) {
+    let label = |d: &str| labels.get(d).cloned().unwrap_or_else(|| d.to_string());
+    let mut sh: Vec<_> = md.shape.iter().filter(|e| e.re.hypot(e.im) >= 0.3).collect();
+    sh.sort_by(|a, b| b.re.hypot(b.im).total_cmp(&a.re.hypot(a.im)));
+    let dominant =
+        sh.iter().map(|e| format!("{} {:+.2}", label(&e.dof), e.re)).collect::<Vec<_>>().join(", ");
+    let mut ke: Vec<_> = md.shape.iter().filter(|e| e.kinetic_share >= 0.05).collect();
+    ke.sort_by(|a, b| b.kinetic_share.total_cmp(&a.kinetic_share));
+    let kinetic = ke
+        .iter()
+        .map(|e| format!("{} {}", label(&e.dof), pct(e.kinetic_share)))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let mut se: Vec<_> = md.strain_energy.iter().filter(|s| s.share >= 0.1).collect();
+    se.sort_by(|a, b| b.share.total_cmp(&a.share));
+    let strain = se.iter().map(|s| format!("{} {}", s.name, pct(s.share))).collect::<Vec<_>>().join(", ");
+    (dominant, kinetic, strain)
+}
+
+fn print_human(asm: &Assembly, m: &ModalAnalysis, labels: &HashMap<String, String>, lin: Linearisation) {
+    println!(
+        "{} ({}): modes about static equilibrium (flat ground, eccentric off; {} linearisation)",
+        asm.name,
+        asm.mount.as_deref().unwrap_or("default mounts"),
+        lin_text(lin)
+    );
+    println!("{:>3} {:>9} {:>7}  dominant DOFs | kinetic energy | strain energy", "#", "f (Hz)", "zeta");
+    for (i, md) in m.modes.iter().enumerate() {
+        let (d, k, s) = describe(md, labels);
+        println!("{:>3} {:>9.3} {:>7.4}  {d}", i + 1, md.frequency_hz, md.damping_ratio);
+        println!("{:>22}kinetic: {k}", "");
+        println!("{:>22}strain:  {s}", "");
+    }
+    if !m.first_order.is_empty() {
+        println!("first-order (real) modes:");
+        println!("{:>3} {:>14} {:>14}  dominant state", "#", "lambda (1/s)", "tau (s)");
+        for (i, f) in m.first_order.iter().enumerate() {
+            let tau = f.time_constant_s.map_or("inf".to_string(), |t| format!("{t:.4e}"));
+            println!("{:>3} {:>14.4e} {:>14}  {}", i + 1, f.lambda_per_s, tau, f.dominant_state);
+        }
+    }
+}
+
+/// The linearisation chosen by `--velocity-rms` (usage error if it is not finite and >= 0).
+pub fn linearisation(velocity_rms: Option<f64>) -> anyhow::Result<Linearisation> {
+    match velocity_rms {
+        None => Ok(Linearisation::Tangent),
+        Some(s) if s.is_finite() && s >= 0.0 => Ok(Linearisation::Statistical { velocity_rms_m_per_s: s }),
+        Some(s) => crate::usage!("--velocity-rms: must be a finite number of m/s >= 0, got {s}"),
+    }
+}

@@ -1,0 +1,151 @@
+//! The analytic Jacobian against central differences of `Assembly::rhs`:
+//! the preset with every mount kind at its equilibrium on flat ground and
+//! at a perturbed state with non-zero velocities, and quarter cars with
+//! every element kind (including a unilateral soil in and out of contact).
+
+use faer::Mat;
+use ridelab_model::assembly::{Assembly, Inputs};
+use ridelab_model::equilibrium::static_equilibrium;
+use ridelab_model::linearise::{analytic_jacobian, jacobian};
+use ridelab_model::presets::{by_name, jiao2020};
+use ridelab_model::VehicleFile;
+use std::path::Path;
+
+fn flat() -> Inputs<'static> {
+    Inputs { terrain: None, speed_m_per_s: 0.0, loads_on: false }
+}
+
+/// Largest |analytic - fd| over each row's scale (largest |entry| of the row).
+fn max_rel_diff(a: &Mat<f64>, b: &Mat<f64>) -> f64 {
+    let mut worst = 0.0f64;
+    for i in 0..a.nrows() {
+        let scale = (0..a.ncols()).fold(0.0f64, |m, j| m.max(a[(i, j)].abs()).max(b[(i, j)].abs()));
+        if scale == 0.0 {
+            continue;
+        }
+        for j in 0..a.ncols() {
+            worst = worst.max((a[(i, j)] - b[(i, j)]).abs() / scale);
+        }
+    }
+    worst
+}
+
+fn check(asm: &Assembly, y: &[f64], what: &str) -> f64 {
+    check_tol(asm, y, what, 1e-6)
+}
+
+fn check_tol(asm: &Assembly, y: &[f64], what: &str, tol: f64) -> f64 {
+    let a = analytic_jacobian(asm, 0.0, y, &flat());
+    let fd = jacobian(asm, 0.0, y, &flat());
+    let d = max_rel_diff(&a, &fd);
+    assert!(d < tol, "{what}: analytic vs central difference: {d:e}");
+    d
+}
+
+/// A deterministic perturbation: displacements by ~1e-3 (m or rad),
+/// velocities ~0.1-0.3 (m/s or rad/s), internal states by ~1e-4 of their units.
+fn perturb(asm: &Assembly, y: &[f64]) -> Vec<f64> {
+    let n = asm.n_dof();
+    y.iter()
+        .enumerate()
+        .map(|(i, &v)| {
+            let s = ((i as f64 + 1.0) * 1.618).sin();
+            if i < n {
+                v + 1e-3 * s
+            } else if i < 2 * n {
+                0.1 + 0.2 * s
+            } else {
+                v + 1e-4 * s
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn preset_every_mount_kind_at_equilibrium_and_perturbed() {
+    let v = by_name("jiao2020").unwrap();
+    for kind in jiao2020::MOUNT_KINDS {
+        let asm = Assembly::new(&v, Some(kind), &VehicleFile::preset_label("jiao2020")).unwrap();
+        let eq = static_equilibrium(&asm, &flat()).unwrap();
+        let d0 = check(&asm, &eq.state, &format!("{kind} at equilibrium"));
+        let yp = perturb(&asm, &eq.state);
+        let d1 = check(&asm, &yp, &format!("{kind} perturbed"));
+        eprintln!("{kind}: equilibrium {d0:.2e}, perturbed {d1:.2e}");
+    }
+}
+
+fn quarter_car(mount: &str, soil: &str) -> Assembly {
+    let text = format!(
+        r#"
+[vehicle]
+name = "quarter car"
+gravity_m_per_s2 = 9.81
+
+[[body]]
+name = "body"
+mass_kg = 400.0
+pitch_inertia_kg_m2 = 300.0
+dofs = {{ z = "z_b", pitch = "phi_b" }}
+
+[[body]]
+name = "wheel"
+mass_kg = 40.0
+dofs = {{ z = "z_w" }}
+
+[[connection]]
+name = "suspension"
+upper = {{ body = "body", x_m = 0.2 }}
+lower = {{ body = "wheel" }}
+element = {mount}
+
+[[connection]]
+name = "pitch spring"
+upper = {{ body = "body", x_m = -0.5 }}
+lower = {{ track = "left", x_m = -0.5 }}
+element = {{ kind = "kelvin_voigt", stiffness_n_per_m = 5e4, damping_n_s_per_m = 300.0 }}
+
+[[connection]]
+name = "ground"
+upper = {{ body = "wheel" }}
+lower = {{ track = "left", x_m = 0.0 }}
+element = {soil}
+"#
+    );
+    let v = VehicleFile::from_toml_str(&text, Path::new("qc.toml")).unwrap();
+    Assembly::new(&v, None, Path::new("qc.toml")).unwrap()
+}
+
+#[test]
+fn quarter_cars_with_every_element_kind() {
+    let mounts = [
+        r#"{ kind = "kelvin_voigt", stiffness_n_per_m = 2e4, damping_n_s_per_m = 1500.0 }"#,
+        r#"{ kind = "hydraulic_mount", stiffness_n_per_m = 2e4, damping_n_s_per_m = 200.0, orifice_damping_n_s2_per_m2 = 3e3 }"#,
+        r#"{ kind = "hydro_pneumatic", surge_mass_kg = 5.0, static_stiffness_n_per_m = 2e4, viscous_stiffness_n_per_m = 3e4, surge_damping = 2e3, orifice_damping_n_s2_per_m2 = 1e3 }"#,
+        r#"{ kind = "hydro_pneumatic", surge_mass_kg = 5.0, static_stiffness_n_per_m = 2e4, viscous_stiffness_n_per_m = 3e4, surge_damping = 2e3, surge_damping_exponent = 1.5, orifice_damping_n_s2_per_m2 = 0.0 }"#,
+    ];
+    let soils = [
+        r#"{ kind = "kelvin_voigt", stiffness_n_per_m = 2e5, damping_n_s_per_m = 100.0 }"#,
+        r#"{ kind = "elastoplastic_soil", plastic_stiffness_n_per_m = 1e6, elastic_stiffness_n_per_m = 2e5, elastic_damping_n_s_per_m = 3e3, unilateral = true }"#,
+        r#"{ kind = "bekker_tyre", tyre_stiffness_n_per_m = 2e5, tyre_damping_n_s_per_m = 2e3, sinkage_exponent = 1.1, cohesive_modulus = 60.0, frictional_modulus = 5.88e6, contact_width_m = 0.2, contact_area_m2 = 0.05 }"#,
+    ];
+    for m in mounts {
+        for s in soils {
+            let asm = quarter_car(m, s);
+            let eq = static_equilibrium(&asm, &flat()).unwrap();
+            // |v|^1.5 at v = 0 has derivative 0, but its central difference
+            // converges only as sqrt(h) (c_beta*sqrt(h) ~ 1e-6 of the row here).
+            let tol = if m.contains("exponent = 1.5") { 1e-5 } else { 1e-6 };
+            check_tol(&asm, &eq.state, &format!("{m} / {s} at equilibrium"), tol);
+            check(&asm, &perturb(&asm, &eq.state), &format!("{m} / {s} perturbed"));
+        }
+    }
+    // Unilateral soil lifted off: the wheel raised well above the ground.
+    let asm = quarter_car(mounts[0], soils[1]);
+    let mut y = perturb(&asm, &static_equilibrium(&asm, &flat()).unwrap().state);
+    let iw = asm.dof_index("z_w").unwrap();
+    y[iw] = 0.05;
+    let a = analytic_jacobian(&asm, 0.0, &y, &flat());
+    let s_row = 2 * asm.n_dof();
+    assert_eq!(a[(s_row, iw)], 0.0, "lifted off: the soil force does not depend on the wheel");
+    check(&asm, &y, "unilateral soil lifted off");
+}
