@@ -17,6 +17,7 @@ pub mod compare_report;
 pub mod paper;
 pub mod response;
 pub mod seeds;
+pub mod spectral;
 
 pub use response::{
     evaluate_responses, summarize_responses, EvaluationError, EvaluationSettings, ResponseReport,

@@ -16,6 +16,15 @@ pub struct Args {
     mount: Option<String>,
     #[command(flatten)]
     run: super::run_args::RunArgs,
+    /// `time`: integrate in time (exact for the nonlinear model). `spectral`: response
+    /// PSDs and r.m.s. from the FRF of the model linearised about equilibrium and the
+    /// terrain PSD, no integration (exact for linear elements in the long-run limit).
+    #[arg(long, value_enum, default_value_t = Method::Time)]
+    method: Method,
+    /// With `--method spectral`: linearise the |v|^beta dampers statistically for a
+    /// Gaussian relative velocity of this r.m.s., m/s (default: tangent at rest).
+    #[arg(long, value_name = "M_PER_S")]
+    velocity_rms: Option<f64>,
     /// Write the time series (CSV, units in the header) and summary.json into DIR.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
@@ -24,12 +33,84 @@ pub struct Args {
     json: bool,
 }
 
+/// How `simulate` computes the responses.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Time integration of the nonlinear model.
+    Time,
+    /// Frequency-domain response of the linearised model.
+    Spectral,
+}
+
+fn run_spectral(args: &Args, vehicle: &ridelab_model::VehicleFile, asm: &Assembly) -> anyhow::Result<()> {
+    if args.run.terrain.terrain_csv.is_some() {
+        crate::usage!("--method spectral needs a terrain PSD (--terrain ...), not --terrain-csv");
+    }
+    if args.out.is_some() {
+        crate::usage!("--method spectral writes no time series; drop --out");
+    }
+    let spec = args.run.terrain.spec(&vehicle.default_terrain())?;
+    let lin = match args.velocity_rms {
+        None => ridelab_model::elements::Linearisation::Tangent,
+        Some(v) if v.is_finite() && v >= 0.0 => {
+            ridelab_model::elements::Linearisation::Statistical { velocity_rms_m_per_s: v }
+        }
+        Some(v) => crate::usage!("--velocity-rms: must be a finite number >= 0 m/s, got {v}"),
+    };
+    let wall = std::time::Instant::now();
+    let r = ridelab_study::spectral::spectral_response(vehicle, asm, &spec, args.run.speed, 4000, lin)?;
+    let summary = json!({
+        "ridelab_version": env!("CARGO_PKG_VERSION"),
+        "vehicle": asm.name,
+        "mount": asm.mount.clone().or_else(|| vehicle.mounts.as_ref().map(|m| m.default.clone())),
+        "config": {
+            "method": "spectral",
+            "speed_m_per_s": args.run.speed,
+            "linearisation": format!("{lin:?}"),
+            "terrain": args.run.terrain.describe(&vehicle.default_terrain()),
+            "loads": super::run_args::RunArgs::loads_json(vehicle),
+        },
+        "responses": r.responses,
+        "method": r.method,
+        "wall_time_s": wall.elapsed().as_secs_f64(),
+    });
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        println!(
+            "ridelab simulate --method spectral: vehicle {}, mount {}",
+            asm.name,
+            summary["mount"].as_str().unwrap_or("-")
+        );
+        println!("  {}", r.method);
+        println!(
+            "  {:<14} {:>12} {:>12} {:>12} {:>12} {:>10}",
+            "response", "rms", "weighted", "terrain rms", "drum rms", "unit"
+        );
+        for (name, v) in &r.responses {
+            println!(
+                "  {:<14} {:>12.5} {:>12.5} {:>12.5} {:>12.5} {:>10}",
+                name,
+                v.rms,
+                v.weighted_rms.unwrap_or(f64::NAN),
+                v.terrain_rms,
+                v.eccentric_rms,
+                v.unit
+            );
+        }
+    }
+    Ok(())
+}
+
 /// Runs `ridelab simulate`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let (mut vehicle, label) = args.vehicle.load()?;
     args.run.apply_eccentric(&mut vehicle)?;
     let asm = Assembly::new(&vehicle, args.mount.as_deref(), &label)?;
     args.run.check()?;
+    if args.method == Method::Spectral {
+        return run_spectral(&args, &vehicle, &asm);
+    }
     let default_terrain = vehicle.default_terrain();
     let terrain = match asm.terrain_range_m(args.run.speed, args.run.duration) {
         Some((lo, hi)) => Some(args.run.terrain.build_profile(&default_terrain, lo, hi)?),
