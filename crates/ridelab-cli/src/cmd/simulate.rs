@@ -116,7 +116,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Some((lo, hi)) => Some(args.run.terrain.build_profile(&default_terrain, lo, hi)?),
         None => None,
     };
-    let config = args.run.config();
+    let mut config = args.run.config();
+    if args.out.is_none() {
+        // Without --out only the named responses are needed: record just their DOFs.
+        config.record_dofs = Some(vehicle.responses.iter().filter_map(|r| asm.dof_index(&r.dof)).collect());
+    }
     let wall = std::time::Instant::now();
     let out = ridelab_model::simulate(&asm, terrain.as_ref(), &config)?;
     let wall_s = wall.elapsed().as_secs_f64();
