@@ -150,33 +150,8 @@ pub fn gaussian_equivalent_damping(c: f64, beta: f64, sigma: f64) -> f64 {
     if beta == 2.0 {
         return c * sigma * (8.0 / std::f64::consts::PI).sqrt();
     }
-    beta * c * sigma.powf(beta - 1.0) * 2f64.powf((beta - 1.0) / 2.0) * gamma(beta / 2.0)
+    beta * c * sigma.powf(beta - 1.0) * 2f64.powf((beta - 1.0) / 2.0) * libm::tgamma(beta / 2.0)
         / std::f64::consts::PI.sqrt()
-}
-
-/// The gamma function for x > 0 (Lanczos, g = 7, 9 terms; relative error ~1e-15).
-fn gamma(x: f64) -> f64 {
-    const P: [f64; 9] = [
-        0.999_999_999_999_809_9,
-        676.520_368_121_885_1,
-        -1_259.139_216_722_402_8,
-        771.323_428_777_653_1,
-        -176.615_029_162_140_6,
-        12.507_343_278_686_905,
-        -0.138_571_095_265_720_12,
-        9.984_369_578_019_572e-6,
-        1.505_632_735_149_311_6e-7,
-    ];
-    if x < 0.5 {
-        return std::f64::consts::PI / ((std::f64::consts::PI * x).sin() * gamma(1.0 - x));
-    }
-    let x = x - 1.0;
-    let mut a = P[0];
-    let t = x + 7.5;
-    for (i, &p) in P.iter().enumerate().skip(1) {
-        a += p / (x + i as f64);
-    }
-    (2.0 * std::f64::consts::PI).sqrt() * t.powf(x + 0.5) * (-t).exp() * a
 }
 
 /// Whether an element acts along the vertical (translational) or about an
