@@ -7,7 +7,12 @@ mod cmd;
 /// ridelab: ride vibration of construction machinery, and whole-body
 /// vibration to ISO 2631-1.
 #[derive(Parser)]
-#[command(name = "ridelab", version, about, long_about = None)]
+#[command(
+    name = "ridelab",
+    version,
+    about = "Ride vibration of construction machinery, and whole-body vibration to ISO 2631-1",
+    long_about = None
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
