@@ -23,7 +23,7 @@ pub struct Args {
     method: Method,
     /// With `--method spectral`: linearise the |v|^beta dampers statistically for a
     /// Gaussian relative velocity of this r.m.s., m/s (default: tangent at rest).
-    #[arg(long, value_name = "M_PER_S")]
+    #[arg(long, value_name = "M_PER_S", allow_negative_numbers = true)]
     velocity_rms: Option<f64>,
     /// Write the time series (CSV, units in the header) and summary.json into DIR.
     #[arg(long, value_name = "DIR")]
@@ -50,13 +50,7 @@ fn run_spectral(args: &Args, vehicle: &ridelab_model::VehicleFile, asm: &Assembl
         crate::usage!("--method spectral writes no time series; drop --out");
     }
     let spec = args.run.terrain.spec(&vehicle.default_terrain())?;
-    let lin = match args.velocity_rms {
-        None => ridelab_model::elements::Linearisation::Tangent,
-        Some(v) if v.is_finite() && v >= 0.0 => {
-            ridelab_model::elements::Linearisation::Statistical { velocity_rms_m_per_s: v }
-        }
-        Some(v) => crate::usage!("--velocity-rms: must be a finite number >= 0 m/s, got {v}"),
-    };
+    let lin = super::modes::linearisation(args.velocity_rms)?;
     let wall = std::time::Instant::now();
     let r = ridelab_study::spectral::spectral_response(vehicle, asm, &spec, args.run.speed, 4000, lin)?;
     let summary = json!({
