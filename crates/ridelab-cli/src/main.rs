@@ -1,40 +1,7 @@
-//! `ridelab`: thin command-line glue over the ridelab library crates.
+//! `ridelab`: thin command-line glue over the `ridelab_cli` library (the
+//! parser and the subcommands live there).
 
-use clap::{Parser, Subcommand};
-
-mod cmd;
-
-/// ridelab: ride vibration of construction machinery, and whole-body
-/// vibration to ISO 2631-1.
-#[derive(Parser)]
-#[command(
-    name = "ridelab",
-    version,
-    about = "Ride vibration of construction machinery, and whole-body vibration to ISO 2631-1",
-    long_about = None
-)]
-struct Cli {
-    #[command(subcommand)]
-    command: Command,
-}
-
-#[derive(Subcommand)]
-enum Command {
-    /// Compare every cab mount kind on the same machine and ground (the main job).
-    Compare(cmd::compare::Args),
-    /// Simulate one vehicle on one terrain and report the ride responses.
-    Simulate(cmd::simulate::Args),
-    /// Evaluate measured accelerations (CSV) to ISO 2631-1 and 2002/44/EC.
-    Evaluate(cmd::evaluate::Args),
-    /// Frequency responses (magnitude, phase) of the linearised vehicle: CSV and plots.
-    Frf(cmd::frf::Args),
-    /// Natural frequencies, damping and mode shapes of the linearised vehicle.
-    Modes(cmd::modes::Args),
-    /// List or export the built-in vehicles.
-    Preset(cmd::preset::Args),
-    /// Generate a two-track terrain profile (CSV) and optionally check its PSD.
-    Terrain(cmd::terrain::Args),
-}
+use clap::Parser;
 
 fn main() -> std::process::ExitCode {
     #[cfg(unix)]
@@ -44,21 +11,11 @@ fn main() -> std::process::ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
-    let cli = Cli::parse();
-    let result = match cli.command {
-        Command::Compare(a) => cmd::compare::run(a),
-        Command::Simulate(a) => cmd::simulate::run(a),
-        Command::Evaluate(a) => cmd::evaluate::run(a),
-        Command::Frf(a) => cmd::frf::run(a),
-        Command::Modes(a) => cmd::modes::run(a),
-        Command::Preset(a) => cmd::preset::run(a),
-        Command::Terrain(a) => cmd::terrain::run(a),
-    };
-    match result {
+    match ridelab_cli::run(ridelab_cli::Cli::parse()) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
-            std::process::ExitCode::from(cmd::exit_code(&e))
+            eprintln!("error: {}", ridelab_cli::cmd::message(&e));
+            std::process::ExitCode::from(ridelab_cli::cmd::exit_code(&e))
         }
     }
 }

@@ -70,9 +70,9 @@ pub enum CsvError {
         file: PathBuf,
         /// Row.
         row: u64,
-        /// Column name.
+        /// Column name (control characters escaped).
         column: String,
-        /// Cell text.
+        /// Cell text (control characters escaped, as shown to the user).
         value: String,
     },
     /// Time does not increase strictly.
@@ -137,6 +137,17 @@ pub fn read_csv(path: &Path, time: &TimeBase) -> Result<CsvSignals, CsvError> {
         }
     }
     let text = std::fs::read_to_string(path).map_err(|cause| CsvError::Io { file: file.clone(), cause })?;
+    parse_csv(&text, path, time)
+}
+
+/// Parses CSV `text` with the given time base; `path` names it in errors.
+pub fn parse_csv(text: &str, path: &Path, time: &TimeBase) -> Result<CsvSignals, CsvError> {
+    let file = path.to_path_buf();
+    if let TimeBase::SampleRate(fs) = time {
+        if !(fs.is_finite() && *fs > 0.0) {
+            return Err(CsvError::BadSampleRate(*fs));
+        }
+    }
     let mut rdr = csv::ReaderBuilder::new()
         .has_headers(false)
         .flexible(true)
@@ -190,8 +201,8 @@ pub fn read_csv(path: &Path, time: &TimeBase) -> Result<CsvSignals, CsvError> {
                 cell.parse().ok().filter(|v: &f64| v.is_finite()).ok_or_else(|| CsvError::NotNumeric {
                     file: file.clone(),
                     row,
-                    column: header[c].clone(),
-                    value: cell.to_string(),
+                    column: header[c].escape_debug().to_string(),
+                    value: cell.escape_debug().to_string(),
                 })?;
             if Some(c) == time_col {
                 times.push((row, v));

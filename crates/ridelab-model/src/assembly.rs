@@ -14,7 +14,7 @@
 //! maps the element force back: `Q_j += c_j*F` at U, `Q_j -= c_j*F` at L. A
 //! DOF the body lacks is simply absent from the row (held at zero).
 
-use crate::elements::{Element, ElementJacobian, Kinematics, Linearisation};
+use crate::elements::{Element, ElementJacobian, Kinematics, Linearisation, Linearisations};
 use crate::error::VehicleError;
 use crate::loads::RotatingEccentric;
 use crate::vehicle::{EndDef, LoadLaw, Rotation, VehicleFile};
@@ -395,8 +395,16 @@ impl Assembly {
 
     /// As [`Assembly::jacobian`], with the amplitude-dependent dampers
     /// linearised by `lin` (statistical linearisation replaces their tangent
-    /// by the Gaussian equivalent damping).
-    pub fn jacobian_with(&self, t: f64, y: &[f64], inp: &Inputs, lin: Linearisation) -> Vec<Vec<f64>> {
+    /// by the Gaussian equivalent damping), one for all connections or one
+    /// per connection ([`Linearisations`]).
+    pub fn jacobian_with(
+        &self,
+        t: f64,
+        y: &[f64],
+        inp: &Inputs,
+        lin: impl Into<Linearisations>,
+    ) -> Vec<Vec<f64>> {
+        let lin = lin.into();
         let n = self.n_dof();
         let ns = self.n_state();
         let mut jac = vec![vec![0.0; ns]; ns];
@@ -406,7 +414,7 @@ impl Assembly {
         // A sparse gradient: (state index, d/dy) of one scalar (force or rate).
         let mut grad: Vec<(usize, f64)> = Vec::with_capacity(16);
         for (ci, c) in self.connections.iter().enumerate() {
-            let ej = self.connection_jacobian_with(ci, t, y, inp, lin);
+            let ej = self.connection_jacobian_with(ci, t, y, inp, lin.get(ci));
             let nst = c.element.n_states();
             let o = 2 * n + c.state_offset;
             let fill = |grad: &mut Vec<(usize, f64)>, kin: &[f64; 4], st: &[f64; 2]| {

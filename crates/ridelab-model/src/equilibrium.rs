@@ -6,13 +6,16 @@
 //! the velocities to zero, the acceleration rows balance the generalized
 //! forces, and the internal-state rows put every element state at its rest
 //! value (HPI: `v = delta`; soil: `s = k_sp*Delta/(k_sp + k_se)`; tyre node:
-//! `k_t*(u - w) = F_soil(r - u)`). It is found by Newton's method with a
-//! central-difference Jacobian and Deuflhard's natural monotonicity test
-//! for damping.
+//! `k_t*(u - w) = F_soil(r - u)`). It is found by Newton's method with the
+//! analytic Jacobian ([`Assembly::jacobian`], exact for every element law
+//! away from the lift-off kinks) and Deuflhard's natural monotonicity test
+//! for damping. Should the analytic Jacobian have a non-finite entry (a
+//! parameter overflow), the central-difference Jacobian
+//! ([`crate::linearise::jacobian`]) is used for that iteration instead.
 
 use crate::assembly::{Assembly, Inputs};
 use crate::error::RunError;
-use crate::linearise::jacobian;
+use crate::linearise::{analytic_jacobian, jacobian};
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 
@@ -36,7 +39,10 @@ pub fn static_equilibrium(asm: &Assembly, inputs: &Inputs) -> Result<Equilibrium
     let mut f = vec![0.0; n];
     let max_iter = 100;
     for it in 1..=max_iter {
-        let jac = jacobian(asm, 0.0, &y, &inp);
+        let mut jac = analytic_jacobian(asm, 0.0, &y, &inp);
+        if !all_finite(&jac) {
+            jac = jacobian(asm, 0.0, &y, &inp);
+        }
         let lu = jac.partial_piv_lu();
         asm.rhs(0.0, &y, &mut f, &inp);
         let step = newton_step(&lu, &f);
@@ -70,6 +76,10 @@ pub fn static_equilibrium(asm: &Assembly, inputs: &Inputs) -> Result<Equilibrium
         y.copy_from_slice(&trial);
     }
     Err(not_converged(asm, &y, max_iter, &inp))
+}
+
+fn all_finite(m: &Mat<f64>) -> bool {
+    (0..m.ncols()).all(|j| (0..m.nrows()).all(|i| m[(i, j)].is_finite()))
 }
 
 fn newton_step(lu: &faer::linalg::solvers::PartialPivLu<f64>, f: &[f64]) -> Vec<f64> {

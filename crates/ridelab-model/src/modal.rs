@@ -33,7 +33,7 @@
 //! of a velocity r.m.s.
 
 use crate::assembly::{Assembly, End, Inputs};
-pub use crate::elements::Linearisation;
+pub use crate::elements::{Linearisation, Linearisations};
 use crate::equilibrium::static_equilibrium;
 use crate::error::RunError;
 use crate::linearise::Eigenvalue;
@@ -159,8 +159,12 @@ pub fn modal_analysis(asm: &Assembly) -> Result<ModalAnalysis, ModalError> {
 }
 
 /// As [`modal_analysis`], with the amplitude-dependent dampers linearised
-/// by `lin` (e.g. statistically, so that HPI/HI modes get their damping).
-pub fn modal_analysis_with(asm: &Assembly, lin: Linearisation) -> Result<ModalAnalysis, ModalError> {
+/// by `lin` (e.g. statistically, so that HPI/HI modes get their damping),
+/// one for all connections or one per connection.
+pub fn modal_analysis_with(
+    asm: &Assembly,
+    lin: impl Into<Linearisations>,
+) -> Result<ModalAnalysis, ModalError> {
     let inp = Inputs { terrain: None, speed_m_per_s: 0.0, loads_on: false };
     let eq = static_equilibrium(asm, &inp)?;
     modal_analysis_at(asm, &eq.state, &inp, lin)
@@ -172,7 +176,7 @@ pub fn modal_analysis_at(
     asm: &Assembly,
     y: &[f64],
     inp: &Inputs,
-    lin: Linearisation,
+    lin: impl Into<Linearisations>,
 ) -> Result<ModalAnalysis, ModalError> {
     let j = asm.jacobian_with(0.0, y, inp, lin);
     let a = Mat::from_fn(j.len(), j.len(), |r, c| j[r][c]);

@@ -275,18 +275,58 @@ pub struct MountVariant {
     pub elements: BTreeMap<String, Element>,
 }
 
+/// Largest vehicle file read, bytes (16 MiB; the preset's export is 11 kB).
+pub const MAX_VEHICLE_FILE_BYTES: u64 = 16 << 20;
+
+/// One line for a TOML error: `line L, column C: reason` (the parser's own
+/// text spans several lines with a source excerpt).
+fn parse_message(text: &str, e: &toml::de::Error) -> String {
+    let reason = e.message().trim().replace('\n', " ");
+    match e.span() {
+        Some(span) => {
+            let before = &text.as_bytes()[..span.start.min(text.len())];
+            let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+            let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
+            format!("line {line}, column {column}: {reason}")
+        }
+        None => reason,
+    }
+}
+
 impl VehicleFile {
     /// Reads and validates a vehicle file.
+    ///
+    /// Reads at most [`MAX_VEHICLE_FILE_BYTES`]: a larger file (or an endless
+    /// one such as `/dev/zero`) is refused instead of filling memory.
     pub fn from_path(path: &Path) -> Result<Self, VehicleError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|source| VehicleError::Io { path: path.to_path_buf(), source })?;
+        use std::io::Read;
+        let io = |source| VehicleError::Io { path: path.to_path_buf(), source };
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| f.take(MAX_VEHICLE_FILE_BYTES + 1).read_to_end(&mut bytes))
+            .map_err(io)?;
+        if bytes.len() as u64 > MAX_VEHICLE_FILE_BYTES {
+            return Err(io(std::io::Error::other(format!(
+                "larger than {} MiB; a vehicle file is a few kB of TOML",
+                MAX_VEHICLE_FILE_BYTES >> 20
+            ))));
+        }
+        let text = String::from_utf8(bytes).map_err(|e| {
+            io(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()),
+            ))
+        })?;
         Self::from_toml_str(&text, path)
     }
 
     /// Parses and validates TOML text; `path` names it in errors.
     pub fn from_toml_str(text: &str, path: &Path) -> Result<Self, VehicleError> {
-        let v: VehicleFile = toml::from_str(text)
-            .map_err(|e| VehicleError::Parse { path: path.to_path_buf(), message: e.to_string() })?;
+        let v: VehicleFile = toml::from_str(text).map_err(|e| VehicleError::Parse {
+            path: path.to_path_buf(),
+            message: parse_message(text, &e),
+        })?;
         v.validate(path)?;
         Ok(v)
     }

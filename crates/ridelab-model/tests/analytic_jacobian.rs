@@ -149,3 +149,120 @@ fn quarter_cars_with_every_element_kind() {
     assert_eq!(a[(s_row, iw)], 0.0, "lifted off: the soil force does not depend on the wheel");
     check(&asm, &y, "unilateral soil lifted off");
 }
+
+// ---------------------------------------------------------------------------
+// Property test: random states.
+
+use proptest::prelude::*;
+use ridelab_model::assembly::End;
+use ridelab_model::elements::Element;
+
+/// Every connection's distance from its law's non-smooth point, in the
+/// law's own variable: unilateral soil `Delta - s` (m), Bekker sinkage
+/// `r - u` (m), `|v'|^beta` surge loss with beta != 2 `v'` (m/s). Central
+/// differences straddling such a point are not a derivative, so states
+/// within `margin` of one are skipped (they have probability ~1e-3 here).
+fn clear_of_kinks(asm: &Assembly, y: &[f64]) -> bool {
+    let n = asm.n_dof();
+    asm.connections.iter().enumerate().all(|(ci, c)| {
+        let k = asm.connection_kinematics(ci, 0.0, y, &flat());
+        let e = &y[2 * n + c.state_offset..];
+        match &c.element {
+            Element::ElastoplasticSoil(s) => !s.unilateral || (k.delta() - e[0]).abs() > 1e-5,
+            Element::BekkerTyre(_) => (k.w_lower - e[0]).abs() > 1e-5,
+            Element::HydroPneumatic(h) => h.surge_damping_exponent == 2.0 || e[1].abs() > 1e-3,
+            _ => true,
+        }
+    })
+}
+
+/// A random state about the equilibrium `eq`: displacements +-20 mm or
+/// +-20 mrad, velocities +-0.5 m/s or rad/s, internal states +-2 mm
+/// (positions) or +-0.5 m/s (the surge-column velocity), from unit draws `u`.
+fn random_state(asm: &Assembly, eq: &[f64], u: &[f64]) -> Vec<f64> {
+    let n = asm.n_dof();
+    eq.iter()
+        .enumerate()
+        .map(|(i, &v)| {
+            let r = 2.0 * u[i % u.len()] - 1.0;
+            if i < n {
+                v + 0.02 * r
+            } else if i < 2 * n || asm.state_names[i - 2 * n].1 == "m/s" {
+                0.5 * r
+            } else {
+                v + 2e-3 * r
+            }
+        })
+        .collect()
+}
+
+fn configurations() -> Vec<(String, Assembly)> {
+    let v = by_name("jiao2020").unwrap();
+    let mut all: Vec<(String, Assembly)> = jiao2020::MOUNT_KINDS
+        .iter()
+        .map(|k| {
+            (
+                format!("preset {k}"),
+                Assembly::new(&v, Some(k), &VehicleFile::preset_label("jiao2020")).unwrap(),
+            )
+        })
+        .collect();
+    let soils = [
+        r#"{ kind = "elastoplastic_soil", plastic_stiffness_n_per_m = 1e6, elastic_stiffness_n_per_m = 2e5, elastic_damping_n_s_per_m = 3e3, unilateral = true }"#,
+        r#"{ kind = "bekker_tyre", tyre_stiffness_n_per_m = 2e5, tyre_damping_n_s_per_m = 2e3, sinkage_exponent = 1.1, cohesive_modulus = 60.0, frictional_modulus = 5.88e6, contact_width_m = 0.2, contact_area_m2 = 0.05 }"#,
+    ];
+    let mount = r#"{ kind = "hydro_pneumatic", surge_mass_kg = 5.0, static_stiffness_n_per_m = 2e4, viscous_stiffness_n_per_m = 3e4, surge_damping = 2e3, surge_damping_exponent = 1.5, orifice_damping_n_s2_per_m2 = 1e3 }"#;
+    for s in soils {
+        all.push((format!("quarter car, beta 1.5 HPI on {s}"), quarter_car(mount, s)));
+    }
+    all
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// Analytic Jacobian = central differences to 1e-6 of each row's scale,
+    /// at random states, for the preset with every mount kind (Kelvin-Voigt,
+    /// torsional Kelvin-Voigt, HPI and PI, HI, elastoplastic soil, Bekker
+    /// tyres: every element kind) and quarter cars with a unilateral soil
+    /// (in and out of contact) and a beta = 1.5 surge loss.
+    #[test]
+    fn analytic_jacobian_equals_finite_differences_at_random_states(
+        u in proptest::collection::vec(0.0f64..1.0, 64),
+    ) {
+        for (what, asm) in configurations() {
+            let eq = static_equilibrium(&asm, &flat()).unwrap().state;
+            let y = random_state(&asm, &eq, &u);
+            prop_assume!(clear_of_kinks(&asm, &y));
+            let a = analytic_jacobian(&asm, 0.0, &y, &flat());
+            let fd = jacobian(&asm, 0.0, &y, &flat());
+            let d = max_rel_diff(&a, &fd);
+            prop_assert!(d < 1e-6, "{}: analytic vs central difference {:e}", what, d);
+        }
+    }
+}
+
+#[test]
+fn the_property_test_covers_every_element_kind() {
+    let mut kinds: Vec<&str> = configurations()
+        .iter()
+        .flat_map(|(_, a)| a.connections.iter().map(|c| c.element.kind_name()).collect::<Vec<_>>())
+        .collect();
+    kinds.sort_unstable();
+    kinds.dedup();
+    assert_eq!(
+        kinds,
+        [
+            "bekker_tyre",
+            "elastoplastic_soil",
+            "hydraulic_mount",
+            "hydro_pneumatic",
+            "kelvin_voigt",
+            "torsional_kelvin_voigt"
+        ]
+    );
+    // Ground ends are present (terrain contacts are inputs, not states).
+    assert!(configurations()
+        .iter()
+        .any(|(_, a)| a.connections.iter().any(|c| matches!(c.lower, End::Terrain { .. }))));
+}

@@ -80,3 +80,43 @@ fn hpi_surge_modes_get_damping_and_linear_mounts_are_unchanged() {
     let tri = Assembly::new(&v, Some("tri"), &VehicleFile::preset_label("jiao2020")).unwrap();
     assert_eq!(modal_analysis(&tri).unwrap(), modal_analysis_with(&tri, lin).unwrap());
 }
+
+#[test]
+fn unilateral_contact_equivalent_stiffness_is_k_times_the_contact_probability() {
+    use ridelab_model::elements::{gaussian_contact_probability, BekkerTyre};
+    // Booton/Caughey for F = k*max(s, 0), s ~ N(mu, sigma^2):
+    // k_eq = E[F(s)*(s - mu)]/sigma^2, by quadrature, against k*Phi(mu/sigma).
+    let k = 2.5e6;
+    for (mu, sigma) in [(0.02, 0.01), (0.01, 0.03), (-0.01, 0.02), (0.0, 0.05)] {
+        let want = gauss_expect(sigma, |x| k * (mu + x).max(0.0) * x) / (sigma * sigma);
+        let got = k * gaussian_contact_probability(mu, sigma);
+        assert!(((got - want) / want).abs() < 1e-8, "mu {mu} sigma {sigma}: {got} vs {want}");
+    }
+    assert_eq!(gaussian_contact_probability(0.01, 0.0), 1.0);
+    assert_eq!(gaussian_contact_probability(-0.01, 0.0), 0.0);
+    // The tyre's soil stiffness is scaled by p, its tyre terms are not.
+    let t = BekkerTyre {
+        tyre_stiffness_n_per_m: 0.5e6,
+        tyre_damping_n_s_per_m: 4.0e3,
+        sinkage_exponent: 1.01,
+        cohesive_modulus: 60.0,
+        frictional_modulus: 5.88e6,
+        contact_width_m: 0.58,
+        contact_area_m2: 0.2,
+    };
+    let kin = Kinematics { w_upper: -0.03, w_lower: 0.0, ..Default::default() };
+    let e = Element::BekkerTyre(t);
+    let (tan, lin) = (
+        e.jacobian(&kin, &[-0.012]),
+        e.jacobian_with(
+            &kin,
+            &[-0.012],
+            Linearisation::Gaussian { velocity_rms_m_per_s: 0.3, contact_probability: 0.8 },
+        ),
+    );
+    assert!((lin.force_kin[2] - 0.8 * tan.force_kin[2]).abs() < 1e-9 * tan.force_kin[2]);
+    assert!((lin.force_states[0] - 0.8 * tan.force_states[0]).abs() < 1e-9 * tan.force_kin[2]);
+    assert_eq!(lin.rates_kin[0][0], tan.rates_kin[0][0]);
+    let ks = tan.force_kin[2];
+    assert!((lin.rates_states[0][0] - (-(0.8 * ks) - 0.5e6) / 4.0e3).abs() < 1e-9 * ks);
+}

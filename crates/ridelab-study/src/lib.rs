@@ -7,6 +7,9 @@
 //! - [`paper`]: the values the paper publishes.
 //! - [`calibrate`]: the roughness scale that makes the baseline hit a measured value.
 //! - [`seeds`]: mean and spread over terrain realisations.
+//! - [`element_levels`]: each force element's response level in a run
+//!   (for statistical linearisation).
+//! - [`spectral`]: the spectral method (response PSDs without integration).
 #![deny(missing_docs)]
 // `!(x > 0.0)` is used on purpose: it rejects NaN along with non-positive values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -14,6 +17,7 @@
 pub mod calibrate;
 pub mod compare;
 pub mod compare_report;
+pub mod element_levels;
 pub mod paper;
 pub mod response;
 pub mod seeds;

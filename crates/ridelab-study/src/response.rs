@@ -15,6 +15,14 @@ pub enum StudyError {
     /// A response refers to something the run did not record.
     #[error("response `{0}`: its DOF was not recorded in this run")]
     NotRecorded(String),
+    /// A connection's end moves with a DOF the run did not record.
+    #[error("connection `{connection}`: DOF `{dof}` was not recorded in this run")]
+    ConnectionNotRecorded {
+        /// Connection name.
+        connection: String,
+        /// DOF name.
+        dof: String,
+    },
     /// The statistics window is empty.
     #[error("statistics window is empty: settle time {settle_s} s is not below the duration {duration_s} s")]
     EmptyWindow {

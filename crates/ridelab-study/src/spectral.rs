@@ -27,10 +27,17 @@
 //! is an approximation: the Bekker tyre law (n = 1.01) and the |v|v dampers
 //! are linearised (tangent by default: the |v|v terms then give no damping
 //! at rest, which is far from the truth for HPI/HI/PI; use
-//! `Linearisation::Gaussian` with a velocity r.m.s.), and unilateral
-//! contacts are assumed closed.
+//! `Linearisation::Statistical` with a velocity r.m.s., or per element
+//! `Linearisation::Gaussian` from a run's response levels), and unilateral
+//! contacts are assumed closed unless a contact probability is given. Where
+//! contacts open often the method is not a good approximation even so: on
+//! the preset at roughness scale 1 (rear tyres unloaded 10-25 % of the
+//! time) the cab pitch is 16 % low with closed contacts and 18 % low with
+//! the contacts linearised statistically (`docs/status.md`); at the
+//! calibrated scale 0.143 it agrees with long runs within their
+//! statistical error.
 
-use ridelab_model::elements::Linearisation;
+use ridelab_model::elements::Linearisations;
 use ridelab_model::frf::{default_outputs, frf_with, log_frequencies, FrfError, InputKind};
 use ridelab_model::vehicle::LoadLaw;
 use ridelab_model::{Assembly, VehicleFile};
@@ -97,8 +104,9 @@ pub fn spectral_response(
     terrain: &TerrainSpec,
     speed_m_per_s: f64,
     points: usize,
-    lin: Linearisation,
+    lin: impl Into<Linearisations>,
 ) -> Result<SpectralResult, SpectralError> {
+    let lin = lin.into();
     if !(speed_m_per_s.is_finite() && speed_m_per_s > 0.0) {
         return Err(SpectralError::Invalid(format!("speed must be > 0 m/s, got {speed_m_per_s}")));
     }
@@ -109,7 +117,7 @@ pub fn spectral_response(
         None => (0.1, 1.0),
     };
     let freqs = log_frequencies(f_lo, f_hi, points.max(2));
-    let frf = frf_with(asm, &outputs, &freqs, lin)?;
+    let frf = frf_with(asm, &outputs, &freqs, &lin)?;
     let hl = frf.track(Track::Left, speed_m_per_s)?;
     let hr = frf.track(Track::Right, speed_m_per_s)?;
     let n_out = outputs.len();
@@ -137,7 +145,7 @@ pub fn spectral_response(
         if fe <= 0.0 || amp == 0.0 {
             continue;
         }
-        let h = frf_with(asm, &outputs, &[fe], lin)?;
+        let h = frf_with(asm, &outputs, &[fe], &lin)?;
         let idx = h
             .inputs
             .iter()

@@ -172,13 +172,22 @@ impl Profile {
     /// Reads a profile CSV from any reader; `path` names it in errors.
     pub fn read_csv<R: Read>(reader: R, path: &Path) -> Result<Self, TerrainError> {
         let err = |reason: String| TerrainError::Csv { path: path.to_path_buf(), reason };
-        let mut rdr = csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).from_reader(reader);
+        let mut rdr = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .flexible(true)
+            .trim(csv::Trim::All)
+            .from_reader(reader);
         let header = rdr.headers().map_err(|e| err(format!("cannot read header: {e}")))?.clone();
         let expected = ["x_m", "left_m", "right_m"];
+        if header.iter().all(str::is_empty) {
+            return Err(err(
+                "file is empty: expected the header `x_m,left_m,right_m` and at least 2 data rows".into(),
+            ));
+        }
         if header.len() != 3 || header.iter().zip(expected).any(|(h, e)| h != e) {
             return Err(err(format!(
                 "header must be `x_m,left_m,right_m` (distance and elevations in metres), found `{}`",
-                header.iter().collect::<Vec<_>>().join(",")
+                header.iter().collect::<Vec<_>>().join(",").escape_debug()
             )));
         }
         let (mut x, mut l, mut r) = (Vec::new(), Vec::new(), Vec::new());
@@ -191,7 +200,11 @@ impl Profile {
             let mut vals = [0.0; 3];
             for (j, cell) in rec.iter().enumerate() {
                 let v: f64 = cell.parse().map_err(|_| {
-                    err(format!("line {line}, column `{}`: `{cell}` is not a number", expected[j]))
+                    err(format!(
+                        "line {line}, column `{}`: `{}` is not a number",
+                        expected[j],
+                        cell.escape_debug()
+                    ))
                 })?;
                 if !v.is_finite() {
                     return Err(err(format!(

@@ -25,7 +25,7 @@ pub struct Args {
     #[arg(long, value_name = "KIND")]
     baseline: Option<String>,
     /// Repeat over N terrain realisations (seeds SEED .. SEED+N-1) and report mean and spread.
-    #[arg(long, default_value_t = 1, value_name = "N")]
+    #[arg(long, default_value_t = 1, value_name = "N", allow_negative_numbers = true)]
     seeds: u64,
     #[command(flatten)]
     run: super::run_args::RunArgs,
@@ -34,7 +34,7 @@ pub struct Args {
     #[arg(long, value_name = "RESPONSE.METRIC=VALUE")]
     calibrate: Option<String>,
     /// Worker threads (default: all cores). Results do not depend on it.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     threads: Option<usize>,
     /// Write comparison.json, figures (SVG, PNG) and report.html into DIR (nothing is written without it).
     #[arg(long, value_name = "DIR")]

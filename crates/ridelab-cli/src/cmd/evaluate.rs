@@ -21,16 +21,16 @@ pub struct Args {
     #[arg(long = "channel", value_name = "NAME=LOCATION:AXIS", required = true)]
     channels: Vec<String>,
     /// Sample rate, Hz, when the file has no time column (t, time or time_s).
-    #[arg(long, value_name = "HZ")]
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     sample_rate: Option<f64>,
     /// Name of the time column (s), if it is not t, time or time_s.
     #[arg(long, value_name = "NAME")]
     time_column: Option<String>,
     /// Daily exposure time for the health zone and A(8), h.
-    #[arg(long, default_value_t = 8.0, value_name = "H")]
+    #[arg(long, default_value_t = 8.0, value_name = "H", allow_negative_numbers = true)]
     exposure_hours: f64,
     /// Statistics start at this time, s.
-    #[arg(long, default_value_t = 0.0, value_name = "S")]
+    #[arg(long, default_value_t = 0.0, value_name = "S", allow_negative_numbers = true)]
     stats_start: f64,
     /// Print the result as JSON on stdout.
     #[arg(long)]
@@ -52,9 +52,20 @@ struct Channel {
     eval: ChannelEvaluation,
 }
 
-/// Runs `ridelab evaluate`.
-pub fn run(args: Args) -> anyhow::Result<()> {
-    let realisation: Realisation = args.realisation.parse().context("option --realisation")?;
+/// The checked options of `ridelab evaluate`, before the file is read.
+pub struct Plan {
+    realisation: Realisation,
+    time: TimeBase,
+    overrides: BTreeMap<String, Weighting>,
+    places: Vec<(String, ChannelPlace)>,
+}
+
+/// Checks every option of `ridelab evaluate` (usage errors, exit code 2)
+/// without reading the file.
+pub fn prepare(args: &Args) -> anyhow::Result<Plan> {
+    let Ok(realisation) = args.realisation.parse::<Realisation>() else {
+        crate::usage!("option --realisation: `{}` is neither `exact` nor `iir`", args.realisation);
+    };
     if !(args.exposure_hours.is_finite() && args.exposure_hours > 0.0) {
         crate::usage!("option --exposure-hours: must be positive, got {}", args.exposure_hours);
     }
@@ -66,16 +77,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let mut overrides: BTreeMap<String, Weighting> = BTreeMap::new();
     for spec in &args.weightings {
-        let (name, w) =
-            spec.split_once('=').with_context(|| format!("option --weighting: `{spec}` is not NAME=W"))?;
+        let Some((name, w)) = spec.split_once('=') else {
+            crate::usage!("option --weighting: `{spec}` is not NAME=W (e.g. az=Wb)");
+        };
         let w: Weighting = w.parse().with_context(|| format!("option --weighting `{spec}`"))?;
         overrides.insert(name.trim().to_string(), w);
     }
     let mut places = Vec::new();
     for spec in &args.channels {
-        let (name, place) = spec
-            .split_once('=')
-            .with_context(|| format!("option --channel: `{spec}` is not NAME=LOCATION:AXIS"))?;
+        let Some((name, place)) = spec.split_once('=') else {
+            crate::usage!("option --channel: `{spec}` is not NAME=LOCATION:AXIS (e.g. az=seat:z)");
+        };
         let place: ChannelPlace = place.parse().with_context(|| format!("option --channel `{spec}`"))?;
         places.push((name.trim().to_string(), place));
     }
@@ -84,17 +96,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             crate::usage!("option --weighting: `{name}` is not a channel given with --channel");
         }
     }
+    Ok(Plan { realisation, time, overrides, places })
+}
+
+/// Runs `ridelab evaluate`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let Plan { realisation, time, overrides, places } = prepare(&args)?;
     let signals = read_csv(&args.file, &time)?;
     let opts = EvaluationOptions { realisation, stats_start_s: args.stats_start, ..Default::default() };
     let mut channels = Vec::new();
     for (name, place) in places {
-        let samples = signals.channel(&name).with_context(|| {
-            format!(
+        let Some(samples) = signals.channel(&name) else {
+            crate::usage!(
                 "option --channel: column `{name}` is not in {} (columns: {})",
                 args.file.display(),
                 signals.names.join(", ")
-            )
-        })?;
+            );
+        };
         let weighting = match overrides.get(&name) {
             Some(w) => *w,
             None => place.default_weighting().with_context(|| format!("option --channel `{name}`"))?,

@@ -24,6 +24,11 @@ pub struct Args {
     /// the tangent at rest, where they give no damping).
     #[arg(long, value_name = "M_PER_S", allow_negative_numbers = true)]
     velocity_rms: Option<f64>,
+    /// Statistical linearisation of each amplitude-dependent element at its own
+    /// response level in a time-domain run (the summary of `ridelab simulate
+    /// --json` or `--out DIR`); see `ridelab modes --help` for the formula.
+    #[arg(long, value_name = "RUN.json")]
+    linearise_at: Option<PathBuf>,
     /// Output directory (created if missing): frf.csv and one plot per output.
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
@@ -97,8 +102,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         crate::usage!("the vehicle defines no responses: nothing to compute");
     }
     let freqs = log_frequencies(args.f_min, args.f_max, args.points);
-    let lin = super::modes::linearisation(args.velocity_rms)?;
-    let r = frf_with(&asm, &outputs, &freqs, lin)?;
+    let (lin, _) = super::linearise_at::choose(args.velocity_rms, args.linearise_at.as_deref(), &asm)?;
+    let r = frf_with(&asm, &outputs, &freqs, &lin)?;
     let cols = columns(&r, args.speed)?;
     std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     let csv_path = args.out.join("frf.csv");

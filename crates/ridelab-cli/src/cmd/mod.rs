@@ -7,6 +7,7 @@
 pub mod compare;
 pub mod evaluate;
 pub mod frf;
+pub mod linearise_at;
 pub mod modes;
 pub mod output;
 pub mod preset;
@@ -34,6 +35,24 @@ macro_rules! usage {
     ($($t:tt)*) => { return Err(anyhow::Error::new($crate::cmd::UsageError(format!($($t)*)))) };
 }
 
+/// The one-line message the user sees (after `error: `): the error and its
+/// causes joined by `: `, skipping a cause whose text its wrapper already
+/// ends with (library errors put their cause in their own message too).
+pub fn message(e: &anyhow::Error) -> String {
+    let mut line = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if !line.is_empty() && line.ends_with(&text) {
+            continue;
+        }
+        if !line.is_empty() {
+            line.push_str(": ");
+        }
+        line.push_str(&text);
+    }
+    line
+}
+
 /// The process exit code for an error: 2 for bad input, 1 otherwise.
 pub fn exit_code(e: &anyhow::Error) -> u8 {
     use ridelab_model::RunError;
@@ -42,6 +61,7 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
             || cause.is::<ridelab_model::VehicleError>()
             || cause.is::<ridelab_terrain::TerrainError>()
             || cause.is::<ridelab_comfort::ComfortError>()
+            || cause.is::<ridelab_comfort::csv_input::CsvError>()
             || matches!(
                 cause.downcast_ref::<RunError>(),
                 Some(RunError::Parameter { .. } | RunError::Terrain(_))

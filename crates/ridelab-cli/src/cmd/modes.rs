@@ -1,6 +1,15 @@
 //! `ridelab modes`: natural frequencies, damping ratios, mode shapes and
 //! energy shares of the vehicle linearised about its static equilibrium
 //! (flat ground, eccentric off).
+//!
+//! The amplitude-dependent elements are linearised by their tangent at rest
+//! (default), statistically at one velocity r.m.s. (`--velocity-rms`), or
+//! each at its own response level in a time-domain run (`--linearise-at
+//! RUN.json`, see [`super::linearise_at`]). Statistical linearisation for a
+//! Gaussian response: a damper `F = c*|v|^beta*sign(v)` gets
+//! `c_eq = E[F*v]/E[v^2] = beta*c*sigma^(beta-1)*2^((beta-1)/2)*Gamma(beta/2)/sqrt(pi)`
+//! (`c*sigma*sqrt(8/pi)` for beta = 2), a unilateral contact its contact
+//! stiffness times `P(delta > 0) = Phi(mean/std)`.
 
 use super::vehicle_args::VehicleArgs;
 use ridelab_model::modal::{modal_analysis_with, Linearisation, ModalAnalysis, Mode};
@@ -21,6 +30,16 @@ pub struct Args {
     /// the tangent at rest, where they give no damping).
     #[arg(long, value_name = "M_PER_S", allow_negative_numbers = true)]
     velocity_rms: Option<f64>,
+    /// Statistical linearisation of each amplitude-dependent element at its own
+    /// response level in a time-domain run: RUN.json is the summary written by
+    /// `ridelab simulate --json` (or `--out DIR`: DIR/summary.json or DIR) for the
+    /// same vehicle and mount. Gaussian response: a damper F = c*|v|^beta*sign(v)
+    /// gets c_eq = E[F*v]/E[v^2] = beta*c*sigma^(beta-1)*2^((beta-1)/2)*Gamma(beta/2)/sqrt(pi)
+    /// (c*sigma*sqrt(8/pi) for beta = 2) with sigma its relative-velocity r.m.s.; a
+    /// unilateral contact (Bekker tyre, unilateral soil) gets its contact stiffness
+    /// times P(delta > 0) = Phi(mean/std) of its compression delta.
+    #[arg(long, value_name = "RUN.json")]
+    linearise_at: Option<std::path::PathBuf>,
     /// Print the modes as JSON on stdout.
     #[arg(long)]
     json: bool,
@@ -43,27 +62,20 @@ pub fn dof_labels(v: &VehicleFile) -> HashMap<String, String> {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let (vehicle, label) = args.vehicle.load()?;
     let asm = Assembly::new(&vehicle, args.mount.as_deref(), &label)?;
-    let lin = linearisation(args.velocity_rms)?;
-    let m = modal_analysis_with(&asm, lin)?;
+    let (lin, lin_text) = super::linearise_at::choose(args.velocity_rms, args.linearise_at.as_deref(), &asm)?;
+    let m = modal_analysis_with(&asm, &lin)?;
     let labels = dof_labels(&vehicle);
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&to_json(&asm, &m, lin))?);
+        let mut j = to_json(&asm, &m, &lin_text);
+        j["linearisation_by_connection"] = super::linearise_at::to_json(&asm, &lin);
+        println!("{}", serde_json::to_string_pretty(&j)?);
     } else {
-        print_human(&asm, &m, &labels, lin);
+        print_human(&asm, &m, &labels, &lin_text);
     }
     Ok(())
 }
 
-fn lin_text(lin: Linearisation) -> String {
-    match lin {
-        Linearisation::Tangent => "tangent".into(),
-        Linearisation::Statistical { velocity_rms_m_per_s: s } => {
-            format!("statistical, Gaussian velocity r.m.s. {s} m/s across each nonlinear damper")
-        }
-    }
-}
-
-fn to_json(asm: &Assembly, m: &ModalAnalysis, lin: Linearisation) -> serde_json::Value {
+fn to_json(asm: &Assembly, m: &ModalAnalysis, lin_text: &str) -> serde_json::Value {
     let modes: Vec<serde_json::Value> = m
         .modes
         .iter()
@@ -105,7 +117,7 @@ fn to_json(asm: &Assembly, m: &ModalAnalysis, lin: Linearisation) -> serde_json:
         "vehicle": asm.name,
         "mount": asm.mount,
         "linearised_about": "static equilibrium, flat ground, loads off",
-        "linearisation": lin_text(lin),
+        "linearisation": lin_text,
         "units": {
             "frequency_hz": "Hz",
             "damping_ratio": "1",
@@ -143,12 +155,12 @@ fn describe(md: &Mode, labels: &HashMap<String, String>) -> (String, String, Str
     (dominant, kinetic, strain)
 }
 
-fn print_human(asm: &Assembly, m: &ModalAnalysis, labels: &HashMap<String, String>, lin: Linearisation) {
+fn print_human(asm: &Assembly, m: &ModalAnalysis, labels: &HashMap<String, String>, lin_text: &str) {
     println!(
         "{} ({}): modes about static equilibrium (flat ground, eccentric off; {} linearisation)",
         asm.name,
         asm.mount.as_deref().unwrap_or("default mounts"),
-        lin_text(lin)
+        lin_text
     );
     println!("{:>3} {:>9} {:>7}  dominant DOFs | kinetic energy | strain energy", "#", "f (Hz)", "zeta");
     for (i, md) in m.modes.iter().enumerate() {

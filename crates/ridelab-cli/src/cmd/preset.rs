@@ -30,6 +30,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
         }
         Action::Export { name } => {
+            if !presets::NAMES.contains(&name.as_str()) {
+                crate::usage!(
+                    "preset export: unknown preset `{name}`; built-in presets: {}",
+                    presets::NAMES.join(", ")
+                );
+            }
             let v = presets::by_name(&name)?;
             println!(
                 "# ridelab vehicle file: preset `{name}`, exported by ridelab {}.",

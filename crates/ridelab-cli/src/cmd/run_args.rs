@@ -20,6 +20,7 @@ pub struct RunArgs {
     /// Eccentric moment m_e*e of every rotating eccentric, kg m (default: the vehicle's; jiao2020: 3.93).
     #[arg(long, value_name = "KG_M", allow_negative_numbers = true)]
     pub eccentric_moment: Option<f64>,
+    /// Terrain options.
     #[command(flatten)]
     pub terrain: TerrainOptions,
     /// Output sample rate, Hz.
@@ -29,10 +30,10 @@ pub struct RunArgs {
     #[arg(long, default_value_t = 5.0, value_name = "S", allow_negative_numbers = true)]
     pub settle: f64,
     /// Relative tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-6)]
+    #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
     pub rtol: f64,
     /// Absolute tolerance of the integrator (state units).
-    #[arg(long, default_value_t = 1e-9)]
+    #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
     pub atol: f64,
 }
 
@@ -52,6 +53,11 @@ impl RunArgs {
         }
         if !(settle >= 0.0 && settle < duration) {
             crate::usage!("--settle: must be >= 0 and below --duration ({duration} s), got {settle} s");
+        }
+        for (name, tol) in [("--rtol", self.rtol), ("--atol", self.atol)] {
+            if !(tol.is_finite() && tol > 0.0) {
+                crate::usage!("{name}: must be a finite number > 0, got {tol}");
+            }
         }
         Ok(())
     }

@@ -25,6 +25,11 @@ pub struct Args {
     /// Gaussian relative velocity of this r.m.s., m/s (default: tangent at rest).
     #[arg(long, value_name = "M_PER_S", allow_negative_numbers = true)]
     velocity_rms: Option<f64>,
+    /// With `--method spectral`: linearise each amplitude-dependent element at its
+    /// response level in a time-domain run (the summary of `ridelab simulate --json`
+    /// or `--out DIR`); see `ridelab modes --help` for the formula.
+    #[arg(long, value_name = "RUN.json")]
+    linearise_at: Option<PathBuf>,
     /// Write the time series (CSV, units in the header) and summary.json into DIR.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
@@ -43,16 +48,10 @@ pub enum Method {
 }
 
 fn run_spectral(args: &Args, vehicle: &ridelab_model::VehicleFile, asm: &Assembly) -> anyhow::Result<()> {
-    if args.run.terrain.terrain_csv.is_some() {
-        crate::usage!("--method spectral needs a terrain PSD (--terrain ...), not --terrain-csv");
-    }
-    if args.out.is_some() {
-        crate::usage!("--method spectral writes no time series; drop --out");
-    }
     let spec = args.run.terrain.spec(&vehicle.default_terrain())?;
-    let lin = super::modes::linearisation(args.velocity_rms)?;
+    let (lin, lin_text) = super::linearise_at::choose(args.velocity_rms, args.linearise_at.as_deref(), asm)?;
     let wall = std::time::Instant::now();
-    let r = ridelab_study::spectral::spectral_response(vehicle, asm, &spec, args.run.speed, 4000, lin)?;
+    let r = ridelab_study::spectral::spectral_response(vehicle, asm, &spec, args.run.speed, 4000, &lin)?;
     let summary = json!({
         "ridelab_version": env!("CARGO_PKG_VERSION"),
         "vehicle": asm.name,
@@ -60,7 +59,8 @@ fn run_spectral(args: &Args, vehicle: &ridelab_model::VehicleFile, asm: &Assembl
         "config": {
             "method": "spectral",
             "speed_m_per_s": args.run.speed,
-            "linearisation": format!("{lin:?}"),
+            "linearisation": lin_text,
+            "linearisation_by_connection": super::linearise_at::to_json(asm, &lin),
             "terrain": args.run.terrain.describe(&vehicle.default_terrain()),
             "loads": super::run_args::RunArgs::loads_json(vehicle),
         },
@@ -96,12 +96,38 @@ fn run_spectral(args: &Args, vehicle: &ridelab_model::VehicleFile, asm: &Assembl
     Ok(())
 }
 
-/// Runs `ridelab simulate`.
-pub fn run(args: Args) -> anyhow::Result<()> {
+/// Every check `run` makes before it starts work: loads the vehicle, applies
+/// the eccentric options, assembles the mount and validates the run, terrain
+/// and method options (usage and input errors, exit code 2). Cheap and
+/// bounded: it generates no terrain, reads no terrain file and integrates
+/// nothing.
+pub fn prepare(args: &Args) -> anyhow::Result<(ridelab_model::VehicleFile, Assembly)> {
     let (mut vehicle, label) = args.vehicle.load()?;
     args.run.apply_eccentric(&mut vehicle)?;
     let asm = Assembly::new(&vehicle, args.mount.as_deref(), &label)?;
     args.run.check()?;
+    if args.method == Method::Spectral {
+        if args.run.terrain.terrain_csv.is_some() {
+            crate::usage!("--method spectral needs a terrain PSD (--terrain ...), not --terrain-csv");
+        }
+        if args.out.is_some() {
+            crate::usage!("--method spectral writes no time series; drop --out");
+        }
+        super::modes::linearisation(args.velocity_rms)?;
+    } else if args.velocity_rms.is_some() {
+        crate::usage!("--velocity-rms: only used with --method spectral");
+    } else if args.linearise_at.is_some() {
+        crate::usage!("--linearise-at: only used with --method spectral");
+    }
+    if args.run.terrain.terrain_csv.is_none() {
+        args.run.terrain.spec(&vehicle.default_terrain())?;
+    }
+    Ok((vehicle, asm))
+}
+
+/// Runs `ridelab simulate`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let (vehicle, asm) = prepare(&args)?;
     if args.method == Method::Spectral {
         return run_spectral(&args, &vehicle, &asm);
     }
@@ -112,8 +138,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let mut config = args.run.config();
     if args.out.is_none() {
-        // Without --out only the named responses are needed: record just their DOFs.
-        config.record_dofs = Some(vehicle.responses.iter().filter_map(|r| asm.dof_index(&r.dof)).collect());
+        // Without --out only the named responses and the element levels are
+        // needed: record the responses' DOFs and those the connections move with.
+        let mut dofs: Vec<usize> = vehicle.responses.iter().filter_map(|r| asm.dof_index(&r.dof)).collect();
+        for c in &asm.connections {
+            dofs.extend(c.upper.terms().map(|(j, _)| j));
+            if let ridelab_model::assembly::End::Body(r) = &c.lower {
+                dofs.extend(r.terms().map(|(j, _)| j));
+            }
+        }
+        dofs.sort_unstable();
+        dofs.dedup();
+        config.record_dofs = Some(dofs);
     }
     let wall = std::time::Instant::now();
     let out = ridelab_model::simulate(&asm, terrain.as_ref(), &config)?;
@@ -126,6 +162,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         args.run.sample_rate,
         &Default::default(),
     )?;
+    // Each element's response level (for `--linearise-at`).
+    let levels = ridelab_study::element_levels::element_levels(
+        &asm,
+        &out,
+        terrain.as_ref(),
+        args.run.speed,
+        args.run.settle,
+    )?;
+    let elements: serde_json::Map<String, serde_json::Value> =
+        levels.iter().map(|l| (l.connection.clone(), json!(l))).collect();
     let n = asm.n_dof();
     let mut eq = serde_json::Map::new();
     for i in 0..n {
@@ -154,6 +200,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "equilibrium_internal_states": internal,
         "equilibrium_newton_iterations": out.equilibrium.iterations,
         "responses": responses,
+        "elements": elements,
+        "elements_note": "per connection over the statistics window: velocity_rms_m_per_s = r.m.s. of the compression rate (m/s); compression_mean_m, compression_std_m (m); unilateral contacts: open_fraction (compression <= 0) and contact_probability_gaussian = Phi(mean/std)",
         "solver": {
             "method": "dopri5 (Dormand-Prince 5(4), adaptive, dense output)",
             "rtol": rtol, "atol": atol,

@@ -144,9 +144,10 @@ pub struct Args {
     pub terrain: TerrainOptions,
 }
 
-/// Runs `ridelab terrain`: generates (or reads and rescales) a profile over
-/// `0 .. length` and writes it as CSV.
-pub fn run(args: Args) -> anyhow::Result<()> {
+/// Checks the options of `ridelab terrain` (usage errors, exit code 2) and
+/// returns the terrain options with `--spacing` applied. Generates nothing
+/// and reads no file.
+pub fn prepare(args: &Args) -> anyhow::Result<TerrainOptions> {
     if !(args.length.is_finite() && args.length > 0.0) {
         crate::usage!("--length: must be a positive number of metres, got {}", args.length);
     }
@@ -154,9 +155,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(dx) = args.spacing {
         opts.terrain_spacing = Some(dx);
     }
+    if opts.terrain_csv.is_none() {
+        opts.spec(&TerrainSpec::jiao2020())?;
+    }
+    Ok(opts)
+}
+
+/// Runs `ridelab terrain`: generates (or reads and rescales) a profile over
+/// `0 .. length` and writes it as CSV.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let opts = prepare(&args)?;
     let default = TerrainSpec::jiao2020();
     let profile = opts.build_profile(&default, 0.0, args.length)?;
-    profile.write_csv_path(&args.out).with_context(|| format!("--out {}", args.out.display()))?;
+    if let Err(e) = profile.write_csv_path(&args.out) {
+        // A write failure is a runtime error (exit code 1), not bad input.
+        let cause = std::error::Error::source(&e).map_or_else(|| e.to_string(), ToString::to_string);
+        anyhow::bail!("--out {}: cannot write the profile: {cause}", args.out.display());
+    }
     let (a, b) = profile.range_m();
     eprintln!("wrote {} samples, x = {a} .. {b} m, to {}", profile.x_m().len(), args.out.display());
     if args.check {

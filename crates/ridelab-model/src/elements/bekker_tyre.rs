@@ -70,7 +70,18 @@ impl BekkerTyre {
     /// [`super::ElementJacobian`]; at s = 0 the lifted-off value 0 is used
     /// for dF_soil/ds).
     pub fn jacobian(&self, k: &Kinematics, states: &[f64]) -> super::ElementJacobian {
-        let ks = self.soil_stiffness(k.w_lower - states[0]);
+        self.jacobian_with(k, states, super::Linearisation::Tangent)
+    }
+
+    /// As [`Self::jacobian`], with the soil stiffness scaled by the contact
+    /// probability of `lin` ([`super::Linearisation::Gaussian`]).
+    pub fn jacobian_with(
+        &self,
+        k: &Kinematics,
+        states: &[f64],
+        lin: super::Linearisation,
+    ) -> super::ElementJacobian {
+        let ks = self.soil_stiffness(k.w_lower - states[0]) * lin.contact_probability();
         let (kt, ct) = (self.tyre_stiffness_n_per_m, self.tyre_damping_n_s_per_m);
         super::ElementJacobian {
             force_kin: [0.0, 0.0, ks, 0.0],

@@ -51,9 +51,22 @@ impl ElastoplasticSoil {
     /// where `k_sp*(Delta - s) < 0`, the contact branch otherwise (also at
     /// exactly 0), as in [`Self::force`].
     pub fn jacobian(&self, k: &Kinematics, states: &[f64]) -> super::ElementJacobian {
+        self.jacobian_with(k, states, super::Linearisation::Tangent)
+    }
+
+    /// As [`Self::jacobian`]; with `unilateral`, the plastic spring's
+    /// stiffness is scaled by the contact probability of `lin`
+    /// ([`super::Linearisation::Gaussian`]; a bilateral soil is linear).
+    pub fn jacobian_with(
+        &self,
+        k: &Kinematics,
+        states: &[f64],
+        lin: super::Linearisation,
+    ) -> super::ElementJacobian {
         let ksp = self.plastic_stiffness_n_per_m;
         let lifted = self.unilateral && ksp * (k.delta() - states[0]) < 0.0;
-        let g = if lifted { 0.0 } else { ksp };
+        let p = if self.unilateral { lin.contact_probability() } else { 1.0 };
+        let g = if lifted { 0.0 } else { ksp * p };
         let c = self.elastic_damping_n_s_per_m;
         super::ElementJacobian {
             force_kin: [-g, 0.0, g, 0.0],

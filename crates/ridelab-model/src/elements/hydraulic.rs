@@ -35,11 +35,9 @@ impl HydraulicMount {
     /// `c_h*sigma*sqrt(8/pi)` instead.
     pub fn jacobian(&self, k: &Kinematics, lin: super::Linearisation) -> super::ElementJacobian {
         let ch = self.orifice_damping_n_s2_per_m2;
-        let orifice = match lin {
-            super::Linearisation::Tangent => 2.0 * ch * k.delta_dot().abs(),
-            super::Linearisation::Statistical { velocity_rms_m_per_s: s } => {
-                super::gaussian_equivalent_damping(ch, 2.0, s)
-            }
+        let orifice = match lin.velocity_rms_m_per_s() {
+            None => 2.0 * ch * k.delta_dot().abs(),
+            Some(s) => super::gaussian_equivalent_damping(ch, 2.0, s),
         };
         let c = self.damping_n_s_per_m + orifice;
         super::ElementJacobian::spring_damper(self.stiffness_n_per_m, c)

@@ -79,7 +79,9 @@ impl HydroPneumatic {
     /// `(v', v_dot')` (see [`super::ElementJacobian`]); with
     /// [`super::Linearisation::Statistical`] both the orifice and the
     /// surge-pipe loss use their Gaussian equivalent damping at the given
-    /// velocity r.m.s.
+    /// velocity r.m.s. ([`super::Linearisation::Gaussian`] likewise, with the
+    /// r.m.s. of the compression rate across the mount standing in for the
+    /// surge-column velocity, which a run does not record).
     pub fn jacobian(
         &self,
         k: &Kinematics,
@@ -87,12 +89,12 @@ impl HydroPneumatic {
         lin: super::Linearisation,
     ) -> super::ElementJacobian {
         let (ke, kv, m) = (self.static_stiffness_n_per_m, self.viscous_stiffness_n_per_m, self.surge_mass_kg);
-        let (cd, loss_d) = match lin {
-            super::Linearisation::Tangent => (
+        let (cd, loss_d) = match lin.velocity_rms_m_per_s() {
+            None => (
                 2.0 * self.orifice_damping_n_s2_per_m2 * k.delta_dot().abs(),
                 self.surge_loss_derivative(states[1]),
             ),
-            super::Linearisation::Statistical { velocity_rms_m_per_s: s } => (
+            Some(s) => (
                 super::gaussian_equivalent_damping(self.orifice_damping_n_s2_per_m2, 2.0, s),
                 super::gaussian_equivalent_damping(self.surge_damping, self.surge_damping_exponent, s),
             ),

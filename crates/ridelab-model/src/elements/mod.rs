@@ -134,6 +134,85 @@ pub enum Linearisation {
         /// Velocity r.m.s. sigma, m/s (>= 0; 0 gives the tangent at rest).
         velocity_rms_m_per_s: f64,
     },
+    /// Statistical linearisation of one element at its own response level
+    /// (normally measured in a time-domain run, `ridelab modes
+    /// --linearise-at RUN.json`): the velocity dampers as in
+    /// [`Linearisation::Statistical`] with this element's relative-velocity
+    /// r.m.s., and a unilateral contact (Bekker tyre; soil with `unilateral`)
+    /// with its contact stiffness `k` replaced by `E[dF/ds] = k*P(s > 0)`,
+    /// the Gaussian equivalent of `F = k*max(s, 0)` for a compression `s`
+    /// of mean mu and standard deviation sigma, `P(s > 0) = Phi(mu/sigma)`
+    /// ([`gaussian_contact_probability`]). For the Bekker law
+    /// `K_B*s^n` with `n != 1` the tangent at the static sinkage is scaled by
+    /// the same probability (exact for n = 1; the preset has n = 1.01).
+    Gaussian {
+        /// r.m.s. of the compression rate across the element, m/s (>= 0).
+        velocity_rms_m_per_s: f64,
+        /// Probability that a unilateral contact is closed, 0..1 (1: the tangent).
+        contact_probability: f64,
+    },
+}
+
+impl Linearisation {
+    /// The velocity r.m.s. the dampers are linearised at (None: the tangent).
+    pub fn velocity_rms_m_per_s(&self) -> Option<f64> {
+        match *self {
+            Linearisation::Tangent => None,
+            Linearisation::Statistical { velocity_rms_m_per_s: s }
+            | Linearisation::Gaussian { velocity_rms_m_per_s: s, .. } => Some(s),
+        }
+    }
+
+    /// The factor on a unilateral contact's tangent stiffness, 0..1.
+    pub fn contact_probability(&self) -> f64 {
+        match *self {
+            Linearisation::Gaussian { contact_probability: p, .. } => p,
+            _ => 1.0,
+        }
+    }
+}
+
+/// The linearisation of every connection: one for all, or one per
+/// connection (in [`crate::Assembly::connections`] order).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Linearisations {
+    /// The same linearisation for every connection.
+    Uniform(Linearisation),
+    /// One per connection, in connection order (missing entries: the tangent).
+    PerConnection(Vec<Linearisation>),
+}
+
+impl Linearisations {
+    /// The linearisation of connection `ci`.
+    pub fn get(&self, ci: usize) -> Linearisation {
+        match self {
+            Linearisations::Uniform(l) => *l,
+            Linearisations::PerConnection(v) => v.get(ci).copied().unwrap_or_default(),
+        }
+    }
+}
+
+impl From<Linearisation> for Linearisations {
+    fn from(l: Linearisation) -> Self {
+        Linearisations::Uniform(l)
+    }
+}
+
+impl From<&Linearisations> for Linearisations {
+    fn from(l: &Linearisations) -> Self {
+        l.clone()
+    }
+}
+
+/// `P(s > 0) = Phi(mu/sigma)` for a Gaussian compression `s` of mean
+/// `mean` and standard deviation `std` (both m; `std = 0` gives 1 for
+/// `mean > 0` and 0 otherwise): the fraction of time a unilateral contact
+/// carries load under the Gaussian assumption.
+pub fn gaussian_contact_probability(mean: f64, std: f64) -> f64 {
+    if !(std > 0.0) {
+        return if mean > 0.0 { 1.0 } else { 0.0 };
+    }
+    0.5 * libm::erfc(-mean / (std * std::f64::consts::SQRT_2))
 }
 
 /// Equivalent linear damping (N s/m) of the law `c*|v|^beta*sign(v)` for a
@@ -269,8 +348,8 @@ impl Element {
             }
             Element::HydroPneumatic(e) => e.jacobian(k, states, lin),
             Element::HydraulicMount(e) => e.jacobian(k, lin),
-            Element::ElastoplasticSoil(e) => e.jacobian(k, states),
-            Element::BekkerTyre(e) => e.jacobian(k, states),
+            Element::ElastoplasticSoil(e) => e.jacobian_with(k, states, lin),
+            Element::BekkerTyre(e) => e.jacobian_with(k, states, lin),
         }
     }
 
@@ -282,7 +361,16 @@ impl Element {
                 states[0] = k.delta();
                 states[1] = 0.0;
             }
-            Element::ElastoplasticSoil(e) => states[0] = e.static_kv_compression(k.delta()),
+            Element::ElastoplasticSoil(e) => {
+                // A unilateral contact starts closed (as the Bekker node
+                // does), so that Newton sees its stiffness even where the
+                // terrain under it is below the unloaded body point.
+                states[0] = if e.unilateral && k.delta() <= 0.0 {
+                    k.delta() - 1e-4
+                } else {
+                    e.static_kv_compression(k.delta())
+                };
+            }
             Element::BekkerTyre(e) => states[0] = e.initial_node(k),
             _ => {}
         }

@@ -1,0 +1,173 @@
+//! `--linearise-at RUN.json`: the statistical linearisation of each
+//! amplitude-dependent element at the response level of a time-domain run.
+//!
+//! `ridelab simulate --json` (stdout) and `--out DIR` (`DIR/summary.json`)
+//! write, under `elements.<connection name>`, each translational element's
+//! `velocity_rms_m_per_s` (r.m.s. of the compression rate across it, m/s),
+//! `compression_mean_m` and `compression_std_m` (m), and for unilateral
+//! contacts `open_fraction` and `contact_probability_gaussian`
+//! ([`ridelab_study::element_levels`]). Reading them back:
+//! - a quadratic or `|v|^beta` damper (`hydraulic_mount`, `hydro_pneumatic`)
+//!   gets the Gaussian equivalent damping at its own velocity r.m.s. sigma:
+//!   `c_eq = E[F(v)*v]/E[v^2] = E[F'(v)] = beta*c*sigma^(beta-1)*2^((beta-1)/2)*Gamma(beta/2)/sqrt(pi)`
+//!   (`c_h*sigma*sqrt(8/pi)` for `c_h*|v|*v`);
+//! - a unilateral contact (`bekker_tyre`, unilateral `elastoplastic_soil`)
+//!   gets its contact stiffness times `P(delta > 0) = Phi(mu/sigma_delta)`
+//!   from the compression's mean and standard deviation;
+//! - every other element is linear and taken as is.
+
+use ridelab_model::elements::{gaussian_contact_probability, Element, Linearisation, Linearisations};
+use ridelab_model::Assembly;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// The statistical-linearisation formula, for `--help` texts and JSON output.
+pub const FORMULA: &str = "Gaussian statistical linearisation: a damper F = c*|v|^beta*sign(v) gets \
+c_eq = E[F*v]/E[v^2] = beta*c*sigma^(beta-1)*2^((beta-1)/2)*Gamma(beta/2)/sqrt(pi) \
+(c*sigma*sqrt(8/pi) for beta = 2) at the r.m.s. sigma of its relative velocity; a unilateral \
+contact gets its contact stiffness times P(delta > 0) = Phi(mean/std) of its compression";
+
+/// The summary file named by `path` (a directory means `DIR/summary.json`).
+fn summary_path(path: &Path) -> PathBuf {
+    if path.is_dir() {
+        path.join("summary.json")
+    } else {
+        path.to_path_buf()
+    }
+}
+
+/// Whether the element's linearisation depends on the response level, and how.
+fn needs(e: &Element) -> (bool, bool) {
+    match e {
+        Element::HydraulicMount(h) => (h.orifice_damping_n_s2_per_m2 > 0.0, false),
+        Element::HydroPneumatic(h) => (h.orifice_damping_n_s2_per_m2 > 0.0 || h.surge_damping > 0.0, false),
+        Element::BekkerTyre(_) => (false, true),
+        Element::ElastoplasticSoil(s) => (false, s.unilateral),
+        _ => (false, false),
+    }
+}
+
+/// Reads the per-element response levels of `path` for the connections of
+/// `asm` (the run must be of the same vehicle and mount kind). Errors name
+/// the file and the missing or bad field (usage errors, exit code 2).
+pub fn read(path: &Path, asm: &Assembly) -> anyhow::Result<Linearisations> {
+    let file = summary_path(path);
+    let shown = file.display();
+    let text = match std::fs::read_to_string(&file) {
+        Ok(t) => t,
+        Err(e) => crate::usage!("--linearise-at {shown}: cannot read: {e}"),
+    };
+    let v: Value = match serde_json::from_str(&text) {
+        Ok(v) => v,
+        Err(e) => crate::usage!("--linearise-at {shown}: not JSON ({e}); expected the summary of `ridelab simulate --json` or `--out DIR`"),
+    };
+    if let Some(name) = v["vehicle"].as_str() {
+        if name != asm.name {
+            crate::usage!("--linearise-at {shown}: the run is of vehicle `{name}`, not `{}`", asm.name);
+        }
+    }
+    if let (Some(run_mount), Some(mount)) = (v["mount"].as_str(), asm.mount.as_deref()) {
+        if run_mount != mount {
+            crate::usage!("--linearise-at {shown}: the run is of mount kind `{run_mount}`, not `{mount}`");
+        }
+    }
+    if v.get("config").and_then(|c| c.get("method")).and_then(Value::as_str) == Some("spectral") {
+        crate::usage!(
+            "--linearise-at {shown}: a spectral-method summary has no response levels; use a time-domain run"
+        );
+    }
+    let Some(elements) = v.get("elements").and_then(Value::as_object) else {
+        crate::usage!("--linearise-at {shown}: missing field `elements` (written by `ridelab simulate --json` or `--out DIR`)");
+    };
+    let mut lins = Vec::with_capacity(asm.connections.len());
+    for c in &asm.connections {
+        let (velocity, contact) = needs(&c.element);
+        if !velocity && !contact {
+            lins.push(Linearisation::Tangent);
+            continue;
+        }
+        let field = |key: &str| -> anyhow::Result<f64> {
+            let x = elements.get(&c.name).and_then(|e| e.get(key)).and_then(Value::as_f64);
+            match x {
+                Some(x) if x.is_finite() => Ok(x),
+                Some(x) => crate::usage!(
+                    "--linearise-at {shown}: field `elements.{}.{key}` is {x}, not a finite number",
+                    c.name
+                ),
+                None => crate::usage!("--linearise-at {shown}: missing field `elements.{}.{key}`", c.name),
+            }
+        };
+        let sigma = if velocity { field("velocity_rms_m_per_s")? } else { 0.0 };
+        if sigma < 0.0 {
+            crate::usage!(
+                "--linearise-at {shown}: field `elements.{}.velocity_rms_m_per_s` is negative",
+                c.name
+            );
+        }
+        let p = if contact {
+            let (mean, std) = (field("compression_mean_m")?, field("compression_std_m")?);
+            if std < 0.0 {
+                crate::usage!(
+                    "--linearise-at {shown}: field `elements.{}.compression_std_m` is negative",
+                    c.name
+                );
+            }
+            gaussian_contact_probability(mean, std)
+        } else {
+            1.0
+        };
+        lins.push(Linearisation::Gaussian { velocity_rms_m_per_s: sigma, contact_probability: p });
+    }
+    Ok(Linearisations::PerConnection(lins))
+}
+
+/// The per-connection linearisation as JSON (for the outputs that record it).
+pub fn to_json(asm: &Assembly, lin: &Linearisations) -> Value {
+    let m: serde_json::Map<String, Value> = asm
+        .connections
+        .iter()
+        .enumerate()
+        .filter_map(|(ci, c)| match lin.get(ci) {
+            Linearisation::Tangent => None,
+            Linearisation::Statistical { velocity_rms_m_per_s: s } => {
+                Some((c.name.clone(), serde_json::json!({ "velocity_rms_m_per_s": s })))
+            }
+            Linearisation::Gaussian { velocity_rms_m_per_s: s, contact_probability: p } => Some((
+                c.name.clone(),
+                serde_json::json!({ "velocity_rms_m_per_s": s, "contact_probability": p }),
+            )),
+        })
+        .collect();
+    Value::Object(m)
+}
+
+/// The linearisation chosen by `--velocity-rms` (one level for every
+/// damper) or `--linearise-at` (each element at its level in a run; the two
+/// options exclude each other), with a description for the output.
+pub fn choose(
+    velocity_rms: Option<f64>,
+    linearise_at: Option<&Path>,
+    asm: &Assembly,
+) -> anyhow::Result<(Linearisations, String)> {
+    match (velocity_rms, linearise_at) {
+        (Some(_), Some(_)) => crate::usage!("--velocity-rms and --linearise-at exclude each other"),
+        (_, Some(path)) => {
+            let lin = read(path, asm)?;
+            let text = format!(
+                "statistical, each element at its response level in {} ({FORMULA})",
+                summary_path(path).display()
+            );
+            Ok((lin, text))
+        }
+        (v, None) => {
+            let lin = super::modes::linearisation(v)?;
+            let text = match lin {
+                Linearisation::Statistical { velocity_rms_m_per_s: s } => format!(
+                    "statistical, Gaussian velocity r.m.s. {s} m/s across each nonlinear damper ({FORMULA})"
+                ),
+                _ => "tangent".to_string(),
+            };
+            Ok((lin.into(), text))
+        }
+    }
+}

@@ -1,0 +1,59 @@
+//! The `ridelab` command line as a library: the clap parser ([`Cli`]), one
+//! module per subcommand under [`cmd`], and [`run`], which dispatches a
+//! parsed command. The binary (`src/main.rs`) is thin glue over it; the
+//! library face exists so that fuzz targets and tests can drive the parser
+//! and the options' validation without spawning the binary.
+
+#![deny(missing_docs)]
+
+use clap::{Parser, Subcommand};
+
+pub mod cmd;
+
+/// ridelab: ride vibration of construction machinery, and whole-body
+/// vibration to ISO 2631-1.
+#[derive(Parser)]
+#[command(
+    name = "ridelab",
+    version,
+    about = "Ride vibration of construction machinery, and whole-body vibration to ISO 2631-1",
+    long_about = None
+)]
+pub struct Cli {
+    /// The subcommand.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Subcommand)]
+pub enum Command {
+    /// Compare every cab mount kind on the same machine and ground (the main job).
+    Compare(cmd::compare::Args),
+    /// Simulate one vehicle on one terrain and report the ride responses.
+    Simulate(cmd::simulate::Args),
+    /// Evaluate measured accelerations (CSV) to ISO 2631-1 and 2002/44/EC.
+    Evaluate(cmd::evaluate::Args),
+    /// Frequency responses (magnitude, phase) of the linearised vehicle: CSV and plots.
+    Frf(cmd::frf::Args),
+    /// Natural frequencies, damping and mode shapes of the linearised vehicle.
+    Modes(cmd::modes::Args),
+    /// List or export the built-in vehicles.
+    Preset(cmd::preset::Args),
+    /// Generate a two-track terrain profile (CSV) and optionally check its PSD.
+    Terrain(cmd::terrain::Args),
+}
+
+/// Runs a parsed command. Map an error to the process exit code with
+/// [`cmd::exit_code`].
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Compare(a) => cmd::compare::run(a),
+        Command::Simulate(a) => cmd::simulate::run(a),
+        Command::Evaluate(a) => cmd::evaluate::run(a),
+        Command::Frf(a) => cmd::frf::run(a),
+        Command::Modes(a) => cmd::modes::run(a),
+        Command::Preset(a) => cmd::preset::run(a),
+        Command::Terrain(a) => cmd::terrain::run(a),
+    }
+}

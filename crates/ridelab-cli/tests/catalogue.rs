@@ -1,0 +1,227 @@
+//! The bad-input catalogue (issue 8, item 6): every class of bad input we
+//! know of for each command, with the exact error line the user sees and the
+//! exit code (0 success, 1 runtime error, 2 usage or input error).
+//!
+//! Table-driven: each case runs the binary in a scratch copy of
+//! `tests/data/bad-input/` (so file names in messages are the short names
+//! there) and asserts the exit code, that stderr starts with `error: ` +
+//! `line` exactly (for clap's "required arguments" errors, the first two
+//! lines), and that nothing panicked. `docs/bad-input.md` lists the same
+//! cases. Inputs already tested in `cli_run.rs`, `cli_compare.rs` and
+//! `cli_modes_frf.rs` (with message fragments) are not repeated; where a
+//! class is shared, the case here uses another file or option.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// One catalogue case.
+struct Case {
+    /// What it catches.
+    name: &'static str,
+    /// Arguments after `ridelab`.
+    args: &'static [&'static str],
+    /// Expected exit code.
+    code: i32,
+    /// Expected message: stderr starts with `error: ` and this.
+    line: &'static str,
+}
+
+#[rustfmt::skip]
+const CASES: &[Case] = &[
+    Case { name: "vehicle_missing", args: &["simulate", "--vehicle", "nope.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "nope.toml: cannot read vehicle file: No such file or directory (os error 2)" },
+    Case { name: "vehicle_directory", args: &["simulate", "--vehicle", ".", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: ".: cannot read vehicle file: Is a directory (os error 21)" },
+    Case { name: "vehicle_endless_file", args: &["simulate", "--vehicle", "/dev/zero", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "/dev/zero: cannot read vehicle file: larger than 16 MiB; a vehicle file is a few kB of TOML" },
+    Case { name: "vehicle_empty", args: &["simulate", "--vehicle", "empty.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "empty.toml: line 1, column 1: missing field `vehicle`" },
+    Case { name: "vehicle_binary_garbage", args: &["simulate", "--vehicle", "garbage.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "garbage.toml: cannot read vehicle file: not UTF-8 text (invalid byte at offset 0)" },
+    Case { name: "vehicle_malformed_toml", args: &["simulate", "--vehicle", "malformed.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "malformed.toml: line 10, column 7: unclosed array table, expected `]]`" },
+    Case { name: "vehicle_unknown_key", args: &["simulate", "--vehicle", "unknown_key.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "unknown_key.toml: line 13, column 1: unknown field `mass_lb`, expected one of `name`, `mass_kg`, `pitch_inertia_kg_m2`, `roll_inertia_kg_m2`, `dofs`, `source`" },
+    Case { name: "vehicle_wrong_type", args: &["simulate", "--vehicle", "wrong_type.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: r#"wrong_type.toml: line 7, column 11: invalid type: string "heavy", expected f64"# },
+    Case { name: "vehicle_missing_field", args: &["simulate", "--vehicle", "missing_field.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "missing_field.toml: line 10, column 1: missing field `mass_kg`" },
+    Case { name: "vehicle_zero_mass", args: &["simulate", "--vehicle", "zero_mass.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "zero_mass.toml: body[1] `wheel`.mass_kg: mass must be finite and > 0, got 0" },
+    Case { name: "vehicle_nan_stiffness", args: &["simulate", "--vehicle", "nan_stiffness.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "nan_stiffness.toml: connection[0] `suspension`.element: `stiffness_n_per_m` must be finite and >= 0, got NaN" },
+    Case { name: "vehicle_inf_damping", args: &["simulate", "--vehicle", "inf_damping.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "inf_damping.toml: connection[0] `suspension`.element: `damping_n_s_per_m` must be finite and >= 0, got inf" },
+    Case { name: "vehicle_negative_stiffness", args: &["simulate", "--vehicle", "negative_stiffness.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "negative_stiffness.toml: connection[1] `tyre`.element: `stiffness_n_per_m` must be finite and >= 0, got -160000" },
+    Case { name: "vehicle_unknown_body", args: &["simulate", "--vehicle", "unknown_body.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "unknown_body.toml: connection[0] `suspension`.lower: no body named `wheels`" },
+    Case { name: "vehicle_unknown_element_kind", args: &["simulate", "--vehicle", "unknown_kind.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "unknown_kind.toml: line 19, column 20: unknown variant `maxwell`, expected one of `kelvin_voigt`, `torsional_kelvin_voigt`, `hydro_pneumatic`, `hydraulic_mount`, `elastoplastic_soil`, `bekker_tyre`" },
+    Case { name: "vehicle_unknown_response_dof", args: &["simulate", "--vehicle", "unknown_dof.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "unknown_dof.toml: response[0].dof: no DOF named `z_seat`" },
+    Case { name: "vehicle_duplicate_body", args: &["simulate", "--vehicle", "duplicate_body.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "duplicate_body.toml: body[1] `sprung`.name: duplicate body name" },
+    Case { name: "vehicle_terrain_at_upper_end", args: &["simulate", "--vehicle", "track_upper.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "track_upper.toml: connection[1] `tyre`.upper: the upper end must be a body; put the terrain at the lower end" },
+    Case { name: "variant_unknown_connection", args: &["simulate", "--vehicle", "variant_unknown_connection.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "variant_unknown_connection.toml: mounts.variants.hydraulic.elements: no connection named `strut`" },
+    Case { name: "variant_bad_element", args: &["simulate", "--vehicle", "variant_bad_element.toml", "--mount", "hydraulic", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: r#"variant_bad_element.toml: mounts.variants.hydraulic.elements."suspension".element: `orifice_damping_n_s2_per_m2` must be finite and >= 0, got -200"# },
+    Case { name: "variant_repeats_default", args: &["simulate", "--vehicle", "variant_repeats_default.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "variant_repeats_default.toml: mounts.variants.passive: a variant may not repeat the default's name" },
+    Case { name: "vehicle_unknown_mount", args: &["simulate", "--vehicle", "car.toml", "--mount", "hpi", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "car.toml: unknown mount kind `hpi`; this vehicle has: passive, hydraulic" },
+    Case { name: "vehicle_no_equilibrium_simulate", args: &["simulate", "--vehicle", "free_body.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 1, line: "static equilibrium impossible: the stiffness is singular (no support for `z_s`)" },
+    Case { name: "vehicle_no_equilibrium_modes", args: &["modes", "--vehicle", "free_body.toml"], code: 1, line: "static equilibrium: static equilibrium impossible: the stiffness is singular (no support for `z_s`)" },
+    Case { name: "vehicle_no_eccentric", args: &["simulate", "--vehicle", "car.toml", "--drum-frequency", "30", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--drum-frequency/--eccentric-moment: this vehicle has no rotating eccentric load" },
+    Case { name: "preset_and_vehicle", args: &["simulate", "--preset", "jiao2020", "--vehicle", "car.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "the argument '--preset <PRESET>' cannot be used with '--vehicle <FILE>'" },
+    Case { name: "terrain_csv_missing", args: &["simulate", "--terrain-csv", "nope.csv", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--terrain-csv nope.csv: nope.csv: cannot read or write terrain profile: No such file or directory (os error 2)" },
+    Case { name: "terrain_csv_units_header", args: &["simulate", "--terrain-csv", "terrain_units.csv", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--terrain-csv terrain_units.csv: terrain_units.csv: header must be `x_m,left_m,right_m` (distance and elevations in metres), found `x_mm,left_mm,right_mm`" },
+    Case { name: "terrain_csv_column_count", args: &["simulate", "--terrain-csv", "terrain_columns.csv", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--terrain-csv terrain_columns.csv: terrain_columns.csv: line 3: expected 3 columns, found 2" },
+    Case { name: "terrain_csv_non_numeric", args: &["simulate", "--terrain-csv", "terrain_text.csv", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--terrain-csv terrain_text.csv: terrain_text.csv: line 3, column `right_m`: `abc` is not a number" },
+    Case { name: "terrain_csv_infinite", args: &["simulate", "--terrain-csv", "terrain_inf.csv", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--terrain-csv terrain_inf.csv: terrain_inf.csv: line 3, column `right_m`: value `inf` is not finite" },
+    Case { name: "terrain_csv_decreasing_x", args: &["simulate", "--terrain-csv", "terrain_decreasing.csv", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--terrain-csv terrain_decreasing.csv: terrain_decreasing.csv: line 4, column `x_m`: x must increase strictly, but 1 follows 2" },
+    Case { name: "terrain_csv_empty", args: &["simulate", "--terrain-csv", "terrain_empty.csv", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--terrain-csv terrain_empty.csv: terrain_empty.csv: file is empty: expected the header `x_m,left_m,right_m` and at least 2 data rows" },
+    Case { name: "terrain_csv_header_only", args: &["simulate", "--terrain-csv", "terrain_header_only.csv", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--terrain-csv terrain_header_only.csv: terrain_header_only.csv: a profile needs at least 2 data rows, found 0" },
+    Case { name: "terrain_csv_binary_garbage", args: &["simulate", "--terrain-csv", "terrain_garbage.csv", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: r"--terrain-csv terrain_garbage.csv: terrain_garbage.csv: header must be `x_m,left_m,right_m` (distance and elevations in metres), found `\0\u{1}\u{2}\u{3}\u{4}\u{5}\u{6}\u{7}\u{8}`" },
+    Case { name: "terrain_csv_too_short_compare", args: &["compare", "--mounts", "tri", "--terrain-csv", "terrain_short.csv", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--terrain-csv terrain_short.csv: terrain profile covers x = 0.000 .. 1.000 m but the run needs x = 0.000 .. 3.026 m; supply a longer profile or shorten the run" },
+    Case { name: "terrain_csv_with_terrain", args: &["simulate", "--terrain-csv", "terrain_short.csv", "--terrain", "flat", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "the argument '--terrain-csv <FILE>' cannot be used with '--terrain <SPEC>'" },
+    Case { name: "terrain_csv_spectral", args: &["simulate", "--method", "spectral", "--terrain-csv", "terrain_short.csv"], code: 2, line: "--method spectral needs a terrain PSD (--terrain ...), not --terrain-csv" },
+    Case { name: "unknown_option", args: &["simulate", "--bogus", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "unexpected argument '--bogus' found" },
+    Case { name: "missing_value", args: &["simulate", "--duration"], code: 2, line: "a value is required for '--duration <S>' but none was supplied" },
+    Case { name: "non_numeric_duration", args: &["simulate", "--duration", "ten"], code: 2, line: "invalid value 'ten' for '--duration <S>': invalid float literal" },
+    Case { name: "nan_duration", args: &["simulate", "--duration", "nan", "--settle", "0"], code: 2, line: "--duration: must be a finite number of seconds > 0, got NaN" },
+    Case { name: "zero_sample_rate", args: &["simulate", "--duration", "1", "--settle", "0.5", "--sample-rate", "0"], code: 2, line: "--sample-rate: must be a finite number of Hz > 0, got 0" },
+    Case { name: "negative_speed", args: &["simulate", "--speed", "-1", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--speed: must be a finite number of m/s >= 0, got -1" },
+    Case { name: "inf_speed", args: &["simulate", "--speed", "inf", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--speed: must be a finite number of m/s >= 0, got inf" },
+    Case { name: "negative_settle", args: &["simulate", "--duration", "1", "--settle", "-1"], code: 2, line: "--settle: must be >= 0 and below --duration (1 s), got -1 s" },
+    Case { name: "negative_drum_frequency", args: &["simulate", "--drum-frequency", "-35", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--drum-frequency: must be finite and >= 0, got -35" },
+    Case { name: "unknown_method", args: &["simulate", "--method", "fast", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "invalid value 'fast' for '--method <METHOD>'" },
+    Case { name: "velocity_rms_without_spectral", args: &["simulate", "--velocity-rms", "0.1", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--velocity-rms: only used with --method spectral" },
+    Case { name: "spectral_with_out", args: &["simulate", "--method", "spectral", "--out", "o"], code: 2, line: "--method spectral writes no time series; drop --out" },
+    Case { name: "terrain_unknown_kind", args: &["simulate", "--terrain", "bumpy", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--terrain: cannot read `bumpy`; expected `flat`, `iso8608:CLASS` (CLASS = A..H) or `psd:gd=G_D_N0_M3,w=WAVINESS`" },
+    Case { name: "terrain_psd_missing_w", args: &["simulate", "--terrain", "psd:gd=1e-4", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--terrain: `psd:gd=1e-4` needs both gd= and w=; expected `flat`, `iso8608:CLASS` (CLASS = A..H) or `psd:gd=G_D_N0_M3,w=WAVINESS`" },
+    Case { name: "terrain_band_reversed", args: &["simulate", "--terrain-band", "5,1", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--terrain-band: n_min = 5 cycle/m must be less than n_max = 1 cycle/m" },
+    Case { name: "terrain_band_syntax", args: &["simulate", "--terrain-band", "0.1", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--terrain-band: `0.1` must be N_MIN,N_MAX in cycles/m, e.g. 0.01,10" },
+    Case { name: "seed_negative", args: &["simulate", "--seed", "-1", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "invalid value '-1' for '--seed <N>': `-1` is not a seed: expected an integer 0 ..= 18446744073709551615" },
+    Case { name: "seed_not_integer", args: &["simulate", "--seed", "1.5", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "invalid value '1.5' for '--seed <N>': `1.5` is not a seed: expected an integer 0 ..= 18446744073709551615" },
+    Case { name: "seed_too_large", args: &["simulate", "--seed", "18446744073709551616", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "invalid value '18446744073709551616' for '--seed <N>': `18446744073709551616` is not a seed: expected an integer 0 ..= 18446744073709551615" },
+    Case { name: "track_width_without_isotropic", args: &["simulate", "--track-width", "1.9", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--track-width: only used with --track-coherence isotropic" },
+    Case { name: "unknown_track_coherence", args: &["simulate", "--track-coherence", "random", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--track-coherence: unknown coherence `random`; expected independent, identical or isotropic" },
+    Case { name: "roughness_scale_negative", args: &["simulate", "--roughness-scale", "-1", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--roughness-scale: must be a finite number >= 0, got -1" },
+    Case { name: "terrain_spacing_zero", args: &["simulate", "--terrain-spacing", "0", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "terrain spacing (--terrain-spacing / spacing_m): must be a positive number of metres, got 0" },
+    Case { name: "rtol_zero", args: &["simulate", "--rtol", "0", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--rtol: must be a finite number > 0, got 0" },
+    Case { name: "rtol_negative", args: &["simulate", "--rtol", "-1", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--rtol: must be a finite number > 0, got -1" },
+    Case { name: "out_unwritable_simulate", args: &["simulate", "--out", "car.toml/run", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 1, line: "--out car.toml/run: cannot create directory: Not a directory (os error 20)" },
+    Case { name: "compare_out_unwritable", args: &["compare", "--vehicle", "car.toml", "--out", "car.toml/cmp", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 1, line: "--out car.toml/cmp: cannot create directory: Not a directory (os error 20)" },
+    Case { name: "compare_seeds_negative", args: &["compare", "--seeds", "-1", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "invalid value '-1' for '--seeds <N>': invalid digit found in string" },
+    Case { name: "compare_calibrate_unknown_response", args: &["compare", "--mounts", "tri", "--calibrate", "nope.weighted_rms=1", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 1, line: "--calibrate: calibration run at roughness scale 0: no response `nope`" },
+    Case { name: "evaluate_missing_file", args: &["evaluate", "nope.csv", "--channel", "az=seat:z"], code: 2, line: "nope.csv: No such file or directory (os error 2)" },
+    Case { name: "evaluate_directory", args: &["evaluate", ".", "--channel", "az=seat:z"], code: 2, line: ".: Is a directory (os error 21)" },
+    Case { name: "evaluate_no_channel", args: &["evaluate", "signal.csv"], code: 2, line: "the following required arguments were not provided:\n  --channel <NAME=LOCATION:AXIS>" },
+    Case { name: "evaluate_channel_syntax", args: &["evaluate", "signal.csv", "--channel", "az"], code: 2, line: "option --channel: `az` is not NAME=LOCATION:AXIS (e.g. az=seat:z)" },
+    Case { name: "evaluate_channel_location", args: &["evaluate", "signal.csv", "--channel", "az=roof:z"], code: 2, line: "option --channel `az=roof:z`: unknown location `roof` (expected one of seat, backrest, feet, floor)" },
+    Case { name: "evaluate_channel_axis", args: &["evaluate", "signal.csv", "--channel", "az=seat:q"], code: 2, line: "option --channel `az=seat:q`: unknown axis `q` (expected one of x, y, z, rx, ry, rz)" },
+    Case { name: "evaluate_channel_not_in_file", args: &["evaluate", "signal.csv", "--channel", "ay=seat:y"], code: 2, line: "option --channel: column `ay` is not in signal.csv (columns: az)" },
+    Case { name: "evaluate_unknown_weighting", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--weighting", "az=Wz"], code: 2, line: "option --weighting `az=Wz`: unknown weighting `Wz` (expected one of Wk, Wd, Wf, Wc, We, Wj, Wb)" },
+    Case { name: "evaluate_weighting_unknown_channel", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--weighting", "ay=Wk"], code: 2, line: "option --weighting: `ay` is not a channel given with --channel" },
+    Case { name: "evaluate_weighting_syntax", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--weighting", "Wk"], code: 2, line: "option --weighting: `Wk` is not NAME=W (e.g. az=Wb)" },
+    Case { name: "evaluate_unknown_realisation", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--realisation", "fast"], code: 2, line: "option --realisation: `fast` is neither `exact` nor `iir`" },
+    Case { name: "evaluate_zero_sample_rate", args: &["evaluate", "signal_no_time.csv", "--channel", "az=seat:z", "--sample-rate", "0"], code: 2, line: "option --sample-rate: must be positive and finite, got 0 Hz" },
+    Case { name: "evaluate_time_column_and_rate", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--sample-rate", "100", "--time-column", "t"], code: 2, line: "options --time-column and --sample-rate exclude each other" },
+    Case { name: "evaluate_time_column_missing", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--time-column", "time"], code: 2, line: "signal.csv: time column `time` not found in the header" },
+    Case { name: "evaluate_exposure_zero", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--exposure-hours", "0"], code: 2, line: "option --exposure-hours: must be positive, got 0" },
+    Case { name: "evaluate_stats_start_past_end", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--stats-start", "100"], code: 2, line: "signal.csv: channel `az`: no samples to evaluate (1000 samples at 1000 Hz end before stats_start_s = 100 s)" },
+    Case { name: "evaluate_stats_start_negative", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--stats-start", "-1"], code: 2, line: "signal.csv: channel `az`: option `stats_start_s`: must be finite and >= 0, got -1" },
+    Case { name: "signal_empty", args: &["evaluate", "signal_empty.csv", "--channel", "az=seat:z"], code: 2, line: "signal_empty.csv: file is empty (need a header row and at least two data rows)" },
+    Case { name: "signal_header_only", args: &["evaluate", "signal_header_only.csv", "--channel", "az=seat:z"], code: 2, line: "signal_header_only.csv: file is empty (need a header row and at least two data rows)" },
+    Case { name: "signal_one_row", args: &["evaluate", "signal_one_row.csv", "--channel", "az=seat:z"], code: 2, line: "signal_one_row.csv: file is empty (need a header row and at least two data rows)" },
+    Case { name: "signal_no_time_base", args: &["evaluate", "signal_no_time.csv", "--channel", "az=seat:z"], code: 2, line: "signal_no_time.csv: no time column (t, time or time_s) and no sample rate given (option --sample-rate)" },
+    Case { name: "signal_ragged", args: &["evaluate", "signal_ragged.csv", "--channel", "az=seat:z"], code: 2, line: "signal_ragged.csv: row 3 has 3 cells, the header has 2" },
+    Case { name: "signal_non_numeric", args: &["evaluate", "signal_text.csv", "--channel", "az=seat:z"], code: 2, line: "signal_text.csv: row 3, column `az`: `high` is not a finite number" },
+    Case { name: "signal_nan", args: &["evaluate", "signal_nan.csv", "--channel", "az=seat:z"], code: 2, line: "signal_nan.csv: row 3, column `az`: `nan` is not a finite number" },
+    Case { name: "signal_time_decreasing", args: &["evaluate", "signal_time_back.csv", "--channel", "az=seat:z"], code: 2, line: "signal_time_back.csv: row 4, column `t`: time 0.005 s does not increase (previous 0.01 s)" },
+    Case { name: "signal_time_irregular", args: &["evaluate", "signal_irregular.csv", "--channel", "az=seat:z"], code: 2, line: "signal_irregular.csv: row 3, column `t`: time step 0.01 s differs from the mean step 0.015 s by more than 1 % (irregular sampling)" },
+    Case { name: "signal_only_time", args: &["evaluate", "signal_only_time.csv", "--channel", "az=seat:z"], code: 2, line: "signal_only_time.csv: no signal column besides time" },
+    Case { name: "signal_control_characters", args: &["evaluate", "signal_escape.csv", "--channel", "az=seat:z"], code: 2, line: r"signal_escape.csv: row 2, column `az`: `\u{1b}[31mred` is not a finite number" },
+    Case { name: "signal_binary_garbage", args: &["evaluate", "signal_garbage.csv", "--channel", "az=seat:z"], code: 2, line: "signal_garbage.csv: stream did not contain valid UTF-8" },
+    Case { name: "evaluate_psd_unwritable", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--psd", "car.toml/psd.csv"], code: 1, line: "option --psd: writing car.toml/psd.csv: Not a directory (os error 20)" },
+    Case { name: "terrain_missing_length", args: &["terrain", "--out", "t.csv"], code: 2, line: "the following required arguments were not provided:\n  --length <M>" },
+    Case { name: "terrain_zero_length", args: &["terrain", "--length", "0", "--out", "t.csv"], code: 2, line: "--length: must be a positive number of metres, got 0" },
+    Case { name: "terrain_nan_length", args: &["terrain", "--length", "nan", "--out", "t.csv"], code: 2, line: "--length: must be a positive number of metres, got NaN" },
+    Case { name: "terrain_missing_out", args: &["terrain", "--length", "5"], code: 2, line: "the following required arguments were not provided:\n  --out <FILE>" },
+    Case { name: "terrain_zero_spacing", args: &["terrain", "--length", "5", "--spacing", "0", "--out", "t.csv"], code: 2, line: "terrain spacing (--terrain-spacing / spacing_m): must be a positive number of metres, got 0" },
+    Case { name: "terrain_spacing_conflict", args: &["terrain", "--length", "5", "--spacing", "0.01", "--terrain-spacing", "0.02", "--out", "t.csv"], code: 2, line: "the argument '--spacing <M>' cannot be used with '--terrain-spacing <M>'" },
+    Case { name: "terrain_too_many_samples", args: &["terrain", "--length", "1e9", "--spacing", "0.001", "--out", "t.csv"], code: 2, line: "terrain range: 0 .. 1000000000 m at spacing 0.001 m needs 1000000000002 samples; the limit is 1073741824" },
+    Case { name: "terrain_out_unwritable", args: &["terrain", "--length", "5", "--out", "car.toml/t.csv"], code: 1, line: "--out car.toml/t.csv: cannot write the profile: Not a directory (os error 20)" },
+    Case { name: "terrain_bad_class", args: &["terrain", "--length", "5", "--terrain", "iso8608:", "--out", "t.csv"], code: 2, line: "--terrain: unknown ISO 8608 class `` in `iso8608:`; expected A..H" },
+    Case { name: "modes_unknown_option", args: &["modes", "--duration", "1"], code: 2, line: "unexpected argument '--duration' found" },
+    Case { name: "modes_missing_vehicle", args: &["modes", "--vehicle", "nope.toml"], code: 2, line: "nope.toml: cannot read vehicle file: No such file or directory (os error 2)" },
+    Case { name: "frf_missing_out", args: &["frf"], code: 2, line: "the following required arguments were not provided:\n  --out <DIR>" },
+    Case { name: "frf_out_unwritable", args: &["frf", "--out", "car.toml/frf", "--points", "8"], code: 1, line: "cannot create car.toml/frf: Not a directory (os error 20)" },
+    Case { name: "frf_points_nan", args: &["frf", "--out", "o", "--f-max", "inf"], code: 2, line: "--f-max: must be finite and above --f-min (0.1 Hz), got inf" },
+    Case { name: "preset_unknown_name", args: &["preset", "export", "nosuch"], code: 2, line: "preset export: unknown preset `nosuch`; built-in presets: jiao2020" },
+    Case { name: "preset_missing_name", args: &["preset", "export"], code: 2, line: "the following required arguments were not provided:\n  <NAME>" },
+    Case { name: "preset_unknown_subcommand", args: &["preset", "show"], code: 2, line: "unrecognized subcommand 'show'" },
+    Case { name: "no_subcommand", args: &[], code: 2, line: "Ride vibration of construction machinery, and whole-body vibration to ISO 2631-1" },
+    Case { name: "unknown_subcommand", args: &["run"], code: 2, line: "unrecognized subcommand 'run'" },
+];
+
+/// The data folder copied to a fresh scratch directory, removed on drop.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new() -> Scratch {
+        let dir = std::env::temp_dir().join(format!("ridelab-catalogue-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("create scratch dir");
+        let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bad-input");
+        for e in std::fs::read_dir(&data).expect("tests/data/bad-input") {
+            let e = e.expect("dir entry");
+            std::fs::copy(e.path(), dir.join(e.file_name())).expect("copy fixture");
+        }
+        Scratch(dir)
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn check(dir: &Path, c: &Case) -> Result<(), String> {
+    let o = Command::new(env!("CARGO_BIN_EXE_ridelab"))
+        .args(c.args)
+        .current_dir(dir)
+        .output()
+        .map_err(|e| format!("spawn: {e}"))?;
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let what = format!(
+        "case {}: ridelab {}\n  exit {:?} (expected {})\n  stderr: {}",
+        c.name,
+        c.args.join(" "),
+        o.status.code(),
+        c.code,
+        stderr.lines().take(3).collect::<Vec<_>>().join("\n          ")
+    );
+    if stderr.contains("panicked") {
+        return Err(format!("panic: {what}"));
+    }
+    if o.status.code() != Some(c.code) {
+        return Err(format!("exit code: {what}"));
+    }
+    // Without a subcommand clap prints the help (to stderr), not an `error:` line.
+    let want = if c.name == "no_subcommand" { c.line.to_string() } else { format!("error: {}", c.line) };
+    let got: Vec<&str> = stderr.lines().take(want.lines().count()).collect();
+    if got.join("\n") != want {
+        return Err(format!("message: expected `{want}`\n{what}"));
+    }
+    Ok(())
+}
+
+#[test]
+fn every_catalogue_case_gives_its_message_and_exit_code() {
+    let dir = Scratch::new();
+    let failures: Vec<String> = CASES.iter().filter_map(|c| check(&dir.0, c).err()).collect();
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases failed:\n{}",
+        failures.len(),
+        CASES.len(),
+        failures.join("\n\n")
+    );
+}
+
+#[test]
+fn case_names_are_unique_and_every_fixture_is_used() {
+    let mut names: Vec<&str> = CASES.iter().map(|c| c.name).collect();
+    names.sort_unstable();
+    let n = names.len();
+    names.dedup();
+    assert_eq!(names.len(), n, "duplicate case names");
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bad-input");
+    for e in std::fs::read_dir(&data).unwrap() {
+        let f = e.unwrap().file_name().to_string_lossy().into_owned();
+        assert!(CASES.iter().any(|c| c.args.contains(&f.as_str())), "fixture {f} is used by no case");
+    }
+}
