@@ -28,6 +28,7 @@ pub mod weighting;
 
 pub use error::ComfortError;
 pub use evaluation::{evaluate_channel, ChannelEvaluation, EvaluationOptions, Realisation};
-pub use filter_exact::weight_exact;
+pub use filter_exact::{weight_exact, ExactWeightingStream};
 pub use filter_iir::{weight_iir, Biquad, IirWeightingFilter};
+pub use metrics::MetricsAccumulator;
 pub use weighting::{AnalogStage, Weighting, WeightingParameters};

@@ -99,68 +99,136 @@ pub struct Metrics {
 }
 
 /// Computes every metric of the weighted signal `a` at `fs` (Hz) with running-r.m.s.
-/// integration time `tau_s` (s).
+/// integration time `tau_s` (s). The same as pushing `a` into a [`MetricsAccumulator`].
 pub fn compute_metrics(a: &[f64], fs: f64, tau_s: f64) -> Result<Metrics, ComfortError> {
-    if !(fs.is_finite() && fs > 0.0) {
-        return Err(ComfortError::BadOption {
-            option: "sample_rate_hz",
-            reason: format!("must be > 0, got {fs}"),
-        });
-    }
-    if !(tau_s.is_finite() && tau_s > 0.0) {
-        return Err(ComfortError::BadOption {
-            option: "integration_time_s",
-            reason: format!("must be > 0, got {tau_s}"),
-        });
-    }
+    let mut acc = MetricsAccumulator::new(fs, tau_s)?;
     if a.is_empty() {
         return Err(ComfortError::NoSamples("empty signal".into()));
     }
     if let Some((index, &value)) = a.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         return Err(ComfortError::NonFinite { index, value });
     }
-    // One pass for the sums, the linear window and the exponential average.
-    let window = ((tau_s * fs).round() as usize).max(1);
-    let alpha = (-1.0 / (tau_s * fs)).exp();
-    let (mut s2, mut s4, mut pk) = (0.0f64, 0.0f64, 0.0f64);
-    let (mut lin, mut lin_max, mut ex, mut ex_max) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-    for (k, &x) in a.iter().enumerate() {
-        let x2 = x * x;
-        s2 += x2;
-        s4 += x2 * x2;
-        pk = pk.max(x.abs());
-        lin += x2;
-        if k >= window {
-            let o = a[k - window];
-            lin -= o * o;
-        }
-        if k % 65536 == 65535 {
-            lin = a[(k + 1).saturating_sub(window)..=k].iter().map(|v| v * v).sum();
-        }
-        lin_max = lin_max.max(lin);
-        ex = alpha * ex + (1.0 - alpha) * x2;
-        ex_max = ex_max.max(ex);
+    for &x in a {
+        acc.push(x)?;
     }
-    let n = a.len() as f64;
-    let rms = (s2 / n).sqrt();
-    let duration_s = n / fs;
-    let vdv = (s4 / fs).powf(0.25);
-    let mtvv_linear = (lin_max.max(0.0) / window as f64).sqrt();
-    let ratio = |num: f64, den: f64| if den > 0.0 { num / den } else { 0.0 };
-    let mtvv_ratio = ratio(mtvv_linear, rms);
-    let vdv_ratio = ratio(vdv, rms * duration_s.powf(0.25));
-    Ok(Metrics {
-        rms,
-        vdv,
-        msdv: (s2 / fs).sqrt(),
-        mtvv_linear,
-        mtvv_exponential: ex_max.sqrt(),
-        peak: pk,
-        crest_factor: ratio(pk, rms),
-        duration_s,
-        mtvv_ratio,
-        vdv_ratio,
-        mtvv_ratio_exceeded: mtvv_ratio > 1.5,
-        vdv_ratio_exceeded: vdv_ratio > 1.75,
-    })
+    acc.finish()
+}
+
+/// Every metric of [`compute_metrics`], accumulated one sample at a time: running sums
+/// of `a²` and `a⁴`, the peak, the exponential average and a ring buffer of one
+/// integration time for the linear running r.m.s. (memory `O(τ fs)`, independent of the
+/// record length). [`MetricsAccumulator::finish`] equals [`compute_metrics`] of the whole
+/// signal bit for bit.
+#[derive(Debug, Clone)]
+pub struct MetricsAccumulator {
+    fs: f64,
+    window: usize,
+    alpha: f64,
+    ring: Vec<f64>,
+    k: usize,
+    s2: f64,
+    s4: f64,
+    pk: f64,
+    lin: f64,
+    lin_max: f64,
+    ex: f64,
+    ex_max: f64,
+}
+
+impl MetricsAccumulator {
+    /// An empty accumulator for samples at `fs` (Hz) with running-r.m.s. integration time
+    /// `tau_s` (s).
+    pub fn new(fs: f64, tau_s: f64) -> Result<Self, ComfortError> {
+        if !(fs.is_finite() && fs > 0.0) {
+            return Err(ComfortError::BadOption {
+                option: "sample_rate_hz",
+                reason: format!("must be > 0, got {fs}"),
+            });
+        }
+        if !(tau_s.is_finite() && tau_s > 0.0) {
+            return Err(ComfortError::BadOption {
+                option: "integration_time_s",
+                reason: format!("must be > 0, got {tau_s}"),
+            });
+        }
+        let window = ((tau_s * fs).round() as usize).max(1);
+        Ok(Self {
+            fs,
+            window,
+            alpha: (-1.0 / (tau_s * fs)).exp(),
+            ring: vec![0.0; window],
+            k: 0,
+            s2: 0.0,
+            s4: 0.0,
+            pk: 0.0,
+            lin: 0.0,
+            lin_max: 0.0,
+            ex: 0.0,
+            ex_max: 0.0,
+        })
+    }
+
+    /// Adds one weighted sample.
+    pub fn push(&mut self, x: f64) -> Result<(), ComfortError> {
+        if !x.is_finite() {
+            return Err(ComfortError::NonFinite { index: self.k, value: x });
+        }
+        let (k, window) = (self.k, self.window);
+        let x2 = x * x;
+        self.s2 += x2;
+        self.s4 += x2 * x2;
+        self.pk = self.pk.max(x.abs());
+        self.lin += x2;
+        let slot = k % window;
+        if k >= window {
+            let o = self.ring[slot];
+            self.lin -= o * o;
+        }
+        self.ring[slot] = x;
+        // Recompute now and then so that the running sum does not drift (oldest first).
+        if k % 65536 == 65535 {
+            let from = (k + 1).saturating_sub(window);
+            self.lin = (from..=k).map(|j| self.ring[j % window]).map(|v| v * v).sum();
+        }
+        self.lin_max = self.lin_max.max(self.lin);
+        self.ex = self.alpha * self.ex + (1.0 - self.alpha) * x2;
+        self.ex_max = self.ex_max.max(self.ex);
+        self.k += 1;
+        Ok(())
+    }
+
+    /// Samples pushed so far.
+    pub fn samples(&self) -> usize {
+        self.k
+    }
+
+    /// The metrics of the samples pushed so far.
+    pub fn finish(&self) -> Result<Metrics, ComfortError> {
+        if self.k == 0 {
+            return Err(ComfortError::NoSamples("empty signal".into()));
+        }
+        let fs = self.fs;
+        let n = self.k as f64;
+        let rms = (self.s2 / n).sqrt();
+        let duration_s = n / fs;
+        let vdv = (self.s4 / fs).powf(0.25);
+        let mtvv_linear = (self.lin_max.max(0.0) / self.window as f64).sqrt();
+        let ratio = |num: f64, den: f64| if den > 0.0 { num / den } else { 0.0 };
+        let mtvv_ratio = ratio(mtvv_linear, rms);
+        let vdv_ratio = ratio(vdv, rms * duration_s.powf(0.25));
+        Ok(Metrics {
+            rms,
+            vdv,
+            msdv: (self.s2 / fs).sqrt(),
+            mtvv_linear,
+            mtvv_exponential: self.ex_max.sqrt(),
+            peak: self.pk,
+            crest_factor: ratio(self.pk, rms),
+            duration_s,
+            mtvv_ratio,
+            vdv_ratio,
+            mtvv_ratio_exceeded: mtvv_ratio > 1.5,
+            vdv_ratio_exceeded: vdv_ratio > 1.75,
+        })
+    }
 }

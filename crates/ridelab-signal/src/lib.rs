@@ -25,4 +25,4 @@ mod welch;
 pub use error::SignalError;
 pub use peaks::{find_peaks, Peak, PeakOptions};
 pub use third_octave::{nominal_third_octave_hz, third_octave_bands, ThirdOctaveBand};
-pub use welch::{welch, Detrend, Psd, WelchOptions, Window};
+pub use welch::{welch, Detrend, Psd, WelchAccumulator, WelchOptions, Window};
