@@ -112,3 +112,84 @@ fn not_converged(asm: &Assembly, y: &[f64], iterations: usize, inp: &Inputs) -> 
         .fold((0, 0.0f64), |(bi, bv), (i, v)| if v.abs() > bv { (i, v.abs()) } else { (bi, bv) });
     RunError::EquilibriumNotConverged { iterations, residual: r, state: asm.state_name(i) }
 }
+
+/// Refuses a statically unstable equilibrium (a negative-stiffness path).
+///
+/// The static stiffness `K = sum_c k_c g_c g_c^T` (n x n) is assembled from
+/// every connection's quasi-static stiffness `k_c = dF/d(delta)` with its
+/// internal states at rest ([`crate::elements::ElementJacobian::static_stiffness`])
+/// and its row `g_c = upper - lower`; its mass-normalised form
+/// `M^-1/2 K M^-1/2` has eigenvalues `omega^2` (1/s^2). An eigenvalue below
+/// `-1e-8` times the largest magnitude means a direction in which the
+/// vehicle falls away from equilibrium exponentially: it is refused with the
+/// DOF that dominates that direction and the elements of negative stiffness
+/// (or, if none is negative alone, the ones with the most negative energy in
+/// that direction).
+pub fn check_static_stability(asm: &Assembly, eq: &Equilibrium, inputs: &Inputs) -> Result<(), RunError> {
+    let inp = Inputs { speed_m_per_s: 0.0, loads_on: false, ..*inputs };
+    let n = asm.n_dof();
+    if n == 0 {
+        return Ok(());
+    }
+    let mut ks = Vec::with_capacity(asm.connections.len());
+    let mut rows: Vec<Vec<f64>> = Vec::with_capacity(asm.connections.len());
+    for (ci, c) in asm.connections.iter().enumerate() {
+        let ej = asm.connection_jacobian(ci, 0.0, &eq.state, &inp);
+        ks.push(ej.static_stiffness(c.element.n_states()));
+        let mut g = vec![0.0; n];
+        for (j, cj) in c.upper.terms() {
+            g[j] += cj;
+        }
+        if let crate::assembly::End::Body(r) = &c.lower {
+            for (j, cj) in r.terms() {
+                g[j] -= cj;
+            }
+        }
+        rows.push(g);
+    }
+    let inv_sqrt_m: Vec<f64> = asm.mass.iter().map(|m| 1.0 / m.sqrt()).collect();
+    let a = Mat::from_fn(n, n, |i, j| {
+        let k: f64 = ks.iter().zip(&rows).map(|(k, g)| k * g[i] * g[j]).sum();
+        k * inv_sqrt_m[i] * inv_sqrt_m[j]
+    });
+    if (0..n).any(|i| (0..n).any(|j| !a[(i, j)].is_finite())) {
+        return Err(RunError::Singular { state: asm.state_name(0) });
+    }
+    let Ok(eig) = a.self_adjoint_eigen(faer::Side::Lower) else {
+        return Ok(());
+    };
+    let s = eig.S().column_vector();
+    let lambda_max = (0..n).map(|i| s[i].abs()).fold(0.0f64, f64::max);
+    let lambda_min = s[0];
+    if !(lambda_min < -1e-8 * lambda_max) {
+        return Ok(());
+    }
+    let u = eig.U();
+    // The direction in displacements: x = M^-1/2 * u.
+    let x: Vec<f64> = (0..n).map(|i| u[(i, 0)] * inv_sqrt_m[i]).collect();
+    let dof = (0..n)
+        .max_by(|&i, &j| (u[(i, 0)].abs()).total_cmp(&u[(j, 0)].abs()))
+        .map(|i| asm.dof_names[i].clone())
+        .unwrap_or_default();
+    let negative: Vec<String> = asm
+        .connections
+        .iter()
+        .zip(&ks)
+        .filter(|(_, k)| **k < 0.0)
+        .map(|(c, k)| format!("`{}` ({k:.4e} N/m or N m/rad)", c.name))
+        .collect();
+    let elements = if !negative.is_empty() {
+        format!("elements with negative stiffness at equilibrium: {}", negative.join(", "))
+    } else {
+        let energy = |ci: usize| {
+            let d: f64 = rows[ci].iter().zip(&x).map(|(g, xi)| g * xi).sum();
+            ks[ci] * d * d
+        };
+        let worst = (0..asm.connections.len()).min_by(|&a, &b| energy(a).total_cmp(&energy(b)));
+        match worst {
+            Some(ci) => format!("element most involved: `{}`", asm.connections[ci].name),
+            None => "no element supports it".into(),
+        }
+    };
+    Err(RunError::UnstableEquilibrium { dof, growth_rate_per_s: (-lambda_min).sqrt(), elements })
+}

@@ -64,6 +64,43 @@ pub enum RunError {
         /// A state involved in the singular direction.
         state: String,
     },
+    /// The static equilibrium exists but is unstable: the static stiffness
+    /// (internal states at rest) has a negative direction.
+    #[error(
+        "no stable static equilibrium: the static stiffness is negative along a direction dominated by `{dof}` (growth rate {growth_rate_per_s:.4e} 1/s); {elements}"
+    )]
+    UnstableEquilibrium {
+        /// The DOF with the largest share of the unstable direction (mass-weighted).
+        dof: String,
+        /// Exponential growth rate `sqrt(-lambda)` of the unstable direction, 1/s.
+        growth_rate_per_s: f64,
+        /// The elements responsible, as text.
+        elements: String,
+    },
+    /// A displacement left the model's range: the run grows without bound.
+    #[error(
+        "simulation grows without bound at t = {t_s:.6} s: `{state}` is {excursion:.4e} {unit} from equilibrium (limit {limit} {unit}){hint}"
+    )]
+    Unbounded {
+        /// Time, s.
+        t_s: f64,
+        /// The DOF.
+        state: String,
+        /// Its displacement from equilibrium, m or rad.
+        excursion: f64,
+        /// The limit exceeded, m or rad.
+        limit: f64,
+        /// `m` or `rad`.
+        unit: &'static str,
+        /// Element most involved (leading text).
+        hint: String,
+    },
+    /// The run was interrupted (Ctrl-C) before it finished.
+    #[error("interrupted at t = {t_s:.6} s")]
+    Interrupted {
+        /// Simulated time reached, s.
+        t_s: f64,
+    },
     /// The solution blew up.
     #[error("simulation diverged at t = {t_s:.6} s: state `{state}` = {value:e}{hint}")]
     Diverged {

@@ -44,5 +44,5 @@ pub mod vehicle;
 
 pub use assembly::{Assembly, Inputs};
 pub use error::{RunError, VehicleError};
-pub use run::{simulate, RunConfig, RunOutput};
+pub use run::{simulate, simulate_into, Recorder, RunConfig, RunOutput, RunSummary, SampleSink};
 pub use vehicle::VehicleFile;

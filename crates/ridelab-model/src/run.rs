@@ -5,6 +5,15 @@
 //! `t_k = k/fs`, k = 0, 1, ... up to the duration (both ends included); the
 //! accelerations at each sample come from the equations of motion at the
 //! sampled state.
+//!
+//! Samples go to a [`SampleSink`]: [`simulate`] keeps them in memory
+//! ([`Recorder`]); [`simulate_into`] hands them to any sink (online
+//! statistics, a file writer), so a long run needs no memory per sample.
+//! Before integrating, the run refuses an equilibrium that is statically
+//! unstable (a negative-stiffness path); while integrating it stops a run
+//! whose displacements leave the model's range (`max_excursion_m`,
+//! `max_excursion_rad` from equilibrium), naming the time, the DOF and the
+//! element that acts on it most.
 
 use crate::assembly::{Assembly, Inputs};
 use crate::equilibrium::{static_equilibrium, Equilibrium};
@@ -27,6 +36,13 @@ pub struct RunConfig {
     pub max_step_s: f64,
     /// Which DOFs to record (None: all).
     pub record_dofs: Option<Vec<usize>>,
+    /// Largest excursion of a translational DOF from its equilibrium, m
+    /// (default 10 m, far beyond any ride motion): beyond it the run stops
+    /// as unbounded.
+    pub max_excursion_m: f64,
+    /// Largest excursion of a rotational DOF from its equilibrium, rad
+    /// (default 1 rad, where the small-angle kinematics no longer hold).
+    pub max_excursion_rad: f64,
 }
 
 impl Default for RunConfig {
@@ -38,6 +54,8 @@ impl Default for RunConfig {
             stepping: Stepping::Adaptive { rtol: 1e-6, atol: 1e-9 },
             max_step_s: f64::INFINITY,
             record_dofs: None,
+            max_excursion_m: 10.0,
+            max_excursion_rad: 1.0,
         }
     }
 }
@@ -53,6 +71,78 @@ pub struct DofSeries {
     pub velocity: Vec<f64>,
     /// Acceleration, m/s^2 or rad/s^2.
     pub acceleration: Vec<f64>,
+}
+
+/// Where a run's samples go.
+///
+/// `push` is called at every sample time `t_k = k/fs` with the full state
+/// `y = [q, q_dot, e]` and its rate `dy` (accelerations in `dy[n..2n]`, n
+/// DOFs); an error stops the run and is returned by it.
+pub trait SampleSink {
+    /// Takes one sample: time `t_s` (s), state `y`, rate `dy`.
+    fn push(&mut self, t_s: f64, y: &[f64], dy: &[f64]) -> Result<(), RunError>;
+    /// Whether the run should stop now (checked at every sample); a run
+    /// that stops so returns [`RunError::Interrupted`]. Default: never.
+    fn cancelled(&self) -> bool {
+        false
+    }
+}
+
+/// A sink that keeps the samples of chosen DOFs in memory.
+#[derive(Debug, Clone, Default)]
+pub struct Recorder {
+    /// Number of DOFs n of the vehicle.
+    n_dof: usize,
+    /// Sample times, s.
+    pub time_s: Vec<f64>,
+    /// Recorded DOFs.
+    pub series: Vec<DofSeries>,
+}
+
+impl Recorder {
+    /// A recorder of `dofs` (indices) of a vehicle with `n_dof` DOFs, with
+    /// room for `capacity` samples.
+    pub fn new(n_dof: usize, dofs: &[usize], capacity: usize) -> Self {
+        let series = dofs
+            .iter()
+            .map(|&d| DofSeries {
+                dof: d,
+                displacement: Vec::with_capacity(capacity),
+                velocity: Vec::with_capacity(capacity),
+                acceleration: Vec::with_capacity(capacity),
+            })
+            .collect();
+        Self { n_dof, time_s: Vec::with_capacity(capacity), series }
+    }
+}
+
+impl SampleSink for Recorder {
+    fn push(&mut self, t_s: f64, y: &[f64], dy: &[f64]) -> Result<(), RunError> {
+        let n = self.n_dof;
+        self.time_s.push(t_s);
+        for s in &mut self.series {
+            s.displacement.push(y[s.dof]);
+            s.velocity.push(y[n + s.dof]);
+            s.acceleration.push(dy[n + s.dof]);
+        }
+        Ok(())
+    }
+}
+
+/// What a run produces besides its samples.
+#[derive(Debug, Clone)]
+pub struct RunSummary {
+    /// The static equilibrium the run started from.
+    pub equilibrium: Equilibrium,
+    /// Integrator counters.
+    pub stats: SolverStats,
+    /// State at the end of the run.
+    pub final_state: Vec<f64>,
+}
+
+/// Number of samples a run of `config` produces (`t_k = k/fs <= T`).
+pub fn sample_count(config: &RunConfig) -> usize {
+    (config.duration_s * config.sample_rate_hz + 1e-9).floor() as usize + 1
 }
 
 /// Everything a run produces.
@@ -108,15 +198,44 @@ fn check_config(c: &RunConfig) -> Result<(), RunError> {
     if c.duration_s * c.sample_rate_hz > 1e9 {
         return p("sample-rate", "more than 1e9 samples requested".into());
     }
+    if !(c.max_excursion_m.is_finite() && c.max_excursion_m > 0.0) {
+        return p("max_excursion_m", format!("must be finite and > 0 m, got {}", c.max_excursion_m));
+    }
+    if !(c.max_excursion_rad.is_finite() && c.max_excursion_rad > 0.0) {
+        return p("max_excursion_rad", format!("must be finite and > 0 rad, got {}", c.max_excursion_rad));
+    }
     Ok(())
 }
 
-/// Runs `asm` on `terrain` (None: flat) with `config`.
+/// Runs `asm` on `terrain` (None: flat) with `config`, keeping the samples
+/// of `config.record_dofs` in memory.
 pub fn simulate(
     asm: &Assembly,
     terrain: Option<&Profile>,
     config: &RunConfig,
 ) -> Result<RunOutput, RunError> {
+    check_config(config)?;
+    let dofs: Vec<usize> = config.record_dofs.clone().unwrap_or_else(|| (0..asm.n_dof()).collect());
+    let mut rec = Recorder::new(asm.n_dof(), &dofs, sample_count(config));
+    let s = simulate_into(asm, terrain, config, &mut rec)?;
+    Ok(RunOutput {
+        equilibrium: s.equilibrium,
+        time_s: rec.time_s,
+        series: rec.series,
+        stats: s.stats,
+        final_state: s.final_state,
+    })
+}
+
+/// Runs `asm` on `terrain` (None: flat) with `config`, handing every sample
+/// to `sink` (`config.record_dofs` is not used). Memory does not grow with
+/// the duration.
+pub fn simulate_into(
+    asm: &Assembly,
+    terrain: Option<&Profile>,
+    config: &RunConfig,
+    sink: &mut dyn SampleSink,
+) -> Result<RunSummary, RunError> {
     check_config(config)?;
     if let (Some(p), Some((lo, hi))) = (terrain, asm.terrain_range_m(config.speed_m_per_s, config.duration_s))
     {
@@ -124,60 +243,86 @@ pub fn simulate(
     }
     let inputs = Inputs { terrain, speed_m_per_s: config.speed_m_per_s, loads_on: true };
     let equilibrium = static_equilibrium(asm, &inputs)?;
+    crate::equilibrium::check_static_stability(asm, &equilibrium, &inputs)?;
     let n = asm.n_dof();
-    let dofs: Vec<usize> = config.record_dofs.clone().unwrap_or_else(|| (0..n).collect());
-    let n_samples = (config.duration_s * config.sample_rate_hz + 1e-9).floor() as usize + 1;
-    let mut series: Vec<DofSeries> = dofs
+    let limits: Vec<f64> = asm
+        .dof_units
         .iter()
-        .map(|&d| DofSeries {
-            dof: d,
-            displacement: Vec::with_capacity(n_samples),
-            velocity: Vec::with_capacity(n_samples),
-            acceleration: Vec::with_capacity(n_samples),
-        })
+        .map(|u| if *u == "rad" { config.max_excursion_rad } else { config.max_excursion_m })
         .collect();
-    let mut time_s = Vec::with_capacity(n_samples);
     let sys = System { asm, inputs };
     let mut y = equilibrium.state.clone();
     let mut dy = vec![0.0; asm.n_state()];
+    // The last sampled state, to name the element most involved if the run fails.
+    let mut last_good = (0.0, equilibrium.state.clone());
+    let q_eq = &equilibrium.state[..n];
     let opts =
         Dopri5Options { stepping: config.stepping, max_step_s: config.max_step_s, ..Default::default() };
     let dt = 1.0 / config.sample_rate_hz;
     let stats = integrate(&sys, 0.0, &mut y, config.duration_s, dt, &opts, |t, ys| {
-        asm.rhs(t, ys, &mut dy, &inputs);
-        time_s.push(t);
-        for s in &mut series {
-            s.displacement.push(ys[s.dof]);
-            s.velocity.push(ys[n + s.dof]);
-            s.acceleration.push(dy[n + s.dof]);
+        if sink.cancelled() {
+            return Err(RunError::Interrupted { t_s: t });
         }
-        Ok(())
+        for i in 0..n {
+            let dev = ys[i] - q_eq[i];
+            if !(dev.abs() <= limits[i]) {
+                return Err(RunError::Unbounded {
+                    t_s: t,
+                    state: asm.state_name(i),
+                    excursion: dev,
+                    limit: limits[i],
+                    unit: asm.dof_units[i],
+                    hint: most_involved(asm, i, t, ys, &inputs),
+                });
+            }
+        }
+        asm.rhs(t, ys, &mut dy, &inputs);
+        last_good.0 = t;
+        last_good.1.copy_from_slice(ys);
+        sink.push(t, ys, &dy)
     })
-    .map_err(|e| add_hint(asm, e))?;
-    Ok(RunOutput { equilibrium, time_s, series, stats, final_state: y })
+    .map_err(|e| add_hint(asm, e, &last_good, &inputs))?;
+    Ok(RunSummary { equilibrium, stats, final_state: y })
 }
 
-/// Adds the connections acting on a diverged DOF to the error.
-fn add_hint(asm: &Assembly, e: RunError) -> RunError {
+/// The connection acting on DOF `d` with the largest generalized force on
+/// it at `(t, y)`, as error text.
+fn most_involved(asm: &Assembly, d: usize, t: f64, y: &[f64], inputs: &Inputs) -> String {
+    let forces = asm.connection_forces(t, y, inputs);
+    let mut best: Option<(usize, f64)> = None;
+    for (ci, c) in asm.connections.iter().enumerate() {
+        let mut q = c.upper.terms().filter(|&(j, _)| j == d).map(|(_, cj)| cj * forces[ci]).sum::<f64>();
+        if let crate::assembly::End::Body(r) = c.lower {
+            q -= r.terms().filter(|&(j, _)| j == d).map(|(_, cj)| cj * forces[ci]).sum::<f64>();
+        }
+        if q != 0.0 && best.is_none_or(|(_, b)| q.abs() > b.abs()) {
+            best = Some((ci, q));
+        }
+    }
+    let unit = if asm.dof_units[d] == "rad" { "N m" } else { "N" };
+    match best {
+        Some((ci, q)) => format!(
+            " (body `{}`; element most involved: `{}`, generalized force {q:.4e} {unit} on `{}` at t = {t:.6} s)",
+            asm.dof_body[d], asm.connections[ci].name, asm.dof_names[d]
+        ),
+        None => format!(" (body `{}`; no element acts on it)", asm.dof_body[d]),
+    }
+}
+
+/// Adds the element most involved to a divergence: judged at the last
+/// sampled (finite) state.
+fn add_hint(asm: &Assembly, e: RunError, last_good: &(f64, Vec<f64>), inputs: &Inputs) -> RunError {
     match e {
         RunError::Diverged { t_s, state, value, .. } => {
             let n = asm.n_dof();
             let idx = (0..asm.n_state()).find(|&i| asm.state_name(i) == state);
             let hint = match idx {
-                Some(i) if i < 2 * n => {
-                    let d = i % n;
-                    let names: Vec<&str> = asm
-                        .connections
-                        .iter()
-                        .filter(|c| {
-                            c.upper.terms().any(|(j, _)| j == d)
-                                || matches!(c.lower, crate::assembly::End::Body(r) if r.terms().any(|(j, _)| j == d))
-                        })
-                        .map(|c| c.name.as_str())
-                        .collect();
-                    format!(" (body `{}`; elements acting on it: {})", asm.dof_body[d], names.join(", "))
+                Some(i) if i < 2 * n => most_involved(asm, i % n, last_good.0, &last_good.1, inputs),
+                Some(i) => {
+                    let name = &asm.state_names[i - 2 * n].0;
+                    let owner = name.rsplit_once('.').map_or(name.as_str(), |(c, _)| c);
+                    format!(" (an internal state of element `{owner}`)")
                 }
-                Some(_) => " (an internal state of that element)".to_string(),
                 None => String::new(),
             };
             RunError::Diverged { t_s, state, value, hint }
