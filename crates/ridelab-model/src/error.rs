@@ -101,6 +101,12 @@ pub enum RunError {
         /// Simulated time reached, s.
         t_s: f64,
     },
+    /// The consumer of the samples (statistics, a file writer) failed.
+    #[error("processing the samples failed: {reason}")]
+    Sink {
+        /// Why.
+        reason: String,
+    },
     /// The solution blew up.
     #[error("simulation diverged at t = {t_s:.6} s: state `{state}` = {value:e}{hint}")]
     Diverged {

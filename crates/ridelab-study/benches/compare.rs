@@ -22,6 +22,8 @@ fn bench(c: &mut Criterion) {
         settle_s: 5.0,
         evaluation: Default::default(),
         keep_series: true,
+        series_window_s: Some((5.0, 10.0)),
+        cancel: None,
     };
     let mut g = c.benchmark_group("compare_5x60s");
     g.sample_size(10);

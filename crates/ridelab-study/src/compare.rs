@@ -5,16 +5,21 @@
 //! and each is single-threaded, so the numbers do not depend on the number
 //! of threads. A mount that fails does not take the others with it: its
 //! error is kept beside the finished results and the comparison is marked
-//! incomplete.
+//! incomplete; so is a mount whose run was interrupted through
+//! [`CompareSpec::cancel`] (Ctrl-C). Statistics are computed online
+//! ([`crate::stream`]), so memory does not grow with the duration.
 
 use crate::paper;
-use crate::response::{evaluate_responses, EvaluationError, EvaluationSettings, ResponseReport};
+use crate::response::{EvaluationError, EvaluationSettings, ResponseReport};
+use crate::stream::StreamingEvaluation;
 use rayon::prelude::*;
 use ridelab_model::solver::SolverStats;
 use ridelab_model::{Assembly, RunConfig, RunError, VehicleError, VehicleFile};
 use ridelab_terrain::Profile;
 use std::collections::BTreeMap;
 use std::path::Path;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 /// What to compare.
 #[derive(Debug, Clone)]
@@ -29,6 +34,11 @@ pub struct CompareSpec {
     pub evaluation: EvaluationSettings,
     /// Keep the response time series (for figures).
     pub keep_series: bool,
+    /// With `keep_series`: keep only the samples with `t0 <= t <= t1`, s
+    /// (None: the whole run, 8 bytes per sample and response).
+    pub series_window_s: Option<(f64, f64)>,
+    /// When set, runs stop with [`RunError::Interrupted`] (Ctrl-C).
+    pub cancel: Option<Arc<AtomicBool>>,
 }
 
 /// Errors of one mount's run.
@@ -75,7 +85,8 @@ pub struct MountRun {
     pub series: BTreeMap<String, Vec<f64>>,
 }
 
-/// Runs one mount kind.
+/// Runs one mount kind, with online statistics (memory does not grow with
+/// the duration, except for the kept series).
 pub fn run_mount(
     vehicle: &VehicleFile,
     label: &Path,
@@ -84,38 +95,31 @@ pub fn run_mount(
     spec: &CompareSpec,
 ) -> Result<MountRun, CompareError> {
     let asm = Assembly::new(vehicle, Some(mount), label)?;
-    let mut cfg = spec.run.clone();
-    let dofs: Vec<usize> = vehicle.responses.iter().filter_map(|r| asm.dof_index(&r.dof)).collect();
-    cfg.record_dofs = Some(dofs);
-    let wall = std::time::Instant::now();
-    let out = ridelab_model::simulate(&asm, profile, &cfg)
-        .map_err(|source| CompareError::Run { mount: mount.to_string(), source })?;
-    let wall_time_s = wall.elapsed().as_secs_f64();
-    let responses = evaluate_responses(
-        &asm,
-        &vehicle.responses,
-        &out,
-        spec.settle_s,
-        cfg.sample_rate_hz,
-        &spec.evaluation,
-    )
-    .map_err(|source| CompareError::Evaluation { mount: mount.to_string(), source })?;
-    let mut series = BTreeMap::new();
-    if spec.keep_series {
-        for r in &vehicle.responses {
-            if let Ok(x) = crate::response::response_samples(&asm, &out, r) {
-                series.insert(r.name.clone(), x.to_vec());
-            }
-        }
+    let cfg = &spec.run;
+    let eval_err = |source| CompareError::Evaluation { mount: mount.to_string(), source };
+    let keep = spec.keep_series.then(|| spec.series_window_s.unwrap_or((f64::NEG_INFINITY, f64::INFINITY)));
+    let mut sink =
+        StreamingEvaluation::new(&asm, &vehicle.responses, cfg, spec.settle_s, &spec.evaluation, keep)
+            .map_err(eval_err)?;
+    if let Some(flag) = &spec.cancel {
+        sink = sink.with_cancel(flag.clone());
     }
-    Ok(MountRun {
-        mount: mount.to_string(),
-        responses,
-        solver: out.stats,
-        wall_time_s,
-        time_s: if spec.keep_series { out.time_s } else { Vec::new() },
-        series,
-    })
+    let wall = std::time::Instant::now();
+    let run = ridelab_model::simulate_into(&asm, profile, cfg, &mut sink);
+    let wall_time_s = wall.elapsed().as_secs_f64();
+    let out = match run {
+        Ok(out) => out,
+        // The statistics failed: report their own error.
+        Err(source @ RunError::Sink { .. }) => {
+            return Err(match sink.finish() {
+                Err(e) => eval_err(e),
+                Ok(_) => CompareError::Run { mount: mount.to_string(), source },
+            })
+        }
+        Err(source) => return Err(CompareError::Run { mount: mount.to_string(), source }),
+    };
+    let (responses, time_s, series) = sink.finish().map_err(eval_err)?;
+    Ok(MountRun { mount: mount.to_string(), responses, solver: out.stats, wall_time_s, time_s, series })
 }
 
 /// Runs every mount of `spec` in parallel (rayon's global pool); results in
@@ -187,7 +191,9 @@ pub struct Comparison {
     pub mounts: BTreeMap<String, MountRun>,
     /// Mounts that failed, with their error.
     pub failed: BTreeMap<String, String>,
-    /// Every mount finished.
+    /// Mounts whose run was interrupted (Ctrl-C) before it finished.
+    pub interrupted: Vec<String>,
+    /// Every mount finished (none failed, none interrupted).
     pub complete: bool,
     /// The baseline mount of the reductions.
     pub baseline: String,
@@ -226,11 +232,13 @@ pub fn compare(results: Vec<(String, Result<MountRun, CompareError>)>, baseline:
     let order: Vec<String> = results.iter().map(|(m, _)| m.clone()).collect();
     let mut mounts = BTreeMap::new();
     let mut failed = BTreeMap::new();
+    let mut interrupted = Vec::new();
     for (m, r) in results {
         match r {
             Ok(run) => {
                 mounts.insert(m, run);
             }
+            Err(CompareError::Run { source: RunError::Interrupted { .. }, .. }) => interrupted.push(m),
             Err(e) => {
                 failed.insert(m, e.to_string());
             }
@@ -284,9 +292,10 @@ pub fn compare(results: Vec<(String, Result<MountRun, CompareError>)>, baseline:
     let resonances_hz = mounts.iter().map(|(m, r)| (m.clone(), resonances(r))).collect();
     Comparison {
         order,
-        complete: failed.is_empty(),
+        complete: failed.is_empty() && interrupted.is_empty(),
         mounts,
         failed,
+        interrupted,
         baseline: baseline.to_string(),
         reductions_vs_tri: reductions,
         resonances_hz,

@@ -256,7 +256,19 @@ pub fn write_report(
 ) -> Result<(), ReportError> {
     let incomplete = (!c.complete).then(|| {
         let failed: Vec<String> = c.failed.iter().map(|(m, e)| format!("{m}: {e}")).collect();
-        format!("Incomplete: {} of {} mounts failed. {}", c.failed.len(), c.order.len(), failed.join("; "))
+        let mut text = format!(
+            "Incomplete: {} of {} mounts failed. {}",
+            c.failed.len(),
+            c.order.len(),
+            failed.join("; ")
+        );
+        if !c.interrupted.is_empty() {
+            text.push_str(&format!(
+                " Interrupted (Ctrl-C) before they finished: {}.",
+                c.interrupted.join(", ")
+            ));
+        }
+        text
     });
     let (tables_figs, rest): (Vec<_>, Vec<_>) = figures.into_iter().partition(|f| f.file_stem == "psd");
     let report = HtmlReport {

@@ -18,6 +18,7 @@ pub mod paper;
 pub mod response;
 pub mod seeds;
 pub mod spectral;
+pub mod stream;
 
 pub use response::{
     evaluate_responses, summarize_responses, EvaluationError, EvaluationSettings, ResponseReport,

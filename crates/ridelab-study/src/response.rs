@@ -182,6 +182,17 @@ pub enum EvaluationError {
     },
 }
 
+/// The largest PSD value at `0 < f < f_max_hz`: `[frequency Hz, density]`.
+pub fn max_psd_below(psd: &ridelab_signal::Psd, f_max_hz: f64) -> Option<[f64; 2]> {
+    psd.frequency_hz.iter().zip(&psd.density).filter(|(f, _)| **f > 0.0 && **f < f_max_hz).fold(
+        None,
+        |best: Option<[f64; 2]>, (f, d)| match best {
+            Some(b) if b[1] >= *d => Some(b),
+            _ => Some([*f, *d]),
+        },
+    )
+}
+
 /// Statistics, PSD peaks and (where the response names a weighting) the
 /// ISO 2631-1 evaluation of every response, keyed by response name.
 pub fn evaluate_responses(
@@ -208,14 +219,7 @@ pub fn evaluate_responses(
         let psd = ridelab_signal::welch(window, sample_rate_hz, &welch_opts)
             .map_err(|source| EvaluationError::Signal { response: name.clone(), source })?;
         let peaks = ridelab_signal::find_peaks(&psd, &opts.peaks);
-        let max_psd_below_4hz =
-            psd.frequency_hz.iter().zip(&psd.density).filter(|(f, _)| **f > 0.0 && **f < 4.0).fold(
-                None,
-                |best: Option<[f64; 2]>, (f, d)| match best {
-                    Some(b) if b[1] >= *d => Some(b),
-                    _ => Some([*f, *d]),
-                },
-            );
+        let max_psd_below_4hz = max_psd_below(&psd, 4.0);
         let mut rep = ResponseReport {
             summary: summaries[&r.name].clone(),
             weighting: None,
