@@ -12,6 +12,8 @@ use ridelab_study::compare_report::{self, ReportContext};
 use ridelab_terrain::Profile;
 use serde_json::json;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 /// Arguments of `ridelab compare`.
 #[derive(clap::Args)]
@@ -118,6 +120,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let base_spec = args.run.terrain.spec(&default_terrain)?;
     let asm = Assembly::new(&vehicle, Some(&baseline), &label)?;
     let range = asm.terrain_range_m(args.run.speed, args.run.duration);
+    // Ctrl-C sets the flag: running mounts stop, finished ones are kept and
+    // written, marked incomplete (exit code 130). A second Ctrl-C exits at once.
+    let cancel = Arc::new(AtomicBool::new(false));
+    {
+        let flag = cancel.clone();
+        ctrlc::set_handler(move || {
+            if flag.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+        })
+        .context("cannot install the Ctrl-C handler")?;
+    }
     let spec = CompareSpec {
         mounts: mounts.clone(),
         run: args.run.config(),
@@ -126,7 +140,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         keep_series: args.out.is_some(),
         // The figures show the first 5 s of the statistics window: keep only those.
         series_window_s: Some((args.run.settle, (args.run.settle + 5.0).min(args.run.duration))),
-        cancel: None,
+        cancel: Some(cancel.clone()),
     };
     // The terrain of seed k (scale 1 relative to the options; calibration rescales it).
     let profile_for = |k: u64| -> anyhow::Result<Option<Profile>> {
@@ -153,7 +167,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             let r = run_mount(&vehicle, &label, &baseline, p.as_ref(), &single).map_err(|e| e.to_string())?;
             metric_of(&r, t)
         })
-        .context("--calibrate")?;
+        .map_err(|e| {
+            if cancel.load(Ordering::SeqCst) {
+                anyhow::Error::new(super::Interrupted(
+                    "calibration interrupted by Ctrl-C; nothing written".into(),
+                ))
+            } else {
+                anyhow::Error::new(e).context("--calibrate")
+            }
+        })?;
         scale = c.scale;
         calibration = Some(c);
     }
@@ -167,7 +189,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         };
         let results = run_mounts(&vehicle, &label, p.as_ref(), &spec, &on_done);
         comparisons.push(compare(results, &baseline));
+        if cancel.load(Ordering::SeqCst) {
+            break;
+        }
     }
+    let interrupted = cancel.load(Ordering::SeqCst);
     bar.finish_and_clear();
     let wall_s = wall.elapsed().as_secs_f64();
     let first = &comparisons[0];
@@ -202,6 +228,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         obj.insert("seeds".into(), s.clone());
     }
     obj.insert("wall_time_s".into(), json!(wall_s));
+    if interrupted {
+        // Also when a later seed was cut short: the spread covers only the seeds done.
+        obj.insert("complete".into(), json!(false));
+        obj.insert("interrupted_by".into(), json!("Ctrl-C (SIGINT)"));
+        obj.insert("seeds_completed".into(), json!(comparisons.iter().filter(|c| c.complete).count()));
+    }
     if let Some(dir) = &args.out {
         write_outputs(dir, &doc, first, &args, &vehicle, calibration.as_ref(), &terrain_json)?;
     }
@@ -209,6 +241,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string_pretty(&doc)?);
     } else {
         print_tables(first, &doc, calibration.as_ref(), seeds_block.as_ref());
+    }
+    if interrupted {
+        return Err(anyhow::Error::new(super::Interrupted(format!(
+            "comparison interrupted by Ctrl-C: {} of {} mounts finished{}; interrupted: {}",
+            first.mounts.len(),
+            first.order.len(),
+            if args.out.is_some() { " and were written, marked incomplete" } else { "" },
+            if first.interrupted.is_empty() {
+                "(a later seed)".to_string()
+            } else {
+                first.interrupted.join(", ")
+            }
+        ))));
     }
     if !first.complete {
         anyhow::bail!(
@@ -254,7 +299,9 @@ fn write_outputs(
     })?;
     let t0 = args.run.settle;
     let window = (t0, (t0 + 5.0).min(args.run.duration));
-    let figures = compare_report::write_figures(c, dir, window)?;
+    // No mount finished (all failed or interrupted): no figure to draw.
+    let figures =
+        if c.mounts.is_empty() { Vec::new() } else { compare_report::write_figures(c, dir, window)? };
     let mut notes = Vec::new();
     if let Some(cal) = calibration {
         notes.push(format!(
@@ -349,6 +396,9 @@ fn print_tables(
     }
     for (m, e) in &c.failed {
         println!("FAILED {m}: {e}");
+    }
+    for m in &c.interrupted {
+        println!("INTERRUPTED {m}: stopped by Ctrl-C before it finished");
     }
 }
 

@@ -2,7 +2,8 @@
 //!
 //! Exit codes: 0 success, 1 runtime error (a run that failed: no
 //! equilibrium, divergence, an I/O failure while writing), 2 usage or input
-//! error (bad option, unreadable or invalid vehicle, terrain or signal file).
+//! error (bad option, unreadable or invalid vehicle, terrain or signal file,
+//! a request over an output limit), 130 interrupted by Ctrl-C (SIGINT).
 
 pub mod compare;
 pub mod evaluate;
@@ -28,15 +29,33 @@ impl std::fmt::Display for UsageError {
 
 impl std::error::Error for UsageError {}
 
+/// The command was interrupted by Ctrl-C (exit code 130).
+#[derive(Debug)]
+pub struct Interrupted(pub String);
+
+impl std::fmt::Display for Interrupted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Interrupted {}
+
 /// Returns early with a [`UsageError`].
 #[macro_export]
 macro_rules! usage {
     ($($t:tt)*) => { return Err(anyhow::Error::new($crate::cmd::UsageError(format!($($t)*)))) };
 }
 
-/// The process exit code for an error: 2 for bad input, 1 otherwise.
+/// The process exit code for an error: 130 when interrupted, 2 for bad
+/// input, 1 otherwise.
 pub fn exit_code(e: &anyhow::Error) -> u8 {
     use ridelab_model::RunError;
+    if e.chain().any(|c| {
+        c.is::<Interrupted>() || matches!(c.downcast_ref::<RunError>(), Some(RunError::Interrupted { .. }))
+    }) {
+        return 130;
+    }
     for cause in e.chain() {
         if cause.is::<UsageError>()
             || cause.is::<ridelab_model::VehicleError>()

@@ -25,9 +25,16 @@ pub struct Args {
     /// Gaussian relative velocity of this r.m.s., m/s (default: tangent at rest).
     #[arg(long, value_name = "M_PER_S", allow_negative_numbers = true)]
     velocity_rms: Option<f64>,
-    /// Write the time series (CSV, units in the header) and summary.json into DIR.
+    /// Write the time series (CSV, units in the header; streamed to disk as the run
+    /// goes) and summary.json into DIR. Without it only statistics are kept, in
+    /// memory that does not grow with --duration.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// Largest time-series file --out may write, MB (10^6 bytes). A run whose
+    /// timeseries.csv would be larger (estimated at 24 bytes per value) is refused
+    /// before it starts, with the size it would need.
+    #[arg(long, value_name = "MB", default_value_t = 2000.0, allow_negative_numbers = true)]
+    max_output_mb: f64,
     /// Print the summary as JSON on stdout.
     #[arg(long)]
     json: bool,
@@ -110,22 +117,74 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Some((lo, hi)) => Some(args.run.terrain.build_profile(&default_terrain, lo, hi)?),
         None => None,
     };
-    let mut config = args.run.config();
-    if args.out.is_none() {
-        // Without --out only the named responses are needed: record just their DOFs.
-        config.record_dofs = Some(vehicle.responses.iter().filter_map(|r| asm.dof_index(&r.dof)).collect());
+    let config = args.run.config();
+    if !(args.max_output_mb.is_finite() && args.max_output_mb > 0.0) {
+        crate::usage!("--max-output-mb: must be a finite number of MB > 0, got {}", args.max_output_mb);
     }
-    let wall = std::time::Instant::now();
-    let out = ridelab_model::simulate(&asm, terrain.as_ref(), &config)?;
-    let wall_s = wall.elapsed().as_secs_f64();
-    let responses = ridelab_study::evaluate_responses(
+    if args.out.is_some() {
+        let bytes = csv_size_estimate(&asm, &config);
+        if bytes > args.max_output_mb * 1e6 {
+            crate::usage!(
+                "--out: timeseries.csv would need about {:.0} MB ({} samples x {} columns at about 24 bytes per value); the limit is --max-output-mb {} MB. Shorten --duration, lower --sample-rate, drop --out (statistics only), or raise --max-output-mb",
+                bytes / 1e6,
+                ridelab_model::run::sample_count(&config),
+                1 + 3 * asm.n_dof(),
+                args.max_output_mb
+            );
+        }
+    }
+    let settings = ridelab_study::EvaluationSettings::default();
+    let mut stats = ridelab_study::stream::StreamingEvaluation::new(
         &asm,
         &vehicle.responses,
-        &out,
+        &config,
         args.run.settle,
-        args.run.sample_rate,
-        &Default::default(),
+        &settings,
+        None,
     )?;
+    let wall = std::time::Instant::now();
+    let run = |sink: &mut dyn ridelab_model::SampleSink| {
+        ridelab_model::simulate_into(&asm, terrain.as_ref(), &config, sink)
+    };
+    let out = match &args.out {
+        None => run(&mut stats),
+        Some(dir) => {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("--out {}: cannot create directory", dir.display()))?;
+            let mut result = None;
+            super::output::write_atomic(&dir.join("timeseries.csv"), |w| {
+                let mut csv = CsvSink::new(w, &asm)?;
+                let r = run(&mut ridelab_study::stream::Tee(&mut stats, &mut csv));
+                if let Some(e) = csv.error.take() {
+                    return Err(anyhow::Error::new(e).context("writing the time series"));
+                }
+                let failed = r.is_err();
+                result = Some(r);
+                if failed {
+                    // Leave no complete-looking file behind.
+                    anyhow::bail!("the run failed");
+                }
+                Ok(())
+            })
+            .or_else(|e| {
+                if result.as_ref().is_some_and(|r| r.is_err()) {
+                    Ok(())
+                } else {
+                    Err(e)
+                }
+            })?;
+            result.expect("the time series writer ran")
+        }
+    };
+    let out = match out {
+        Err(ridelab_model::RunError::Sink { .. }) => match stats.finish() {
+            Err(e) => return Err(e.into()),
+            Ok(_) => anyhow::bail!("the statistics failed"),
+        },
+        other => other?,
+    };
+    let wall_s = wall.elapsed().as_secs_f64();
+    let (responses, _, _) = stats.finish()?;
     let n = asm.n_dof();
     let mut eq = serde_json::Map::new();
     for i in 0..n {
@@ -163,9 +222,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         },
     });
     if let Some(dir) = &args.out {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("--out {}: cannot create directory", dir.display()))?;
-        super::output::write_atomic(&dir.join("timeseries.csv"), |w| write_timeseries(w, &asm, &out))?;
         super::output::write_atomic(&dir.join("summary.json"), |w| {
             serde_json::to_writer_pretty(&mut *w, &summary)?;
             Ok(writeln!(w)?)
@@ -181,29 +237,55 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 
 use std::io::Write;
 
-fn write_timeseries(w: &mut dyn Write, asm: &Assembly, out: &ridelab_model::RunOutput) -> anyhow::Result<()> {
-    let unit = |base: &str, suffix: &str| match (base, suffix) {
-        ("m", "") => "m".to_string(),
-        ("rad", "") => "rad".to_string(),
-        (b, "d") => format!("{b}_per_s"),
-        (b, _) => format!("{b}_per_s2"),
-    };
-    let mut header = vec!["time_s".to_string()];
-    for s in &out.series {
-        let (name, base) = (&asm.dof_names[s.dof], asm.dof_units[s.dof]);
-        header.push(format!("{name}_{}", unit(base, "")));
-        header.push(format!("{name}_dot_{}", unit(base, "d")));
-        header.push(format!("{name}_ddot_{}", unit(base, "dd")));
-    }
-    writeln!(w, "{}", header.join(","))?;
-    for k in 0..out.time_s.len() {
-        write!(w, "{}", out.time_s[k])?;
-        for s in &out.series {
-            write!(w, ",{:e},{:e},{:e}", s.displacement[k], s.velocity[k], s.acceleration[k])?;
+/// Estimated size of timeseries.csv, bytes: a time column and three columns
+/// per DOF, about 24 bytes per value (`{:e}` of an f64 and a comma).
+fn csv_size_estimate(asm: &Assembly, config: &ridelab_model::RunConfig) -> f64 {
+    ridelab_model::run::sample_count(config) as f64 * (1 + 3 * asm.n_dof()) as f64 * 24.0
+}
+
+/// Writes each sample as a CSV row as the run produces it.
+struct CsvSink<'a> {
+    w: &'a mut dyn Write,
+    n: usize,
+    error: Option<std::io::Error>,
+}
+
+impl<'a> CsvSink<'a> {
+    fn new(w: &'a mut dyn Write, asm: &Assembly) -> anyhow::Result<Self> {
+        let unit = |base: &str, suffix: &str| match (base, suffix) {
+            ("m", "") => "m".to_string(),
+            ("rad", "") => "rad".to_string(),
+            (b, "d") => format!("{b}_per_s"),
+            (b, _) => format!("{b}_per_s2"),
+        };
+        let mut header = vec!["time_s".to_string()];
+        for (name, base) in asm.dof_names.iter().zip(&asm.dof_units) {
+            header.push(format!("{name}_{}", unit(base, "")));
+            header.push(format!("{name}_dot_{}", unit(base, "d")));
+            header.push(format!("{name}_ddot_{}", unit(base, "dd")));
         }
-        writeln!(w)?;
+        writeln!(w, "{}", header.join(","))?;
+        Ok(Self { w, n: asm.n_dof(), error: None })
     }
-    Ok(())
+
+    fn row(&mut self, t: f64, y: &[f64], dy: &[f64]) -> std::io::Result<()> {
+        let n = self.n;
+        write!(self.w, "{t}")?;
+        for d in 0..n {
+            write!(self.w, ",{:e},{:e},{:e}", y[d], y[n + d], dy[n + d])?;
+        }
+        writeln!(self.w)
+    }
+}
+
+impl ridelab_model::SampleSink for CsvSink<'_> {
+    fn push(&mut self, t_s: f64, y: &[f64], dy: &[f64]) -> Result<(), ridelab_model::RunError> {
+        self.row(t_s, y, dy).map_err(|e| {
+            let reason = format!("writing the time series: {e}");
+            self.error = Some(e);
+            ridelab_model::RunError::Sink { reason }
+        })
+    }
 }
 
 fn print_human(s: &serde_json::Value) {
