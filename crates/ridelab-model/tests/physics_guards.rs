@@ -1,0 +1,125 @@
+//! Physics guards: a vehicle with no stable static equilibrium (a
+//! negative-stiffness path) is refused before integration with the reason;
+//! a run that grows without bound stops with the time, the DOF and the
+//! element most involved. Vehicle files cannot hold negative stiffness or
+//! damping (validation refuses them, see `bad_vehicle.rs`); a library user
+//! building a `VehicleFile` in code can, and the run guards catch it.
+
+use ridelab_model::elements::{Element, KelvinVoigt};
+use ridelab_model::{simulate, Assembly, RunConfig, RunError, VehicleFile};
+use std::path::Path;
+
+const QUARTER_CAR: &str = r#"
+[vehicle]
+name = "qc"
+
+[[body]]
+name = "sprung"
+mass_kg = 250.0
+dofs = { z = "z_s" }
+
+[[body]]
+name = "wheel"
+mass_kg = 35.0
+dofs = { z = "z_u" }
+
+[[connection]]
+name = "suspension"
+upper = { body = "sprung" }
+lower = { body = "wheel" }
+element = { kind = "kelvin_voigt", stiffness_n_per_m = 16000.0, damping_n_s_per_m = 1000.0 }
+
+[[connection]]
+name = "tyre"
+upper = { body = "wheel" }
+lower = { track = "left", x_m = 0.0 }
+element = { kind = "kelvin_voigt", stiffness_n_per_m = 160000.0, damping_n_s_per_m = 0.0 }
+"#;
+
+fn quarter_car() -> VehicleFile {
+    VehicleFile::from_toml_str(QUARTER_CAR, Path::new("qc.toml")).unwrap()
+}
+
+fn kv(k: f64, c: f64) -> Element {
+    Element::KelvinVoigt(KelvinVoigt { stiffness_n_per_m: k, damping_n_s_per_m: c })
+}
+
+#[test]
+fn negative_stiffness_path_is_refused_before_integration() {
+    let (k1, k2, m1, m2) = (-16000.0, 160000.0, 250.0, 35.0);
+    let mut v = quarter_car();
+    v.connections[0].element = kv(k1, 1000.0);
+    let asm = Assembly::new(&v, None, Path::new("qc.toml")).unwrap();
+    let Err(e) = simulate(&asm, None, &RunConfig { duration_s: 1.0, ..Default::default() }) else {
+        panic!("the run was not refused")
+    };
+    // Oracle: the smallest eigenvalue of M^-1/2 K M^-1/2 with
+    // K = [[k1, -k1], [-k1, k1 + k2]] (2 x 2, closed form).
+    let (a, b, d) = (k1 / m1, -k1 / (m1 * m2).sqrt(), (k1 + k2) / m2);
+    let lambda_min = 0.5 * (a + d) - (0.25 * (a - d) * (a - d) + b * b).sqrt();
+    assert!(lambda_min < 0.0);
+    match &e {
+        RunError::UnstableEquilibrium { dof, growth_rate_per_s, elements } => {
+            assert_eq!(dof, "z_s");
+            assert!(elements.contains("`suspension`"), "{elements}");
+            let expect = (-lambda_min).sqrt();
+            assert!((growth_rate_per_s - expect).abs() <= 1e-9 * expect, "{growth_rate_per_s} vs {expect}");
+        }
+        other => panic!("expected UnstableEquilibrium, got {other}"),
+    }
+    let msg = e.to_string();
+    assert!(msg.starts_with("no stable static equilibrium") && msg.contains("negative stiffness"), "{msg}");
+}
+
+#[test]
+fn a_negative_spring_in_parallel_with_a_stiffer_one_is_accepted() {
+    // Net suspension stiffness 16000 - 6000 > 0: statically stable, runs.
+    let mut v = quarter_car();
+    let mut extra = v.connections[0].clone();
+    extra.name = "negative_stiffness_mechanism".into();
+    extra.element = kv(-6000.0, 0.0);
+    v.connections.push(extra);
+    let asm = Assembly::new(&v, None, Path::new("qc.toml")).unwrap();
+    let out = simulate(&asm, None, &RunConfig { duration_s: 1.0, ..Default::default() }).unwrap();
+    // Static oracle: the sprung mass sits (m_s + m_u) g / k_t + m_s g / k_s below zero.
+    let g = 9.81;
+    let expect = -(285.0 * g / 160000.0 + 250.0 * g / 10000.0);
+    let z_s = out.equilibrium.state[0];
+    assert!((z_s - expect).abs() < 1e-9 * expect.abs(), "{z_s} vs {expect}");
+}
+
+#[test]
+fn unbounded_growth_stops_with_time_dof_and_element() {
+    // Negative damping: statically stable, dynamically unstable; the body
+    // mode grows like exp(-c t / (2 m)) until it leaves the model's range.
+    let mut v = quarter_car();
+    v.connections[0].element = kv(16000.0, -1500.0);
+    let asm = Assembly::new(&v, None, Path::new("qc.toml")).unwrap();
+    let x: Vec<f64> = (0..=200).map(|i| i as f64 * 0.05).collect();
+    let bump: Vec<f64> = x.iter().map(|&x| if (0.5..0.6).contains(&x) { 0.01 } else { 0.0 }).collect();
+    let profile = ridelab_terrain::Profile::new(x, bump.clone(), bump).unwrap();
+    // Steps of at most 10 ms, so that the integrator cannot step over the bump.
+    let cfg = RunConfig {
+        duration_s: 9.0,
+        speed_m_per_s: 1.0,
+        max_excursion_m: 1.0,
+        max_step_s: 0.01,
+        ..Default::default()
+    };
+    let Err(e) = simulate(&asm, Some(&profile), &cfg) else { panic!("the run finished") };
+    match &e {
+        RunError::Unbounded { t_s, state, excursion, limit, hint, .. } => {
+            assert!(*t_s > 0.6 && *t_s < 9.0, "{t_s}");
+            assert_eq!(*limit, 1.0);
+            assert!(excursion.abs() > 1.0 && excursion.abs() < 1.1, "{excursion}");
+            assert!(state == "z_s" || state == "z_u", "{state}");
+            assert!(
+                hint.contains("element most involved: `suspension`") || hint.contains("`tyre`"),
+                "{hint}"
+            );
+        }
+        other => panic!("expected Unbounded, got {other}"),
+    }
+    let msg = e.to_string();
+    assert!(msg.contains("grows without bound at t = ") && msg.contains("from equilibrium"), "{msg}");
+}
