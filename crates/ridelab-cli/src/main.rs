@@ -11,7 +11,8 @@ mod cmd;
     name = "ridelab",
     version,
     about = "Ride vibration of construction machinery, and whole-body vibration to ISO 2631-1",
-    long_about = None
+    long_about = None,
+    after_help = "Exit codes: 0 success; 1 runtime error (no stable equilibrium, divergence, a failed mount, a write failure); 2 usage or input error, including a request over an output limit (simulate --max-output-mb); 130 interrupted by Ctrl-C (compare writes the mounts that finished, marked incomplete)."
 )]
 struct Cli {
     #[command(subcommand)]

@@ -39,6 +39,7 @@ pub struct Args {
     #[arg(long, value_name = "N")]
     threads: Option<usize>,
     /// Write comparison.json, figures (SVG, PNG) and report.html into DIR (nothing is written without it).
+    /// On Ctrl-C the mounts that finished are written, marked incomplete, and the exit code is 130.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Print the comparison as JSON on stdout.

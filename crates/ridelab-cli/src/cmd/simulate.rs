@@ -125,8 +125,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let bytes = csv_size_estimate(&asm, &config);
         if bytes > args.max_output_mb * 1e6 {
             crate::usage!(
-                "--out: timeseries.csv would need about {:.0} MB ({} samples x {} columns at about 24 bytes per value); the limit is --max-output-mb {} MB. Shorten --duration, lower --sample-rate, drop --out (statistics only), or raise --max-output-mb",
-                bytes / 1e6,
+                "--out: timeseries.csv would need about {} MB ({} samples x {} columns at about 24 bytes per value); the limit is --max-output-mb {} MB. Shorten --duration, lower --sample-rate, drop --out (statistics only), or raise --max-output-mb",
+                if bytes >= 1e8 { format!("{:.0}", bytes / 1e6) } else { format!("{:.2}", bytes / 1e6) },
                 ridelab_model::run::sample_count(&config),
                 1 + 3 * asm.n_dof(),
                 args.max_output_mb

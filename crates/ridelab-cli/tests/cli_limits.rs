@@ -1,0 +1,44 @@
+//! Output limits: a time series over `--max-output-mb` is refused before the
+//! run with the size it would need (exit code 2), and nothing is written.
+
+use std::process::Command;
+
+#[test]
+fn over_limit_time_series_is_refused_with_its_size() {
+    let dir = std::env::temp_dir().join(format!("ridelab-cli-limits-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    // 10 h at 10 kHz: 360,000,001 samples x 34 columns x 24 bytes = 293,760 MB.
+    let out = Command::new(env!("CARGO_BIN_EXE_ridelab"))
+        .args(["simulate", "--duration", "36000", "--sample-rate", "10000", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("timeseries.csv would need about 293760 MB"), "{err}");
+    assert!(
+        err.contains("360000001 samples x 34 columns") && err.contains("--max-output-mb 2000 MB"),
+        "{err}"
+    );
+    assert!(!dir.exists(), "nothing may be written");
+}
+
+#[test]
+fn a_lowered_limit_refuses_a_small_run_and_a_bad_limit_is_a_usage_error() {
+    // 1 s at 512 Hz: 513 x 34 x 24 bytes = 0.42 MB.
+    let out = Command::new(env!("CARGO_BIN_EXE_ridelab"))
+        .args(["simulate", "--duration", "1", "--settle", "0.5", "--max-output-mb", "0.1", "--out", "unused"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("would need about 0.42 MB") && err.contains("--max-output-mb 0.1 MB"), "{err}");
+    let bad = Command::new(env!("CARGO_BIN_EXE_ridelab"))
+        .args(["simulate", "--max-output-mb", "-1"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&bad.stderr).contains("--max-output-mb: must be a finite number of MB > 0")
+    );
+}
