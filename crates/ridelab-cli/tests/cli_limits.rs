@@ -42,3 +42,16 @@ fn a_lowered_limit_refuses_a_small_run_and_a_bad_limit_is_a_usage_error() {
         String::from_utf8_lossy(&bad.stderr).contains("--max-output-mb: must be a finite number of MB > 0")
     );
 }
+
+#[test]
+fn over_limit_terrain_is_refused_with_its_size_in_simulate_and_compare() {
+    // 10^6 s at 0.83 m/s: 830 km of terrain at 0.01 m, 83,000,288 samples per track.
+    for cmd in ["simulate", "compare"] {
+        let out =
+            Command::new(env!("CARGO_BIN_EXE_ridelab")).args([cmd, "--duration", "1e6"]).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{cmd}: {err}");
+        assert!(err.contains("83000288 samples per track and needs about 5312 MB"), "{cmd}: {err}");
+        assert!(err.contains("--max-memory-mb 2000 MB"), "{cmd}: {err}");
+    }
+}

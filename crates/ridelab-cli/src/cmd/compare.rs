@@ -121,6 +121,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let base_spec = args.run.terrain.spec(&default_terrain)?;
     let asm = Assembly::new(&vehicle, Some(&baseline), &label)?;
     let range = asm.terrain_range_m(args.run.speed, args.run.duration);
+    if let Some((lo, hi)) = range {
+        args.run.check_terrain_memory(&default_terrain, lo, hi)?;
+    }
     // Ctrl-C sets the flag: running mounts stop, finished ones are kept and
     // written, marked incomplete (exit code 130). A second Ctrl-C exits at once.
     let cancel = Arc::new(AtomicBool::new(false));

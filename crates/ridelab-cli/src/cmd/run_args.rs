@@ -34,7 +34,18 @@ pub struct RunArgs {
     /// Absolute tolerance of the integrator (state units).
     #[arg(long, default_value_t = 1e-9)]
     pub atol: f64,
+    /// Largest memory the generated terrain may take, MB (10^6 bytes). The
+    /// profile is held in memory (estimated at 64 bytes per sample position
+    /// while it is synthesised, both tracks); a run whose terrain would need
+    /// more is refused before it starts, with the size it would need.
+    #[arg(long, value_name = "MB", default_value_t = 2000.0, allow_negative_numbers = true)]
+    pub max_memory_mb: f64,
 }
+
+/// Estimated peak memory of generating a terrain profile, bytes per sample
+/// position (both tracks): `docs/performance.md` measured 54-62 bytes (10 km
+/// at 5 mm: 108 MB independent tracks, 124 MB isotropic).
+const TERRAIN_BYTES_PER_SAMPLE: f64 = 64.0;
 
 impl RunArgs {
     /// Checks the options (usage errors, exit code 2).
@@ -52,6 +63,40 @@ impl RunArgs {
         }
         if !(settle >= 0.0 && settle < duration) {
             crate::usage!("--settle: must be >= 0 and below --duration ({duration} s), got {settle} s");
+        }
+        Ok(())
+    }
+
+    /// Refuses a generated terrain over `--max-memory-mb` for the track
+    /// range `lo..hi` (m), with the size it would need (exit code 2). A CSV
+    /// terrain is read as given; a flat one takes no memory.
+    pub fn check_terrain_memory(
+        &self,
+        default: &ridelab_terrain::TerrainSpec,
+        lo_m: f64,
+        hi_m: f64,
+    ) -> anyhow::Result<()> {
+        let limit = self.max_memory_mb;
+        if !(limit.is_finite() && limit > 0.0) {
+            crate::usage!("--max-memory-mb: must be a finite number of MB > 0, got {limit}");
+        }
+        if self.terrain.terrain_csv.is_some() {
+            return Ok(());
+        }
+        let spec = self.terrain.spec(default)?;
+        if spec.psd().is_none() {
+            return Ok(());
+        }
+        let samples = (hi_m - lo_m) / spec.spacing_m + 2.0;
+        let bytes = samples * TERRAIN_BYTES_PER_SAMPLE;
+        if bytes > limit * 1e6 {
+            crate::usage!(
+                "terrain: {:.3} km at {} m spacing is {:.0} samples per track and needs about {:.0} MB while it is generated (64 bytes per sample); the limit is --max-memory-mb {limit} MB. Shorten --duration or lower --speed, coarsen --terrain-spacing, or raise --max-memory-mb",
+                (hi_m - lo_m) / 1e3,
+                spec.spacing_m,
+                samples,
+                bytes / 1e6
+            );
         }
         Ok(())
     }

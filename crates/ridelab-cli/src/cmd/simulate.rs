@@ -114,7 +114,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let default_terrain = vehicle.default_terrain();
     let terrain = match asm.terrain_range_m(args.run.speed, args.run.duration) {
-        Some((lo, hi)) => Some(args.run.terrain.build_profile(&default_terrain, lo, hi)?),
+        Some((lo, hi)) => {
+            args.run.check_terrain_memory(&default_terrain, lo, hi)?;
+            Some(args.run.terrain.build_profile(&default_terrain, lo, hi)?)
+        }
         None => None,
     };
     let config = args.run.config();
