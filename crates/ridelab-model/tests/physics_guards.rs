@@ -123,3 +123,32 @@ fn unbounded_growth_stops_with_time_dof_and_element() {
     let msg = e.to_string();
     assert!(msg.contains("grows without bound at t = ") && msg.contains("from equilibrium"), "{msg}");
 }
+
+#[test]
+fn divergence_past_the_integrators_bound_names_the_element_too() {
+    // With the excursion guard out of the way the integrator's own bound
+    // (|y| > 1e9) stops the run; the element is judged at the last sample.
+    let mut v = quarter_car();
+    v.connections[0].element = kv(16000.0, -20000.0);
+    let asm = Assembly::new(&v, None, Path::new("qc.toml")).unwrap();
+    let x: Vec<f64> = (0..=200).map(|i| i as f64 * 0.05).collect();
+    let bump: Vec<f64> = x.iter().map(|&x| if (0.5..0.6).contains(&x) { 0.01 } else { 0.0 }).collect();
+    let profile = ridelab_terrain::Profile::new(x, bump.clone(), bump).unwrap();
+    let cfg = RunConfig {
+        duration_s: 9.0,
+        speed_m_per_s: 1.0,
+        max_excursion_m: 1e12,
+        max_step_s: 0.01,
+        ..Default::default()
+    };
+    let Err(e) = simulate(&asm, Some(&profile), &cfg) else { panic!("the run finished") };
+    match &e {
+        RunError::Diverged { t_s, hint, .. } => {
+            // The wheel mode grows at several hundred 1/s from rounding alone, so
+            // the run fails within the first second, even before the bump.
+            assert!(*t_s > 0.0 && *t_s < 1.0, "{t_s}");
+            assert!(hint.contains("element most involved: `"), "{hint}");
+        }
+        other => panic!("expected Diverged, got {other}"),
+    }
+}
