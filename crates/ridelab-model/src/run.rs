@@ -9,7 +9,9 @@
 use crate::assembly::{Assembly, Inputs};
 use crate::equilibrium::{static_equilibrium, Equilibrium};
 use crate::error::RunError;
-use crate::solver::{integrate, Dopri5Options, OdeSystem, SolverStats, Stepping};
+use crate::solver::exprk::{self, ExpRkOptions};
+use crate::solver::split::SplitAssembly;
+use crate::solver::{integrate, Dopri5Options, Integrator, OdeSystem, SolverStats, Stepping};
 use ridelab_terrain::Profile;
 
 /// Run parameters.
@@ -21,9 +23,11 @@ pub struct RunConfig {
     pub speed_m_per_s: f64,
     /// Output sample rate fs, Hz (> 0).
     pub sample_rate_hz: f64,
-    /// Integrator stepping (default adaptive, rtol 1e-6, atol 1e-9).
+    /// Integrator (see [`Integrator`]).
+    pub integrator: Integrator,
+    /// DOPRI5 stepping (default adaptive, rtol 1e-6, atol 1e-9).
     pub stepping: Stepping,
-    /// Largest integrator step, s (default unbounded).
+    /// Largest DOPRI5 step, s (default unbounded).
     pub max_step_s: f64,
     /// Which DOFs to record (None: all).
     pub record_dofs: Option<Vec<usize>>,
@@ -35,6 +39,7 @@ impl Default for RunConfig {
             duration_s: 60.0,
             speed_m_per_s: 0.83,
             sample_rate_hz: 512.0,
+            integrator: Integrator::default(),
             stepping: Stepping::Adaptive { rtol: 1e-6, atol: 1e-9 },
             max_step_s: f64::INFINITY,
             record_dofs: None,
@@ -140,10 +145,8 @@ pub fn simulate(
     let sys = System { asm, inputs };
     let mut y = equilibrium.state.clone();
     let mut dy = vec![0.0; asm.n_state()];
-    let opts =
-        Dopri5Options { stepping: config.stepping, max_step_s: config.max_step_s, ..Default::default() };
     let dt = 1.0 / config.sample_rate_hz;
-    let stats = integrate(&sys, 0.0, &mut y, config.duration_s, dt, &opts, |t, ys| {
+    let mut observe = |t: f64, ys: &[f64]| {
         asm.rhs(t, ys, &mut dy, &inputs);
         time_s.push(t);
         for s in &mut series {
@@ -152,7 +155,28 @@ pub fn simulate(
             s.acceleration.push(dy[n + s.dof]);
         }
         Ok(())
-    })
+    };
+    let stats = match config.integrator {
+        Integrator::Dopri5 => {
+            let opts = Dopri5Options {
+                stepping: config.stepping,
+                max_step_s: config.max_step_s,
+                ..Default::default()
+            };
+            integrate(&sys, 0.0, &mut y, config.duration_s, dt, &opts, &mut observe)
+        }
+        Integrator::Exponential { max_step_s } => {
+            let split = SplitAssembly::new(asm, &inputs, &y);
+            let ns = split.model_state_len();
+            let mut z = split.initial_state(0.0, &y);
+            let opts = ExpRkOptions { max_step_s, ..Default::default() };
+            let r = exprk::integrate(&split, 0.0, &mut z, config.duration_s, dt, &opts, |t, zs| {
+                observe(t, &zs[..ns])
+            });
+            y.copy_from_slice(&z[..ns]);
+            r
+        }
+    }
     .map_err(|e| add_hint(asm, e))?;
     Ok(RunOutput { equilibrium, time_s, series, stats, final_state: y })
 }

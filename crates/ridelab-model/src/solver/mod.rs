@@ -7,9 +7,29 @@
 //! state with `atol + rtol*|y|`) or, for convergence studies, at a fixed
 //! step. The loop allocates its work arrays once, before the first step.
 
+pub mod dense;
 pub mod dopri5;
+pub mod exprk;
+pub mod phi;
+pub mod split;
 
 pub use dopri5::{integrate, Dopri5Options, Stepping};
+
+/// Which integrator a run uses.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Integrator {
+    /// Explicit Dormand-Prince 5(4), adaptive (or fixed) per the run's stepping.
+    #[default]
+    Dopri5,
+    /// Exponential Runge-Kutta ([`exprk`], Hochbruck-Ostermann, stiff order 4)
+    /// on the linearisation at the static equilibrium, harmonic loads exact,
+    /// fixed step: the sample interval divided by the smallest integer that
+    /// brings it to or below `max_step_s` (s).
+    Exponential {
+        /// Largest step, s (> 0).
+        max_step_s: f64,
+    },
+}
 
 /// A first-order system `y' = f(t, y)`.
 pub trait OdeSystem {

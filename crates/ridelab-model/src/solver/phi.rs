@@ -1,0 +1,139 @@
+//! The matrix exponential and the phi-functions of exponential integrators.
+//!
+//! `phi_0(Z) = e^Z`, `phi_k(Z) = sum_{j>=0} Z^j/(j+k)!`, so that
+//! `phi_k(Z) = (phi_{k-1}(Z) - I/(k-1)!) Z^-1` where `Z` is invertible and
+//! `h*phi_k(hA)` are the weights of exponential quadrature:
+//! `int_0^h e^{(h-s)A} s^{k-1}/(k-1)! ds = h^k phi_k(hA)`.
+//!
+//! Method: scaling and modified squaring (B. Skaflestad, W. M. Wright, "The
+//! scaling and modified squaring method for matrix functions related to the
+//! exponential", Appl. Numer. Math. 59 (2009) 783-799): the functions are
+//! summed as truncated Taylor series at `Z/2^s` with `||Z/2^s||_1 <= 1/2`
+//! (20 terms: truncation below 1e-25 relative), then doubled `s` times with
+//! `e^{2Z} = (e^Z)^2` and
+//! `phi_k(2Z) = 2^-k (e^Z phi_k(Z) + sum_{j=1..k} phi_j(Z)/(k-j)!)`.
+//! The second-to-last doubling level gives the functions at `Z/2` for free.
+
+use faer::Mat;
+
+/// `[e^Z, phi_1(Z), phi_2(Z), phi_3(Z)]` at `Z/2` and at `Z`.
+#[derive(Debug, Clone)]
+pub struct PhiPair {
+    /// At `Z/2`.
+    pub half: [Mat<f64>; 4],
+    /// At `Z`.
+    pub full: [Mat<f64>; 4],
+}
+
+fn one_norm(z: &Mat<f64>) -> f64 {
+    (0..z.ncols()).map(|j| (0..z.nrows()).map(|i| z[(i, j)].abs()).sum::<f64>()).fold(0.0, f64::max)
+}
+
+/// `a*x + b*y` elementwise.
+fn axpby(a: f64, x: &Mat<f64>, b: f64, y: &Mat<f64>) -> Mat<f64> {
+    Mat::from_fn(x.nrows(), x.ncols(), |i, j| a * x[(i, j)] + b * y[(i, j)])
+}
+
+/// Taylor sums of `phi_0..phi_3` at a small `w` (`||w||_1 <= 1/2`).
+fn taylor(w: &Mat<f64>) -> [Mat<f64>; 4] {
+    const TERMS: usize = 20;
+    let n = w.nrows();
+    // Powers W^0 .. W^TERMS-1, then phi_k = sum_j W^j/(j+k)!.
+    let mut powers = Vec::with_capacity(TERMS);
+    powers.push(Mat::<f64>::identity(n, n));
+    for j in 1..TERMS {
+        let next = &powers[j - 1] * w;
+        powers.push(next);
+    }
+    let fact = |m: usize| (1..=m).map(|v| v as f64).product::<f64>();
+    let mut out: [Mat<f64>; 4] = std::array::from_fn(|_| Mat::zeros(n, n));
+    for (k, phi) in out.iter_mut().enumerate() {
+        // Smallest terms first.
+        for j in (0..TERMS).rev() {
+            *phi = axpby(1.0, phi, 1.0 / fact(j + k), &powers[j]);
+        }
+    }
+    out
+}
+
+/// One doubling step: functions at `W` to functions at `2W`.
+fn double(p: &[Mat<f64>; 4]) -> [Mat<f64>; 4] {
+    let e = &p[0];
+    let e2 = e * e;
+    let mut out: [Mat<f64>; 4] = [e2, Mat::zeros(0, 0), Mat::zeros(0, 0), Mat::zeros(0, 0)];
+    let inv_fact = [1.0, 1.0, 0.5];
+    for k in 1..=3 {
+        let mut acc = e * &p[k];
+        for j in 1..=k {
+            acc = axpby(1.0, &acc, inv_fact[k - j], &p[j]);
+        }
+        let scale = 0.5f64.powi(k as i32);
+        out[k] = Mat::from_fn(acc.nrows(), acc.ncols(), |r, c| scale * acc[(r, c)]);
+    }
+    out
+}
+
+/// `phi_0..phi_3` at `z/2` and `z` (`z` square).
+pub fn phi_pair(z: &Mat<f64>) -> PhiPair {
+    assert_eq!(z.nrows(), z.ncols(), "square matrix");
+    let norm = one_norm(z);
+    // At least one doubling, so that the level Z/2 exists.
+    let s = if norm > 0.5 { ((norm / 0.5).log2().ceil() as i32).max(1) } else { 1 };
+    let scale = 0.5f64.powi(s);
+    let w = Mat::from_fn(z.nrows(), z.ncols(), |i, j| scale * z[(i, j)]);
+    let mut p = taylor(&w);
+    for _ in 0..s - 1 {
+        p = double(&p);
+    }
+    let full = double(&p);
+    PhiPair { half: p, full }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scalar(z: f64) -> [f64; 4] {
+        let p = phi_pair(&Mat::from_fn(1, 1, |_, _| z)).full;
+        [p[0][(0, 0)], p[1][(0, 0)], p[2][(0, 0)], p[3][(0, 0)]]
+    }
+
+    #[test]
+    fn scalar_closed_forms() {
+        for z in [-250.0, -1e4, -17.6, -3.0, -0.1, 0.0, 0.3, 2.5] {
+            let [e, p1, p2, p3] = scalar(z);
+            let (ee, q1, q2, q3) = if z == 0.0 {
+                (1.0, 1.0, 0.5, 1.0 / 6.0)
+            } else {
+                let ee = f64::exp(z);
+                let q1 = (ee - 1.0) / z;
+                let q2 = (q1 - 1.0) / z;
+                (ee, q1, q2, (q2 - 0.5) / z)
+            };
+            // The closed forms lose digits to cancellation at small |z|; compare loosely there.
+            let tol = if z.abs() < 1.0 { 1e-9 } else { 1e-13 };
+            for (a, b) in [(e, ee), (p1, q1), (p2, q2), (p3, q3)] {
+                assert!((a - b).abs() <= tol * b.abs().max(1.0), "z = {z}: {a} vs {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn rotation_block_is_exact_and_half_level_is_consistent() {
+        // Z = [[0, -w], [w, 0]]: e^Z is the rotation by w; phi_1(Z) = Z^-1 (e^Z - I).
+        let w = 7.3;
+        let z = Mat::from_fn(2, 2, |i, j| match (i, j) {
+            (0, 1) => -w,
+            (1, 0) => w,
+            _ => 0.0,
+        });
+        let p = phi_pair(&z);
+        let (c, s) = (w.cos(), w.sin());
+        assert!((p.full[0][(0, 0)] - c).abs() < 1e-13 && (p.full[0][(1, 0)] - s).abs() < 1e-13);
+        // phi_1 = Z^-1 (e^Z - I), Z^-1 = [[0, 1/w], [-1/w, 0]]
+        let want10 = -(c - 1.0) / w;
+        assert!((p.full[1][(1, 0)] - want10).abs() < 1e-13, "{}", p.full[1][(1, 0)]);
+        let (ch, sh) = ((w / 2.0).cos(), (w / 2.0).sin());
+        assert!((p.half[0][(0, 0)] - ch).abs() < 1e-13 && (p.half[0][(1, 0)] - sh).abs() < 1e-13);
+    }
+}
