@@ -1,9 +1,12 @@
 //! The right-hand side does not allocate, and the integration loop allocates
 //! only its work arrays, once: counted with a counting global allocator.
+//! Both integrators (DOPRI5 and the exponential one) are checked.
 
 use ridelab_model::assembly::Inputs;
 use ridelab_model::equilibrium::static_equilibrium;
 use ridelab_model::presets::by_name;
+use ridelab_model::solver::exprk::{self, ExpRkOptions};
+use ridelab_model::solver::split::SplitAssembly;
 use ridelab_model::solver::{integrate, Dopri5Options, OdeSystem};
 use ridelab_model::{Assembly, VehicleFile};
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -69,5 +72,25 @@ fn rhs_and_integration_loop_do_not_allocate() {
         let (short, long) = (count(0.3), count(1.5));
         assert_eq!(short, long, "{kind}: allocations grow with the duration ({short} vs {long})");
         assert!(short <= 16, "{kind}: {short} allocations for the work arrays");
+        // The exponential integrator: the phi-functions and weight matrices are
+        // set up before the first step; the loop itself allocates nothing.
+        let split = SplitAssembly::new(&asm, &inp, &y);
+        let z = split.initial_state(0.0, &y);
+        let opts = ExpRkOptions::default();
+        let count_exp = |t_end: f64| {
+            let mut z0 = z.clone();
+            allocations_during(|| {
+                exprk::integrate(&split, 0.0, &mut z0, t_end, 1.0 / 512.0, &opts, |_, _| Ok(())).unwrap();
+            })
+        };
+        // A first call warms up faer's one-time state (used by the set-up only).
+        count_exp(0.3);
+        let (short, long) = (count_exp(0.3), count_exp(1.3));
+        assert_eq!(
+            short, long,
+            "{kind}: exponential: allocations grow with the duration ({short} vs {long})"
+        );
+        // Also when the end is on the sample grid (no final shorter steps).
+        assert_eq!(count_exp(0.5), count_exp(2.0), "{kind}: exponential, end on the grid");
     }
 }

@@ -2,9 +2,12 @@
 //! a separate Python/scipy implementation of the model specification
 //! (DOP853, rtol 1e-12), on the same terrain CSV. Reference numbers and the
 //! commands that made them: `tools/spec_check/reference_results.json`.
+//! These runs use DOPRI5 explicitly (the default integrator is the
+//! exponential one, held to 1e-4 of a DOPRI5 reference in
+//! `ridelab-study/tests/integrator_accuracy.rs`): 1e-6 needs a tight tolerance.
 
 use ridelab_model::presets::by_name;
-use ridelab_model::solver::Stepping;
+use ridelab_model::solver::{Integrator, Stepping};
 use ridelab_model::{simulate, Assembly, RunConfig, VehicleFile};
 use ridelab_terrain::Profile;
 use std::path::PathBuf;
@@ -28,6 +31,7 @@ fn check(run: &str, mount: &str, terrain: Option<&Profile>) {
     let asm = Assembly::new(&v, Some(mount), &VehicleFile::preset_label("jiao2020")).unwrap();
     let cfg = RunConfig {
         duration_s: 10.0,
+        integrator: Integrator::Dopri5,
         stepping: Stepping::Adaptive { rtol: 1e-9, atol: 1e-12 },
         record_dofs: Some(vec![0, 5, 7]),
         ..Default::default()

@@ -3,7 +3,7 @@
 
 use ridelab_model::assembly::Inputs;
 use ridelab_model::equilibrium::static_equilibrium;
-use ridelab_model::solver::Stepping;
+use ridelab_model::solver::{Integrator, Stepping};
 use ridelab_model::{simulate, Assembly, RunConfig, VehicleFile};
 use ridelab_terrain::Profile;
 use std::f64::consts::PI;
@@ -117,25 +117,29 @@ fn base_excitation_matches_transmissibility() {
     let n = (30.0 / dx) as usize + 10;
     let z: Vec<f64> = (0..n).map(|i| a0 * (2.0 * PI * i as f64 * dx / wavelength).sin()).collect();
     let profile = Profile::uniform(0.0, dx, z.clone(), z).unwrap();
-    let cfg = RunConfig {
-        duration_s: 25.0,
-        speed_m_per_s: v,
-        sample_rate_hz: 600.0,
-        stepping: Stepping::Adaptive { rtol: 1e-8, atol: 1e-11 },
-        ..Default::default()
-    };
-    let out = simulate(&asm, Some(&profile), &cfg).unwrap();
-    // Steady state: the last 15 s (45 whole periods).
-    let start = out.time_s.iter().position(|&t| t >= 10.0).unwrap();
-    let t = &out.time_s[start..];
-    let zs = &out.series[0].displacement[start..];
-    let w = 2.0 * PI * f;
-    let r = w / wn;
-    let transmissibility =
-        ((1.0 + (2.0 * zeta * r).powi(2)) / ((1.0 - r * r).powi(2) + (2.0 * zeta * r).powi(2))).sqrt();
-    let measured = amplitude(t, zs, w) / a0;
-    assert!(
-        ((measured - transmissibility) / transmissibility).abs() < 1e-4,
-        "T measured {measured}, analytic {transmissibility}"
-    );
+    // DOPRI5 at a tight tolerance and the exponential integrator at its default step.
+    for integrator in [Integrator::Dopri5, Integrator::default()] {
+        let cfg = RunConfig {
+            duration_s: 25.0,
+            speed_m_per_s: v,
+            sample_rate_hz: 600.0,
+            integrator,
+            stepping: Stepping::Adaptive { rtol: 1e-8, atol: 1e-11 },
+            ..Default::default()
+        };
+        let out = simulate(&asm, Some(&profile), &cfg).unwrap();
+        // Steady state: the last 15 s (45 whole periods).
+        let start = out.time_s.iter().position(|&t| t >= 10.0).unwrap();
+        let t = &out.time_s[start..];
+        let zs = &out.series[0].displacement[start..];
+        let w = 2.0 * PI * f;
+        let r = w / wn;
+        let transmissibility =
+            ((1.0 + (2.0 * zeta * r).powi(2)) / ((1.0 - r * r).powi(2) + (2.0 * zeta * r).powi(2))).sqrt();
+        let measured = amplitude(t, zs, w) / a0;
+        assert!(
+            ((measured - transmissibility) / transmissibility).abs() < 1e-4,
+            "{integrator:?}: T measured {measured}, analytic {transmissibility}"
+        );
+    }
 }

@@ -444,4 +444,68 @@ mod tests {
             assert!(p[0] > 1.8, "{scheme:?}: stiff component order {}, errors {e:?}", p[0]);
         }
     }
+
+    /// z' = 50 z, all of it in N: blows up, reported with the state name and time.
+    struct Blow(Mat<f64>);
+    impl SemilinearSystem for Blow {
+        fn state_len(&self) -> usize {
+            1
+        }
+        fn linear_part(&self) -> &Mat<f64> {
+            &self.0
+        }
+        fn nonlinear(&self, _t: f64, z: &[f64], out: &mut [f64]) {
+            out[0] = 50.0 * z[0];
+        }
+        fn state_name(&self, _i: usize) -> String {
+            "x".into()
+        }
+    }
+
+    #[test]
+    fn divergence_is_reported_with_time_and_state() {
+        let mut z = [1.0];
+        let o = ExpRkOptions { max_step_s: 1e-3, ..Default::default() };
+        let e = integrate(&Blow(Mat::zeros(1, 1)), 0.0, &mut z, 10.0, 0.01, &o, |_, _| Ok(())).unwrap_err();
+        match e {
+            RunError::Diverged { t_s, state, .. } => {
+                assert_eq!(state, "x");
+                // e^(50 t) > 1e9 at t = ln(1e9)/50 = 0.4145
+                assert!(t_s > 0.40 && t_s < 0.43, "{t_s}");
+            }
+            other => panic!("{other}"),
+        }
+    }
+
+    #[test]
+    fn samples_fall_on_the_grid_and_the_end_is_reached_off_grid() {
+        // z' = -z, all linear: exact up to rounding at any step.
+        struct Lin(Mat<f64>);
+        impl SemilinearSystem for Lin {
+            fn state_len(&self) -> usize {
+                1
+            }
+            fn linear_part(&self) -> &Mat<f64> {
+                &self.0
+            }
+            fn nonlinear(&self, _t: f64, _z: &[f64], out: &mut [f64]) {
+                out[0] = 0.0;
+            }
+        }
+        let lin = Lin(Mat::from_fn(1, 1, |_, _| -1.0));
+        let mut z = [1.0];
+        let mut times = Vec::new();
+        let o = ExpRkOptions { max_step_s: 0.004, ..Default::default() };
+        let s = integrate(&lin, 0.0, &mut z, 1.005, 0.01, &o, |t, zz| {
+            assert!((zz[0] - (-t).exp()).abs() < 1e-14, "t = {t}");
+            times.push(t);
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(times.len(), 101);
+        assert!((times[100] - 1.0).abs() < 1e-12);
+        assert!((z[0] - (-1.005f64).exp()).abs() < 1e-14);
+        // 3 steps per 0.01 s sample interval, then 2 for the last 0.005 s.
+        assert_eq!(s.steps, 300 + 2);
+    }
 }

@@ -16,19 +16,30 @@ pub mod split;
 pub use dopri5::{integrate, Dopri5Options, Stepping};
 
 /// Which integrator a run uses.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Integrator {
     /// Explicit Dormand-Prince 5(4), adaptive (or fixed) per the run's stepping.
-    #[default]
     Dopri5,
-    /// Exponential Runge-Kutta ([`exprk`], Hochbruck-Ostermann, stiff order 4)
-    /// on the linearisation at the static equilibrium, harmonic loads exact,
-    /// fixed step: the sample interval divided by the smallest integer that
-    /// brings it to or below `max_step_s` (s).
+    /// Exponential Runge-Kutta ([`exprk`], Cox-Matthews ETDRK4) on the
+    /// linearisation at the static equilibrium ([`split`]), harmonic loads
+    /// exact, fixed step: the sample interval divided by the smallest integer
+    /// that brings it to or below `max_step_s` (s).
     Exponential {
         /// Largest step, s (> 0).
         max_step_s: f64,
     },
+}
+
+/// The default largest step of [`Integrator::Exponential`], s: 1/1024 s,
+/// two steps per sample at 512 Hz. Chosen from the work-precision study in
+/// `docs/performance.md` (weighted r.m.s. within 1e-4 relative of a tight
+/// DOPRI5 reference on all five mounts of the preset, with margin).
+pub const DEFAULT_EXPONENTIAL_STEP_S: f64 = 1.0 / 1024.0;
+
+impl Default for Integrator {
+    fn default() -> Self {
+        Integrator::Exponential { max_step_s: DEFAULT_EXPONENTIAL_STEP_S }
+    }
 }
 
 /// A first-order system `y' = f(t, y)`.
