@@ -1,7 +1,7 @@
 //! Run options shared by `simulate` and `compare`.
 
 use super::terrain::TerrainOptions;
-use ridelab_model::solver::Stepping;
+use ridelab_model::solver::{Integrator, Stepping, DEFAULT_EXPONENTIAL_STEP_S};
 use ridelab_model::vehicle::LoadLaw;
 use ridelab_model::{RunConfig, VehicleFile};
 
@@ -28,12 +28,30 @@ pub struct RunArgs {
     /// Statistics start at this time, s (the start-up transient before it is ignored).
     #[arg(long, default_value_t = 5.0, value_name = "S", allow_negative_numbers = true)]
     pub settle: f64,
-    /// Relative tolerance of the integrator.
+    /// Time integrator: `exponential` (ETDRK4 on the linearisation at the static
+    /// equilibrium, fixed step, see --step) or `dopri5` (explicit Dormand-Prince 5(4),
+    /// adaptive, see --rtol/--atol; slower, for tight-tolerance references).
+    #[arg(long, value_enum, default_value_t = IntegratorChoice::Exponential)]
+    pub integrator: IntegratorChoice,
+    /// Largest step of the exponential integrator, s: the sample interval is divided by the
+    /// smallest integer that brings the step to or below this (default 1/1024 s).
+    #[arg(long, default_value_t = DEFAULT_EXPONENTIAL_STEP_S, value_name = "S", allow_negative_numbers = true)]
+    pub step: f64,
+    /// Relative tolerance of DOPRI5.
     #[arg(long, default_value_t = 1e-6)]
     pub rtol: f64,
-    /// Absolute tolerance of the integrator (state units).
+    /// Absolute tolerance of DOPRI5 (state units).
     #[arg(long, default_value_t = 1e-9)]
     pub atol: f64,
+}
+
+/// The `--integrator` choices.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum IntegratorChoice {
+    /// Exponential Runge-Kutta (ETDRK4), fixed step.
+    Exponential,
+    /// Dormand-Prince 5(4), adaptive.
+    Dopri5,
 }
 
 impl RunArgs {
@@ -50,6 +68,12 @@ impl RunArgs {
         if !(sample_rate.is_finite() && sample_rate > 0.0) {
             crate::usage!("--sample-rate: must be a finite number of Hz > 0, got {sample_rate}");
         }
+        if !(self.step.is_finite() && self.step > 0.0) {
+            crate::usage!("--step: must be a finite number of seconds > 0, got {}", self.step);
+        }
+        if !(self.rtol.is_finite() && self.rtol > 0.0 && self.atol.is_finite() && self.atol > 0.0) {
+            crate::usage!("--rtol/--atol: must be finite and > 0, got {} and {}", self.rtol, self.atol);
+        }
         if !(settle >= 0.0 && settle < duration) {
             crate::usage!("--settle: must be >= 0 and below --duration ({duration} s), got {settle} s");
         }
@@ -62,6 +86,10 @@ impl RunArgs {
             duration_s: self.duration,
             speed_m_per_s: self.speed,
             sample_rate_hz: self.sample_rate,
+            integrator: match self.integrator {
+                IntegratorChoice::Exponential => Integrator::Exponential { max_step_s: self.step },
+                IntegratorChoice::Dopri5 => Integrator::Dopri5,
+            },
             stepping: Stepping::Adaptive { rtol: self.rtol, atol: self.atol },
             ..Default::default()
         }
