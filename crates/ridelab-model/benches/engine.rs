@@ -1,5 +1,7 @@
 //! Engine benchmarks: one RHS evaluation of the preset, and one 60 s run per
-//! mount kind (`tri`, `hpi`) on the preset's random terrain read from CSV.
+//! mount kind (all five) and integrator (DOPRI5 at rtol 1e-6, the
+//! exponential integrator at its default step) on the preset's random
+//! terrain read from CSV.
 //!
 //! `cargo bench -p ridelab-model --bench engine`
 
@@ -7,6 +9,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use ridelab_model::assembly::Inputs;
 use ridelab_model::equilibrium::static_equilibrium;
 use ridelab_model::presets::by_name;
+use ridelab_model::solver::Integrator;
 use ridelab_model::{simulate, Assembly, RunConfig, VehicleFile};
 use ridelab_terrain::Profile;
 use std::hint::black_box;
@@ -40,10 +43,14 @@ fn bench(c: &mut Criterion) {
     }
     let mut g = c.benchmark_group("run_60s");
     g.sample_size(10);
-    for kind in ["tri", "hpi"] {
+    for kind in ["tri", "pi", "hi", "ahi", "hpi"] {
         let asm = assembly(kind);
-        let cfg = RunConfig { record_dofs: Some(vec![0, 5, 7]), ..Default::default() };
-        g.bench_function(kind, |b| b.iter(|| simulate(&asm, Some(&profile), &cfg).unwrap().stats.steps));
+        for (label, integrator) in [("dopri5", Integrator::Dopri5), ("exponential", Integrator::default())] {
+            let cfg = RunConfig { integrator, record_dofs: Some(vec![0, 5, 7]), ..Default::default() };
+            g.bench_function(format!("{kind}_{label}"), |b| {
+                b.iter(|| simulate(&asm, Some(&profile), &cfg).unwrap().stats.steps)
+            });
+        }
     }
     g.finish();
 }
