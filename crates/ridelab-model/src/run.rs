@@ -1,7 +1,8 @@
 //! One simulation run: equilibrium, integration, sampled output.
 //!
 //! The run starts at rest in static equilibrium ([`crate::equilibrium`]),
-//! integrates with [`crate::solver::dopri5`] and samples the state at
+//! integrates with the chosen [`Integrator`] ([`crate::solver::exprk`] by
+//! default, or [`crate::solver::dopri5`]) and samples the state at
 //! `t_k = k/fs`, k = 0, 1, ... up to the duration (both ends included); the
 //! accelerations at each sample come from the equations of motion at the
 //! sampled state.

@@ -274,7 +274,7 @@ fn write_outputs(
         ("sample rate".into(), format!("{} Hz", args.run.sample_rate)),
         ("statistics window".into(), format!("{} s to {} s", args.run.settle, args.run.duration)),
         ("terrain".into(), terrain["summary"].as_str().unwrap_or("").to_string()),
-        ("integrator".into(), format!("Dormand-Prince 5(4), rtol {}, atol {}", args.run.rtol, args.run.atol)),
+        ("integrator".into(), args.run.integrator_description()),
         ("seeds".into(), args.seeds.to_string()),
     ];
     let provenance = vec![

@@ -95,6 +95,19 @@ impl RunArgs {
         }
     }
 
+    /// A one-line description of the integrator and its setting.
+    pub fn integrator_description(&self) -> String {
+        match self.integrator {
+            IntegratorChoice::Exponential => format!(
+                "exponential Runge-Kutta (Cox-Matthews ETDRK4) on the equilibrium linearisation, largest step {} s",
+                self.step
+            ),
+            IntegratorChoice::Dopri5 => {
+                format!("Dormand-Prince 5(4), adaptive, dense output, rtol {}, atol {}", self.rtol, self.atol)
+            }
+        }
+    }
+
     /// Applies `--drum-frequency` / `--eccentric-moment` to every rotating eccentric.
     pub fn apply_eccentric(&self, v: &mut VehicleFile) -> anyhow::Result<()> {
         let (frequency_hz, moment_kg_m) = (self.drum_frequency, self.eccentric_moment);

@@ -155,7 +155,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "equilibrium_newton_iterations": out.equilibrium.iterations,
         "responses": responses,
         "solver": {
-            "method": "dopri5 (Dormand-Prince 5(4), adaptive, dense output)",
+            "method": args.run.integrator_description(),
             "rtol": rtol, "atol": atol,
             "steps": out.stats.steps, "accepted": out.stats.accepted, "rejected": out.stats.rejected,
             "rhs_evaluations": out.stats.rhs_evaluations,

@@ -67,8 +67,8 @@ fn mul_add_kernel(rows: usize, v: &[f64], x: &[f64], out: &mut [f64]) {
         let (c1, rest) = rest.split_at(n);
         let (c2, c3) = rest.split_at(n);
         let (x0, x1, x2, x3) = (xb[0], xb[1], xb[2], xb[3]);
-        for i in 0..n {
-            out[i] += (c0[i] * x0 + c1[i] * x1) + (c2[i] * x2 + c3[i] * x3);
+        for ((((o, a), b), c), d) in out.iter_mut().zip(c0).zip(c1).zip(c2).zip(&c3[..n]) {
+            *o += (a * x0 + b * x1) + (c * x2 + d * x3);
         }
     }
     for (col, &xj) in cols.remainder().chunks_exact(n).zip(xs.remainder()) {

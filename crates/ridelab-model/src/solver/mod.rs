@@ -1,11 +1,36 @@
 //! Time integration.
 //!
-//! [`dopri5`] is the explicit Dormand-Prince 5(4) Runge-Kutta pair with
-//! Hairer's PI step-size control and its 4th-order continuous extension
-//! (dense output), used to sample the solution at a user rate without
-//! bending the step sequence. It runs adaptively (error control on every
-//! state with `atol + rtol*|y|`) or, for convergence studies, at a fixed
-//! step. The loop allocates its work arrays once, before the first step.
+//! Two integrators, chosen per run by [`Integrator`]:
+//!
+//! - [`exprk`] (the default): explicit exponential Runge-Kutta at a fixed
+//!   step for `z' = A z + N(t, z)`. [`split`] writes a model in that form:
+//!   `A` is the analytic Jacobian at the static equilibrium, augmented by
+//!   each rotating eccentric's (cos, sin) rotation block so that the
+//!   harmonic load is integrated exactly; `N` is the rest (terrain input,
+//!   the nonlinear contact and mount laws). The stiff first-order internal
+//!   states (soil Kelvin-Voigt relaxation near -8.8e3 1/s, tyre nodes near
+//!   -4.1e2 1/s) are in `A` and integrated exactly, so the step is set by
+//!   accuracy. Scheme: Cox-Matthews ETDRK4 (J. Comput. Phys. 176 (2002));
+//!   Hochbruck-Ostermann's stiff-order-4 method (SIAM J. Numer. Anal. 43
+//!   (2005)) and ETD2RK are also there. The phi-functions come from
+//!   [`phi`] (scaling and modified squaring, once per run); the per-step
+//!   products use [`dense`]. Step: the sample interval divided by an integer
+//!   (samples fall on steps); default [`DEFAULT_EXPONENTIAL_STEP_S`]. No
+//!   error estimate: the default step comes from the work-precision study
+//!   in `docs/performance.md`. It suits models whose nonlinear remainder
+//!   is not stiff about the equilibrium; a contact that loses a very stiff
+//!   spring (e.g. a unilateral soil lifting off) leaves a stiff `N`, shows
+//!   as divergence ([`crate::error::RunError::Diverged`], time and state
+//!   named), and wants DOPRI5.
+//! - [`dopri5`]: the explicit Dormand-Prince 5(4) Runge-Kutta pair with
+//!   Hairer's PI step-size control and its 4th-order continuous extension
+//!   (dense output), used to sample the solution at a user rate without
+//!   bending the step sequence. It runs adaptively (error control on every
+//!   state with `atol + rtol*|y|`) or, for convergence studies, at a fixed
+//!   step. Stability-limited on the preset (~188,000 steps per 60 s); the
+//!   tight-tolerance reference and the Python-oracle tests use it.
+//!
+//! Both loops allocate their work arrays once, before the first step.
 
 pub mod dense;
 pub mod dopri5;
