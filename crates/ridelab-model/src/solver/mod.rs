@@ -18,10 +18,11 @@
 //!   (samples fall on steps); default [`DEFAULT_EXPONENTIAL_STEP_S`]. No
 //!   error estimate: the default step comes from the work-precision study
 //!   in `docs/performance.md`. It suits models whose nonlinear remainder
-//!   is not stiff about the equilibrium; a contact that loses a very stiff
-//!   spring (e.g. a unilateral soil lifting off) leaves a stiff `N`, shows
-//!   as divergence ([`crate::error::RunError::Diverged`], time and state
-//!   named), and wants DOPRI5.
+//!   is not stiff about the equilibrium. A contact that loses a very stiff
+//!   spring (e.g. a unilateral soil lifting off) would leave a stiff `N`;
+//!   that is expected to show as divergence
+//!   ([`crate::error::RunError::Diverged`], time and state named) and to
+//!   want DOPRI5 (not exercised by a test: the preset's soil is bilateral).
 //! - [`dopri5`]: the explicit Dormand-Prince 5(4) Runge-Kutta pair with
 //!   Hairer's PI step-size control and its 4th-order continuous extension
 //!   (dense output), used to sample the solution at a user rate without
