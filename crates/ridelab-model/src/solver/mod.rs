@@ -1,15 +1,72 @@
 //! Time integration.
 //!
-//! [`dopri5`] is the explicit Dormand-Prince 5(4) Runge-Kutta pair with
-//! Hairer's PI step-size control and its 4th-order continuous extension
-//! (dense output), used to sample the solution at a user rate without
-//! bending the step sequence. It runs adaptively (error control on every
-//! state with `atol + rtol*|y|`) or, for convergence studies, at a fixed
-//! step. The loop allocates its work arrays once, before the first step.
+//! Two integrators, chosen per run by [`Integrator`]:
+//!
+//! - [`exprk`] (the default): explicit exponential Runge-Kutta at a fixed
+//!   step for `z' = A z + N(t, z)`. [`split`] writes a model in that form:
+//!   `A` is the analytic Jacobian at the static equilibrium, augmented by
+//!   each rotating eccentric's (cos, sin) rotation block so that the
+//!   harmonic load is integrated exactly; `N` is the rest (terrain input,
+//!   the nonlinear contact and mount laws). The stiff first-order internal
+//!   states (soil Kelvin-Voigt relaxation near -8.8e3 1/s, tyre nodes near
+//!   -4.1e2 1/s) are in `A` and integrated exactly, so the step is set by
+//!   accuracy. Scheme: Cox-Matthews ETDRK4 (J. Comput. Phys. 176 (2002));
+//!   Hochbruck-Ostermann's stiff-order-4 method (SIAM J. Numer. Anal. 43
+//!   (2005)) and ETD2RK are also there. The phi-functions come from
+//!   [`phi`] (scaling and modified squaring, once per run); the per-step
+//!   products use [`dense`]. Step: the sample interval divided by an integer
+//!   (samples fall on steps); default [`DEFAULT_EXPONENTIAL_STEP_S`]. No
+//!   error estimate: the default step comes from the work-precision study
+//!   in `docs/performance.md`. It suits models whose nonlinear remainder
+//!   is not stiff about the equilibrium. A contact that loses a very stiff
+//!   spring (e.g. a unilateral soil lifting off) would leave a stiff `N`;
+//!   that is expected to show as divergence
+//!   ([`crate::error::RunError::Diverged`], time and state named) and to
+//!   want DOPRI5 (not exercised by a test: the preset's soil is bilateral).
+//! - [`dopri5`]: the explicit Dormand-Prince 5(4) Runge-Kutta pair with
+//!   Hairer's PI step-size control and its 4th-order continuous extension
+//!   (dense output), used to sample the solution at a user rate without
+//!   bending the step sequence. It runs adaptively (error control on every
+//!   state with `atol + rtol*|y|`) or, for convergence studies, at a fixed
+//!   step. Stability-limited on the preset (~188,000 steps per 60 s); the
+//!   tight-tolerance reference and the Python-oracle tests use it.
+//!
+//! Both loops allocate their work arrays once, before the first step.
 
+pub mod dense;
 pub mod dopri5;
+pub mod exprk;
+pub mod phi;
+pub mod split;
 
 pub use dopri5::{integrate, Dopri5Options, Stepping};
+
+/// Which integrator a run uses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Integrator {
+    /// Explicit Dormand-Prince 5(4), adaptive (or fixed) per the run's stepping.
+    Dopri5,
+    /// Exponential Runge-Kutta ([`exprk`], Cox-Matthews ETDRK4) on the
+    /// linearisation at the static equilibrium ([`split`]), harmonic loads
+    /// exact, fixed step: the sample interval divided by the smallest integer
+    /// that brings it to or below `max_step_s` (s).
+    Exponential {
+        /// Largest step, s (> 0).
+        max_step_s: f64,
+    },
+}
+
+/// The default largest step of [`Integrator::Exponential`], s: 1/1024 s,
+/// two steps per sample at 512 Hz. Chosen from the work-precision study in
+/// `docs/performance.md` (weighted r.m.s. within 1e-4 relative of a tight
+/// DOPRI5 reference on all five mounts of the preset, with margin).
+pub const DEFAULT_EXPONENTIAL_STEP_S: f64 = 1.0 / 1024.0;
+
+impl Default for Integrator {
+    fn default() -> Self {
+        Integrator::Exponential { max_step_s: DEFAULT_EXPONENTIAL_STEP_S }
+    }
+}
 
 /// A first-order system `y' = f(t, y)`.
 pub trait OdeSystem {
