@@ -9,10 +9,20 @@
 //!
 //! - [`Scheme::Etdrk4`]: S. M. Cox, P. C. Matthews, "Exponential time
 //!   differencing for stiff systems", J. Comput. Phys. 176 (2002) 430-455,
-//!   ETDRK4 (4 stages, classical order 4; stiff order may drop for
-//!   unbounded `A`, not for the bounded ODE matrices here).
+//!   ETDRK4 (4 stages, classical order 4).
+//! - [`Scheme::HochbruckOstermann`]: M. Hochbruck, A. Ostermann, "Explicit
+//!   exponential Runge-Kutta methods for semilinear parabolic problems",
+//!   SIAM J. Numer. Anal. 43 (2005) 1069-1090, the 5-stage method of stiff
+//!   order 4 (for `N` with bounded derivatives).
 //! - [`Scheme::Etd2rk`]: same paper, ETD2RK (2 stages, order 2), a cross-check
 //!   of the tableau machinery and of convergence orders.
+//!
+//! Measured (unit tests): order 4 (2 for ETD2RK) when `h*|A|` is small and
+//! on the non-stiff components when it is large; a stiff component driven
+//! by a forcing proportional to its own rate (`x' = -L (x - g(t))`, as the
+//! soil state follows the drum) shows the stiff-limit error `~h^2/L`,
+//! order 2 with a constant that shrinks with the stiffness, for both
+//! fourth-order schemes.
 //!
 //! The phi-functions ([`super::phi`]) are computed once per step size, the
 //! weights `h*a_ij(hA)`, `h*b_i(hA)` are stored as dense matrices, and a
