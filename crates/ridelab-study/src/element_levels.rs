@@ -18,14 +18,15 @@
 //!   `Phi(mean/std)`, the probability of `delta > 0` for a Gaussian
 //!   compression, which is what the statistical linearisation uses.
 //!
-//! The connection rows are evaluated from the recorded DOF displacements
-//! and velocities, so every DOF of a body end must have been recorded.
+//! [`ElementLevels`] accumulates them online as a [`SampleSink`] (bounded
+//! memory, any duration); [`element_levels`] computes them from a recorded
+//! run, whose series must then hold every DOF a connection moves with.
 
 use crate::response::{window_start, StudyError};
 use ridelab_model::assembly::{End, Inputs};
 use ridelab_model::elements::{gaussian_contact_probability, Element, Motion};
-use ridelab_model::run::RunOutput;
-use ridelab_model::Assembly;
+use ridelab_model::run::{RunOutput, SampleSink};
+use ridelab_model::{Assembly, RunError};
 use ridelab_terrain::Profile;
 
 /// The response level of one connection over the statistics window.
@@ -59,8 +60,105 @@ pub fn is_unilateral(e: &Element) -> bool {
     }
 }
 
+/// Running sums of one connection.
+#[derive(Debug, Clone, Copy, Default)]
+struct Sums {
+    rate2: f64,
+    delta: f64,
+    delta2: f64,
+    open: usize,
+}
+
+/// Online accumulator of every translational connection's level over the
+/// samples with `t >= settle_s` (a [`SampleSink`]; memory independent of
+/// the run length).
+pub struct ElementLevels<'a> {
+    asm: &'a Assembly,
+    inputs: Inputs<'a>,
+    settle_s: f64,
+    /// (connection index, sums) of the translational connections.
+    sums: Vec<(usize, Sums)>,
+    samples: usize,
+    last_t_s: f64,
+}
+
+impl<'a> ElementLevels<'a> {
+    /// An accumulator for a run of `asm` on `terrain` (None: flat) at
+    /// `speed_m_per_s` (m/s), statistics from `settle_s` (s).
+    pub fn new(asm: &'a Assembly, terrain: Option<&'a Profile>, speed_m_per_s: f64, settle_s: f64) -> Self {
+        let sums = asm
+            .connections
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.element.motion() == Motion::Translational)
+            .map(|(ci, _)| (ci, Sums::default()))
+            .collect();
+        Self {
+            asm,
+            inputs: Inputs { terrain, speed_m_per_s, loads_on: true },
+            settle_s,
+            sums,
+            samples: 0,
+            last_t_s: 0.0,
+        }
+    }
+
+    fn add(&mut self, t_s: f64, y: &[f64]) {
+        self.last_t_s = t_s;
+        if t_s < self.settle_s - 1e-9 {
+            return;
+        }
+        self.samples += 1;
+        for (ci, s) in &mut self.sums {
+            let kin = self.asm.connection_kinematics(*ci, t_s, y, &self.inputs);
+            let (delta, rate) = (kin.delta(), kin.delta_dot());
+            s.rate2 += rate * rate;
+            s.delta += delta;
+            s.delta2 += delta * delta;
+            if delta <= 0.0 {
+                s.open += 1;
+            }
+        }
+    }
+
+    /// The levels over the samples seen so far.
+    pub fn finish(&self) -> Result<Vec<ElementLevel>, StudyError> {
+        if self.samples == 0 {
+            return Err(StudyError::EmptyWindow { settle_s: self.settle_s, duration_s: self.last_t_s });
+        }
+        let m = self.samples as f64;
+        Ok(self
+            .sums
+            .iter()
+            .map(|&(ci, s)| {
+                let c = &self.asm.connections[ci];
+                let mean = s.delta / m;
+                let std = (s.delta2 / m - mean * mean).max(0.0).sqrt();
+                let uni = is_unilateral(&c.element);
+                ElementLevel {
+                    connection: c.name.clone(),
+                    kind: c.element.kind_name(),
+                    velocity_rms_m_per_s: (s.rate2 / m).sqrt(),
+                    compression_mean_m: mean,
+                    compression_std_m: std,
+                    open_fraction: uni.then_some(s.open as f64 / m),
+                    contact_probability_gaussian: uni.then(|| gaussian_contact_probability(mean, std)),
+                }
+            })
+            .collect())
+    }
+}
+
+impl SampleSink for ElementLevels<'_> {
+    fn push(&mut self, t_s: f64, y: &[f64], _dy: &[f64]) -> Result<(), RunError> {
+        self.add(t_s, y);
+        Ok(())
+    }
+}
+
 /// Response levels of every translational connection of `asm` in run
 /// `out` (made on `terrain` at `speed_m_per_s`, m/s) over `[settle_s, T]`.
+/// Every DOF a translational connection moves with must have been recorded.
 pub fn element_levels(
     asm: &Assembly,
     out: &RunOutput,
@@ -69,25 +167,11 @@ pub fn element_levels(
     settle_s: f64,
 ) -> Result<Vec<ElementLevel>, StudyError> {
     let n = asm.n_dof();
-    let start = window_start(&out.time_s, settle_s);
-    let len = out.time_s.len().saturating_sub(start);
-    if len == 0 {
-        return Err(StudyError::EmptyWindow {
-            settle_s,
-            duration_s: out.time_s.last().copied().unwrap_or(0.0),
-        });
-    }
-    // Which recorded series holds each DOF.
     let mut series_of = vec![None; n];
     for (k, s) in out.series.iter().enumerate() {
         series_of[s.dof] = Some(k);
     }
-    let inp = Inputs { terrain, speed_m_per_s, loads_on: true };
-    let mut levels = Vec::new();
-    for (ci, c) in asm.connections.iter().enumerate() {
-        if c.element.motion() != Motion::Translational {
-            continue;
-        }
+    for c in asm.connections.iter().filter(|c| c.element.motion() == Motion::Translational) {
         let mut dofs: Vec<usize> = c.upper.terms().map(|(j, _)| j).collect();
         if let End::Body(r) = &c.lower {
             dofs.extend(r.terms().map(|(j, _)| j));
@@ -98,36 +182,19 @@ pub fn element_levels(
                 dof: asm.dof_names[d].clone(),
             });
         }
-        let mut y = vec![0.0; asm.n_state()];
-        let (mut sv2, mut sd, mut sd2, mut open) = (0.0, 0.0, 0.0, 0usize);
-        for k in start..out.time_s.len() {
-            for &d in &dofs {
-                let s = &out.series[series_of[d].expect("checked")];
-                y[d] = s.displacement[k];
-                y[n + d] = s.velocity[k];
-            }
-            let kin = asm.connection_kinematics(ci, out.time_s[k], &y, &inp);
-            let (delta, rate) = (kin.delta(), kin.delta_dot());
-            sv2 += rate * rate;
-            sd += delta;
-            sd2 += delta * delta;
-            if delta <= 0.0 {
-                open += 1;
-            }
-        }
-        let m = len as f64;
-        let mean = sd / m;
-        let std = (sd2 / m - mean * mean).max(0.0).sqrt();
-        let uni = is_unilateral(&c.element);
-        levels.push(ElementLevel {
-            connection: c.name.clone(),
-            kind: c.element.kind_name(),
-            velocity_rms_m_per_s: (sv2 / m).sqrt(),
-            compression_mean_m: mean,
-            compression_std_m: std,
-            open_fraction: uni.then_some(open as f64 / m),
-            contact_probability_gaussian: uni.then(|| gaussian_contact_probability(mean, std)),
-        });
     }
-    Ok(levels)
+    let mut acc = ElementLevels::new(asm, terrain, speed_m_per_s, settle_s);
+    let mut y = vec![0.0; asm.n_state()];
+    let start = window_start(&out.time_s, settle_s);
+    for k in start..out.time_s.len() {
+        for s in &out.series {
+            y[s.dof] = s.displacement[k];
+            y[n + s.dof] = s.velocity[k];
+        }
+        acc.add(out.time_s[k], &y);
+    }
+    if let Some(&t) = out.time_s.last() {
+        acc.last_t_s = t;
+    }
+    acc.finish()
 }

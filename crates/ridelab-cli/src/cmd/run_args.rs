@@ -1,7 +1,7 @@
 //! Run options shared by `simulate` and `compare`.
 
 use super::terrain::TerrainOptions;
-use ridelab_model::solver::Stepping;
+use ridelab_model::solver::{Integrator, Stepping, DEFAULT_EXPONENTIAL_STEP_S};
 use ridelab_model::vehicle::LoadLaw;
 use ridelab_model::{RunConfig, VehicleFile};
 
@@ -29,12 +29,41 @@ pub struct RunArgs {
     /// Statistics start at this time, s (the start-up transient before it is ignored).
     #[arg(long, default_value_t = 5.0, value_name = "S", allow_negative_numbers = true)]
     pub settle: f64,
-    /// Relative tolerance of the integrator.
+    /// Time integrator: `exponential` (ETDRK4 on the linearisation at the static
+    /// equilibrium, fixed step, see --step) or `dopri5` (explicit Dormand-Prince 5(4),
+    /// adaptive, see --rtol/--atol; slower, for tight-tolerance references).
+    #[arg(long, value_enum, default_value_t = IntegratorChoice::Exponential)]
+    pub integrator: IntegratorChoice,
+    /// Largest step of the exponential integrator, s: the sample interval is divided by the
+    /// smallest integer that brings the step to or below this (default 1/1024 s).
+    #[arg(long, default_value_t = DEFAULT_EXPONENTIAL_STEP_S, value_name = "S", allow_negative_numbers = true)]
+    pub step: f64,
+    /// Relative tolerance of DOPRI5.
     #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
     pub rtol: f64,
-    /// Absolute tolerance of the integrator (state units).
+    /// Absolute tolerance of DOPRI5 (state units).
     #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
     pub atol: f64,
+    /// Largest memory the generated terrain may take, MB (10^6 bytes). The
+    /// profile is held in memory (estimated at 64 bytes per sample position
+    /// while it is synthesised, both tracks); a run whose terrain would need
+    /// more is refused before it starts, with the size it would need.
+    #[arg(long, value_name = "MB", default_value_t = 2000.0, allow_negative_numbers = true)]
+    pub max_memory_mb: f64,
+}
+
+/// Estimated peak memory of generating a terrain profile, bytes per sample
+/// position (both tracks): `docs/performance.md` measured 54-62 bytes (10 km
+/// at 5 mm: 108 MB independent tracks, 124 MB isotropic).
+const TERRAIN_BYTES_PER_SAMPLE: f64 = 64.0;
+
+/// The `--integrator` choices.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum IntegratorChoice {
+    /// Exponential Runge-Kutta (ETDRK4), fixed step.
+    Exponential,
+    /// Dormand-Prince 5(4), adaptive.
+    Dopri5,
 }
 
 impl RunArgs {
@@ -51,6 +80,9 @@ impl RunArgs {
         if !(sample_rate.is_finite() && sample_rate > 0.0) {
             crate::usage!("--sample-rate: must be a finite number of Hz > 0, got {sample_rate}");
         }
+        if !(self.step.is_finite() && self.step > 0.0) {
+            crate::usage!("--step: must be a finite number of seconds > 0, got {}", self.step);
+        }
         if !(settle >= 0.0 && settle < duration) {
             crate::usage!("--settle: must be >= 0 and below --duration ({duration} s), got {settle} s");
         }
@@ -62,14 +94,65 @@ impl RunArgs {
         Ok(())
     }
 
+    /// Refuses a generated terrain over `--max-memory-mb` for the track
+    /// range `lo..hi` (m), with the size it would need (exit code 2). A CSV
+    /// terrain is read as given; a flat one takes no memory.
+    pub fn check_terrain_memory(
+        &self,
+        default: &ridelab_terrain::TerrainSpec,
+        lo_m: f64,
+        hi_m: f64,
+    ) -> anyhow::Result<()> {
+        let limit = self.max_memory_mb;
+        if !(limit.is_finite() && limit > 0.0) {
+            crate::usage!("--max-memory-mb: must be a finite number of MB > 0, got {limit}");
+        }
+        if self.terrain.terrain_csv.is_some() {
+            return Ok(());
+        }
+        let spec = self.terrain.spec(default)?;
+        if spec.psd().is_none() {
+            return Ok(());
+        }
+        let samples = (hi_m - lo_m) / spec.spacing_m + 2.0;
+        let bytes = samples * TERRAIN_BYTES_PER_SAMPLE;
+        if bytes > limit * 1e6 {
+            crate::usage!(
+                "terrain: {:.3} km at {} m spacing is {:.0} samples per track and needs about {:.0} MB while it is generated (64 bytes per sample); the limit is --max-memory-mb {limit} MB. Shorten --duration or lower --speed, coarsen --terrain-spacing, or raise --max-memory-mb",
+                (hi_m - lo_m) / 1e3,
+                spec.spacing_m,
+                samples,
+                bytes / 1e6
+            );
+        }
+        Ok(())
+    }
+
     /// The engine's run configuration.
     pub fn config(&self) -> RunConfig {
         RunConfig {
             duration_s: self.duration,
             speed_m_per_s: self.speed,
             sample_rate_hz: self.sample_rate,
+            integrator: match self.integrator {
+                IntegratorChoice::Exponential => Integrator::Exponential { max_step_s: self.step },
+                IntegratorChoice::Dopri5 => Integrator::Dopri5,
+            },
             stepping: Stepping::Adaptive { rtol: self.rtol, atol: self.atol },
             ..Default::default()
+        }
+    }
+
+    /// A one-line description of the integrator and its setting.
+    pub fn integrator_description(&self) -> String {
+        match self.integrator {
+            IntegratorChoice::Exponential => format!(
+                "exponential Runge-Kutta (Cox-Matthews ETDRK4) on the equilibrium linearisation, largest step {} s",
+                self.step
+            ),
+            IntegratorChoice::Dopri5 => {
+                format!("Dormand-Prince 5(4), adaptive, dense output, rtol {}, atol {}", self.rtol, self.atol)
+            }
         }
     }
 
