@@ -136,9 +136,28 @@ pub fn read_csv(path: &Path, time: &TimeBase) -> Result<CsvSignals, CsvError> {
             return Err(CsvError::BadSampleRate(*fs));
         }
     }
-    let text = std::fs::read_to_string(path).map_err(|cause| CsvError::Io { file: file.clone(), cause })?;
+    let io = |cause| CsvError::Io { file: file.clone(), cause };
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if !meta.is_file() {
+        return Err(io(std::io::Error::other(
+            "not a regular file (signals are read from a CSV file on disk)",
+        )));
+    }
+    if meta.len() > MAX_SIGNAL_FILE_BYTES {
+        return Err(io(std::io::Error::other(format!(
+            "{} MB is larger than the {} MB a signal file may have; split the record into shorter files",
+            meta.len() / 1_000_000,
+            MAX_SIGNAL_FILE_BYTES / 1_000_000
+        ))));
+    }
+    let text = std::fs::read_to_string(path).map_err(io)?;
     parse_csv(&text, path, time)
 }
+
+/// Largest measured-signal CSV read, bytes (1 GB: e.g. 8 h of 3 axes and
+/// time at 1 kHz in 9 significant digits). The file is held in memory
+/// while it is parsed.
+pub const MAX_SIGNAL_FILE_BYTES: u64 = 1_000_000_000;
 
 /// Parses CSV `text` with the given time base; `path` names it in errors.
 pub fn parse_csv(text: &str, path: &Path, time: &TimeBase) -> Result<CsvSignals, CsvError> {

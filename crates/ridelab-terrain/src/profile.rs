@@ -32,6 +32,10 @@ pub struct Profile {
     uniform_dx_m: Option<f64>,
 }
 
+/// Largest profile CSV read, bytes (1 GB: about 25 million rows, 250 km
+/// of two-track profile at 0.01 m).
+pub const MAX_PROFILE_FILE_BYTES: u64 = 1_000_000_000;
+
 impl Profile {
     /// Builds a profile from sample distances (m, strictly increasing, at
     /// least two) and the left and right elevations (m) at them.
@@ -163,9 +167,26 @@ impl Profile {
     }
 
     /// Reads a profile CSV (`x_m,left_m,right_m`) from a file.
+    ///
+    /// The file must be a regular file of at most [`MAX_PROFILE_FILE_BYTES`]
+    /// (checked before reading, so a device such as `/dev/zero` or an
+    /// oversized export is refused at once instead of filling memory).
     pub fn read_csv_path(path: &Path) -> Result<Self, TerrainError> {
-        let file = std::fs::File::open(path)
-            .map_err(|source| TerrainError::Io { path: path.to_path_buf(), source })?;
+        let io = |source| TerrainError::Io { path: path.to_path_buf(), source };
+        let file = std::fs::File::open(path).map_err(io)?;
+        let meta = file.metadata().map_err(io)?;
+        if !meta.is_file() {
+            return Err(io(std::io::Error::other(
+                "not a regular file (a profile is read from a CSV file on disk)",
+            )));
+        }
+        if meta.len() > MAX_PROFILE_FILE_BYTES {
+            return Err(io(std::io::Error::other(format!(
+                "{} MB is larger than the {} MB a profile file may have; split the profile or coarsen its spacing",
+                meta.len() / 1_000_000,
+                MAX_PROFILE_FILE_BYTES / 1_000_000
+            ))));
+        }
         Self::read_csv(std::io::BufReader::new(file), path)
     }
 
