@@ -40,19 +40,34 @@ impl Row {
         self.len += 1;
     }
     /// `sum(c_j*v[j])`.
-    #[inline]
+    #[inline(always)]
     pub fn dot(&self, v: &[f64]) -> f64 {
-        let mut s = 0.0;
-        for k in 0..self.len {
-            s += self.coef[k] * v[self.idx[k]];
+        // Unrolled by length (the same sums in the same order as a loop
+        // from 0.0): the hot loop of the right-hand side.
+        let (i, c) = (&self.idx, &self.coef);
+        match self.len {
+            0 => 0.0,
+            1 => 0.0 + c[0] * v[i[0]],
+            2 => 0.0 + c[0] * v[i[0]] + c[1] * v[i[1]],
+            _ => 0.0 + c[0] * v[i[0]] + c[1] * v[i[1]] + c[2] * v[i[2]],
         }
-        s
     }
     /// `out[j] += f*c_j`.
-    #[inline]
+    #[inline(always)]
     pub fn scatter(&self, f: f64, out: &mut [f64]) {
-        for k in 0..self.len {
-            out[self.idx[k]] += self.coef[k] * f;
+        let (i, c) = (&self.idx, &self.coef);
+        match self.len {
+            0 => {}
+            1 => out[i[0]] += c[0] * f,
+            2 => {
+                out[i[0]] += c[0] * f;
+                out[i[1]] += c[1] * f;
+            }
+            _ => {
+                out[i[0]] += c[0] * f;
+                out[i[1]] += c[1] * f;
+                out[i[2]] += c[2] * f;
+            }
         }
     }
     /// The (DOF index, coefficient) pairs.
@@ -297,7 +312,7 @@ impl Assembly {
     }
 
     /// Lower-end kinematics of a connection.
-    #[inline]
+    #[inline(always)]
     fn lower_kinematics(&self, end: &End, q: &[f64], qd: &[f64], t: f64, inp: &Inputs) -> (f64, f64) {
         match *end {
             End::Body(r) => (r.dot(q), r.dot(qd)),
@@ -313,7 +328,7 @@ impl Assembly {
     }
 
     /// Displacements and velocities of both ends of connection `c`.
-    #[inline]
+    #[inline(always)]
     fn kinematics(&self, c: &Connection, q: &[f64], qd: &[f64], t: f64, inp: &Inputs) -> Kinematics {
         let (w_lower, w_lower_dot) = self.lower_kinematics(&c.lower, q, qd, t, inp);
         Kinematics { w_upper: c.upper.dot(q), w_upper_dot: c.upper.dot(qd), w_lower, w_lower_dot }

@@ -30,6 +30,8 @@ pub struct Profile {
     right_m: Vec<f64>,
     /// `Some(dx)` when the samples are uniformly spaced by `dx` metres.
     uniform_dx_m: Option<f64>,
+    /// `1/dx`, 1/m, for the O(1) index guess of a uniform profile (0 otherwise).
+    inv_dx_per_m: f64,
 }
 
 impl Profile {
@@ -62,7 +64,8 @@ impl Profile {
             }
         }
         let uniform_dx_m = uniform_spacing(&x_m);
-        Ok(Self { x_m, left_m, right_m, uniform_dx_m })
+        let inv_dx_per_m = uniform_dx_m.map_or(0.0, |dx| 1.0 / dx);
+        Ok(Self { x_m, left_m, right_m, uniform_dx_m, inv_dx_per_m })
     }
 
     /// A uniformly sampled profile: sample `i` is at `x0_m + i*dx_m`.
@@ -73,6 +76,7 @@ impl Profile {
         let x = (0..left_m.len()).map(|i| x0_m + i as f64 * dx_m).collect();
         let mut p = Self::new(x, left_m, right_m)?;
         p.uniform_dx_m = Some(dx_m);
+        p.inv_dx_per_m = 1.0 / dx_m;
         Ok(p)
     }
 
@@ -138,8 +142,10 @@ impl Profile {
         let z = self.track_m(track);
         let n = self.x_m.len();
         let mut i = match self.uniform_dx_m {
-            Some(dx) => {
-                let f = (x - self.x_m[0]) / dx;
+            // A guess only (the loops below fix the segment), so a multiply
+            // by 1/dx serves as well as the division.
+            Some(_) => {
+                let f = (x - self.x_m[0]) * self.inv_dx_per_m;
                 if f <= 0.0 {
                     0
                 } else {

@@ -317,7 +317,7 @@ impl Element {
     /// Force (positive in compression) and internal-state derivatives.
     ///
     /// `states` and `rates` have length [`Element::n_states`]. Does not allocate.
-    #[inline]
+    #[inline(always)]
     pub fn force(&self, k: &Kinematics, states: &[f64], rates: &mut [f64]) -> f64 {
         match self {
             Element::KelvinVoigt(e) => e.force(k),
