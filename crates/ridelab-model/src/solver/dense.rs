@@ -42,6 +42,9 @@ impl Dense {
     #[inline]
     pub fn mul_add(&self, x: &[f64], out: &mut [f64]) {
         assert!(x.len() >= self.cols && out.len() >= self.rows, "dimensions");
+        if self.rows == 0 {
+            return;
+        }
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("avx2") {

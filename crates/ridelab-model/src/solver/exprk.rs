@@ -111,8 +111,8 @@ struct Stage {
 
 /// A scheme's weights at one step size.
 struct Tableau {
-    /// `e^{hA/2}`, `e^{hA}`.
-    exps: [Dense; 2],
+    /// `[e^{hA/2}; e^{hA}]` stacked (both multiply `z_n`: one pass over it).
+    exps: Dense,
     /// Weight matrices, only their columns in the support of `N`.
     mats: Vec<Dense>,
     support: std::ops::Range<usize>,
@@ -207,8 +207,23 @@ impl Tableau {
             }
         };
         Self {
-            exps: [Dense::from_mat(eh), Dense::from_mat(ef)],
-            mats: mats.iter().map(|m| Dense::block(m, 0..n, support.clone())).collect(),
+            exps: Dense::from_mat(&Mat::from_fn(
+                2 * n,
+                n,
+                |i, j| if i < n { eh[(i, j)] } else { ef[(i - n, j)] },
+            )),
+            // Trailing rows that are exactly zero in the support's columns
+            // (the load rotation rows, which N never drives) are left out.
+            mats: mats
+                .iter()
+                .map(|m| {
+                    let used = (0..n)
+                        .rev()
+                        .find(|&i| support.clone().any(|j| m[(i, j)] != 0.0))
+                        .map_or(0, |i| i + 1);
+                    Dense::block(m, 0..used, support.clone())
+                })
+                .collect(),
             support,
             stages,
             final_,
@@ -222,8 +237,8 @@ impl Tableau {
 
 struct Work {
     nl: Vec<Vec<f64>>,
-    /// `e^{hA/2} z`, `e^{hA} z`.
-    ez: [Vec<f64>; 2],
+    /// `[e^{hA/2} z; e^{hA} z]`.
+    ez: Vec<f64>,
     stage: Vec<f64>,
     comb: Vec<f64>,
     znew: Vec<f64>,
@@ -233,7 +248,7 @@ impl Work {
     fn new(n: usize, stages: usize) -> Self {
         Self {
             nl: vec![vec![0.0; n]; stages],
-            ez: [vec![0.0; n], vec![0.0; n]],
+            ez: vec![0.0; 2 * n],
             stage: vec![0.0; n],
             comb: vec![0.0; n],
             znew: vec![0.0; n],
@@ -242,15 +257,9 @@ impl Work {
 }
 
 /// One stage combination `out = E_c z + sum_terms M (sum_j w_j N_j)`.
-fn combine(
-    tab: &Tableau,
-    st: &Stage,
-    ez: &[Vec<f64>; 2],
-    nl: &[Vec<f64>],
-    comb: &mut [f64],
-    out: &mut [f64],
-) {
-    out.copy_from_slice(&ez[st.exp_level]);
+fn combine(tab: &Tableau, st: &Stage, ez: &[f64], nl: &[Vec<f64>], comb: &mut [f64], out: &mut [f64]) {
+    let n = out.len();
+    out.copy_from_slice(&ez[st.exp_level * n..(st.exp_level + 1) * n]);
     for term in &st.terms {
         let m = &tab.mats[term.matrix];
         let r = tab.support.clone();
@@ -274,10 +283,8 @@ fn combine(
 /// One step from `(t, z)` with the weights `tab` (step `h`): `w.znew`.
 fn step<S: SemilinearSystem>(sys: &S, tab: &Tableau, h: f64, t: f64, z: &[f64], w: &mut Work) {
     sys.nonlinear(t, z, &mut w.nl[0]);
-    for (lvl, e) in tab.exps.iter().enumerate() {
-        w.ez[lvl].iter_mut().for_each(|v| *v = 0.0);
-        e.mul_add(z, &mut w.ez[lvl]);
-    }
+    w.ez.iter_mut().for_each(|v| *v = 0.0);
+    tab.exps.mul_add(z, &mut w.ez);
     for (i, st) in tab.stages.iter().enumerate() {
         combine(tab, st, &w.ez, &w.nl, &mut w.comb, &mut w.stage);
         let (done, rest) = w.nl.split_at_mut(i + 1);
