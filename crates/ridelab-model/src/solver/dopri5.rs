@@ -206,17 +206,7 @@ pub fn integrate<S: OdeSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
 }
 
 fn check_finite<S: OdeSystem>(sys: &S, t: f64, y: &[f64], bound: f64) -> Result<(), RunError> {
-    for (i, &v) in y.iter().enumerate() {
-        if !v.is_finite() || v.abs() > bound {
-            return Err(RunError::Diverged {
-                t_s: t,
-                state: sys.state_name(i),
-                value: v,
-                hint: String::new(),
-            });
-        }
-    }
-    Ok(())
+    super::check_bounded(t, y, bound, |i| sys.state_name(i))
 }
 
 fn initial_step(y: &[f64], f0: &[f64], rtol: f64, atol: f64, span: f64) -> f64 {

@@ -295,17 +295,7 @@ fn step<S: SemilinearSystem>(sys: &S, tab: &Tableau, h: f64, t: f64, z: &[f64], 
 }
 
 fn check_finite<S: SemilinearSystem>(sys: &S, t: f64, z: &[f64], bound: f64) -> Result<(), RunError> {
-    for (i, &v) in z.iter().enumerate() {
-        if !v.is_finite() || v.abs() > bound {
-            return Err(RunError::Diverged {
-                t_s: t,
-                state: sys.state_name(i),
-                value: v,
-                hint: String::new(),
-            });
-        }
-    }
-    Ok(())
+    super::check_bounded(t, z, bound, |i| sys.state_name(i))
 }
 
 /// The step used for a sample interval `dt_sample` and a largest step:

@@ -92,3 +92,20 @@ pub struct SolverStats {
     /// Right-hand-side evaluations by the integrator (dense-output samples excluded).
     pub rhs_evaluations: u64,
 }
+
+/// The divergence test shared by the integrators: the first state of `y`
+/// at time `t` (s) that is non-finite or above `bound` in magnitude, as
+/// [`RunError::Diverged`] named by `name`.
+pub(crate) fn check_bounded(
+    t: f64,
+    y: &[f64],
+    bound: f64,
+    name: impl Fn(usize) -> String,
+) -> Result<(), crate::error::RunError> {
+    match y.iter().position(|v| !v.is_finite() || v.abs() > bound) {
+        Some(i) => {
+            Err(crate::error::RunError::Diverged { t_s: t, state: name(i), value: y[i], hint: String::new() })
+        }
+        None => Ok(()),
+    }
+}
