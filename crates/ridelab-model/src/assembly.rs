@@ -327,6 +327,16 @@ impl Assembly {
         }
     }
 
+    /// The terrain elevation (m) and its rate (m/s) under the lower end of
+    /// connection `ci` at time `t` (s), `None` when that end is a body.
+    pub fn ground_input(&self, ci: usize, t: f64, inp: &Inputs) -> Option<(f64, f64)> {
+        let end = &self.connections[ci].lower;
+        match end {
+            End::Terrain { .. } => Some(self.lower_kinematics(end, &[], &[], t, inp)),
+            End::Body(_) => None,
+        }
+    }
+
     /// Displacements and velocities of both ends of connection `c`.
     #[inline(always)]
     fn kinematics(&self, c: &Connection, q: &[f64], qd: &[f64], t: f64, inp: &Inputs) -> Kinematics {
@@ -336,6 +346,21 @@ impl Assembly {
 
     /// The right-hand side `dy = f(t, y)`. Does not allocate.
     pub fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64], inp: &Inputs) {
+        self.rhs_with_contacts(t, y, dy, inp);
+    }
+
+    /// [`Assembly::rhs`], returning the contact signature at `(t, y)`: a
+    /// value that changes whenever one unilateral contact
+    /// ([`Element::is_unilateral_contact`]) is made or lost. Bit `i mod 64`
+    /// of the signature is flipped by the `i`-th contact of
+    /// [`Assembly::connections`] being in contact (force > 0), so a single
+    /// change always shows; with more than 64 contacts two simultaneous
+    /// changes 64 contacts apart could cancel. 0 for a model without
+    /// contacts. Does not allocate.
+    #[inline]
+    pub fn rhs_with_contacts(&self, t: f64, y: &[f64], dy: &mut [f64], inp: &Inputs) -> u64 {
+        let mut signature = 0u64;
+        let mut contact_index = 0u32;
         let n = self.n_dof();
         let (q, rest) = y.split_at(n);
         let (qd, ev) = rest.split_at(n);
@@ -348,6 +373,10 @@ impl Assembly {
             let ns = c.element.n_states();
             let o = c.state_offset;
             let f = c.element.force(&k, &ev[o..o + ns], &mut dev[o..o + ns]);
+            if c.element.is_unilateral_contact() {
+                signature ^= u64::from(f > 0.0) << (contact_index % 64);
+                contact_index += 1;
+            }
             c.upper.scatter(f, acc);
             if let End::Body(r) = &c.lower {
                 r.scatter(-f, acc);
@@ -361,6 +390,7 @@ impl Assembly {
         for (a, im) in acc.iter_mut().zip(&self.inv_mass) {
             *a *= im;
         }
+        signature
     }
 
     /// Kinematics of connection `ci` (index into [`Assembly::connections`])

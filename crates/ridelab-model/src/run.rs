@@ -294,15 +294,20 @@ pub fn simulate_into(
             };
             integrate(&sys, 0.0, &mut y, config.duration_s, dt, &opts, &mut observe)
         }
-        Integrator::Exponential { max_step_s } => {
+        Integrator::Exponential { max_step_s, refine_levels } => {
             let split = SplitAssembly::new(asm, &inputs, &y);
             let ns = split.model_state_len();
             let mut z = split.initial_state(0.0, &y);
-            let opts = ExpRkOptions { max_step_s, ..Default::default() };
+            let opts = ExpRkOptions { max_step_s, refine_levels, ..Default::default() };
+            let mut ys = vec![0.0; ns];
+            let mut t_last = 0.0;
             let r = exprk::integrate(&split, 0.0, &mut z, config.duration_s, dt, &opts, |t, zs| {
-                observe(t, &zs[..ns])
+                t_last = t;
+                split.model_state_into(t, zs, &mut ys);
+                observe(t, &ys)
             });
-            y.copy_from_slice(&z[..ns]);
+            let t_end = if r.is_ok() { config.duration_s } else { t_last };
+            split.model_state_into(t_end, &z, &mut y);
             r
         }
     }

@@ -47,6 +47,10 @@ fn allocations_during(f: impl FnOnce()) -> usize {
 // One test function only: the counter is global, and tests run in parallel threads.
 #[test]
 fn rhs_and_integration_loop_do_not_allocate() {
+    // The counter sees every thread: keep faer's decompositions (equilibrium,
+    // set-up) on this thread, or its thread pool's workers, started on first
+    // use, allocate while a loop is being counted.
+    faer::set_global_parallelism(faer::Par::Seq);
     let v = by_name("jiao2020").unwrap();
     for kind in ["tri", "hpi"] {
         let asm = Assembly::new(&v, Some(kind), &VehicleFile::preset_label("jiao2020")).unwrap();

@@ -143,3 +143,40 @@ fn base_excitation_matches_transmissibility() {
         );
     }
 }
+
+/// A damper to the ground on a piecewise-linear profile sees a terrain rate
+/// that jumps at every sample (here 1800 times a second, three times per
+/// step). The exponential integrator takes such models in the velocity
+/// `q' - G(t)` (`solver::split`), so that only the continuous elevation
+/// enters: at its default step it then agrees with a tight DOPRI5 run to
+/// 3.0e-9 of the response amplitude (measured). Without the substitution,
+/// the transmissibility test above measured 1.9e-4 against the analytic
+/// value at the same step, falling only as about h^0.5 with the step.
+#[test]
+fn ground_damper_on_a_kinked_profile_converges() {
+    let (m, k): (f64, f64) = (100.0, 1e5);
+    let c = 2.0 * 0.1 * (k * m).sqrt();
+    let asm = sdof(m, k, c, 9.81);
+    let (a0, v, wavelength) = (0.01, 1.0, 1.0 / 3.0);
+    let dx = wavelength / 600.0;
+    let n = (12.0 / dx) as usize + 10;
+    let z: Vec<f64> = (0..n).map(|i| a0 * (2.0 * PI * i as f64 * dx / wavelength).sin()).collect();
+    let profile = Profile::uniform(0.0, dx, z.clone(), z).unwrap();
+    let run = |integrator, stepping| {
+        let cfg = RunConfig {
+            duration_s: 10.0,
+            speed_m_per_s: v,
+            sample_rate_hz: 600.0,
+            integrator,
+            stepping,
+            ..Default::default()
+        };
+        let out = simulate(&asm, Some(&profile), &cfg).unwrap();
+        let start = out.time_s.iter().position(|&t| t >= 5.0).unwrap();
+        amplitude(&out.time_s[start..], &out.series[0].displacement[start..], 2.0 * PI * 3.0)
+    };
+    let reference = run(Integrator::Dopri5, Stepping::Adaptive { rtol: 1e-11, atol: 1e-14 });
+    let exponential = run(Integrator::default(), RunConfig::default().stepping);
+    let rel = ((exponential - reference) / reference).abs();
+    assert!(rel < 3e-8, "exponential {exponential} against DOPRI5 {reference}: {rel:e}");
+}

@@ -105,7 +105,7 @@ fn main() {
         for m in [1u32, 2, 3, 4, 6, 8] {
             let h = dt / m as f64;
             let cfg = RunConfig {
-                integrator: Integrator::Exponential { max_step_s: h * 1.000001 },
+                integrator: Integrator::Exponential { max_step_s: h * 1.000001, refine_levels: 0 },
                 ..base.clone()
             };
             let (r, t) = run(&v, &label, mount, Some(&profile), cfg);

@@ -1,6 +1,7 @@
 //! Run options shared by `simulate` and `compare`.
 
 use super::terrain::TerrainOptions;
+use ridelab_model::solver::exprk::DEFAULT_REFINE_LEVELS;
 use ridelab_model::solver::{Integrator, Stepping, DEFAULT_EXPONENTIAL_STEP_S};
 use ridelab_model::vehicle::LoadLaw;
 use ridelab_model::{RunConfig, VehicleFile};
@@ -35,9 +36,14 @@ pub struct RunArgs {
     #[arg(long, value_enum, default_value_t = IntegratorChoice::Exponential)]
     pub integrator: IntegratorChoice,
     /// Largest step of the exponential integrator, s: the sample interval is divided by the
-    /// smallest integer that brings the step to or below this (default 1/1024 s).
+    /// smallest integer that brings the step to or below this (default 1/512 s).
     #[arg(long, default_value_t = DEFAULT_EXPONENTIAL_STEP_S, value_name = "S", allow_negative_numbers = true)]
     pub step: f64,
+    /// Halvings of an exponential step across which a unilateral contact (tyre or
+    /// soil lift-off) is made or lost: such a step is retaken as two half steps,
+    /// recursively, down to the step / 2^LEVELS (0: no refinement; at most 20).
+    #[arg(long, default_value_t = DEFAULT_REFINE_LEVELS, value_name = "LEVELS")]
+    pub refine_levels: u32,
     /// Relative tolerance of DOPRI5.
     #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
     pub rtol: f64,
@@ -56,6 +62,9 @@ pub struct RunArgs {
 /// position (both tracks): `docs/performance.md` measured 54-62 bytes (10 km
 /// at 5 mm: 108 MB independent tracks, 124 MB isotropic).
 const TERRAIN_BYTES_PER_SAMPLE: f64 = 64.0;
+
+/// Largest `--refine-levels`: a step halved 20 times (1/512 s to 1.9 ns).
+const MAX_REFINE_LEVELS: u32 = 20;
 
 /// The `--integrator` choices.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -82,6 +91,12 @@ impl RunArgs {
         }
         if !(self.step.is_finite() && self.step > 0.0) {
             crate::usage!("--step: must be a finite number of seconds > 0, got {}", self.step);
+        }
+        if self.refine_levels > MAX_REFINE_LEVELS {
+            crate::usage!(
+                "--refine-levels: must be at most {MAX_REFINE_LEVELS} (a step halved {MAX_REFINE_LEVELS} times), got {}",
+                self.refine_levels
+            );
         }
         if !(settle >= 0.0 && settle < duration) {
             crate::usage!("--settle: must be >= 0 and below --duration ({duration} s), got {settle} s");
@@ -135,7 +150,9 @@ impl RunArgs {
             speed_m_per_s: self.speed,
             sample_rate_hz: self.sample_rate,
             integrator: match self.integrator {
-                IntegratorChoice::Exponential => Integrator::Exponential { max_step_s: self.step },
+                IntegratorChoice::Exponential => {
+                    Integrator::Exponential { max_step_s: self.step, refine_levels: self.refine_levels }
+                }
                 IntegratorChoice::Dopri5 => Integrator::Dopri5,
             },
             stepping: Stepping::Adaptive { rtol: self.rtol, atol: self.atol },
@@ -147,8 +164,8 @@ impl RunArgs {
     pub fn integrator_description(&self) -> String {
         match self.integrator {
             IntegratorChoice::Exponential => format!(
-                "exponential Runge-Kutta (Cox-Matthews ETDRK4) on the equilibrium linearisation, largest step {} s",
-                self.step
+                "exponential Runge-Kutta (Cox-Matthews ETDRK4) on the equilibrium linearisation, largest step {} s, refined {} times at contact switches",
+                self.step, self.refine_levels
             ),
             IntegratorChoice::Dopri5 => {
                 format!("Dormand-Prince 5(4), adaptive, dense output, rtol {}, atol {}", self.rtol, self.atol)

@@ -282,6 +282,18 @@ impl Element {
         }
     }
 
+    /// A contact that cannot pull (a Bekker tyre node on its soil, a
+    /// unilateral elastoplastic soil): its force law switches branch where
+    /// the force reaches zero, and it is in contact exactly when its force
+    /// is positive.
+    pub fn is_unilateral_contact(&self) -> bool {
+        match self {
+            Element::BekkerTyre(_) => true,
+            Element::ElastoplasticSoil(s) => s.unilateral,
+            _ => false,
+        }
+    }
+
     /// Translational or torsional.
     pub fn motion(&self) -> Motion {
         match self {

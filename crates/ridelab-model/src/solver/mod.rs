@@ -3,26 +3,31 @@
 //! Two integrators, chosen per run by [`Integrator`]:
 //!
 //! - [`exprk`] (the default): explicit exponential Runge-Kutta at a fixed
-//!   step for `z' = A z + N(t, z)`. [`split`] writes a model in that form:
-//!   `A` is the analytic Jacobian at the static equilibrium, augmented by
-//!   each rotating eccentric's (cos, sin) rotation block so that the
-//!   harmonic load is integrated exactly; `N` is the rest (terrain input,
-//!   the nonlinear contact and mount laws). The stiff first-order internal
-//!   states (soil Kelvin-Voigt relaxation near -8.8e3 1/s, tyre nodes near
-//!   -4.1e2 1/s) are in `A` and integrated exactly, so the step is set by
-//!   accuracy. Scheme: Cox-Matthews ETDRK4 (J. Comput. Phys. 176 (2002));
+//!   step for `z' = A_b z + N_b(t, z)`. [`split`] writes a model in that
+//!   form: `A_b` is the analytic Jacobian at the static equilibrium with
+//!   the unilateral contacts of set `b` closed and the others lifted (one
+//!   branch per contact set, up to 4 contacts), augmented by each rotating
+//!   eccentric's (cos, sin) rotation block so that the harmonic load is
+//!   integrated exactly; `N_b` is the rest (terrain input, the nonlinear
+//!   contact and mount laws). A step uses the branch of the contacts'
+//!   state at its start; a step within which a contact is made or lost is
+//!   retaken as two half steps, recursively (at most
+//!   [`exprk::DEFAULT_REFINE_LEVELS`] times by default). The stiff
+//!   first-order internal states (soil Kelvin-Voigt relaxation near -8.8e3
+//!   1/s, tyre nodes near -4.1e2 1/s, -1.25e2 1/s in the air) are in `A_b`
+//!   and integrated exactly, so the step is set by accuracy. Scheme:
+//!   Cox-Matthews ETDRK4 (J. Comput. Phys. 176 (2002));
 //!   Hochbruck-Ostermann's stiff-order-4 method (SIAM J. Numer. Anal. 43
 //!   (2005)) and ETD2RK are also there. The phi-functions come from
-//!   [`phi`] (scaling and modified squaring, once per run); the per-step
-//!   products use [`dense`]. Step: the sample interval divided by an integer
-//!   (samples fall on steps); default [`DEFAULT_EXPONENTIAL_STEP_S`]. No
-//!   error estimate: the default step comes from the work-precision study
-//!   in `docs/performance.md`. It suits models whose nonlinear remainder
-//!   is not stiff about the equilibrium. A contact that loses a very stiff
-//!   spring (e.g. a unilateral soil lifting off) would leave a stiff `N`;
-//!   that is expected to show as divergence
-//!   ([`crate::error::RunError::Diverged`], time and state named) and to
-//!   want DOPRI5 (not exercised by a test: the preset's soil is bilateral).
+//!   [`phi`] (scaling and modified squaring, once per run, branch and
+//!   level); the per-step products use [`dense`]. Step: the sample
+//!   interval divided by an integer (samples fall on steps); default
+//!   [`DEFAULT_EXPONENTIAL_STEP_S`]. No error estimate beyond the contact
+//!   refinement: the default step comes from the work-precision study in
+//!   `docs/performance.md`. It suits models whose nonlinear remainder is
+//!   not stiff about the branch's linearisation; one that is would show as
+//!   divergence ([`crate::error::RunError::Diverged`], time and state
+//!   named) and want DOPRI5.
 //! - [`dopri5`]: the explicit Dormand-Prince 5(4) Runge-Kutta pair with
 //!   Hairer's PI step-size control and its 4th-order continuous extension
 //!   (dense output), used to sample the solution at a user rate without
@@ -53,18 +58,27 @@ pub enum Integrator {
     Exponential {
         /// Largest step, s (> 0).
         max_step_s: f64,
+        /// Halvings of a step across which a unilateral contact is made or
+        /// lost ([`exprk::ExpRkOptions::refine_levels`]; 0: none).
+        refine_levels: u32,
     },
 }
 
-/// The default largest step of [`Integrator::Exponential`], s: 1/1024 s,
-/// two steps per sample at 512 Hz. Chosen from the work-precision study in
-/// `docs/performance.md` (weighted r.m.s. within 1e-4 relative of a tight
-/// DOPRI5 reference on all five mounts of the preset, with margin).
-pub const DEFAULT_EXPONENTIAL_STEP_S: f64 = 1.0 / 1024.0;
+/// The default largest step of [`Integrator::Exponential`], s: 1/512 s,
+/// one step per sample at 512 Hz, refined at contact switches
+/// ([`exprk::DEFAULT_REFINE_LEVELS`]). Chosen from the work-precision study
+/// in `docs/performance.md`: with one linear part per contact set
+/// ([`split`]) the weighted r.m.s. of all five mounts of the preset is
+/// within 3e-6 relative of a tight DOPRI5 reference over 60 s (target
+/// 1e-4).
+pub const DEFAULT_EXPONENTIAL_STEP_S: f64 = 1.0 / 512.0;
 
 impl Default for Integrator {
     fn default() -> Self {
-        Integrator::Exponential { max_step_s: DEFAULT_EXPONENTIAL_STEP_S }
+        Integrator::Exponential {
+            max_step_s: DEFAULT_EXPONENTIAL_STEP_S,
+            refine_levels: exprk::DEFAULT_REFINE_LEVELS,
+        }
     }
 }
 

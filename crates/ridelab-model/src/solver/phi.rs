@@ -42,7 +42,7 @@ fn taylor(w: &Mat<f64>) -> [Mat<f64>; 4] {
     let mut powers = Vec::with_capacity(TERMS);
     powers.push(Mat::<f64>::identity(n, n));
     for j in 1..TERMS {
-        let next = &powers[j - 1] * w;
+        let next = mat_mul(&powers[j - 1], w);
         powers.push(next);
     }
     let fact = |m: usize| (1..=m).map(|v| v as f64).product::<f64>();
@@ -56,14 +56,23 @@ fn taylor(w: &Mat<f64>) -> [Mat<f64>; 4] {
     out
 }
 
+/// `a b`, computed on the calling thread (faer's operator would use its
+/// global parallelism: a thread pool whose workers allocate and run
+/// asynchronously; runs are single-threaded by design).
+pub(crate) fn mat_mul(a: &Mat<f64>, b: &Mat<f64>) -> Mat<f64> {
+    let mut out = Mat::<f64>::zeros(a.nrows(), b.ncols());
+    faer::linalg::matmul::matmul(&mut out, faer::Accum::Replace, a, b, 1.0, faer::Par::Seq);
+    out
+}
+
 /// One doubling step: functions at `W` to functions at `2W`.
 fn double(p: &[Mat<f64>; 4]) -> [Mat<f64>; 4] {
     let e = &p[0];
-    let e2 = e * e;
+    let e2 = mat_mul(e, e);
     let mut out: [Mat<f64>; 4] = [e2, Mat::zeros(0, 0), Mat::zeros(0, 0), Mat::zeros(0, 0)];
     let inv_fact = [1.0, 1.0, 0.5];
     for k in 1..=3 {
-        let mut acc = e * &p[k];
+        let mut acc = mat_mul(e, &p[k]);
         for j in 1..=k {
             acc = axpby(1.0, &acc, inv_fact[k - j], &p[j]);
         }

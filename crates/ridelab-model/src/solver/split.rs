@@ -14,31 +14,65 @@
 //! `N(t, z) = [f_0(t, y) - J y, 0]`, `f_0` the right-hand side with the
 //! loads off: the terrain input and the nonlinearity (tyre contact law,
 //! hydraulic mounts, lift-off) about the equilibrium.
-
+//!
+//! Branches: with `k` unilateral contacts ([`crate::elements::Element::is_unilateral_contact`]),
+//! `k <= MAX_BRANCH_CONTACTS`, there is one linear part per set of closed
+//! contacts (`2^k` branches; branch bit `i` set = contact `i` closed, as in
+//! the contact signature of [`Assembly::rhs_with_contacts`]): `J_b` takes
+//! the tangent of a closed contact and the lifted-off tangent (no contact
+//! stiffness) of an open one. A step then uses the `A` of the contacts'
+//! state at its start, so that `N` stays small while a tyre is in the air
+//! (with the closed-contact `A` alone, `N` would carry the tyre node's lost
+//! soil stiffness, a stiff term, and limit the step). With more contacts
+//! there is one branch (all at their equilibrium tangent).
+//!
+//! Dampers to the ground: a Kelvin-Voigt element whose lower end is the
+//! terrain adds `c r'(t)` to its body's force, and `r'` (elevation slope
+//! times speed) jumps at every profile sample, which would cost the
+//! fourth-order scheme its order. Such models are integrated in the
+//! velocity variable `v^ = q' - G(t)`, `G = M^-1 sum_c row_c c_c r_c(t)`:
+//! then `q' = v^ + G(t)` and `v^' = q'' - G'(t)` hold the terrain only
+//! through the continuous `r_c`. The state in `z` is `[q, v^, e, loads]`;
+//! [`SplitAssembly::model_state_into`] gives back `y = [q, q', e]`. `A_b`
+//! is unchanged (the substitution is a shift by an input), and `N` is then
+//! non-zero in the position rows too (`N_q = G(t)`).
 use super::dense::Dense;
 use super::exprk::SemilinearSystem;
-use crate::assembly::{Assembly, Inputs};
+use crate::assembly::{Assembly, End, Inputs};
+use crate::elements::{Element, Linearisation, Linearisations};
 use faer::Mat;
+
+/// Most unilateral contacts given one linear part per contact set (`2^4 = 16` branches).
+pub const MAX_BRANCH_CONTACTS: usize = 4;
 
 /// The semilinear form of an assembly on given inputs.
 pub struct SplitAssembly<'a> {
     asm: &'a Assembly,
     /// The inputs with the loads off (the loads are in the linear part).
     inputs: Inputs<'a>,
-    a: Mat<f64>,
-    /// `-J` (model-state block).
-    minus_j: Dense,
+    /// `A_b` per branch.
+    a: Vec<Mat<f64>>,
+    /// `-J_b` (model-state block) per branch.
+    minus_j: Vec<Dense>,
     /// (omega rad/s, phase rad) of each load (when loads are on).
     loads: Vec<(f64, f64)>,
+    /// Mask of the signature bits that select the branch.
+    branch_mask: u64,
+    /// Dampers to the ground: (connection index, DOF terms `inv_mass_j * row_j * c`).
+    ground_dampers: Vec<(usize, Vec<(usize, f64)>)>,
+    /// Work array for the model state `y` (with `q'`) while `N` is evaluated.
+    scratch: std::cell::RefCell<Vec<f64>>,
 }
 
 impl<'a> SplitAssembly<'a> {
-    /// Linearises `asm` about `y_eq` (the static equilibrium) on `inputs`.
+    /// Linearises `asm` about `y_eq` (the static equilibrium) on `inputs`,
+    /// one linear part per set of closed unilateral contacts (see the module docs).
     pub fn new(asm: &'a Assembly, inputs: &Inputs<'a>, y_eq: &[f64]) -> Self {
-        let ns = asm.n_state();
-        let n = asm.n_dof();
         let off = Inputs { loads_on: false, ..*inputs };
-        let jac = asm.jacobian(0.0, y_eq, &off);
+        let contacts: Vec<usize> = (0..asm.connections.len())
+            .filter(|&ci| asm.connections[ci].element.is_unilateral_contact())
+            .collect();
+        let k = if contacts.len() <= MAX_BRANCH_CONTACTS { contacts.len() } else { 0 };
         let loads: Vec<(f64, f64)> = if inputs.loads_on {
             asm.loads
                 .iter()
@@ -47,6 +81,69 @@ impl<'a> SplitAssembly<'a> {
         } else {
             Vec::new()
         };
+        let (mut a, mut minus_j) = (Vec::new(), Vec::new());
+        for b in 0..1usize << k {
+            let mut lins = vec![Linearisation::Tangent; asm.connections.len()];
+            for (i, &ci) in contacts.iter().enumerate().take(k) {
+                if b & (1 << i) == 0 {
+                    lins[ci] =
+                        Linearisation::Gaussian { velocity_rms_m_per_s: 0.0, contact_probability: 0.0 };
+                }
+            }
+            let jac = asm.jacobian_with(0.0, y_eq, &off, Linearisations::PerConnection(lins));
+            let (ab, mj) = Self::linear_parts(asm, &jac, &loads);
+            a.push(ab);
+            minus_j.push(mj);
+        }
+        let inv_mass = asm.inverse_mass();
+        let ground_dampers = (0..asm.connections.len())
+            .filter_map(|ci| {
+                let c = &asm.connections[ci];
+                match (&c.lower, &c.element) {
+                    (End::Terrain { .. }, Element::KelvinVoigt(kv)) if kv.damping_n_s_per_m > 0.0 => Some((
+                        ci,
+                        c.upper.terms().map(|(j, cj)| (j, inv_mass[j] * cj * kv.damping_n_s_per_m)).collect(),
+                    )),
+                    _ => None,
+                }
+            })
+            .collect();
+        Self {
+            asm,
+            inputs: off,
+            a,
+            minus_j,
+            loads,
+            branch_mask: (1u64 << k) - 1,
+            ground_dampers,
+            scratch: std::cell::RefCell::new(vec![0.0; asm.n_state()]),
+        }
+    }
+
+    /// Adds `sign * G(t)` (elevation) or `sign * G'(t)` (`rate = true`) to
+    /// the DOF vector `v` (length `n_dof`).
+    fn add_ground_shift(&self, t: f64, rate: bool, sign: f64, v: &mut [f64]) {
+        for (ci, terms) in &self.ground_dampers {
+            let Some((r, r_dot)) = self.asm.ground_input(*ci, t, &self.inputs) else { continue };
+            let x = sign * if rate { r_dot } else { r };
+            for &(j, g) in terms {
+                v[j] += g * x;
+            }
+        }
+    }
+
+    /// The model state `y = [q, q', e]` (see [`crate::assembly`]) at time
+    /// `t` of the integrator's state `z`.
+    pub fn model_state_into(&self, t: f64, z: &[f64], y: &mut [f64]) {
+        let (ns, n) = (self.asm.n_state(), self.asm.n_dof());
+        y.copy_from_slice(&z[..ns]);
+        self.add_ground_shift(t, false, 1.0, &mut y[n..2 * n]);
+    }
+
+    /// `A` (with the load rotation blocks) and `-J`'s rows `n..ns` from `J`.
+    fn linear_parts(asm: &Assembly, jac: &[Vec<f64>], loads: &[(f64, f64)]) -> (Mat<f64>, Dense) {
+        let ns = asm.n_state();
+        let n = asm.n_dof();
         let nz = ns + 2 * loads.len();
         let mut a = Mat::<f64>::zeros(nz, nz);
         for (i, row) in jac.iter().enumerate() {
@@ -57,7 +154,7 @@ impl<'a> SplitAssembly<'a> {
         // Rows 0..n of f and of J y are both the velocities: N is exactly zero there.
         let minus_j = Dense::block(&Mat::from_fn(ns, ns, |i, j| -jac[i][j]), n..ns, 0..ns);
         let inv_mass = asm.inverse_mass();
-        for (l, (load, &(omega, _))) in asm.loads.iter().zip(&loads).enumerate() {
+        for (l, (load, &(omega, _))) in asm.loads.iter().zip(loads).enumerate() {
             let (ic, is) = (ns + 2 * l, ns + 2 * l + 1);
             a[(ic, is)] = -omega;
             a[(is, ic)] = omega;
@@ -66,12 +163,14 @@ impl<'a> SplitAssembly<'a> {
                 a[(n + j, is)] += cj * amp * inv_mass[j];
             }
         }
-        Self { asm, inputs: off, a, minus_j, loads }
+        (a, minus_j)
     }
 
     /// The augmented state at time `t0` for model state `y0`.
     pub fn initial_state(&self, t0: f64, y0: &[f64]) -> Vec<f64> {
         let mut z = y0.to_vec();
+        let n = self.asm.n_dof();
+        self.add_ground_shift(t0, false, -1.0, &mut z[n..2 * n]);
         for &(omega, phase) in &self.loads {
             let arg = omega * t0 + phase;
             z.push(arg.cos());
@@ -88,26 +187,47 @@ impl<'a> SplitAssembly<'a> {
 
 impl SemilinearSystem for SplitAssembly<'_> {
     fn state_len(&self) -> usize {
-        self.a.nrows()
+        self.a[0].nrows()
     }
 
-    fn linear_part(&self) -> &Mat<f64> {
-        &self.a
+    fn branches(&self) -> usize {
+        self.a.len()
     }
 
-    fn nonlinear(&self, t: f64, z: &[f64], out: &mut [f64]) {
+    fn branch_of(&self, signature: u64) -> usize {
+        (signature & self.branch_mask) as usize
+    }
+
+    fn linear_part(&self, branch: usize) -> &Mat<f64> {
+        &self.a[branch]
+    }
+
+    fn nonlinear(&self, branch: usize, t: f64, z: &[f64], out: &mut [f64]) -> u64 {
         let ns = self.asm.n_state();
-        let (y, _) = z.split_at(ns);
+        let (zy, _) = z.split_at(ns);
         let n = self.asm.n_dof();
         let (fy, rest) = out.split_at_mut(ns);
-        self.asm.rhs(t, y, fy, &self.inputs);
-        self.minus_j.mul_add(y, &mut fy[n..]);
-        fy[..n].iter_mut().for_each(|v| *v = 0.0);
         rest.iter_mut().for_each(|v| *v = 0.0);
+        if self.ground_dampers.is_empty() {
+            let contacts = self.asm.rhs_with_contacts(t, zy, fy, &self.inputs);
+            self.minus_j[branch].mul_add(zy, &mut fy[n..]);
+            fy[..n].iter_mut().for_each(|v| *v = 0.0);
+            return contacts;
+        }
+        // N = [G, q'' - G' - J_s z, e' - ...]: the rhs at y = [q, v^ + G, e].
+        let mut y = self.scratch.borrow_mut();
+        self.model_state_into(t, z, &mut y);
+        let contacts = self.asm.rhs_with_contacts(t, &y, fy, &self.inputs);
+        self.add_ground_shift(t, true, -1.0, &mut fy[n..2 * n]);
+        self.minus_j[branch].mul_add(zy, &mut fy[n..]);
+        fy[..n].iter_mut().for_each(|v| *v = 0.0);
+        self.add_ground_shift(t, false, 1.0, &mut fy[..n]);
+        contacts
     }
 
     fn nonlinear_support(&self) -> std::ops::Range<usize> {
-        self.asm.n_dof()..self.asm.n_state()
+        let start = if self.ground_dampers.is_empty() { self.asm.n_dof() } else { 0 };
+        start..self.asm.n_state()
     }
 
     fn state_name(&self, i: usize) -> String {
