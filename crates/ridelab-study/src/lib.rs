@@ -25,6 +25,5 @@ pub mod spectral;
 pub mod stream;
 
 pub use response::{
-    evaluate_responses, summarize_responses, EvaluationError, EvaluationSettings, ResponseReport,
-    ResponseSummary, StudyError,
+    evaluate_responses, EvaluationError, EvaluationSettings, ResponseReport, ResponseSummary, StudyError,
 };

@@ -2,8 +2,11 @@
 //!
 //! Statistics use the samples `t_k = k/fs` with `settle <= t_k <= T` (both
 //! ends included); r.m.s. is `sqrt(mean(a^2))` with the mean not removed
-//! (model specification section 8).
+//! (model specification section 8). The report types live here; the
+//! statistics themselves are computed in [`crate::stream`], online during a
+//! run or, by [`evaluate_responses`], from a recorded one.
 
+use crate::stream::StreamingEvaluation;
 use ridelab_model::run::RunOutput;
 use ridelab_model::vehicle::{Quantity, ResponseDef};
 use ridelab_model::Assembly;
@@ -79,44 +82,6 @@ pub fn response_samples<'a>(
         Quantity::Velocity => &s.velocity,
         Quantity::Acceleration => &s.acceleration,
     })
-}
-
-/// Summaries of every response, keyed by response name.
-pub fn summarize_responses(
-    asm: &Assembly,
-    responses: &[ResponseDef],
-    out: &RunOutput,
-    settle_s: f64,
-) -> Result<BTreeMap<String, ResponseSummary>, StudyError> {
-    let start = window_start(&out.time_s, settle_s);
-    if start >= out.time_s.len() {
-        return Err(StudyError::EmptyWindow {
-            settle_s,
-            duration_s: out.time_s.last().copied().unwrap_or(0.0),
-        });
-    }
-    let mut map = BTreeMap::new();
-    for r in responses {
-        let x = &response_samples(asm, out, r)?[start..];
-        let d = asm.dof_index(&r.dof).expect("checked");
-        let n = x.len() as f64;
-        let rms = (x.iter().map(|v| v * v).sum::<f64>() / n).sqrt();
-        let mean = x.iter().sum::<f64>() / n;
-        let peak = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        map.insert(
-            r.name.clone(),
-            ResponseSummary {
-                dof: r.dof.clone(),
-                quantity: r.quantity,
-                unit: unit_of(asm.dof_units[d], r.quantity),
-                rms,
-                peak,
-                mean,
-                samples: x.len(),
-            },
-        );
-    }
-    Ok(map)
 }
 
 /// Options of the response evaluation.
@@ -202,7 +167,14 @@ pub fn max_psd_below(psd: &ridelab_signal::Psd, f_max_hz: f64) -> Option<[f64; 2
 }
 
 /// Statistics, PSD peaks and (where the response names a weighting) the
-/// ISO 2631-1 evaluation of every response, keyed by response name.
+/// ISO 2631-1 evaluation of every response of a recorded run, keyed by
+/// response name.
+///
+/// One code path with the online statistics: the record's samples are fed,
+/// in order, through a [`StreamingEvaluation`] whose statistics window starts
+/// at the first recorded time `>= settle_s` (within 1e-9 s), so a run
+/// evaluated from its record and one evaluated as it goes give the same
+/// numbers to the last bit. `sample_rate_hz` is the record's sample rate, Hz.
 pub fn evaluate_responses(
     asm: &Assembly,
     responses: &[ResponseDef],
@@ -211,53 +183,27 @@ pub fn evaluate_responses(
     sample_rate_hz: f64,
     settings: &EvaluationSettings,
 ) -> Result<BTreeMap<String, ResponseReport>, EvaluationError> {
-    let summaries = summarize_responses(asm, responses, out, settle_s)?;
     let start = window_start(&out.time_s, settle_s);
-    let mut opts = settings.comfort.clone();
-    opts.stats_start_s = out.time_s[start];
-    let mut map = BTreeMap::new();
-    for r in responses {
-        let all = response_samples(asm, out, r)?;
-        let window = &all[start..];
-        let name = r.name.clone();
-        let mut welch_opts = opts.welch.clone();
-        if welch_opts.segment_length > window.len() {
-            welch_opts.segment_length = window.len().next_power_of_two() / 2;
+    if start >= out.time_s.len() {
+        return Err(StudyError::EmptyWindow {
+            settle_s,
+            duration_s: out.time_s.last().copied().unwrap_or(0.0),
         }
-        let psd = ridelab_signal::welch(window, sample_rate_hz, &welch_opts)
-            .map_err(|source| EvaluationError::Signal { response: name.clone(), source })?;
-        let peaks = ridelab_signal::find_peaks(&psd, &opts.peaks);
-        let max_psd_below_4hz = max_psd_below(&psd, 4.0);
-        let mut rep = ResponseReport {
-            summary: summaries[&r.name].clone(),
-            weighting: None,
-            weighted_rms: None,
-            vdv: None,
-            msdv: None,
-            mtvv: None,
-            mtvv_exponential: None,
-            crest_factor: None,
-            basic_method_sufficient: None,
-            peaks,
-            max_psd_below_4hz,
-            psd,
-        };
-        if let Some(wname) = &r.weighting {
-            let w: ridelab_comfort::Weighting = wname.parse().map_err(|_| {
-                EvaluationError::UnknownWeighting { response: name.clone(), weighting: wname.clone() }
-            })?;
-            let ev = ridelab_comfort::evaluate_channel(all, sample_rate_hz, w, &opts)
-                .map_err(|source| EvaluationError::Comfort { response: name.clone(), source })?;
-            rep.weighting = Some(w.to_string());
-            rep.weighted_rms = Some(ev.weighted_rms);
-            rep.vdv = Some(ev.vdv);
-            rep.msdv = Some(ev.msdv);
-            rep.mtvv = Some(ev.mtvv_linear);
-            rep.mtvv_exponential = Some(ev.mtvv_exponential);
-            rep.crest_factor = Some(ev.crest_factor);
-            rep.basic_method_sufficient = Some(ev.basic_method_sufficient);
-        }
-        map.insert(name, rep);
+        .into());
     }
-    Ok(map)
+    let series = responses.iter().map(|r| response_samples(asm, out, r)).collect::<Result<Vec<_>, _>>()?;
+    let mut stream = StreamingEvaluation::with_window(
+        asm,
+        responses,
+        sample_rate_hz,
+        settle_s,
+        start,
+        out.time_s.len(),
+        settings,
+        None,
+    )?;
+    for (k, &t_s) in out.time_s.iter().enumerate() {
+        stream.push_values(t_s, |i, _| series[i][k])?;
+    }
+    Ok(stream.finish()?.0)
 }

@@ -1,5 +1,6 @@
-//! Online statistics of a run's named responses: the streaming counterpart
-//! of [`crate::response::evaluate_responses`].
+//! Online statistics of a run's named responses: the one implementation of
+//! them, fed sample by sample by a run or, from a record, by
+//! [`crate::response::evaluate_responses`].
 //!
 //! [`StreamingEvaluation`] is a [`SampleSink`]: it takes each sample as the
 //! run produces it and keeps, per response, only running sums (r.m.s.,
@@ -11,10 +12,11 @@
 //! hundred kB per response at 512 Hz), against 24 bytes per sample and
 //! response in memory.
 //!
-//! The numbers are the in-memory ones: the same samples go through the same
-//! accumulators in the same order (the whole-record functions of
-//! `ridelab-comfort` and `ridelab-signal` are built on them), so the results
-//! agree to the last bit (tested in `tests/streaming.rs`). The statistics
+//! The accumulators are those the whole-record functions of
+//! `ridelab-comfort` and `ridelab-signal` are built on, so the numbers equal
+//! [`ridelab_comfort::evaluate_channel`] and [`ridelab_signal::welch`] on the
+//! recorded samples (`tests/streaming.rs` holds a run evaluated as it goes
+//! and from its record to 1e-12; they agree to the last bit). The statistics
 //! window and the Welch segment length are fixed before the run from the
 //! sample times `t_k = k/fs` the integrator produces.
 
@@ -47,7 +49,8 @@ struct Weighted {
     metrics: MetricsAccumulator,
 }
 
-struct Channel {
+/// One response's source in the state and its accumulators.
+pub(crate) struct Channel {
     name: String,
     dof: String,
     quantity: Quantity,
@@ -124,6 +127,24 @@ impl StreamingEvaluation {
         if start >= expected {
             return Err(StudyError::EmptyWindow { settle_s, duration_s: config.duration_s }.into());
         }
+        Self::with_window(asm, responses, fs, settle_s, start, expected, settings, keep_window_s)
+    }
+
+    /// A sink for `expected` samples at `fs` (Hz) whose statistics window
+    /// starts at sample `start < expected` (the settle time `settle_s`, s,
+    /// only names it in errors); [`Self::new`] finds both from a run's
+    /// configuration, [`crate::response::evaluate_responses`] from a record.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn with_window(
+        asm: &Assembly,
+        responses: &[ResponseDef],
+        fs: f64,
+        settle_s: f64,
+        start: usize,
+        expected: usize,
+        settings: &EvaluationSettings,
+        keep_window_s: Option<(f64, f64)>,
+    ) -> Result<Self, EvaluationError> {
         let window_len = expected - start;
         let n = asm.n_dof();
         let opts = &settings.comfort;
@@ -211,7 +232,18 @@ impl StreamingEvaluation {
         Ok(())
     }
 
+    /// Takes the sample at `t_s` (s) of a run's state `y` and rate `dy`.
     fn push_sample(&mut self, t_s: f64, y: &[f64], dy: &[f64]) -> Result<(), EvaluationError> {
+        self.push_values(t_s, |_, c| if c.from_rate { dy[c.index] } else { y[c.index] })
+    }
+
+    /// Takes the sample at `t_s` (s) whose value for response `i` (in the
+    /// order given to the constructor) is `value(i, ..)`.
+    pub(crate) fn push_values(
+        &mut self,
+        t_s: f64,
+        value: impl Fn(usize, &Channel) -> f64,
+    ) -> Result<(), EvaluationError> {
         let in_window = self.k >= self.start;
         if self.k == self.start {
             // As evaluate_channel finds its first sample from the window's start time.
@@ -222,8 +254,8 @@ impl StreamingEvaluation {
             self.kept_time_s.push(t_s);
         }
         let k0 = self.k0;
-        for c in &mut self.channels {
-            let x = if c.from_rate { dy[c.index] } else { y[c.index] };
+        for (i, c) in self.channels.iter_mut().enumerate() {
+            let x = value(i, c);
             if in_window {
                 c.sum2 += x * x;
                 c.sum += x;

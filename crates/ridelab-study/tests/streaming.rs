@@ -1,17 +1,34 @@
 //! Online statistics equal the in-memory ones: one run feeds both a
-//! `Recorder` (then `evaluate_responses` on the whole arrays) and a
+//! `Recorder` (then `evaluate_responses` on the record) and a
 //! `StreamingEvaluation`; every number must agree to 1e-12 relative (they are
 //! in fact bit-identical: same samples, same accumulators, same order).
+//! `evaluate_responses` feeds the record through the same accumulators, so
+//! the streamed numbers are also held against an independent computation
+//! from the whole record: direct sums, `ridelab_signal::welch` on the window
+//! and `ridelab_comfort::evaluate_channel` on the whole record.
 
 use ridelab_comfort::Realisation;
 use ridelab_model::presets::jiao2020;
 use ridelab_model::{simulate_into, Assembly, Recorder, RunConfig, RunOutput, VehicleFile};
-use ridelab_study::response::EvaluationSettings;
+use ridelab_study::response::{max_psd_below, response_samples, window_start, EvaluationSettings};
 use ridelab_study::stream::{StreamingEvaluation, Tee};
 use ridelab_study::{evaluate_responses, ResponseReport};
+use std::collections::BTreeMap;
 
 fn close(what: &str, a: f64, b: f64) {
     assert!((a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300), "{what}: in memory {a}, streamed {b}");
+}
+
+/// The weighted metrics of a report, by name.
+fn weighted_metrics(r: &ResponseReport) -> [(&'static str, Option<f64>); 6] {
+    [
+        ("weighted_rms", r.weighted_rms),
+        ("vdv", r.vdv),
+        ("msdv", r.msdv),
+        ("mtvv", r.mtvv),
+        ("mtvv_exponential", r.mtvv_exponential),
+        ("crest_factor", r.crest_factor),
+    ]
 }
 
 fn same(name: &str, a: &ResponseReport, b: &ResponseReport) {
@@ -20,14 +37,7 @@ fn same(name: &str, a: &ResponseReport, b: &ResponseReport) {
     close(&format!("{name} mean"), a.summary.mean, b.summary.mean);
     close(&format!("{name} peak"), a.summary.peak, b.summary.peak);
     assert_eq!(a.weighting, b.weighting);
-    for (what, x, y) in [
-        ("weighted_rms", a.weighted_rms, b.weighted_rms),
-        ("vdv", a.vdv, b.vdv),
-        ("msdv", a.msdv, b.msdv),
-        ("mtvv", a.mtvv, b.mtvv),
-        ("mtvv_exponential", a.mtvv_exponential, b.mtvv_exponential),
-        ("crest_factor", a.crest_factor, b.crest_factor),
-    ] {
+    for ((what, x), (_, y)) in weighted_metrics(a).into_iter().zip(weighted_metrics(b)) {
         assert_eq!(x.is_some(), y.is_some(), "{name} {what}");
         if let (Some(x), Some(y)) = (x, y) {
             close(&format!("{name} {what}"), x, y);
@@ -43,6 +53,57 @@ fn same(name: &str, a: &ResponseReport, b: &ResponseReport) {
         close(&format!("{name} peak frequency"), p.frequency_hz, q.frequency_hz);
     }
     assert_eq!(a.max_psd_below_4hz, b.max_psd_below_4hz, "{name} max PSD below 4 Hz");
+}
+
+/// Holds `streamed` against the whole-record functions on the record `out`.
+fn against_whole_record(
+    asm: &Assembly,
+    v: &VehicleFile,
+    out: &RunOutput,
+    settle_s: f64,
+    fs: f64,
+    settings: &EvaluationSettings,
+    streamed: &BTreeMap<String, ResponseReport>,
+) {
+    let start = window_start(&out.time_s, settle_s);
+    let mut opts = settings.comfort.clone();
+    opts.stats_start_s = out.time_s[start];
+    for r in &v.responses {
+        let (name, s) = (&r.name, &streamed[&r.name]);
+        let all = response_samples(asm, out, r).unwrap();
+        let x = &all[start..];
+        let n = x.len() as f64;
+        assert_eq!(s.summary.samples, x.len(), "{name} samples");
+        close(&format!("{name} rms"), (x.iter().map(|v| v * v).sum::<f64>() / n).sqrt(), s.summary.rms);
+        close(&format!("{name} mean"), x.iter().sum::<f64>() / n, s.summary.mean);
+        close(&format!("{name} peak"), x.iter().fold(0.0f64, |m, v| m.max(v.abs())), s.summary.peak);
+        let mut welch_opts = opts.welch.clone();
+        if welch_opts.segment_length > x.len() {
+            welch_opts.segment_length = x.len().next_power_of_two() / 2;
+        }
+        let psd = ridelab_signal::welch(x, fs, &welch_opts).unwrap();
+        assert_eq!(psd.density.len(), s.psd.density.len(), "{name} PSD bins");
+        for (k, (a, b)) in psd.density.iter().zip(&s.psd.density).enumerate() {
+            close(&format!("{name} PSD bin {k} (whole record)"), *a, *b);
+        }
+        let peaks = ridelab_signal::find_peaks(&psd, &opts.peaks);
+        assert_eq!(peaks.len(), s.peaks.len(), "{name} peaks");
+        for (p, q) in peaks.iter().zip(&s.peaks) {
+            close(&format!("{name} peak frequency"), p.frequency_hz, q.frequency_hz);
+        }
+        assert_eq!(max_psd_below(&psd, 4.0), s.max_psd_below_4hz, "{name} max PSD below 4 Hz");
+        let Some(w) = &r.weighting else {
+            assert!(s.weighting.is_none() && s.weighted_rms.is_none(), "{name}");
+            continue;
+        };
+        let ev = ridelab_comfort::evaluate_channel(all, fs, w.parse().unwrap(), &opts).unwrap();
+        assert_eq!(s.weighting.as_deref(), Some(ev.weighting.to_string().as_str()), "{name}");
+        let want = [ev.weighted_rms, ev.vdv, ev.msdv, ev.mtvv_linear, ev.mtvv_exponential, ev.crest_factor];
+        for ((what, got), want) in weighted_metrics(s).into_iter().zip(want) {
+            close(&format!("{name} {what} (whole record)"), want, got.unwrap());
+        }
+        assert_eq!(Some(ev.basic_method_sufficient), s.basic_method_sufficient, "{name}");
+    }
 }
 
 fn check(duration_s: f64, settle_s: f64, realisation: Realisation) {
@@ -72,6 +133,7 @@ fn check(duration_s: f64, settle_s: f64, realisation: Realisation) {
     for (name, a) in &memory {
         same(name, a, &streamed[name]);
     }
+    against_whole_record(&asm, &v, &out, settle_s, cfg.sample_rate_hz, &settings, &streamed);
 }
 
 #[test]
