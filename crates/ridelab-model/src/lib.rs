@@ -40,6 +40,8 @@ pub mod modal;
 pub mod presets;
 pub mod run;
 pub mod solver;
+#[doc(hidden)]
+pub mod test_support;
 pub mod vehicle;
 
 pub use assembly::{Assembly, Inputs};

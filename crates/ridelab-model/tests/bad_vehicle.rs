@@ -1,34 +1,14 @@
 //! Bad vehicle descriptions give errors that name the file, the field and the reason.
 
+use ridelab_model::test_support::QuarterCar;
 use ridelab_model::{Assembly, VehicleFile};
 use std::path::Path;
 
-const GOOD: &str = r#"
-[vehicle]
-name = "qc"
-
-[[body]]
-name = "sprung"
-mass_kg = 250.0
-dofs = { z = "z_s" }
-
-[[body]]
-name = "wheel"
-mass_kg = 35.0
-dofs = { z = "z_u" }
-
-[[connection]]
-name = "suspension"
-upper = { body = "sprung" }
-lower = { body = "wheel" }
-element = { kind = "kelvin_voigt", stiffness_n_per_m = 16000.0, damping_n_s_per_m = 1000.0 }
-
-[[connection]]
-name = "tyre"
-upper = { body = "wheel" }
-lower = { track = "left", x_m = 0.0 }
-element = { kind = "kelvin_voigt", stiffness_n_per_m = 160000.0, damping_n_s_per_m = 0.0 }
-"#;
+/// The shared quarter car's text (`ridelab_model::test_support`): the
+/// sprung mass is on line 7, the wheel's on line 12.
+fn good() -> String {
+    QuarterCar::default().toml()
+}
 
 fn err(text: &str) -> String {
     VehicleFile::from_toml_str(text, Path::new("car.toml")).unwrap_err().to_string()
@@ -36,43 +16,43 @@ fn err(text: &str) -> String {
 
 #[test]
 fn good_file_loads() {
-    VehicleFile::from_toml_str(GOOD, Path::new("car.toml")).unwrap();
+    VehicleFile::from_toml_str(&good(), Path::new("car.toml")).unwrap();
 }
 
 #[test]
 fn unknown_key_names_file_line_and_key() {
-    let e = err(&GOOD.replace("mass_kg = 35.0", "mass_kg = 35.0\nmass_lb = 77.0"));
+    let e = err(&good().replace("mass_kg = 35.0", "mass_kg = 35.0\nmass_lb = 77.0"));
     assert!(e.starts_with("car.toml:"), "{e}");
     assert!(e.contains("line 13") && e.contains("mass_lb"), "{e}");
 }
 
 #[test]
 fn malformed_toml_names_line() {
-    let e = err(&GOOD.replace("mass_kg = 250.0", "mass_kg = = 250.0"));
+    let e = err(&good().replace("mass_kg = 250.0", "mass_kg = = 250.0"));
     assert!(e.contains("car.toml") && e.contains("line 7"), "{e}");
 }
 
 #[test]
 fn negative_mass_is_refused() {
-    let e = err(&GOOD.replace("mass_kg = 250.0", "mass_kg = -250.0"));
+    let e = err(&good().replace("mass_kg = 250.0", "mass_kg = -250.0"));
     assert!(e.contains("body[0] `sprung`.mass_kg") && e.contains("> 0"), "{e}");
 }
 
 #[test]
 fn negative_stiffness_is_refused() {
-    let e = err(&GOOD.replace("stiffness_n_per_m = 16000.0", "stiffness_n_per_m = -16000.0"));
+    let e = err(&good().replace("stiffness_n_per_m = 16000.0", "stiffness_n_per_m = -16000.0"));
     assert!(e.contains("connection[0] `suspension`.element") && e.contains("stiffness_n_per_m"), "{e}");
 }
 
 #[test]
 fn unknown_body_reference_is_refused() {
-    let e = err(&GOOD.replace("lower = { body = \"wheel\" }", "lower = { body = \"wheels\" }"));
+    let e = err(&good().replace("lower = { body = \"wheel\" }", "lower = { body = \"wheels\" }"));
     assert!(e.contains("connection[0] `suspension`.lower") && e.contains("no body named `wheels`"), "{e}");
 }
 
 #[test]
 fn unknown_element_kind_is_refused() {
-    let e = err(&GOOD.replace(
+    let e = err(&good().replace(
         "kind = \"kelvin_voigt\", stiffness_n_per_m = 16000.0",
         "kind = \"maxwell\", stiffness_n_per_m = 16000.0",
     ));
@@ -95,7 +75,7 @@ fn missing_file_is_an_io_error_naming_it() {
 
 #[test]
 fn free_body_without_support_is_refused_before_integration() {
-    let text = GOOD.replace("lower = { track = \"left\", x_m = 0.0 }\nelement = { kind = \"kelvin_voigt\", stiffness_n_per_m = 160000.0", "lower = { track = \"left\", x_m = 0.0 }\nelement = { kind = \"kelvin_voigt\", stiffness_n_per_m = 0.0");
+    let text = QuarterCar { tyre_stiffness_n_per_m: 0.0, ..Default::default() }.toml();
     let v = VehicleFile::from_toml_str(&text, Path::new("car.toml")).unwrap();
     let asm = Assembly::new(&v, None, Path::new("car.toml")).unwrap();
     let e = ridelab_model::simulate(
@@ -110,7 +90,7 @@ fn free_body_without_support_is_refused_before_integration() {
 
 #[test]
 fn profile_too_short_is_refused_before_the_run() {
-    let v = VehicleFile::from_toml_str(GOOD, Path::new("car.toml")).unwrap();
+    let v = VehicleFile::from_toml_str(&good(), Path::new("car.toml")).unwrap();
     let asm = Assembly::new(&v, None, Path::new("car.toml")).unwrap();
     let p = ridelab_terrain::Profile::flat(0.0, 10.0).unwrap();
     let cfg = ridelab_model::RunConfig { duration_s: 20.0, speed_m_per_s: 1.0, ..Default::default() };

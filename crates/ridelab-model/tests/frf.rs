@@ -4,11 +4,11 @@
 
 use ridelab_model::frf::{frf, log_frequencies, FrfOutput};
 use ridelab_model::presets::by_name;
+use ridelab_model::test_support::QuarterCar;
 use ridelab_model::vehicle::Quantity;
 use ridelab_model::{Assembly, VehicleFile};
 use ridelab_terrain::Track;
 use std::f64::consts::PI;
-use std::path::Path;
 
 #[derive(Clone, Copy, Debug)]
 struct Cx(f64, f64);
@@ -33,38 +33,16 @@ impl Cx {
 
 const QC: (f64, f64, f64, f64, f64, f64) = (400.0, 40.0, 2.0e4, 1500.0, 2.0e5, 120.0);
 
+/// The shared quarter car (`ridelab_model::test_support`) with QC's
+/// parameters and a shaker (an eccentric on the body) for the force input.
 fn quarter_car() -> Assembly {
     let (ms, mu, ks, cs, kt, ct) = QC;
-    let text = format!(
-        r#"
-[vehicle]
-name = "quarter car"
-
-[[body]]
-name = "body"
-mass_kg = {ms:?}
-dofs = {{ z = "z_b" }}
-
-[[body]]
-name = "wheel"
-mass_kg = {mu:?}
-dofs = {{ z = "z_w" }}
-
-[[connection]]
-name = "suspension"
-upper = {{ body = "body" }}
-lower = {{ body = "wheel" }}
-element = {{ kind = "kelvin_voigt", stiffness_n_per_m = {ks:?}, damping_n_s_per_m = {cs:?} }}
-
-[[connection]]
-name = "tyre"
-upper = {{ body = "wheel" }}
-lower = {{ track = "left", x_m = 0.0 }}
-element = {{ kind = "kelvin_voigt", stiffness_n_per_m = {kt:?}, damping_n_s_per_m = {ct:?} }}
-
+    QuarterCar::new(ms, mu, ks, cs, kt, ct)
+        .with_toml(
+            r#"
 [[load]]
 name = "shaker"
-body = "body"
+body = "sprung"
 x_m = 0.0
 y_m = 0.0
 
@@ -72,10 +50,10 @@ y_m = 0.0
 kind = "rotating_eccentric"
 eccentric_moment_kg_m = 0.1
 frequency_hz = 10.0
-"#
-    );
-    let v = VehicleFile::from_toml_str(&text, Path::new("qc.toml")).unwrap();
-    Assembly::new(&v, None, Path::new("qc.toml")).unwrap()
+"#,
+        )
+        .assembly()
+        .unwrap()
 }
 
 #[test]
@@ -83,9 +61,9 @@ fn quarter_car_frf_equals_closed_form() {
     let (ms, mu, ks, cs, kt, ct) = QC;
     let asm = quarter_car();
     let outputs = [
-        FrfOutput { name: "body acc".into(), dof: "z_b".into(), quantity: Quantity::Acceleration },
-        FrfOutput { name: "wheel disp".into(), dof: "z_w".into(), quantity: Quantity::Displacement },
-        FrfOutput { name: "body vel".into(), dof: "z_b".into(), quantity: Quantity::Velocity },
+        FrfOutput { name: "body acc".into(), dof: "z_s".into(), quantity: Quantity::Acceleration },
+        FrfOutput { name: "wheel disp".into(), dof: "z_u".into(), quantity: Quantity::Displacement },
+        FrfOutput { name: "body vel".into(), dof: "z_s".into(), quantity: Quantity::Velocity },
     ];
     let freqs = log_frequencies(0.1, 100.0, 200);
     let r = frf(&asm, &outputs, &freqs).unwrap();

@@ -4,8 +4,8 @@
 
 use ridelab_model::modal::modal_analysis;
 use ridelab_model::presets::by_name;
+use ridelab_model::test_support::QuarterCar;
 use ridelab_model::{Assembly, VehicleFile};
-use std::path::Path;
 
 #[derive(Clone, Copy, Debug)]
 struct Cx(f64, f64);
@@ -73,37 +73,9 @@ fn roots(a: &[f64]) -> Vec<Cx> {
     z
 }
 
+/// The shared quarter car (`ridelab_model::test_support`).
 fn quarter_car(ms: f64, mu: f64, ks: f64, cs: f64, kt: f64, ct: f64) -> Assembly {
-    let text = format!(
-        r#"
-[vehicle]
-name = "quarter car"
-
-[[body]]
-name = "body"
-mass_kg = {ms:?}
-dofs = {{ z = "z_b" }}
-
-[[body]]
-name = "wheel"
-mass_kg = {mu:?}
-dofs = {{ z = "z_w" }}
-
-[[connection]]
-name = "suspension"
-upper = {{ body = "body" }}
-lower = {{ body = "wheel" }}
-element = {{ kind = "kelvin_voigt", stiffness_n_per_m = {ks:?}, damping_n_s_per_m = {cs:?} }}
-
-[[connection]]
-name = "tyre"
-upper = {{ body = "wheel" }}
-lower = {{ track = "left", x_m = 0.0 }}
-element = {{ kind = "kelvin_voigt", stiffness_n_per_m = {kt:?}, damping_n_s_per_m = {ct:?} }}
-"#
-    );
-    let v = VehicleFile::from_toml_str(&text, Path::new("qc.toml")).unwrap();
-    Assembly::new(&v, None, Path::new("qc.toml")).unwrap()
+    QuarterCar::new(ms, mu, ks, cs, kt, ct).assembly().unwrap()
 }
 
 #[test]
@@ -136,7 +108,7 @@ fn quarter_car_eigenvalues_equal_the_roots_of_the_characteristic_quartic() {
         }
         // Body bounce first: the body dominates its kinetic energy; wheel hop second.
         let lo = &m.modes[0];
-        assert_eq!(lo.shape[0].dof, "z_b");
+        assert_eq!(lo.shape[0].dof, "z_s");
         assert!((lo.shape[0].re - 1.0).abs() < 1e-12 && lo.shape[0].im.abs() < 1e-12);
         assert!(lo.kinetic_energy[0].share > 0.9, "{:?}", lo.kinetic_energy);
         assert!(m.modes[1].kinetic_energy[1].share > 0.9, "{:?}", m.modes[1].kinetic_energy);

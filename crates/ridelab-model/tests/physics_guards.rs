@@ -6,38 +6,14 @@
 //! building a `VehicleFile` in code can, and the run guards catch it.
 
 use ridelab_model::elements::{Element, KelvinVoigt};
+use ridelab_model::test_support::QuarterCar;
 use ridelab_model::{simulate, Assembly, RunConfig, RunError, VehicleFile};
 use std::path::Path;
 
-const QUARTER_CAR: &str = r#"
-[vehicle]
-name = "qc"
-
-[[body]]
-name = "sprung"
-mass_kg = 250.0
-dofs = { z = "z_s" }
-
-[[body]]
-name = "wheel"
-mass_kg = 35.0
-dofs = { z = "z_u" }
-
-[[connection]]
-name = "suspension"
-upper = { body = "sprung" }
-lower = { body = "wheel" }
-element = { kind = "kelvin_voigt", stiffness_n_per_m = 16000.0, damping_n_s_per_m = 1000.0 }
-
-[[connection]]
-name = "tyre"
-upper = { body = "wheel" }
-lower = { track = "left", x_m = 0.0 }
-element = { kind = "kelvin_voigt", stiffness_n_per_m = 160000.0, damping_n_s_per_m = 0.0 }
-"#;
-
+/// The shared quarter car (`ridelab_model::test_support`): 250 kg on
+/// 16 kN/m and 1000 N s/m over 35 kg on 160 kN/m.
 fn quarter_car() -> VehicleFile {
-    VehicleFile::from_toml_str(QUARTER_CAR, Path::new("qc.toml")).unwrap()
+    QuarterCar::default().vehicle().unwrap()
 }
 
 fn kv(k: f64, c: f64) -> Element {

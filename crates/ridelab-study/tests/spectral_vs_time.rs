@@ -6,47 +6,28 @@
 //! and the r.m.s. half of it.
 
 use ridelab_model::elements::Linearisation;
+use ridelab_model::test_support::QuarterCar;
 use ridelab_model::{simulate, Assembly, RunConfig, VehicleFile};
 use ridelab_study::spectral::spectral_response;
 use ridelab_terrain::{Band, Coherence, Roughness, TerrainSpec};
-use std::path::Path;
 
-const QUARTER_CAR: &str = r#"
-[vehicle]
-name = "quarter car"
-
-[[body]]
-name = "sprung"
-mass_kg = 250.0
-dofs = { z = "z_s" }
-
-[[body]]
-name = "wheel"
-mass_kg = 35.0
-dofs = { z = "z_u" }
-
-[[connection]]
-name = "suspension"
-upper = { body = "sprung" }
-lower = { body = "wheel" }
-element = { kind = "kelvin_voigt", stiffness_n_per_m = 16000.0, damping_n_s_per_m = 1500.0 }
-
-[[connection]]
-name = "tyre"
-upper = { body = "wheel" }
-lower = { track = "left", x_m = 0.0 }
-element = { kind = "kelvin_voigt", stiffness_n_per_m = 160000.0, damping_n_s_per_m = 100.0 }
-
+/// The shared quarter car (`ridelab_model::test_support`), damped
+/// (1500 N s/m suspension, 100 N s/m tyre), with its body's heave weighted Wk.
+fn quarter_car() -> QuarterCar {
+    QuarterCar::new(250.0, 35.0, 16000.0, 1500.0, 160000.0, 100.0).with_toml(
+        r#"
 [[response]]
 name = "body_heave"
 dof = "z_s"
 weighting = "Wk"
-"#;
+"#,
+    )
+}
 
 #[test]
 fn spectral_rms_equals_long_time_domain_runs() {
-    let v = VehicleFile::from_toml_str(QUARTER_CAR, Path::new("qc.toml")).unwrap();
-    let asm = Assembly::new(&v, None, Path::new("qc.toml")).unwrap();
+    let qc = quarter_car();
+    let (v, asm) = (qc.vehicle().unwrap(), qc.assembly().unwrap());
     let speed = 10.0;
     let mut terrain = TerrainSpec {
         roughness: Roughness::PowerLaw { gd_n0_m3: 256e-6, waviness: 2.0 },

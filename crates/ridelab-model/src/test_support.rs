@@ -1,0 +1,110 @@
+//! Small vehicles for the tests of this and the other ridelab crates (not
+//! part of the API; hidden from the docs).
+//!
+//! [`QuarterCar`] is the two-mass quarter car the tests build their oracles
+//! on: a sprung body (`sprung`, heave DOF `z_s`) on a Kelvin-Voigt
+//! suspension (`suspension`) over a wheel (`wheel`, heave DOF `z_u`) on a
+//! Kelvin-Voigt tyre (`tyre`) to the left track at `x = 0`. Its vehicle file
+//! text is fixed line by line (tests name lines of it in parse errors).
+
+use crate::{Assembly, VehicleError, VehicleFile};
+use std::path::Path;
+
+/// The label a [`QuarterCar`]'s vehicle file is read under in
+/// [`QuarterCar::vehicle`] and [`QuarterCar::assembly`].
+pub const QUARTER_CAR_LABEL: &str = "qc.toml";
+
+/// A two-mass quarter car (see the module docs); every parameter SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct QuarterCar {
+    /// Sprung mass, kg.
+    pub sprung_mass_kg: f64,
+    /// Unsprung (wheel) mass, kg.
+    pub unsprung_mass_kg: f64,
+    /// Suspension stiffness, N/m.
+    pub suspension_stiffness_n_per_m: f64,
+    /// Suspension damping, N s/m.
+    pub suspension_damping_n_s_per_m: f64,
+    /// Tyre stiffness, N/m.
+    pub tyre_stiffness_n_per_m: f64,
+    /// Tyre damping, N s/m.
+    pub tyre_damping_n_s_per_m: f64,
+    /// Vehicle file text appended after the tyre (loads, responses, ...).
+    pub extra_toml: String,
+}
+
+impl Default for QuarterCar {
+    /// 250 kg on 16 kN/m and 1000 N s/m over 35 kg on an undamped 160 kN/m tyre.
+    fn default() -> Self {
+        Self::new(250.0, 35.0, 16000.0, 1000.0, 160000.0, 0.0)
+    }
+}
+
+impl QuarterCar {
+    /// Masses `ms`, `mu` (kg), suspension `ks` (N/m), `cs` (N s/m) and tyre
+    /// `kt` (N/m), `ct` (N s/m); no extra text.
+    pub fn new(ms: f64, mu: f64, ks: f64, cs: f64, kt: f64, ct: f64) -> Self {
+        Self {
+            sprung_mass_kg: ms,
+            unsprung_mass_kg: mu,
+            suspension_stiffness_n_per_m: ks,
+            suspension_damping_n_s_per_m: cs,
+            tyre_stiffness_n_per_m: kt,
+            tyre_damping_n_s_per_m: ct,
+            extra_toml: String::new(),
+        }
+    }
+
+    /// The same with `text` (vehicle file tables) appended.
+    pub fn with_toml(mut self, text: &str) -> Self {
+        self.extra_toml.push_str(text);
+        self
+    }
+
+    /// The vehicle file text (numbers in Rust's `{:?}` form, which reads
+    /// back to the same `f64`).
+    pub fn toml(&self) -> String {
+        let (ms, mu) = (self.sprung_mass_kg, self.unsprung_mass_kg);
+        let (ks, cs) = (self.suspension_stiffness_n_per_m, self.suspension_damping_n_s_per_m);
+        let (kt, ct) = (self.tyre_stiffness_n_per_m, self.tyre_damping_n_s_per_m);
+        format!(
+            r#"
+[vehicle]
+name = "qc"
+
+[[body]]
+name = "sprung"
+mass_kg = {ms:?}
+dofs = {{ z = "z_s" }}
+
+[[body]]
+name = "wheel"
+mass_kg = {mu:?}
+dofs = {{ z = "z_u" }}
+
+[[connection]]
+name = "suspension"
+upper = {{ body = "sprung" }}
+lower = {{ body = "wheel" }}
+element = {{ kind = "kelvin_voigt", stiffness_n_per_m = {ks:?}, damping_n_s_per_m = {cs:?} }}
+
+[[connection]]
+name = "tyre"
+upper = {{ body = "wheel" }}
+lower = {{ track = "left", x_m = 0.0 }}
+element = {{ kind = "kelvin_voigt", stiffness_n_per_m = {kt:?}, damping_n_s_per_m = {ct:?} }}
+{}"#,
+            self.extra_toml
+        )
+    }
+
+    /// The vehicle file, read under [`QUARTER_CAR_LABEL`].
+    pub fn vehicle(&self) -> Result<VehicleFile, VehicleError> {
+        VehicleFile::from_toml_str(&self.toml(), Path::new(QUARTER_CAR_LABEL))
+    }
+
+    /// The assembled vehicle (no mount variants).
+    pub fn assembly(&self) -> Result<Assembly, VehicleError> {
+        Assembly::new(&self.vehicle()?, None, Path::new(QUARTER_CAR_LABEL))
+    }
+}
