@@ -3,10 +3,9 @@
 //! track with the wheelbase delay) to the vehicle's responses; a CSV and a
 //! magnitude plot per output into `--out DIR`.
 
-use super::vehicle_args::VehicleArgs;
+use super::linearisation_args::LinearisationArgs;
 use anyhow::Context;
 use ridelab_model::frf::{default_outputs, frf_with, log_frequencies, Complex, Frf};
-use ridelab_model::Assembly;
 use ridelab_report::{write_figure, Figure, FigureKind, LinePlot, Scale, Series};
 use ridelab_terrain::Track;
 use std::path::PathBuf;
@@ -15,20 +14,7 @@ use std::path::PathBuf;
 #[derive(clap::Args)]
 pub struct Args {
     #[command(flatten)]
-    vehicle: VehicleArgs,
-    /// Mount kind (a variant of the vehicle's element sets; jiao2020: tri, pi, hi, ahi, hpi).
-    #[arg(long, value_name = "KIND")]
-    mount: Option<String>,
-    /// Statistical linearisation of the quadratic and |v|^beta dampers for a
-    /// Gaussian velocity of this r.m.s. across each damper, m/s (default:
-    /// the tangent at rest, where they give no damping).
-    #[arg(long, value_name = "M_PER_S", allow_negative_numbers = true)]
-    velocity_rms: Option<f64>,
-    /// Statistical linearisation of each amplitude-dependent element at its own
-    /// response level in a time-domain run (the summary of `ridelab simulate
-    /// --json` or `--out DIR`); see `ridelab modes --help` for the formula.
-    #[arg(long, value_name = "RUN.json")]
-    linearise_at: Option<PathBuf>,
+    model: LinearisationArgs,
     /// Output directory (created if missing): frf.csv and one plot per output.
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
@@ -83,8 +69,7 @@ fn columns(r: &Frf, speed: f64) -> anyhow::Result<Vec<Column>> {
 
 /// Runs `ridelab frf`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let (vehicle, label) = args.vehicle.load()?;
-    let asm = Assembly::new(&vehicle, args.mount.as_deref(), &label)?;
+    let (vehicle, asm) = args.model.assemble()?;
     if !(args.f_min.is_finite() && args.f_min > 0.0) {
         crate::usage!("--f-min: must be a finite number of Hz > 0, got {}", args.f_min);
     }
@@ -102,7 +87,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         crate::usage!("the vehicle defines no responses: nothing to compute");
     }
     let freqs = log_frequencies(args.f_min, args.f_max, args.points);
-    let (lin, _) = super::linearise_at::choose(args.velocity_rms, args.linearise_at.as_deref(), &asm)?;
+    let (lin, _) = args.model.choose(&asm)?;
     let r = frf_with(&asm, &outputs, &freqs, &lin)?;
     let cols = columns(&r, args.speed)?;
     std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;

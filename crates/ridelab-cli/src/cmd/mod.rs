@@ -8,6 +8,7 @@
 pub mod compare;
 pub mod evaluate;
 pub mod frf;
+pub mod linearisation_args;
 pub mod linearise_at;
 pub mod modes;
 pub mod output;

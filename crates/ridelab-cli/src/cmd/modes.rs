@@ -11,7 +11,7 @@
 //! (`c*sigma*sqrt(8/pi)` for beta = 2), a unilateral contact its contact
 //! stiffness times `P(delta > 0) = Phi(mean/std)`.
 
-use super::vehicle_args::VehicleArgs;
+use super::linearisation_args::LinearisationArgs;
 use ridelab_model::modal::{modal_analysis_with, Linearisation, ModalAnalysis, Mode};
 use ridelab_model::{Assembly, VehicleFile};
 use serde_json::json;
@@ -21,25 +21,7 @@ use std::collections::HashMap;
 #[derive(clap::Args)]
 pub struct Args {
     #[command(flatten)]
-    vehicle: VehicleArgs,
-    /// Mount kind (a variant of the vehicle's element sets; jiao2020: tri, pi, hi, ahi, hpi).
-    #[arg(long, value_name = "KIND")]
-    mount: Option<String>,
-    /// Statistical linearisation of the quadratic and |v|^beta dampers for a
-    /// Gaussian velocity of this r.m.s. across each damper, m/s (default:
-    /// the tangent at rest, where they give no damping).
-    #[arg(long, value_name = "M_PER_S", allow_negative_numbers = true)]
-    velocity_rms: Option<f64>,
-    /// Statistical linearisation of each amplitude-dependent element at its own
-    /// response level in a time-domain run: RUN.json is the summary written by
-    /// `ridelab simulate --json` (or `--out DIR`: DIR/summary.json or DIR) for the
-    /// same vehicle and mount. Gaussian response: a damper F = c*|v|^beta*sign(v)
-    /// gets c_eq = E[F*v]/E[v^2] = beta*c*sigma^(beta-1)*2^((beta-1)/2)*Gamma(beta/2)/sqrt(pi)
-    /// (c*sigma*sqrt(8/pi) for beta = 2) with sigma its relative-velocity r.m.s.; a
-    /// unilateral contact (Bekker tyre, unilateral soil) gets its contact stiffness
-    /// times P(delta > 0) = Phi(mean/std) of its compression delta.
-    #[arg(long, value_name = "RUN.json")]
-    linearise_at: Option<std::path::PathBuf>,
+    model: LinearisationArgs,
     /// Print the modes as JSON on stdout.
     #[arg(long)]
     json: bool,
@@ -60,9 +42,8 @@ pub fn dof_labels(v: &VehicleFile) -> HashMap<String, String> {
 
 /// Runs `ridelab modes`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let (vehicle, label) = args.vehicle.load()?;
-    let asm = Assembly::new(&vehicle, args.mount.as_deref(), &label)?;
-    let (lin, lin_text) = super::linearise_at::choose(args.velocity_rms, args.linearise_at.as_deref(), &asm)?;
+    let (vehicle, asm) = args.model.assemble()?;
+    let (lin, lin_text) = args.model.choose(&asm)?;
     let m = modal_analysis_with(&asm, &lin)?;
     let labels = dof_labels(&vehicle);
     if args.json {
