@@ -1,4 +1,4 @@
-//! Small vehicles for the tests of this and the other ridelab crates (not
+//! Small vehicles and helpers for the tests of this and the other ridelab crates (not
 //! part of the API; hidden from the docs).
 //!
 //! [`QuarterCar`] is the two-mass quarter car the tests build their oracles
@@ -106,5 +106,46 @@ element = {{ kind = "kelvin_voigt", stiffness_n_per_m = {kt:?}, damping_n_s_per_
     /// The assembled vehicle (no mount variants).
     pub fn assembly(&self) -> Result<Assembly, VehicleError> {
         Assembly::new(&self.vehicle()?, None, Path::new(QUARTER_CAR_LABEL))
+    }
+}
+
+/// A complex number `re + j im` with hand-written arithmetic, for oracles
+/// that must not share the engine's complex arithmetic (faer).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cx(pub f64, pub f64);
+
+impl Cx {
+    /// The modulus `|z|`.
+    pub fn abs(self) -> f64 {
+        self.0.hypot(self.1)
+    }
+}
+
+impl std::ops::Add for Cx {
+    type Output = Cx;
+    fn add(self, o: Cx) -> Cx {
+        Cx(self.0 + o.0, self.1 + o.1)
+    }
+}
+
+impl std::ops::Sub for Cx {
+    type Output = Cx;
+    fn sub(self, o: Cx) -> Cx {
+        Cx(self.0 - o.0, self.1 - o.1)
+    }
+}
+
+impl std::ops::Mul for Cx {
+    type Output = Cx;
+    fn mul(self, o: Cx) -> Cx {
+        Cx(self.0 * o.0 - self.1 * o.1, self.0 * o.1 + self.1 * o.0)
+    }
+}
+
+impl std::ops::Div for Cx {
+    type Output = Cx;
+    fn div(self, o: Cx) -> Cx {
+        let d = o.0 * o.0 + o.1 * o.1;
+        Cx((self.0 * o.0 + self.1 * o.1) / d, (self.1 * o.0 - self.0 * o.1) / d)
     }
 }

@@ -4,32 +4,12 @@
 
 use ridelab_model::frf::{frf, log_frequencies, FrfOutput};
 use ridelab_model::presets::by_name;
-use ridelab_model::test_support::QuarterCar;
+use ridelab_model::test_support::{Cx, QuarterCar};
 use ridelab_model::vehicle::Quantity;
 use ridelab_model::{Assembly, VehicleFile};
 use ridelab_terrain::Track;
 use std::f64::consts::PI;
-
-#[derive(Clone, Copy, Debug)]
-struct Cx(f64, f64);
-impl Cx {
-    fn add(self, o: Cx) -> Cx {
-        Cx(self.0 + o.0, self.1 + o.1)
-    }
-    fn sub(self, o: Cx) -> Cx {
-        Cx(self.0 - o.0, self.1 - o.1)
-    }
-    fn mul(self, o: Cx) -> Cx {
-        Cx(self.0 * o.0 - self.1 * o.1, self.0 * o.1 + self.1 * o.0)
-    }
-    fn div(self, o: Cx) -> Cx {
-        let d = o.0 * o.0 + o.1 * o.1;
-        Cx((self.0 * o.0 + self.1 * o.1) / d, (self.1 * o.0 - self.0 * o.1) / d)
-    }
-    fn abs(self) -> f64 {
-        self.0.hypot(self.1)
-    }
-}
+use std::ops::{Add, Div, Mul, Sub}; // the oracles call a.mul(b) etc.
 
 const QC: (f64, f64, f64, f64, f64, f64) = (400.0, 40.0, 2.0e4, 1500.0, 2.0e5, 120.0);
 

@@ -4,29 +4,9 @@
 
 use ridelab_model::modal::modal_analysis;
 use ridelab_model::presets::by_name;
-use ridelab_model::test_support::QuarterCar;
+use ridelab_model::test_support::{Cx, QuarterCar};
 use ridelab_model::{Assembly, VehicleFile};
-
-#[derive(Clone, Copy, Debug)]
-struct Cx(f64, f64);
-impl Cx {
-    fn add(self, o: Cx) -> Cx {
-        Cx(self.0 + o.0, self.1 + o.1)
-    }
-    fn sub(self, o: Cx) -> Cx {
-        Cx(self.0 - o.0, self.1 - o.1)
-    }
-    fn mul(self, o: Cx) -> Cx {
-        Cx(self.0 * o.0 - self.1 * o.1, self.0 * o.1 + self.1 * o.0)
-    }
-    fn div(self, o: Cx) -> Cx {
-        let d = o.0 * o.0 + o.1 * o.1;
-        Cx((self.0 * o.0 + self.1 * o.1) / d, (self.1 * o.0 - self.0 * o.1) / d)
-    }
-    fn abs(self) -> f64 {
-        self.0.hypot(self.1)
-    }
-}
+use std::ops::{Add, Div, Mul, Sub}; // the oracles call a.mul(b) etc.
 
 /// Value and derivative of the polynomial `sum(a[k]*x^k)`.
 fn horner(a: &[f64], x: Cx) -> (Cx, Cx) {
