@@ -64,12 +64,12 @@ fn a_negative_spring_in_parallel_with_a_stiffer_one_is_accepted() {
     assert!((z_s - expect).abs() < 1e-9 * expect.abs(), "{z_s} vs {expect}");
 }
 
-#[test]
-fn unbounded_growth_stops_with_time_dof_and_element() {
-    // Negative damping: statically stable, dynamically unstable; the body
-    // mode grows like exp(-c t / (2 m)) until it leaves the model's range.
+/// The error of a 9 s run at 1 m/s over a 10 mm bump at x = 0.5 .. 0.6 m
+/// with suspension damping `c` (N s/m) and the excursion guard at
+/// `max_excursion_m` (m); panics if the run finishes.
+fn over_a_bump(c: f64, max_excursion_m: f64) -> RunError {
     let mut v = quarter_car();
-    v.connections[0].element = kv(16000.0, -1500.0);
+    v.connections[0].element = kv(16000.0, c);
     let asm = Assembly::new(&v, None, Path::new("qc.toml")).unwrap();
     let x: Vec<f64> = (0..=200).map(|i| i as f64 * 0.05).collect();
     let bump: Vec<f64> = x.iter().map(|&x| if (0.5..0.6).contains(&x) { 0.01 } else { 0.0 }).collect();
@@ -78,11 +78,19 @@ fn unbounded_growth_stops_with_time_dof_and_element() {
     let cfg = RunConfig {
         duration_s: 9.0,
         speed_m_per_s: 1.0,
-        max_excursion_m: 1.0,
+        max_excursion_m,
         max_step_s: 0.01,
         ..Default::default()
     };
     let Err(e) = simulate(&asm, Some(&profile), &cfg) else { panic!("the run finished") };
+    e
+}
+
+#[test]
+fn unbounded_growth_stops_with_time_dof_and_element() {
+    // Negative damping: statically stable, dynamically unstable; the body
+    // mode grows like exp(-c t / (2 m)) until it leaves the model's range.
+    let e = over_a_bump(-1500.0, 1.0);
     match &e {
         RunError::Unbounded { t_s, state, excursion, limit, hint, .. } => {
             assert!(*t_s > 0.6 && *t_s < 9.0, "{t_s}");
@@ -104,20 +112,7 @@ fn unbounded_growth_stops_with_time_dof_and_element() {
 fn divergence_past_the_integrators_bound_names_the_element_too() {
     // With the excursion guard out of the way the integrator's own bound
     // (|y| > 1e9) stops the run; the element is judged at the last sample.
-    let mut v = quarter_car();
-    v.connections[0].element = kv(16000.0, -20000.0);
-    let asm = Assembly::new(&v, None, Path::new("qc.toml")).unwrap();
-    let x: Vec<f64> = (0..=200).map(|i| i as f64 * 0.05).collect();
-    let bump: Vec<f64> = x.iter().map(|&x| if (0.5..0.6).contains(&x) { 0.01 } else { 0.0 }).collect();
-    let profile = ridelab_terrain::Profile::new(x, bump.clone(), bump).unwrap();
-    let cfg = RunConfig {
-        duration_s: 9.0,
-        speed_m_per_s: 1.0,
-        max_excursion_m: 1e12,
-        max_step_s: 0.01,
-        ..Default::default()
-    };
-    let Err(e) = simulate(&asm, Some(&profile), &cfg) else { panic!("the run finished") };
+    let e = over_a_bump(-20000.0, 1e12);
     match &e {
         RunError::Diverged { t_s, hint, .. } => {
             // The wheel mode grows at several hundred 1/s from rounding alone, so
