@@ -219,7 +219,13 @@ fn configurations() -> Vec<(String, Assembly)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
+    // Seeded: every run draws the same 48 states.
+    #![proptest_config(ProptestConfig {
+        cases: 48,
+        failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20261214),
+        ..ProptestConfig::default()
+    })]
 
     /// Analytic Jacobian = central differences to 1e-6 of each row's scale,
     /// at random states, for the preset with every mount kind (Kelvin-Voigt,

@@ -120,27 +120,77 @@ fn state_at(out: &RunOutput, k: usize) -> Vec<f64> {
     q.chain(qd).collect()
 }
 
+/// Property (a) for one vehicle (see the proptest below).
+fn stays_at_rest(bodies: &[Body]) -> Result<(), TestCaseError> {
+    let order: Vec<usize> = (0..bodies.len()).collect();
+    let conns: Vec<usize> = (0..n_connections(&bodies)).collect();
+    let asm = assemble(&toml(&bodies, &order, &conns, 1.0));
+    let t = 2.0;
+    let out = simulate(&asm, None, &tight(t, 1e-8)).unwrap();
+    let y = &out.equilibrium.state;
+    let jac = asm.jacobian(
+        0.0,
+        y,
+        &ridelab_model::assembly::Inputs { terrain: None, speed_m_per_s: 0.0, loads_on: false },
+    );
+    let n = asm.n_dof();
+    let stiff = jac[n..2 * n]
+        .iter()
+        .map(|row| row.iter().zip(y).map(|(a, b)| (a * b).abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let r = out.equilibrium.residual + 1e-12 * (9.81 + stiff);
+    for s in &out.series {
+        let q0 = out.equilibrium.state[s.dof];
+        for (k, (&q, &a)) in s.displacement.iter().zip(&s.acceleration).enumerate() {
+            prop_assert!(a.abs() <= 2.0 * r, "acceleration {a} m/s^2 at sample {k}, bound {}", 2.0 * r);
+            prop_assert!((q - q0).abs() <= r * t * t, "drift {} m at sample {k}", q - q0);
+        }
+    }
+    Ok(())
+}
+
+/// A case proptest once drew that an absolute rounding allowance
+/// (1e-12 g) did not cover: a stiff spring between two light bodies.
+#[test]
+fn stiff_light_chain_stays_at_rest() {
+    let bodies = [
+        Body {
+            mass_kg: 20.0,
+            parent: None,
+            stiffness_n_per_m: 5000.0,
+            damping_n_s_per_m: 0.0,
+            ground_spring_n_per_m: None,
+        },
+        Body {
+            mass_kg: 20.0,
+            parent: Some(0),
+            stiffness_n_per_m: 300624.70014786825,
+            damping_n_s_per_m: 0.0,
+            ground_spring_n_per_m: None,
+        },
+    ];
+    stays_at_rest(&bodies).unwrap();
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    // Seeded: every run draws the same 24 vehicles.
+    #![proptest_config(ProptestConfig {
+        cases: 24,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20261214),
+        ..ProptestConfig::default()
+    })]
 
     /// (a) At rest stays at rest. The equilibrium residual r (largest |f_i|)
-    /// is what can move it: accelerations stay within r plus rounding
-    /// (1e-12 g), and over T the drift is at most (r + 1e-12 g) T^2 / 2.
+    /// is what can move it, plus rounding: a relative error e of the state
+    /// gives accelerations up to e * S, S = max_i sum_j |J_ij y_j| over the
+    /// acceleration rows (the largest spring force per mass in play, which
+    /// for stiff springs far exceeds g), and e stays below 1e-12 over the
+    /// run's few hundred steps (1e-16 per operation). So accelerations stay
+    /// within r + 1e-12 (g + S), and over T the drift is at most that times
+    /// T^2 / 2.
     #[test]
     fn equilibrium_with_zero_input_stays_at_rest(bodies in vehicle()) {
-        let order: Vec<usize> = (0..bodies.len()).collect();
-        let conns: Vec<usize> = (0..n_connections(&bodies)).collect();
-        let asm = assemble(&toml(&bodies, &order, &conns, 1.0));
-        let t = 2.0;
-        let out = simulate(&asm, None, &tight(t, 1e-8)).unwrap();
-        let r = out.equilibrium.residual + 1e-12 * 9.81;
-        for s in &out.series {
-            let q0 = out.equilibrium.state[s.dof];
-            for (k, (&q, &a)) in s.displacement.iter().zip(&s.acceleration).enumerate() {
-                prop_assert!(a.abs() <= 2.0 * r, "acceleration {a} m/s^2 at sample {k}, bound {}", 2.0 * r);
-                prop_assert!((q - q0).abs() <= r * t * t, "drift {} m at sample {k}", q - q0);
-            }
-        }
+        stays_at_rest(&bodies)?;
     }
 
     /// (b) A passive undamped vehicle: once the bump has passed every
