@@ -54,7 +54,7 @@ use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rustfft::num_complex::Complex64;
 use rustfft::{Fft, FftPlannerScalar};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// Minimum kernel length in longest wavelengths `1/n_min`.
 pub const KERNEL_WAVELENGTHS: f64 = 10.0;
@@ -116,7 +116,8 @@ pub fn generate(spec: &TerrainSpec, start_m: f64, end_m: f64) -> Result<Profile,
     profile.scaled(spec.scale)
 }
 
-/// Two-track coupling in the frequency domain.
+/// Two-track coupling in the frequency domain: each kernel's spectrum on the
+/// `4M` grid, divided by `4M` (the scaling of the unnormalised inverse FFT).
 enum Kernels {
     /// Both tracks filtered by `H` (independent), or the right one a copy.
     Same { h: Vec<f64>, identical: bool },
@@ -127,15 +128,13 @@ enum Kernels {
 /// A prepared generator: kernels, FFT plans and the seeded noise source.
 pub struct Synthesizer {
     seed: u64,
-    /// Kernel half-length, samples.
-    half: usize,
-    /// FFT length.
-    nfft: usize,
-    /// Output samples per block.
-    block: usize,
+    /// Kernel length `M` (a power of two), samples; the taps span `-M/2..=M/2`.
+    m: usize,
     kernels: Kernels,
-    fwd: Arc<dyn Fft<f64>>,
-    inv: Arc<dyn Fft<f64>>,
+    /// Forward FFT of the central block (`2M` points), planned on first use.
+    central: OnceLock<Arc<dyn Fft<f64>>>,
+    /// Forward FFT of the outer blocks (`4M` points), planned on first use.
+    outer: OnceLock<Arc<dyn Fft<f64>>>,
 }
 
 impl Synthesizer {
@@ -157,10 +156,6 @@ impl Synthesizer {
             ));
         }
         let m = (need as usize).next_power_of_two().max(16);
-        let nfft = 4 * m;
-        let mut planner = FftPlannerScalar::<f64>::new();
-        let fwd = planner.plan_fft_forward(nfft);
-        let inv = planner.plan_fft_inverse(nfft);
 
         // Bin-averaged two-sided PSD on the M-point grid and its coherency.
         let dn = 1.0 / (m as f64 * dx_m);
@@ -185,55 +180,94 @@ impl Synthesizer {
                 rho[m - k] = r;
             }
         }
-        let inv_m = planner.plan_fft_inverse(m);
-        let design = |gain: &dyn Fn(usize) -> f64| -> Vec<f64> {
-            let mut hk: Vec<Complex64> = (0..m).map(|k| Complex64::new(amp[k] * gain(k), 0.0)).collect();
-            inv_m.process(&mut hk);
-            let mut taps = vec![Complex64::new(0.0, 0.0); nfft];
-            for j in 0..=half {
-                let v = hk[j].re / m as f64;
-                let v = if j == half { 0.5 * v } else { v };
-                taps[j] = Complex64::new(v, 0.0);
-                if j > 0 {
-                    taps[nfft - j] = Complex64::new(v, 0.0);
-                }
-            }
-            fwd.process(&mut taps);
-            taps.iter().map(|c| c.re / nfft as f64).collect()
-        };
+        let design = KernelDesign::new(m);
         let kernels = match coherence {
-            Coherence::Independent => Kernels::Same { h: design(&|_| 1.0), identical: false },
-            Coherence::Identical => Kernels::Same { h: design(&|_| 1.0), identical: true },
-            Coherence::Isotropic { .. } => Kernels::Mixed {
-                h: design(&|_| 1.0),
-                hc: design(&|k| rho[k]),
-                hs: design(&|k| (1.0 - rho[k] * rho[k]).max(0.0).sqrt()),
-            },
+            Coherence::Independent | Coherence::Identical => {
+                let [h] = design.spectra([amp]);
+                Kernels::Same { h, identical: matches!(coherence, Coherence::Identical) }
+            }
+            Coherence::Isotropic { .. } => {
+                let hc: Vec<f64> = amp.iter().zip(&rho).map(|(a, r)| a * r).collect();
+                let hs: Vec<f64> =
+                    amp.iter().zip(&rho).map(|(a, r)| a * (1.0 - r * r).max(0.0).sqrt()).collect();
+                let [h, hc, hs] = design.spectra([amp, hc, hs]);
+                Kernels::Mixed { h, hc, hs }
+            }
         };
-        Ok(Synthesizer { seed, half, nfft, block: nfft - m, kernels, fwd, inv })
+        Ok(Synthesizer { seed, m, kernels, central: OnceLock::new(), outer: OnceLock::new() })
     }
 
-    /// Output samples per overlap-save block (block `b` holds indices
-    /// `b*len .. (b+1)*len`).
-    pub fn block_len(&self) -> usize {
-        self.block
+    /// The overlap-save block holding sample index `i`: its first index and
+    /// its number of output samples. The blocks are fixed in the global
+    /// index: a central block `-M/2 .. M/2` (`M` outputs from a `2M`-point
+    /// FFT) and outer blocks of `3M` outputs (`4M`-point FFTs) on both sides.
+    pub fn block_of(&self, i: i64) -> (i64, usize) {
+        self.bounds(self.block_id(i))
+    }
+
+    /// Block number of index `i`: 0 the central block, `b > 0` the outer
+    /// blocks above it, `b < 0` those below.
+    fn block_id(&self, i: i64) -> i64 {
+        let (h, outer) = ((self.m / 2) as i64, 3 * self.m as i64);
+        if i >= h {
+            1 + (i - h) / outer
+        } else if i < -h {
+            (i + h).div_euclid(outer)
+        } else {
+            0
+        }
+    }
+
+    /// First index and length of block `b`.
+    fn bounds(&self, b: i64) -> (i64, usize) {
+        let (h, outer) = ((self.m / 2) as i64, 3 * self.m as i64);
+        match b {
+            0 => (-h, self.m),
+            b if b > 0 => (h + (b - 1) * outer, 3 * self.m),
+            b => (-h + b * outer, 3 * self.m),
+        }
+    }
+
+    /// The forward FFT of `nfft` points (`2M` or `4M`), planned once.
+    fn plan(&self, nfft: usize) -> &Arc<dyn Fft<f64>> {
+        let cell = if nfft == 2 * self.m { &self.central } else { &self.outer };
+        cell.get_or_init(|| FftPlannerScalar::<f64>::new().plan_fft_forward(nfft))
     }
 
     /// Left and right elevations (m, unscaled) at indices `i0..=i1`.
     pub fn samples(&self, i0: i64, i1: i64) -> (Vec<f64>, Vec<f64>) {
         let n = (i1 - i0 + 1).max(0) as usize;
         let (mut left, mut right) = (Vec::with_capacity(n), Vec::with_capacity(n));
-        let blen = self.block as i64;
-        let mut buf = vec![Complex64::new(0.0, 0.0); self.nfft];
+        if n == 0 {
+            return (left, right);
+        }
+        let (m, half) = (self.m, self.m / 2);
+        let mut buf: Vec<Complex64> = Vec::new();
+        let mut scratch: Vec<Complex64> = Vec::new();
+        // The noise of the last M window samples of the previous block: the
+        // first M of the next one's window.
+        let mut carry: Vec<Complex64> = Vec::with_capacity(m);
         let mut rng = ChaCha8Rng::from_seed(key(self.seed));
-        for b in i0.div_euclid(blen)..=i1.div_euclid(blen) {
-            self.block_into(b, &mut rng, &mut buf);
-            let start = b * blen;
+        for b in self.block_id(i0)..=self.block_id(i1) {
+            let (start, len) = self.bounds(b);
+            let nfft = len + m;
+            buf.resize(nfft, Complex64::new(0.0, 0.0));
+            let g0 = start - half as i64;
+            let reused = carry.len();
+            buf[..reused].copy_from_slice(&carry);
+            rng.set_word_pos(word_pos(g0 + reused as i64));
+            for c in &mut buf[reused..] {
+                *c = normal_pair(&mut rng);
+            }
+            carry.clear();
+            carry.extend_from_slice(&buf[nfft - m..]);
+            self.filter(&mut buf, &mut scratch);
             let lo = (i0 - start).max(0) as usize;
-            let hi = ((i1 - start).min(blen - 1)) as usize;
-            for c in &buf[self.half + lo..=self.half + hi] {
-                left.push(c.re);
-                right.push(c.im);
+            let hi = (i1 - start).min(len as i64 - 1) as usize;
+            // `filter` leaves the real and imaginary parts swapped.
+            for c in &buf[half + lo..=half + hi] {
+                left.push(c.im);
+                right.push(c.re);
             }
         }
         if matches!(self.kernels, Kernels::Same { identical: true, .. }) {
@@ -242,37 +276,124 @@ impl Synthesizer {
         (left, right)
     }
 
-    /// Fills `buf` with block `b`'s filtered noise; outputs at `half..half+block`.
-    fn block_into(&self, b: i64, rng: &mut ChaCha8Rng, buf: &mut [Complex64]) {
-        let g0 = b * self.block as i64 - self.half as i64;
-        rng.set_word_pos(word_pos(g0));
-        for c in buf.iter_mut() {
-            *c = normal_pair(rng);
-        }
-        self.fwd.process(buf);
+    /// Filters one block's noise window `buf` (`w1 + i w2`) in place. The
+    /// inverse FFT is the forward one between two swaps of the real and
+    /// imaginary parts (`IDFT(x) = swap(DFT(swap(x)))`, exact): the first
+    /// swap is folded into the product with the spectrum, the second is left
+    /// to the caller.
+    fn filter(&self, buf: &mut [Complex64], scratch: &mut Vec<Complex64>) {
+        let n = buf.len();
+        let fft = self.plan(n);
+        scratch.resize(fft.get_inplace_scratch_len(), Complex64::new(0.0, 0.0));
+        fft.process_with_scratch(buf, scratch);
+        // Bin q of the n-point grid is bin stride*q of the 4M grid; the
+        // scaling 1/n is stride times the stored 1/(4M) (exact: a power of 2).
+        let stride = 4 * self.m / n;
+        let sc = stride as f64;
+        let swap = |c: Complex64| Complex64::new(c.im, c.re);
         match &self.kernels {
             Kernels::Same { h, .. } => {
-                for (c, g) in buf.iter_mut().zip(h) {
-                    *c *= *g;
+                for (q, c) in buf.iter_mut().enumerate() {
+                    *c = swap(*c * (sc * h[stride * q]));
                 }
             }
             Kernels::Mixed { h, hc, hs } => {
-                let n = self.nfft;
                 let i = Complex64::new(0.0, 1.0);
+                let g = |v: &[f64], k: usize| sc * v[stride * k];
                 for k in 0..=n / 2 {
                     let j = (n - k) % n;
                     let (xk, xj) = (buf[k], buf[j]);
                     let w1k = 0.5 * (xk + xj.conj());
                     let w2k = -0.5 * i * (xk - xj.conj());
-                    let zk = h[k] * w1k + i * (hc[k] * w1k + hs[k] * w2k);
+                    let zk = g(h, k) * w1k + i * (g(hc, k) * w1k + g(hs, k) * w2k);
                     let (w1j, w2j) = (w1k.conj(), w2k.conj());
-                    let zj = h[j] * w1j + i * (hc[j] * w1j + hs[j] * w2j);
-                    buf[k] = zk;
-                    buf[j] = zj;
+                    let zj = g(h, j) * w1j + i * (g(hc, j) * w1j + g(hs, j) * w2j);
+                    buf[k] = swap(zk);
+                    buf[j] = swap(zj);
                 }
             }
         }
-        self.inv.process(buf);
+        fft.process_with_scratch(buf, scratch);
+    }
+}
+
+/// The kernel design of a length `M`: an `M`-point FFT plan and the phase
+/// factors `e^{-i pi j/(2M)}`, `j = 0..M`.
+struct KernelDesign {
+    m: usize,
+    fft: Arc<dyn Fft<f64>>,
+    phase: Vec<Complex64>,
+}
+
+impl KernelDesign {
+    fn new(m: usize) -> Self {
+        let fft = FftPlannerScalar::<f64>::new().plan_fft_forward(m);
+        // Two levels, e^{i a} e^{i b}: a few sin/cos, products within 2 ulp.
+        let step = -std::f64::consts::PI / (2 * m) as f64;
+        let cis = |j: usize| {
+            let (s, c) = (step * j as f64).sin_cos();
+            Complex64::new(c, s)
+        };
+        let l = 64.min(m);
+        let fine: Vec<Complex64> = (0..l).map(cis).collect();
+        let mut phase = Vec::with_capacity(m);
+        for a in (0..m).step_by(l) {
+            let coarse = cis(a);
+            phase.extend(fine.iter().map(|f| coarse * f));
+        }
+        KernelDesign { m, fft, phase }
+    }
+
+    /// The spectra on the `4M` grid, divided by `4M`, of the kernels whose
+    /// `M`-grid spectra are `gains` (real, even).
+    ///
+    /// `h = IDFT_M(gain)` (real, even; computed as a forward DFT, equal for
+    /// an even input), two kernels per complex FFT. The taps are `h_j` for
+    /// `|j| < M/2` and `h_{M/2}/2` at `j = +-M/2`. Their spectrum
+    /// `G_q = sum_j t_j e^{-2 pi i j q/(4M)}` is real and even; split
+    /// `q = 4p + s`: `G_{4p+s}` is the M-point DFT of `t_j e^{-2 pi i j s/(4M)}`
+    /// folded modulo M. For `s = 0` the fold is `h` itself, so `G_{4p}` is the
+    /// gain exactly; `s = 3` is `s = 1` mirrored (`G_{4M-q} = G_q`); the
+    /// sequences of `s = 1` and `s = 2` are Hermitian (real DFTs), so both go
+    /// into one complex FFT as its real and imaginary part.
+    fn spectra<const K: usize>(&self, gains: [Vec<f64>; K]) -> [Vec<f64>; K] {
+        let (m, half) = (self.m, self.m / 2);
+        let zero = Complex64::new(0.0, 0.0);
+        let mut scratch = vec![zero; self.fft.get_inplace_scratch_len()];
+        let mut taps: Vec<Vec<f64>> = Vec::with_capacity(K);
+        for pair in gains.chunks(2) {
+            let mut buf: Vec<Complex64> =
+                (0..m).map(|k| Complex64::new(pair[0][k], pair.get(1).map_or(0.0, |g| g[k]))).collect();
+            self.fft.process_with_scratch(&mut buf, &mut scratch);
+            taps.push(buf.iter().map(|c| c.re / m as f64).collect());
+            if pair.len() == 2 {
+                taps.push(buf.iter().map(|c| c.im / m as f64).collect());
+            }
+        }
+        let inv4m = 1.0 / (4 * m) as f64;
+        let i = Complex64::new(0.0, 1.0);
+        let mut out: [Vec<f64>; K] = std::array::from_fn(|_| Vec::new());
+        for ((h, gain), g4) in taps.iter().zip(&gains).zip(out.iter_mut()) {
+            // y = x_(s=2) + i x_(s=1), indexed modulo M.
+            let mut y = vec![zero; m];
+            y[0] = Complex64::new(h[0], h[0]);
+            for j in 1..half {
+                let (p2, p1) = (self.phase[2 * j], self.phase[j]);
+                y[j] = h[j] * p2 + i * (h[j] * p1);
+                y[m - j] = h[j] * p2.conj() + i * (h[j] * p1.conj());
+            }
+            // s = 2: e^{-+i pi/2} cancel; s = 1: 2 cos(pi/4) h_{M/2}/2.
+            y[half] = Complex64::new(0.0, h[half] * std::f64::consts::FRAC_1_SQRT_2);
+            self.fft.process_with_scratch(&mut y, &mut scratch);
+            *g4 = vec![0.0; 4 * m];
+            for p in 0..m {
+                g4[4 * p] = gain[p] * inv4m;
+                g4[4 * p + 1] = y[p].im * inv4m;
+                g4[4 * p + 2] = y[p].re * inv4m;
+                g4[4 * p + 3] = y[m - 1 - p].im * inv4m;
+            }
+        }
+        out
     }
 }
 
@@ -317,14 +438,125 @@ mod tests {
 
     #[test]
     fn blocks_join_seamlessly() {
-        // A range straddling block boundaries equals the blocks generated one by one.
+        // A range straddling block boundaries (central/outer and outer/outer,
+        // on both sides) equals short ranges around each boundary and a range
+        // starting inside a block, bit for bit.
         let psd = PowerLawPsd::new(1e-4, 2.0, Band::new(0.5, 4.0).unwrap()).unwrap();
-        let s = Synthesizer::new(&psd, &Coherence::Isotropic { track_width_m: 1.0 }, 0.1, 3).unwrap();
-        let bl = s.block_len() as i64;
-        let (l, r) = s.samples(-bl - 3, 2 * bl + 5);
-        let (l2, r2) = s.samples(bl - 2, bl + 2);
-        let off = ((bl - 2) - (-bl - 3)) as usize;
-        assert_eq!(&l[off..off + 5], &l2[..]);
-        assert_eq!(&r[off..off + 5], &r2[..]);
+        for coherence in [Coherence::Isotropic { track_width_m: 1.0 }, Coherence::Independent] {
+            let s = Synthesizer::new(&psd, &coherence, 0.1, 3).unwrap();
+            let (c0, m) = s.block_of(0);
+            assert_eq!(s.block_of(c0 + m as i64 - 1), (c0, m));
+            let (o1, l1) = s.block_of(c0 + m as i64);
+            assert_eq!((o1, l1), (c0 + m as i64, 3 * m));
+            let (o2, _) = s.block_of(o1 + l1 as i64);
+            let (om, lm) = s.block_of(c0 - 1);
+            assert_eq!((om + lm as i64, lm), (c0, 3 * m));
+            let (om2, lm2) = s.block_of(om - 1);
+            assert_eq!(om2 + lm2 as i64, om);
+            let (lo, hi) = (om2 + 3, o2 + 5);
+            let (l, r) = s.samples(lo, hi);
+            assert_eq!(l.len() as i64, hi - lo + 1);
+            for (a, b) in
+                [(om - 2, om + 2), (c0 - 2, c0 + 2), (o1 - 2, o1 + 2), (o2 - 2, o2 + 2), (c0 + 7, o1 + 9)]
+            {
+                let (l2, r2) = s.samples(a, b);
+                let off = (a - lo) as usize;
+                assert_eq!(&l[off..off + l2.len()], &l2[..]);
+                assert_eq!(&r[off..off + r2.len()], &r2[..]);
+            }
+        }
+    }
+
+    /// The taps of a kernel recomputed directly from its gains on the M grid
+    /// (stored exactly at the bins 4p): `h_j = (1/M) sum_k A_k cos(2 pi j k/M)`
+    /// for `|j| <= M/2`, halved at `+-M/2`.
+    fn oracle_taps(g4: &[f64]) -> Vec<f64> {
+        let m = g4.len() / 4;
+        let gain: Vec<f64> = (0..m).map(|p| g4[4 * p] * (4 * m) as f64).collect();
+        (0..=m / 2)
+            .map(|j| {
+                let v: f64 = (0..m)
+                    .map(|k| gain[k] * (2.0 * std::f64::consts::PI * ((j * k) % m) as f64 / m as f64).cos())
+                    .sum::<f64>()
+                    / m as f64;
+                if j == m / 2 {
+                    0.5 * v
+                } else {
+                    v
+                }
+            })
+            .collect()
+    }
+
+    fn small_synth(coherence: Coherence) -> Synthesizer {
+        // n_min 0.5 cycle/m at 0.4 m: a 64-tap kernel.
+        let psd = PowerLawPsd::new(1e-3, 2.3, Band::new(0.5, 1.2).unwrap()).unwrap();
+        let s = Synthesizer::new(&psd, &coherence, 0.4, 11).unwrap();
+        assert_eq!(s.m, 64);
+        s
+    }
+
+    #[test]
+    fn kernel_spectra_equal_the_direct_dft_of_the_taps() {
+        let s = small_synth(Coherence::Isotropic { track_width_m: 1.5 });
+        let Kernels::Mixed { h, hc, hs } = &s.kernels else { panic!("isotropic") };
+        for g4 in [h, hc, hs] {
+            let n = g4.len();
+            let t = oracle_taps(g4);
+            let gmax = g4.iter().fold(0.0f64, |a, g| a.max(g.abs()));
+            for (q, g) in g4.iter().enumerate() {
+                let direct = (t[0]
+                    + 2.0
+                        * (1..t.len())
+                            .map(|j| {
+                                t[j] * (2.0 * std::f64::consts::PI * ((j * q) % n) as f64 / n as f64).cos()
+                            })
+                            .sum::<f64>())
+                    / n as f64;
+                assert!((g - direct).abs() <= 1e-13 * gmax, "bin {q}: {g} vs {direct}");
+            }
+        }
+    }
+
+    /// Direct convolution `sum_j t_j w[i - j]` of the noise at a few indices
+    /// in the central and the outer blocks.
+    #[test]
+    fn samples_equal_the_direct_convolution() {
+        for coherence in [Coherence::Independent, Coherence::Isotropic { track_width_m: 1.5 }] {
+            let s = small_synth(coherence);
+            let (h, hc, hs) = match &s.kernels {
+                Kernels::Same { h, .. } => (oracle_taps(h), None, None),
+                Kernels::Mixed { h, hc, hs } => {
+                    (oracle_taps(h), Some(oracle_taps(hc)), Some(oracle_taps(hs)))
+                }
+            };
+            let mut rng = ChaCha8Rng::from_seed(key(11));
+            let mut noise = |i: i64| {
+                rng.set_word_pos(word_pos(i));
+                normal_pair(&mut rng)
+            };
+            let (lo, hi) = (-500, 700);
+            let (l, r) = s.samples(lo, hi);
+            let mut sd = 0.0;
+            for j in 0..h.len() {
+                sd += if j == 0 { h[0] * h[0] } else { 2.0 * h[j] * h[j] };
+            }
+            let sd = sd.sqrt();
+            for i in [-500, -233, -33, -32, 0, 31, 32, 200, 224, 225, 700] {
+                let (mut zl, mut zr) = (0.0, 0.0);
+                for j in -32i64..=32 {
+                    let w = noise(i - j);
+                    let a = j.unsigned_abs() as usize;
+                    zl += h[a] * w.re;
+                    zr += match (&hc, &hs) {
+                        (Some(c), Some(s)) => c[a] * w.re + s[a] * w.im,
+                        _ => h[a] * w.im,
+                    };
+                }
+                let k = (i - lo) as usize;
+                assert!((l[k] - zl).abs() <= 1e-13 * sd, "left at {i}: {} vs {zl}", l[k]);
+                assert!((r[k] - zr).abs() <= 1e-13 * sd, "right at {i}: {} vs {zr}", r[k]);
+            }
+        }
     }
 }
