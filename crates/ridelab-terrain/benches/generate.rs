@@ -1,6 +1,8 @@
 //! Generation of 10 km of two-track profile at 5 mm spacing (2,000,001
 //! samples per track): time (criterion) and peak heap (a counting allocator,
-//! printed once before the timing).
+//! printed once before the timing); and of the short profile a 60 s preset
+//! run needs (0 .. 55 m at the preset's 1 cm, 5,502 samples per track), where
+//! the fixed costs (kernel design, FFT plans, one block) dominate.
 //!
 //! `cargo bench -p ridelab-terrain --bench generate`
 
@@ -66,6 +68,15 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     for (name, s) in &cases {
         g.bench_function(*name, |b| b.iter(|| generate(black_box(s), 0.0, 10_000.0).expect("generate")));
+    }
+    g.finish();
+    let mut g = c.benchmark_group("generate_55m_1cm");
+    g.sample_size(20);
+    for (name, coherence) in
+        [("independent", Coherence::Independent), ("isotropic", Coherence::Isotropic { track_width_m: 1.89 })]
+    {
+        let s = TerrainSpec { coherence, ..TerrainSpec::jiao2020() };
+        g.bench_function(name, |b| b.iter(|| generate(black_box(&s), 0.0, 55.0).expect("generate")));
     }
     g.finish();
 }

@@ -54,7 +54,7 @@ use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rustfft::num_complex::Complex64;
 use rustfft::{Fft, FftPlannerScalar};
-use std::sync::{Arc, OnceLock};
+use std::sync::Arc;
 
 /// Minimum kernel length in longest wavelengths `1/n_min`.
 pub const KERNEL_WAVELENGTHS: f64 = 10.0;
@@ -131,10 +131,8 @@ pub struct Synthesizer {
     /// Kernel length `M` (a power of two), samples; the taps span `-M/2..=M/2`.
     m: usize,
     kernels: Kernels,
-    /// Forward FFT of the central block (`2M` points), planned on first use.
-    central: OnceLock<Arc<dyn Fft<f64>>>,
-    /// Forward FFT of the outer blocks (`4M` points), planned on first use.
-    outer: OnceLock<Arc<dyn Fft<f64>>>,
+    /// The M-point FFT and phase factors every transform is built on.
+    dft: Dft,
 }
 
 impl Synthesizer {
@@ -180,21 +178,21 @@ impl Synthesizer {
                 rho[m - k] = r;
             }
         }
-        let design = KernelDesign::new(m);
+        let dft = Dft::new(m);
         let kernels = match coherence {
             Coherence::Independent | Coherence::Identical => {
-                let [h] = design.spectra([amp]);
+                let [h] = dft.spectra([amp]);
                 Kernels::Same { h, identical: matches!(coherence, Coherence::Identical) }
             }
             Coherence::Isotropic { .. } => {
                 let hc: Vec<f64> = amp.iter().zip(&rho).map(|(a, r)| a * r).collect();
                 let hs: Vec<f64> =
                     amp.iter().zip(&rho).map(|(a, r)| a * (1.0 - r * r).max(0.0).sqrt()).collect();
-                let [h, hc, hs] = design.spectra([amp, hc, hs]);
+                let [h, hc, hs] = dft.spectra([amp, hc, hs]);
                 Kernels::Mixed { h, hc, hs }
             }
         };
-        Ok(Synthesizer { seed, m, kernels, central: OnceLock::new(), outer: OnceLock::new() })
+        Ok(Synthesizer { seed, m, kernels, dft })
     }
 
     /// The overlap-save block holding sample index `i`: its first index and
@@ -228,12 +226,6 @@ impl Synthesizer {
         }
     }
 
-    /// The forward FFT of `nfft` points (`2M` or `4M`), planned once.
-    fn plan(&self, nfft: usize) -> &Arc<dyn Fft<f64>> {
-        let cell = if nfft == 2 * self.m { &self.central } else { &self.outer };
-        cell.get_or_init(|| FftPlannerScalar::<f64>::new().plan_fft_forward(nfft))
-    }
-
     /// Left and right elevations (m, unscaled) at indices `i0..=i1`.
     pub fn samples(&self, i0: i64, i1: i64) -> (Vec<f64>, Vec<f64>) {
         let n = (i1 - i0 + 1).max(0) as usize;
@@ -242,8 +234,11 @@ impl Synthesizer {
             return (left, right);
         }
         let (m, half) = (self.m, self.m / 2);
-        let mut buf: Vec<Complex64> = Vec::new();
-        let mut scratch: Vec<Complex64> = Vec::new();
+        let zero = Complex64::new(0.0, 0.0);
+        let widest = (self.block_id(i0)..=self.block_id(i1)).map(|b| self.bounds(b).1).max().unwrap_or(0);
+        let mut buf: Vec<Complex64> = Vec::with_capacity(widest + m);
+        let mut work = vec![zero; widest + m];
+        let mut scratch = vec![zero; self.dft.fft.get_outofplace_scratch_len()];
         // The noise of the last M window samples of the previous block: the
         // first M of the next one's window.
         let mut carry: Vec<Complex64> = Vec::with_capacity(m);
@@ -251,7 +246,7 @@ impl Synthesizer {
         for b in self.block_id(i0)..=self.block_id(i1) {
             let (start, len) = self.bounds(b);
             let nfft = len + m;
-            buf.resize(nfft, Complex64::new(0.0, 0.0));
+            buf.resize(nfft, zero);
             let g0 = start - half as i64;
             let reused = carry.len();
             buf[..reused].copy_from_slice(&carry);
@@ -261,7 +256,7 @@ impl Synthesizer {
             }
             carry.clear();
             carry.extend_from_slice(&buf[nfft - m..]);
-            self.filter(&mut buf, &mut scratch);
+            self.filter(&mut buf, &mut work[..nfft], &mut scratch);
             let lo = (i0 - start).max(0) as usize;
             let hi = (i1 - start).min(len as i64 - 1) as usize;
             // `filter` leaves the real and imaginary parts swapped.
@@ -276,16 +271,14 @@ impl Synthesizer {
         (left, right)
     }
 
-    /// Filters one block's noise window `buf` (`w1 + i w2`) in place. The
-    /// inverse FFT is the forward one between two swaps of the real and
-    /// imaginary parts (`IDFT(x) = swap(DFT(swap(x)))`, exact): the first
-    /// swap is folded into the product with the spectrum, the second is left
-    /// to the caller.
-    fn filter(&self, buf: &mut [Complex64], scratch: &mut Vec<Complex64>) {
+    /// Filters one block's noise window `buf` (`w1 + i w2`, `2M` or `4M`
+    /// points) in place; `work` is as long. The inverse FFT is the forward
+    /// one between two swaps of the real and imaginary parts
+    /// (`IDFT(x) = swap(DFT(swap(x)))`, exact): the first swap is folded into
+    /// the product with the spectrum, the second is left to the caller.
+    fn filter(&self, buf: &mut [Complex64], work: &mut [Complex64], scratch: &mut [Complex64]) {
         let n = buf.len();
-        let fft = self.plan(n);
-        scratch.resize(fft.get_inplace_scratch_len(), Complex64::new(0.0, 0.0));
-        fft.process_with_scratch(buf, scratch);
+        self.dft.forward(buf, work, scratch);
         // Bin q of the n-point grid is bin stride*q of the 4M grid; the
         // scaling 1/n is stride times the stored 1/(4M) (exact: a power of 2).
         let stride = 4 * self.m / n;
@@ -313,19 +306,19 @@ impl Synthesizer {
                 }
             }
         }
-        fft.process_with_scratch(buf, scratch);
+        self.dft.forward(buf, work, scratch);
     }
 }
 
-/// The kernel design of a length `M`: an `M`-point FFT plan and the phase
-/// factors `e^{-i pi j/(2M)}`, `j = 0..M`.
-struct KernelDesign {
+/// Forward DFTs of `M`, `2M` and `4M` points from one `M`-point plan (rustfft's
+/// scalar planner) and the phase factors `e^{-i pi j/(2M)}`, `j = 0..M`.
+struct Dft {
     m: usize,
     fft: Arc<dyn Fft<f64>>,
     phase: Vec<Complex64>,
 }
 
-impl KernelDesign {
+impl Dft {
     fn new(m: usize) -> Self {
         let fft = FftPlannerScalar::<f64>::new().plan_fft_forward(m);
         // Two levels, e^{i a} e^{i b}: a few sin/cos, products within 2 ulp.
@@ -341,7 +334,59 @@ impl KernelDesign {
             let coarse = cis(a);
             phase.extend(fine.iter().map(|f| coarse * f));
         }
-        KernelDesign { m, fft, phase }
+        Dft { m, fft, phase }
+    }
+
+    /// `e^{-i pi j/(2M)}` for `j < 4M`: the table rotated by a power of
+    /// `-i` (exact).
+    fn w(&self, j: usize) -> Complex64 {
+        let c = self.phase[j & (self.m - 1)];
+        match j / self.m {
+            0 => c,
+            1 => Complex64::new(c.im, -c.re),
+            2 => -c,
+            _ => Complex64::new(-c.im, c.re),
+        }
+    }
+
+    /// Forward DFT of `buf` (`r*M` points, `r` = 2 or 4) in place, by one
+    /// decimation-in-time step over `r` M-point FFTs; `work` is as long and
+    /// `scratch` the plan's out-of-place scratch. One plan serves every
+    /// length, so its twiddles are computed once.
+    fn forward(&self, buf: &mut [Complex64], work: &mut [Complex64], scratch: &mut [Complex64]) {
+        let (m, n) = (self.m, buf.len());
+        let r = n / m;
+        debug_assert!(r == 2 || r == 4);
+        for (q, sub) in work.chunks_exact_mut(m).enumerate() {
+            for (k, v) in sub.iter_mut().enumerate() {
+                *v = buf[r * k + q];
+            }
+        }
+        self.fft.process_outofplace_with_scratch(work, buf, scratch);
+        let minus_i = |c: Complex64| Complex64::new(c.im, -c.re);
+        if r == 2 {
+            // X_k = E_k + w^k O_k, X_{k+M} = E_k - w^k O_k, w = e^{-2 pi i/(2M)}.
+            let (e, o) = buf.split_at_mut(m);
+            for (k, (e, o)) in e.iter_mut().zip(o.iter_mut()).enumerate() {
+                let t = self.w(2 * k) * *o;
+                (*e, *o) = (*e + t, *e - t);
+            }
+        } else {
+            let (y0, rest) = buf.split_at_mut(m);
+            let (y1, rest) = rest.split_at_mut(m);
+            let (y2, y3) = rest.split_at_mut(m);
+            for k in 0..m {
+                let a0 = y0[k];
+                let a1 = self.w(k) * y1[k];
+                let a2 = self.w(2 * k) * y2[k];
+                let a3 = self.w(3 * k) * y3[k];
+                let (s02, d02, s13, d13) = (a0 + a2, a0 - a2, a1 + a3, minus_i(a1 - a3));
+                y0[k] = s02 + s13;
+                y1[k] = d02 + d13;
+                y2[k] = s02 - s13;
+                y3[k] = d02 - d13;
+            }
+        }
     }
 
     /// The spectra on the `4M` grid, divided by `4M`, of the kernels whose
@@ -463,6 +508,28 @@ mod tests {
                 let off = (a - lo) as usize;
                 assert_eq!(&l[off..off + l2.len()], &l2[..]);
                 assert_eq!(&r[off..off + r2.len()], &r2[..]);
+            }
+        }
+    }
+
+    #[test]
+    fn split_transforms_equal_the_planned_ffts() {
+        // One decimation step over the M-point plan against rustfft's own
+        // 2M- and 4M-point plans, on noise.
+        let m = 256;
+        let dft = Dft::new(m);
+        let mut rng = ChaCha8Rng::from_seed(key(5));
+        for r in [2, 4] {
+            let x: Vec<Complex64> = (0..r * m).map(|_| normal_pair(&mut rng)).collect();
+            let mut want = x.clone();
+            FftPlannerScalar::<f64>::new().plan_fft_forward(r * m).process(&mut want);
+            let mut got = x.clone();
+            let mut work = vec![Complex64::new(0.0, 0.0); r * m];
+            let mut scratch = vec![Complex64::new(0.0, 0.0); dft.fft.get_outofplace_scratch_len()];
+            dft.forward(&mut got, &mut work, &mut scratch);
+            let scale = ((r * m) as f64).sqrt();
+            for (g, w) in got.iter().zip(&want) {
+                assert!((g - w).norm() <= 1e-13 * scale, "r = {r}: {g} vs {w}");
             }
         }
     }
