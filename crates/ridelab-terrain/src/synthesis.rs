@@ -10,23 +10,40 @@
 //! is therefore a function of `(seed, i)` alone. The profile is the
 //! convolution `z = h * w` with a symmetric FIR kernel `h` of `M + 1` taps
 //! designed from the target PSD (below); the convolution is computed by
-//! overlap-save FFT blocks whose boundaries are fixed multiples of the block
-//! length in the global index. Every output sample thus comes from the same
-//! inputs through the same arithmetic whatever range is requested: the
-//! elevation at `x` does not depend on the requested length, a run
-//! generating `[0, 500]` m sees the same numbers as a 10 km file, and memory
-//! is linear in the length. The FFTs use rustfft's scalar planner (no
-//! run-time choice of SIMD code paths), so the result does not depend on the
-//! CPU's features either. Across platforms the random stream is identical;
-//! the elevations can differ in the last bits only where the C library's
-//! `ln`, `sin`, `cos` (Box-Muller, FFT twiddles) do. A different spacing or
-//! band gives a different (statistically equivalent) terrain. Generation is
-//! sequential (no thread-count dependence).
+//! overlap-save FFT blocks whose boundaries are fixed in the global index:
+//! a central block `-M/2 .. M/2` (`M` outputs from a `2M`-point FFT, so that
+//! a short profile near `x = 0` costs one small block) and outer blocks of
+//! `3M` outputs (`4M`-point FFTs) on both sides of it
+//! ([`Synthesizer::block_of`]). Each block reads the noise of its outputs
+//! and `M/2` samples either side; the `M` noise samples two neighbouring
+//! blocks share are carried over, not drawn again (the same numbers). Every
+//! output sample thus comes from the same inputs through the same arithmetic
+//! whatever range is requested: the elevation at `x` does not depend on the
+//! requested length, a run generating `[0, 500]` m sees the same numbers as
+//! a 10 km file, and memory is linear in the length.
+//!
+//! The FFTs use one `M`-point plan of rustfft's scalar planner (no run-time
+//! choice of SIMD code paths); the `2M`- and `4M`-point transforms are one
+//! radix-2 or radix-4 decimation step over it with phase factors from a
+//! two-level table (`e^{ia} e^{ib}`, within a few ulp), and the inverse is
+//! the forward transform between two swaps of real and imaginary parts. The
+//! result therefore does not depend on the CPU's features: rustfft's SSE
+//! planner needs SSE4.1 at run time (not in the x86_64 baseline, so another
+//! machine could fall back to different arithmetic), and realfft builds on
+//! rustfft's detecting planner (AVX with FMA, SSE4.1 or scalar by CPU), so
+//! neither is used. Across platforms the random stream is identical; the
+//! elevations can differ in the last bits only where the C library's `ln`,
+//! `sin`, `cos` (Box-Muller, phase factors, the plan's twiddles) do,
+//! including variants the C library itself selects by CPU (glibc's FMA
+//! variants). A different spacing or band gives a different (statistically
+//! equivalent) terrain. Generation is sequential (no thread-count
+//! dependence).
 //!
 //! Why this method: the result is an exactly Gaussian, stationary process
 //! (not periodic, unlike an inverse FFT of one record, and without the
 //! Rayleigh-amplitude/phase-only compromise of a fixed harmonic sum), whose
-//! cost is `O(L log M)` rather than `O(L * harmonics)`.
+//! cost is `O(L log M)` rather than `O(L * harmonics)`, plus a fixed cost of
+//! a few `M`-point FFTs (the kernel design) and one central block.
 //!
 //! # Kernel design
 //! The kernel length `M` (a power of two) covers at least
@@ -35,9 +52,19 @@
 //! the two-sided PSD is averaged over each bin,
 //! `S_k = (1/dn) * integral over bin k of G_d(|n|)/2 dn` (exact power-law
 //! integrals), and `H_k = sqrt(S_k/dx)`; `h` is the inverse DFT of `H_k`
-//! (real, even, centred). The discrete process then has
+//! (real, even, centred; taps `h_j`, `|j| <= M/2`, the two end taps
+//! halved). The discrete process then has
 //! `Var z = sum h^2 = sum_k S_k dn = integral of G_d over the band` exactly,
 //! and its PSD equals the bin average of `G_d` at the grid frequencies.
+//!
+//! The blocks need the taps' spectrum `G_q` on the `4M` grid (the central
+//! block its even bins). Writing `q = 4p + s`, `G_{4p+s}` is the `M`-point
+//! DFT of the taps times `e^{-2 pi i j s/(4M)}`, folded modulo `M`: for
+//! `s = 0` the fold is `h` itself, so `G_{4p} = H_p` exactly; `s = 1` and
+//! `s = 2` are the DFTs of Hermitian sequences (real), computed together as
+//! the real and imaginary part of one complex `M`-point FFT; `s = 3` is
+//! `s = 1` mirrored (`G_{4M-q} = G_q`). A kernel thus costs two `M`-point
+//! FFTs (the taps of two kernels share one).
 //!
 //! Two tracks: with coherency `rho_k` ([`crate::coherence`]),
 //! `z_L = h * w1` and `z_R = h_c * w1 + h_s * w2` with `H_c = rho H` and
