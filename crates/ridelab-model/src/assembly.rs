@@ -339,7 +339,14 @@ impl Assembly {
 
     /// Displacements and velocities of both ends of connection `c`.
     #[inline(always)]
-    fn kinematics(&self, c: &Connection, q: &[f64], qd: &[f64], t: f64, inp: &Inputs) -> Kinematics {
+    pub(crate) fn kinematics(
+        &self,
+        c: &Connection,
+        q: &[f64],
+        qd: &[f64],
+        t: f64,
+        inp: &Inputs,
+    ) -> Kinematics {
         let (w_lower, w_lower_dot) = self.lower_kinematics(&c.lower, q, qd, t, inp);
         Kinematics { w_upper: c.upper.dot(q), w_upper_dot: c.upper.dot(qd), w_lower, w_lower_dot }
     }

@@ -123,8 +123,8 @@ fn state_at(out: &RunOutput, k: usize) -> Vec<f64> {
 /// Property (a) for one vehicle (see the proptest below).
 fn stays_at_rest(bodies: &[Body]) -> Result<(), TestCaseError> {
     let order: Vec<usize> = (0..bodies.len()).collect();
-    let conns: Vec<usize> = (0..n_connections(&bodies)).collect();
-    let asm = assemble(&toml(&bodies, &order, &conns, 1.0));
+    let conns: Vec<usize> = (0..n_connections(bodies)).collect();
+    let asm = assemble(&toml(bodies, &order, &conns, 1.0));
     let t = 2.0;
     let out = simulate(&asm, None, &tight(t, 1e-8)).unwrap();
     let y = &out.equilibrium.state;

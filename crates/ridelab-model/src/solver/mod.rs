@@ -42,6 +42,7 @@ pub mod dense;
 pub mod dopri5;
 pub mod exprk;
 pub mod phi;
+mod residual;
 pub mod split;
 
 pub use dopri5::{integrate, Dopri5Options, Stepping};

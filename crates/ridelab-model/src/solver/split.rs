@@ -38,6 +38,7 @@
 //! non-zero in the position rows too (`N_q = G(t)`).
 use super::dense::Dense;
 use super::exprk::SemilinearSystem;
+use super::residual::Residual;
 use crate::assembly::{Assembly, End, Inputs};
 use crate::elements::{Element, Linearisation, Linearisations};
 use faer::Mat;
@@ -54,6 +55,8 @@ pub struct SplitAssembly<'a> {
     a: Vec<Mat<f64>>,
     /// `-J_b` (model-state block) per branch.
     minus_j: Vec<Dense>,
+    /// `N_b` element by element, per branch ([`super::residual`]).
+    residuals: Vec<Residual>,
     /// (omega rad/s, phase rad) of each load (when loads are on).
     loads: Vec<(f64, f64)>,
     /// Mask of the signature bits that select the branch.
@@ -81,7 +84,7 @@ impl<'a> SplitAssembly<'a> {
         } else {
             Vec::new()
         };
-        let (mut a, mut minus_j) = (Vec::new(), Vec::new());
+        let (mut a, mut minus_j, mut residuals) = (Vec::new(), Vec::new(), Vec::new());
         for b in 0..1usize << k {
             let mut lins = vec![Linearisation::Tangent; asm.connections.len()];
             for (i, &ci) in contacts.iter().enumerate().take(k) {
@@ -90,8 +93,12 @@ impl<'a> SplitAssembly<'a> {
                         Linearisation::Gaussian { velocity_rms_m_per_s: 0.0, contact_probability: 0.0 };
                 }
             }
-            let jac = asm.jacobian_with(0.0, y_eq, &off, Linearisations::PerConnection(lins));
+            let lins = Linearisations::PerConnection(lins);
+            let jac = asm.jacobian_with(0.0, y_eq, &off, &lins);
             let (ab, mj) = Self::linear_parts(asm, &jac, &loads);
+            let mut minus_j_y0 = vec![0.0; asm.n_state() - asm.n_dof()];
+            mj.mul_add(y_eq, &mut minus_j_y0);
+            residuals.push(Residual::new(asm, &off, y_eq, &lins, &minus_j_y0));
             a.push(ab);
             minus_j.push(mj);
         }
@@ -113,6 +120,7 @@ impl<'a> SplitAssembly<'a> {
             inputs: off,
             a,
             minus_j,
+            residuals,
             loads,
             branch_mask: (1u64 << k) - 1,
             ground_dampers,
@@ -179,6 +187,26 @@ impl<'a> SplitAssembly<'a> {
         z
     }
 
+    /// `N_b(t, z)` as `f(t, y) - A_b z` from the whole right-hand side and
+    /// one dense product (the reference that [`super::residual`]'s element
+    /// by element form is tested against; models with dampers to the
+    /// ground use this form). Returns the contact signature.
+    pub fn nonlinear_dense(&self, branch: usize, t: f64, z: &[f64], out: &mut [f64]) -> u64 {
+        let ns = self.asm.n_state();
+        let (zy, _) = z.split_at(ns);
+        let n = self.asm.n_dof();
+        let (fy, rest) = out.split_at_mut(ns);
+        rest.iter_mut().for_each(|v| *v = 0.0);
+        let mut y = self.scratch.borrow_mut();
+        self.model_state_into(t, z, &mut y);
+        let contacts = self.asm.rhs_with_contacts(t, &y, fy, &self.inputs);
+        self.add_ground_shift(t, true, -1.0, &mut fy[n..2 * n]);
+        self.minus_j[branch].mul_add(zy, &mut fy[n..]);
+        fy[..n].iter_mut().for_each(|v| *v = 0.0);
+        self.add_ground_shift(t, false, 1.0, &mut fy[..n]);
+        contacts
+    }
+
     /// Length of the model state (the leading part of `z`).
     pub fn model_state_len(&self) -> usize {
         self.asm.n_state()
@@ -209,20 +237,11 @@ impl SemilinearSystem for SplitAssembly<'_> {
         let (fy, rest) = out.split_at_mut(ns);
         rest.iter_mut().for_each(|v| *v = 0.0);
         if self.ground_dampers.is_empty() {
-            let contacts = self.asm.rhs_with_contacts(t, zy, fy, &self.inputs);
-            self.minus_j[branch].mul_add(zy, &mut fy[n..]);
             fy[..n].iter_mut().for_each(|v| *v = 0.0);
-            return contacts;
+            return self.residuals[branch].eval(self.asm, t, zy, &self.inputs, &mut fy[n..]);
         }
         // N = [G, q'' - G' - J_s z, e' - ...]: the rhs at y = [q, v^ + G, e].
-        let mut y = self.scratch.borrow_mut();
-        self.model_state_into(t, z, &mut y);
-        let contacts = self.asm.rhs_with_contacts(t, &y, fy, &self.inputs);
-        self.add_ground_shift(t, true, -1.0, &mut fy[n..2 * n]);
-        self.minus_j[branch].mul_add(zy, &mut fy[n..]);
-        fy[..n].iter_mut().for_each(|v| *v = 0.0);
-        self.add_ground_shift(t, false, 1.0, &mut fy[..n]);
-        contacts
+        self.nonlinear_dense(branch, t, z, out)
     }
 
     fn nonlinear_support(&self) -> std::ops::Range<usize> {
