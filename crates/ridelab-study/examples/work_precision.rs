@@ -1,7 +1,8 @@
 //! Work-precision of the integrators on the preset (issue 7, item 3).
 //!
 //! For each mount kind: a DOPRI5 reference at rtol 1e-10 (atol 1e-13), then
-//! DOPRI5 over an rtol sweep and the exponential integrator over its step.
+//! DOPRI5 over an rtol sweep and the exponential integrator over its step
+//! and its contact-refinement levels.
 //! Errors against the reference: the weighted r.m.s. of the three responses
 //! (largest relative error of the three) and the trajectory (largest
 //! |seat acceleration - reference| over the statistics window, relative to
@@ -102,18 +103,19 @@ fn main() {
             );
         }
         let dt = 1.0 / base.sample_rate_hz;
-        for m in [1u32, 2, 3, 4, 6, 8] {
+        for (m, levels) in [(1u32, 0u32), (1, 2), (1, 4), (2, 0), (2, 2), (4, 2), (8, 2)] {
             let h = dt / m as f64;
             let cfg = RunConfig {
-                integrator: Integrator::Exponential { max_step_s: h * 1.000001, refine_levels: 0 },
+                integrator: Integrator::Exponential { max_step_s: h * 1.000001, refine_levels: levels },
                 ..base.clone()
             };
             let (r, t) = run(&v, &label, mount, Some(&profile), cfg);
             let (e_rms, e_traj) = errors(&r, &reference, 5.0);
             println!(
-                "| {mount} | exponential RK4 | h = 1/{} s | {} | {} | {:.1} | {e_rms:.1e} | {e_traj:.1e} |",
+                "| {mount} | exponential RK4 | h = 1/{} s, {levels} refinement levels | {} ({} refined) | {} | {:.1} | {e_rms:.1e} | {e_traj:.1e} |",
                 (base.sample_rate_hz * m as f64).round(),
                 r.solver.steps,
+                r.solver.rejected,
                 r.solver.rhs_evaluations,
                 1e3 * t
             );

@@ -51,7 +51,7 @@
 //! before the first step.
 
 use super::dense::Dense;
-use super::phi::phi_pair;
+use super::phi::{phi_ladder, PhiPair};
 use super::SolverStats;
 use crate::error::RunError;
 use faer::Mat;
@@ -179,10 +179,9 @@ fn lin(terms: &[(f64, &Mat<f64>)]) -> Mat<f64> {
 }
 
 impl Tableau {
-    fn new(a: &Mat<f64>, h: f64, scheme: Scheme, support: std::ops::Range<usize>) -> Self {
-        let n = a.nrows();
-        let z = Mat::from_fn(n, n, |i, j| h * a[(i, j)]);
-        let p = phi_pair(&z);
+    /// The weights at step `h` from the phi-functions of `hA` (and `hA/2`).
+    fn from_phi(p: &PhiPair, h: f64, scheme: Scheme, support: std::ops::Range<usize>) -> Self {
+        let n = p.full[0].nrows();
         let [eh, p1h, p2h, p3h] = &p.half;
         let [ef, p1, p2, p3] = &p.full;
         let id = Mat::<f64>::identity(n, n);
@@ -379,10 +378,14 @@ impl Levels {
             .map(|b| {
                 let a = sys.linear_part(b);
                 assert!(a.nrows() == n && a.ncols() == n, "linear part must be {n} x {n}");
-                (0..=opts.refine_levels)
-                    .map(|l| {
-                        let hl = h / f64::from(1u32 << l.min(30));
-                        (hl, Tableau::new(a, hl, opts.scheme, support.clone()))
+                let ha = Mat::from_fn(n, n, |i, j| h * a[(i, j)]);
+                let levels = opts.refine_levels.min(30) as usize;
+                phi_ladder(&ha, levels)
+                    .iter()
+                    .enumerate()
+                    .map(|(l, p)| {
+                        let hl = h / f64::from(1u32 << l);
+                        (hl, Tableau::from_phi(p, hl, opts.scheme, support.clone()))
                     })
                     .collect()
             })

@@ -98,6 +98,22 @@ pub fn phi_pair(z: &Mat<f64>) -> PhiPair {
     PhiPair { half: p, full }
 }
 
+/// [`phi_pair`] at `z / 2^l` for `l = 0..=levels` (index `l`): one
+/// scaling and squaring at the smallest, then one doubling per level (the
+/// functions at `z/2^l` are the half-level ones of `z/2^(l-1)`).
+pub fn phi_ladder(z: &Mat<f64>, levels: usize) -> Vec<PhiPair> {
+    let scale = 0.5f64.powi(levels as i32);
+    let finest = phi_pair(&Mat::from_fn(z.nrows(), z.ncols(), |i, j| scale * z[(i, j)]));
+    let mut ladder = vec![finest];
+    for _ in 0..levels {
+        let finer = ladder.last().expect("non-empty");
+        let coarser = PhiPair { half: finer.full.clone(), full: double(&finer.full) };
+        ladder.push(coarser);
+    }
+    ladder.reverse();
+    ladder
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -144,5 +160,40 @@ mod tests {
         assert!((p.full[1][(1, 0)] - want10).abs() < 1e-13, "{}", p.full[1][(1, 0)]);
         let (ch, sh) = ((w / 2.0).cos(), (w / 2.0).sin());
         assert!((p.half[0][(0, 0)] - ch).abs() < 1e-13 && (p.half[0][(1, 0)] - sh).abs() < 1e-13);
+    }
+
+    /// The ladder's levels equal separate scaling-and-squaring runs at each
+    /// `z/2^l` (a stiff, non-normal 3x3 with norm ~40 like the preset's `hA`).
+    #[test]
+    fn ladder_equals_separate_evaluations() {
+        let z = Mat::from_fn(3, 3, |i, j| match (i, j) {
+            (0, 0) => -34.0,
+            (0, 1) => 5.0,
+            (1, 0) => -2.0,
+            (1, 1) => -0.3,
+            (1, 2) => 1.1,
+            (2, 1) => -1.1,
+            (2, 0) => 0.7,
+            _ => 0.0,
+        });
+        let ladder = phi_ladder(&z, 3);
+        assert_eq!(ladder.len(), 4);
+        for (l, p) in ladder.iter().enumerate() {
+            let s = 0.5f64.powi(l as i32);
+            let direct = phi_pair(&Mat::from_fn(3, 3, |i, j| s * z[(i, j)]));
+            for (a, b) in p.full.iter().chain(&p.half).zip(direct.full.iter().chain(&direct.half)) {
+                for i in 0..3 {
+                    for j in 0..3 {
+                        let d = (a[(i, j)] - b[(i, j)]).abs();
+                        assert!(
+                            d <= 1e-13 * (1.0 + b[(i, j)].abs()),
+                            "level {l}: {} vs {}",
+                            a[(i, j)],
+                            b[(i, j)]
+                        );
+                    }
+                }
+            }
+        }
     }
 }
