@@ -68,7 +68,9 @@ def ridelab_run(a, vehicle, road, mount, duration, rtol, atol, extra, repeats, o
            "--duration", repr(duration), "--speed", repr(a.speed), "--sample-rate", repr(a.sample_rate),
            "--settle", repr(a.settle), "--rtol", repr(rtol), "--atol", repr(atol), "--json"] + extra
     if out_dir:
-        cmd += ["--out", out_dir]
+        # The series for the trajectory error come from one more, untimed run:
+        # writing the CSV is not integration (the peers are timed without it).
+        sh(cmd + ["--out", out_dir])
     best, cpu = None, float("inf")
     for _ in range(repeats):
         r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -217,7 +219,7 @@ def comparison(a, vehicle, road, resp, extra):
 def work_precision(a, vehicle, road, resp, extra):
     mount, T = a.mounts[0], a.duration_wp
     rdir = os.path.join(OUT, "wp_ref")
-    ref = ridelab_run(a, vehicle, road, mount, T, 1e-10, 1e-13, shlex.split(a.ref_args), 1, rdir)
+    ref = ridelab_run(a, vehicle, road, mount, T, 1e-10, 1e-13, ["--integrator", "dopri5"] + shlex.split(a.ref_args), 1, rdir)
     ref_series = read_series(rdir, resp, ridelab_out=True)
     exe = build_c(vehicle, mount)
     pts = []
@@ -232,10 +234,21 @@ def work_precision(a, vehicle, road, resp, extra):
     chk = py_run(a, vehicle, road, mount, T, "DOP853", "numba", 1e-11, 1e-14, "wp_check")
     add("python-numba (check)", "DOP853", 1e-11, chk["steps"], chk["wall_time_s"], evaluate(chk["samples"], resp, a.settle),
         read_series(chk["samples"], resp))
+    # ridelab's exponential integrator (the default) at its default step and
+    # finer ones; its "rtol" column shows the step instead.
+    for inv_h in (512, 1024, 2048):
+        d = os.path.join(OUT, f"wp_ridelab_exp_{inv_h}")
+        r = ridelab_run(a, vehicle, road, mount, T, a.rtol, a.atol,
+                        extra + ["--integrator", "exponential", "--step", repr(1.0 / inv_h)], a.repeats, d)
+        du, dw = rel_dev(r["res"], ref["res"])
+        te = traj_error(*read_series(d, resp, ridelab_out=True), ref_series, a.settle)
+        pts.append(["ridelab", "exponential", f"h = 1/{inv_h} s", str(r["steps"]), f"{r['wall_time_s']:.3f}",
+                    f"{du:.2e}", f"{dw:.2e}", f"{te:.2e}"])
+        print(" | ".join(pts[-1]), file=sys.stderr)
     for rtol in a.wp_rtols:
         atol = rtol * 1e-3
         d = os.path.join(OUT, f"wp_ridelab_{rtol:g}")
-        r = ridelab_run(a, vehicle, road, mount, T, rtol, atol, extra, a.repeats, d)
+        r = ridelab_run(a, vehicle, road, mount, T, rtol, atol, extra + ["--integrator", "dopri5"], a.repeats, d)
         add("ridelab", r["method"], rtol, r["steps"], r["wall_time_s"], r["res"], read_series(d, resp, ridelab_out=True))
         c = c_run(a, exe, road, T, rtol, atol, a.repeats, f"wp_c_{rtol:g}")
         add("c", "DOPRI5", rtol, c["steps"], c["wall_time_s"], evaluate(c["samples"], resp, a.settle),
@@ -265,15 +278,16 @@ def work_precision(a, vehicle, road, resp, extra):
 
 def wp_summary(pts, target):
     """Fastest sweep point of each peer/method whose weighted-rms error is <= target, and its
-    time ratio to ridelab's fastest such point."""
+    time ratio to ridelab's fastest such point (of either integrator)."""
     best = {}
     for peer, m, rtol, _steps, wall, _du, dw, _te in pts:
         if "(" in peer or float(dw) > target:
             continue
         k = (peer, m)
         if k not in best or float(wall) < best[k][1]:
+            # The exponential points carry their step in the rtol column.
             best[k] = (rtol, float(wall))
-    rk = [k for k in best if k[0] == "ridelab"]
+    rk = sorted((k for k in best if k[0] == "ridelab"), key=lambda k: best[k][1])
     lines = [f"Fastest point with weighted-rms error <= {target:g}:", "",
              "| peer | method | rtol | wall (s) | ratio to ridelab |", "|---|---|---|---|---|"]
     base = best[rk[0]][1] if rk else float("nan")
