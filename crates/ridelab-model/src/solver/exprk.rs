@@ -41,7 +41,7 @@
 //! `rejected` in [`SolverStats`]). Measured (unit test
 //! `contact_switches_are_refined`, a piecewise-linear oscillator): the
 //! error, all made at the switches, falls as the finest step to the power
-//! 2.95. There is no error estimate otherwise: the step is chosen from a
+//! 4-5 (2.8e-6, 9.4e-9, 6.4e-12 with 0, 2, 4 levels) down to rounding. There is no error estimate otherwise: the step is chosen from a
 //! work-precision study (documented in `docs/performance.md`), and
 //! divergence (a stiff `N`, i.e. a state far from where `A` was taken) is
 //! caught by a bound on every state, reported with the time and the
@@ -654,7 +654,7 @@ mod tests {
         let mut times = Vec::new();
         let o = ExpRkOptions { max_step_s: 0.004, ..Default::default() };
         let s = integrate(&lin, 0.0, &mut z, 1.005, 0.01, &o, |t, zz| {
-            assert!((zz[0] - (-t).exp()).abs() < 1e-14, "t = {t}");
+            assert!((zz[0] - (-t).exp()).abs() < 1e-14, "t = {t}: {} vs {}", zz[0], (-t).exp());
             times.push(t);
             Ok(())
         })
@@ -739,11 +739,12 @@ mod tests {
     /// Away from the switches the branch's linear part is exact, so the
     /// whole error is made in the steps holding a switch; refining them
     /// (halving while the signature changes within a step) shrinks it at
-    /// least as the square of the finest step, with two extra steps per
-    /// switch and level.
+    /// least as the square of the finest step, down to rounding, with two
+    /// extra steps per switch and level.
     #[test]
     fn contact_switches_are_refined() {
         let (e0, s0) = bouncer_error(0);
+        let (e2, _) = bouncer_error(2);
         let (e4, s4) = bouncer_error(4);
         let (e8, s8) = bouncer_error(8);
         assert_eq!(s0.rejected, 0);
@@ -753,8 +754,10 @@ mod tests {
         assert_eq!(s4.rejected, 4 * switches, "{s4:?}");
         assert_eq!(s8.rejected, 8 * switches, "{s8:?}");
         assert_eq!(s8.accepted, 300 + 8 * switches, "{s8:?}");
-        let order = (e4 / e8).log2() / 4.0;
-        assert!(order > 1.8, "errors {e0:e}, {e4:e}, {e8:e}: order {order}");
-        assert!(e8 < 1e-6 && e8 < 1e-3 * e0, "errors {e0:e}, {e4:e}, {e8:e}");
+        // Measured: 2.8e-6, 9.4e-9, 6.4e-12 at 0, 2, 4 levels (order 4.1 and
+        // 5.3 in the finest step), 1.8e-15 (rounding) at 8.
+        let order = (e2 / e4).log2() / 2.0;
+        assert!(order > 2.0, "errors {e0:e}, {e2:e}, {e4:e}, {e8:e}: order {order}");
+        assert!(e8 < 1e-12, "errors {e0:e}, {e2:e}, {e4:e}, {e8:e}");
     }
 }

@@ -98,17 +98,28 @@ pub fn phi_pair(z: &Mat<f64>) -> PhiPair {
     PhiPair { half: p, full }
 }
 
-/// [`phi_pair`] at `z / 2^l` for `l = 0..=levels` (index `l`): one
-/// scaling and squaring at the smallest, then one doubling per level (the
-/// functions at `z/2^l` are the half-level ones of `z/2^(l-1)`).
+/// [`phi_pair`] at `z / 2^l` for `l = 0..=levels` (index `l`), each equal
+/// bit for bit to its own [`phi_pair`]: where `||z/2^l||_1 > 1`, the direct
+/// evaluation at level `l` is the one at level `l + 1` followed by one more
+/// doubling (the same Taylor argument, one doubling more), so that level is
+/// one [`double`] of the finer one; the others (small norms, at most one
+/// doubling each) are evaluated directly. Extra doublings beyond those would
+/// each double the relative rounding error of `e^Z`.
 pub fn phi_ladder(z: &Mat<f64>, levels: usize) -> Vec<PhiPair> {
-    let scale = 0.5f64.powi(levels as i32);
-    let finest = phi_pair(&Mat::from_fn(z.nrows(), z.ncols(), |i, j| scale * z[(i, j)]));
-    let mut ladder = vec![finest];
-    for _ in 0..levels {
-        let finer = ladder.last().expect("non-empty");
-        let coarser = PhiPair { half: finer.full.clone(), full: double(&finer.full) };
-        ladder.push(coarser);
+    let norm = one_norm(z);
+    let at = |l: usize| {
+        let scale = 0.5f64.powi(l as i32);
+        phi_pair(&Mat::from_fn(z.nrows(), z.ncols(), |i, j| scale * z[(i, j)]))
+    };
+    let mut ladder: Vec<PhiPair> = Vec::with_capacity(levels + 1);
+    for l in (0..=levels).rev() {
+        let next = match ladder.last() {
+            Some(f) if norm * 0.5f64.powi(l as i32) > 1.0 => {
+                PhiPair { half: f.full.clone(), full: double(&f.full) }
+            }
+            _ => at(l),
+        };
+        ladder.push(next);
     }
     ladder.reverse();
     ladder
@@ -163,7 +174,8 @@ mod tests {
     }
 
     /// The ladder's levels equal separate scaling-and-squaring runs at each
-    /// `z/2^l` (a stiff, non-normal 3x3 with norm ~40 like the preset's `hA`).
+    /// `z/2^l`, bit for bit: a stiff, non-normal 3x3 with norm ~40 like the
+    /// preset's `hA`, and the same scaled to norm 0.3 (no doubling shared).
     #[test]
     fn ladder_equals_separate_evaluations() {
         let z = Mat::from_fn(3, 3, |i, j| match (i, j) {
@@ -176,21 +188,18 @@ mod tests {
             (2, 0) => 0.7,
             _ => 0.0,
         });
-        let ladder = phi_ladder(&z, 3);
-        assert_eq!(ladder.len(), 4);
-        for (l, p) in ladder.iter().enumerate() {
-            let s = 0.5f64.powi(l as i32);
-            let direct = phi_pair(&Mat::from_fn(3, 3, |i, j| s * z[(i, j)]));
-            for (a, b) in p.full.iter().chain(&p.half).zip(direct.full.iter().chain(&direct.half)) {
-                for i in 0..3 {
-                    for j in 0..3 {
-                        let d = (a[(i, j)] - b[(i, j)]).abs();
-                        assert!(
-                            d <= 1e-13 * (1.0 + b[(i, j)].abs()),
-                            "level {l}: {} vs {}",
-                            a[(i, j)],
-                            b[(i, j)]
-                        );
+        let small = Mat::from_fn(3, 3, |i, j| z[(i, j)] * 0.3 / 40.0);
+        for z in [z, small] {
+            let ladder = phi_ladder(&z, 3);
+            assert_eq!(ladder.len(), 4);
+            for (l, p) in ladder.iter().enumerate() {
+                let s = 0.5f64.powi(l as i32);
+                let direct = phi_pair(&Mat::from_fn(3, 3, |i, j| s * z[(i, j)]));
+                for (a, b) in p.full.iter().chain(&p.half).zip(direct.full.iter().chain(&direct.half)) {
+                    for i in 0..3 {
+                        for j in 0..3 {
+                            assert_eq!(a[(i, j)], b[(i, j)], "level {l}");
+                        }
                     }
                 }
             }
