@@ -103,6 +103,10 @@ pub struct Connection {
     pub element: Element,
     /// Offset of the element's internal states in the internal-state block.
     pub state_offset: usize,
+    /// For a unilateral contact ([`Element::is_unilateral_contact`]), its bit
+    /// in the contact signature ([`Assembly::rhs_with_contacts`]): its index
+    /// among the contacts, modulo 64. `None` for other elements.
+    pub contact_bit: Option<u32>,
 }
 
 /// A compiled load.
@@ -219,6 +223,7 @@ impl Assembly {
         };
         let mut connections = Vec::with_capacity(conns.len());
         let mut state_names = Vec::new();
+        let mut contacts = 0u32;
         for c in &conns {
             let End::Body(upper) = end_row(&c.upper) else { unreachable!("validated: upper is a body") };
             let offset = state_names.len();
@@ -231,6 +236,10 @@ impl Assembly {
                 lower: end_row(&c.lower),
                 element: c.element.clone(),
                 state_offset: offset,
+                contact_bit: c.element.is_unilateral_contact().then(|| {
+                    contacts += 1;
+                    (contacts - 1) % 64
+                }),
             });
         }
         let loads = v
@@ -367,7 +376,6 @@ impl Assembly {
     #[inline]
     pub fn rhs_with_contacts(&self, t: f64, y: &[f64], dy: &mut [f64], inp: &Inputs) -> u64 {
         let mut signature = 0u64;
-        let mut contact_index = 0u32;
         let n = self.n_dof();
         let (q, rest) = y.split_at(n);
         let (qd, ev) = rest.split_at(n);
@@ -380,9 +388,8 @@ impl Assembly {
             let ns = c.element.n_states();
             let o = c.state_offset;
             let f = c.element.force(&k, &ev[o..o + ns], &mut dev[o..o + ns]);
-            if c.element.is_unilateral_contact() {
-                signature ^= u64::from(f > 0.0) << (contact_index % 64);
-                contact_index += 1;
+            if let Some(bit) = c.contact_bit {
+                signature ^= u64::from(f > 0.0) << bit;
             }
             c.upper.scatter(f, acc);
             if let End::Body(r) = &c.lower {

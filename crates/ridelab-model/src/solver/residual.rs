@@ -36,8 +36,6 @@ struct Term {
     rates0: [f64; 2],
     /// Partials (the lower-end ones zeroed for a terrain end, as in `J`).
     jac: ElementJacobian,
-    /// Bit of this connection in the contact signature (contacts only).
-    contact_bit: Option<u32>,
 }
 
 /// `N = f - J y` of one linear part, element by element (module docs).
@@ -74,13 +72,8 @@ impl Residual {
         let mut f = vec![0.0; ns];
         asm.rhs(0.0, y0, &mut f, inputs);
         let c0 = f[n..].iter().zip(minus_j_y0).map(|(a, b)| a + b).collect();
-        let mut contact_index = 0u32;
         let mut terms = Vec::new();
         for (ci, c) in asm.connections.iter().enumerate() {
-            let contact_bit = c.element.is_unilateral_contact().then(|| {
-                contact_index += 1;
-                (contact_index - 1) % 64
-            });
             if is_linear_between_bodies(asm, ci) {
                 continue;
             }
@@ -107,7 +100,6 @@ impl Residual {
                 f0,
                 rates0,
                 jac,
-                contact_bit,
             });
         }
         Self { terms, c0 }
@@ -131,7 +123,7 @@ impl Residual {
             let e = &ev[o..o + nst];
             let mut rates = [0.0; 2];
             let f = c.element.force(&k, e, &mut rates[..nst]);
-            if let Some(bit) = term.contact_bit {
+            if let Some(bit) = c.contact_bit {
                 signature ^= u64::from(f > 0.0) << bit;
             }
             let dk = [

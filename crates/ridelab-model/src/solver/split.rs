@@ -72,9 +72,8 @@ impl<'a> SplitAssembly<'a> {
     /// one linear part per set of closed unilateral contacts (see the module docs).
     pub fn new(asm: &'a Assembly, inputs: &Inputs<'a>, y_eq: &[f64]) -> Self {
         let off = Inputs { loads_on: false, ..*inputs };
-        let contacts: Vec<usize> = (0..asm.connections.len())
-            .filter(|&ci| asm.connections[ci].element.is_unilateral_contact())
-            .collect();
+        let contacts: Vec<usize> =
+            (0..asm.connections.len()).filter(|&ci| asm.connections[ci].contact_bit.is_some()).collect();
         let k = if contacts.len() <= MAX_BRANCH_CONTACTS { contacts.len() } else { 0 };
         let loads: Vec<(f64, f64)> = if inputs.loads_on {
             asm.loads
