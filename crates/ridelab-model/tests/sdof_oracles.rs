@@ -146,12 +146,16 @@ fn base_excitation_matches_transmissibility() {
 
 /// A damper to the ground on a piecewise-linear profile sees a terrain rate
 /// that jumps at every sample (here 1800 times a second, three times per
-/// step). The exponential integrator takes such models in the velocity
-/// `q' - G(t)` (`solver::split`), so that only the continuous elevation
-/// enters: at its default step it then agrees with a tight DOPRI5 run to
-/// 3.0e-9 of the response amplitude (measured). Without the substitution,
-/// the transmissibility test above measured 1.9e-4 against the analytic
-/// value at the same step, falling only as about h^0.5 with the step.
+/// step of 1/600 s). The exponential integrator takes such models in the
+/// velocity `q' - G(t)` (`solver::split`), so that only the continuous
+/// elevation enters: at one step per sample (1/600 s) it then agrees with a
+/// tight DOPRI5 run to 3.0e-9 of the response amplitude (measured). Without
+/// the substitution, the transmissibility test above measured 1.9e-4
+/// against the analytic value at that step, falling only as about h^0.5
+/// with the step. At the default step (1/300 s here, two samples per step)
+/// the agreement is 9.1e-6 (measured): the sample inside each step comes
+/// from the continuous extension, whose local error is `O(h^4)` while the
+/// step's own error cancels further on this input.
 #[test]
 fn ground_damper_on_a_kinked_profile_converges() {
     let (m, k): (f64, f64) = (100.0, 1e5);
@@ -176,7 +180,15 @@ fn ground_damper_on_a_kinked_profile_converges() {
         amplitude(&out.time_s[start..], &out.series[0].displacement[start..], 2.0 * PI * 3.0)
     };
     let reference = run(Integrator::Dopri5, Stepping::Adaptive { rtol: 1e-11, atol: 1e-14 });
-    let exponential = run(Integrator::default(), RunConfig::default().stepping);
-    let rel = ((exponential - reference) / reference).abs();
-    assert!(rel < 3e-8, "exponential {exponential} against DOPRI5 {reference}: {rel:e}");
+    for (max_step_s, bound) in
+        [(1.0 / 600.0, 3e-8), (ridelab_model::solver::DEFAULT_EXPONENTIAL_STEP_S, 3e-5)]
+    {
+        let integrator = Integrator::Exponential { max_step_s, refine_levels: 2 };
+        let exponential = run(integrator, RunConfig::default().stepping);
+        let rel = ((exponential - reference) / reference).abs();
+        assert!(
+            rel < bound,
+            "step {max_step_s} s: exponential {exponential} against DOPRI5 {reference}: {rel:e}"
+        );
+    }
 }

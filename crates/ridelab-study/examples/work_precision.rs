@@ -86,7 +86,7 @@ fn main() {
             reference.solver.rhs_evaluations,
             1e3 * t_ref
         );
-        for rtol in [1e-4, 1e-5, 1e-6, 1e-7, 1e-8] {
+        for rtol in [1e-4, 1e-6] {
             let cfg = RunConfig {
                 integrator: Integrator::Dopri5,
                 stepping: Stepping::Adaptive { rtol, atol: rtol * 1e-3 },
@@ -103,8 +103,20 @@ fn main() {
             );
         }
         let dt = 1.0 / base.sample_rate_hz;
-        for (m, levels) in [(1u32, 0u32), (1, 2), (1, 4), (2, 0), (2, 2), (4, 2), (8, 2)] {
-            let h = dt / m as f64;
+        // (step / sample interval, refinement levels).
+        for (f, levels) in [
+            (0.5, 2u32),
+            (1.0, 0),
+            (1.0, 2),
+            (1.0, 4),
+            (2.0, 0),
+            (2.0, 2),
+            (2.0, 3),
+            (2.0, 4),
+            (4.0, 3),
+            (4.0, 4),
+        ] {
+            let h = dt * f;
             let cfg = RunConfig {
                 integrator: Integrator::Exponential { max_step_s: h * 1.000001, refine_levels: levels },
                 ..base.clone()
@@ -113,7 +125,7 @@ fn main() {
             let (e_rms, e_traj) = errors(&r, &reference, 5.0);
             println!(
                 "| {mount} | exponential RK4 | h = 1/{} s, {levels} refinement levels | {} ({} refined) | {} | {:.1} | {e_rms:.1e} | {e_traj:.1e} |",
-                (base.sample_rate_hz * m as f64).round(),
+                (base.sample_rate_hz / f).round(),
                 r.solver.steps,
                 r.solver.rejected,
                 r.solver.rhs_evaluations,

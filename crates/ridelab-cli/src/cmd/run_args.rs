@@ -35,8 +35,9 @@ pub struct RunArgs {
     /// adaptive, see --rtol/--atol; slower, for tight-tolerance references).
     #[arg(long, value_enum, default_value_t = IntegratorChoice::Exponential)]
     pub integrator: IntegratorChoice,
-    /// Largest step of the exponential integrator, s: the sample interval is divided by the
-    /// smallest integer that brings the step to or below this (default 1/512 s).
+    /// Largest step of the exponential integrator, s: the sample interval times the largest
+    /// power of two (samples inside a step from its continuous extension), or divided by the
+    /// smallest integer, that brings the step to or below this (default 1/256 s).
     #[arg(long, default_value_t = DEFAULT_EXPONENTIAL_STEP_S, value_name = "S", allow_negative_numbers = true)]
     pub step: f64,
     /// Halvings of an exponential step across which a unilateral contact (tyre or
@@ -63,7 +64,7 @@ pub struct RunArgs {
 /// at 5 mm: 108 MB independent tracks, 124 MB isotropic).
 const TERRAIN_BYTES_PER_SAMPLE: f64 = 64.0;
 
-/// Largest `--refine-levels`: a step halved 20 times (1/512 s to 1.9 ns).
+/// Largest `--refine-levels`: a step halved 20 times (1/256 s to 3.7 ns).
 const MAX_REFINE_LEVELS: u32 = 20;
 
 /// The `--integrator` choices.

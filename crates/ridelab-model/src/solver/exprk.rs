@@ -27,8 +27,16 @@
 //! The phi-functions ([`super::phi`]) are computed once per step size and
 //! branch, the weights `h*a_ij(hA)`, `h*b_i(hA)` are stored as dense
 //! matrices, and a step costs the stages' `N` evaluations and a few dense
-//! matrix-vector products. The step `h` is the sample interval divided by
-//! an integer, so samples fall on steps and need no interpolation.
+//! matrix-vector products. The step `h` is the sample interval times a
+//! power of two or divided by an integer ([`step_grid`]). A sample at a
+//! step's end is the step's end point; a sample inside a step (a step of
+//! 2, 4, ... sample intervals) comes from the scheme's continuous
+//! extension, its final weights with `h phi_k(hA)` replaced by
+//! `s theta^(k-1) phi_k(sA)` at `s = theta h` (Hochbruck, Ostermann,
+//! "Exponential integrators", Acta Numerica 19 (2010), section 2.3): three
+//! more products and no evaluation of `N` per sample; exact for `N`
+//! constant over the step, of local error `O(h^4)` for ETDRK4 (unit tests
+//! `continuous_extension_*`).
 //!
 //! Piecewise-smooth systems (unilateral contacts): the system has one
 //! linear part `A_b` per branch (set of closed contacts), and `N` returns a
@@ -40,8 +48,9 @@
 //! treated the same way, down to `h/2^refine_levels` (counted as
 //! `rejected` in [`SolverStats`]). Measured (unit test
 //! `contact_switches_are_refined`, a piecewise-linear oscillator): the
-//! error, all made at the switches, falls as the finest step to the power
-//! 4-5 (2.8e-6, 9.4e-9, 6.4e-12 with 0, 2, 4 levels) down to rounding. There is no error estimate otherwise: the step is chosen from a
+//! error, all made at the switches, falls as the square of the finest
+//! step (largest over the run: 7.7e-4, 8.6e-5, 1.3e-6, 1.1e-8 with 0, 2,
+//! 4, 8 levels). There is no error estimate otherwise: the step is chosen from a
 //! work-precision study (documented in `docs/performance.md`), and
 //! divergence (a stiff `N`, i.e. a state far from where `A` was taken) is
 //! caught by a bound on every state, reported with the time and the
@@ -114,8 +123,9 @@ pub enum Scheme {
 pub struct ExpRkOptions {
     /// Scheme.
     pub scheme: Scheme,
-    /// Largest step, s: the step is the sample interval divided by the
-    /// smallest integer that brings it to or below this.
+    /// Largest step, s: the step is the sample interval times the largest
+    /// power of two, or divided by the smallest integer, that brings it to
+    /// or below this ([`step_grid`]).
     pub max_step_s: f64,
     /// Halvings of a step across which the switching signature of `N`
     /// changes (a contact made or lost between two of the step's
@@ -143,9 +153,9 @@ impl Default for ExpRkOptions {
 }
 
 /// Default [`ExpRkOptions::refine_levels`]: at most 2 halvings (a step of
-/// 1/512 s refined to 1/2048 s where a contact switches), from the
-/// work-precision study in `docs/performance.md` (more levels changed the
-/// preset's weighted r.m.s. by less than 1e-6 relative).
+/// 1/256 s refined to 1/1024 s where a contact switches), from the
+/// work-precision study in `docs/performance.md` (3 or 4 levels changed the
+/// preset's weighted r.m.s. error by less than 1e-6 relative).
 pub const DEFAULT_REFINE_LEVELS: u32 = 2;
 
 /// `sum_j w_j N_j`, then one matrix applied to it.
@@ -266,16 +276,7 @@ impl Tableau {
             )),
             // Trailing rows that are exactly zero in the support's columns
             // (the load rotation rows, which N never drives) are left out.
-            mats: mats
-                .iter()
-                .map(|m| {
-                    let used = (0..n)
-                        .rev()
-                        .find(|&i| support.clone().any(|j| m[(i, j)] != 0.0))
-                        .map_or(0, |i| i + 1);
-                    Dense::block(m, 0..used, support.clone())
-                })
-                .collect(),
+            mats: mats.iter().map(|m| support_block(m, &support)).collect(),
             support,
             stages,
             final_,
@@ -284,6 +285,98 @@ impl Tableau {
 
     fn n_stages(&self) -> usize {
         self.stages.len() + 1
+    }
+}
+
+/// The columns of `m` in the support of `N`, without the trailing rows that
+/// are exactly zero there (the load rotation rows, which `N` never drives).
+fn support_block(m: &Mat<f64>, support: &std::ops::Range<usize>) -> Dense {
+    let used = (0..m.nrows()).rev().find(|&i| support.clone().any(|j| m[(i, j)] != 0.0)).map_or(0, |i| i + 1);
+    Dense::block(m, 0..used, support.clone())
+}
+
+/// The scheme's final weights as `h b_i(hA) = sum_k c_ik h phi_k(hA)`,
+/// `k = 1, 2, 3`: `c_i` per stage `i`. The continuous extension
+/// (dense output) at `t + s`, `s = theta h` in the step, replaces
+/// `h phi_k(hA)` by `h theta^k phi_k(theta h A) = s theta^(k-1) phi_k(sA)`
+/// (M. Hochbruck, A. Ostermann, "Exponential integrators", Acta Numerica
+/// 19 (2010) 209-286, section 2.3): exact for `N` constant over the step,
+/// it equals the step at `theta = 1`.
+fn final_coefficients(scheme: Scheme) -> Vec<[f64; 3]> {
+    match scheme {
+        Scheme::Etdrk4 => vec![[1.0, -3.0, 4.0], [0.0, 2.0, -4.0], [0.0, 2.0, -4.0], [0.0, -1.0, 4.0]],
+        Scheme::HochbruckOstermann => {
+            vec![[1.0, -3.0, 4.0], [0.0; 3], [0.0; 3], [0.0, -1.0, 4.0], [0.0, 4.0, -8.0]]
+        }
+        Scheme::Etd2rk => vec![[1.0, -1.0, 0.0], [0.0, 1.0, 0.0]],
+    }
+}
+
+/// The continuous extension of a step at the offset `s` after its start
+/// (a sample inside a step that spans several sample intervals):
+/// `z(t + s) = e^{sA} z + sum_k s phi_k(sA) theta^(k-1) sum_i c_ik N_i`,
+/// `theta = s / h` ([`final_coefficients`]).
+struct DenseOut {
+    /// The offset s, s.
+    s: f64,
+    /// `e^{sA}`.
+    exp: Dense,
+    /// `s phi_k(sA)`, k = 1, 2, 3, on the support of `N`.
+    weights: [Dense; 3],
+}
+
+impl DenseOut {
+    fn new(phi: &[Mat<f64>; 4], s: f64, support: &std::ops::Range<usize>) -> Self {
+        let w = |k: usize| support_block(&lin(&[(s, &phi[k])]), support);
+        Self { s, exp: Dense::from_mat(&phi[0]), weights: [w(1), w(2), w(3)] }
+    }
+}
+
+/// Work arrays of the continuous extension.
+struct DenseWork {
+    z: Vec<f64>,
+    v: Vec<f64>,
+}
+
+/// Writes the continuous extension at `d.s` of the step of length `h`
+/// whose start state is `z`, stage values `nl` and `[e^{hA/2} z; e^{hA} z]`
+/// `ez` into `dw.z`.
+#[allow(clippy::too_many_arguments)]
+fn dense_output(
+    d: &DenseOut,
+    coeffs: &[[f64; 3]],
+    h: f64,
+    z: &[f64],
+    ez: &[f64],
+    nl: &[Vec<f64>],
+    support: std::ops::Range<usize>,
+    dw: &mut DenseWork,
+) {
+    let n = z.len();
+    if 2.0 * d.s == h {
+        // e^{hA/2} z is the first half of the step's `ez`.
+        dw.z.copy_from_slice(&ez[..n]);
+    } else {
+        dw.z.iter_mut().for_each(|v| *v = 0.0);
+        d.exp.mul_add(z, &mut dw.z);
+    }
+    let theta = d.s / h;
+    for (k, w) in d.weights.iter().enumerate() {
+        if coeffs.iter().all(|c| c[k] == 0.0) {
+            continue;
+        }
+        let scale = theta.powi(k as i32);
+        let v = &mut dw.v[..support.len()];
+        v.iter_mut().for_each(|x| *x = 0.0);
+        for (c, ni) in coeffs.iter().zip(nl) {
+            if c[k] != 0.0 {
+                let ck = scale * c[k];
+                for (x, nv) in v.iter_mut().zip(&ni[support.clone()]) {
+                    *x += ck * nv;
+                }
+            }
+        }
+        w.mul_add(v, &mut dw.z);
     }
 }
 
@@ -364,23 +457,55 @@ fn step<S: SemilinearSystem>(
 }
 
 /// The tableaux of every branch at `h, h/2, ..., h/2^levels` (`tabs[b][l]`,
-/// with the step) and one set of work arrays per level.
+/// with the step), one set of work arrays per level, and the continuous
+/// extension at the sample offsets inside a step that spans several.
 struct Levels {
     tabs: Vec<Vec<(f64, Tableau)>>,
     works: Vec<Work>,
+    /// `dense[b][j - 1]`: the continuous extension at `j` sample intervals
+    /// after a step's start, `j = 1 .. samples_per_step - 1`.
+    dense: Vec<Vec<DenseOut>>,
+    coeffs: Vec<[f64; 3]>,
+    dense_work: DenseWork,
 }
 
 impl Levels {
-    fn new<S: SemilinearSystem>(sys: &S, h: f64, opts: &ExpRkOptions) -> Self {
+    /// Tableaux at `h / 2^l`, `l = 0 ..= levels`, and the continuous
+    /// extension at `j h / samples_per_step` (a power of two).
+    fn new<S: SemilinearSystem>(
+        sys: &S,
+        h: f64,
+        levels: usize,
+        samples_per_step: u64,
+        opts: &ExpRkOptions,
+    ) -> Self {
         let n = sys.state_len();
         let support = sys.nonlinear_support();
+        let mut dense = Vec::with_capacity(sys.branches());
         let tabs: Vec<Vec<(f64, Tableau)>> = (0..sys.branches())
             .map(|b| {
                 let a = sys.linear_part(b);
                 assert!(a.nrows() == n && a.ncols() == n, "linear part must be {n} x {n}");
                 let ha = Mat::from_fn(n, n, |i, j| h * a[(i, j)]);
-                let levels = opts.refine_levels.min(30) as usize;
-                phi_ladder(&ha, levels)
+                let ladder = phi_ladder(&ha, levels);
+                dense.push(
+                    (1..samples_per_step)
+                        .map(|j| {
+                            let f = j as f64 / samples_per_step as f64;
+                            // f = 2^-q: in the ladder; otherwise its own evaluation.
+                            let q = (-f.log2()).round() as usize;
+                            let phi = if 0.5f64.powi(q as i32) == f && q <= levels {
+                                ladder[q].full.clone()
+                            } else if 0.5f64.powi(q as i32) == f && q == levels + 1 {
+                                ladder[levels].half.clone()
+                            } else {
+                                super::phi::phi_pair(&Mat::from_fn(n, n, |r, c| f * ha[(r, c)])).full
+                            };
+                            DenseOut::new(&phi, f * h, &support)
+                        })
+                        .collect(),
+                );
+                ladder
                     .iter()
                     .enumerate()
                     .map(|(l, p)| {
@@ -391,7 +516,23 @@ impl Levels {
             })
             .collect();
         let works = tabs[0].iter().map(|(_, t)| Work::new(n, t.n_stages())).collect();
-        Self { tabs, works }
+        let dense_work = DenseWork { z: vec![0.0; n], v: vec![0.0; n] };
+        Self { tabs, works, dense, coeffs: final_coefficients(opts.scheme), dense_work }
+    }
+}
+
+/// The sample times still to be observed: `t_k = t0 + k dt`, `k = next ..= last`.
+struct SampleClock {
+    t0: f64,
+    dt: f64,
+    next: u64,
+    last: u64,
+}
+
+impl SampleClock {
+    /// The next sample time, if any is left.
+    fn next_time(&self) -> Option<f64> {
+        (self.next <= self.last).then_some(self.t0 + self.next as f64 * self.dt)
     }
 }
 
@@ -405,65 +546,132 @@ struct Current<'z> {
     sig: u64,
 }
 
+/// What [`advance`] needs besides the step: the counters, the options,
+/// the finest level a refinement may reach, and the samples with their
+/// observer.
+struct Drive<'a, F> {
+    stats: &'a mut SolverStats,
+    opts: &'a ExpRkOptions,
+    finest: usize,
+    clock: SampleClock,
+    observe: F,
+}
+
 /// Advances `cur` by one step of level `level` (`h/2^level`), refining it
-/// into two half steps while a contact switches within it. The step uses
-/// the branch of its start point.
-fn advance<S: SemilinearSystem>(
+/// into two half steps while a contact switches within it (down to level
+/// `drive.finest`). The step uses the branch of its start point. Samples
+/// inside the accepted step come from its continuous extension, a sample
+/// at its end from its end point.
+fn advance<S: SemilinearSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
     sys: &S,
     levels: &mut Levels,
     level: usize,
     cur: &mut Current,
-    stats: &mut SolverStats,
-    opts: &ExpRkOptions,
+    drive: &mut Drive<F>,
 ) -> Result<(), RunError> {
-    if stats.steps >= opts.max_steps {
-        return Err(RunError::StepLimit { max_steps: opts.max_steps, t_s: cur.t });
+    if drive.stats.steps >= drive.opts.max_steps {
+        return Err(RunError::StepLimit { max_steps: drive.opts.max_steps, t_s: cur.t });
     }
     let b = sys.branch_of(cur.sig);
     if b != cur.branch {
         cur.sig = sys.nonlinear(b, cur.t, cur.z, &mut cur.n1);
         cur.branch = b;
-        stats.rhs_evaluations += 1;
+        drive.stats.rhs_evaluations += 1;
     }
     let (h, ref tab) = levels.tabs[b][level];
     let w = &mut levels.works[level];
     w.nl[0].copy_from_slice(&cur.n1);
     let (end_sig, switched) = step(sys, b, tab, h, cur.t, cur.z, cur.sig, w);
-    stats.steps += 1;
-    stats.rhs_evaluations += tab.n_stages() as u64;
-    if switched && level + 1 < levels.works.len() {
-        stats.rejected += 1;
+    drive.stats.steps += 1;
+    drive.stats.rhs_evaluations += tab.n_stages() as u64;
+    if switched && level < drive.finest {
+        drive.stats.rejected += 1;
         let t_end = cur.t + h;
-        advance(sys, levels, level + 1, cur, stats, opts)?;
-        advance(sys, levels, level + 1, cur, stats, opts)?;
+        advance(sys, levels, level + 1, cur, drive)?;
+        advance(sys, levels, level + 1, cur, drive)?;
         cur.t = t_end;
         return Ok(());
+    }
+    let t_end = cur.t + h;
+    // Within a millionth of a sample interval, a sample time is the step's end.
+    let tol = 1e-6 * drive.clock.dt;
+    while let Some(tk) = drive.clock.next_time().filter(|&tk| tk < t_end - tol) {
+        // Steps longer than a sample interval start on a sample: the offset
+        // is a whole number j of intervals.
+        let j = ((tk - cur.t) / drive.clock.dt).round() as usize;
+        let d = &levels.dense[b][j - 1];
+        let w = &levels.works[level];
+        dense_output(
+            d,
+            &levels.coeffs,
+            h,
+            cur.z,
+            &w.ez,
+            &w.nl,
+            sys.nonlinear_support(),
+            &mut levels.dense_work,
+        );
+        drive.clock.next += 1;
+        (drive.observe)(tk, &levels.dense_work.z)?;
     }
     let w = &levels.works[level];
     cur.z.copy_from_slice(&w.znew);
     cur.n1.copy_from_slice(&w.nend);
     cur.sig = end_sig;
-    cur.t += h;
-    stats.accepted += 1;
-    check_finite(sys, cur.t, cur.z, opts.blow_up_bound)
+    cur.t = t_end;
+    drive.stats.accepted += 1;
+    check_finite(sys, cur.t, cur.z, drive.opts.blow_up_bound)?;
+    if let Some(tk) = drive.clock.next_time().filter(|&tk| (tk - t_end).abs() <= tol) {
+        // On the grid: no drift from summing steps.
+        cur.t = tk;
+        drive.clock.next += 1;
+        (drive.observe)(tk, cur.z)?;
+    }
+    Ok(())
 }
 
 fn check_finite<S: SemilinearSystem>(sys: &S, t: f64, z: &[f64], bound: f64) -> Result<(), RunError> {
     super::check_bounded(t, z, bound, |i| sys.state_name(i))
 }
 
-/// The step used for a sample interval `dt_sample` and a largest step:
-/// `dt_sample / m`, m the smallest integer with `dt_sample/m <= max_step`.
-pub fn steps_per_sample(dt_sample: f64, max_step_s: f64) -> u64 {
-    ((dt_sample / max_step_s) * (1.0 - 1e-12)).ceil().max(1.0) as u64
+/// How the fixed steps sit on the sample grid of interval `dt`: either
+/// `steps_per_sample` steps per interval (`samples_per_step` = 1) or one
+/// step per `samples_per_step` intervals (a power of two; the samples
+/// inside a step from its continuous extension).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepGrid {
+    /// The step h, s.
+    pub step_s: f64,
+    /// Steps per sample interval (>= 1).
+    pub steps_per_sample: u64,
+    /// Sample intervals per step (a power of two, >= 1).
+    pub samples_per_step: u64,
+}
+
+/// The step for a sample interval `dt_sample` (s) and a largest step
+/// `max_step_s` (s): `dt_sample * 2^p` with the largest `p >= 0` that
+/// stays at or below `max_step_s`, or, for `max_step_s < dt_sample`,
+/// `dt_sample / m` with the smallest integer `m` that brings it there.
+pub fn step_grid(dt_sample: f64, max_step_s: f64) -> StepGrid {
+    let ratio = max_step_s / dt_sample * (1.0 + 1e-12);
+    if ratio >= 2.0 {
+        let p = (ratio.log2().floor() as u32).min(20);
+        let m = 1u64 << p;
+        return StepGrid { step_s: dt_sample * m as f64, steps_per_sample: 1, samples_per_step: m };
+    }
+    let m = ((dt_sample / max_step_s) * (1.0 - 1e-12)).ceil().max(1.0) as u64;
+    StepGrid { step_s: dt_sample / m as f64, steps_per_sample: m, samples_per_step: 1 }
 }
 
 /// Integrates `sys` from `(t0, z0)` to `t_end` at a fixed step (see
-/// [`steps_per_sample`]), calling `observe(t_k, z(t_k))` at
-/// `t_k = t0 + k*dt_sample` (k = 0, 1, ... while `t_k <= t_end` within 1e-9
-/// of a sample interval). If `t_end` is not on the sample grid the run ends
-/// with shorter steps. Returns the counters (`rhs_evaluations` counts
-/// evaluations of `N`); `z0` holds the final state on return.
+/// [`step_grid`]), calling `observe(t_k, z(t_k))` at `t_k = t0 +
+/// k*dt_sample` (k = 0, 1, ... while `t_k <= t_end` within 1e-9 of a
+/// sample interval): at a step's end where a sample falls there, from the
+/// step's continuous extension inside a step that spans several sample
+/// intervals. If `t_end` is not on the sample grid the run ends with
+/// shorter steps. Returns the counters (`rhs_evaluations` counts
+/// evaluations of `N`; the continuous extension evaluates none); `z0`
+/// holds the final state on return.
 pub fn integrate<S: SemilinearSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
     sys: &S,
     t0: f64,
@@ -487,39 +695,49 @@ pub fn integrate<S: SemilinearSystem, F: FnMut(f64, &[f64]) -> Result<(), RunErr
             reason: format!("the largest step must be > 0 s, got {}", opts.max_step_s),
         });
     }
-    let m = steps_per_sample(dt_sample, opts.max_step_s);
-    let h = dt_sample / m as f64;
+    let grid = step_grid(dt_sample, opts.max_step_s);
+    let h = grid.step_s;
     let support = sys.nonlinear_support();
     assert!(support.end <= n, "support of N within the state");
     assert!(sys.branches() >= 1, "at least one branch");
-    let mut levels = Levels::new(sys, h, opts);
+    // A step of one sample interval is level p of the ladder.
+    let p = grid.samples_per_step.trailing_zeros() as usize;
+    let refine = opts.refine_levels.min(30) as usize;
+    let mut levels = Levels::new(sys, h, refine.max(p), grid.samples_per_step, opts);
     let mut stats = SolverStats::default();
     let mut n1 = vec![0.0; n];
     let sig0 = sys.nonlinear(0, t0, z0, &mut n1);
     stats.rhs_evaluations += 1;
     let mut cur = Current { t: t0, z: z0, branch: 0, n1, sig: sig0 };
-    observe(t0, cur.z)?;
     let n_intervals = ((t_end - t0) / dt_sample + 1e-9).floor() as u64;
-    for k in 0..n_intervals {
-        let ts = t0 + k as f64 * dt_sample;
-        for j in 0..m {
+    observe(t0, cur.z)?;
+    let clock = SampleClock { t0, dt: dt_sample, next: 1, last: n_intervals };
+    let mut drive = Drive { stats: &mut stats, opts, finest: refine, clock, observe };
+    let m = grid.samples_per_step;
+    for i in 0..n_intervals / m {
+        for j in 0..grid.steps_per_sample {
             // The step's start on the grid (no drift from summing steps).
-            cur.t = ts + j as f64 * h;
-            advance(sys, &mut levels, 0, &mut cur, &mut stats, opts)?;
+            cur.t = t0 + (i * m) as f64 * dt_sample + j as f64 * h;
+            advance(sys, &mut levels, 0, &mut cur, &mut drive)?;
         }
-        cur.t = t0 + (k + 1) as f64 * dt_sample;
-        observe(cur.t, cur.z)?;
+    }
+    // Intervals left over from a whole number of long steps: steps of one
+    // interval (ladder level p), refined down to level max(refine, p).
+    drive.finest = refine.max(p);
+    for k in (n_intervals / m) * m..n_intervals {
+        cur.t = t0 + k as f64 * dt_sample;
+        advance(sys, &mut levels, p, &mut cur, &mut drive)?;
     }
     // The rest, off the sample grid.
     let t_grid = t0 + n_intervals as f64 * dt_sample;
     let rest = t_end - t_grid;
     if rest > 1e-12 * t_end.abs().max(1.0) {
-        let mr = steps_per_sample(rest, opts.max_step_s);
-        let hr = rest / mr as f64;
-        let mut levels_r = Levels::new(sys, hr, opts);
-        for j in 0..mr {
-            cur.t = t_grid + j as f64 * hr;
-            advance(sys, &mut levels_r, 0, &mut cur, &mut stats, opts)?;
+        let gr = step_grid(rest, opts.max_step_s.min(rest));
+        let mut levels_r = Levels::new(sys, gr.step_s, refine, 1, opts);
+        drive.finest = refine;
+        for j in 0..gr.steps_per_sample {
+            cur.t = t_grid + j as f64 * gr.step_s;
+            advance(sys, &mut levels_r, 0, &mut cur, &mut drive)?;
         }
     }
     Ok(stats)
@@ -597,6 +815,86 @@ mod tests {
                 assert!(err[0] < h * h / lambda, "{scheme:?}: h = {h}: stiff error {}", err[0]);
             }
             assert!(p[0] > 1.8, "{scheme:?}: stiff component order {}, errors {e:?}", p[0]);
+        }
+    }
+
+    /// Largest error of the non-stiff nonlinear component `y` over the
+    /// samples inside steps and over those at step ends, with `per_step`
+    /// sample intervals per step of `h`.
+    fn sample_errors(scheme: Scheme, h: f64, per_step: u32) -> [f64; 2] {
+        let sys = Stiff::new(10.0);
+        let mut z = [1.0, 1.0];
+        let o = ExpRkOptions { scheme, max_step_s: h, ..Default::default() };
+        let mut e = [0.0f64; 2];
+        let mut k = 0u32;
+        let s = integrate(&sys, 0.0, &mut z, 2.0, h / f64::from(per_step), &o, |t, zz| {
+            let at_end = usize::from(k % per_step == 0);
+            e[at_end] = e[at_end].max((zz[1] - 1.0 / (1.0 + t)).abs());
+            k += 1;
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(s.steps, (2.0 / h).round() as u64, "one step per {per_step} samples");
+        assert_eq!(k, (2.0 / h).round() as u32 * per_step + 1, "every sample observed");
+        e
+    }
+
+    /// Samples inside a step come from the continuous extension (not
+    /// propagated: its error adds to the step start's). Measured at 2 and 4
+    /// samples per step, h = 0.1 .. 0.025: the sample errors fall with the
+    /// order of the step (3.93-4.05 for the fourth-order schemes, 2.0 for
+    /// ETD2RK; a wrong weight would show as order 2 or less). The
+    /// extension's own local error is `O(h^4)` (order 3, as classical RK4's
+    /// dense output, to which ETDRK4's reduces at A = 0): inside the steps
+    /// ETDRK4's errors are 25x those at the step ends on this problem,
+    /// Hochbruck-Ostermann's 1-2x, ETD2RK's about equal.
+    #[test]
+    fn continuous_extension_between_samples() {
+        for (scheme, order) in
+            [(Scheme::Etdrk4, 4.0), (Scheme::HochbruckOstermann, 4.0), (Scheme::Etd2rk, 2.0)]
+        {
+            for per_step in [2, 4] {
+                let e = [0.1, 0.05, 0.025].map(|h| sample_errors(scheme, h, per_step));
+                let p = (e[0][0] / e[2][0]).log2() / 2.0;
+                assert!(
+                    (p - order).abs() < 0.25,
+                    "{scheme:?}, {per_step} samples per step: order {p}, errors {e:?}"
+                );
+            }
+        }
+    }
+
+    /// `z' = -z + 1` with the forcing in `N` (constant): the continuous
+    /// extension is exact at every sample inside a step.
+    #[test]
+    fn continuous_extension_is_exact_for_constant_forcing() {
+        struct Relax(Mat<f64>);
+        impl SemilinearSystem for Relax {
+            fn state_len(&self) -> usize {
+                1
+            }
+            fn linear_part(&self, _branch: usize) -> &Mat<f64> {
+                &self.0
+            }
+            fn nonlinear(&self, _branch: usize, _t: f64, _z: &[f64], out: &mut [f64]) -> u64 {
+                out[0] = 1.0;
+                0
+            }
+        }
+        let sys = Relax(Mat::from_fn(1, 1, |_, _| -30.0));
+        for scheme in [Scheme::Etdrk4, Scheme::HochbruckOstermann, Scheme::Etd2rk] {
+            let mut z = [0.0];
+            let o = ExpRkOptions { scheme, max_step_s: 0.08, ..Default::default() };
+            let mut count = 0;
+            let s = integrate(&sys, 0.0, &mut z, 1.0, 0.01, &o, |t, zz| {
+                let exact = (1.0 - (-30.0 * t).exp()) / 30.0;
+                assert!((zz[0] - exact).abs() < 1e-15, "{scheme:?}, t = {t}: {} vs {exact}", zz[0]);
+                count += 1;
+                Ok(())
+            })
+            .unwrap();
+            // 8 samples per step (0.08 s): 12 steps, then 4 leftover intervals of 0.01 s.
+            assert_eq!((count, s.steps), (101, 12 + 4), "{scheme:?}");
         }
     }
 
@@ -727,37 +1025,63 @@ mod tests {
         }
     }
 
-    fn bouncer_error(levels: u32) -> (f64, SolverStats) {
+    /// The largest error over the samples (every 0.01 s) of a 3 s run with
+    /// steps of `h` and `levels` refinement levels.
+    fn bouncer_error(h: f64, levels: u32) -> (f64, SolverStats) {
         let sys = Bouncer::new();
         let mut z = [1.0, 0.0];
-        let t_end = 3.0;
-        let o = ExpRkOptions { max_step_s: 0.01, refine_levels: levels, ..Default::default() };
-        let stats = integrate(&sys, 0.0, &mut z, t_end, 0.01, &o, |_, _| Ok(())).unwrap();
-        ((z[0] - Bouncer::exact(t_end)).abs(), stats)
+        let o = ExpRkOptions { max_step_s: h, refine_levels: levels, ..Default::default() };
+        let mut worst = 0.0f64;
+        let mut count = 0;
+        let stats = integrate(&sys, 0.0, &mut z, 3.0, 0.01, &o, |t, zz| {
+            worst = worst.max((zz[0] - Bouncer::exact(t)).abs());
+            count += 1;
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(count, 301, "every sample observed");
+        (worst, stats)
     }
 
     /// Away from the switches the branch's linear part is exact, so the
     /// whole error is made in the steps holding a switch; refining them
-    /// (halving while the signature changes within a step) shrinks it at
-    /// least as the square of the finest step, down to rounding, with two
-    /// extra steps per switch and level.
+    /// (halving while the signature changes within a step) shrinks it as
+    /// the square of the finest step (the kink in the force is crossed
+    /// within one step), with two extra steps per switch and level.
+    /// Measured, largest error over the run: 7.7e-4, 8.6e-5, 1.3e-6,
+    /// 1.2e-7, 1.1e-8, 8.6e-10, 5.3e-11 at 0, 2, ..., 12 levels (order 1.9
+    /// in the finest step between 8 and 12 levels). At the run's last
+    /// point the errors of the switches nearly cancel (1.8e-15 at 8
+    /// levels), so the test looks at every sample.
     #[test]
     fn contact_switches_are_refined() {
-        let (e0, s0) = bouncer_error(0);
-        let (e2, _) = bouncer_error(2);
-        let (e4, s4) = bouncer_error(4);
-        let (e8, s8) = bouncer_error(8);
+        let (e0, s0) = bouncer_error(0.01, 0);
+        let (e8, s8) = bouncer_error(0.01, 8);
+        let (e12, s12) = bouncer_error(0.01, 12);
         assert_eq!(s0.rejected, 0);
         // 3 s: 9 switches (t = 0.25 s, then alternately 0.1581 s closed and
         // 0.5 s open: 0.408, 0.908, 1.066, ..., 2.882 s), none on a step boundary.
         let switches = 9;
-        assert_eq!(s4.rejected, 4 * switches, "{s4:?}");
         assert_eq!(s8.rejected, 8 * switches, "{s8:?}");
-        assert_eq!(s8.accepted, 300 + 8 * switches, "{s8:?}");
-        // Measured: 2.8e-6, 9.4e-9, 6.4e-12 at 0, 2, 4 levels (order 4.1 and
-        // 5.3 in the finest step), 1.8e-15 (rounding) at 8.
-        let order = (e2 / e4).log2() / 2.0;
-        assert!(order > 2.0, "errors {e0:e}, {e2:e}, {e4:e}, {e8:e}: order {order}");
-        assert!(e8 < 1e-12, "errors {e0:e}, {e2:e}, {e4:e}, {e8:e}");
+        assert_eq!(s12.accepted, 300 + 12 * switches, "{s12:?}");
+        let order = (e8 / e12).log2() / 4.0;
+        assert!(order > 1.7, "errors {e0:e}, {e8:e}, {e12:e}: order {order}");
+        assert!(e12 < 1e-10 && e0 > 1e3 * e8, "errors {e0:e}, {e8:e}, {e12:e}");
+    }
+
+    /// Steps of two sample intervals on the bouncer: a step holding a
+    /// switch is refined (its halves end on samples), the others give their
+    /// inner sample from the continuous extension, which is exact where `N`
+    /// is zero (away from the switches): with the same finest step the
+    /// errors equal those of one step per sample.
+    #[test]
+    fn refinement_with_samples_inside_steps() {
+        for levels in [4, 8] {
+            let (e_long, s) = bouncer_error(0.02, levels + 1);
+            let (e_short, _) = bouncer_error(0.01, levels);
+            // 150 steps of 0.02 s and 9 switches, each refined levels + 1 times.
+            assert_eq!((s.accepted, s.rejected), (150 + 9 * (levels as u64 + 1), 9 * (levels as u64 + 1)));
+            assert!((e_long - e_short).abs() <= 1e-3 * e_short, "{levels}: {e_long:e} vs {e_short:e}");
+        }
     }
 }

@@ -21,7 +21,8 @@
 //!   (2005)) and ETD2RK are also there. The phi-functions come from
 //!   [`phi`] (scaling and modified squaring, once per run, branch and
 //!   level); the per-step products use [`dense`]. Step: the sample
-//!   interval divided by an integer (samples fall on steps); default
+//!   interval times a power of two (samples inside a step from its
+//!   continuous extension) or divided by an integer; default
 //!   [`DEFAULT_EXPONENTIAL_STEP_S`]. No error estimate beyond the contact
 //!   refinement: the default step comes from the work-precision study in
 //!   `docs/performance.md`. It suits models whose nonlinear remainder is
@@ -54,8 +55,9 @@ pub enum Integrator {
     Dopri5,
     /// Exponential Runge-Kutta ([`exprk`], Cox-Matthews ETDRK4) on the
     /// linearisation at the static equilibrium ([`split`]), harmonic loads
-    /// exact, fixed step: the sample interval divided by the smallest integer
-    /// that brings it to or below `max_step_s` (s).
+    /// exact, fixed step: the sample interval times the largest power of two,
+    /// or divided by the smallest integer, that brings it to or below
+    /// `max_step_s` (s) ([`exprk::step_grid`]).
     Exponential {
         /// Largest step, s (> 0).
         max_step_s: f64,
@@ -65,14 +67,15 @@ pub enum Integrator {
     },
 }
 
-/// The default largest step of [`Integrator::Exponential`], s: 1/512 s,
-/// one step per sample at 512 Hz, refined at contact switches
+/// The default largest step of [`Integrator::Exponential`], s: 1/256 s,
+/// two sample intervals at 512 Hz (the sample between from the step's
+/// continuous extension), refined at contact switches
 /// ([`exprk::DEFAULT_REFINE_LEVELS`]). Chosen from the work-precision study
-/// in `docs/performance.md`: with one linear part per contact set
-/// ([`split`]) the weighted r.m.s. of all five mounts of the preset is
-/// within 3e-6 relative of a tight DOPRI5 reference over 60 s (target
-/// 1e-4).
-pub const DEFAULT_EXPONENTIAL_STEP_S: f64 = 1.0 / 512.0;
+/// in `docs/performance.md`: over 60 s the weighted r.m.s. of all five
+/// mounts of the preset is within 2e-5 relative of a tight DOPRI5
+/// reference (target 1e-4; 1/512 s gives 3e-6 at 1.4-1.5x the time,
+/// 1/128 s misses the target on `pi`).
+pub const DEFAULT_EXPONENTIAL_STEP_S: f64 = 1.0 / 256.0;
 
 impl Default for Integrator {
     fn default() -> Self {
