@@ -28,9 +28,7 @@ impl Dense {
         let ld = rows.len().div_ceil(4) * 4;
         let mut v = Vec::with_capacity(ld * cols.len());
         for j in cols.clone() {
-            for i in rows.clone() {
-                v.push(m[(i, j)]);
-            }
+            v.extend_from_slice(&m.col_as_slice(j)[rows.clone()]);
             v.resize(v.len() + ld - rows.len(), 0.0);
         }
         Self { rows: rows.len(), cols: cols.len(), ld, v }

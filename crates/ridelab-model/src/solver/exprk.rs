@@ -183,9 +183,19 @@ struct Tableau {
     final_: Stage,
 }
 
+/// `sum a_i M_i`, column by column.
 fn lin(terms: &[(f64, &Mat<f64>)]) -> Mat<f64> {
     let (r, c) = (terms[0].1.nrows(), terms[0].1.ncols());
-    Mat::from_fn(r, c, |i, j| terms.iter().map(|(a, m)| a * m[(i, j)]).sum())
+    let mut out = Mat::<f64>::zeros(r, c);
+    for j in 0..c {
+        let col = out.col_as_slice_mut(j);
+        for (a, m) in terms {
+            for (o, v) in col.iter_mut().zip(m.col_as_slice(j)) {
+                *o += a * v;
+            }
+        }
+    }
+    out
 }
 
 impl Tableau {

@@ -9,7 +9,8 @@
 //! scaling and modified squaring method for matrix functions related to the
 //! exponential", Appl. Numer. Math. 59 (2009) 783-799): the functions are
 //! summed as truncated Taylor series at `Z/2^s` with `||Z/2^s||_1 <= 1/2`
-//! (20 terms: truncation below 1e-25 relative), then doubled `s` times with
+//! (16 terms of `phi_3`, the others by `phi_{k-1} = Z phi_k + I/(k-1)!`:
+//! truncation below 2e-22), then doubled `s` times with
 //! `e^{2Z} = (e^Z)^2` and
 //! `phi_k(2Z) = 2^-k (e^Z phi_k(Z) + sum_{j=1..k} phi_j(Z)/(k-j)!)`.
 //! The second-to-last doubling level gives the functions at `Z/2` for free.
@@ -31,29 +32,57 @@ fn one_norm(z: &Mat<f64>) -> f64 {
 
 /// `a*x + b*y` elementwise.
 fn axpby(a: f64, x: &Mat<f64>, b: f64, y: &Mat<f64>) -> Mat<f64> {
-    Mat::from_fn(x.nrows(), x.ncols(), |i, j| a * x[(i, j)] + b * y[(i, j)])
-}
-
-/// Taylor sums of `phi_0..phi_3` at a small `w` (`||w||_1 <= 1/2`).
-fn taylor(w: &Mat<f64>) -> [Mat<f64>; 4] {
-    const TERMS: usize = 20;
-    let n = w.nrows();
-    // Powers W^0 .. W^TERMS-1, then phi_k = sum_j W^j/(j+k)!.
-    let mut powers = Vec::with_capacity(TERMS);
-    powers.push(Mat::<f64>::identity(n, n));
-    for j in 1..TERMS {
-        let next = mat_mul(&powers[j - 1], w);
-        powers.push(next);
-    }
-    let fact = |m: usize| (1..=m).map(|v| v as f64).product::<f64>();
-    let mut out: [Mat<f64>; 4] = std::array::from_fn(|_| Mat::zeros(n, n));
-    for (k, phi) in out.iter_mut().enumerate() {
-        // Smallest terms first.
-        for j in (0..TERMS).rev() {
-            *phi = axpby(1.0, phi, 1.0 / fact(j + k), &powers[j]);
+    let mut out = Mat::<f64>::zeros(x.nrows(), x.ncols());
+    for j in 0..x.ncols() {
+        let (xc, yc) = (x.col_as_slice(j), y.col_as_slice(j));
+        for ((o, xv), yv) in out.col_as_slice_mut(j).iter_mut().zip(xc).zip(yc) {
+            *o = a * xv + b * yv;
         }
     }
     out
+}
+
+/// `m + c I` in place.
+fn add_identity(mut m: Mat<f64>, c: f64) -> Mat<f64> {
+    for i in 0..m.nrows().min(m.ncols()) {
+        m[(i, i)] += c;
+    }
+    m
+}
+
+/// Taylor terms summed for `phi_3` (the others follow by recurrence):
+/// truncation `||w||^16 / 19!`, below 2e-22 for `||w||_1 <= 1/2`.
+const TAYLOR_TERMS: usize = 16;
+
+/// Taylor sums of `phi_0..phi_3` at a small `w` (`||w||_1 <= 1/2`):
+/// `phi_3 = sum_{j<16} w^j/(j+3)!` by Paterson-Stockmeyer (blocks of 4
+/// powers, Horner in `w^4`: 6 products), then `phi_{k-1} = w phi_k + I/(k-1)!`.
+fn taylor(w: &Mat<f64>) -> [Mat<f64>; 4] {
+    const BLOCK: usize = 4;
+    let n = w.nrows();
+    let id = Mat::<f64>::identity(n, n);
+    let w2 = mat_mul(w, w);
+    let w3 = mat_mul(&w2, w);
+    let w4 = mat_mul(&w2, &w2);
+    let powers = [&id, w, &w2, &w3];
+    let fact = |m: usize| (1..=m).map(|v| v as f64).product::<f64>();
+    // Block i: sum_r w^r / (4i + r + 3)!, smallest terms first.
+    let block = |i: usize| {
+        let mut b = Mat::<f64>::zeros(n, n);
+        for r in (0..BLOCK).rev() {
+            b = axpby(1.0, &b, 1.0 / fact(BLOCK * i + r + 3), powers[r]);
+        }
+        b
+    };
+    let blocks = TAYLOR_TERMS / BLOCK;
+    let mut p3 = block(blocks - 1);
+    for i in (0..blocks - 1).rev() {
+        p3 = axpby(1.0, &mat_mul(&p3, &w4), 1.0, &block(i));
+    }
+    let p2 = add_identity(mat_mul(w, &p3), 0.5);
+    let p1 = add_identity(mat_mul(w, &p2), 1.0);
+    let p0 = add_identity(mat_mul(w, &p1), 1.0);
+    [p0, p1, p2, p3]
 }
 
 /// `a b`, computed on the calling thread (faer's operator would use its
@@ -65,19 +94,31 @@ pub(crate) fn mat_mul(a: &Mat<f64>, b: &Mat<f64>) -> Mat<f64> {
     out
 }
 
-/// One doubling step: functions at `W` to functions at `2W`.
+/// One doubling step: functions at `W` to functions at `2W`. The four
+/// products with `e^W` are one product with `[e^W, phi_1, phi_2, phi_3]`.
 fn double(p: &[Mat<f64>; 4]) -> [Mat<f64>; 4] {
-    let e = &p[0];
-    let e2 = mat_mul(e, e);
-    let mut out: [Mat<f64>; 4] = [e2, Mat::zeros(0, 0), Mat::zeros(0, 0), Mat::zeros(0, 0)];
+    let n = p[0].nrows();
+    let mut stacked = Mat::<f64>::zeros(n, 4 * n);
+    for j in 0..4 * n {
+        stacked.col_as_slice_mut(j).copy_from_slice(p[j / n].col_as_slice(j % n));
+    }
+    let prod = mat_mul(&p[0], &stacked);
+    let part = |k: usize| {
+        let mut m = Mat::<f64>::zeros(n, n);
+        for j in 0..n {
+            m.col_as_slice_mut(j).copy_from_slice(prod.col_as_slice(k * n + j));
+        }
+        m
+    };
+    let mut out: [Mat<f64>; 4] = [part(0), Mat::zeros(0, 0), Mat::zeros(0, 0), Mat::zeros(0, 0)];
     let inv_fact = [1.0, 1.0, 0.5];
     for k in 1..=3 {
-        let mut acc = mat_mul(e, &p[k]);
+        let mut acc = part(k);
         for j in 1..=k {
             acc = axpby(1.0, &acc, inv_fact[k - j], &p[j]);
         }
         let scale = 0.5f64.powi(k as i32);
-        out[k] = Mat::from_fn(acc.nrows(), acc.ncols(), |r, c| scale * acc[(r, c)]);
+        out[k] = axpby(scale, &acc, 0.0, &acc);
     }
     out
 }
@@ -201,6 +242,52 @@ mod tests {
                             assert_eq!(a[(i, j)], b[(i, j)], "level {l}");
                         }
                     }
+                }
+            }
+        }
+    }
+
+    /// The defining recurrence `phi_k(Z) Z = phi_{k-1}(Z) - I/(k-1)!` and
+    /// `e^Z Z = Z e^Z` hold for a stiff non-normal matrix (norm ~40, as the
+    /// preset's `hA`) and a mild one, to rounding relative to the terms.
+    #[test]
+    fn recurrence_holds_for_non_normal_matrices() {
+        let z = Mat::from_fn(4, 4, |i, j| match (i, j) {
+            (0, 0) => -34.0,
+            (0, 1) => 5.0,
+            (1, 0) => -2.0,
+            (1, 1) => -0.3,
+            (1, 2) => 1.1,
+            (2, 1) => -1.1,
+            (2, 0) => 0.7,
+            (3, 0) => 3.0,
+            (3, 3) => -8.0,
+            (2, 3) => 0.4,
+            _ => 0.0,
+        });
+        let mild = Mat::from_fn(4, 4, |i, j| z[(i, j)] * 0.05);
+        for z in [z, mild] {
+            let p = phi_pair(&z).full;
+            let inv_fact = [1.0, 1.0, 0.5];
+            for k in 1..=3 {
+                let lhs = mat_mul(&p[k], &z);
+                let scale = p[k - 1].norm_max().max(1.0);
+                for i in 0..4 {
+                    for j in 0..4 {
+                        let rhs = p[k - 1][(i, j)] - if i == j { inv_fact[k - 1] } else { 0.0 };
+                        assert!(
+                            (lhs[(i, j)] - rhs).abs() < 1e-13 * scale,
+                            "k = {k} ({i}, {j}): {} vs {rhs}",
+                            lhs[(i, j)]
+                        );
+                    }
+                }
+            }
+            let (a, b) = (mat_mul(&p[0], &z), mat_mul(&z, &p[0]));
+            let scale = a.norm_max();
+            for i in 0..4 {
+                for j in 0..4 {
+                    assert!((a[(i, j)] - b[(i, j)]).abs() < 1e-13 * scale, "commute ({i}, {j})");
                 }
             }
         }
