@@ -34,9 +34,12 @@ impl Dense {
         Self { rows: rows.len(), cols: cols.len(), ld, v }
     }
 
-    /// `out += M x` (`x`: `cols` values, `out`: `rows` values). Uses AVX2
-    /// where the CPU has it, with separate multiplies and adds (no fused
-    /// multiply-add), so the rounding is the same on every x86-64 CPU.
+    /// `out += M x` (`x`: `cols` values, `out`: `rows` values). Each row is
+    /// summed column by column with fused multiply-adds in a fixed order,
+    /// `((out + m_0 x_0) + m_1 x_1) + ...`, each rounded once: vectorised
+    /// with AVX2 and FMA where the CPU has them, and the same sums by
+    /// [`f64::mul_add`] (correctly rounded in software where the CPU lacks
+    /// FMA) otherwise, so the result is the same bit for bit on every CPU.
     #[inline]
     pub fn mul_add(&self, x: &[f64], out: &mut [f64]) {
         assert!(x.len() >= self.cols && out.len() >= self.rows, "dimensions");
@@ -45,9 +48,9 @@ impl Dense {
         }
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU supports AVX2 (checked just above).
-                unsafe { mul_add_avx2(self.ld, &self.v, &x[..self.cols], &mut out[..self.rows]) };
+            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+                // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+                unsafe { mul_add_avx2_fma(self.ld, &self.v, &x[..self.cols], &mut out[..self.rows]) };
                 return;
             }
         }
@@ -56,27 +59,24 @@ impl Dense {
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn mul_add_avx2(ld: usize, v: &[f64], x: &[f64], out: &mut [f64]) {
+#[target_feature(enable = "avx2,fma")]
+fn mul_add_avx2_fma(ld: usize, v: &[f64], x: &[f64], out: &mut [f64]) {
     mul_add_kernel(ld, v, x, out)
 }
 
 /// Four rows of `acc += sum_j c_j x_j` over the columns `cols` (each `ld`
-/// long) at rows `4r..4r+4`, summed in pairs: `((c0 x0 + c1 x1) + (c2 x2 +
-/// c3 x3)) + (...)`; `xv[j]` is `x_j` in all four lanes.
+/// long) at rows `4r..4r+4`, one fused multiply-add per column in column
+/// order; `xv[j]` is `x_j` in all four lanes. The row blocks of a pass are
+/// independent chains, which hides the multiply-add latency.
 #[inline(always)]
 fn block4<const K: usize>(acc: &mut [f64; 4], cols: &[&[f64]; K], xv: &[[f64; 4]; K], r: usize) {
     let c: [&[f64; 4]; K] = std::array::from_fn(|j| cols[j][4 * r..4 * r + 4].try_into().expect("4 rows"));
     for l in 0..4 {
-        let s = match K {
-            8 => {
-                ((c[0][l] * xv[0][l] + c[1][l] * xv[1][l]) + (c[2][l] * xv[2][l] + c[3][l] * xv[3][l]))
-                    + ((c[4][l] * xv[4][l] + c[5][l] * xv[5][l]) + (c[6][l] * xv[6][l] + c[7][l] * xv[7][l]))
-            }
-            4 => (c[0][l] * xv[0][l] + c[1][l] * xv[1][l]) + (c[2][l] * xv[2][l] + c[3][l] * xv[3][l]),
-            _ => c[0][l] * xv[0][l],
-        };
-        acc[l] += s;
+        let mut s = acc[l];
+        for j in 0..K {
+            s = c[j][l].mul_add(xv[j][l], s);
+        }
+        acc[l] = s;
     }
 }
 
@@ -146,5 +146,19 @@ mod tests {
                 assert!((out[k] - want).abs() < 1e-13, "{} vs {want}", out[k]);
             }
         }
+    }
+
+    /// The vectorised kernel (AVX2 and FMA) and the portable one give the
+    /// same bits.
+    #[test]
+    fn vector_and_portable_kernels_agree_bit_for_bit() {
+        let m = Mat::from_fn(35, 23, |i, j| ((i * 7 + j * 13) as f64).sin() * 10f64.powi((i % 5) as i32 - 2));
+        let x: Vec<f64> = (0..23).map(|j| (j as f64 * 0.7).cos()).collect();
+        let d = Dense::from_mat(&m);
+        let mut a = vec![0.5; 35];
+        let mut b = a.clone();
+        d.mul_add(&x, &mut a);
+        mul_add_kernel(d.ld, &d.v, &x, &mut b);
+        assert_eq!(a, b);
     }
 }
