@@ -48,3 +48,13 @@ pub use assembly::{Assembly, Inputs};
 pub use error::{RunError, VehicleError};
 pub use run::{simulate, simulate_into, Recorder, RunConfig, RunOutput, RunSummary, SampleSink};
 pub use vehicle::VehicleFile;
+
+/// Keeps faer's dense decompositions and products (equilibrium,
+/// linearisations, the integrators' set-up) on the calling thread. A run is
+/// single-threaded by design (studies run several at once); faer's default
+/// would start a rayon pool on first use (threads a short run then waits
+/// for). Programs call this once at start; it sets faer's global
+/// parallelism.
+pub fn single_threaded_linear_algebra() {
+    faer::set_global_parallelism(faer::Par::Seq);
+}

@@ -135,6 +135,28 @@ impl SampleSink for Recorder {
     }
 }
 
+/// Where a run's wall-clock time went, s (measured with
+/// `std::time::Instant`; two clock reads per sample, about 1-2 % of a run).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct RunTiming {
+    /// Static equilibrium and its stability check.
+    pub equilibrium_s: f64,
+    /// From the equilibrium to the first sample: the integrator's set-up
+    /// (linearisations, phi-functions).
+    pub setup_s: f64,
+    /// Inside the sample sink (statistics, file output) over all samples.
+    pub sink_s: f64,
+    /// The whole run, start to end.
+    pub total_s: f64,
+}
+
+impl RunTiming {
+    /// The integration proper: the total less equilibrium, set-up and sink, s.
+    pub fn integration_s(&self) -> f64 {
+        self.total_s - self.equilibrium_s - self.setup_s - self.sink_s
+    }
+}
+
 /// What a run produces besides its samples.
 #[derive(Debug, Clone)]
 pub struct RunSummary {
@@ -144,6 +166,8 @@ pub struct RunSummary {
     pub stats: SolverStats,
     /// State at the end of the run.
     pub final_state: Vec<f64>,
+    /// Where the run's time went.
+    pub timing: RunTiming,
 }
 
 /// Number of samples a run of `config` produces (`t_k = k/fs <= T`).
@@ -248,8 +272,10 @@ pub fn simulate_into(
         p.check_covers(lo, hi)?;
     }
     let inputs = Inputs { terrain, speed_m_per_s: config.speed_m_per_s, loads_on: true };
+    let start = std::time::Instant::now();
     let equilibrium = static_equilibrium(asm, &inputs)?;
     crate::equilibrium::check_static_stability(asm, &equilibrium, &inputs)?;
+    let mut timing = RunTiming { equilibrium_s: start.elapsed().as_secs_f64(), ..Default::default() };
     let n = asm.n_dof();
     let limits: Vec<f64> = asm
         .dof_units
@@ -263,7 +289,12 @@ pub fn simulate_into(
     let mut last_good = (0.0, equilibrium.state.clone());
     let q_eq = &equilibrium.state[..n];
     let dt = 1.0 / config.sample_rate_hz;
+    let mut first_sample = true;
     let mut observe = |t: f64, ys: &[f64]| {
+        if first_sample {
+            first_sample = false;
+            timing.setup_s = start.elapsed().as_secs_f64() - timing.equilibrium_s;
+        }
         if sink.cancelled() {
             return Err(RunError::Interrupted { t_s: t });
         }
@@ -283,7 +314,10 @@ pub fn simulate_into(
         asm.rhs(t, ys, &mut dy, &inputs);
         last_good.0 = t;
         last_good.1.copy_from_slice(ys);
-        sink.push(t, ys, &dy)
+        let pushed = std::time::Instant::now();
+        let r = sink.push(t, ys, &dy);
+        timing.sink_s += pushed.elapsed().as_secs_f64();
+        r
     };
     let stats = match config.integrator {
         Integrator::Dopri5 => {
@@ -312,7 +346,8 @@ pub fn simulate_into(
         }
     }
     .map_err(|e| add_hint(asm, e, &last_good, &inputs))?;
-    Ok(RunSummary { equilibrium, stats, final_state: y })
+    timing.total_s = start.elapsed().as_secs_f64();
+    Ok(RunSummary { equilibrium, stats, final_state: y, timing })
 }
 
 /// The connection acting on DOF `d` with the largest generalized force on

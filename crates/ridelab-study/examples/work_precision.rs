@@ -45,6 +45,16 @@ fn run(
     (out.unwrap(), best)
 }
 
+/// Largest |seat acceleration - reference| over the samples `k` of the
+/// statistics window with `k % stride == 0` (the step ends of a step of
+/// `stride` sample intervals), relative to the reference's r.m.s.
+fn trajectory_error_at(r: &MountRun, reference: &MountRun, settle_s: f64, stride: usize) -> f64 {
+    let start = reference.time_s.partition_point(|&t| t < settle_s - 1e-9);
+    let (x, xr) = (&r.series["seat_heave"], &reference.series["seat_heave"]);
+    let rms = (xr[start..].iter().map(|v| v * v).sum::<f64>() / (xr.len() - start) as f64).sqrt();
+    (start..xr.len()).filter(|k| k % stride == 0).map(|k| (x[k] - xr[k]).abs()).fold(0.0, f64::max) / rms
+}
+
 fn errors(r: &MountRun, reference: &MountRun, settle_s: f64) -> (f64, f64) {
     let mut rms_err = 0.0f64;
     for (name, rep) in &reference.responses {
@@ -123,8 +133,14 @@ fn main() {
             };
             let (r, t) = run(&v, &label, mount, Some(&profile), cfg);
             let (e_rms, e_traj) = errors(&r, &reference, 5.0);
+            // With several samples per step: the trajectory error at the step ends alone.
+            let at_ends = if f > 1.0 {
+                format!(" ({:.1e} at step ends)", trajectory_error_at(&r, &reference, 5.0, f as usize))
+            } else {
+                String::new()
+            };
             println!(
-                "| {mount} | exponential RK4 | h = 1/{} s, {levels} refinement levels | {} ({} refined) | {} | {:.1} | {e_rms:.1e} | {e_traj:.1e} |",
+                "| {mount} | exponential RK4 | h = 1/{} s, {levels} refinement levels | {} ({} refined) | {} | {:.1} | {e_rms:.1e} | {e_traj:.1e}{at_ends} |",
                 (base.sample_rate_hz / f).round(),
                 r.solver.steps,
                 r.solver.rejected,

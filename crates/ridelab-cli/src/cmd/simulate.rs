@@ -260,6 +260,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "steps": out.stats.steps, "accepted": out.stats.accepted, "rejected": out.stats.rejected,
             "rhs_evaluations": out.stats.rhs_evaluations,
             "wall_time_s": wall_s,
+            "timing_note": "s of wall_time_s: equilibrium_s (static equilibrium and its stability check), setup_s (the integrator's set-up, to the first sample), integration_s (the steps and the per-sample accelerations), sink_s (the streaming ISO 2631-1 evaluation, the element levels and any file output)",
+            "timing": {
+                "equilibrium_s": out.timing.equilibrium_s,
+                "setup_s": out.timing.setup_s,
+                "integration_s": out.timing.integration_s(),
+                "sink_s": out.timing.sink_s,
+            },
         },
     });
     if let Some(dir) = &args.out {
