@@ -1,5 +1,7 @@
 //! The right-hand side does not allocate, and the integration loop allocates
-//! only its work arrays, once: counted with a counting global allocator.
+//! only its work arrays, once (and the exponential integrator a contact
+//! set's weights at its first visit): counted with a counting global
+//! allocator.
 //! Both integrators (DOPRI5 and the exponential one) are checked.
 
 use ridelab_model::assembly::Inputs;
@@ -76,25 +78,36 @@ fn rhs_and_integration_loop_do_not_allocate() {
         let (short, long) = (count(0.3), count(1.5));
         assert_eq!(short, long, "{kind}: allocations grow with the duration ({short} vs {long})");
         assert!(short <= 16, "{kind}: {short} allocations for the work arrays");
-        // The exponential integrator: the phi-functions and weight matrices are
-        // set up before the first step; the loop itself allocates nothing.
+        // The exponential integrator: the work arrays are allocated before the
+        // first step, a branch's (contact set's) weights at its first visit
+        // (`linear_parts` counts them); per step nothing is allocated.
         let split = SplitAssembly::new(&asm, &inp, &y);
         let z = split.initial_state(0.0, &y);
         let opts = ExpRkOptions::default();
         let count_exp = |t_end: f64| {
             let mut z0 = z.clone();
-            allocations_during(|| {
-                exprk::integrate(&split, 0.0, &mut z0, t_end, 1.0 / 512.0, &opts, |_, _| Ok(())).unwrap();
-            })
+            let mut parts = 0;
+            let n = allocations_during(|| {
+                parts = exprk::integrate(&split, 0.0, &mut z0, t_end, 1.0 / 512.0, &opts, |_, _| Ok(()))
+                    .unwrap()
+                    .linear_parts;
+            });
+            (n, parts)
         };
         // A first call warms up faer's one-time state (used by the set-up only).
         count_exp(0.3);
+        // On this terrain the runs of 0.3 to 2 s visit the same contact sets,
+        // so any growth of the count with the duration would be per step.
         let (short, long) = (count_exp(0.3), count_exp(1.3));
+        assert_eq!(short.1, long.1, "{kind}: the runs visit different contact sets; pick other durations");
+        assert!(short.1 >= 1);
         assert_eq!(
-            short, long,
-            "{kind}: exponential: allocations grow with the duration ({short} vs {long})"
+            short.0, long.0,
+            "{kind}: exponential: allocations grow with the duration ({short:?} vs {long:?})"
         );
         // Also when the end is on the sample grid (no final shorter steps).
-        assert_eq!(count_exp(0.5), count_exp(2.0), "{kind}: exponential, end on the grid");
+        let (a, b) = (count_exp(0.5), count_exp(2.0));
+        assert_eq!(a.1, b.1, "{kind}: the runs visit different contact sets; pick other durations");
+        assert_eq!(a.0, b.0, "{kind}: exponential, end on the grid ({a:?} vs {b:?})");
     }
 }

@@ -259,6 +259,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "rtol": rtol, "atol": atol,
             "steps": out.stats.steps, "accepted": out.stats.accepted, "rejected": out.stats.rejected,
             "rhs_evaluations": out.stats.rhs_evaluations,
+            "linear_parts": out.stats.linear_parts,
             "wall_time_s": wall_s,
             "timing_note": "s of wall_time_s: equilibrium_s (static equilibrium and its stability check), setup_s (the integrator's set-up, to the first sample), integration_s (the steps and the per-sample accelerations), sink_s (the streaming ISO 2631-1 evaluation, the element levels and any file output)",
             "timing": {

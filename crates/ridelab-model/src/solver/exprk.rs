@@ -56,8 +56,11 @@
 //! caught by a bound on every state, reported with the time and the
 //! state's name as [`RunError::Diverged`].
 //!
-//! The loop allocates nothing: every matrix and work vector is allocated
-//! before the first step.
+//! The work vectors are allocated before the first step; a branch's
+//! weights (its phi-functions and weight matrices) are computed at the
+//! branch's first visit, since a run usually visits few of the `2^k`
+//! contact sets (3 of 16 on the preset over 60 s; counted as
+//! [`SolverStats::linear_parts`]). Nothing is allocated per step.
 
 use super::dense::Dense;
 use super::phi::{phi_ladder, PhiPair};
@@ -466,22 +469,78 @@ fn step<S: SemilinearSystem>(
     (end, switched || end != sig)
 }
 
-/// The tableaux of every branch at `h, h/2, ..., h/2^levels` (`tabs[b][l]`,
-/// with the step), one set of work arrays per level, and the continuous
-/// extension at the sample offsets inside a step that spans several.
-struct Levels {
-    tabs: Vec<Vec<(f64, Tableau)>>,
-    works: Vec<Work>,
-    /// `dense[b][j - 1]`: the continuous extension at `j` sample intervals
+/// One branch's weights: the tableaux at `h, h/2, ..., h/2^levels`
+/// (`tabs[l]`, with the step) and the continuous extension at the sample
+/// offsets inside a step that spans several.
+struct BranchTables {
+    tabs: Vec<(f64, Tableau)>,
+    /// `dense[j - 1]`: the continuous extension at `j` sample intervals
     /// after a step's start, `j = 1 .. samples_per_step - 1`.
-    dense: Vec<Vec<DenseOut>>,
+    dense: Vec<DenseOut>,
+}
+
+impl BranchTables {
+    /// Tableaux of branch `b` at `h / 2^l`, `l = 0 ..= levels`, and the
+    /// continuous extension at `j h / samples_per_step` (a power of two).
+    fn new<S: SemilinearSystem>(sys: &S, b: usize, grid: &LevelGrid, scheme: Scheme) -> Self {
+        let n = sys.state_len();
+        let support = sys.nonlinear_support();
+        let (h, levels, m) = (grid.h, grid.levels, grid.samples_per_step);
+        let a = sys.linear_part(b);
+        assert!(a.nrows() == n && a.ncols() == n, "linear part must be {n} x {n}");
+        let ha = Mat::from_fn(n, n, |i, j| h * a[(i, j)]);
+        let ladder = phi_ladder(&ha, levels);
+        let dense = (1..m)
+            .map(|j| {
+                let f = j as f64 / m as f64;
+                // f = 2^-q: in the ladder; otherwise its own evaluation.
+                let q = (-f.log2()).round() as usize;
+                let phi = if 0.5f64.powi(q as i32) == f && q <= levels {
+                    ladder[q].full.clone()
+                } else if 0.5f64.powi(q as i32) == f && q == levels + 1 {
+                    ladder[levels].half.clone()
+                } else {
+                    super::phi::phi_pair(&Mat::from_fn(n, n, |r, c| f * ha[(r, c)])).full
+                };
+                DenseOut::new(&phi, f * h, &support)
+            })
+            .collect();
+        let tabs = ladder
+            .iter()
+            .enumerate()
+            .map(|(l, p)| {
+                let hl = h / f64::from(1u32 << l);
+                (hl, Tableau::from_phi(p, hl, scheme, support.clone()))
+            })
+            .collect();
+        Self { tabs, dense }
+    }
+}
+
+/// The step and levels the weights are computed for.
+struct LevelGrid {
+    h: f64,
+    levels: usize,
+    samples_per_step: u64,
+}
+
+/// Every branch's weights, each computed at the branch's first visit (a
+/// run usually visits a few of the `2^k` contact sets: 3 of 16 on the
+/// preset over 60 s), one set of work arrays per level, and the continuous
+/// extension's work arrays.
+struct Levels {
+    branches: Vec<Option<BranchTables>>,
+    grid: LevelGrid,
+    scheme: Scheme,
+    works: Vec<Work>,
     coeffs: Vec<[f64; 3]>,
     dense_work: DenseWork,
 }
 
 impl Levels {
-    /// Tableaux at `h / 2^l`, `l = 0 ..= levels`, and the continuous
-    /// extension at `j h / samples_per_step` (a power of two).
+    /// Weights at `h / 2^l`, `l = 0 ..= levels`, and the continuous
+    /// extension at `j h / samples_per_step` (a power of two), for the
+    /// branches visited; the work arrays now.
     fn new<S: SemilinearSystem>(
         sys: &S,
         h: f64,
@@ -490,44 +549,26 @@ impl Levels {
         opts: &ExpRkOptions,
     ) -> Self {
         let n = sys.state_len();
-        let support = sys.nonlinear_support();
-        let mut dense = Vec::with_capacity(sys.branches());
-        let tabs: Vec<Vec<(f64, Tableau)>> = (0..sys.branches())
-            .map(|b| {
-                let a = sys.linear_part(b);
-                assert!(a.nrows() == n && a.ncols() == n, "linear part must be {n} x {n}");
-                let ha = Mat::from_fn(n, n, |i, j| h * a[(i, j)]);
-                let ladder = phi_ladder(&ha, levels);
-                dense.push(
-                    (1..samples_per_step)
-                        .map(|j| {
-                            let f = j as f64 / samples_per_step as f64;
-                            // f = 2^-q: in the ladder; otherwise its own evaluation.
-                            let q = (-f.log2()).round() as usize;
-                            let phi = if 0.5f64.powi(q as i32) == f && q <= levels {
-                                ladder[q].full.clone()
-                            } else if 0.5f64.powi(q as i32) == f && q == levels + 1 {
-                                ladder[levels].half.clone()
-                            } else {
-                                super::phi::phi_pair(&Mat::from_fn(n, n, |r, c| f * ha[(r, c)])).full
-                            };
-                            DenseOut::new(&phi, f * h, &support)
-                        })
-                        .collect(),
-                );
-                ladder
-                    .iter()
-                    .enumerate()
-                    .map(|(l, p)| {
-                        let hl = h / f64::from(1u32 << l);
-                        (hl, Tableau::from_phi(p, hl, opts.scheme, support.clone()))
-                    })
-                    .collect()
-            })
-            .collect();
-        let works = tabs[0].iter().map(|(_, t)| Work::new(n, t.n_stages())).collect();
+        let coeffs = final_coefficients(opts.scheme);
+        let works = (0..=levels).map(|_| Work::new(n, coeffs.len())).collect();
         let dense_work = DenseWork { z: vec![0.0; n], v: vec![0.0; n] };
-        Self { tabs, works, dense, coeffs: final_coefficients(opts.scheme), dense_work }
+        Self {
+            branches: (0..sys.branches()).map(|_| None).collect(),
+            grid: LevelGrid { h, levels, samples_per_step },
+            scheme: opts.scheme,
+            works,
+            coeffs,
+            dense_work,
+        }
+    }
+
+    /// Branch `b`'s weights, computed now if this is its first visit
+    /// (counted in `stats.linear_parts`).
+    fn ensure<S: SemilinearSystem>(&mut self, sys: &S, b: usize, stats: &mut SolverStats) {
+        if self.branches[b].is_none() {
+            self.branches[b] = Some(BranchTables::new(sys, b, &self.grid, self.scheme));
+            stats.linear_parts += 1;
+        }
     }
 }
 
@@ -588,7 +629,9 @@ fn advance<S: SemilinearSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
         cur.branch = b;
         drive.stats.rhs_evaluations += 1;
     }
-    let (h, ref tab) = levels.tabs[b][level];
+    levels.ensure(sys, b, drive.stats);
+    let tables = levels.branches[b].as_ref().expect("set up just above");
+    let (h, ref tab) = tables.tabs[level];
     let w = &mut levels.works[level];
     w.nl[0].copy_from_slice(&cur.n1);
     let (end_sig, switched) = step(sys, b, tab, h, cur.t, cur.z, cur.sig, w);
@@ -609,7 +652,7 @@ fn advance<S: SemilinearSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
         // Steps longer than a sample interval start on a sample: the offset
         // is a whole number j of intervals.
         let j = ((tk - cur.t) / drive.clock.dt).round() as usize;
-        let d = &levels.dense[b][j - 1];
+        let d = &levels.branches[b].as_ref().expect("set up at the step's start").dense[j - 1];
         let w = &levels.works[level];
         dense_output(
             d,

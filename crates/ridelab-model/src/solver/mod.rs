@@ -20,7 +20,7 @@
 //!   Hochbruck-Ostermann's stiff-order-4 method (SIAM J. Numer. Anal. 43
 //!   (2005)) and ETD2RK are also there. The phi-functions come from
 //!   [`phi`] (scaling and modified squaring, once per run, branch and
-//!   level); the per-step products use [`dense`]. Step: the sample
+//!   level, at the branch's first visit); the per-step products use [`dense`]. Step: the sample
 //!   interval times a power of two (samples inside a step from its
 //!   continuous extension) or divided by an integer; default
 //!   [`DEFAULT_EXPONENTIAL_STEP_S`]. No error estimate beyond the contact
@@ -37,7 +37,9 @@
 //!   step. Stability-limited on the preset (~188,000 steps per 60 s); the
 //!   tight-tolerance reference and the Python-oracle tests use it.
 //!
-//! Both loops allocate their work arrays once, before the first step.
+//! Both loops allocate their work arrays once, before the first step (and
+//! the exponential one a contact set's weights at its first visit); nothing
+//! per step.
 
 pub mod dense;
 pub mod dopri5;
@@ -109,6 +111,9 @@ pub struct SolverStats {
     pub rejected: u64,
     /// Right-hand-side evaluations by the integrator (dense-output samples excluded).
     pub rhs_evaluations: u64,
+    /// Exponential integrator: linear parts (contact-set branches) whose
+    /// weights were computed, each at its first visit (0 for DOPRI5).
+    pub linear_parts: u64,
 }
 
 /// The divergence test shared by the integrators: the first state of `y`
