@@ -921,20 +921,7 @@ mod tests {
     /// extension is exact at every sample inside a step.
     #[test]
     fn continuous_extension_is_exact_for_constant_forcing() {
-        struct Relax(Mat<f64>);
-        impl SemilinearSystem for Relax {
-            fn state_len(&self) -> usize {
-                1
-            }
-            fn linear_part(&self, _branch: usize) -> &Mat<f64> {
-                &self.0
-            }
-            fn nonlinear(&self, _branch: usize, _t: f64, _z: &[f64], out: &mut [f64]) -> u64 {
-                out[0] = 1.0;
-                0
-            }
-        }
-        let sys = Relax(Mat::from_fn(1, 1, |_, _| -30.0));
+        let sys = Scalar::new(-30.0, 1.0);
         for scheme in [Scheme::Etdrk4, Scheme::HochbruckOstermann, Scheme::Etd2rk] {
             let mut z = [0.0];
             let o = ExpRkOptions { scheme, max_step_s: 0.08, ..Default::default() };
@@ -948,6 +935,29 @@ mod tests {
             .unwrap();
             // 8 samples per step (0.08 s): 12 steps, then 4 leftover intervals of 0.01 s.
             assert_eq!((count, s.steps), (101, 12 + 4), "{scheme:?}");
+        }
+    }
+
+    /// `z' = a z + c`: the linear part `a`, a constant forcing `c` in `N`.
+    struct Scalar {
+        a: Mat<f64>,
+        c: f64,
+    }
+    impl Scalar {
+        fn new(a: f64, c: f64) -> Self {
+            Self { a: Mat::from_fn(1, 1, |_, _| a), c }
+        }
+    }
+    impl SemilinearSystem for Scalar {
+        fn state_len(&self) -> usize {
+            1
+        }
+        fn linear_part(&self, _branch: usize) -> &Mat<f64> {
+            &self.a
+        }
+        fn nonlinear(&self, _branch: usize, _t: f64, _z: &[f64], out: &mut [f64]) -> u64 {
+            out[0] = self.c;
+            0
         }
     }
 
@@ -987,20 +997,7 @@ mod tests {
     #[test]
     fn samples_fall_on_the_grid_and_the_end_is_reached_off_grid() {
         // z' = -z, all linear: exact up to rounding at any step.
-        struct Lin(Mat<f64>);
-        impl SemilinearSystem for Lin {
-            fn state_len(&self) -> usize {
-                1
-            }
-            fn linear_part(&self, _branch: usize) -> &Mat<f64> {
-                &self.0
-            }
-            fn nonlinear(&self, _branch: usize, _t: f64, _z: &[f64], out: &mut [f64]) -> u64 {
-                out[0] = 0.0;
-                0
-            }
-        }
-        let lin = Lin(Mat::from_fn(1, 1, |_, _| -1.0));
+        let lin = Scalar::new(-1.0, 0.0);
         let mut z = [1.0];
         let mut times = Vec::new();
         let o = ExpRkOptions { max_step_s: 0.004, ..Default::default() };

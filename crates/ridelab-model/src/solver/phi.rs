@@ -214,12 +214,9 @@ mod tests {
         assert!((p.half[0][(0, 0)] - ch).abs() < 1e-13 && (p.half[0][(1, 0)] - sh).abs() < 1e-13);
     }
 
-    /// The ladder's levels equal separate scaling-and-squaring runs at each
-    /// `z/2^l`, bit for bit: a stiff, non-normal 3x3 with norm ~40 like the
-    /// preset's `hA`, and the same scaled to norm 0.3 (no doubling shared).
-    #[test]
-    fn ladder_equals_separate_evaluations() {
-        let z = Mat::from_fn(3, 3, |i, j| match (i, j) {
+    /// A stiff, non-normal 4x4 with a 1-norm of about 40, like the preset's `hA`.
+    fn stiff_non_normal() -> Mat<f64> {
+        Mat::from_fn(4, 4, |i, j| match (i, j) {
             (0, 0) => -34.0,
             (0, 1) => 5.0,
             (1, 0) => -2.0,
@@ -227,18 +224,29 @@ mod tests {
             (1, 2) => 1.1,
             (2, 1) => -1.1,
             (2, 0) => 0.7,
+            (3, 0) => 3.0,
+            (3, 3) => -8.0,
+            (2, 3) => 0.4,
             _ => 0.0,
-        });
-        let small = Mat::from_fn(3, 3, |i, j| z[(i, j)] * 0.3 / 40.0);
+        })
+    }
+
+    /// The ladder's levels equal separate scaling-and-squaring runs at each
+    /// `z/2^l`, bit for bit: [`stiff_non_normal`] and the same scaled to
+    /// norm 0.3 (no doubling shared).
+    #[test]
+    fn ladder_equals_separate_evaluations() {
+        let z = stiff_non_normal();
+        let small = Mat::from_fn(4, 4, |i, j| z[(i, j)] * 0.3 / 40.0);
         for z in [z, small] {
             let ladder = phi_ladder(&z, 3);
             assert_eq!(ladder.len(), 4);
             for (l, p) in ladder.iter().enumerate() {
                 let s = 0.5f64.powi(l as i32);
-                let direct = phi_pair(&Mat::from_fn(3, 3, |i, j| s * z[(i, j)]));
+                let direct = phi_pair(&Mat::from_fn(4, 4, |i, j| s * z[(i, j)]));
                 for (a, b) in p.full.iter().chain(&p.half).zip(direct.full.iter().chain(&direct.half)) {
-                    for i in 0..3 {
-                        for j in 0..3 {
+                    for i in 0..4 {
+                        for j in 0..4 {
                             assert_eq!(a[(i, j)], b[(i, j)], "level {l}");
                         }
                     }
@@ -252,19 +260,7 @@ mod tests {
     /// preset's `hA`) and a mild one, to rounding relative to the terms.
     #[test]
     fn recurrence_holds_for_non_normal_matrices() {
-        let z = Mat::from_fn(4, 4, |i, j| match (i, j) {
-            (0, 0) => -34.0,
-            (0, 1) => 5.0,
-            (1, 0) => -2.0,
-            (1, 1) => -0.3,
-            (1, 2) => 1.1,
-            (2, 1) => -1.1,
-            (2, 0) => 0.7,
-            (3, 0) => 3.0,
-            (3, 3) => -8.0,
-            (2, 3) => 0.4,
-            _ => 0.0,
-        });
+        let z = stiff_non_normal();
         let mild = Mat::from_fn(4, 4, |i, j| z[(i, j)] * 0.05);
         for z in [z, mild] {
             let p = phi_pair(&z).full;
