@@ -81,9 +81,13 @@ def ridelab_run(a, vehicle, road, mount, duration, rtol, atol, extra, repeats, o
             best = d
     res = {k: (v["rms"], v.get("weighted_rms")) for k, v in best["responses"].items()}
     s = best["solver"]
+    # The same run without its sample sink (the streaming ISO 2631-1
+    # evaluation and the element levels), the scope of the peers' timing.
+    sink = s.get("timing", {}).get("sink_s", float("nan"))
     return {"peer": "ridelab", "method": s.get("method", "?").split(" ")[0], "rtol": rtol, "atol": atol,
             "duration_s": duration, "steps": s["steps"], "rhs_evaluations": s["rhs_evaluations"],
-            "wall_time_s": s["wall_time_s"], "cpu_time_s": cpu, "res": res, "cmd": " ".join(map(shlex.quote, cmd))}
+            "wall_time_s": s["wall_time_s"], "without_sink_s": s["wall_time_s"] - sink, "cpu_time_s": cpu,
+            "res": res, "cmd": " ".join(map(shlex.quote, cmd))}
 
 
 def evaluate(samples, resp, settle):
@@ -224,10 +228,11 @@ def work_precision(a, vehicle, road, resp, extra):
     exe = build_c(vehicle, mount)
     pts = []
 
-    def add(peer, method, rtol, steps, wall, res, series):
+    def add(peer, method, rtol, steps, wall, res, series, without_sink=None):
         du, dw = rel_dev(res, ref["res"])
         te = traj_error(series[0], series[1], ref_series, a.settle)
-        pts.append([peer, method, f"{rtol:g}", str(steps), f"{wall:.3f}", f"{du:.2e}", f"{dw:.2e}", f"{te:.2e}"])
+        ws = "-" if without_sink is None else f"{without_sink:.3f}"
+        pts.append([peer, method, f"{rtol:g}", str(steps), f"{wall:.3f}", ws, f"{du:.2e}", f"{dw:.2e}", f"{te:.2e}"])
         print(" | ".join(pts[-1]), file=sys.stderr)
 
     add("ridelab (reference)", "DOPRI5", 1e-10, ref["steps"], ref["wall_time_s"], ref["res"], ref_series)
@@ -236,20 +241,21 @@ def work_precision(a, vehicle, road, resp, extra):
         read_series(chk["samples"], resp))
     # ridelab's exponential integrator (the default) at its default step and
     # finer ones; its "rtol" column shows the step instead.
-    for inv_h in (512, 1024, 2048):
+    for inv_h in (256, 512, 1024):
         d = os.path.join(OUT, f"wp_ridelab_exp_{inv_h}")
         r = ridelab_run(a, vehicle, road, mount, T, a.rtol, a.atol,
                         extra + ["--integrator", "exponential", "--step", repr(1.0 / inv_h)], a.repeats, d)
         du, dw = rel_dev(r["res"], ref["res"])
         te = traj_error(*read_series(d, resp, ridelab_out=True), ref_series, a.settle)
         pts.append(["ridelab", "exponential", f"h = 1/{inv_h} s", str(r["steps"]), f"{r['wall_time_s']:.3f}",
-                    f"{du:.2e}", f"{dw:.2e}", f"{te:.2e}"])
+                    f"{r['without_sink_s']:.3f}", f"{du:.2e}", f"{dw:.2e}", f"{te:.2e}"])
         print(" | ".join(pts[-1]), file=sys.stderr)
     for rtol in a.wp_rtols:
         atol = rtol * 1e-3
         d = os.path.join(OUT, f"wp_ridelab_{rtol:g}")
         r = ridelab_run(a, vehicle, road, mount, T, rtol, atol, extra + ["--integrator", "dopri5"], a.repeats, d)
-        add("ridelab", r["method"], rtol, r["steps"], r["wall_time_s"], r["res"], read_series(d, resp, ridelab_out=True))
+        add("ridelab", r["method"], rtol, r["steps"], r["wall_time_s"], r["res"], read_series(d, resp, ridelab_out=True),
+            r["without_sink_s"])
         c = c_run(a, exe, road, T, rtol, atol, a.repeats, f"wp_c_{rtol:g}")
         add("c", "DOPRI5", rtol, c["steps"], c["wall_time_s"], evaluate(c["samples"], resp, a.settle),
             read_series(c["samples"], resp))
@@ -257,8 +263,8 @@ def work_precision(a, vehicle, road, resp, extra):
             p = py_run(a, vehicle, road, mount, T, m, "numba", rtol, atol, f"wp_{m}_{rtol:g}")
             add("python-numba", m, rtol, p["steps"], p["wall_time_s"], evaluate(p["samples"], resp, a.settle),
                 read_series(p["samples"], resp))
-    head = ["peer", "method", "rtol (atol = rtol/1000)", "steps", "wall (s)", "max rel. error rms",
-            "max rel. error weighted rms", "trajectory error"]
+    head = ["peer", "method", "rtol (atol = rtol/1000)", "steps", "wall (s)", "ridelab without its sink (s)",
+            "max rel. error rms", "max rel. error weighted rms", "trajectory error"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     lines += ["| " + " | ".join(p) + " |" for p in pts]
     with open(os.path.join(OUT, "work_precision.csv"), "w", newline="") as fh:
@@ -278,21 +284,25 @@ def work_precision(a, vehicle, road, resp, extra):
 
 def wp_summary(pts, target):
     """Fastest sweep point of each peer/method whose weighted-rms error is <= target, and its
-    time ratio to ridelab's fastest such point (of either integrator)."""
+    time ratio to ridelab's fastest such point (of either integrator): to ridelab's whole run
+    (with its streaming evaluation) and to the same run without its sample sink (the scope
+    of the peers' timing: integration and sampled states)."""
     best = {}
-    for peer, m, rtol, _steps, wall, _du, dw, _te in pts:
+    for peer, m, rtol, _steps, wall, ws, _du, dw, _te in pts:
         if "(" in peer or float(dw) > target:
             continue
         k = (peer, m)
         if k not in best or float(wall) < best[k][1]:
             # The exponential points carry their step in the rtol column.
-            best[k] = (rtol, float(wall))
+            best[k] = (rtol, float(wall), float(ws) if ws != "-" else None)
     rk = sorted((k for k in best if k[0] == "ridelab"), key=lambda k: best[k][1])
     lines = [f"Fastest point with weighted-rms error <= {target:g}:", "",
-             "| peer | method | rtol | wall (s) | ratio to ridelab |", "|---|---|---|---|---|"]
+             "| peer | method | rtol | wall (s) | ratio to ridelab | ratio to ridelab without its sink |",
+             "|---|---|---|---|---|---|"]
     base = best[rk[0]][1] if rk else float("nan")
-    for (peer, m), (rtol, wall) in sorted(best.items(), key=lambda kv: kv[1][1]):
-        lines.append(f"| {peer} | {m} | {rtol} | {wall:.3f} | {wall / base:.2f} |")
+    base_ws = best[rk[0]][2] if rk and best[rk[0]][2] else float("nan")
+    for (peer, m), (rtol, wall, _ws) in sorted(best.items(), key=lambda kv: kv[1][1]):
+        lines.append(f"| {peer} | {m} | {rtol} | {wall:.3f} | {wall / base:.2f} | {wall / base_ws:.2f} |")
     return "\n".join(lines)
 
 
