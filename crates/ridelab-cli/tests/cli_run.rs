@@ -157,6 +157,27 @@ fn simulate_json_reports_responses_solver_and_equilibrium() {
     assert_eq!(s["config"]["terrain"]["spec"]["kind"], "flat");
 }
 
+/// The default exponential step spans two samples; a huge `--step` is held
+/// to 8 sample intervals (the continuous extension's tables grow with the
+/// span), and the solver section says where the time went.
+#[test]
+fn exponential_step_spans_samples_and_a_huge_step_is_capped() {
+    let base = ["--duration", "2", "--settle", "1", "--terrain", "flat"];
+    let s = simulate_json(&base);
+    // 2 s at 512 Hz in steps of 1/256 s (flat: no contact switch to refine).
+    assert_eq!(s["solver"]["steps"], 512, "{}", s["solver"]);
+    assert_eq!(s["solver"]["linear_parts"], 1, "{}", s["solver"]);
+    let mut huge = base.to_vec();
+    huge.extend(["--step", "1000"]);
+    let h = simulate_json(&huge);
+    assert_eq!(h["solver"]["steps"], 128, "{}", h["solver"]);
+    assert_eq!(h["responses"]["seat_heave"]["samples"], 513);
+    for k in ["equilibrium_s", "setup_s", "integration_s", "sink_s"] {
+        let v = f64_at(&s, &["solver", "timing", k]);
+        assert!(v.is_finite() && v >= 0.0, "solver.timing.{k} = {v}");
+    }
+}
+
 #[test]
 fn simulate_is_reproducible_and_the_seed_matters() {
     let mut args = SHORT.to_vec();

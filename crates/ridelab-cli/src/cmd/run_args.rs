@@ -36,8 +36,8 @@ pub struct RunArgs {
     #[arg(long, value_enum, default_value_t = IntegratorChoice::Exponential)]
     pub integrator: IntegratorChoice,
     /// Largest step of the exponential integrator, s: the sample interval times the largest
-    /// power of two (samples inside a step from its continuous extension), or divided by the
-    /// smallest integer, that brings the step to or below this (default 1/256 s).
+    /// power of two up to 8 (samples inside a step from its continuous extension), or divided
+    /// by the smallest integer, that brings the step to or below this (default 1/256 s).
     #[arg(long, default_value_t = DEFAULT_EXPONENTIAL_STEP_S, value_name = "S", allow_negative_numbers = true)]
     pub step: f64,
     /// Halvings of an exponential step across which a unilateral contact (tyre or

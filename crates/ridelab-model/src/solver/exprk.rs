@@ -701,14 +701,20 @@ pub struct StepGrid {
     pub samples_per_step: u64,
 }
 
+/// Most sample intervals one step spans ([`step_grid`]): the continuous
+/// extension keeps `MAX_SAMPLES_PER_STEP - 1` sets of weights per branch,
+/// and beyond 8 (1/64 s at 512 Hz) the preset's error is far above 1e-4.
+pub const MAX_SAMPLES_PER_STEP: u64 = 8;
+
 /// The step for a sample interval `dt_sample` (s) and a largest step
 /// `max_step_s` (s): `dt_sample * 2^p` with the largest `p >= 0` that
-/// stays at or below `max_step_s`, or, for `max_step_s < dt_sample`,
-/// `dt_sample / m` with the smallest integer `m` that brings it there.
+/// stays at or below `max_step_s` (at most [`MAX_SAMPLES_PER_STEP`]
+/// intervals), or, for `max_step_s < dt_sample`, `dt_sample / m` with the
+/// smallest integer `m` that brings it there.
 pub fn step_grid(dt_sample: f64, max_step_s: f64) -> StepGrid {
     let ratio = max_step_s / dt_sample * (1.0 + 1e-12);
     if ratio >= 2.0 {
-        let p = (ratio.log2().floor() as u32).min(20);
+        let p = (ratio.log2().floor() as u32).min(MAX_SAMPLES_PER_STEP.trailing_zeros());
         let m = 1u64 << p;
         return StepGrid { step_s: dt_sample * m as f64, steps_per_sample: 1, samples_per_step: m };
     }
@@ -915,6 +921,24 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn step_grid_spans_powers_of_two_up_to_the_cap() {
+        let dt = 1.0 / 512.0;
+        let g = |max: f64| {
+            let s = step_grid(dt, max);
+            (s.steps_per_sample, s.samples_per_step, s.step_s)
+        };
+        assert_eq!(g(1.0 / 512.0), (1, 1, dt));
+        assert_eq!(g(1.0 / 256.0), (1, 2, 2.0 * dt));
+        // 3 intervals allowed: the largest power of two is 2.
+        assert_eq!(g(3.0 / 512.0), (1, 2, 2.0 * dt));
+        assert_eq!(g(1.0 / 64.0), (1, 8, 8.0 * dt));
+        // A huge step is held to MAX_SAMPLES_PER_STEP intervals.
+        assert_eq!(g(1000.0), (1, MAX_SAMPLES_PER_STEP, MAX_SAMPLES_PER_STEP as f64 * dt));
+        // Below the sample interval: divided by the smallest integer.
+        assert_eq!(g(1.0 / 1500.0), (3, 1, dt / 3.0));
     }
 
     /// `z' = -z + 1` with the forcing in `N` (constant): the continuous
