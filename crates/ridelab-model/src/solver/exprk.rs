@@ -209,7 +209,7 @@ impl Tableau {
         let [ef, p1, p2, p3] = &p.full;
         let id = Mat::<f64>::identity(n, n);
         let t = |matrix: usize, w: &[(usize, f64)]| Term { matrix, weights: w.to_vec() };
-        let (mats, stages, final_) = match scheme {
+        let (mut mats, stages) = match scheme {
             Scheme::Etdrk4 => {
                 // P = (h/2) phi_1(hA/2); stages at c = 1/2, 1/2, 1:
                 // Z2 = E/2 z + P N1, Z3 = E/2 z + P N2,
@@ -217,21 +217,12 @@ impl Tableau {
                 let pm = lin(&[(0.5 * h, p1h)]);
                 let e_minus_i = lin(&[(1.0, eh), (-1.0, &id)]);
                 let a41 = super::phi::mat_mul(&e_minus_i, &pm);
-                let b1 = lin(&[(h, p1), (-3.0 * h, p2), (4.0 * h, p3)]);
-                let b23 = lin(&[(2.0 * h, p2), (-4.0 * h, p3)]);
-                let b4 = lin(&[(-h, p2), (4.0 * h, p3)]);
-                let mats = vec![pm, a41, b1, b23, b4];
                 let stages = vec![
                     Stage { c: 0.5, exp_level: 0, terms: vec![t(0, &[(0, 1.0)])] },
                     Stage { c: 0.5, exp_level: 0, terms: vec![t(0, &[(1, 1.0)])] },
                     Stage { c: 1.0, exp_level: 1, terms: vec![t(1, &[(0, 1.0)]), t(0, &[(2, 2.0)])] },
                 ];
-                let final_ = Stage {
-                    c: 1.0,
-                    exp_level: 1,
-                    terms: vec![t(2, &[(0, 1.0)]), t(3, &[(1, 1.0), (2, 1.0)]), t(4, &[(3, 1.0)])],
-                };
-                (mats, stages, final_)
+                (vec![pm, a41], stages)
             }
             Scheme::HochbruckOstermann => {
                 // phi_{j,i} = phi_j(c_i h A); c = (0, 1/2, 1/2, 1, 1/2).
@@ -244,10 +235,6 @@ impl Tableau {
                 let a52 = lin(&[(0.5 * h, p2h), (-h, p3), (0.25 * h, p2), (-0.5 * h, p3h)]);
                 let a54 = lin(&[(0.25 * h, p2h), (-1.0, &a52)]);
                 let a51 = lin(&[(0.5 * h, p1h), (-2.0, &a52), (-1.0, &a54)]);
-                let b1 = lin(&[(h, p1), (-3.0 * h, p2), (4.0 * h, p3)]);
-                let b4 = lin(&[(-h, p2), (4.0 * h, p3)]);
-                let b5 = lin(&[(4.0 * h, p2), (-8.0 * h, p3)]);
-                let mats = vec![a21, a31, a32, a41, a42, a51, a52, a54, b1, b4, b5];
                 let stages = vec![
                     Stage { c: 0.5, exp_level: 0, terms: vec![t(0, &[(0, 1.0)])] },
                     Stage { c: 0.5, exp_level: 0, terms: vec![t(1, &[(0, 1.0)]), t(2, &[(1, 1.0)])] },
@@ -262,25 +249,38 @@ impl Tableau {
                         terms: vec![t(5, &[(0, 1.0)]), t(6, &[(1, 1.0), (2, 1.0)]), t(7, &[(3, 1.0)])],
                     },
                 ];
-                let final_ = Stage {
-                    c: 1.0,
-                    exp_level: 1,
-                    terms: vec![t(8, &[(0, 1.0)]), t(9, &[(3, 1.0)]), t(10, &[(4, 1.0)])],
-                };
-                (mats, stages, final_)
+                (vec![a21, a31, a32, a41, a42, a51, a52, a54], stages)
             }
             Scheme::Etd2rk => {
                 // Z2 = E z + h phi_1 N1; z+ = Z2 + h phi_2 (N2 - N1).
-                let hp1 = lin(&[(h, p1)]);
-                let hp2 = lin(&[(h, p2)]);
-                let b1 = lin(&[(h, p1), (-h, p2)]);
-                let mats = vec![hp1, b1, hp2];
                 let stages = vec![Stage { c: 1.0, exp_level: 1, terms: vec![t(0, &[(0, 1.0)])] }];
-                let final_ =
-                    Stage { c: 1.0, exp_level: 1, terms: vec![t(1, &[(0, 1.0)]), t(2, &[(1, 1.0)])] };
-                (mats, stages, final_)
+                (vec![lin(&[(h, p1)])], stages)
             }
         };
+        // The final weights h b_i(hA) = sum_k c_ik h phi_k(hA) from the
+        // scheme's coefficients (the ones of the continuous extension), one
+        // matrix per distinct coefficient row, applied to the sum of its
+        // stages' N (ETDRK4's b_2 = b_3).
+        // (coefficient row, the stages that share it with weight 1).
+        type Group = ([f64; 3], Vec<(usize, f64)>);
+        let mut groups: Vec<Group> = Vec::new();
+        for (i, c) in final_coefficients(scheme).into_iter().enumerate() {
+            if c == [0.0; 3] {
+                continue;
+            }
+            match groups.iter_mut().find(|g| g.0 == c) {
+                Some(g) => g.1.push((i, 1.0)),
+                None => groups.push((c, vec![(i, 1.0)])),
+            }
+        }
+        let mut final_terms = Vec::with_capacity(groups.len());
+        for (c, weights) in groups {
+            let terms: Vec<(f64, &Mat<f64>)> =
+                c.iter().zip([p1, p2, p3]).filter(|(ck, _)| **ck != 0.0).map(|(ck, p)| (ck * h, p)).collect();
+            mats.push(lin(&terms));
+            final_terms.push(Term { matrix: mats.len() - 1, weights });
+        }
+        let final_ = Stage { c: 1.0, exp_level: 1, terms: final_terms };
         Self {
             exps: Dense::from_mat(&Mat::from_fn(
                 2 * n,
@@ -309,7 +309,9 @@ fn support_block(m: &Mat<f64>, support: &std::ops::Range<usize>) -> Dense {
 }
 
 /// The scheme's final weights as `h b_i(hA) = sum_k c_ik h phi_k(hA)`,
-/// `k = 1, 2, 3`: `c_i` per stage `i`. The continuous extension
+/// `k = 1, 2, 3`: `c_i` per stage `i`, the one source of both the step's
+/// final weights ([`Tableau::from_phi`]) and its continuous extension. The
+/// continuous extension
 /// (dense output) at `t + s`, `s = theta h` in the step, replaces
 /// `h phi_k(hA)` by `h theta^k phi_k(theta h A) = s theta^(k-1) phi_k(sA)`
 /// (M. Hochbruck, A. Ostermann, "Exponential integrators", Acta Numerica

@@ -143,7 +143,7 @@ pub fn phi_pair(z: &Mat<f64>) -> PhiPair {
 /// bit for bit to its own [`phi_pair`]: where `||z/2^l||_1 > 1`, the direct
 /// evaluation at level `l` is the one at level `l + 1` followed by one more
 /// doubling (the same Taylor argument, one doubling more), so that level is
-/// one [`double`] of the finer one; the others (small norms, at most one
+/// one doubling (`double`) of the finer one; the others (small norms, at most one
 /// doubling each) are evaluated directly. Extra doublings beyond those would
 /// each double the relative rounding error of `e^Z`.
 pub fn phi_ladder(z: &Mat<f64>, levels: usize) -> Vec<PhiPair> {

@@ -187,7 +187,7 @@ impl<'a> SplitAssembly<'a> {
     }
 
     /// `N_b(t, z)` as `f(t, y) - A_b z` from the whole right-hand side and
-    /// one dense product (the reference that [`super::residual`]'s element
+    /// one dense product (the reference that `solver::residual`'s element
     /// by element form is tested against; models with dampers to the
     /// ground use this form). Returns the contact signature.
     pub fn nonlinear_dense(&self, branch: usize, t: f64, z: &[f64], out: &mut [f64]) -> u64 {
