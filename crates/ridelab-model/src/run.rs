@@ -142,7 +142,8 @@ pub struct RunTiming {
     /// Static equilibrium and its stability check.
     pub equilibrium_s: f64,
     /// From the equilibrium to the first sample: the integrator's set-up
-    /// (linearisations, phi-functions).
+    /// (the linearisations; the exponential integrator computes a contact
+    /// set's phi-functions at its first visit, so within the integration).
     pub setup_s: f64,
     /// Inside the sample sink (statistics, file output) over all samples.
     pub sink_s: f64,

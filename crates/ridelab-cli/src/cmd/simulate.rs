@@ -261,7 +261,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "rhs_evaluations": out.stats.rhs_evaluations,
             "linear_parts": out.stats.linear_parts,
             "wall_time_s": wall_s,
-            "timing_note": "s of wall_time_s: equilibrium_s (static equilibrium and its stability check), setup_s (the integrator's set-up, to the first sample), integration_s (the steps and the per-sample accelerations), sink_s (the streaming ISO 2631-1 evaluation, the element levels and any file output)",
+            "timing_note": "s of wall_time_s: equilibrium_s (static equilibrium and its stability check), setup_s (the integrator's set-up, to the first sample), integration_s (the steps and the per-sample accelerations; the exponential integrator's phi-functions of each contact set, computed at its first visit), sink_s (the streaming ISO 2631-1 evaluation, the element levels and any file output)",
             "timing": {
                 "equilibrium_s": out.timing.equilibrium_s,
                 "setup_s": out.timing.setup_s,
