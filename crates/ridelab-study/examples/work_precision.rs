@@ -61,11 +61,7 @@ fn errors(r: &MountRun, reference: &MountRun, settle_s: f64) -> (f64, f64) {
         let (a, b) = (r.responses[name].weighted_rms.unwrap(), rep.weighted_rms.unwrap());
         rms_err = rms_err.max(((a - b) / b).abs());
     }
-    let start = reference.time_s.partition_point(|&t| t < settle_s - 1e-9);
-    let (x, xr) = (&r.series["seat_heave"][start..], &reference.series["seat_heave"][start..]);
-    let rms = (xr.iter().map(|v| v * v).sum::<f64>() / xr.len() as f64).sqrt();
-    let worst = x.iter().zip(xr).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-    (rms_err, worst / rms)
+    (rms_err, trajectory_error_at(r, reference, settle_s, 1))
 }
 
 fn main() {
