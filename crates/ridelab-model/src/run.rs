@@ -291,7 +291,8 @@ pub fn simulate_into(
     let q_eq = &equilibrium.state[..n];
     let dt = 1.0 / config.sample_rate_hz;
     let mut first_sample = true;
-    let mut observe = |t: f64, ys: &[f64]| {
+    // A sample `(t, y, y')`, `y' = f(t, y)`.
+    let mut observe = |t: f64, ys: &[f64], dy: &[f64]| {
         if first_sample {
             first_sample = false;
             timing.setup_s = start.elapsed().as_secs_f64() - timing.equilibrium_s;
@@ -312,11 +313,10 @@ pub fn simulate_into(
                 });
             }
         }
-        asm.rhs(t, ys, &mut dy, &inputs);
         last_good.0 = t;
         last_good.1.copy_from_slice(ys);
         let pushed = std::time::Instant::now();
-        let r = sink.push(t, ys, &dy);
+        let r = sink.push(t, ys, dy);
         timing.sink_s += pushed.elapsed().as_secs_f64();
         r
     };
@@ -327,7 +327,10 @@ pub fn simulate_into(
                 max_step_s: config.max_step_s,
                 ..Default::default()
             };
-            integrate(&sys, 0.0, &mut y, config.duration_s, dt, &opts, &mut observe)
+            integrate(&sys, 0.0, &mut y, config.duration_s, dt, &opts, |t, ys| {
+                asm.rhs(t, ys, &mut dy, &inputs);
+                observe(t, ys, &dy)
+            })
         }
         Integrator::Exponential { max_step_s, refine_levels } => {
             let split = SplitAssembly::new(asm, &inputs, &y);
@@ -336,10 +339,14 @@ pub fn simulate_into(
             let opts = ExpRkOptions { max_step_s, refine_levels, ..Default::default() };
             let mut ys = vec![0.0; ns];
             let mut t_last = 0.0;
-            let r = exprk::integrate(&split, 0.0, &mut z, config.duration_s, dt, &opts, |t, zs| {
+            let r = exprk::integrate(&split, 0.0, &mut z, config.duration_s, dt, &opts, |t, zs, dzs| {
                 t_last = t;
                 split.model_state_into(t, zs, &mut ys);
-                observe(t, &ys)
+                match dzs {
+                    Some(dzs) => split.model_derivative_into(t, &ys, dzs, &mut dy),
+                    None => asm.rhs(t, &ys, &mut dy, &inputs),
+                }
+                observe(t, &ys, &dy)
             });
             let t_end = if r.is_ok() { config.duration_s } else { t_last };
             split.model_state_into(t_end, &z, &mut y);

@@ -88,7 +88,7 @@ fn rhs_and_integration_loop_do_not_allocate() {
             let mut z0 = z.clone();
             let mut parts = 0;
             let n = allocations_during(|| {
-                parts = exprk::integrate(&split, 0.0, &mut z0, t_end, 1.0 / 512.0, &opts, |_, _| Ok(()))
+                parts = exprk::integrate(&split, 0.0, &mut z0, t_end, 1.0 / 512.0, &opts, |_, _, _| Ok(()))
                     .unwrap()
                     .linear_parts;
             });

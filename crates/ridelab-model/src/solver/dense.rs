@@ -7,13 +7,15 @@ use std::ops::Range;
 
 /// Column-major dense matrix for `out += M x`, each column padded with
 /// zeros to a multiple of four rows (one AVX2 register of doubles), so the
-/// kernel has no scalar row tail.
+/// kernel has no scalar row tail, and zero columns to a multiple of four
+/// columns, so that it has no single-column passes either.
 #[derive(Debug, Clone)]
 pub struct Dense {
     rows: usize,
     cols: usize,
     /// Leading dimension: `rows` rounded up to a multiple of 4.
     ld: usize,
+    /// Columns stored: `cols` rounded up to a multiple of 4, the extra ones zero.
     v: Vec<f64>,
 }
 
@@ -31,6 +33,7 @@ impl Dense {
             v.extend_from_slice(&m.col_as_slice(j)[rows.clone()]);
             v.resize(v.len() + ld - rows.len(), 0.0);
         }
+        v.resize(ld * cols.len().div_ceil(4) * 4, 0.0);
         Self { rows: rows.len(), cols: cols.len(), ld, v }
     }
 
@@ -91,9 +94,9 @@ fn pass<'a, const K: usize>(
     tail: &mut [f64; 4],
 ) -> (&'a [f64], &'a [f64]) {
     let full = out.len() / 4;
-    let mut blocks = v.chunks_exact(K * ld);
-    let mut xs = x.chunks_exact(K);
-    for (block, xb) in (&mut blocks).zip(&mut xs) {
+    let used = x.len() / K * K;
+    let (v_used, v_rest) = v.split_at(used * ld);
+    for (block, xb) in v_used.chunks_exact(K * ld).zip(x[..used].chunks_exact(K)) {
         let cols: [&[f64]; K] = std::array::from_fn(|j| &block[j * ld..(j + 1) * ld]);
         // Broadcast once per column group, not once per group of rows.
         let xv: [[f64; 4]; K] = std::array::from_fn(|j| [xb[j]; 4]);
@@ -104,13 +107,15 @@ fn pass<'a, const K: usize>(
             block4(tail, &cols, &xv, full);
         }
     }
-    (blocks.remainder(), xs.remainder())
+    (v_rest, &x[used..])
 }
 
 /// `out += M x` for column-major `v` with leading dimension `ld` (a
-/// multiple of 4, at least `out.len()`): eight columns per pass over `out`,
-/// then four, then one; the last partial group of four rows accumulates in
-/// a local register-sized buffer.
+/// multiple of 4, at least `out.len()`) and `x.len()` columns followed by
+/// zero columns up to a multiple of four: eight columns per pass over
+/// `out`, then four, then the last one to three with the zero columns
+/// (adding `0 * 0` leaves a sum unchanged); the last partial group of four
+/// rows accumulates in a local register-sized buffer.
 #[inline(always)]
 fn mul_add_kernel(ld: usize, v: &[f64], x: &[f64], out: &mut [f64]) {
     let rows = out.len();
@@ -120,7 +125,11 @@ fn mul_add_kernel(ld: usize, v: &[f64], x: &[f64], out: &mut [f64]) {
     tail[..rest.len()].copy_from_slice(rest);
     let (v, x) = pass::<8>(ld, v, x, head, &mut tail);
     let (v, x) = pass::<4>(ld, v, x, head, &mut tail);
-    pass::<1>(ld, v, x, head, &mut tail);
+    if !x.is_empty() {
+        let mut x4 = [0.0; 4];
+        x4[..x.len()].copy_from_slice(x);
+        pass::<4>(ld, &v[..4 * ld], &x4, head, &mut tail);
+    }
     let n_rest = rest.len();
     rest.copy_from_slice(&tail[..n_rest]);
 }
@@ -134,7 +143,7 @@ mod tests {
         let m =
             Mat::from_fn(9, 21, |i, j| (i as f64 + 1.0) * 0.37 - (j as f64) * 0.11 + (i * j) as f64 * 0.01);
         let x: Vec<f64> = (0..21).map(|j| (j as f64).sin()).collect();
-        // Column counts through every path of the kernel: 8 + 8 + 4 + 1, 8 + 4 + 1, 8, 7, 1.
+        // Column counts through every path of the kernel: 8 + 8 + 4 + 1, 8 + 3, 13, 8, 7, 1.
         for (rows, cols) in
             [(0..9, 0..21), (0..9, 0..11), (1..9, 2..15), (0..5, 4..12), (2..7, 3..10), (0..1, 0..1)]
         {

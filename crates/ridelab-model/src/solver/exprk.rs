@@ -103,6 +103,11 @@ pub trait SemilinearSystem {
     fn nonlinear_support(&self) -> std::ops::Range<usize> {
         0..self.state_len()
     }
+    /// The rows of `z'` handed to the observer with a sample on a step's
+    /// end (a contiguous range). Default: all.
+    fn derivative_rows(&self) -> std::ops::Range<usize> {
+        0..self.state_len()
+    }
     /// A readable name for state `i` (for error messages).
     fn state_name(&self, i: usize) -> String {
         format!("z[{i}]")
@@ -184,6 +189,11 @@ struct Tableau {
     support: std::ops::Range<usize>,
     stages: Vec<Stage>,
     final_: Stage,
+    /// Whether the first stage is `e^{hA/2} z + (h/2) phi_1(hA/2) N_1`
+    /// with `N_1` the only stage of the final weights' `phi_1` part: then
+    /// that stage is the continuous extension's `phi_1` part at `h/2`
+    /// ([`dense_output`] starts from it, one product fewer).
+    half_stage_is_extension_head: bool,
 }
 
 /// `sum a_i M_i`, column by column.
@@ -281,6 +291,7 @@ impl Tableau {
             final_terms.push(Term { matrix: mats.len() - 1, weights });
         }
         let final_ = Stage { c: 1.0, exp_level: 1, terms: final_terms };
+        let half_stage_is_extension_head = matches!(scheme, Scheme::Etdrk4 | Scheme::HochbruckOstermann);
         Self {
             exps: Dense::from_mat(&Mat::from_fn(
                 2 * n,
@@ -293,6 +304,7 @@ impl Tableau {
             support,
             stages,
             final_,
+            half_stage_is_extension_head,
         }
     }
 
@@ -355,7 +367,10 @@ struct DenseWork {
 
 /// Writes the continuous extension at `d.s` of the step of length `h`
 /// whose start state is `z`, stage values `nl` and `[e^{hA/2} z; e^{hA} z]`
-/// `ez` into `dw.z`.
+/// `ez` into `dw.z`. `head`, at `d.s = h/2`: the extension's `phi_1`
+/// part there, `e^{hA/2} z + (h/2) phi_1(hA/2) N_1` (the step's first
+/// stage when [`Tableau::half_stage_is_extension_head`]), which saves its
+/// product.
 #[allow(clippy::too_many_arguments)]
 fn dense_output(
     d: &DenseOut,
@@ -365,10 +380,14 @@ fn dense_output(
     ez: &[f64],
     nl: &[Vec<f64>],
     support: std::ops::Range<usize>,
+    head: Option<&[f64]>,
     dw: &mut DenseWork,
 ) {
     let n = z.len();
-    if 2.0 * d.s == h {
+    let head = head.filter(|_| 2.0 * d.s == h);
+    if let Some(head) = head {
+        dw.z.copy_from_slice(head);
+    } else if 2.0 * d.s == h {
         // e^{hA/2} z is the first half of the step's `ez`.
         dw.z.copy_from_slice(&ez[..n]);
     } else {
@@ -377,7 +396,7 @@ fn dense_output(
     }
     let theta = d.s / h;
     for (k, w) in d.weights.iter().enumerate() {
-        if coeffs.iter().all(|c| c[k] == 0.0) {
+        if coeffs.iter().all(|c| c[k] == 0.0) || (k == 0 && head.is_some()) {
             continue;
         }
         let scale = theta.powi(k as i32);
@@ -404,6 +423,9 @@ struct Work {
     znew: Vec<f64>,
     /// `N` at the end of the step (the next step's first stage if accepted).
     nend: Vec<f64>,
+    /// The first stage's value, kept when it is the continuous extension's
+    /// head at `h/2` ([`Tableau::half_stage_is_extension_head`]).
+    half_stage: Vec<f64>,
 }
 
 impl Work {
@@ -415,6 +437,7 @@ impl Work {
             comb: vec![0.0; n],
             znew: vec![0.0; n],
             nend: vec![0.0; n],
+            half_stage: vec![0.0; n],
         }
     }
 }
@@ -463,6 +486,9 @@ fn step<S: SemilinearSystem>(
     let mut switched = false;
     for (i, st) in tab.stages.iter().enumerate() {
         combine(tab, st, &w.ez, &w.nl, &mut w.comb, &mut w.stage);
+        if i == 0 && tab.half_stage_is_extension_head {
+            w.half_stage.copy_from_slice(&w.stage);
+        }
         let (_, rest) = w.nl.split_at_mut(i + 1);
         switched |= sys.nonlinear(b, t + st.c * h, &w.stage, &mut rest[0]) != sig;
     }
@@ -479,6 +505,9 @@ struct BranchTables {
     /// `dense[j - 1]`: the continuous extension at `j` sample intervals
     /// after a step's start, `j = 1 .. samples_per_step - 1`.
     dense: Vec<DenseOut>,
+    /// `A_b`'s rows [`SemilinearSystem::derivative_rows`]: a sample's
+    /// `z' = A_b z + N_b` there.
+    derivative: Dense,
 }
 
 impl BranchTables {
@@ -515,7 +544,8 @@ impl BranchTables {
                 (hl, Tableau::from_phi(p, hl, scheme, support.clone()))
             })
             .collect();
-        Self { tabs, dense }
+        let derivative = Dense::block(a, sys.derivative_rows(), 0..n);
+        Self { tabs, dense, derivative }
     }
 }
 
@@ -537,6 +567,17 @@ struct Levels {
     works: Vec<Work>,
     coeffs: Vec<[f64; 3]>,
     dense_work: DenseWork,
+    /// A sample's `z'` on [`SemilinearSystem::derivative_rows`].
+    sample_dz: Vec<f64>,
+}
+
+/// `z' = A_b z + N_b` on `rows` into `dz`, from `A_b`'s rows `a_rows` and
+/// `n_b = N_b(t, z)`: the derivative at a sample on a step's end, where
+/// `N_b` is the step's own end value, for one product instead of an
+/// evaluation of the right-hand side.
+fn sample_derivative(dz: &mut [f64], a_rows: &Dense, rows: std::ops::Range<usize>, z: &[f64], n_b: &[f64]) {
+    dz.copy_from_slice(&n_b[rows]);
+    a_rows.mul_add(z, dz);
 }
 
 impl Levels {
@@ -554,6 +595,7 @@ impl Levels {
         let coeffs = final_coefficients(opts.scheme);
         let works = (0..=levels).map(|_| Work::new(n, coeffs.len())).collect();
         let dense_work = DenseWork { z: vec![0.0; n], v: vec![0.0; n] };
+        let sample_dz = vec![0.0; sys.derivative_rows().len()];
         Self {
             branches: (0..sys.branches()).map(|_| None).collect(),
             grid: LevelGrid { h, levels, samples_per_step },
@@ -561,6 +603,7 @@ impl Levels {
             works,
             coeffs,
             dense_work,
+            sample_dz,
         }
     }
 
@@ -615,7 +658,7 @@ struct Drive<'a, F> {
 /// `drive.finest`). The step uses the branch of its start point. Samples
 /// inside the accepted step come from its continuous extension, a sample
 /// at its end from its end point.
-fn advance<S: SemilinearSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
+fn advance<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> Result<(), RunError>>(
     sys: &S,
     levels: &mut Levels,
     level: usize,
@@ -656,6 +699,7 @@ fn advance<S: SemilinearSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
         let j = ((tk - cur.t) / drive.clock.dt).round() as usize;
         let d = &levels.branches[b].as_ref().expect("set up at the step's start").dense[j - 1];
         let w = &levels.works[level];
+        let head = tab.half_stage_is_extension_head.then_some(&w.half_stage[..]);
         dense_output(
             d,
             &levels.coeffs,
@@ -664,10 +708,12 @@ fn advance<S: SemilinearSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
             &w.ez,
             &w.nl,
             sys.nonlinear_support(),
+            head,
             &mut levels.dense_work,
         );
         drive.clock.next += 1;
-        (drive.observe)(tk, &levels.dense_work.z)?;
+        // No N there: the observer evaluates z' if it needs it.
+        (drive.observe)(tk, &levels.dense_work.z, None)?;
     }
     let w = &levels.works[level];
     cur.z.copy_from_slice(&w.znew);
@@ -680,7 +726,9 @@ fn advance<S: SemilinearSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
         // On the grid: no drift from summing steps.
         cur.t = tk;
         drive.clock.next += 1;
-        (drive.observe)(tk, cur.z)?;
+        let tables = levels.branches[b].as_ref().expect("set up at the step's start");
+        sample_derivative(&mut levels.sample_dz, &tables.derivative, sys.derivative_rows(), cur.z, &cur.n1);
+        (drive.observe)(tk, cur.z, Some(&levels.sample_dz))?;
     }
     Ok(())
 }
@@ -725,15 +773,18 @@ pub fn step_grid(dt_sample: f64, max_step_s: f64) -> StepGrid {
 }
 
 /// Integrates `sys` from `(t0, z0)` to `t_end` at a fixed step (see
-/// [`step_grid`]), calling `observe(t_k, z(t_k))` at `t_k = t0 +
+/// [`step_grid`]), calling `observe(t_k, z(t_k), z'(t_k))` at `t_k = t0 +
 /// k*dt_sample` (k = 0, 1, ... while `t_k <= t_end` within 1e-9 of a
 /// sample interval): at a step's end where a sample falls there, from the
 /// step's continuous extension inside a step that spans several sample
-/// intervals. If `t_end` is not on the sample grid the run ends with
-/// shorter steps. Returns the counters (`rhs_evaluations` counts
-/// evaluations of `N`; the continuous extension evaluates none); `z0`
-/// holds the final state on return.
-pub fn integrate<S: SemilinearSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
+/// intervals. `z'` on [`SemilinearSystem::derivative_rows`] comes with a
+/// sample on a step's end (and the start), as `A_b z + N_b` with the
+/// step's own end value of `N_b`; a sample inside a step has none (`None`:
+/// the observer evaluates it if it needs it). If `t_end` is not on the
+/// sample grid the run ends with shorter steps. Returns the counters
+/// (`rhs_evaluations` counts evaluations of `N`; the continuous extension
+/// evaluates none); `z0` holds the final state on return.
+pub fn integrate<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> Result<(), RunError>>(
     sys: &S,
     t0: f64,
     z0: &mut [f64],
@@ -767,11 +818,20 @@ pub fn integrate<S: SemilinearSystem, F: FnMut(f64, &[f64]) -> Result<(), RunErr
     let mut levels = Levels::new(sys, h, refine.max(p), grid.samples_per_step, opts);
     let mut stats = SolverStats::default();
     let mut n1 = vec![0.0; n];
-    let sig0 = sys.nonlinear(0, t0, z0, &mut n1);
+    let mut sig0 = sys.nonlinear(0, t0, z0, &mut n1);
     stats.rhs_evaluations += 1;
-    let mut cur = Current { t: t0, z: z0, branch: 0, n1, sig: sig0 };
+    // The start's own branch, whose weights the first step needs anyway.
+    let b0 = sys.branch_of(sig0);
+    if b0 != 0 {
+        sig0 = sys.nonlinear(b0, t0, z0, &mut n1);
+        stats.rhs_evaluations += 1;
+    }
+    levels.ensure(sys, b0, &mut stats);
+    let tables = levels.branches[b0].as_ref().expect("set up just above");
+    sample_derivative(&mut levels.sample_dz, &tables.derivative, sys.derivative_rows(), z0, &n1);
+    observe(t0, z0, Some(&levels.sample_dz))?;
+    let mut cur = Current { t: t0, z: z0, branch: b0, n1, sig: sig0 };
     let n_intervals = ((t_end - t0) / dt_sample + 1e-9).floor() as u64;
-    observe(t0, cur.z)?;
     let clock = SampleClock { t0, dt: dt_sample, next: 1, last: n_intervals };
     let mut drive = Drive { stats: &mut stats, opts, finest: refine, clock, observe };
     let m = grid.samples_per_step;
@@ -840,7 +900,7 @@ mod tests {
         let mut z = [1.0, 1.0];
         let o = ExpRkOptions { scheme, max_step_s: h, ..Default::default() };
         let t_end = 2.0;
-        integrate(&sys, 0.0, &mut z, t_end, t_end, &o, |_, _| Ok(())).unwrap();
+        integrate(&sys, 0.0, &mut z, t_end, t_end, &o, |_, _, _| Ok(())).unwrap();
         [(z[0] - t_end.cos()).abs(), (z[1] - 1.0 / (1.0 + t_end)).abs()]
     }
 
@@ -888,7 +948,7 @@ mod tests {
         let o = ExpRkOptions { scheme, max_step_s: h, ..Default::default() };
         let mut e = [0.0f64; 2];
         let mut k = 0u32;
-        let s = integrate(&sys, 0.0, &mut z, 2.0, h / f64::from(per_step), &o, |t, zz| {
+        let s = integrate(&sys, 0.0, &mut z, 2.0, h / f64::from(per_step), &o, |t, zz, _| {
             let at_end = usize::from(k % per_step == 0);
             e[at_end] = e[at_end].max((zz[1] - 1.0 / (1.0 + t)).abs());
             k += 1;
@@ -943,8 +1003,9 @@ mod tests {
         assert_eq!(g(1.0 / 1500.0), (3, 1, dt / 3.0));
     }
 
-    /// `z' = -z + 1` with the forcing in `N` (constant): the continuous
-    /// extension is exact at every sample inside a step.
+    /// `z' = -30 z + 1` with the forcing in `N` (constant): the continuous
+    /// extension is exact at every sample inside a step, and so is the
+    /// derivative handed with a sample on a step's end (`A z + N` there).
     #[test]
     fn continuous_extension_is_exact_for_constant_forcing() {
         let sys = Scalar::new(-30.0, 1.0);
@@ -952,15 +1013,22 @@ mod tests {
             let mut z = [0.0];
             let o = ExpRkOptions { scheme, max_step_s: 0.08, ..Default::default() };
             let mut count = 0;
-            let s = integrate(&sys, 0.0, &mut z, 1.0, 0.01, &o, |t, zz| {
+            let mut with_rate = 0;
+            let s = integrate(&sys, 0.0, &mut z, 1.0, 0.01, &o, |t, zz, dz| {
                 let exact = (1.0 - (-30.0 * t).exp()) / 30.0;
                 assert!((zz[0] - exact).abs() < 1e-15, "{scheme:?}, t = {t}: {} vs {exact}", zz[0]);
+                if let Some(dz) = dz {
+                    let rate = (-30.0 * t).exp();
+                    assert!((dz[0] - rate).abs() < 1e-13, "{scheme:?}, t = {t}: z' {} vs {rate}", dz[0]);
+                    with_rate += 1;
+                }
                 count += 1;
                 Ok(())
             })
             .unwrap();
-            // 8 samples per step (0.08 s): 12 steps, then 4 leftover intervals of 0.01 s.
-            assert_eq!((count, s.steps), (101, 12 + 4), "{scheme:?}");
+            // 8 samples per step (0.08 s): 12 steps, then 4 leftover intervals
+            // of 0.01 s; the rate comes with the start and the 16 step ends.
+            assert_eq!((count, s.steps, with_rate), (101, 12 + 4, 17), "{scheme:?}");
         }
     }
 
@@ -1009,7 +1077,8 @@ mod tests {
     fn divergence_is_reported_with_time_and_state() {
         let mut z = [1.0];
         let o = ExpRkOptions { max_step_s: 1e-3, ..Default::default() };
-        let e = integrate(&Blow(Mat::zeros(1, 1)), 0.0, &mut z, 10.0, 0.01, &o, |_, _| Ok(())).unwrap_err();
+        let e =
+            integrate(&Blow(Mat::zeros(1, 1)), 0.0, &mut z, 10.0, 0.01, &o, |_, _, _| Ok(())).unwrap_err();
         match e {
             RunError::Diverged { t_s, state, .. } => {
                 assert_eq!(state, "x");
@@ -1027,7 +1096,7 @@ mod tests {
         let mut z = [1.0];
         let mut times = Vec::new();
         let o = ExpRkOptions { max_step_s: 0.004, ..Default::default() };
-        let s = integrate(&lin, 0.0, &mut z, 1.005, 0.01, &o, |t, zz| {
+        let s = integrate(&lin, 0.0, &mut z, 1.005, 0.01, &o, |t, zz, _| {
             assert!((zz[0] - (-t).exp()).abs() < 1e-14, "t = {t}: {} vs {}", zz[0], (-t).exp());
             times.push(t);
             Ok(())
@@ -1109,7 +1178,7 @@ mod tests {
         let o = ExpRkOptions { max_step_s: h, refine_levels: levels, ..Default::default() };
         let mut worst = 0.0f64;
         let mut count = 0;
-        let stats = integrate(&sys, 0.0, &mut z, 3.0, 0.01, &o, |t, zz| {
+        let stats = integrate(&sys, 0.0, &mut z, 3.0, 0.01, &o, |t, zz, _| {
             worst = worst.max((zz[0] - Bouncer::exact(t)).abs());
             count += 1;
             Ok(())

@@ -147,6 +147,17 @@ impl<'a> SplitAssembly<'a> {
         self.add_ground_shift(t, false, 1.0, &mut y[n..2 * n]);
     }
 
+    /// The model's `y' = f(t, y)` at time `t` from its state `y` (see
+    /// [`SplitAssembly::model_state_into`]) and the integrator's `z'` on
+    /// [`SemilinearSystem::derivative_rows`] (rows `n..ns`): `q'` from `y`,
+    /// `q'' = v^' + G'(t)`, the internal-state rates as they are.
+    pub fn model_derivative_into(&self, t: f64, y: &[f64], dz_rows: &[f64], dy: &mut [f64]) {
+        let n = self.asm.n_dof();
+        dy[..n].copy_from_slice(&y[n..2 * n]);
+        dy[n..].copy_from_slice(dz_rows);
+        self.add_ground_shift(t, true, 1.0, &mut dy[n..2 * n]);
+    }
+
     /// `A` (with the load rotation blocks) and `-J`'s rows `n..ns` from `J`.
     fn linear_parts(asm: &Assembly, jac: &[Vec<f64>], loads: &[(f64, f64)]) -> (Mat<f64>, Dense) {
         let ns = asm.n_state();
@@ -241,6 +252,10 @@ impl SemilinearSystem for SplitAssembly<'_> {
         }
         // N = [G, q'' - G' - J_s z, e' - ...]: the rhs at y = [q, v^ + G, e].
         self.nonlinear_dense(branch, t, z, out)
+    }
+
+    fn derivative_rows(&self) -> std::ops::Range<usize> {
+        self.asm.n_dof()..self.asm.n_state()
     }
 
     fn nonlinear_support(&self) -> std::ops::Range<usize> {
