@@ -70,6 +70,15 @@ impl Row {
             }
         }
     }
+    /// The row with each coefficient `c_j` times `scale[j]` (for example
+    /// the DOFs' inverse masses: the row that puts a force on the rates).
+    pub(crate) fn scaled(&self, scale: &[f64]) -> Row {
+        let mut r = *self;
+        for k in 0..r.len {
+            r.coef[k] *= scale[r.idx[k]];
+        }
+        r
+    }
     /// The (DOF index, coefficient) pairs.
     pub fn terms(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
         (0..self.len).map(|k| (self.idx[k], self.coef[k]))

@@ -20,7 +20,7 @@
 //! [`crate::Assembly::rhs_with_contacts`] is formed here too, with the same
 //! bits.
 
-use crate::assembly::{Assembly, End, Inputs};
+use crate::assembly::{Assembly, End, Inputs, Row};
 use crate::elements::{Element, ElementJacobian, Kinematics, Linearisations};
 
 /// One connection's reference values and linearisation.
@@ -36,6 +36,9 @@ struct Term {
     rates0: [f64; 2],
     /// Partials (the lower-end ones zeroed for a terrain end, as in `J`).
     jac: ElementJacobian,
+    /// The ends' rows divided by the masses: a force's rates are `+f` on
+    /// the upper row, `-f` on a lower body's.
+    to_rates: (Row, Option<Row>),
 }
 
 /// `N = f - J y` of one linear part, element by element (module docs).
@@ -93,7 +96,13 @@ impl Residual {
                     r[3] = 0.0;
                 }
             }
+            let inv_mass = asm.inverse_mass();
+            let lower = match &c.lower {
+                End::Body(r) => Some(r.scaled(inv_mass)),
+                End::Terrain { .. } => None,
+            };
             terms.push(Term {
+                to_rates: (c.upper.scaled(inv_mass), lower),
                 ci,
                 kin0: [k.w_upper, k.w_upper_dot, k.w_lower, k.w_lower_dot],
                 e0,
@@ -113,7 +122,6 @@ impl Residual {
         let (qd, ev) = rest.split_at(n);
         out.copy_from_slice(&self.c0);
         let (acc, dev) = out.split_at_mut(n);
-        let inv_mass = asm.inverse_mass();
         let mut signature = 0u64;
         for term in &self.terms {
             let c = &asm.connections[term.ci];
@@ -142,13 +150,9 @@ impl Residual {
                     + st[1] * de[1]
             };
             let rf = f - term.f0 - lin(&term.jac.force_kin, &term.jac.force_states);
-            for (j, cj) in c.upper.terms() {
-                acc[j] += cj * rf * inv_mass[j];
-            }
-            if let End::Body(r) = &c.lower {
-                for (j, cj) in r.terms() {
-                    acc[j] -= cj * rf * inv_mass[j];
-                }
+            term.to_rates.0.scatter(rf, acc);
+            if let Some(lower) = &term.to_rates.1 {
+                lower.scatter(-rf, acc);
             }
             for s in 0..nst {
                 dev[o + s] +=
