@@ -63,8 +63,8 @@ def responses(vehicle):
     return [(r["name"], r["dof"], r.get("weighting")) for r in doc["response"]]
 
 
-def ridelab_run(a, vehicle, road, mount, duration, rtol, atol, extra, repeats, out_dir=None):
-    cmd = [RIDELAB, "simulate", "--vehicle", vehicle, "--mount", mount, "--terrain-csv", road,
+def ridelab_run(a, vehicle, road, mount, duration, rtol, atol, extra, repeats, out_dir=None, exe=RIDELAB):
+    cmd = [exe, "simulate", "--vehicle", vehicle, "--mount", mount, "--terrain-csv", road,
            "--duration", repr(duration), "--speed", repr(a.speed), "--sample-rate", repr(a.sample_rate),
            "--settle", repr(a.settle), "--rtol", repr(rtol), "--atol", repr(atol), "--json"] + extra
     if out_dir:

@@ -30,6 +30,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod assembly;
+pub mod compression;
 pub mod elements;
 pub mod equilibrium;
 pub mod error;

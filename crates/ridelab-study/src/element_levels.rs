@@ -24,6 +24,7 @@
 
 use crate::response::{window_start, StudyError};
 use ridelab_model::assembly::{End, Inputs};
+use ridelab_model::compression::Compressions;
 use ridelab_model::elements::{gaussian_contact_probability, Element, Motion};
 use ridelab_model::run::{RunOutput, SampleSink};
 use ridelab_model::{Assembly, RunError};
@@ -78,6 +79,11 @@ pub struct ElementLevels<'a> {
     settle_s: f64,
     /// (connection index, sums) of the translational connections.
     sums: Vec<(usize, Sums)>,
+    /// Their compressions, all at once.
+    compressions: Compressions,
+    /// Work arrays: the compressions and their rates at a sample.
+    delta: Vec<f64>,
+    rate: Vec<f64>,
     samples: usize,
     last_t_s: f64,
 }
@@ -86,17 +92,21 @@ impl<'a> ElementLevels<'a> {
     /// An accumulator for a run of `asm` on `terrain` (None: flat) at
     /// `speed_m_per_s` (m/s), statistics from `settle_s` (s).
     pub fn new(asm: &'a Assembly, terrain: Option<&'a Profile>, speed_m_per_s: f64, settle_s: f64) -> Self {
-        let sums = asm
+        let sums: Vec<(usize, Sums)> = asm
             .connections
             .iter()
             .enumerate()
             .filter(|(_, c)| c.element.motion() == Motion::Translational)
             .map(|(ci, _)| (ci, Sums::default()))
             .collect();
+        let indices: Vec<usize> = sums.iter().map(|&(ci, _)| ci).collect();
         Self {
             asm,
             inputs: Inputs { terrain, speed_m_per_s, loads_on: true },
             settle_s,
+            compressions: Compressions::new(asm, &indices),
+            delta: vec![0.0; sums.len()],
+            rate: vec![0.0; sums.len()],
             sums,
             samples: 0,
             last_t_s: 0.0,
@@ -109,9 +119,8 @@ impl<'a> ElementLevels<'a> {
             return;
         }
         self.samples += 1;
-        for (ci, s) in &mut self.sums {
-            let kin = self.asm.connection_kinematics(*ci, t_s, y, &self.inputs);
-            let (delta, rate) = (kin.delta(), kin.delta_dot());
+        self.compressions.eval(self.asm, t_s, y, &self.inputs, &mut self.delta, &mut self.rate);
+        for ((_, s), (&delta, &rate)) in self.sums.iter_mut().zip(self.delta.iter().zip(&self.rate)) {
             s.rate2 += rate * rate;
             s.delta += delta;
             s.delta2 += delta * delta;

@@ -61,10 +61,70 @@ impl Dense {
     }
 }
 
+/// [`mul_add_kernel`] in AVX2 registers, the same sums in the same order
+/// (a fused multiply-add rounds once either way), with the slices checked
+/// once per call instead of once per column and row block.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn mul_add_avx2_fma(ld: usize, v: &[f64], x: &[f64], out: &mut [f64]) {
-    mul_add_kernel(ld, v, x, out)
+    use std::arch::x86_64::{__m256d, _mm256_fmadd_pd, _mm256_loadu_pd, _mm256_set1_pd, _mm256_storeu_pd};
+    let rows = out.len();
+    let cols = x.len();
+    assert!(ld % 4 == 0 && rows <= ld && v.len() >= ld * cols.div_ceil(4) * 4, "dimensions");
+    let blocks = rows.div_ceil(4);
+    // The rows in blocks of four, the last one padded (its extra rows are
+    // zero in `v` and dropped).
+    let mut tail = [0.0; 4];
+    let full = rows / 4;
+    tail[..rows - 4 * full].copy_from_slice(&out[4 * full..]);
+    let out_ptr = out.as_mut_ptr();
+    let tail_ptr = tail.as_mut_ptr();
+    let block_ptr = |r: usize| if r < full { unsafe { out_ptr.add(4 * r) } } else { tail_ptr };
+    // `K` columns from column `c0`: every block gets one multiply-add per
+    // column, in column order.
+    #[inline(always)]
+    unsafe fn pass<const K: usize, B: Fn(usize) -> *mut f64>(
+        ld: usize,
+        v: *const f64,
+        xk: [f64; K],
+        c0: usize,
+        blocks: usize,
+        block_ptr: &B,
+    ) {
+        // SAFETY (for the whole body): columns c0..c0+K lie within `v`
+        // (checked by the caller), each holds `ld >= 4 * blocks` values,
+        // and `block_ptr` gives four writable values per block.
+        unsafe {
+            let xv: [__m256d; K] = std::array::from_fn(|j| _mm256_set1_pd(xk[j]));
+            let base = v.add(c0 * ld);
+            for r in 0..blocks {
+                let o = block_ptr(r);
+                let mut acc = _mm256_loadu_pd(o);
+                for (j, xj) in xv.iter().enumerate() {
+                    acc = _mm256_fmadd_pd(_mm256_loadu_pd(base.add(j * ld + 4 * r)), *xj, acc);
+                }
+                _mm256_storeu_pd(o, acc);
+            }
+        }
+    }
+    let vp = v.as_ptr();
+    let mut c0 = 0;
+    // SAFETY: c0 + K <= cols rounded up to four (the zero columns), within
+    // `v` by the assertion; the blocks lie within `out` or `tail`.
+    unsafe {
+        while c0 + 8 <= cols {
+            pass::<8, _>(ld, vp, std::array::from_fn(|j| x[c0 + j]), c0, blocks, &block_ptr);
+            c0 += 8;
+        }
+        while c0 < cols {
+            // Four columns, the last ones the zero padding (0 * 0 added).
+            let xk = std::array::from_fn(|j| x.get(c0 + j).copied().unwrap_or(0.0));
+            pass::<4, _>(ld, vp, xk, c0, blocks, &block_ptr);
+            c0 += 4;
+        }
+    }
+    let n_rest = rows - 4 * full;
+    out[4 * full..].copy_from_slice(&tail[..n_rest]);
 }
 
 /// Four rows of `acc += sum_j c_j x_j` over the columns `cols` (each `ld`
