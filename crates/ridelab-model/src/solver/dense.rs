@@ -71,55 +71,66 @@ fn mul_add_avx2_fma(ld: usize, v: &[f64], x: &[f64], out: &mut [f64]) {
     let rows = out.len();
     let cols = x.len();
     assert!(ld % 4 == 0 && rows <= ld && v.len() >= ld * cols.div_ceil(4) * 4, "dimensions");
-    let blocks = rows.div_ceil(4);
-    // The rows in blocks of four, the last one padded (its extra rows are
-    // zero in `v` and dropped).
+    // The rows in blocks of four: `full` blocks in `out`, then the last
+    // rows (if any) padded in `tail` (their extra rows are zero in `v` and
+    // dropped).
     let mut tail = [0.0; 4];
     let full = rows / 4;
+    let has_tail = rows > 4 * full;
     tail[..rows - 4 * full].copy_from_slice(&out[4 * full..]);
     let out_ptr = out.as_mut_ptr();
     let tail_ptr = tail.as_mut_ptr();
-    let block_ptr = |r: usize| if r < full { unsafe { out_ptr.add(4 * r) } } else { tail_ptr };
     // `K` columns from column `c0`: every block gets one multiply-add per
     // column, in column order.
     #[inline(always)]
-    unsafe fn pass<const K: usize, B: Fn(usize) -> *mut f64>(
+    unsafe fn pass<const K: usize>(
         ld: usize,
         v: *const f64,
         xk: [f64; K],
         c0: usize,
-        blocks: usize,
-        block_ptr: &B,
+        (out, full): (*mut f64, usize),
+        tail: Option<*mut f64>,
     ) {
-        // SAFETY (for the whole body): columns c0..c0+K lie within `v`
-        // (checked by the caller), each holds `ld >= 4 * blocks` values,
-        // and `block_ptr` gives four writable values per block.
-        unsafe {
-            let xv: [__m256d; K] = std::array::from_fn(|j| _mm256_set1_pd(xk[j]));
-            let base = v.add(c0 * ld);
-            for r in 0..blocks {
-                let o = block_ptr(r);
+        #[inline(always)]
+        unsafe fn block<const K: usize>(o: *mut f64, col: *const f64, ld: usize, xv: &[__m256d; K]) {
+            // SAFETY: four values at `o` and at `col + j ld`, j < K (caller).
+            unsafe {
                 let mut acc = _mm256_loadu_pd(o);
                 for (j, xj) in xv.iter().enumerate() {
-                    acc = _mm256_fmadd_pd(_mm256_loadu_pd(base.add(j * ld + 4 * r)), *xj, acc);
+                    acc = _mm256_fmadd_pd(_mm256_loadu_pd(col.add(j * ld)), *xj, acc);
                 }
                 _mm256_storeu_pd(o, acc);
             }
         }
+        // SAFETY (for the whole body): columns c0..c0+K lie within `v`
+        // (checked by the caller), each holds `ld >= 4 * (full + 1)` values
+        // when there is a tail block (`4 * full` otherwise); `out` holds
+        // `4 * full` values and `tail` four.
+        unsafe {
+            let xv: [__m256d; K] = std::array::from_fn(|j| _mm256_set1_pd(xk[j]));
+            let base = v.add(c0 * ld);
+            for r in 0..full {
+                block(out.add(4 * r), base.add(4 * r), ld, &xv);
+            }
+            if let Some(t) = tail {
+                block(t, base.add(4 * full), ld, &xv);
+            }
+        }
     }
+    let (o, t) = ((out_ptr, full), has_tail.then_some(tail_ptr));
     let vp = v.as_ptr();
     let mut c0 = 0;
     // SAFETY: c0 + K <= cols rounded up to four (the zero columns), within
     // `v` by the assertion; the blocks lie within `out` or `tail`.
     unsafe {
         while c0 + 8 <= cols {
-            pass::<8, _>(ld, vp, std::array::from_fn(|j| x[c0 + j]), c0, blocks, &block_ptr);
+            pass::<8>(ld, vp, std::array::from_fn(|j| x[c0 + j]), c0, o, t);
             c0 += 8;
         }
         while c0 < cols {
             // Four columns, the last ones the zero padding (0 * 0 added).
             let xk = std::array::from_fn(|j| x.get(c0 + j).copied().unwrap_or(0.0));
-            pass::<4, _>(ld, vp, xk, c0, blocks, &block_ptr);
+            pass::<4>(ld, vp, xk, c0, o, t);
             c0 += 4;
         }
     }
