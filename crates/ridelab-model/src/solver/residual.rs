@@ -39,11 +39,16 @@ struct Term {
     /// The ends' rows divided by the masses: a force's rates are `+f` on
     /// the upper row, `-f` on a lower body's.
     to_rates: (Row, Option<Row>),
+    /// For a ground end: its index in [`Residual::ground_connections`]
+    /// (the terrain input there is looked up once per time by the caller).
+    ground: Option<usize>,
 }
 
 /// `N = f - J y` of one linear part, element by element (module docs).
 pub(crate) struct Residual {
     terms: Vec<Term>,
+    /// The connections of the terms with a ground end, in term order.
+    ground_connections: Vec<usize>,
     /// `C_0`, rows `n..n_state`.
     c0: Vec<f64>,
 }
@@ -76,6 +81,7 @@ impl Residual {
         asm.rhs(0.0, y0, &mut f, inputs);
         let c0 = f[n..].iter().zip(minus_j_y0).map(|(a, b)| a + b).collect();
         let mut terms = Vec::new();
+        let mut ground_connections = Vec::new();
         for (ci, c) in asm.connections.iter().enumerate() {
             if is_linear_between_bodies(asm, ci) {
                 continue;
@@ -101,7 +107,12 @@ impl Residual {
                 End::Body(r) => Some(r.scaled(inv_mass)),
                 End::Terrain { .. } => None,
             };
+            let ground = lower.is_none().then(|| {
+                ground_connections.push(ci);
+                ground_connections.len() - 1
+            });
             terms.push(Term {
+                ground,
                 to_rates: (c.upper.scaled(inv_mass), lower),
                 ci,
                 kin0: [k.w_upper, k.w_upper_dot, k.w_lower, k.w_lower_dot],
@@ -111,12 +122,28 @@ impl Residual {
                 jac,
             });
         }
-        Self { terms, c0 }
+        Self { terms, ground_connections, c0 }
+    }
+
+    /// The connections whose ground input [`Residual::eval`] takes, in the
+    /// order of its `ground` argument.
+    pub(crate) fn ground_connections(&self) -> &[usize] {
+        &self.ground_connections
     }
 
     /// Writes `N(t, y)`, rows `n..n_state`, into `out` and returns the
-    /// contact signature. Does not allocate.
-    pub(crate) fn eval(&self, asm: &Assembly, t: f64, y: &[f64], inputs: &Inputs, out: &mut [f64]) -> u64 {
+    /// contact signature; `ground[g]` is the terrain elevation and its rate
+    /// under [`Residual::ground_connections`]`[g]` at `t`
+    /// ([`Assembly::ground_input`]). Does not allocate.
+    pub(crate) fn eval(
+        &self,
+        asm: &Assembly,
+        t: f64,
+        y: &[f64],
+        inputs: &Inputs,
+        ground: &[(f64, f64)],
+        out: &mut [f64],
+    ) -> u64 {
         let n = asm.n_dof();
         let (q, rest) = y.split_at(n);
         let (qd, ev) = rest.split_at(n);
@@ -125,7 +152,13 @@ impl Residual {
         let mut signature = 0u64;
         for term in &self.terms {
             let c = &asm.connections[term.ci];
-            let k: Kinematics = asm.kinematics(c, q, qd, t, inputs);
+            let k: Kinematics = match term.ground {
+                Some(g) => {
+                    let (w_lower, w_lower_dot) = ground[g];
+                    Kinematics { w_upper: c.upper.dot(q), w_upper_dot: c.upper.dot(qd), w_lower, w_lower_dot }
+                }
+                None => asm.kinematics(c, q, qd, t, inputs),
+            };
             let nst = c.element.n_states();
             let o = c.state_offset;
             let e = &ev[o..o + nst];

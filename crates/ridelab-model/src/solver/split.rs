@@ -65,6 +65,48 @@ pub struct SplitAssembly<'a> {
     ground_dampers: Vec<(usize, Vec<(usize, f64)>)>,
     /// Work array for the model state `y` (with `q'`) while `N` is evaluated.
     scratch: std::cell::RefCell<Vec<f64>>,
+    /// The terrain under the residual's ground ends at the last two times.
+    ground: std::cell::RefCell<GroundMemo>,
+}
+
+/// The terrain input (elevation m, rate m/s) under a list of ground ends
+/// at the two times last asked for: a step evaluates `N` at only two new
+/// times (`t + h/2` for two stages, `t + h` for the last stage and the end
+/// point), so this halves the profile look-ups. The values are those of
+/// [`Assembly::ground_input`], bit for bit.
+struct GroundMemo {
+    /// Connection indices of the ground ends.
+    connections: Vec<usize>,
+    /// (time's bits, values) per slot; NaN bits match no time.
+    slots: [(u64, Vec<(f64, f64)>); 2],
+    /// The slot to fill next.
+    next: usize,
+}
+
+impl GroundMemo {
+    fn new(connections: &[usize]) -> Self {
+        let empty = || (f64::NAN.to_bits(), vec![(0.0, 0.0); connections.len()]);
+        Self { connections: connections.to_vec(), slots: [empty(), empty()], next: 0 }
+    }
+
+    /// The values at `t`, looked up now unless held.
+    fn at(&mut self, asm: &Assembly, t: f64, inputs: &Inputs) -> &[(f64, f64)] {
+        let bits = t.to_bits();
+        let k = match self.slots.iter().position(|s| s.0 == bits) {
+            Some(k) => k,
+            None => {
+                let k = self.next;
+                self.next = 1 - k;
+                let (key, values) = &mut self.slots[k];
+                *key = bits;
+                for (v, &ci) in values.iter_mut().zip(&self.connections) {
+                    *v = asm.ground_input(ci, t, inputs).expect("a ground end");
+                }
+                k
+            }
+        };
+        &self.slots[k].1
+    }
 }
 
 impl<'a> SplitAssembly<'a> {
@@ -114,7 +156,9 @@ impl<'a> SplitAssembly<'a> {
                 }
             })
             .collect();
+        let ground = GroundMemo::new(residuals[0].ground_connections());
         Self {
+            ground: std::cell::RefCell::new(ground),
             asm,
             inputs: off,
             a,
@@ -248,7 +292,9 @@ impl SemilinearSystem for SplitAssembly<'_> {
         rest.iter_mut().for_each(|v| *v = 0.0);
         if self.ground_dampers.is_empty() {
             fy[..n].iter_mut().for_each(|v| *v = 0.0);
-            return self.residuals[branch].eval(self.asm, t, zy, &self.inputs, &mut fy[n..]);
+            let mut memo = self.ground.borrow_mut();
+            let ground = memo.at(self.asm, t, &self.inputs);
+            return self.residuals[branch].eval(self.asm, t, zy, &self.inputs, ground, &mut fy[n..]);
         }
         // N = [G, q'' - G' - J_s z, e' - ...]: the rhs at y = [q, v^ + G, e].
         self.nonlinear_dense(branch, t, z, out)
