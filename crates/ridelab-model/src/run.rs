@@ -145,7 +145,8 @@ pub struct RunTiming {
     /// (the linearisations; the exponential integrator computes a contact
     /// set's phi-functions at its first visit, so within the integration).
     pub setup_s: f64,
-    /// Inside the sample sink (statistics, file output) over all samples.
+    /// Inside the sample sink (statistics, file output) over all samples
+    /// (timed per batch of [`SAMPLE_BATCH`] samples).
     pub sink_s: f64,
     /// The whole run, start to end.
     pub total_s: f64,
@@ -155,6 +156,57 @@ impl RunTiming {
     /// The integration proper: the total less equilibrium, set-up and sink, s.
     pub fn integration_s(&self) -> f64 {
         self.total_s - self.equilibrium_s - self.setup_s - self.sink_s
+    }
+}
+
+/// Samples handed to the sink together, so that its time is read off the
+/// clock once per batch: two clock reads per sample cost about 5 % of a
+/// 60 s preset run on the project's virtual machine. A sample's checks
+/// (cancellation, unbounded growth) still run at the sample; a sink's
+/// error surfaces at the end of the batch that holds the sample, and the
+/// run then stops with it (at most this many samples integrated in vain).
+pub const SAMPLE_BATCH: usize = 16;
+
+/// Samples waiting for the sink (see [`SAMPLE_BATCH`]).
+struct SampleBatch {
+    /// Values per sample: `t`, then `y`, then `y'`.
+    stride: usize,
+    values: Vec<f64>,
+    len: usize,
+}
+
+impl SampleBatch {
+    fn new(n_state: usize) -> Self {
+        let stride = 1 + 2 * n_state;
+        Self { stride, values: vec![0.0; stride * SAMPLE_BATCH], len: 0 }
+    }
+
+    /// Keeps a sample; true when the batch is full.
+    fn keep(&mut self, t: f64, y: &[f64], dy: &[f64]) -> bool {
+        let v = &mut self.values[self.len * self.stride..(self.len + 1) * self.stride];
+        let (head, rates) = v.split_at_mut(1 + y.len());
+        head[0] = t;
+        head[1..].copy_from_slice(y);
+        rates.copy_from_slice(dy);
+        self.len += 1;
+        self.len == SAMPLE_BATCH
+    }
+
+    /// Hands the samples kept to `sink`, in order, adding its time to
+    /// `sink_s`; stops at the first error.
+    fn flush(&mut self, sink: &mut dyn SampleSink, sink_s: &mut f64) -> Result<(), RunError> {
+        let n_state = (self.stride - 1) / 2;
+        let start = std::time::Instant::now();
+        let mut r = Ok(());
+        for v in self.values.chunks_exact(self.stride).take(self.len) {
+            r = sink.push(v[0], &v[1..1 + n_state], &v[1 + n_state..]);
+            if r.is_err() {
+                break;
+            }
+        }
+        *sink_s += start.elapsed().as_secs_f64();
+        self.len = 0;
+        r
     }
 }
 
@@ -291,6 +343,7 @@ pub fn simulate_into(
     let q_eq = &equilibrium.state[..n];
     let dt = 1.0 / config.sample_rate_hz;
     let mut first_sample = true;
+    let mut batch = SampleBatch::new(asm.n_state());
     // A sample `(t, y, y')`, `y' = f(t, y)`.
     let mut observe = |t: f64, ys: &[f64], dy: &[f64]| {
         if first_sample {
@@ -315,10 +368,10 @@ pub fn simulate_into(
         }
         last_good.0 = t;
         last_good.1.copy_from_slice(ys);
-        let pushed = std::time::Instant::now();
-        let r = sink.push(t, ys, dy);
-        timing.sink_s += pushed.elapsed().as_secs_f64();
-        r
+        if batch.keep(t, ys, dy) {
+            batch.flush(sink, &mut timing.sink_s)?;
+        }
+        Ok(())
     };
     let stats = match config.integrator {
         Integrator::Dopri5 => {
@@ -352,8 +405,11 @@ pub fn simulate_into(
             split.model_state_into(t_end, &z, &mut y);
             r
         }
-    }
-    .map_err(|e| add_hint(asm, e, &last_good, &inputs))?;
+    };
+    // The samples still kept reach the sink whatever ended the run: a
+    // sink's error among them happened first, so it is the run's.
+    batch.flush(sink, &mut timing.sink_s)?;
+    let stats = stats.map_err(|e| add_hint(asm, e, &last_good, &inputs))?;
     timing.total_s = start.elapsed().as_secs_f64();
     Ok(RunSummary { equilibrium, stats, final_state: y, timing })
 }
