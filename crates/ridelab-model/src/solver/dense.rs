@@ -67,19 +67,21 @@ impl Dense {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn mul_add_avx2_fma(ld: usize, v: &[f64], x: &[f64], out: &mut [f64]) {
-    use std::arch::x86_64::{__m256d, _mm256_fmadd_pd, _mm256_loadu_pd, _mm256_set1_pd, _mm256_storeu_pd};
+    use std::arch::x86_64::{
+        __m256d, __m256i, _mm256_fmadd_pd, _mm256_loadu_pd, _mm256_maskload_pd, _mm256_maskstore_pd,
+        _mm256_set1_pd, _mm256_setr_epi64x, _mm256_storeu_pd,
+    };
     let rows = out.len();
     let cols = x.len();
     assert!(ld % 4 == 0 && rows <= ld && v.len() >= ld * cols.div_ceil(4) * 4, "dimensions");
-    // The rows in blocks of four: `full` blocks in `out`, then the last
-    // rows (if any) padded in `tail` (their extra rows are zero in `v` and
-    // dropped).
-    let mut tail = [0.0; 4];
+    // The rows in blocks of four: `full` whole blocks, then the last rows
+    // (if any) as a block read and written through a lane mask (its other
+    // rows are zero in `v`).
     let full = rows / 4;
-    let has_tail = rows > 4 * full;
-    tail[..rows - 4 * full].copy_from_slice(&out[4 * full..]);
+    let n_rest = (rows - 4 * full) as i64;
+    let lane = |l: i64| if l < n_rest { -1 } else { 0 };
+    let mask = _mm256_setr_epi64x(lane(0), lane(1), lane(2), lane(3));
     let out_ptr = out.as_mut_ptr();
-    let tail_ptr = tail.as_mut_ptr();
     // `K` columns from column `c0`: every block gets one multiply-add per
     // column, in column order.
     #[inline(always)]
@@ -89,7 +91,7 @@ fn mul_add_avx2_fma(ld: usize, v: &[f64], x: &[f64], out: &mut [f64]) {
         xk: [f64; K],
         c0: usize,
         (out, full): (*mut f64, usize),
-        tail: Option<*mut f64>,
+        tail: Option<__m256i>,
     ) {
         #[inline(always)]
         unsafe fn block<const K: usize>(o: *mut f64, col: *const f64, ld: usize, xv: &[__m256d; K]) {
@@ -105,23 +107,30 @@ fn mul_add_avx2_fma(ld: usize, v: &[f64], x: &[f64], out: &mut [f64]) {
         // SAFETY (for the whole body): columns c0..c0+K lie within `v`
         // (checked by the caller), each holds `ld >= 4 * (full + 1)` values
         // when there is a tail block (`4 * full` otherwise); `out` holds
-        // `4 * full` values and `tail` four.
+        // `4 * full` values and then the tail's rows, the only lanes that
+        // the mask reads and writes.
         unsafe {
             let xv: [__m256d; K] = std::array::from_fn(|j| _mm256_set1_pd(xk[j]));
             let base = v.add(c0 * ld);
             for r in 0..full {
                 block(out.add(4 * r), base.add(4 * r), ld, &xv);
             }
-            if let Some(t) = tail {
-                block(t, base.add(4 * full), ld, &xv);
+            if let Some(mask) = tail {
+                let (o, col) = (out.add(4 * full), base.add(4 * full));
+                let mut acc = _mm256_maskload_pd(o, mask);
+                for (j, xj) in xv.iter().enumerate() {
+                    acc = _mm256_fmadd_pd(_mm256_loadu_pd(col.add(j * ld)), *xj, acc);
+                }
+                _mm256_maskstore_pd(o, mask, acc);
             }
         }
     }
-    let (o, t) = ((out_ptr, full), has_tail.then_some(tail_ptr));
+    let (o, t) = ((out_ptr, full), (n_rest > 0).then_some(mask));
     let vp = v.as_ptr();
     let mut c0 = 0;
     // SAFETY: c0 + K <= cols rounded up to four (the zero columns), within
-    // `v` by the assertion; the blocks lie within `out` or `tail`.
+    // `v` by the assertion; the blocks (the tail's masked lanes) lie within
+    // `out`.
     unsafe {
         while c0 + 8 <= cols {
             pass::<8>(ld, vp, std::array::from_fn(|j| x[c0 + j]), c0, o, t);
@@ -134,8 +143,6 @@ fn mul_add_avx2_fma(ld: usize, v: &[f64], x: &[f64], out: &mut [f64]) {
             c0 += 4;
         }
     }
-    let n_rest = rows - 4 * full;
-    out[4 * full..].copy_from_slice(&tail[..n_rest]);
 }
 
 /// Four rows of `acc += sum_j c_j x_j` over the columns `cols` (each `ld`
