@@ -160,8 +160,8 @@ impl RunTiming {
 }
 
 /// Samples handed to the sink together, so that its time is read off the
-/// clock once per batch: two clock reads per sample cost about 5 % of a
-/// 60 s preset run on the project's virtual machine. A sample's checks
+/// clock once per batch: two clock reads per sample were 2.2-2.4 % of a
+/// 60 s preset run on the project's virtual machine (perf). A sample's checks
 /// (cancellation, unbounded growth) still run at the sample; a sink's
 /// error surfaces at the end of the batch that holds the sample, and the
 /// run then stops with it (at most this many samples integrated in vain).
