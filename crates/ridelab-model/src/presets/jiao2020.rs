@@ -58,7 +58,7 @@ fn conn(name: &str, upper: EndDef, lower: EndDef, element: Element, source: &str
     ConnectionDef { name: name.into(), upper, lower, element, source: source.into() }
 }
 
-/// TRI front/rear: [T2].
+/// TRI front/rear: `[T2]`.
 const TRI: [(f64, f64); 2] = [(9.1e5, 218.0), (1.2e5, 29.0)];
 
 fn hpi(front: bool, orifice: bool) -> Element {
@@ -82,7 +82,7 @@ fn variant(description: &str, source: &str, f: impl Fn(bool) -> Element) -> Moun
     MountVariant { description: description.into(), source: source.into(), elements }
 }
 
-/// Soil half: [T3] via spec §4.4 (each half k_sp/2, k_se/2, c_se/2).
+/// Soil half: `[T3]` via spec §4.4 (each half k_sp/2, k_se/2, c_se/2).
 fn soil_half() -> Element {
     Element::ElastoplasticSoil(ElastoplasticSoil {
         plastic_stiffness_n_per_m: 141.5e6,
@@ -92,7 +92,7 @@ fn soil_half() -> Element {
     })
 }
 
-/// Tyre on Grenville loam: [T1] k_t, c_t; [T3] Bekker n, k_c, k_phi; [A] b_t, A_t (spec §3 note B).
+/// Tyre on Grenville loam: `[T1]` k_t, c_t; `[T3]` Bekker n, k_c, k_phi; `[A]` b_t, A_t (spec §3 note B).
 fn tyre() -> Element {
     Element::BekkerTyre(BekkerTyre {
         tyre_stiffness_n_per_m: 0.5e6,

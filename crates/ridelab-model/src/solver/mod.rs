@@ -118,7 +118,7 @@ pub struct SolverStats {
 
 /// The divergence test shared by the integrators: the first state of `y`
 /// at time `t` (s) that is non-finite or above `bound` in magnitude, as
-/// [`RunError::Diverged`] named by `name`.
+/// [`crate::RunError::Diverged`] named by `name`.
 pub(crate) fn check_bounded(
     t: f64,
     y: &[f64],
