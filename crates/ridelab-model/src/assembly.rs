@@ -365,7 +365,18 @@ impl Assembly {
         t: f64,
         inp: &Inputs,
     ) -> Kinematics {
-        let (w_lower, w_lower_dot) = self.lower_kinematics(&c.lower, q, qd, t, inp);
+        Self::kinematics_with_lower(c, q, qd, self.lower_kinematics(&c.lower, q, qd, t, inp))
+    }
+
+    /// [`Assembly::kinematics`] with the lower end's displacement and
+    /// velocity given (a ground input looked up once for several uses).
+    #[inline(always)]
+    pub(crate) fn kinematics_with_lower(
+        c: &Connection,
+        q: &[f64],
+        qd: &[f64],
+        (w_lower, w_lower_dot): (f64, f64),
+    ) -> Kinematics {
         Kinematics { w_upper: c.upper.dot(q), w_upper_dot: c.upper.dot(qd), w_lower, w_lower_dot }
     }
 

@@ -153,10 +153,7 @@ impl Residual {
         for term in &self.terms {
             let c = &asm.connections[term.ci];
             let k: Kinematics = match term.ground {
-                Some(g) => {
-                    let (w_lower, w_lower_dot) = ground[g];
-                    Kinematics { w_upper: c.upper.dot(q), w_upper_dot: c.upper.dot(qd), w_lower, w_lower_dot }
-                }
+                Some(g) => Assembly::kinematics_with_lower(c, q, qd, ground[g]),
                 None => asm.kinematics(c, q, qd, t, inputs),
             };
             let nst = c.element.n_states();
