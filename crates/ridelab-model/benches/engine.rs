@@ -45,7 +45,17 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     for kind in ["tri", "pi", "hi", "ahi", "hpi"] {
         let asm = assembly(kind);
-        for (label, integrator) in [("dopri5", Integrator::Dopri5), ("exponential", Integrator::default())] {
+        for (label, integrator) in [
+            ("dopri5", Integrator::Dopri5(Default::default())),
+            ("exponential", Integrator::default()),
+            (
+                "exponential_fixed",
+                Integrator::exponential_fixed(
+                    ridelab_model::solver::DEFAULT_EXPONENTIAL_STEP_S,
+                    ridelab_model::solver::exprk::DEFAULT_REFINE_LEVELS,
+                ),
+            ),
+        ] {
             let cfg = RunConfig { integrator, record_dofs: Some(vec![0, 5, 7]), ..Default::default() };
             g.bench_function(format!("{kind}_{label}"), |b| {
                 b.iter(|| simulate(&asm, Some(&profile), &cfg).unwrap().stats.steps)

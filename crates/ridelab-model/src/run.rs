@@ -19,9 +19,9 @@
 use crate::assembly::{Assembly, Inputs};
 use crate::equilibrium::{static_equilibrium, Equilibrium};
 use crate::error::RunError;
-use crate::solver::exprk::{self, ExpRkOptions};
+use crate::solver::exprk;
 use crate::solver::split::SplitAssembly;
-use crate::solver::{integrate, Dopri5Options, Integrator, OdeSystem, SolverStats, Stepping};
+use crate::solver::{integrate, Integrator, OdeSystem, SolverStats};
 use ridelab_terrain::Profile;
 
 /// Run parameters.
@@ -33,12 +33,9 @@ pub struct RunConfig {
     pub speed_m_per_s: f64,
     /// Output sample rate fs, Hz (> 0).
     pub sample_rate_hz: f64,
-    /// Integrator (see [`Integrator`]).
+    /// Integrator and its options (see [`Integrator`]; default the
+    /// exponential one with [`crate::solver::DEFAULT_TOLERANCE`]).
     pub integrator: Integrator,
-    /// DOPRI5 stepping (default adaptive, rtol 1e-6, atol 1e-9).
-    pub stepping: Stepping,
-    /// Largest DOPRI5 step, s (default unbounded).
-    pub max_step_s: f64,
     /// Which DOFs to record (None: all).
     pub record_dofs: Option<Vec<usize>>,
     /// Largest excursion of a translational DOF from its equilibrium, m
@@ -57,8 +54,6 @@ impl Default for RunConfig {
             speed_m_per_s: 0.83,
             sample_rate_hz: 512.0,
             integrator: Integrator::default(),
-            stepping: Stepping::Adaptive { rtol: 1e-6, atol: 1e-9 },
-            max_step_s: f64::INFINITY,
             record_dofs: None,
             max_excursion_m: 10.0,
             max_excursion_rad: 1.0,
@@ -221,6 +216,9 @@ pub struct RunSummary {
     pub final_state: Vec<f64>,
     /// Where the run's time went.
     pub timing: RunTiming,
+    /// Warnings about the result's accuracy: steps accepted above the
+    /// tolerance ([`SolverStats::unmet_steps`]).
+    pub warnings: Vec<String>,
 }
 
 /// Number of samples a run of `config` produces (`t_k = k/fs <= T`).
@@ -241,6 +239,8 @@ pub struct RunOutput {
     pub stats: SolverStats,
     /// State at the end of the run.
     pub final_state: Vec<f64>,
+    /// Warnings about the result's accuracy ([`RunSummary::warnings`]).
+    pub warnings: Vec<String>,
 }
 
 impl RunOutput {
@@ -307,6 +307,7 @@ pub fn simulate(
         series: rec.series,
         stats: s.stats,
         final_state: s.final_state,
+        warnings: s.warnings,
     })
 }
 
@@ -374,22 +375,14 @@ pub fn simulate_into(
         Ok(())
     };
     let stats = match config.integrator {
-        Integrator::Dopri5 => {
-            let opts = Dopri5Options {
-                stepping: config.stepping,
-                max_step_s: config.max_step_s,
-                ..Default::default()
-            };
-            integrate(&sys, 0.0, &mut y, config.duration_s, dt, &opts, |t, ys| {
-                asm.rhs(t, ys, &mut dy, &inputs);
-                observe(t, ys, &dy)
-            })
-        }
-        Integrator::Exponential { max_step_s, refine_levels } => {
+        Integrator::Dopri5(opts) => integrate(&sys, 0.0, &mut y, config.duration_s, dt, &opts, |t, ys| {
+            asm.rhs(t, ys, &mut dy, &inputs);
+            observe(t, ys, &dy)
+        }),
+        Integrator::Exponential(opts) => {
             let split = SplitAssembly::new(asm, &inputs, &y);
             let ns = split.model_state_len();
             let mut z = split.initial_state(0.0, &y);
-            let opts = ExpRkOptions { max_step_s, refine_levels, ..Default::default() };
             let mut ys = vec![0.0; ns];
             let mut t_last = 0.0;
             let r = exprk::integrate(&split, 0.0, &mut z, config.duration_s, dt, &opts, |t, zs, dzs| {
@@ -411,7 +404,14 @@ pub fn simulate_into(
     batch.flush(sink, &mut timing.sink_s)?;
     let stats = stats.map_err(|e| add_hint(asm, e, &last_good, &inputs))?;
     timing.total_s = start.elapsed().as_secs_f64();
-    Ok(RunSummary { equilibrium, stats, final_state: y, timing })
+    let mut warnings = Vec::new();
+    if stats.unmet_steps > 0 {
+        warnings.push(format!(
+            "{} of {} steps were accepted above the tolerance at the finest step {:.3e} s (largest estimate {:.2e} of the tolerance): raise the integrator's error levels or use --integrator dopri5",
+            stats.unmet_steps, stats.accepted, stats.smallest_step_s, stats.max_error_ratio
+        ));
+    }
+    Ok(RunSummary { equilibrium, stats, final_state: y, timing, warnings })
 }
 
 /// The connection acting on DOF `d` with the largest generalized force on

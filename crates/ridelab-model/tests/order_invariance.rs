@@ -12,12 +12,7 @@ use std::path::Path;
 fn run(v: &VehicleFile, integrator: Integrator) -> (Assembly, ridelab_model::RunOutput) {
     let asm = Assembly::new(v, Some("hpi"), Path::new("shuffled.toml")).unwrap();
     let profile = ridelab_terrain::generate(&v.default_terrain(), 0.0, 6.0).unwrap();
-    let cfg = RunConfig {
-        duration_s: 1.0,
-        integrator,
-        stepping: ridelab_model::solver::Stepping::Adaptive { rtol: 1e-10, atol: 1e-13 },
-        ..Default::default()
-    };
+    let cfg = RunConfig { duration_s: 1.0, integrator, ..Default::default() };
     let out = simulate(&asm, Some(&profile), &cfg).unwrap();
     (asm, out)
 }
@@ -31,7 +26,7 @@ fn reordered_bodies_and_connections_give_the_same_run() {
     shuffled.connections.swap(0, 5);
     // Without a fixed DOF order the state vector itself is permuted too.
     shuffled.vehicle.dof_order.clear();
-    for integrator in [Integrator::Dopri5, Integrator::default()] {
+    for integrator in [Integrator::dopri5(1e-10, 1e-13), Integrator::default()] {
         let (a, x) = run(&base, integrator);
         let (b, y) = run(&shuffled, integrator);
         assert_ne!(a.dof_names, b.dof_names, "the permutation must change the state order");

@@ -12,6 +12,8 @@
 //!     are listed.
 
 use proptest::prelude::*;
+use ridelab_model::solver::exprk::ExpRkOptions;
+use ridelab_model::solver::{Dopri5Options, Integrator, Stepping, Tolerance};
 use ridelab_model::{simulate, Assembly, RunConfig, RunOutput, VehicleFile};
 use ridelab_terrain::Profile;
 use std::path::Path;
@@ -102,15 +104,25 @@ fn bump() -> Profile {
     Profile::new(x, z.clone(), z).unwrap()
 }
 
+/// DOPRI5 at `rtol` (atol `rtol * 1e-3`), steps up to 5 ms: the
+/// integrator the bounds of the properties below are written for.
 fn tight(duration_s: f64, rtol: f64) -> RunConfig {
-    RunConfig {
-        duration_s,
-        speed_m_per_s: 1.0,
-        sample_rate_hz: 256.0,
-        stepping: ridelab_model::solver::Stepping::Adaptive { rtol, atol: rtol * 1e-3 },
+    let integrator = Integrator::Dopri5(Dopri5Options {
+        stepping: Stepping::Adaptive { rtol, atol: rtol * 1e-3 },
         max_step_s: 0.005,
         ..Default::default()
-    }
+    });
+    RunConfig { duration_s, speed_m_per_s: 1.0, sample_rate_hz: 256.0, integrator, ..Default::default() }
+}
+
+/// The exponential integrator under error control at `rtol` (atol
+/// `rtol * 1e-3`), its default largest step (1/256 s).
+fn exponential(duration_s: f64, rtol: f64) -> RunConfig {
+    let integrator = Integrator::Exponential(ExpRkOptions {
+        tolerance: Some(Tolerance { rtol, atol: rtol * 1e-3 }),
+        ..Default::default()
+    });
+    RunConfig { duration_s, speed_m_per_s: 1.0, sample_rate_hz: 256.0, integrator, ..Default::default() }
 }
 
 /// The full state `[q, q_dot]` at sample k (Kelvin-Voigt elements have no internal states).
@@ -227,6 +239,38 @@ proptest! {
             prop_assert!((e_end - e_start).abs() <= bound, "undamped energy changed by {} J", e_end - e_start);
         }
         let _ = worst;
+    }
+
+    /// (b') The same property with the exponential integrator under its
+    /// error control. Its accepted steps keep the RMS norm of the error
+    /// estimate within the tolerance, so a component's local error is at
+    /// most sqrt(m) times `atol + rtol |y|` (m states); the bound is then
+    /// DOPRI5's times sqrt(m), with every step accepted within the
+    /// tolerance (no step forced at the finest level).
+    #[test]
+    fn energy_never_grows_in_a_passive_model_exponential(bodies in vehicle(), damped in any::<bool>()) {
+        let order: Vec<usize> = (0..bodies.len()).collect();
+        let conns: Vec<usize> = (0..n_connections(&bodies)).collect();
+        let asm = assemble(&toml(&bodies, &order, &conns, if damped { 1.0 } else { 0.0 }));
+        let rtol = 1e-8;
+        let out = simulate(&asm, Some(&bump()), &exponential(2.5, rtol)).unwrap();
+        prop_assert_eq!(out.stats.unmet_steps, 0);
+        let e_rest = asm.linear_energy(&out.equilibrium.state);
+        let k_start = out.time_s.iter().position(|&t| t >= 0.5).unwrap();
+        let e_start = asm.linear_energy(&state_at(&out, k_start));
+        let motion = e_start - e_rest;
+        prop_assert!(motion > 0.0, "the bump must set the vehicle moving ({motion} J)");
+        let m = (asm.n_state() as f64).sqrt();
+        let bound = 2.0 * m * rtol * out.stats.accepted as f64 * motion;
+        for k in k_start..out.time_s.len() {
+            let e = asm.linear_energy(&state_at(&out, k));
+            prop_assert!(e - e_start <= bound,
+                "energy grew by {} J at t = {} s (motion {motion} J, bound {bound} J)", e - e_start, out.time_s[k]);
+        }
+        if !damped {
+            let e_end = asm.linear_energy(&state_at(&out, out.time_s.len() - 1));
+            prop_assert!((e_end - e_start).abs() <= bound, "undamped energy changed by {} J", e_end - e_start);
+        }
     }
 
     /// (c) Listing order: the same vehicle with its bodies and connections

@@ -7,7 +7,7 @@
 //! `ridelab-study/tests/integrator_accuracy.rs`): 1e-6 needs a tight tolerance.
 
 use ridelab_model::presets::by_name;
-use ridelab_model::solver::{Integrator, Stepping};
+use ridelab_model::solver::Integrator;
 use ridelab_model::{simulate, Assembly, RunConfig, VehicleFile};
 use ridelab_terrain::Profile;
 use std::path::PathBuf;
@@ -31,8 +31,7 @@ fn check(run: &str, mount: &str, terrain: Option<&Profile>) {
     let asm = Assembly::new(&v, Some(mount), &VehicleFile::preset_label("jiao2020")).unwrap();
     let cfg = RunConfig {
         duration_s: 10.0,
-        integrator: Integrator::Dopri5,
-        stepping: Stepping::Adaptive { rtol: 1e-9, atol: 1e-12 },
+        integrator: Integrator::dopri5(1e-9, 1e-12),
         record_dofs: Some(vec![0, 5, 7]),
         ..Default::default()
     };

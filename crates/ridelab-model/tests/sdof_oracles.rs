@@ -117,14 +117,13 @@ fn base_excitation_matches_transmissibility() {
     let n = (30.0 / dx) as usize + 10;
     let z: Vec<f64> = (0..n).map(|i| a0 * (2.0 * PI * i as f64 * dx / wavelength).sin()).collect();
     let profile = Profile::uniform(0.0, dx, z.clone(), z).unwrap();
-    // DOPRI5 at a tight tolerance and the exponential integrator at its default step.
-    for integrator in [Integrator::Dopri5, Integrator::default()] {
+    // DOPRI5 at a tight tolerance and the exponential integrator at its defaults.
+    for integrator in [Integrator::dopri5(1e-8, 1e-11), Integrator::default()] {
         let cfg = RunConfig {
             duration_s: 25.0,
             speed_m_per_s: v,
             sample_rate_hz: 600.0,
             integrator,
-            stepping: Stepping::Adaptive { rtol: 1e-8, atol: 1e-11 },
             ..Default::default()
         };
         let out = simulate(&asm, Some(&profile), &cfg).unwrap();
@@ -166,25 +165,24 @@ fn ground_damper_on_a_kinked_profile_converges() {
     let n = (12.0 / dx) as usize + 10;
     let z: Vec<f64> = (0..n).map(|i| a0 * (2.0 * PI * i as f64 * dx / wavelength).sin()).collect();
     let profile = Profile::uniform(0.0, dx, z.clone(), z).unwrap();
-    let run = |integrator, stepping| {
+    let run = |integrator| {
         let cfg = RunConfig {
             duration_s: 10.0,
             speed_m_per_s: v,
             sample_rate_hz: 600.0,
             integrator,
-            stepping,
             ..Default::default()
         };
         let out = simulate(&asm, Some(&profile), &cfg).unwrap();
         let start = out.time_s.iter().position(|&t| t >= 5.0).unwrap();
         amplitude(&out.time_s[start..], &out.series[0].displacement[start..], 2.0 * PI * 3.0)
     };
-    let reference = run(Integrator::Dopri5, Stepping::Adaptive { rtol: 1e-11, atol: 1e-14 });
+    let reference = run(Integrator::dopri5(1e-11, 1e-14));
     for (max_step_s, bound) in
         [(1.0 / 600.0, 3e-8), (ridelab_model::solver::DEFAULT_EXPONENTIAL_STEP_S, 3e-5)]
     {
-        let integrator = Integrator::Exponential { max_step_s, refine_levels: 2 };
-        let exponential = run(integrator, RunConfig::default().stepping);
+        let integrator = Integrator::exponential_fixed(max_step_s, 2);
+        let exponential = run(integrator);
         let rel = ((exponential - reference) / reference).abs();
         assert!(
             rel < bound,

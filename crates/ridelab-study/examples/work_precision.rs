@@ -13,7 +13,7 @@
 //! (default: 60 s, `tri hpi`). Prints a Markdown table.
 
 use ridelab_model::presets::by_name;
-use ridelab_model::solver::{Integrator, Stepping};
+use ridelab_model::solver::Integrator;
 use ridelab_model::{Assembly, RunConfig, VehicleFile};
 use ridelab_study::compare::{run_mount, CompareSpec, MountRun};
 
@@ -80,11 +80,7 @@ fn main() {
         let asm = Assembly::new(&v, Some(mount), &label).unwrap();
         let (lo, hi) = asm.terrain_range_m(base.speed_m_per_s, duration).unwrap();
         let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
-        let reference_cfg = RunConfig {
-            integrator: Integrator::Dopri5,
-            stepping: Stepping::Adaptive { rtol: 1e-10, atol: 1e-13 },
-            ..base.clone()
-        };
+        let reference_cfg = RunConfig { integrator: Integrator::dopri5(1e-10, 1e-13), ..base.clone() };
         let (reference, t_ref) = run(&v, &label, mount, Some(&profile), reference_cfg);
         println!(
             "| {mount} | DOPRI5 (reference) | rtol 1e-10 | {} | {} | {:.1} | - | - |",
@@ -93,11 +89,7 @@ fn main() {
             1e3 * t_ref
         );
         for rtol in [1e-4, 1e-6] {
-            let cfg = RunConfig {
-                integrator: Integrator::Dopri5,
-                stepping: Stepping::Adaptive { rtol, atol: rtol * 1e-3 },
-                ..base.clone()
-            };
+            let cfg = RunConfig { integrator: Integrator::dopri5(rtol, rtol * 1e-3), ..base.clone() };
             let (r, t) = run(&v, &label, mount, Some(&profile), cfg);
             let (e_rms, e_traj) = errors(&r, &reference, 5.0);
             println!(
@@ -123,10 +115,8 @@ fn main() {
             (4.0, 4),
         ] {
             let h = dt * f;
-            let cfg = RunConfig {
-                integrator: Integrator::Exponential { max_step_s: h * 1.000001, refine_levels: levels },
-                ..base.clone()
-            };
+            let cfg =
+                RunConfig { integrator: Integrator::exponential_fixed(h * 1.000001, levels), ..base.clone() };
             let (r, t) = run(&v, &label, mount, Some(&profile), cfg);
             let (e_rms, e_traj) = errors(&r, &reference, 5.0);
             // With several samples per step: the trajectory error at the step ends alone.

@@ -75,6 +75,8 @@ pub struct MountRun {
     pub responses: BTreeMap<String, ResponseReport>,
     /// Integrator counters.
     pub solver: SolverStats,
+    /// Warnings about the run's accuracy ([`ridelab_model::RunSummary::warnings`]).
+    pub warnings: Vec<String>,
     /// Wall time of the integration, s (not reproducible; excluded from comparisons of runs).
     pub wall_time_s: f64,
     /// Sample times, s (empty unless series were kept).
@@ -119,7 +121,15 @@ pub fn run_mount(
         Err(source) => return Err(CompareError::Run { mount: mount.to_string(), source }),
     };
     let (responses, time_s, series) = sink.finish().map_err(eval_err)?;
-    Ok(MountRun { mount: mount.to_string(), responses, solver: out.stats, wall_time_s, time_s, series })
+    Ok(MountRun {
+        mount: mount.to_string(),
+        responses,
+        solver: out.stats,
+        warnings: out.warnings,
+        wall_time_s,
+        time_s,
+        series,
+    })
 }
 
 /// Runs every mount of `spec` in parallel (rayon's global pool); results in

@@ -6,7 +6,7 @@
 //! `cargo run --release -p ridelab-study --example work_precision`).
 
 use ridelab_model::presets::by_name;
-use ridelab_model::solver::{Integrator, Stepping};
+use ridelab_model::solver::Integrator;
 use ridelab_model::{Assembly, RunConfig, VehicleFile};
 use ridelab_study::compare::{run_mount, CompareSpec};
 
@@ -20,19 +20,14 @@ fn exponential_default_matches_dopri5_reference_on_all_mounts() {
     let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
     let spec = |integrator| CompareSpec {
         mounts: vec![],
-        run: RunConfig {
-            duration_s: duration,
-            integrator,
-            stepping: Stepping::Adaptive { rtol: 1e-10, atol: 1e-13 },
-            ..Default::default()
-        },
+        run: RunConfig { duration_s: duration, integrator, ..Default::default() },
         settle_s: 2.0,
         evaluation: Default::default(),
         keep_series: false,
         series_window_s: None,
         cancel: None,
     };
-    let (reference, fast) = (spec(Integrator::Dopri5), spec(Integrator::default()));
+    let (reference, fast) = (spec(Integrator::dopri5(1e-10, 1e-13)), spec(Integrator::default()));
     for mount in ["tri", "pi", "hi", "ahi", "hpi"] {
         let r = run_mount(&v, &label, mount, Some(&profile), &reference).unwrap();
         let f = run_mount(&v, &label, mount, Some(&profile), &fast).unwrap();

@@ -124,6 +124,7 @@ fn check(duration_s: f64, settle_s: f64, realisation: Realisation) {
         series: rec.series,
         stats: summary.stats,
         final_state: summary.final_state,
+        warnings: summary.warnings,
     };
     let memory =
         evaluate_responses(&asm, &v.responses, &out, settle_s, cfg.sample_rate_hz, &settings).unwrap();

@@ -199,6 +199,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let interrupted = cancel.load(Ordering::SeqCst);
     bar.finish_and_clear();
+    for (k, c) in comparisons.iter().enumerate() {
+        for (m, r) in &c.mounts {
+            for w in &r.warnings {
+                let seed = if args.seeds > 1 {
+                    format!(" (seed {})", base_spec.seed.wrapping_add(k as u64))
+                } else {
+                    String::new()
+                };
+                eprintln!("warning: mount {m}{seed}: {w}");
+            }
+        }
+    }
     let wall_s = wall.elapsed().as_secs_f64();
     let first = &comparisons[0];
     let seeds_block = (args.seeds > 1).then(|| {
@@ -222,7 +234,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "config".into(),
         json!({
             "duration_s": args.run.duration, "speed_m_per_s": args.run.speed, "sample_rate_hz": args.run.sample_rate,
-            "settle_s": args.run.settle, "rtol": args.run.rtol, "atol": args.run.atol,
+            "settle_s": args.run.settle, "rtol": args.run.tolerance().rtol, "atol": args.run.tolerance().atol,
             "loads": super::run_args::RunArgs::loads_json(&vehicle),
             "terrain": terrain_json,
         }),

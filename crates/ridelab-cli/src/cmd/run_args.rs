@@ -1,8 +1,11 @@
 //! Run options shared by `simulate` and `compare`.
 
 use super::terrain::TerrainOptions;
-use ridelab_model::solver::exprk::DEFAULT_REFINE_LEVELS;
-use ridelab_model::solver::{Integrator, Stepping, DEFAULT_EXPONENTIAL_STEP_S};
+use ridelab_model::solver::exprk::{ExpRkOptions, Scheme};
+use ridelab_model::solver::{
+    Dopri5Options, Integrator, Stepping, Tolerance, DEFAULT_DOPRI5_TOLERANCE, DEFAULT_EXPONENTIAL_STEP_S,
+    DEFAULT_TOLERANCE,
+};
 use ridelab_model::vehicle::LoadLaw;
 use ridelab_model::{RunConfig, VehicleFile};
 
@@ -31,26 +34,41 @@ pub struct RunArgs {
     #[arg(long, default_value_t = 5.0, value_name = "S", allow_negative_numbers = true)]
     pub settle: f64,
     /// Time integrator: `exponential` (ETDRK4 on the linearisation at the static
-    /// equilibrium, fixed step, see --step) or `dopri5` (explicit Dormand-Prince 5(4),
-    /// adaptive, see --rtol/--atol; slower, for tight-tolerance references).
+    /// equilibrium, local error control, steps up to --step) or `dopri5` (explicit
+    /// Dormand-Prince 5(4), adaptive; stability-limited on stiff soil, for references).
     #[arg(long, value_enum, default_value_t = IntegratorChoice::Exponential)]
     pub integrator: IntegratorChoice,
-    /// Largest step of the exponential integrator, s: the sample interval times the largest
-    /// power of two up to 8 (samples inside a step from its continuous extension), or divided
-    /// by the smallest integer, that brings the step to or below this (default 1/256 s).
-    #[arg(long, default_value_t = DEFAULT_EXPONENTIAL_STEP_S, value_name = "S", allow_negative_numbers = true)]
-    pub step: f64,
-    /// Halvings of an exponential step across which a unilateral contact (tyre or
-    /// soil lift-off) is made or lost: such a step is retaken as two half steps,
-    /// recursively, down to the step / 2^LEVELS (0: no refinement; at most 20).
-    #[arg(long, default_value_t = DEFAULT_REFINE_LEVELS, value_name = "LEVELS")]
-    pub refine_levels: u32,
-    /// Relative tolerance of DOPRI5.
-    #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
-    pub rtol: f64,
-    /// Absolute tolerance of DOPRI5 (state units).
-    #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
-    pub atol: f64,
+    /// Largest step, s. Exponential: the sample interval times the largest power of two up
+    /// to 8 (samples inside a step from its continuous extension), or divided by the smallest
+    /// integer, that brings the step to or below this (default 1/256 s); dopri5: a cap on its
+    /// adaptive step (default none).
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub step: Option<f64>,
+    /// Exponential only: halvings of a step across which a unilateral contact (tyre or
+    /// soil lift-off) is made or lost, recursively, down to the step / 2^LEVELS (default 2,
+    /// at most 20; the error control refines further where its estimate asks).
+    #[arg(long, value_name = "LEVELS")]
+    pub refine_levels: Option<u32>,
+    /// Exponential only: most halvings of a step by the local error control (default 12,
+    /// at most 20).
+    #[arg(long, value_name = "LEVELS")]
+    pub error_levels: Option<u32>,
+    /// Exponential only: the scheme (default etdrk4).
+    #[arg(long, value_enum)]
+    pub scheme: Option<SchemeChoice>,
+    /// Relative local error tolerance of either integrator: each step's error estimate
+    /// within atol + rtol*|y| of every state, RMS over the state (docs/accuracy.md).
+    /// Default: 1e-2 exponential, 1e-6 dopri5.
+    #[arg(long, allow_negative_numbers = true)]
+    pub rtol: Option<f64>,
+    /// Absolute local error tolerance of either integrator, in each state's unit
+    /// (m, rad, m/s, rad/s, internal states). Default: 1e-5 exponential, 1e-9 dopri5.
+    #[arg(long, allow_negative_numbers = true)]
+    pub atol: Option<f64>,
+    /// Exponential only: fixed steps (no local error control; refined at contact switches
+    /// only), for convergence studies.
+    #[arg(long)]
+    pub fixed_step: bool,
     /// Largest memory the generated terrain may take, MB (10^6 bytes). The
     /// profile is held in memory (estimated at 64 bytes per sample position
     /// while it is synthesised, both tracks); a run whose terrain would need
@@ -66,6 +84,17 @@ const TERRAIN_BYTES_PER_SAMPLE: f64 = 64.0;
 
 /// Largest `--refine-levels`: a step halved 20 times (1/256 s to 3.7 ns).
 const MAX_REFINE_LEVELS: u32 = 20;
+
+/// The `--scheme` choices.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SchemeChoice {
+    /// Cox-Matthews ETDRK4, order 4.
+    Etdrk4,
+    /// Hochbruck-Ostermann, stiff order 4 (5 stages).
+    HochbruckOstermann,
+    /// Cox-Matthews ETD2RK, order 2.
+    Etd2rk,
+}
 
 /// The `--integrator` choices.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -90,19 +119,35 @@ impl RunArgs {
         if !(sample_rate.is_finite() && sample_rate > 0.0) {
             crate::usage!("--sample-rate: must be a finite number of Hz > 0, got {sample_rate}");
         }
-        if !(self.step.is_finite() && self.step > 0.0) {
-            crate::usage!("--step: must be a finite number of seconds > 0, got {}", self.step);
+        if let Some(step) = self.step {
+            if !(step.is_finite() && step > 0.0) {
+                crate::usage!("--step: must be a finite number of seconds > 0, got {step}");
+            }
         }
-        if self.refine_levels > MAX_REFINE_LEVELS {
-            crate::usage!(
-                "--refine-levels: must be at most {MAX_REFINE_LEVELS} (a step halved {MAX_REFINE_LEVELS} times), got {}",
-                self.refine_levels
-            );
+        for (name, levels) in [("--refine-levels", self.refine_levels), ("--error-levels", self.error_levels)]
+        {
+            if let Some(l) = levels.filter(|&l| l > MAX_REFINE_LEVELS) {
+                crate::usage!(
+                    "{name}: must be at most {MAX_REFINE_LEVELS} (a step halved {MAX_REFINE_LEVELS} times), got {l}"
+                );
+            }
+        }
+        if self.integrator == IntegratorChoice::Dopri5 {
+            let exponential_only = [
+                ("--refine-levels", self.refine_levels.is_some()),
+                ("--error-levels", self.error_levels.is_some()),
+                ("--scheme", self.scheme.is_some()),
+                ("--fixed-step", self.fixed_step),
+            ];
+            if let Some((name, _)) = exponential_only.iter().find(|(_, set)| *set) {
+                crate::usage!("{name}: applies to --integrator exponential only, not dopri5");
+            }
         }
         if !(settle >= 0.0 && settle < duration) {
             crate::usage!("--settle: must be >= 0 and below --duration ({duration} s), got {settle} s");
         }
-        for (name, tol) in [("--rtol", self.rtol), ("--atol", self.atol)] {
+        let t = self.tolerance();
+        for (name, tol) in [("--rtol", t.rtol), ("--atol", t.atol)] {
             if !(tol.is_finite() && tol > 0.0) {
                 crate::usage!("{name}: must be a finite number > 0, got {tol}");
             }
@@ -150,28 +195,51 @@ impl RunArgs {
             duration_s: self.duration,
             speed_m_per_s: self.speed,
             sample_rate_hz: self.sample_rate,
-            integrator: match self.integrator {
-                IntegratorChoice::Exponential => {
-                    Integrator::Exponential { max_step_s: self.step, refine_levels: self.refine_levels }
-                }
-                IntegratorChoice::Dopri5 => Integrator::Dopri5,
-            },
-            stepping: Stepping::Adaptive { rtol: self.rtol, atol: self.atol },
+            integrator: self.integrator(),
             ..Default::default()
+        }
+    }
+
+    /// The tolerance from `--rtol`/`--atol`, each defaulting to the chosen
+    /// integrator's default.
+    pub fn tolerance(&self) -> Tolerance {
+        let d = match self.integrator {
+            IntegratorChoice::Exponential => DEFAULT_TOLERANCE,
+            IntegratorChoice::Dopri5 => DEFAULT_DOPRI5_TOLERANCE,
+        };
+        Tolerance { rtol: self.rtol.unwrap_or(d.rtol), atol: self.atol.unwrap_or(d.atol) }
+    }
+
+    /// The integrator with its options from the flags.
+    pub fn integrator(&self) -> Integrator {
+        let tolerance = self.tolerance();
+        match self.integrator {
+            IntegratorChoice::Exponential => {
+                let d = ExpRkOptions::default();
+                Integrator::Exponential(ExpRkOptions {
+                    scheme: match self.scheme.unwrap_or(SchemeChoice::Etdrk4) {
+                        SchemeChoice::Etdrk4 => Scheme::Etdrk4,
+                        SchemeChoice::HochbruckOstermann => Scheme::HochbruckOstermann,
+                        SchemeChoice::Etd2rk => Scheme::Etd2rk,
+                    },
+                    max_step_s: self.step.unwrap_or(DEFAULT_EXPONENTIAL_STEP_S),
+                    refine_levels: self.refine_levels.unwrap_or(d.refine_levels),
+                    error_levels: self.error_levels.unwrap_or(d.error_levels),
+                    tolerance: (!self.fixed_step).then_some(tolerance),
+                    ..d
+                })
+            }
+            IntegratorChoice::Dopri5 => Integrator::Dopri5(Dopri5Options {
+                stepping: Stepping::Adaptive { rtol: tolerance.rtol, atol: tolerance.atol },
+                max_step_s: self.step.unwrap_or(f64::INFINITY),
+                ..Default::default()
+            }),
         }
     }
 
     /// A one-line description of the integrator and its setting.
     pub fn integrator_description(&self) -> String {
-        match self.integrator {
-            IntegratorChoice::Exponential => format!(
-                "exponential Runge-Kutta (Cox-Matthews ETDRK4) on the equilibrium linearisation, largest step {} s, refined {} times at contact switches",
-                self.step, self.refine_levels
-            ),
-            IntegratorChoice::Dopri5 => {
-                format!("Dormand-Prince 5(4), adaptive, dense output, rtol {}, atol {}", self.rtol, self.atol)
-            }
-        }
+        self.integrator().describe()
     }
 
     /// Applies `--drum-frequency` / `--eccentric-moment` to every rotating eccentric.

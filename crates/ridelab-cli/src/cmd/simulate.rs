@@ -235,7 +235,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .enumerate()
         .map(|(j, (s, _))| (s.clone(), json!(out.equilibrium.state[2 * n + j])))
         .collect();
-    let (rtol, atol) = (args.run.rtol, args.run.atol);
+    let tol = args.run.tolerance();
+    let (rtol, atol) = (tol.rtol, tol.atol);
     let summary = json!({
         "ridelab_version": env!("CARGO_PKG_VERSION"),
         "vehicle": asm.name,
@@ -255,11 +256,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "elements": elements,
         "elements_note": "per connection over the statistics window: velocity_rms_m_per_s = r.m.s. of the compression rate (m/s); compression_mean_m, compression_std_m (m); unilateral contacts: open_fraction (compression <= 0) and contact_probability_gaussian = Phi(mean/std)",
         "solver": {
+            "integrator": match args.run.integrator {
+                super::run_args::IntegratorChoice::Exponential => "exponential",
+                super::run_args::IntegratorChoice::Dopri5 => "dopri5",
+            },
             "method": args.run.integrator_description(),
             "rtol": rtol, "atol": atol,
             "steps": out.stats.steps, "accepted": out.stats.accepted, "rejected": out.stats.rejected,
+            "switch_rejected": out.stats.switch_rejected,
+            "unmet_steps": out.stats.unmet_steps,
+            "max_error_ratio": out.stats.max_error_ratio,
+            "smallest_step_s": out.stats.smallest_step_s,
             "rhs_evaluations": out.stats.rhs_evaluations,
             "linear_parts": out.stats.linear_parts,
+            "stats_note": "rejected: steps retaken smaller (switch_rejected of them because a unilateral contact was made or lost within the step); unmet_steps: accepted above the local tolerance at the finest level; max_error_ratio: the largest local error estimate of an accepted step in units of the tolerance; linear_parts: contact sets whose linearisation the exponential integrator set up (re-linearisations)",
+            "warnings": out.warnings,
             "wall_time_s": wall_s,
             "timing_note": "s of wall_time_s: equilibrium_s (static equilibrium and its stability check), setup_s (the integrator's set-up, to the first sample), integration_s (the steps and the per-sample accelerations; the exponential integrator's phi-functions of each contact set, computed at its first visit), sink_s (the streaming ISO 2631-1 evaluation, the element levels and any file output)",
             "timing": {
@@ -275,6 +286,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             serde_json::to_writer_pretty(&mut *w, &summary)?;
             Ok(writeln!(w)?)
         })?;
+    }
+    for w in &out.warnings {
+        eprintln!("warning: {w}");
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
@@ -377,4 +391,7 @@ fn print_human(s: &serde_json::Value) {
         sv["rhs_evaluations"],
         sv["wall_time_s"].as_f64().unwrap_or(0.0)
     );
+    if let Some(w) = sv["warnings"].as_array().filter(|w| !w.is_empty()) {
+        println!("  warnings: {} (on stderr)", w.len());
+    }
 }

@@ -42,7 +42,10 @@ pub struct Dopri5Options {
 impl Default for Dopri5Options {
     fn default() -> Self {
         Self {
-            stepping: Stepping::Adaptive { rtol: 1e-6, atol: 1e-9 },
+            stepping: Stepping::Adaptive {
+                rtol: super::DEFAULT_DOPRI5_TOLERANCE.rtol,
+                atol: super::DEFAULT_DOPRI5_TOLERANCE.atol,
+            },
             max_step_s: f64::INFINITY,
             max_steps: 100_000_000,
             blow_up_bound: 1e9,

@@ -64,7 +64,7 @@
 
 use super::dense::Dense;
 use super::phi::{phi_ladder, PhiPair};
-use super::SolverStats;
+use super::{SolverStats, Tolerance, DEFAULT_TOLERANCE};
 use crate::error::RunError;
 use faer::Mat;
 
@@ -108,6 +108,12 @@ pub trait SemilinearSystem {
     fn derivative_rows(&self) -> std::ops::Range<usize> {
         0..self.state_len()
     }
+    /// The components the local error test weighs ([`ExpRkOptions::tolerance`];
+    /// a contiguous range, the model's own state: not the exact load
+    /// rotation states). Default: all.
+    fn error_rows(&self) -> std::ops::Range<usize> {
+        0..self.state_len()
+    }
     /// A readable name for state `i` (for error messages).
     fn state_name(&self, i: usize) -> String {
         format!("z[{i}]")
@@ -142,6 +148,19 @@ pub struct ExpRkOptions {
     /// down to `max_step_s / 2^refine_levels`, where it is accepted.
     /// 0: no refinement. Default [`DEFAULT_REFINE_LEVELS`].
     pub refine_levels: u32,
+    /// Local error control ([`Tolerance`]; the estimate is described at
+    /// [`error_norm`]): a step whose error estimate exceeds the tolerance
+    /// is retaken as two half steps, recursively, down to
+    /// `max_step_s / 2^error_levels`, where it is accepted and counted in
+    /// [`SolverStats::unmet_steps`]; a step whose estimate says that twice
+    /// its size would pass lets the next step, where it starts on the
+    /// coarser grid, go one level up again. `None`: steps are refined at
+    /// contact switches only (fixed steps otherwise, for convergence
+    /// studies). Default [`DEFAULT_TOLERANCE`].
+    pub tolerance: Option<Tolerance>,
+    /// Most halvings of a step by the error control (default
+    /// [`DEFAULT_ERROR_LEVELS`]: 1/256 s down to 1/1048576 s).
+    pub error_levels: u32,
     /// Step budget (default 100 million).
     pub max_steps: u64,
     /// Any |z_i| above this is divergence (default 1e9).
@@ -154,6 +173,8 @@ impl Default for ExpRkOptions {
             scheme: Scheme::Etdrk4,
             max_step_s: super::DEFAULT_EXPONENTIAL_STEP_S,
             refine_levels: DEFAULT_REFINE_LEVELS,
+            tolerance: Some(DEFAULT_TOLERANCE),
+            error_levels: DEFAULT_ERROR_LEVELS,
             max_steps: 100_000_000,
             blow_up_bound: 1e9,
         }
@@ -165,6 +186,12 @@ impl Default for ExpRkOptions {
 /// work-precision study in `docs/performance.md` (3 or 4 levels changed the
 /// preset's weighted r.m.s. error by less than 1e-6 relative).
 pub const DEFAULT_REFINE_LEVELS: u32 = 2;
+
+/// Default [`ExpRkOptions::error_levels`]: 12 halvings. On the preset with
+/// lift-off (`docs/performance.md`, issue 15) the contact steps need
+/// 10-12 levels at tight tolerances; a level's weights are computed at its
+/// first use by a branch.
+pub const DEFAULT_ERROR_LEVELS: u32 = 12;
 
 /// `sum_j w_j N_j`, then one matrix applied to it.
 struct Term {
@@ -194,6 +221,10 @@ struct Tableau {
     /// that stage is the continuous extension's `phi_1` part at `h/2`
     /// ([`dense_output`] starts from it, one product fewer).
     half_stage_is_extension_head: bool,
+    /// The embedded error estimate `h b_c(hA) (N_c - N_end)`: (the final
+    /// weight matrix of the last stage at `c = 1`, that stage's index in
+    /// the stage values). See [`ExpRkOptions::tolerance`].
+    error_term: (usize, usize),
 }
 
 /// `sum a_i M_i`, column by column.
@@ -290,6 +321,14 @@ impl Tableau {
             mats.push(lin(&terms));
             final_terms.push(Term { matrix: mats.len() - 1, weights });
         }
+        // The embedded solution takes N at the step's end (computed anyway:
+        // the next step's first stage) in place of the last stage at c = 1.
+        let c1 = stages.iter().rposition(|st| st.c == 1.0).expect("every scheme has a stage at c = 1") + 1;
+        let err_matrix = final_terms
+            .iter()
+            .find(|term| term.weights.iter().any(|&(j, _)| j == c1))
+            .expect("the stage at c = 1 has a final weight")
+            .matrix;
         let final_ = Stage { c: 1.0, exp_level: 1, terms: final_terms };
         let half_stage_is_extension_head = matches!(scheme, Scheme::Etdrk4 | Scheme::HochbruckOstermann);
         Self {
@@ -305,6 +344,7 @@ impl Tableau {
             stages,
             final_,
             half_stage_is_extension_head,
+            error_term: (err_matrix, c1),
         }
     }
 
@@ -426,6 +466,11 @@ struct Work {
     /// The first stage's value, kept when it is the continuous extension's
     /// head at `h/2` ([`Tableau::half_stage_is_extension_head`]).
     half_stage: Vec<f64>,
+    /// The embedded error estimate.
+    err: Vec<f64>,
+    /// `N` at the step's start state `z_n` at `t + h/2` and `t + h` (the
+    /// forcing's second difference in time).
+    n_frozen: [Vec<f64>; 2],
 }
 
 impl Work {
@@ -438,6 +483,8 @@ impl Work {
             znew: vec![0.0; n],
             nend: vec![0.0; n],
             half_stage: vec![0.0; n],
+            err: vec![0.0; n],
+            n_frozen: [vec![0.0; n], vec![0.0; n]],
         }
     }
 }
@@ -468,8 +515,10 @@ fn combine(tab: &Tableau, st: &Stage, ez: &[f64], nl: &[Vec<f64>], comb: &mut [f
 
 /// One step from `(t, z)` with the weights `tab` (step `h`) of branch `b`,
 /// `w.nl[0]` holding `N_b(t, z)` with signature `sig`: `w.znew`, and `N_b`
-/// at `(t + h, w.znew)` in `w.nend`. Returns that end signature and whether
-/// any stage's or the end's signature differs from `sig`.
+/// at `(t + h, w.znew)` in `w.nend`. Returns that end signature, whether
+/// any stage's or the end's signature differs from `sig`, and the embedded
+/// error estimate's norm against `tol` (0 without one; see
+/// [`ExpRkOptions::tolerance`]).
 #[allow(clippy::too_many_arguments)]
 fn step<S: SemilinearSystem>(
     sys: &S,
@@ -479,8 +528,9 @@ fn step<S: SemilinearSystem>(
     t: f64,
     z: &[f64],
     sig: u64,
+    tol: Option<&Tolerance>,
     w: &mut Work,
-) -> (u64, bool) {
+) -> (u64, bool, f64) {
     w.ez.iter_mut().for_each(|v| *v = 0.0);
     tab.exps.mul_add(z, &mut w.ez);
     let mut switched = false;
@@ -494,7 +544,73 @@ fn step<S: SemilinearSystem>(
     }
     combine(tab, &tab.final_, &w.ez, &w.nl, &mut w.comb, &mut w.znew);
     let end = sys.nonlinear(b, t + h, &w.znew, &mut w.nend);
-    (end, switched || end != sig)
+    let err = match tol {
+        Some(tol) => {
+            for (k, c) in [0.5, 1.0].into_iter().enumerate() {
+                sys.nonlinear(b, t + c * h, z, &mut w.n_frozen[k]);
+            }
+            error_norm(sys, tab, z, tol, w)
+        }
+        None => 0.0,
+    };
+    (end, switched || end != sig, err)
+}
+
+/// The norm of a step's error estimate against `tol`,
+/// `sqrt(mean_i (e_i / (atol + rtol max(|z_i|, |z+_i|)))^2)` over
+/// [`SemilinearSystem::error_rows`] (the norm of DOPRI5, [`super::dopri5`]),
+/// with `|e| = |M (N_c - N_end)| + |M D|` component by component and
+/// `M = h b_c(hA)` the final weight of the last stage at `c = 1` (`h/6` in
+/// the non-stiff limit). Two parts:
+///
+/// - The state part `M (N_c - N_end)` is the difference to an embedded
+///   solution that takes `N` at the step's end point (computed anyway,
+///   the next step's first stage) in place of the stage `Z_c`, an order-2
+///   approximation of the end point. Both satisfy the order-3 conditions
+///   (in the non-stiff limit ETDRK4 is classical RK4 and the embedded
+///   solution the same weights with `N(t+h, z+)` as a fifth, FSAL stage),
+///   so this is the local error of an order-3 method, `O(h^4)`; the step
+///   keeps the order-4 solution (local extrapolation). It grows with how
+///   far `N` is from linear in `z` over the step (contact and mount laws,
+///   the drift from the linearisation) and vanishes where `N` depends on
+///   time only.
+/// - The time part `M D`, `D = N(t, z_n) - 2 N(t + h/2, z_n) + N(t + h, z_n)`
+///   (two more evaluations of `N` at the frozen start state, so the
+///   `A z` part cancels exactly): the forcing's second difference. The
+///   scheme's quadrature of `N` in time is exact for polynomials of degree
+///   2 and so blind to its own error there; `D` is zero on a terrain that
+///   is linear over the step and `s h min(theta, 1 - theta)` across a kink
+///   of slope jump `s` at `theta h` (a profile sample), where the
+///   quadrature's error is at most `h |D| / 6` (Simpson's rule on a kinked
+///   line; `M D` is that bound in the non-stiff limit). For a smooth
+///   forcing it is `O(h^3)`, conservative.
+fn error_norm<S: SemilinearSystem>(sys: &S, tab: &Tableau, z: &[f64], tol: &Tolerance, w: &mut Work) -> f64 {
+    let (matrix, c1) = tab.error_term;
+    let r = tab.support.clone();
+    let m = &tab.mats[matrix];
+    let diff = &mut w.comb[..r.len()];
+    for ((d, a), e) in diff.iter_mut().zip(&w.nl[c1][r.clone()]).zip(&w.nend[r.clone()]) {
+        *d = a - e;
+    }
+    w.err.iter_mut().for_each(|v| *v = 0.0);
+    m.mul_add(diff, &mut w.err);
+    let [half, end] = &w.n_frozen;
+    for (((d, a), mid), e) in
+        diff.iter_mut().zip(&w.nl[0][r.clone()]).zip(&half[r.clone()]).zip(&end[r.clone()])
+    {
+        *d = a - 2.0 * mid + e;
+    }
+    // The time part in `w.stage` (free once the step is done).
+    w.stage.iter_mut().for_each(|v| *v = 0.0);
+    m.mul_add(diff, &mut w.stage);
+    let rows = sys.error_rows();
+    let len = rows.len().max(1) as f64;
+    let mut sum = 0.0;
+    for i in rows {
+        let sc = tol.atol + tol.rtol * z[i].abs().max(w.znew[i].abs());
+        sum += ((w.err[i].abs() + w.stage[i].abs()) / sc).powi(2);
+    }
+    (sum / len).sqrt()
 }
 
 /// One branch's weights: the tableaux at `h, h/2, ..., h/2^levels`
@@ -643,21 +759,36 @@ struct Current<'z> {
 }
 
 /// What [`advance`] needs besides the step: the counters, the options,
-/// the finest level a refinement may reach, and the samples with their
-/// observer.
+/// the finest level a refinement may reach, the error controller's
+/// state, and the samples with their observer.
 struct Drive<'a, F> {
     stats: &'a mut SolverStats,
     opts: &'a ExpRkOptions,
+    /// The finest level of a refinement at a contact switch.
     finest: usize,
+    /// The finest level of a refinement by the error control (>= `finest`).
+    finest_error: usize,
+    /// The level the error controller expects to pass: a step at a coarser
+    /// level is divided without being tried (no evaluation spent on it).
+    preferred: usize,
+    /// Step-size exponent of the error estimate: `e ~ h^order`.
+    order: i32,
     clock: SampleClock,
     observe: F,
 }
 
+/// Safety factor of the error controller: a step is taken at twice the
+/// size (one level coarser) only where the estimate says that it would
+/// pass with this margin (`e 2^order <= ERROR_SAFETY`).
+const ERROR_SAFETY: f64 = 0.5;
+
 /// Advances `cur` by one step of level `level` (`h/2^level`), refining it
-/// into two half steps while a contact switches within it (down to level
-/// `drive.finest`). The step uses the branch of its start point. Samples
-/// inside the accepted step come from its continuous extension, a sample
-/// at its end from its end point.
+/// into two half steps while a contact switches within it or its error
+/// estimate exceeds the tolerance (down to levels `drive.finest` and
+/// `drive.finest_error`). The
+/// step uses the branch of its start point. Samples inside the accepted
+/// step come from its continuous extension, a sample at its end from its
+/// end point.
 fn advance<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> Result<(), RunError>>(
     sys: &S,
     levels: &mut Levels,
@@ -667,6 +798,13 @@ fn advance<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> Result<
 ) -> Result<(), RunError> {
     if drive.stats.steps >= drive.opts.max_steps {
         return Err(RunError::StepLimit { max_steps: drive.opts.max_steps, t_s: cur.t });
+    }
+    if level < drive.preferred.min(drive.finest_error) {
+        let t_end = cur.t + levels.grid.h / f64::from(1u32 << level);
+        advance(sys, levels, level + 1, cur, drive)?;
+        advance(sys, levels, level + 1, cur, drive)?;
+        cur.t = t_end;
+        return Ok(());
     }
     let b = sys.branch_of(cur.sig);
     if b != cur.branch {
@@ -679,17 +817,41 @@ fn advance<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> Result<
     let (h, ref tab) = tables.tabs[level];
     let w = &mut levels.works[level];
     w.nl[0].copy_from_slice(&cur.n1);
-    let (end_sig, switched) = step(sys, b, tab, h, cur.t, cur.z, cur.sig, w);
+    let tol = drive.opts.tolerance.as_ref();
+    let (end_sig, switched, err) = step(sys, b, tab, h, cur.t, cur.z, cur.sig, tol, w);
     drive.stats.steps += 1;
     drive.stats.rhs_evaluations += tab.n_stages() as u64;
-    if switched && level < drive.finest {
+    let too_large = err > 1.0;
+    let switch_refines = switched && level < drive.finest;
+    if switch_refines || (too_large && level < drive.finest_error) {
         drive.stats.rejected += 1;
+        if switch_refines {
+            drive.stats.switch_rejected += 1;
+        }
+        if too_large {
+            // Halvings the estimate asks for (e ~ h^order), at least one.
+            let need = (err.log2() / f64::from(drive.order)).ceil().max(1.0) as usize;
+            drive.preferred = (level + need).min(drive.finest_error);
+        }
         let t_end = cur.t + h;
         advance(sys, levels, level + 1, cur, drive)?;
         advance(sys, levels, level + 1, cur, drive)?;
         cur.t = t_end;
         return Ok(());
     }
+    if too_large {
+        drive.stats.unmet_steps += 1;
+    }
+    drive.stats.max_error_ratio = drive.stats.max_error_ratio.max(err);
+    if drive.stats.smallest_step_s == 0.0 || h < drive.stats.smallest_step_s {
+        drive.stats.smallest_step_s = h;
+    }
+    // The error's level: no coarser than this step's (a step made finer by
+    // a contact switch does not hold the next ones down), one level up where
+    // the estimate leaves a margin.
+    let held = drive.preferred.min(level);
+    drive.preferred =
+        if err * f64::from(1u32 << drive.order) <= ERROR_SAFETY { held.saturating_sub(1) } else { held };
     let t_end = cur.t + h;
     // Within a millionth of a sample interval, a sample time is the step's end.
     let tol = 1e-6 * drive.clock.dt;
@@ -815,7 +977,9 @@ pub fn integrate<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> R
     // A step of one sample interval is level p of the ladder.
     let p = grid.samples_per_step.trailing_zeros() as usize;
     let refine = opts.refine_levels.min(30) as usize;
-    let mut levels = Levels::new(sys, h, refine.max(p), grid.samples_per_step, opts);
+    let by_error =
+        if opts.tolerance.is_some() { (opts.error_levels.min(30) as usize).max(refine) } else { refine };
+    let mut levels = Levels::new(sys, h, by_error.max(p), grid.samples_per_step, opts);
     let mut stats = SolverStats::default();
     let mut n1 = vec![0.0; n];
     let mut sig0 = sys.nonlinear(0, t0, z0, &mut n1);
@@ -833,7 +997,20 @@ pub fn integrate<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> R
     let mut cur = Current { t: t0, z: z0, branch: b0, n1, sig: sig0 };
     let n_intervals = ((t_end - t0) / dt_sample + 1e-9).floor() as u64;
     let clock = SampleClock { t0, dt: dt_sample, next: 1, last: n_intervals };
-    let mut drive = Drive { stats: &mut stats, opts, finest: refine, clock, observe };
+    let order = match opts.scheme {
+        Scheme::Etdrk4 | Scheme::HochbruckOstermann => 4,
+        Scheme::Etd2rk => 2,
+    };
+    let mut drive = Drive {
+        stats: &mut stats,
+        opts,
+        finest: refine,
+        finest_error: by_error,
+        preferred: 0,
+        order,
+        clock,
+        observe,
+    };
     let m = grid.samples_per_step;
     for i in 0..n_intervals / m {
         for j in 0..grid.steps_per_sample {
@@ -845,6 +1022,7 @@ pub fn integrate<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> R
     // Intervals left over from a whole number of long steps: steps of one
     // interval (ladder level p), refined down to level max(refine, p).
     drive.finest = refine.max(p);
+    drive.finest_error = by_error.max(p);
     for k in (n_intervals / m) * m..n_intervals {
         cur.t = t0 + k as f64 * dt_sample;
         advance(sys, &mut levels, p, &mut cur, &mut drive)?;
@@ -854,8 +1032,10 @@ pub fn integrate<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> R
     let rest = t_end - t_grid;
     if rest > 1e-12 * t_end.abs().max(1.0) {
         let gr = step_grid(rest, opts.max_step_s.min(rest));
-        let mut levels_r = Levels::new(sys, gr.step_s, refine, 1, opts);
+        let mut levels_r = Levels::new(sys, gr.step_s, by_error, 1, opts);
         drive.finest = refine;
+        drive.finest_error = by_error;
+        drive.preferred = 0;
         for j in 0..gr.steps_per_sample {
             cur.t = t_grid + j as f64 * gr.step_s;
             advance(sys, &mut levels_r, 0, &mut cur, &mut drive)?;
@@ -898,7 +1078,7 @@ mod tests {
     fn errors(scheme: Scheme, lambda: f64, h: f64) -> [f64; 2] {
         let sys = Stiff::new(lambda);
         let mut z = [1.0, 1.0];
-        let o = ExpRkOptions { scheme, max_step_s: h, ..Default::default() };
+        let o = ExpRkOptions { scheme, max_step_s: h, tolerance: None, ..Default::default() };
         let t_end = 2.0;
         integrate(&sys, 0.0, &mut z, t_end, t_end, &o, |_, _, _| Ok(())).unwrap();
         [(z[0] - t_end.cos()).abs(), (z[1] - 1.0 / (1.0 + t_end)).abs()]
@@ -945,7 +1125,7 @@ mod tests {
     fn sample_errors(scheme: Scheme, h: f64, per_step: u32) -> [f64; 2] {
         let sys = Stiff::new(10.0);
         let mut z = [1.0, 1.0];
-        let o = ExpRkOptions { scheme, max_step_s: h, ..Default::default() };
+        let o = ExpRkOptions { scheme, max_step_s: h, tolerance: None, ..Default::default() };
         let mut e = [0.0f64; 2];
         let mut k = 0u32;
         let s = integrate(&sys, 0.0, &mut z, 2.0, h / f64::from(per_step), &o, |t, zz, _| {
@@ -1011,7 +1191,7 @@ mod tests {
         let sys = Scalar::new(-30.0, 1.0);
         for scheme in [Scheme::Etdrk4, Scheme::HochbruckOstermann, Scheme::Etd2rk] {
             let mut z = [0.0];
-            let o = ExpRkOptions { scheme, max_step_s: 0.08, ..Default::default() };
+            let o = ExpRkOptions { scheme, max_step_s: 0.08, tolerance: None, ..Default::default() };
             let mut count = 0;
             let mut with_rate = 0;
             let s = integrate(&sys, 0.0, &mut z, 1.0, 0.01, &o, |t, zz, dz| {
@@ -1076,7 +1256,7 @@ mod tests {
     #[test]
     fn divergence_is_reported_with_time_and_state() {
         let mut z = [1.0];
-        let o = ExpRkOptions { max_step_s: 1e-3, ..Default::default() };
+        let o = ExpRkOptions { max_step_s: 1e-3, tolerance: None, ..Default::default() };
         let e =
             integrate(&Blow(Mat::zeros(1, 1)), 0.0, &mut z, 10.0, 0.01, &o, |_, _, _| Ok(())).unwrap_err();
         match e {
@@ -1095,7 +1275,7 @@ mod tests {
         let lin = Scalar::new(-1.0, 0.0);
         let mut z = [1.0];
         let mut times = Vec::new();
-        let o = ExpRkOptions { max_step_s: 0.004, ..Default::default() };
+        let o = ExpRkOptions { max_step_s: 0.004, tolerance: None, ..Default::default() };
         let s = integrate(&lin, 0.0, &mut z, 1.005, 0.01, &o, |t, zz, _| {
             assert!((zz[0] - (-t).exp()).abs() < 1e-14, "t = {t}: {} vs {}", zz[0], (-t).exp());
             times.push(t);
@@ -1175,7 +1355,7 @@ mod tests {
     fn bouncer_error(h: f64, levels: u32) -> (f64, SolverStats) {
         let sys = Bouncer::new();
         let mut z = [1.0, 0.0];
-        let o = ExpRkOptions { max_step_s: h, refine_levels: levels, ..Default::default() };
+        let o = ExpRkOptions { max_step_s: h, refine_levels: levels, tolerance: None, ..Default::default() };
         let mut worst = 0.0f64;
         let mut count = 0;
         let stats = integrate(&sys, 0.0, &mut z, 3.0, 0.01, &o, |t, zz, _| {
@@ -1228,5 +1408,95 @@ mod tests {
             assert_eq!((s.accepted, s.rejected), (150 + 9 * (levels as u64 + 1), 9 * (levels as u64 + 1)));
             assert!((e_long - e_short).abs() <= 1e-3 * e_short, "{levels}: {e_long:e} vs {e_short:e}");
         }
+    }
+
+    /// An oscillator `x'' = -w^2 x + f(t)` driven by a piecewise-linear
+    /// force with a kink every 12.3 ms (a sampled terrain under a stiff
+    /// contact): `N = [0, f(t)]` depends on time only, so the state part of
+    /// the estimate is zero and only its time part sees the kinks.
+    struct KinkedForcing {
+        a: Mat<f64>,
+    }
+    impl KinkedForcing {
+        fn new() -> Self {
+            let w2 = (2.0 * std::f64::consts::PI * 30.0f64).powi(2);
+            Self { a: Mat::from_fn(2, 2, |i, j| [[0.0, 1.0], [-w2, 0.0]][i][j]) }
+        }
+        fn force(t: f64) -> f64 {
+            // A triangle-ish profile: linear between knots of spacing 12.3 ms.
+            let dx = 0.0123;
+            let k = (t / dx).floor();
+            let value = |k: f64| 1e3 * ((k * 0.7).sin() + 0.3 * (k * 1.9).cos());
+            let th = t / dx - k;
+            value(k) * (1.0 - th) + value(k + 1.0) * th
+        }
+    }
+    impl SemilinearSystem for KinkedForcing {
+        fn state_len(&self) -> usize {
+            2
+        }
+        fn linear_part(&self, _branch: usize) -> &Mat<f64> {
+            &self.a
+        }
+        fn nonlinear(&self, _branch: usize, t: f64, _z: &[f64], out: &mut [f64]) -> u64 {
+            out[0] = 0.0;
+            out[1] = Self::force(t);
+            0
+        }
+    }
+
+    fn kinked_run(o: &ExpRkOptions) -> (f64, SolverStats) {
+        let mut z = [0.0, 0.0];
+        let stats =
+            integrate(&KinkedForcing::new(), 0.0, &mut z, 1.0, 1.0 / 256.0, o, |_, _, _| Ok(())).unwrap();
+        (z[0], stats)
+    }
+
+    /// The error control halves the steps that hold a kink of the forcing
+    /// (its time part, `error_norm`), where the fixed step makes its whole
+    /// error: at rtol 1e-8 the end point is within 1e-8 of its scale of a
+    /// fine fixed-step reference, 100x closer than the fixed 1/256 s step.
+    #[test]
+    fn error_control_sees_kinks_in_a_time_only_forcing() {
+        let fixed = ExpRkOptions { tolerance: None, ..Default::default() };
+        let (reference, _) = kinked_run(&ExpRkOptions { max_step_s: 1.0 / 65536.0, ..fixed });
+        let (coarse, s_fixed) = kinked_run(&fixed);
+        let tol = Tolerance { rtol: 1e-8, atol: 1e-12 };
+        let (controlled, s) = kinked_run(&ExpRkOptions { tolerance: Some(tol), ..Default::default() });
+        let scale = reference.abs().max(1e-6);
+        let (e_fixed, e_ctl) = ((coarse - reference).abs() / scale, (controlled - reference).abs() / scale);
+        assert!(e_ctl < 1e-7, "controlled error {e_ctl:e}");
+        assert!(e_ctl * 100.0 < e_fixed, "controlled {e_ctl:e} against fixed {e_fixed:e}");
+        assert!(s.rejected > 0 && s.steps > s_fixed.steps, "{s:?}");
+        assert_eq!(s.unmet_steps, 0);
+        assert!(s.max_error_ratio <= 1.0);
+    }
+
+    /// A forcing linear in time (a terrain between two profile samples)
+    /// gives a zero estimate, up to rounding: no step is refined at a
+    /// tolerance far below the step's size.
+    #[test]
+    fn error_estimate_is_zero_for_a_linear_forcing() {
+        struct Linear(Mat<f64>);
+        impl SemilinearSystem for Linear {
+            fn state_len(&self) -> usize {
+                2
+            }
+            fn linear_part(&self, _branch: usize) -> &Mat<f64> {
+                &self.0
+            }
+            fn nonlinear(&self, _branch: usize, t: f64, _z: &[f64], out: &mut [f64]) -> u64 {
+                out[0] = 0.0;
+                out[1] = 1.0 + 2.0 * t;
+                0
+            }
+        }
+        let sys = Linear(KinkedForcing::new().a);
+        let mut z = [0.0, 0.0];
+        let o =
+            ExpRkOptions { tolerance: Some(Tolerance { rtol: 1e-12, atol: 1e-14 }), ..Default::default() };
+        let s = integrate(&sys, 0.0, &mut z, 1.0, 1.0 / 256.0, &o, |_, _, _| Ok(())).unwrap();
+        assert_eq!(s.rejected, 0, "{s:?}");
+        assert!(s.max_error_ratio < 1e-3, "{s:?}");
     }
 }

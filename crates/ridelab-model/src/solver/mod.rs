@@ -50,41 +50,97 @@ pub mod split;
 
 pub use dopri5::{integrate, Dopri5Options, Stepping};
 
-/// Which integrator a run uses.
+/// Which integrator a run uses, with its own options (so that no setting
+/// of one integrator is silently ignored by the other).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Integrator {
-    /// Explicit Dormand-Prince 5(4), adaptive (or fixed) per the run's stepping.
-    Dopri5,
-    /// Exponential Runge-Kutta ([`exprk`], Cox-Matthews ETDRK4) on the
-    /// linearisation at the static equilibrium ([`split`]), harmonic loads
-    /// exact, fixed step: the sample interval times the largest power of two,
-    /// or divided by the smallest integer, that brings it to or below
-    /// `max_step_s` (s) ([`exprk::step_grid`]).
-    Exponential {
-        /// Largest step, s (> 0).
-        max_step_s: f64,
-        /// Halvings of a step across which a unilateral contact is made or
-        /// lost ([`exprk::ExpRkOptions::refine_levels`]; 0: none).
-        refine_levels: u32,
-    },
+    /// Explicit Dormand-Prince 5(4), adaptive (or fixed) per its
+    /// [`Dopri5Options::stepping`].
+    Dopri5(Dopri5Options),
+    /// Exponential Runge-Kutta ([`exprk`], Cox-Matthews ETDRK4 by default)
+    /// on the linearisation at the static equilibrium ([`split`]), harmonic
+    /// loads exact, steps up to [`exprk::ExpRkOptions::max_step_s`] under
+    /// local error control ([`exprk::ExpRkOptions::tolerance`]) and refined
+    /// at contact switches.
+    Exponential(exprk::ExpRkOptions),
+}
+
+impl Integrator {
+    /// DOPRI5, adaptive with `rtol` (dimensionless) and `atol` (state units).
+    pub fn dopri5(rtol: f64, atol: f64) -> Self {
+        Integrator::Dopri5(Dopri5Options {
+            stepping: Stepping::Adaptive { rtol, atol },
+            ..Default::default()
+        })
+    }
+
+    /// The exponential integrator at a fixed step (largest step
+    /// `max_step_s`, s; refined `refine_levels` times at contact switches;
+    /// no error control): convergence studies.
+    pub fn exponential_fixed(max_step_s: f64, refine_levels: u32) -> Self {
+        Integrator::Exponential(exprk::ExpRkOptions {
+            max_step_s,
+            refine_levels,
+            tolerance: None,
+            ..Default::default()
+        })
+    }
+
+    /// The integrator's local error tolerance (`None`: fixed steps).
+    pub fn tolerance(&self) -> Option<Tolerance> {
+        match self {
+            Integrator::Dopri5(o) => match o.stepping {
+                Stepping::Adaptive { rtol, atol } => Some(Tolerance { rtol, atol }),
+                Stepping::Fixed(_) => None,
+            },
+            Integrator::Exponential(o) => o.tolerance,
+        }
+    }
+
+    /// A one-line description (name, scheme, step, tolerance).
+    pub fn describe(&self) -> String {
+        match self {
+            Integrator::Dopri5(o) => match o.stepping {
+                Stepping::Adaptive { rtol, atol } => {
+                    format!("Dormand-Prince 5(4), adaptive, dense output, rtol {rtol}, atol {atol}")
+                }
+                Stepping::Fixed(h) => format!("Dormand-Prince 5(4), fixed step {h} s, dense output"),
+            },
+            Integrator::Exponential(o) => {
+                let scheme = match o.scheme {
+                    exprk::Scheme::Etdrk4 => "Cox-Matthews ETDRK4",
+                    exprk::Scheme::HochbruckOstermann => "Hochbruck-Ostermann stiff order 4",
+                    exprk::Scheme::Etd2rk => "ETD2RK",
+                };
+                let control = match o.tolerance {
+                    Some(t) => format!(
+                        "local error control rtol {}, atol {} (down to {} halvings)",
+                        t.rtol, t.atol, o.error_levels
+                    ),
+                    None => "no error control".to_string(),
+                };
+                format!(
+                    "exponential Runge-Kutta ({scheme}) on the equilibrium linearisation, largest step {} s, {control}, refined {} times at contact switches",
+                    o.max_step_s, o.refine_levels
+                )
+            }
+        }
+    }
 }
 
 /// The default largest step of [`Integrator::Exponential`], s: 1/256 s,
 /// two sample intervals at 512 Hz (the sample between from the step's
 /// continuous extension), refined at contact switches
-/// ([`exprk::DEFAULT_REFINE_LEVELS`]). Chosen from the work-precision study
-/// in `docs/performance.md`: over 60 s the weighted r.m.s. of all five
-/// mounts of the preset is within 2e-5 relative of a tight DOPRI5
-/// reference (target 1e-4; 1/512 s gives 3e-6 at 1.4-1.5x the time,
-/// 1/128 s misses the target on `pi`).
+/// ([`exprk::DEFAULT_REFINE_LEVELS`]) and by the error control. Chosen from
+/// the work-precision study in `docs/performance.md`: over 60 s the
+/// weighted r.m.s. of all five mounts of the preset is within 2e-5
+/// relative of a tight DOPRI5 reference (1/512 s gives 3e-6 at 1.4-1.5x
+/// the time, 1/128 s misses 1e-4 on `pi`).
 pub const DEFAULT_EXPONENTIAL_STEP_S: f64 = 1.0 / 256.0;
 
 impl Default for Integrator {
     fn default() -> Self {
-        Integrator::Exponential {
-            max_step_s: DEFAULT_EXPONENTIAL_STEP_S,
-            refine_levels: exprk::DEFAULT_REFINE_LEVELS,
-        }
+        Integrator::Exponential(exprk::ExpRkOptions::default())
     }
 }
 
@@ -100,15 +156,56 @@ pub trait OdeSystem {
     }
 }
 
+/// The local error tolerance of an adaptive integration, the same for both
+/// integrators: a step is accepted where its error estimate `e` (each
+/// integrator's embedded one) satisfies
+/// `sqrt(mean_i (e_i / (atol + rtol max(|y_i|, |y+_i|)))^2) <= 1` over the
+/// model's state `y = [q, q', e]` (the norm of Hairer's DOPRI5 code).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Tolerance {
+    /// Relative tolerance (dimensionless, > 0).
+    pub rtol: f64,
+    /// Absolute tolerance, in each state's unit (m, rad, m/s, rad/s, and the
+    /// internal states' units; > 0).
+    pub atol: f64,
+}
+
+/// The default [`Tolerance`] of the exponential integrator: rtol 1e-2,
+/// atol 1e-5 (the estimate, [`exprk`]'s `error_norm`, is conservative:
+/// an order-3 estimate for an order-4 step, the worst case of a terrain
+/// kink). Measured over 20 s (`docs/accuracy.md`): the preset's steps stay
+/// at the 1/256 s cap almost everywhere (5,452 steps against 5,424 without
+/// error control) with its weighted r.m.s. within 3.5e-5 of a converged
+/// reference; `hpi` with drum lift-off on flat ground within 1.1e-3 (44 %
+/// off without error control). A run that amplifies its local errors
+/// (the preset with lift-off on rough terrain: 22 % at this tolerance,
+/// 6.8e-5 at rtol 1e-7) needs a tighter one.
+pub const DEFAULT_TOLERANCE: Tolerance = Tolerance { rtol: 1e-2, atol: 1e-5 };
+
+/// The default [`Tolerance`] of DOPRI5: rtol 1e-6, atol 1e-9 (its step is
+/// set by stability on stiff soil, so a tighter tolerance costs little).
+pub const DEFAULT_DOPRI5_TOLERANCE: Tolerance = Tolerance { rtol: 1e-6, atol: 1e-9 };
+
 /// Counters of one integration.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SolverStats {
     /// Steps attempted (accepted + rejected).
     pub steps: u64,
     /// Steps accepted.
     pub accepted: u64,
-    /// Steps rejected by the error test.
+    /// Steps rejected, by the error test or (exponential) at a contact switch.
     pub rejected: u64,
+    /// Exponential integrator: steps rejected because a unilateral contact
+    /// was made or lost within them (included in `rejected`).
+    pub switch_rejected: u64,
+    /// Steps accepted although their error estimate exceeded the tolerance
+    /// (the exponential integrator at its finest level; DOPRI5 never).
+    pub unmet_steps: u64,
+    /// The largest error estimate of an accepted step, in units of the
+    /// tolerance (<= 1 unless `unmet_steps` > 0; 0 without error control).
+    pub max_error_ratio: f64,
+    /// The smallest step accepted, s (0 before the first step).
+    pub smallest_step_s: f64,
     /// Right-hand-side evaluations by the integrator (dense-output samples excluded).
     pub rhs_evaluations: u64,
     /// Exponential integrator: linear parts (contact-set branches) whose

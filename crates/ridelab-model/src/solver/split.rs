@@ -304,6 +304,10 @@ impl SemilinearSystem for SplitAssembly<'_> {
         self.asm.n_dof()..self.asm.n_state()
     }
 
+    fn error_rows(&self) -> std::ops::Range<usize> {
+        0..self.asm.n_state()
+    }
+
     fn nonlinear_support(&self) -> std::ops::Range<usize> {
         let start = if self.ground_dampers.is_empty() { self.asm.n_dof() } else { 0 };
         start..self.asm.n_state()
