@@ -86,17 +86,6 @@ impl Integrator {
         })
     }
 
-    /// The integrator's local error tolerance (`None`: fixed steps).
-    pub fn tolerance(&self) -> Option<Tolerance> {
-        match self {
-            Integrator::Dopri5(o) => match o.stepping {
-                Stepping::Adaptive { rtol, atol } => Some(Tolerance { rtol, atol }),
-                Stepping::Fixed(_) => None,
-            },
-            Integrator::Exponential(o) => o.tolerance,
-        }
-    }
-
     /// A one-line description (name, scheme, step, tolerance).
     pub fn describe(&self) -> String {
         match self {
@@ -174,12 +163,12 @@ pub struct Tolerance {
 /// atol 1e-5 (the estimate, [`exprk`]'s `error_norm`, is conservative:
 /// an order-3 estimate for an order-4 step, the worst case of a terrain
 /// kink). Measured over 20 s (`docs/accuracy.md`): the preset's steps stay
-/// at the 1/256 s cap almost everywhere (5,452 steps against 5,424 without
-/// error control) with its weighted r.m.s. within 3.5e-5 of a converged
-/// reference; `hpi` with drum lift-off on flat ground within 1.1e-3 (44 %
+/// at the 1/256 s cap almost everywhere (5,402 steps against 5,424 without
+/// error control) with its weighted r.m.s. within 3.6e-5 of a converged
+/// reference; `hpi` with drum lift-off on flat ground within 1.0e-3 (44 %
 /// off without error control). A run that amplifies its local errors
-/// (the preset with lift-off on rough terrain: 22 % at this tolerance,
-/// 6.8e-5 at rtol 1e-7) needs a tighter one.
+/// (the preset with lift-off on rough terrain: 10 % at this tolerance,
+/// 1.3e-4 at rtol 1e-7) needs a tighter one.
 pub const DEFAULT_TOLERANCE: Tolerance = Tolerance { rtol: 1e-2, atol: 1e-5 };
 
 /// The default [`Tolerance`] of DOPRI5: rtol 1e-6, atol 1e-9 (its step is
