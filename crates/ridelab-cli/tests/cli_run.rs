@@ -178,6 +178,63 @@ fn exponential_step_spans_samples_and_a_huge_step_is_capped() {
     }
 }
 
+/// `--accuracy-check` (docs/accuracy.md): `always` runs the companion and
+/// reports its estimate; `off` explains itself; `auto` on the preset (a few
+/// tyre switches per second) does not run it.
+#[test]
+fn accuracy_check_reports_its_estimate_or_why_it_did_not_run() {
+    let always = simulate_json(&[&SHORT[..], &["--accuracy-check", "always"]].concat());
+    let a = &always["solver"]["accuracy"];
+    assert_eq!(a["checked"], true, "{a}");
+    assert_eq!(f64_at(a, &["companion_rtol"]), 4e-2);
+    let e = f64_at(a, &["estimated_error"]);
+    assert!((0.0..0.005).contains(&e), "{a}");
+    assert!(always["solver"]["warnings"].as_array().unwrap().is_empty());
+    let off = simulate_json(&[&SHORT[..], &["--accuracy-check", "off"]].concat());
+    assert_eq!(off["solver"]["accuracy"]["checked"], false);
+    assert!(off["solver"]["accuracy"]["reason"].as_str().unwrap().starts_with("off"));
+    let auto = simulate_json(&SHORT);
+    assert_eq!(auto["solver"]["accuracy"]["checked"], false);
+    // The check does not change the run's own results.
+    assert_eq!(rms_of(&always), rms_of(&off));
+    assert_eq!(rms_of(&auto), rms_of(&off));
+}
+
+/// The preset with drum lift-off (unilateral soil) is sensitive: the
+/// default run warns on stderr and in the JSON with the estimate.
+#[test]
+fn drum_lift_off_run_warns_with_its_estimated_error() {
+    let dir = Scratch::new("liftoff");
+    let text = ok_stdout(&["preset", "export", "jiao2020"]);
+    assert_eq!(text.matches("unilateral = false").count(), 2, "the two soil halves");
+    let file = dir.write("lift.toml", &text.replace("unilateral = false", "unilateral = true"));
+    let args = [
+        "simulate",
+        "--vehicle",
+        file.to_str().unwrap(),
+        "--duration",
+        "5",
+        "--settle",
+        "1",
+        "--sample-rate",
+        "256",
+        "--json",
+    ];
+    let o = ridelab(&args);
+    assert!(o.status.success(), "{}", describe(&args, &o));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let a = &v["solver"]["accuracy"];
+    assert_eq!(a["checked"], true, "{a}");
+    assert!(f64_at(a, &["contact_switch_rate_hz"]) > 10.0, "{a}");
+    let e = f64_at(a, &["estimated_error"]);
+    assert!(e > 0.005, "{a}");
+    let warnings = v["solver"]["warnings"].as_array().unwrap();
+    let pct = format!("about {:.2} %", 100.0 * e);
+    assert!(warnings.iter().any(|w| w.as_str().unwrap().contains(&pct)), "{warnings:?}");
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains("warning: the statistics may be off by") && stderr.contains(&pct), "{stderr}");
+}
+
 #[test]
 fn simulate_is_reproducible_and_the_seed_matters() {
     let mut args = SHORT.to_vec();

@@ -24,6 +24,7 @@ fn bench(c: &mut Criterion) {
         keep_series: true,
         series_window_s: Some((5.0, 10.0)),
         cancel: None,
+        accuracy_check: Default::default(),
     };
     let mut g = c.benchmark_group("compare_5x60s");
     g.sample_size(10);

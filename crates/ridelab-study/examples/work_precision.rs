@@ -34,6 +34,7 @@ fn run(
         keep_series: true,
         series_window_s: None,
         cancel: None,
+        accuracy_check: Default::default(),
     };
     let mut best = f64::INFINITY;
     let mut out = None;

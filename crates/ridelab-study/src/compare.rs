@@ -9,9 +9,10 @@
 //! [`CompareSpec::cancel`] (Ctrl-C). Statistics are computed online
 //! ([`crate::stream`]), so memory does not grow with the duration.
 
+use crate::accuracy::{AccuracyCheck, AccuracyEstimate, CheckedRun, ContactSwitches};
 use crate::paper;
 use crate::response::{EvaluationError, EvaluationSettings, ResponseReport};
-use crate::stream::StreamingEvaluation;
+use crate::stream::{StreamingEvaluation, Tee};
 use rayon::prelude::*;
 use ridelab_model::solver::SolverStats;
 use ridelab_model::{Assembly, RunConfig, RunError, VehicleError, VehicleFile};
@@ -39,6 +40,9 @@ pub struct CompareSpec {
     pub series_window_s: Option<(f64, f64)>,
     /// When set, runs stop with [`RunError::Interrupted`] (Ctrl-C).
     pub cancel: Option<Arc<AtomicBool>>,
+    /// When each mount's statistics get a global error estimate from a
+    /// companion run ([`crate::accuracy`]).
+    pub accuracy_check: AccuracyCheck,
 }
 
 /// Errors of one mount's run.
@@ -75,8 +79,11 @@ pub struct MountRun {
     pub responses: BTreeMap<String, ResponseReport>,
     /// Integrator counters.
     pub solver: SolverStats,
-    /// Warnings about the run's accuracy ([`ridelab_model::RunSummary::warnings`]).
+    /// Warnings about the run's accuracy ([`ridelab_model::RunSummary::warnings`]
+    /// and the accuracy check's).
     pub warnings: Vec<String>,
+    /// The global error estimate of the statistics ([`crate::accuracy`]).
+    pub accuracy: AccuracyEstimate,
     /// Wall time of the integration, s (not reproducible; excluded from comparisons of runs).
     pub wall_time_s: f64,
     /// Sample times, s (empty unless series were kept).
@@ -96,7 +103,21 @@ pub fn run_mount(
     profile: Option<&Profile>,
     spec: &CompareSpec,
 ) -> Result<MountRun, CompareError> {
-    let asm = Assembly::new(vehicle, Some(mount), label)?;
+    run_vehicle(vehicle, label, Some(mount), profile, spec)
+}
+
+/// As [`run_mount`], for a vehicle with or without mount variants (`mount`
+/// None: the vehicle's own elements or its default variant; the result's
+/// `mount` is then the default variant's name, or empty).
+pub fn run_vehicle(
+    vehicle: &VehicleFile,
+    label: &Path,
+    mount: Option<&str>,
+    profile: Option<&Profile>,
+    spec: &CompareSpec,
+) -> Result<MountRun, CompareError> {
+    let asm = Assembly::new(vehicle, mount, label)?;
+    let mount = mount.or(vehicle.mounts.as_ref().map(|m| m.default.as_str())).unwrap_or("");
     let cfg = &spec.run;
     let eval_err = |source| CompareError::Evaluation { mount: mount.to_string(), source };
     let keep = spec.keep_series.then(|| spec.series_window_s.unwrap_or((f64::NEG_INFINITY, f64::INFINITY)));
@@ -106,8 +127,9 @@ pub fn run_mount(
     if let Some(flag) = &spec.cancel {
         sink = sink.with_cancel(flag.clone());
     }
+    let mut switches = ContactSwitches::new(&asm, profile, cfg.speed_m_per_s);
     let wall = std::time::Instant::now();
-    let run = ridelab_model::simulate_into(&asm, profile, cfg, &mut sink);
+    let run = ridelab_model::simulate_into(&asm, profile, cfg, &mut Tee(&mut sink, &mut switches));
     let wall_time_s = wall.elapsed().as_secs_f64();
     let out = match run {
         Ok(out) => out,
@@ -121,11 +143,25 @@ pub fn run_mount(
         Err(source) => return Err(CompareError::Run { mount: mount.to_string(), source }),
     };
     let (responses, time_s, series) = sink.finish().map_err(eval_err)?;
+    let checked = CheckedRun {
+        asm: &asm,
+        responses: &vehicle.responses,
+        profile,
+        config: cfg,
+        settle_s: spec.settle_s,
+        evaluation: &spec.evaluation,
+        cancel: spec.cancel.clone(),
+    };
+    let accuracy =
+        crate::accuracy::check(spec.accuracy_check, &checked, &out.stats, switches.count(), &responses);
+    let mut warnings = out.warnings;
+    warnings.extend(accuracy.warning());
     Ok(MountRun {
         mount: mount.to_string(),
         responses,
         solver: out.stats,
-        warnings: out.warnings,
+        warnings,
+        accuracy,
         wall_time_s,
         time_s,
         series,

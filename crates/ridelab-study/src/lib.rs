@@ -2,6 +2,7 @@
 //!
 //! - [`response`]: one run's named responses, their statistics over the
 //!   statistics window (unweighted r.m.s.) and ISO 2631-1 evaluation.
+//! - [`accuracy`]: a global error estimate of a run's statistics (companion run).
 //! - [`compare`]: mount kinds on the same vehicle and terrain, in parallel,
 //!   with reductions against the baseline and the gap to the paper.
 //! - [`paper`]: the values the paper publishes.
@@ -14,6 +15,7 @@
 // `!(x > 0.0)` is used on purpose: it rejects NaN along with non-positive values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod accuracy;
 pub mod calibrate;
 pub mod compare;
 pub mod compare_report;

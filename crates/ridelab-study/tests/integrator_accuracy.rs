@@ -26,6 +26,7 @@ fn exponential_default_matches_dopri5_reference_on_all_mounts() {
         keep_series: false,
         series_window_s: None,
         cancel: None,
+        accuracy_check: Default::default(),
     };
     let (reference, fast) = (spec(Integrator::dopri5(1e-10, 1e-13)), spec(Integrator::default()));
     for mount in ["tri", "pi", "hi", "ahi", "hpi"] {

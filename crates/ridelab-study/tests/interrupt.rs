@@ -20,6 +20,7 @@ fn cancel_after_the_first_mount_keeps_it_and_marks_the_rest() {
         keep_series: false,
         series_window_s: None,
         cancel: Some(flag.clone()),
+        accuracy_check: Default::default(),
     };
     let asm = ridelab_model::Assembly::new(&v, Some("tri"), &label).unwrap();
     let (lo, hi) = asm.terrain_range_m(0.83, 2.0).unwrap();

@@ -145,6 +145,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         // The figures show the first 5 s of the statistics window: keep only those.
         series_window_s: Some((args.run.settle, (args.run.settle + 5.0).min(args.run.duration))),
         cancel: Some(cancel.clone()),
+        accuracy_check: args.run.accuracy_check(),
     };
     // The terrain of seed k (scale 1 relative to the options; calibration rescales it).
     let profile_for = |k: u64| -> anyhow::Result<Option<Profile>> {

@@ -69,6 +69,12 @@ pub struct RunArgs {
     /// only), for convergence studies.
     #[arg(long)]
     pub fixed_step: bool,
+    /// Global error estimate of the statistics from a companion run at 4x the tolerance
+    /// (docs/accuracy.md): `auto` where the run switches contacts more than 10 times per
+    /// second or missed its tolerance, `always`, or `off`. A warning names the estimate
+    /// where it exceeds 0.5 %.
+    #[arg(long, value_enum, default_value_t = AccuracyCheckChoice::Auto, value_name = "WHEN")]
+    pub accuracy_check: AccuracyCheckChoice,
     /// Largest memory the generated terrain may take, MB (10^6 bytes). The
     /// profile is held in memory (estimated at 64 bytes per sample position
     /// while it is synthesised, both tracks); a run whose terrain would need
@@ -96,16 +102,37 @@ pub enum SchemeChoice {
     Etd2rk,
 }
 
+/// The `--accuracy-check` choices ([`ridelab_study::accuracy::AccuracyCheck`]).
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AccuracyCheckChoice {
+    /// Where the run switches contacts often or missed its tolerance.
+    Auto,
+    /// On every run (about twice the cost).
+    Always,
+    /// Never.
+    Off,
+}
+
 /// The `--integrator` choices.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum IntegratorChoice {
-    /// Exponential Runge-Kutta (ETDRK4), fixed step.
+    /// Exponential Runge-Kutta (ETDRK4), local error control.
     Exponential,
     /// Dormand-Prince 5(4), adaptive.
     Dopri5,
 }
 
 impl RunArgs {
+    /// The accuracy check of `--accuracy-check`.
+    pub fn accuracy_check(&self) -> ridelab_study::accuracy::AccuracyCheck {
+        use ridelab_study::accuracy::AccuracyCheck;
+        match self.accuracy_check {
+            AccuracyCheckChoice::Auto => AccuracyCheck::Auto,
+            AccuracyCheckChoice::Always => AccuracyCheck::Always,
+            AccuracyCheckChoice::Off => AccuracyCheck::Off,
+        }
+    }
+
     /// Checks the options (usage errors, exit code 2).
     pub fn check(&self) -> anyhow::Result<()> {
         let (duration, speed, sample_rate, settle) =

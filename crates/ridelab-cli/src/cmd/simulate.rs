@@ -177,9 +177,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         args.run.speed,
         args.run.settle,
     );
+    let mut switches = ridelab_study::accuracy::ContactSwitches::new(&asm, terrain.as_ref(), args.run.speed);
     let wall = std::time::Instant::now();
-    let run = |sink: &mut dyn ridelab_model::SampleSink| {
-        ridelab_model::simulate_into(&asm, terrain.as_ref(), &config, sink)
+    let mut run = |sink: &mut dyn ridelab_model::SampleSink| {
+        let mut counted = ridelab_study::stream::Tee(sink, &mut switches);
+        ridelab_model::simulate_into(&asm, terrain.as_ref(), &config, &mut counted)
     };
     let out = match &args.out {
         None => run(&mut ridelab_study::stream::Tee(&mut stats, &mut levels)),
@@ -221,6 +223,24 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let wall_s = wall.elapsed().as_secs_f64();
     let (responses, _, _) = stats.finish()?;
+    let checked = ridelab_study::accuracy::CheckedRun {
+        asm: &asm,
+        responses: &vehicle.responses,
+        profile: terrain.as_ref(),
+        config: &config,
+        settle_s: args.run.settle,
+        evaluation: &settings,
+        cancel: None,
+    };
+    let accuracy = ridelab_study::accuracy::check(
+        args.run.accuracy_check(),
+        &checked,
+        &out.stats,
+        switches.count(),
+        &responses,
+    );
+    let mut warnings = out.warnings.clone();
+    warnings.extend(accuracy.warning());
     // Each element's response level (for `--linearise-at`).
     let elements: serde_json::Map<String, serde_json::Value> =
         levels.finish()?.iter().map(|l| (l.connection.clone(), json!(l))).collect();
@@ -270,7 +290,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "rhs_evaluations": out.stats.rhs_evaluations,
             "linear_parts": out.stats.linear_parts,
             "stats_note": "rejected: steps retaken smaller (switch_rejected of them because a unilateral contact was made or lost within the step); unmet_steps: accepted above the local tolerance at the finest level; max_error_ratio: the largest local error estimate of an accepted step in units of the tolerance; linear_parts: contact sets whose linearisation the exponential integrator set up (re-linearisations)",
-            "warnings": out.warnings,
+            "accuracy": accuracy,
+            "accuracy_note": "global error estimate of the statistics (docs/accuracy.md): estimated_error is the largest relative difference of a response's rms or weighted_rms from a companion run at companion_rtol/companion_atol (4x the tolerance); a warning where it exceeds target",
+            "warnings": warnings,
             "wall_time_s": wall_s,
             "timing_note": "s of wall_time_s: equilibrium_s (static equilibrium and its stability check), setup_s (the integrator's set-up, to the first sample), integration_s (the steps and the per-sample accelerations; the exponential integrator's phi-functions of each contact set, computed at its first visit), sink_s (the streaming ISO 2631-1 evaluation, the element levels and any file output)",
             "timing": {
@@ -287,7 +309,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             Ok(writeln!(w)?)
         })?;
     }
-    for w in &out.warnings {
+    for w in &warnings {
         eprintln!("warning: {w}");
     }
     if args.json {

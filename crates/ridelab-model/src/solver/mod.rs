@@ -2,33 +2,37 @@
 //!
 //! Two integrators, chosen per run by [`Integrator`]:
 //!
-//! - [`exprk`] (the default): explicit exponential Runge-Kutta at a fixed
-//!   step for `z' = A_b z + N_b(t, z)`. [`split`] writes a model in that
-//!   form: `A_b` is the analytic Jacobian at the static equilibrium with
-//!   the unilateral contacts of set `b` closed and the others lifted (one
+//! - [`exprk`] (the default): explicit exponential Runge-Kutta for
+//!   `z' = A_b z + N_b(t, z)`. [`split`] writes a model in that form:
+//!   `A_b` is the analytic Jacobian at the static equilibrium with the
+//!   unilateral contacts of set `b` closed and the others lifted (one
 //!   branch per contact set, up to 4 contacts), augmented by each rotating
 //!   eccentric's (cos, sin) rotation block so that the harmonic load is
 //!   integrated exactly; `N_b` is the rest (terrain input, the nonlinear
 //!   contact and mount laws). A step uses the branch of the contacts'
 //!   state at its start; a step within which a contact is made or lost is
 //!   retaken as two half steps, recursively (at most
-//!   [`exprk::DEFAULT_REFINE_LEVELS`] times by default). The stiff
-//!   first-order internal states (soil Kelvin-Voigt relaxation near -8.8e3
-//!   1/s, tyre nodes near -4.1e2 1/s, -1.25e2 1/s in the air) are in `A_b`
-//!   and integrated exactly, so the step is set by accuracy. Scheme:
+//!   [`exprk::DEFAULT_REFINE_LEVELS`] times by default). Local error
+//!   control (default [`DEFAULT_TOLERANCE`]): a step whose embedded
+//!   estimate ([`exprk`]'s `error_norm`: a state part from an FSAL
+//!   embedded solution and a time part that sees the terrain profile's
+//!   kinks) exceeds the tolerance is halved, recursively, down to
+//!   [`exprk::ExpRkOptions::error_levels`] halvings. The stiff first-order
+//!   internal states (soil Kelvin-Voigt relaxation near -8.8e3 1/s, tyre
+//!   nodes near -4.1e2 1/s, -1.25e2 1/s in the air) are in `A_b` and
+//!   integrated exactly, so the step is set by accuracy. Scheme:
 //!   Cox-Matthews ETDRK4 (J. Comput. Phys. 176 (2002));
 //!   Hochbruck-Ostermann's stiff-order-4 method (SIAM J. Numer. Anal. 43
 //!   (2005)) and ETD2RK are also there. The phi-functions come from
 //!   [`phi`] (scaling and modified squaring, once per run, branch and
-//!   level, at the branch's first visit); the per-step products use [`dense`]. Step: the sample
-//!   interval times a power of two (samples inside a step from its
-//!   continuous extension) or divided by an integer; default
-//!   [`DEFAULT_EXPONENTIAL_STEP_S`]. No error estimate beyond the contact
-//!   refinement: the default step comes from the work-precision study in
-//!   `docs/performance.md`. It suits models whose nonlinear remainder is
-//!   not stiff about the branch's linearisation; one that is would show as
-//!   divergence ([`crate::error::RunError::Diverged`], time and state
-//!   named) and want DOPRI5.
+//!   level, at the branch's first visit); the per-step products use
+//!   [`dense`]. Largest step: the sample interval times a power of two
+//!   (samples inside a step from its continuous extension) or divided by
+//!   an integer; default [`DEFAULT_EXPONENTIAL_STEP_S`]. The local
+//!   tolerance bounds each step, not the statistics of a run that
+//!   amplifies local errors (drum lift-off): `ridelab_study::accuracy`
+//!   estimates that global error from a companion run
+//!   (`docs/accuracy.md`).
 //! - [`dopri5`]: the explicit Dormand-Prince 5(4) Runge-Kutta pair with
 //!   Hairer's PI step-size control and its 4th-order continuous extension
 //!   (dense output), used to sample the solution at a user rate without

@@ -1,0 +1,514 @@
+//! How far a run's statistics can be trusted: a global error estimate of
+//! the r.m.s. and weighted r.m.s. from a companion run (issue 15).
+//!
+//! The integrators control the *local* error of each step
+//! ([`ridelab_model::solver::Tolerance`]). How much of it reaches the
+//! statistics depends on how strongly the model amplifies a perturbation
+//! over the run, which no step can see. Where a unilateral contact opens
+//! and closes often (a drum that jumps at its excitation frequency), the
+//! amplification measured on the catalogue (`docs/accuracy.md`) reached
+//! about 3e4: the default tolerance then gives statistics 10 % off.
+//!
+//! The estimate: the same run again with the tolerance
+//! [`COMPANION_TOLERANCE_FACTOR`] times looser, and the largest relative
+//! difference of a response's r.m.s. or weighted r.m.s. between the two
+//! runs. Where the error scales with the tolerance this estimates the
+//! looser run's error, so it over-estimates the main run's (the warning is
+//! conservative); where it does not (a sensitive run below its convergent
+//! tolerance) the two runs differ by about their own errors, which is what
+//! the warning must catch. A difference above [`STATISTICS_TARGET`] is a
+//! warning that names the estimate.
+//!
+//! When it runs ([`AccuracyCheck`]): `auto` (the default) runs the
+//! companion when the run's unilateral contacts changed state more than
+//! [`AUTO_SWITCH_RATE_HZ`] times per second of run (counted at the output
+//! samples by [`ContactSwitches`]) or some step was accepted above its
+//! tolerance; `always` on every run (about twice the cost); `off` never.
+//! The rate threshold is a measured heuristic, not a bound: on the
+//! catalogue the sensitive runs switch 60-70 times per second and the
+//! others at most 7 (the preset's tyres, at 6.8 per second, are accurate
+//! to 4e-5). A model that amplifies errors without switching contacts
+//! that often is not checked in `auto`: use `always` for final numbers.
+
+use crate::response::{EvaluationSettings, ResponseReport};
+use crate::stream::StreamingEvaluation;
+use ridelab_model::compression::Compressions;
+use ridelab_model::run::SampleSink;
+use ridelab_model::solver::{Dopri5Options, Integrator, SolverStats, Stepping, Tolerance};
+use ridelab_model::vehicle::ResponseDef;
+use ridelab_model::{Assembly, RunConfig, RunError};
+use ridelab_terrain::Profile;
+use std::collections::BTreeMap;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+/// The accuracy the statistics are held to: a relative difference of
+/// 0.5 % in a response's r.m.s. or weighted r.m.s. (issue 15's target).
+pub const STATISTICS_TARGET: f64 = 0.005;
+
+/// The companion run's tolerance (rtol and atol) in units of the main
+/// run's. 4 rather than 10: at 10 the companion of an accurate run on the
+/// catalogue's lift-off `hpi` case was itself 15 % off (a false warning
+/// by two orders of magnitude); at 4 the estimates were within a factor
+/// of 10 of the measured error on every case (`docs/accuracy.md`).
+pub const COMPANION_TOLERANCE_FACTOR: f64 = 4.0;
+
+/// `auto` checks runs whose unilateral contacts change state more often
+/// than this, per second of run, Hz.
+pub const AUTO_SWITCH_RATE_HZ: f64 = 10.0;
+
+/// When the companion run is made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AccuracyCheck {
+    /// Where the run switched contacts often or missed its tolerance (the
+    /// module docs say when exactly).
+    #[default]
+    Auto,
+    /// On every run.
+    Always,
+    /// Never.
+    Off,
+}
+
+/// What the accuracy check found (`solver.accuracy` of
+/// `ridelab simulate --json`, `accuracy` of each mount in `compare --json`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct AccuracyEstimate {
+    /// Whether the companion run was made.
+    pub checked: bool,
+    /// Why it was or was not made.
+    pub reason: String,
+    /// State changes of the unilateral contacts between output samples
+    /// over the whole run (a contact is open where its compression is <= 0).
+    pub contact_switches: u64,
+    /// `contact_switches` per second of run, Hz.
+    pub contact_switch_rate_hz: f64,
+    /// The companion's tolerance, if it ran.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub companion_rtol: Option<f64>,
+    /// The companion's absolute tolerance (state units), if it ran.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub companion_atol: Option<f64>,
+    /// The companion's steps, if it ran.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub companion_steps: Option<u64>,
+    /// The estimate: the largest relative difference of a response's
+    /// r.m.s. or weighted r.m.s. between the run and its companion,
+    /// dimensionless.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub estimated_error: Option<f64>,
+    /// Where it is largest: `response.statistic` (`rms` or `weighted_rms`).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub worst: Option<String>,
+    /// The target the estimate is held to ([`STATISTICS_TARGET`]).
+    pub target: f64,
+    /// Wall time of the companion run, s (not reproducible), if it ran.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub companion_wall_time_s: Option<f64>,
+    /// The companion's failure, if it failed (the run's results stand).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub companion_error: Option<String>,
+}
+
+impl AccuracyEstimate {
+    /// The warning to show, if the estimate exceeds the target or the
+    /// companion failed.
+    pub fn warning(&self) -> Option<String> {
+        if let Some(e) = &self.companion_error {
+            return Some(format!(
+                "the accuracy check's companion run failed ({e}); the statistics are not checked"
+            ));
+        }
+        let (err, worst) = (self.estimated_error?, self.worst.as_deref().unwrap_or("?"));
+        (err > self.target).then(|| {
+            format!(
+                "the statistics may be off by about {:.2} % (estimated: {worst} differs by that much from a run at {COMPANION_TOLERANCE_FACTOR}x the tolerance; target {:.1} %). This run is sensitive ({:.0} contact switches per second): tighten --rtol/--atol (e.g. 1e-7/1e-10) until the estimate is below the target",
+                100.0 * err,
+                100.0 * self.target,
+                self.contact_switch_rate_hz
+            )
+        })
+    }
+}
+
+/// Counts the state changes of a run's unilateral contacts between
+/// consecutive output samples (a [`SampleSink`]): open where the
+/// compression `delta = w_L - w_U` is <= 0, as in
+/// [`crate::element_levels`]. The soil's Kelvin-Voigt state and the
+/// tyre's node can lag, so this estimates rather than counts the force's
+/// zero crossings; events shorter than a sample interval are missed.
+pub struct ContactSwitches<'a> {
+    asm: &'a Assembly,
+    inputs: ridelab_model::assembly::Inputs<'a>,
+    compressions: Compressions,
+    delta: Vec<f64>,
+    rate: Vec<f64>,
+    open: Vec<Option<bool>>,
+    switches: u64,
+}
+
+impl<'a> ContactSwitches<'a> {
+    /// A counter for a run of `asm` on `terrain` (None: flat) at
+    /// `speed_m_per_s`, m/s.
+    pub fn new(asm: &'a Assembly, terrain: Option<&'a Profile>, speed_m_per_s: f64) -> Self {
+        let contacts: Vec<usize> = asm
+            .connections
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.element.is_unilateral_contact())
+            .map(|(i, _)| i)
+            .collect();
+        Self {
+            asm,
+            inputs: ridelab_model::assembly::Inputs { terrain, speed_m_per_s, loads_on: true },
+            compressions: Compressions::new(asm, &contacts),
+            delta: vec![0.0; contacts.len()],
+            rate: vec![0.0; contacts.len()],
+            open: vec![None; contacts.len()],
+            switches: 0,
+        }
+    }
+
+    /// State changes counted so far.
+    pub fn count(&self) -> u64 {
+        self.switches
+    }
+}
+
+impl SampleSink for ContactSwitches<'_> {
+    fn push(&mut self, t_s: f64, y: &[f64], _dy: &[f64]) -> Result<(), RunError> {
+        if self.open.is_empty() {
+            return Ok(());
+        }
+        self.compressions.eval(self.asm, t_s, y, &self.inputs, &mut self.delta, &mut self.rate);
+        for (was, &d) in self.open.iter_mut().zip(&self.delta) {
+            let now = d <= 0.0;
+            if was.is_some_and(|w| w != now) {
+                self.switches += 1;
+            }
+            *was = Some(now);
+        }
+        Ok(())
+    }
+}
+
+/// The companion's integrator: `integrator` with its tolerance
+/// [`COMPANION_TOLERANCE_FACTOR`] times looser; None for a fixed-step run
+/// (no tolerance to loosen).
+pub fn companion_integrator(integrator: &Integrator) -> Option<(Integrator, Tolerance)> {
+    let f = COMPANION_TOLERANCE_FACTOR;
+    match *integrator {
+        Integrator::Dopri5(o) => match o.stepping {
+            Stepping::Adaptive { rtol, atol } => {
+                let (rtol, atol) = (rtol * f, atol * f);
+                let d = Dopri5Options { stepping: Stepping::Adaptive { rtol, atol }, ..o };
+                Some((Integrator::Dopri5(d), Tolerance { rtol, atol }))
+            }
+            Stepping::Fixed(_) => None,
+        },
+        Integrator::Exponential(o) => o.tolerance.map(|t| {
+            let t = Tolerance { rtol: t.rtol * f, atol: t.atol * f };
+            (
+                Integrator::Exponential(ridelab_model::solver::exprk::ExpRkOptions {
+                    tolerance: Some(t),
+                    ..o
+                }),
+                t,
+            )
+        }),
+    }
+}
+
+/// The largest relative difference of a response's r.m.s. or weighted
+/// r.m.s. between `a` and `b` (same responses), with where it is
+/// (`response.statistic`). A statistic that is 0 in both is no
+/// difference; 0 in one only is a difference of 1.
+pub fn statistics_difference(
+    a: &BTreeMap<String, ResponseReport>,
+    b: &BTreeMap<String, ResponseReport>,
+) -> Option<(f64, String)> {
+    let rel = |x: f64, y: f64| {
+        let scale = x.abs().max(y.abs());
+        if scale == 0.0 {
+            0.0
+        } else {
+            (x - y).abs() / scale
+        }
+    };
+    let mut worst: Option<(f64, String)> = None;
+    for (name, ra) in a {
+        let Some(rb) = b.get(name) else { continue };
+        let mut pairs = vec![("rms", ra.summary.rms, rb.summary.rms)];
+        if let (Some(x), Some(y)) = (ra.weighted_rms, rb.weighted_rms) {
+            pairs.push(("weighted_rms", x, y));
+        }
+        for (stat, x, y) in pairs {
+            let d = rel(x, y);
+            if worst.as_ref().is_none_or(|(w, _)| d > *w || d.is_nan()) {
+                worst = Some((d, format!("{name}.{stat}")));
+            }
+        }
+    }
+    worst
+}
+
+/// What the check needs of the run it checks.
+pub struct CheckedRun<'a> {
+    /// The assembled vehicle.
+    pub asm: &'a Assembly,
+    /// Its named responses.
+    pub responses: &'a [ResponseDef],
+    /// The terrain (None: flat).
+    pub profile: Option<&'a Profile>,
+    /// The run's configuration.
+    pub config: &'a RunConfig,
+    /// Statistics start, s.
+    pub settle_s: f64,
+    /// Evaluation options.
+    pub evaluation: &'a EvaluationSettings,
+    /// Stops the companion (Ctrl-C).
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+/// Decides whether to check, runs the companion if so and compares its
+/// statistics with the run's (`main`, with the run's solver counters
+/// `stats` and its `contact_switches` from a [`ContactSwitches`]). Never
+/// fails: a companion that fails is recorded in the estimate, and the
+/// run's results stand.
+pub fn check(
+    mode: AccuracyCheck,
+    run: &CheckedRun<'_>,
+    stats: &SolverStats,
+    contact_switches: u64,
+    main: &BTreeMap<String, ResponseReport>,
+) -> AccuracyEstimate {
+    let rate = contact_switches as f64 / run.config.duration_s;
+    let mut est = AccuracyEstimate {
+        checked: false,
+        reason: String::new(),
+        contact_switches,
+        contact_switch_rate_hz: rate,
+        companion_rtol: None,
+        companion_atol: None,
+        companion_steps: None,
+        estimated_error: None,
+        worst: None,
+        target: STATISTICS_TARGET,
+        companion_wall_time_s: None,
+        companion_error: None,
+    };
+    let companion = companion_integrator(&run.config.integrator);
+    est.reason = match (mode, &companion) {
+        (AccuracyCheck::Off, _) => "off (--accuracy-check off)".into(),
+        (_, None) => "not available for a fixed-step run (no tolerance to loosen)".into(),
+        (AccuracyCheck::Always, _) => "always (--accuracy-check always)".into(),
+        (AccuracyCheck::Auto, _) if stats.unmet_steps > 0 => {
+            format!("auto: {} steps accepted above the tolerance", stats.unmet_steps)
+        }
+        (AccuracyCheck::Auto, _) if rate > AUTO_SWITCH_RATE_HZ => format!(
+            "auto: {rate:.1} contact switches per second (> {AUTO_SWITCH_RATE_HZ}), where runs can amplify local errors"
+        ),
+        (AccuracyCheck::Auto, _) => format!(
+            "auto: not needed ({rate:.1} contact switches per second <= {AUTO_SWITCH_RATE_HZ}, every step within tolerance); --accuracy-check always to check anyway"
+        ),
+    };
+    let Some((integrator, tol)) = companion else { return est };
+    let needed = match mode {
+        AccuracyCheck::Off => false,
+        AccuracyCheck::Always => true,
+        AccuracyCheck::Auto => stats.unmet_steps > 0 || rate > AUTO_SWITCH_RATE_HZ,
+    };
+    if !needed {
+        return est;
+    }
+    est.checked = true;
+    est.companion_rtol = Some(tol.rtol);
+    est.companion_atol = Some(tol.atol);
+    let config = RunConfig { integrator, ..run.config.clone() };
+    let wall = std::time::Instant::now();
+    let result = companion_statistics(run, &config);
+    est.companion_wall_time_s = Some(wall.elapsed().as_secs_f64());
+    match result {
+        Ok((reports, cstats)) => {
+            est.companion_steps = Some(cstats.steps);
+            if let Some((d, worst)) = statistics_difference(main, &reports) {
+                est.estimated_error = Some(d);
+                est.worst = Some(worst);
+            }
+        }
+        Err(e) => est.companion_error = Some(e),
+    }
+    est
+}
+
+/// The companion run's statistics and counters.
+fn companion_statistics(
+    run: &CheckedRun<'_>,
+    config: &RunConfig,
+) -> Result<(BTreeMap<String, ResponseReport>, SolverStats), String> {
+    let mut sink =
+        StreamingEvaluation::new(run.asm, run.responses, config, run.settle_s, run.evaluation, None)
+            .map_err(|e| e.to_string())?;
+    if let Some(flag) = &run.cancel {
+        sink = sink.with_cancel(flag.clone());
+    }
+    let out =
+        ridelab_model::simulate_into(run.asm, run.profile, config, &mut sink).map_err(|e| e.to_string())?;
+    let (reports, _, _) = sink.finish().map_err(|e| e.to_string())?;
+    Ok((reports, out.stats))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ridelab_model::solver::exprk::ExpRkOptions;
+    use ridelab_model::VehicleFile;
+    use std::path::Path;
+
+    const LIFTOFF: &str = include_str!("../../../examples/vehicles/quarter_car_liftoff.toml");
+
+    fn quarter_car() -> (VehicleFile, Assembly) {
+        let v = VehicleFile::from_toml_str(LIFTOFF, Path::new("quarter_car_liftoff.toml")).unwrap();
+        let asm = Assembly::new(&v, None, Path::new("quarter_car_liftoff.toml")).unwrap();
+        (v, asm)
+    }
+
+    fn report(rms: f64, weighted: Option<f64>) -> ResponseReport {
+        ResponseReport {
+            summary: crate::ResponseSummary {
+                dof: "z".into(),
+                quantity: ridelab_model::vehicle::Quantity::Acceleration,
+                unit: "m/s^2".into(),
+                rms,
+                peak: 0.0,
+                mean: 0.0,
+                samples: 1,
+            },
+            weighting: weighted.map(|_| "Wk".into()),
+            weighted_rms: weighted,
+            vdv: None,
+            msdv: None,
+            mtvv: None,
+            mtvv_exponential: None,
+            crest_factor: None,
+            basic_method_sufficient: None,
+            peaks: vec![],
+            max_psd_below_4hz: None,
+            psd: Default::default(),
+        }
+    }
+
+    #[test]
+    fn statistics_difference_is_the_worst_relative_difference_and_names_it() {
+        let a = BTreeMap::from([
+            ("seat".to_string(), report(1.0, Some(0.5))),
+            ("pitch".to_string(), report(2.0, None)),
+        ]);
+        let b = BTreeMap::from([
+            ("seat".to_string(), report(1.01, Some(0.49))),
+            ("pitch".to_string(), report(2.0, None)),
+        ]);
+        let (d, worst) = statistics_difference(&a, &b).unwrap();
+        // |0.5 - 0.49| / 0.5 = 0.02 beats |1 - 1.01| / 1.01.
+        assert!((d - 0.02).abs() < 1e-15, "{d}");
+        assert_eq!(worst, "seat.weighted_rms");
+        let zero = BTreeMap::from([("seat".to_string(), report(0.0, Some(0.0)))]);
+        assert_eq!(statistics_difference(&zero, &zero).unwrap().0, 0.0);
+    }
+
+    #[test]
+    fn the_companion_loosens_either_integrators_tolerance_and_not_a_fixed_step() {
+        let (i, t) = companion_integrator(&Integrator::dopri5(1e-6, 1e-9)).unwrap();
+        assert_eq!((t.rtol, t.atol), (4e-6, 4e-9));
+        assert_eq!(i, Integrator::dopri5(4e-6, 4e-9));
+        let exp = Integrator::Exponential(ExpRkOptions {
+            tolerance: Some(Tolerance { rtol: 1e-2, atol: 1e-5 }),
+            ..Default::default()
+        });
+        let (i, t) = companion_integrator(&exp).unwrap();
+        assert_eq!((t.rtol, t.atol), (4e-2, 4e-5));
+        match i {
+            Integrator::Exponential(o) => assert_eq!(o.tolerance, Some(t)),
+            other => panic!("{other:?}"),
+        }
+        assert!(companion_integrator(&Integrator::exponential_fixed(1.0 / 256.0, 2)).is_none());
+    }
+
+    #[test]
+    fn contact_switches_count_each_change_of_state_between_samples() {
+        let (_, asm) = quarter_car();
+        let mut count = ContactSwitches::new(&asm, None, 0.0);
+        // State: z_s, z_u, their rates, the tyre's Kelvin-Voigt state. On
+        // flat ground the tyre's compression is -z_u: closed below 0.
+        let y = |z_u: f64| [0.0, z_u, 0.0, 0.0, 0.0];
+        let dy = [0.0; 5];
+        for (k, z_u) in [-0.01, 0.01, 0.02, -0.01, -0.02, 0.0].into_iter().enumerate() {
+            count.push(k as f64 / 512.0, &y(z_u), &dy).unwrap();
+        }
+        // closed, open, open, closed, closed, open (compression 0 is open).
+        assert_eq!(count.count(), 3);
+    }
+
+    #[test]
+    fn check_runs_when_asked_and_explains_when_not() {
+        let (v, asm) = quarter_car();
+        let config = RunConfig { duration_s: 2.0, speed_m_per_s: 15.0, ..Default::default() };
+        let (lo, hi) = asm.terrain_range_m(15.0, 2.0).unwrap();
+        let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
+        let settings = EvaluationSettings::default();
+        let run = CheckedRun {
+            asm: &asm,
+            responses: &v.responses,
+            profile: Some(&profile),
+            config: &config,
+            settle_s: 0.5,
+            evaluation: &settings,
+            cancel: None,
+        };
+        let mut sink = StreamingEvaluation::new(&asm, &v.responses, &config, 0.5, &settings, None).unwrap();
+        let out = ridelab_model::simulate_into(&asm, Some(&profile), &config, &mut sink).unwrap();
+        let (main, _, _) = sink.finish().unwrap();
+        // Below the auto threshold: explained, not run.
+        let auto = check(AccuracyCheck::Auto, &run, &out.stats, 3, &main);
+        assert!(!auto.checked && auto.reason.starts_with("auto: not needed"), "{}", auto.reason);
+        assert_eq!(auto.contact_switch_rate_hz, 1.5);
+        assert!(auto.warning().is_none());
+        // Above it: run, as with `always`; this quarter car is accurate.
+        let busy = check(AccuracyCheck::Auto, &run, &out.stats, 30, &main);
+        let always = check(AccuracyCheck::Always, &run, &out.stats, 3, &main);
+        for e in [&busy, &always] {
+            assert!(e.checked, "{}", e.reason);
+            assert_eq!(e.companion_rtol, Some(4e-2));
+            assert!(e.estimated_error.unwrap() < STATISTICS_TARGET, "{e:?}");
+            assert!(e.warning().is_none());
+        }
+        assert_eq!(busy.estimated_error, always.estimated_error);
+        let off = check(AccuracyCheck::Off, &run, &out.stats, 30, &main);
+        assert!(!off.checked && off.estimated_error.is_none());
+    }
+
+    #[test]
+    fn an_estimate_above_the_target_warns_with_its_value() {
+        let e = AccuracyEstimate {
+            checked: true,
+            reason: String::new(),
+            contact_switches: 600,
+            contact_switch_rate_hz: 30.0,
+            companion_rtol: Some(4e-2),
+            companion_atol: Some(4e-5),
+            companion_steps: Some(1),
+            estimated_error: Some(0.082),
+            worst: Some("seat_heave.weighted_rms".into()),
+            target: STATISTICS_TARGET,
+            companion_wall_time_s: None,
+            companion_error: None,
+        };
+        let w = e.warning().unwrap();
+        assert!(w.contains("about 8.20 %") && w.contains("seat_heave.weighted_rms"), "{w}");
+        let fine = AccuracyEstimate { estimated_error: Some(0.004), ..e.clone() };
+        assert!(fine.warning().is_none());
+        let failed = AccuracyEstimate { companion_error: Some("diverged".into()), ..e };
+        assert!(failed.warning().unwrap().contains("diverged"));
+    }
+}
