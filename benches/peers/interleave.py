@@ -43,14 +43,15 @@ def main():
     c_exe = peers.build_c(vehicle, a.mount)
     rows, base = [], []
     for k in range(a.rounds):
-        r = peers.ridelab_run(run_args, vehicle, road, a.mount, a.duration, 1e-6, 1e-9,
+        # ridelab at its defaults (tolerance and accuracy check), its largest step --step.
+        r = peers.ridelab_run(run_args, vehicle, road, a.mount, a.duration, None, None,
                               ["--integrator", "exponential", "--step", repr(a.step)], a.repeats)
         p = peers.py_run(run_args, vehicle, road, a.mount, a.duration, a.method, "numba", a.rtol, a.rtol * 1e-3,
                          f"interleave_{k}")
         c = peers.c_run(run_args, c_exe, road, a.duration, a.rtol, a.rtol * 1e-3, a.repeats, f"interleave_c_{k}")
         rows.append((r["wall_time_s"], r["without_sink_s"], p["wall_time_s"], c["wall_time_s"]))
         if a.baseline:
-            b = peers.ridelab_run(run_args, vehicle, road, a.mount, a.duration, 1e-6, 1e-9,
+            b = peers.ridelab_run(run_args, vehicle, road, a.mount, a.duration, None, None,
                                   ["--integrator", "exponential", "--step", repr(a.step)], a.repeats,
                                   exe=a.baseline)
             base.append((b["wall_time_s"] / r["wall_time_s"], b["without_sink_s"] / r["without_sink_s"]))

@@ -66,7 +66,11 @@ def responses(vehicle):
 def ridelab_run(a, vehicle, road, mount, duration, rtol, atol, extra, repeats, out_dir=None, exe=RIDELAB):
     cmd = [exe, "simulate", "--vehicle", vehicle, "--mount", mount, "--terrain-csv", road,
            "--duration", repr(duration), "--speed", repr(a.speed), "--sample-rate", repr(a.sample_rate),
-           "--settle", repr(a.settle), "--rtol", repr(rtol), "--atol", repr(atol), "--json"] + extra
+           "--settle", repr(a.settle), "--json"] + extra
+    if rtol is not None:
+        # None: ridelab's own default tolerance (the exponential integrator's
+        # differs from DOPRI5's; both read --rtol/--atol since issue 15).
+        cmd += ["--rtol", repr(rtol), "--atol", repr(atol)]
     if out_dir:
         # The series for the trajectory error come from one more, untimed run:
         # writing the CSV is not integration (the peers are timed without it).
@@ -197,7 +201,8 @@ def comparison(a, vehicle, road, resp, extra):
         exe = build_c(vehicle, mount)
         base = {}
         for T in sorted({a.duration_native, a.duration_python, a.duration_numpy}):
-            base[T] = ridelab_run(a, vehicle, road, mount, T, a.rtol, a.atol, extra, a.repeats)
+            # ridelab at its own default tolerance (--ridelab-args may set one).
+            base[T] = ridelab_run(a, vehicle, road, mount, T, None, None, extra, a.repeats)
             base[T]["mount"] = mount
             rows.append(fmt_row(base[T], base[T]))
             raw.append(base[T])
@@ -239,11 +244,12 @@ def work_precision(a, vehicle, road, resp, extra):
     chk = py_run(a, vehicle, road, mount, T, "DOP853", "numba", 1e-11, 1e-14, "wp_check")
     add("python-numba (check)", "DOP853", 1e-11, chk["steps"], chk["wall_time_s"], evaluate(chk["samples"], resp, a.settle),
         read_series(chk["samples"], resp))
-    # ridelab's exponential integrator (the default) at its default step and
-    # finer ones; its "rtol" column shows the step instead.
+    # ridelab's exponential integrator (the default) at its default
+    # tolerance, its default largest step and finer ones; its "rtol" column
+    # shows the step instead.
     for inv_h in (256, 512, 1024):
         d = os.path.join(OUT, f"wp_ridelab_exp_{inv_h}")
-        r = ridelab_run(a, vehicle, road, mount, T, a.rtol, a.atol,
+        r = ridelab_run(a, vehicle, road, mount, T, None, None,
                         extra + ["--integrator", "exponential", "--step", repr(1.0 / inv_h)], a.repeats, d)
         du, dw = rel_dev(r["res"], ref["res"])
         te = traj_error(*read_series(d, resp, ridelab_out=True), ref_series, a.settle)

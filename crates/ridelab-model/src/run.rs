@@ -262,6 +262,9 @@ impl OdeSystem for System<'_> {
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
         self.asm.rhs(t, y, dy, &self.inputs);
     }
+    fn rhs_with_contacts(&self, t: f64, y: &[f64], dy: &mut [f64]) -> u64 {
+        self.asm.rhs_with_contacts(t, y, dy, &self.inputs)
+    }
     fn state_name(&self, i: usize) -> String {
         self.asm.state_name(i)
     }

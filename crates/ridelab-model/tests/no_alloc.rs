@@ -1,7 +1,7 @@
 //! The right-hand side does not allocate, and the integration loop allocates
 //! only its work arrays, once (and the exponential integrator a contact
-//! set's weights at its first visit): counted with a counting global
-//! allocator.
+//! set's weights, and a step level's within it, at their first visit):
+//! counted with a counting global allocator.
 //! Both integrators (DOPRI5 and the exponential one) are checked.
 
 use ridelab_model::assembly::Inputs;
@@ -80,34 +80,39 @@ fn rhs_and_integration_loop_do_not_allocate() {
         assert!(short <= 16, "{kind}: {short} allocations for the work arrays");
         // The exponential integrator: the work arrays are allocated before the
         // first step, a branch's (contact set's) weights at its first visit
-        // (`linear_parts` counts them); per step nothing is allocated.
+        // (`linear_parts` counts them) and those of a step level within it at
+        // the level's (`weight_levels`); per step nothing is allocated.
         let split = SplitAssembly::new(&asm, &inp, &y);
         let z = split.initial_state(0.0, &y);
         let opts = ExpRkOptions::default();
         let count_exp = |t_end: f64| {
             let mut z0 = z.clone();
-            let mut parts = 0;
+            let mut parts = (0, 0);
             let n = allocations_during(|| {
-                parts = exprk::integrate(&split, 0.0, &mut z0, t_end, 1.0 / 512.0, &opts, |_, _, _| Ok(()))
-                    .unwrap()
-                    .linear_parts;
+                let stats =
+                    exprk::integrate(&split, 0.0, &mut z0, t_end, 1.0 / 512.0, &opts, |_, _, _| Ok(()))
+                        .unwrap();
+                parts = (stats.linear_parts, stats.weight_levels);
             });
             (n, parts)
         };
         // A first call warms up faer's one-time state (used by the set-up only).
         count_exp(0.3);
-        // On this terrain the runs of 0.3 to 2 s visit the same contact sets,
-        // so any growth of the count with the duration would be per step.
+        // On this terrain the runs of 0.3 to 2 s visit the same contact sets
+        // and step levels, so any growth of the count with the duration would be per step.
         let (short, long) = (count_exp(0.3), count_exp(1.3));
-        assert_eq!(short.1, long.1, "{kind}: the runs visit different contact sets; pick other durations");
-        assert!(short.1 >= 1);
+        assert_eq!(
+            short.1, long.1,
+            "{kind}: the runs visit different contact sets or levels; pick other durations"
+        );
+        assert!(short.1 .0 >= 1);
         assert_eq!(
             short.0, long.0,
             "{kind}: exponential: allocations grow with the duration ({short:?} vs {long:?})"
         );
         // Also when the end is on the sample grid (no final shorter steps).
         let (a, b) = (count_exp(0.5), count_exp(2.0));
-        assert_eq!(a.1, b.1, "{kind}: the runs visit different contact sets; pick other durations");
+        assert_eq!(a.1, b.1, "{kind}: the runs visit different contact sets or levels; pick other durations");
         assert_eq!(a.0, b.0, "{kind}: exponential, end on the grid ({a:?} vs {b:?})");
     }
 }

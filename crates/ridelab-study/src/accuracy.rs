@@ -21,8 +21,9 @@
 //!
 //! When it runs ([`AccuracyCheck`]): `auto` (the default) runs the
 //! companion when the run's unilateral contacts changed state more than
-//! [`AUTO_SWITCH_RATE_HZ`] times per second of run (counted at the output
-//! samples by [`ContactSwitches`]) or some step was accepted above its
+//! [`AUTO_SWITCH_RATE_HZ`] times per second of run (counted by the
+//! integrator between its accepted steps,
+//! [`SolverStats::contact_switches`]) or some step was accepted above its
 //! tolerance; `always` on every run (about twice the cost); `off` never.
 //! The rate threshold is a measured heuristic, not a bound: on the
 //! catalogue the sensitive runs switch 60-70 times per second and the
@@ -32,11 +33,9 @@
 
 use crate::response::{EvaluationSettings, ResponseReport};
 use crate::stream::StreamingEvaluation;
-use ridelab_model::compression::Compressions;
-use ridelab_model::run::SampleSink;
 use ridelab_model::solver::{Dopri5Options, Integrator, SolverStats, Stepping, Tolerance};
 use ridelab_model::vehicle::ResponseDef;
-use ridelab_model::{Assembly, RunConfig, RunError};
+use ridelab_model::{Assembly, RunConfig};
 use ridelab_terrain::Profile;
 use std::collections::BTreeMap;
 use std::sync::atomic::AtomicBool;
@@ -79,8 +78,8 @@ pub struct AccuracyEstimate {
     pub checked: bool,
     /// Why it was or was not made.
     pub reason: String,
-    /// State changes of the unilateral contacts between output samples
-    /// over the whole run (a contact is open where its compression is <= 0).
+    /// State changes of the unilateral contacts over the whole run
+    /// ([`SolverStats::contact_switches`]).
     pub contact_switches: u64,
     /// `contact_switches` per second of run, Hz.
     pub contact_switch_rate_hz: f64,
@@ -129,67 +128,6 @@ impl AccuracyEstimate {
                 self.contact_switch_rate_hz
             )
         })
-    }
-}
-
-/// Counts the state changes of a run's unilateral contacts between
-/// consecutive output samples (a [`SampleSink`]): open where the
-/// compression `delta = w_L - w_U` is <= 0, as in
-/// [`crate::element_levels`]. The soil's Kelvin-Voigt state and the
-/// tyre's node can lag, so this estimates rather than counts the force's
-/// zero crossings; events shorter than a sample interval are missed.
-pub struct ContactSwitches<'a> {
-    asm: &'a Assembly,
-    inputs: ridelab_model::assembly::Inputs<'a>,
-    compressions: Compressions,
-    delta: Vec<f64>,
-    rate: Vec<f64>,
-    open: Vec<Option<bool>>,
-    switches: u64,
-}
-
-impl<'a> ContactSwitches<'a> {
-    /// A counter for a run of `asm` on `terrain` (None: flat) at
-    /// `speed_m_per_s`, m/s.
-    pub fn new(asm: &'a Assembly, terrain: Option<&'a Profile>, speed_m_per_s: f64) -> Self {
-        let contacts: Vec<usize> = asm
-            .connections
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| c.element.is_unilateral_contact())
-            .map(|(i, _)| i)
-            .collect();
-        Self {
-            asm,
-            inputs: ridelab_model::assembly::Inputs { terrain, speed_m_per_s, loads_on: true },
-            compressions: Compressions::new(asm, &contacts),
-            delta: vec![0.0; contacts.len()],
-            rate: vec![0.0; contacts.len()],
-            open: vec![None; contacts.len()],
-            switches: 0,
-        }
-    }
-
-    /// State changes counted so far.
-    pub fn count(&self) -> u64 {
-        self.switches
-    }
-}
-
-impl SampleSink for ContactSwitches<'_> {
-    fn push(&mut self, t_s: f64, y: &[f64], _dy: &[f64]) -> Result<(), RunError> {
-        if self.open.is_empty() {
-            return Ok(());
-        }
-        self.compressions.eval(self.asm, t_s, y, &self.inputs, &mut self.delta, &mut self.rate);
-        for (was, &d) in self.open.iter_mut().zip(&self.delta) {
-            let now = d <= 0.0;
-            if was.is_some_and(|w| w != now) {
-                self.switches += 1;
-            }
-            *was = Some(now);
-        }
-        Ok(())
     }
 }
 
@@ -273,16 +211,15 @@ pub struct CheckedRun<'a> {
 
 /// Decides whether to check, runs the companion if so and compares its
 /// statistics with the run's (`main`, with the run's solver counters
-/// `stats` and its `contact_switches` from a [`ContactSwitches`]). Never
-/// fails: a companion that fails is recorded in the estimate, and the
-/// run's results stand.
+/// `stats`). Never fails: a companion that fails is recorded in the
+/// estimate, and the run's results stand.
 pub fn check(
     mode: AccuracyCheck,
     run: &CheckedRun<'_>,
     stats: &SolverStats,
-    contact_switches: u64,
     main: &BTreeMap<String, ResponseReport>,
 ) -> AccuracyEstimate {
+    let contact_switches = stats.contact_switches;
     let rate = contact_switches as f64 / run.config.duration_s;
     let mut est = AccuracyEstimate {
         checked: false,
@@ -436,21 +373,6 @@ mod tests {
     }
 
     #[test]
-    fn contact_switches_count_each_change_of_state_between_samples() {
-        let (_, asm) = quarter_car();
-        let mut count = ContactSwitches::new(&asm, None, 0.0);
-        // State: z_s, z_u, their rates, the tyre's Kelvin-Voigt state. On
-        // flat ground the tyre's compression is -z_u: closed below 0.
-        let y = |z_u: f64| [0.0, z_u, 0.0, 0.0, 0.0];
-        let dy = [0.0; 5];
-        for (k, z_u) in [-0.01, 0.01, 0.02, -0.01, -0.02, 0.0].into_iter().enumerate() {
-            count.push(k as f64 / 512.0, &y(z_u), &dy).unwrap();
-        }
-        // closed, open, open, closed, closed, open (compression 0 is open).
-        assert_eq!(count.count(), 3);
-    }
-
-    #[test]
     fn check_runs_when_asked_and_explains_when_not() {
         let (v, asm) = quarter_car();
         let config = RunConfig { duration_s: 2.0, speed_m_per_s: 15.0, ..Default::default() };
@@ -470,13 +392,14 @@ mod tests {
         let out = ridelab_model::simulate_into(&asm, Some(&profile), &config, &mut sink).unwrap();
         let (main, _, _) = sink.finish().unwrap();
         // Below the auto threshold: explained, not run.
-        let auto = check(AccuracyCheck::Auto, &run, &out.stats, 3, &main);
+        let at = |switches| SolverStats { contact_switches: switches, ..out.stats };
+        let auto = check(AccuracyCheck::Auto, &run, &at(3), &main);
         assert!(!auto.checked && auto.reason.starts_with("auto: not needed"), "{}", auto.reason);
         assert_eq!(auto.contact_switch_rate_hz, 1.5);
         assert!(auto.warning().is_none());
         // Above it: run, as with `always`; this quarter car is accurate.
-        let busy = check(AccuracyCheck::Auto, &run, &out.stats, 30, &main);
-        let always = check(AccuracyCheck::Always, &run, &out.stats, 3, &main);
+        let busy = check(AccuracyCheck::Auto, &run, &at(30), &main);
+        let always = check(AccuracyCheck::Always, &run, &at(3), &main);
         for e in [&busy, &always] {
             assert!(e.checked, "{}", e.reason);
             assert_eq!(e.companion_rtol, Some(4e-2));
@@ -484,7 +407,7 @@ mod tests {
             assert!(e.warning().is_none());
         }
         assert_eq!(busy.estimated_error, always.estimated_error);
-        let off = check(AccuracyCheck::Off, &run, &out.stats, 30, &main);
+        let off = check(AccuracyCheck::Off, &run, &at(30), &main);
         assert!(!off.checked && off.estimated_error.is_none());
     }
 

@@ -9,10 +9,10 @@
 //! [`CompareSpec::cancel`] (Ctrl-C). Statistics are computed online
 //! ([`crate::stream`]), so memory does not grow with the duration.
 
-use crate::accuracy::{AccuracyCheck, AccuracyEstimate, CheckedRun, ContactSwitches};
+use crate::accuracy::{AccuracyCheck, AccuracyEstimate, CheckedRun};
 use crate::paper;
 use crate::response::{EvaluationError, EvaluationSettings, ResponseReport};
-use crate::stream::{StreamingEvaluation, Tee};
+use crate::stream::StreamingEvaluation;
 use rayon::prelude::*;
 use ridelab_model::solver::SolverStats;
 use ridelab_model::{Assembly, RunConfig, RunError, VehicleError, VehicleFile};
@@ -127,9 +127,8 @@ pub fn run_vehicle(
     if let Some(flag) = &spec.cancel {
         sink = sink.with_cancel(flag.clone());
     }
-    let mut switches = ContactSwitches::new(&asm, profile, cfg.speed_m_per_s);
     let wall = std::time::Instant::now();
-    let run = ridelab_model::simulate_into(&asm, profile, cfg, &mut Tee(&mut sink, &mut switches));
+    let run = ridelab_model::simulate_into(&asm, profile, cfg, &mut sink);
     let wall_time_s = wall.elapsed().as_secs_f64();
     let out = match run {
         Ok(out) => out,
@@ -152,8 +151,7 @@ pub fn run_vehicle(
         evaluation: &spec.evaluation,
         cancel: spec.cancel.clone(),
     };
-    let accuracy =
-        crate::accuracy::check(spec.accuracy_check, &checked, &out.stats, switches.count(), &responses);
+    let accuracy = crate::accuracy::check(spec.accuracy_check, &checked, &out.stats, &responses);
     let mut warnings = out.warnings;
     warnings.extend(accuracy.warning());
     Ok(MountRun {

@@ -177,11 +177,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         args.run.speed,
         args.run.settle,
     );
-    let mut switches = ridelab_study::accuracy::ContactSwitches::new(&asm, terrain.as_ref(), args.run.speed);
     let wall = std::time::Instant::now();
-    let mut run = |sink: &mut dyn ridelab_model::SampleSink| {
-        let mut counted = ridelab_study::stream::Tee(sink, &mut switches);
-        ridelab_model::simulate_into(&asm, terrain.as_ref(), &config, &mut counted)
+    let run = |sink: &mut dyn ridelab_model::SampleSink| {
+        ridelab_model::simulate_into(&asm, terrain.as_ref(), &config, sink)
     };
     let out = match &args.out {
         None => run(&mut ridelab_study::stream::Tee(&mut stats, &mut levels)),
@@ -232,13 +230,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         evaluation: &settings,
         cancel: None,
     };
-    let accuracy = ridelab_study::accuracy::check(
-        args.run.accuracy_check(),
-        &checked,
-        &out.stats,
-        switches.count(),
-        &responses,
-    );
+    let accuracy =
+        ridelab_study::accuracy::check(args.run.accuracy_check(), &checked, &out.stats, &responses);
     let mut warnings = out.warnings.clone();
     warnings.extend(accuracy.warning());
     // Each element's response level (for `--linearise-at`).
@@ -289,7 +282,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "smallest_step_s": out.stats.smallest_step_s,
             "rhs_evaluations": out.stats.rhs_evaluations,
             "linear_parts": out.stats.linear_parts,
-            "stats_note": "rejected: steps retaken smaller (switch_rejected of them because a unilateral contact was made or lost within the step); unmet_steps: accepted above the local tolerance at the finest level; max_error_ratio: the largest local error estimate of an accepted step in units of the tolerance; linear_parts: contact sets whose linearisation the exponential integrator set up (re-linearisations)",
+            "weight_levels": out.stats.weight_levels,
+            "contact_switches": out.stats.contact_switches,
+            "stats_note": "rejected: steps retaken smaller (switch_rejected of them because a unilateral contact was made or lost within the step); unmet_steps: accepted above the local tolerance at the finest level; max_error_ratio: the largest local error estimate of an accepted step in units of the tolerance; linear_parts: contact sets whose linearisation the exponential integrator set up (re-linearisations); weight_levels: step sizes of those whose weights it computed; contact_switches: unilateral contacts made or lost between accepted steps",
             "accuracy": accuracy,
             "accuracy_note": "global error estimate of the statistics (docs/accuracy.md): estimated_error is the largest relative difference of a response's rms or weighted_rms from a companion run at companion_rtol/companion_atol (4x the tolerance); a warning where it exceeds target",
             "warnings": warnings,

@@ -121,7 +121,7 @@ pub fn integrate<S: OdeSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
     // Sample at t0.
     observe(t0, y)?;
     k_sample = k_sample.saturating_add(1);
-    sys.rhs(t, y, &mut ws.k1);
+    let mut sig = sys.rhs_with_contacts(t, y, &mut ws.k1);
     stats.rhs_evaluations += 1;
     let (mut h, rtol, atol, fixed) = match opts.stepping {
         Stepping::Fixed(h) => {
@@ -158,7 +158,7 @@ pub fn integrate<S: OdeSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
             return Err(RunError::StepUnderflow { t_s: t, h_s: h, state: sys.state_name(ws.worst) });
         }
         stats.steps += 1;
-        ws.stages(sys, t, y, h);
+        let sig_new = ws.stages(sys, t, y, h);
         stats.rhs_evaluations += 6;
         let err = if fixed { 0.0 } else { ws.error_norm(y, h, rtol, atol) };
         if !err.is_finite() && !fixed {
@@ -186,6 +186,8 @@ pub fn integrate<S: OdeSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
             std::mem::swap(&mut ws.k1, &mut ws.k7);
             t = t_new;
             stats.accepted += 1;
+            stats.contact_switches += u64::from((sig ^ sig_new).count_ones());
+            sig = sig_new;
             check_finite(sys, t, y, opts.blow_up_bound)?;
             if !fixed {
                 let fac11 = err.powf(0.2 - 0.04 * 0.75);
@@ -260,7 +262,9 @@ impl Work {
         }
     }
 
-    fn stages<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], h: f64) {
+    /// The stages of a step of `h` from `(t, y)`; returns the contact
+    /// signature at the step's end (the FSAL stage).
+    fn stages<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], h: f64) -> u64 {
         let n = y.len();
         for i in 0..n {
             self.ytmp[i] = y[i] + h * A21 * self.k1[i];
@@ -296,7 +300,7 @@ impl Work {
                     + A75 * self.k5[i]
                     + A76 * self.k6[i]);
         }
-        sys.rhs(t + h, &self.ynew, &mut self.k7);
+        sys.rhs_with_contacts(t + h, &self.ynew, &mut self.k7)
     }
 
     fn error_norm(&mut self, y: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {

@@ -63,7 +63,7 @@
 //! [`SolverStats::linear_parts`]). Nothing is allocated per step.
 
 use super::dense::Dense;
-use super::phi::{phi_ladder, PhiPair};
+use super::phi::PhiPair;
 use super::{SolverStats, Tolerance, DEFAULT_TOLERANCE};
 use crate::error::RunError;
 use faer::Mat;
@@ -613,11 +613,16 @@ fn error_norm<S: SemilinearSystem>(sys: &S, tab: &Tableau, z: &[f64], tol: &Tole
     (sum / len).sqrt()
 }
 
-/// One branch's weights: the tableaux at `h, h/2, ..., h/2^levels`
-/// (`tabs[l]`, with the step) and the continuous extension at the sample
-/// offsets inside a step that spans several.
+/// One branch's weights: the tableaux at `h / 2^l` (`tabs[l]`, with the
+/// step; each computed at its level's first visit in this branch) and the
+/// continuous extension at the sample offsets inside a step that spans
+/// several (computed with the branch).
 struct BranchTables {
-    tabs: Vec<(f64, Tableau)>,
+    /// `h A_b`, kept for the levels still to be computed.
+    ha: Mat<f64>,
+    /// Rows where `N_b` can be non-zero ([`SemilinearSystem::nonlinear_support`]).
+    support: std::ops::Range<usize>,
+    tabs: Vec<Option<(f64, Tableau)>>,
     /// `dense[j - 1]`: the continuous extension at `j` sample intervals
     /// after a step's start, `j = 1 .. samples_per_step - 1`.
     dense: Vec<DenseOut>,
@@ -627,8 +632,9 @@ struct BranchTables {
 }
 
 impl BranchTables {
-    /// Tableaux of branch `b` at `h / 2^l`, `l = 0 ..= levels`, and the
-    /// continuous extension at `j h / samples_per_step` (a power of two).
+    /// Branch `b`'s continuous extension at `j h / samples_per_step` (a
+    /// power of two) and its tableau at `h`; the finer levels' tableaux
+    /// wait for [`Self::ensure_level`].
     fn new<S: SemilinearSystem>(sys: &S, b: usize, grid: &LevelGrid, scheme: Scheme) -> Self {
         let n = sys.state_len();
         let support = sys.nonlinear_support();
@@ -636,32 +642,35 @@ impl BranchTables {
         let a = sys.linear_part(b);
         assert!(a.nrows() == n && a.ncols() == n, "linear part must be {n} x {n}");
         let ha = Mat::from_fn(n, n, |i, j| h * a[(i, j)]);
-        let ladder = phi_ladder(&ha, levels);
+        // Each offset's own evaluation: equal bit for bit to the ladder's
+        // level there (`phi::phi_ladder`), so a level computed later
+        // agrees with it.
         let dense = (1..m)
             .map(|j| {
                 let f = j as f64 / m as f64;
-                // f = 2^-q: in the ladder; otherwise its own evaluation.
-                let q = (-f.log2()).round() as usize;
-                let phi = if 0.5f64.powi(q as i32) == f && q <= levels {
-                    ladder[q].full.clone()
-                } else if 0.5f64.powi(q as i32) == f && q == levels + 1 {
-                    ladder[levels].half.clone()
-                } else {
-                    super::phi::phi_pair(&Mat::from_fn(n, n, |r, c| f * ha[(r, c)])).full
-                };
+                let phi = super::phi::phi_pair(&Mat::from_fn(n, n, |r, c| f * ha[(r, c)])).full;
                 DenseOut::new(&phi, f * h, &support)
             })
             .collect();
-        let tabs = ladder
-            .iter()
-            .enumerate()
-            .map(|(l, p)| {
-                let hl = h / f64::from(1u32 << l);
-                (hl, Tableau::from_phi(p, hl, scheme, support.clone()))
-            })
-            .collect();
         let derivative = Dense::block(a, sys.derivative_rows(), 0..n);
-        Self { tabs, dense, derivative }
+        let mut t = Self { ha, support, tabs: (0..=levels).map(|_| None).collect(), dense, derivative };
+        t.ensure_level(0, h, scheme);
+        t
+    }
+
+    /// The tableau at level `l` (`h / 2^l`), computed now if not yet;
+    /// returns whether it was.
+    fn ensure_level(&mut self, l: usize, h: f64, scheme: Scheme) -> bool {
+        if self.tabs[l].is_some() {
+            return false;
+        }
+        let scale = 0.5f64.powi(l as i32);
+        let p = super::phi::phi_pair(&Mat::from_fn(self.ha.nrows(), self.ha.ncols(), |i, j| {
+            scale * self.ha[(i, j)]
+        }));
+        let hl = h / f64::from(1u32 << l);
+        self.tabs[l] = Some((hl, Tableau::from_phi(&p, hl, scheme, self.support.clone())));
+        true
     }
 }
 
@@ -729,6 +738,16 @@ impl Levels {
         if self.branches[b].is_none() {
             self.branches[b] = Some(BranchTables::new(sys, b, &self.grid, self.scheme));
             stats.linear_parts += 1;
+            stats.weight_levels += 1;
+        }
+    }
+
+    /// Branch `b`'s (set up) tableau at `level`, computed now at its first
+    /// visit (counted in `stats.weight_levels`).
+    fn ensure_level(&mut self, b: usize, level: usize, stats: &mut SolverStats) {
+        let t = self.branches[b].as_mut().expect("the branch is set up first");
+        if t.ensure_level(level, self.grid.h, self.scheme) {
+            stats.weight_levels += 1;
         }
     }
 }
@@ -813,8 +832,9 @@ fn advance<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> Result<
         drive.stats.rhs_evaluations += 1;
     }
     levels.ensure(sys, b, drive.stats);
+    levels.ensure_level(b, level, drive.stats);
     let tables = levels.branches[b].as_ref().expect("set up just above");
-    let (h, ref tab) = tables.tabs[level];
+    let (h, ref tab) = *tables.tabs[level].as_ref().expect("set up just above");
     let w = &mut levels.works[level];
     w.nl[0].copy_from_slice(&cur.n1);
     let tol = drive.opts.tolerance.as_ref();
@@ -880,6 +900,7 @@ fn advance<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> Result<
     let w = &levels.works[level];
     cur.z.copy_from_slice(&w.znew);
     cur.n1.copy_from_slice(&w.nend);
+    drive.stats.contact_switches += u64::from((cur.sig ^ end_sig).count_ones());
     cur.sig = end_sig;
     cur.t = t_end;
     drive.stats.accepted += 1;
@@ -974,7 +995,7 @@ pub fn integrate<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> R
     let support = sys.nonlinear_support();
     assert!(support.end <= n, "support of N within the state");
     assert!(sys.branches() >= 1, "at least one branch");
-    // A step of one sample interval is level p of the ladder.
+    // A step of one sample interval is level p.
     let p = grid.samples_per_step.trailing_zeros() as usize;
     let refine = opts.refine_levels.min(30) as usize;
     let by_error =
@@ -1020,7 +1041,7 @@ pub fn integrate<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> R
         }
     }
     // Intervals left over from a whole number of long steps: steps of one
-    // interval (ladder level p), refined down to level max(refine, p).
+    // interval (level p), refined down to level max(refine, p).
     drive.finest = refine.max(p);
     drive.finest_error = by_error.max(p);
     for k in (n_intervals / m) * m..n_intervals {

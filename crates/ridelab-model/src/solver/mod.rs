@@ -143,6 +143,13 @@ pub trait OdeSystem {
     fn state_len(&self) -> usize;
     /// Writes `f(t, y)` into `dy`. Must not allocate.
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]);
+    /// [`Self::rhs`], returning the contact signature at `(t, y)`
+    /// ([`crate::Assembly::rhs_with_contacts`]: one bit flips when one
+    /// unilateral contact is made or lost). Default: 0 (no contacts).
+    fn rhs_with_contacts(&self, t: f64, y: &[f64], dy: &mut [f64]) -> u64 {
+        self.rhs(t, y, dy);
+        0
+    }
     /// A readable name for state `i` (for error messages).
     fn state_name(&self, i: usize) -> String {
         format!("y[{i}]")
@@ -204,6 +211,16 @@ pub struct SolverStats {
     /// Exponential integrator: linear parts (contact-set branches) whose
     /// weights were computed, each at its first visit (0 for DOPRI5).
     pub linear_parts: u64,
+    /// Exponential integrator: step levels (branch and step size) whose
+    /// weights were computed, each at its first visit (0 for DOPRI5).
+    #[serde(default)]
+    pub weight_levels: u64,
+    /// Unilateral contacts made or lost between consecutive accepted step
+    /// ends (the contact signature's changed bits; a contact that opens
+    /// and closes again within one step is not counted, but such a step
+    /// is refined by the exponential integrator).
+    #[serde(default)]
+    pub contact_switches: u64,
 }
 
 /// The divergence test shared by the integrators: the first state of `y`
