@@ -1,5 +1,5 @@
-//! Explicit exponential Runge-Kutta methods at a fixed step, for
-//! semilinear systems `z' = A z + N(t, z)` with a constant matrix `A`.
+//! Explicit exponential Runge-Kutta methods on a grid of steps, with
+//! local error control, for semilinear systems `z' = A z + N(t, z)` with a constant matrix `A`.
 //!
 //! A stage reads `Z_i = e^{c_i h A} z_n + h sum_j a_ij(hA) N_j` and the step
 //! `z_{n+1} = e^{hA} z_n + h sum_i b_i(hA) N_i`, `N_j = N(t_n + c_j h, Z_j)`;
@@ -50,17 +50,27 @@
 //! `contact_switches_are_refined`, a piecewise-linear oscillator): the
 //! error, all made at the switches, falls as the square of the finest
 //! step (largest over the run: 7.7e-4, 8.6e-5, 1.3e-6, 1.1e-8 with 0, 2,
-//! 4, 8 levels). There is no error estimate otherwise: the step is chosen from a
-//! work-precision study (documented in `docs/performance.md`), and
-//! divergence (a stiff `N`, i.e. a state far from where `A` was taken) is
-//! caught by a bound on every state, reported with the time and the
-//! state's name as [`RunError::Diverged`].
+//! 4, 8 levels).
+//!
+//! Local error control ([`ExpRkOptions::tolerance`], on by default): each
+//! step's embedded estimate (`error_norm`: a state part from an FSAL
+//! embedded solution, a time part from the forcing's second difference at
+//! the frozen start state, which sees the terrain profile's kinks) is held
+//! to the tolerance; a step above it is retaken as two half steps,
+//! recursively, down to [`ExpRkOptions::error_levels`] halvings, and a
+//! step with a wide margin lets the next one go back up a level
+//! (`docs/accuracy.md`). Without a tolerance the steps are fixed (refined
+//! at contact switches only). Divergence (a stiff `N`, i.e. a state far
+//! from where `A` was taken) is caught by a bound on every state,
+//! reported with the time and the state's name as [`RunError::Diverged`].
 //!
 //! The work vectors are allocated before the first step; a branch's
 //! weights (its phi-functions and weight matrices) are computed at the
 //! branch's first visit, since a run usually visits few of the `2^k`
 //! contact sets (3 of 16 on the preset over 60 s; counted as
-//! [`SolverStats::linear_parts`]). Nothing is allocated per step.
+//! [`SolverStats::linear_parts`]), and those of a finer step level at
+//! that level's first visit ([`SolverStats::weight_levels`]). Nothing is
+//! allocated per step.
 
 use super::dense::Dense;
 use super::phi::PhiPair;
