@@ -159,7 +159,7 @@ pub struct ExpRkOptions {
     /// 0: no refinement. Default [`DEFAULT_REFINE_LEVELS`].
     pub refine_levels: u32,
     /// Local error control ([`Tolerance`]; the estimate is described at
-    /// [`error_norm`]): a step whose error estimate exceeds the tolerance
+    /// `error_norm`): a step whose error estimate exceeds the tolerance
     /// is retaken as two half steps, recursively, down to
     /// `max_step_s / 2^error_levels`, where it is accepted and counted in
     /// [`SolverStats::unmet_steps`]; a step whose estimate says that twice
