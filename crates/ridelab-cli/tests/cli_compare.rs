@@ -150,7 +150,7 @@ fn assert_same_numbers(a: &Value, b: &Value, min_leaves: usize, what: &str) {
 }
 
 #[test]
-fn json_has_every_mount_reductions_paper_and_gap() {
+fn json_has_every_mount_reductions_published_values_and_gap() {
     let kinds = ALL_KINDS.join(",");
     let doc = compare_json(&["--mounts", &kinds]);
     assert_eq!(doc["complete"], Value::Bool(true), "complete: {}", doc["complete"]);
@@ -164,19 +164,53 @@ fn json_has_every_mount_reductions_paper_and_gap() {
     let tri = num(&doc, "mounts.tri.seat_heave.weighted_rms");
     let hpi = num(&doc, "mounts.hpi.seat_heave.weighted_rms");
     assert_rel(
-        num(&doc, "reductions_vs_tri.hpi.seat_heave.weighted_rms_percent"),
+        num(&doc, "reductions.hpi.seat_heave.weighted_rms_percent"),
         100.0 * (1.0 - hpi / tri),
         1e-9,
-        "reductions_vs_tri.hpi.seat_heave.weighted_rms_percent",
+        "reductions.hpi.seat_heave.weighted_rms_percent",
     );
     // The baseline against itself: no change.
-    assert_eq!(num(&doc, "reductions_vs_tri.tri.seat_heave.weighted_rms_percent"), 0.0);
-    assert_eq!(num(&doc, "paper.weighted_rms.tri.seat_heave"), 0.65);
-    assert_eq!(num(&doc, "paper.weighted_rms.hpi.seat_heave"), 0.42);
+    assert_eq!(num(&doc, "reductions.tri.seat_heave.weighted_rms_percent"), 0.0);
+    // The preset's published values (the paper's Table 5), carried by the preset.
+    assert_eq!(num(&doc, "published.weighted_rms.tri.seat_heave"), 0.65);
+    assert_eq!(num(&doc, "published.weighted_rms.hpi.seat_heave"), 0.42);
     assert_eq!(num(&doc, "gap.weighted_rms.tri.seat_heave.ours"), tri);
-    assert_eq!(num(&doc, "gap.weighted_rms.tri.seat_heave.paper"), 0.65);
+    assert_eq!(num(&doc, "gap.weighted_rms.tri.seat_heave.published"), 0.65);
     assert_eq!(num(&doc, "gap.weighted_rms.hpi.seat_heave.ours"), hpi);
-    assert_eq!(num(&doc, "gap.weighted_rms.hpi.seat_heave.paper"), 0.42);
+    assert_eq!(num(&doc, "gap.weighted_rms.hpi.seat_heave.published"), 0.42);
+    // The published reductions (hpi against tri), ours computed against tri.
+    let reds = doc["gap"]["reductions"].as_array().expect("gap.reductions");
+    let rms = reds.iter().find(|r| r["statistic"] == "weighted_rms").expect("a weighted_rms reduction");
+    assert_eq!((rms["mount"].as_str(), rms["baseline"].as_str()), (Some("hpi"), Some("tri")));
+    assert_eq!(num(rms, "percent.seat_heave.published"), 35.4);
+    assert_rel(num(rms, "percent.seat_heave.ours"), 100.0 * (1.0 - hpi / tri), 1e-9, "our hpi reduction");
+}
+
+/// The preset's default comparison is calibrated to its published target
+/// (tri's seat a_w, 0.65 m/s^2 in the paper's Table 5) and says so in its
+/// first line; `--no-calibrate` gives the vehicle's terrain at scale 1, and
+/// any terrain option turns the default off.
+#[test]
+fn preset_compare_is_calibrated_by_default_and_says_so_first() {
+    let doc = compare_json(&["--mounts", "tri,hpi"]);
+    assert_rel(num(&doc, "mounts.tri.seat_heave.weighted_rms"), 0.65, 0.005, "calibrated tri seat a_w");
+    assert_eq!(doc["calibration"]["mount"], "tri");
+    assert_eq!(doc["calibration"]["response"], "seat_heave");
+    assert!(doc["calibration"]["origin"].as_str().unwrap().contains("published"), "{}", doc["calibration"]);
+    let out = compare(&["--mounts", "tri,hpi"]);
+    assert!(out.status.success(), "{}", describe(&["--mounts", "tri,hpi"], &out));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let first = text.lines().next().unwrap_or("");
+    assert!(first.starts_with("ridelab compare: jiao2020, calibrated: roughness scale"), "{first}");
+    for off in [&["--no-calibrate"][..], &["--roughness-scale", "1"][..]] {
+        let d = compare_json(&[&["--mounts", "tri,hpi"][..], off].concat());
+        assert!(d["calibration"].is_null(), "{off:?}: {}", d["calibration"]);
+        let v = num(&d, "mounts.tri.seat_heave.weighted_rms");
+        assert!(v > 2.0, "{off:?}: the uncalibrated tri seat a_w is several times 0.65, got {v}");
+    }
+    let out = compare(&["--mounts", "tri,hpi", "--no-calibrate"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.lines().next().unwrap_or("").contains("uncalibrated"), "{text}");
 }
 
 #[test]
@@ -185,17 +219,13 @@ fn one_and_two_threads_give_identical_numbers() {
     let one = compare_json(&[&base[..], &["--threads", "1"]].concat());
     let two = compare_json(&[&base[..], &["--threads", "2"]].concat());
     assert_same_numbers(&one["mounts"], &two["mounts"], 3 * 40, "mounts, --threads 1 vs 2");
-    assert_same_numbers(
-        &one["reductions_vs_tri"],
-        &two["reductions_vs_tri"],
-        3 * 3 * 3,
-        "reductions_vs_tri, --threads 1 vs 2",
-    );
+    assert_same_numbers(&one["reductions"], &two["reductions"], 3 * 3 * 3, "reductions, --threads 1 vs 2");
 }
 
 #[test]
 fn seeds_differ_and_seeds_block_is_the_mean_of_single_seed_runs() {
-    let mounts = ["--mounts", "tri,hpi"];
+    // Uncalibrated: a calibration per single-seed run would rescale each seed.
+    let mounts = ["--mounts", "tri,hpi", "--no-calibrate"];
     let s7 = compare_json(&[&mounts[..], &["--seed", "7"]].concat());
     let s8 = compare_json(&[&mounts[..], &["--seed", "8"]].concat());
     let both = compare_json(&[&mounts[..], &["--seed", "7", "--seeds", "2"]].concat());

@@ -12,9 +12,20 @@ fn sigint_during_compare_keeps_finished_mounts_and_marks_the_rest() {
     let dir = std::env::temp_dir().join(format!("ridelab-cli-interrupt-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     // Long enough (3600 s simulated per mount; a release build runs 600 s of
-    // both mounts in under 3 s) that the runs are still going.
+    // both mounts in under 3 s) that the runs are still going; uncalibrated,
+    // so that the signal finds the mounts running, not the calibration.
     let mut child = Command::new(env!("CARGO_BIN_EXE_ridelab"))
-        .args(["compare", "--mounts", "tri,hpi", "--duration", "3600", "--threads", "1", "--out"])
+        .args([
+            "compare",
+            "--mounts",
+            "tri,hpi",
+            "--duration",
+            "3600",
+            "--threads",
+            "1",
+            "--no-calibrate",
+            "--out",
+        ])
         .arg(&dir)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())

@@ -15,7 +15,8 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use ridelab_model::assembly::Inputs;
 use ridelab_model::equilibrium::static_equilibrium;
 use ridelab_model::presets::by_name;
-use ridelab_model::solver::{integrate, Dopri5Options, OdeSystem, Stepping};
+use ridelab_model::solver::{integrate, Dopri5Options, Stepping};
+use ridelab_model::AssemblyOde;
 use ridelab_model::{simulate, Assembly, RunConfig, VehicleFile};
 use ridelab_terrain::Profile;
 use std::fmt::Write;
@@ -69,20 +70,6 @@ fn rough_profile(len_m: f64) -> Profile {
     Profile::read_csv(&csv[..], Path::new("bench.csv")).unwrap()
 }
 
-struct System<'a> {
-    asm: &'a Assembly,
-    inputs: Inputs<'a>,
-}
-
-impl OdeSystem for System<'_> {
-    fn state_len(&self) -> usize {
-        self.asm.n_state()
-    }
-    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
-        self.asm.rhs(t, y, dy, &self.inputs);
-    }
-}
-
 fn bench_chain(c: &mut Criterion) {
     let profile = rough_profile(60.0);
     let mut g = c.benchmark_group("chain_rhs");
@@ -106,7 +93,7 @@ fn bench_chain(c: &mut Criterion) {
         let asm = chain(n);
         let inp = Inputs { terrain: Some(&profile), speed_m_per_s: 0.83, loads_on: true };
         let y0 = static_equilibrium(&asm, &inp).unwrap().state;
-        let sys = System { asm: &asm, inputs: inp };
+        let sys = AssemblyOde { asm: &asm, inputs: inp };
         let opts = Dopri5Options { stepping: Stepping::Fixed(H_FIXED_S), ..Default::default() };
         let t_end = H_FIXED_S * N_STEPS as f64;
         let mut y = y0.clone();

@@ -6,7 +6,7 @@
 //! points. The engine knows nothing about rollers: the paper's roller is the
 //! preset [`presets::jiao2020`], a quarter car is another vehicle file.
 //!
-//! # Conventions (model specification section 1)
+//! # Conventions (docs/model-jiao2020.md section 1)
 //! - SI units (m, kg, s, N, rad); small angles.
 //! - Axes: x forward (direction of travel), y left, z up; pitch `phi` about
 //!   +y, roll `theta` about +x.
@@ -39,6 +39,7 @@ pub mod linearise;
 pub mod loads;
 pub mod modal;
 pub mod presets;
+pub mod published;
 pub mod run;
 pub mod solver;
 #[doc(hidden)]
@@ -47,7 +48,7 @@ pub mod vehicle;
 
 pub use assembly::{Assembly, Inputs};
 pub use error::{RunError, VehicleError};
-pub use run::{simulate, simulate_into, Recorder, RunConfig, RunOutput, RunSummary, SampleSink};
+pub use run::{simulate, simulate_into, AssemblyOde, Recorder, RunConfig, RunOutput, RunSummary, SampleSink};
 pub use vehicle::VehicleFile;
 
 /// Keeps faer's dense decompositions and products (equilibrium,

@@ -1,6 +1,6 @@
 //! Time-dependent loads on bodies.
 
-/// A drum's rotating eccentric (paper Eq. 16, model specification 4.6): the
+/// A drum's rotating eccentric (paper Eq. 16, docs/model-jiao2020.md section 4.6): the
 /// vertical projection of the centrifugal force,
 /// `F_e(t) = m_e*e*omega^2*sin(omega*t + phase)`, omega = 2*pi*f, upward on
 /// the body point.

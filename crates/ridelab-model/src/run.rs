@@ -250,12 +250,19 @@ impl RunOutput {
     }
 }
 
-struct System<'a> {
-    asm: &'a Assembly,
-    inputs: Inputs<'a>,
+/// A vehicle's equations of motion as a first-order system for the
+/// integrators ([`OdeSystem`]): `y' = f(t, y)` of [`Assembly::rhs`] on
+/// `inputs` (terrain, speed, loads), with the contact signature for the
+/// integrators' switch count and the DOF names in error messages. The one
+/// adapter of the two (the runs, the tests and the benches use it).
+pub struct AssemblyOde<'a> {
+    /// The assembled vehicle.
+    pub asm: &'a Assembly,
+    /// Terrain, speed and loads of the run.
+    pub inputs: Inputs<'a>,
 }
 
-impl OdeSystem for System<'_> {
+impl OdeSystem for AssemblyOde<'_> {
     fn state_len(&self) -> usize {
         self.asm.n_state()
     }
@@ -339,7 +346,7 @@ pub fn simulate_into(
         .iter()
         .map(|u| if *u == "rad" { config.max_excursion_rad } else { config.max_excursion_m })
         .collect();
-    let sys = System { asm, inputs };
+    let sys = AssemblyOde { asm, inputs };
     let mut y = equilibrium.state.clone();
     let mut dy = vec![0.0; asm.n_state()];
     // The last sampled state, to name the element most involved if the run fails.

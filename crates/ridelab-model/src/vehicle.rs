@@ -56,6 +56,10 @@ pub struct VehicleFile {
     /// Default terrain of the vehicle (used when a run names none).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub terrain: Option<TerrainDefault>,
+    /// Values a publication reports for this vehicle (`[published]`), set
+    /// beside ridelab's by `compare`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub published: Option<crate::published::Published>,
 }
 
 /// The `[terrain]` table: the terrain a run uses unless told otherwise.
@@ -386,6 +390,10 @@ impl VehicleFile {
             |field: String, reason: String| VehicleError::Invalid { path: path.to_path_buf(), field, reason };
         if let Some(t) = &self.terrain {
             t.default.validate().map_err(|e| bad("terrain.default".into(), e.to_string()))?;
+        }
+        if let Some(p) = &self.published {
+            let responses: Vec<&str> = self.responses.iter().map(|r| r.name.as_str()).collect();
+            p.validate(&self.mount_kinds(), &responses).map_err(|(field, reason)| bad(field, reason))?;
         }
         let g = self.vehicle.gravity_m_per_s2;
         if !(g.is_finite() && g >= 0.0) {

@@ -97,3 +97,22 @@ fn profile_too_short_is_refused_before_the_run() {
     let e = ridelab_model::simulate(&asm, Some(&p), &cfg).unwrap_err().to_string();
     assert!(e.contains("covers x = 0.000 .. 10.000 m") && e.contains("needs x = 0.000 .. 20.000 m"), "{e}");
 }
+
+/// `[published]` values name the vehicle's variants and responses; a bad
+/// name is refused with the field and the names there are.
+#[test]
+fn published_values_must_name_the_vehicles_variants_and_responses() {
+    let text = ridelab_model::presets::by_name("jiao2020").unwrap().to_toml_string();
+    let label = std::path::Path::new("roller.toml");
+    assert!(ridelab_model::VehicleFile::from_toml_str(&text, label).is_ok());
+    let bad = text.replace("[published.weighted_rms.ahi]", "[published.weighted_rms.xyz]");
+    let e = ridelab_model::VehicleFile::from_toml_str(&bad, label).unwrap_err().to_string();
+    assert!(
+        e.contains("published.weighted_rms.xyz")
+            && e.contains("no mount variant `xyz`; this vehicle has: tri, pi, hi, ahi, hpi"),
+        "{e}"
+    );
+    let bad = text.replace("cab_pitch = 0.21", "cab_yaw = 0.21");
+    let e = ridelab_model::VehicleFile::from_toml_str(&bad, label).unwrap_err().to_string();
+    assert!(e.contains("published.weighted_rms.ahi.cab_yaw") && e.contains("no response `cab_yaw`"), "{e}");
+}

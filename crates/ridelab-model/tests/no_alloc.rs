@@ -9,7 +9,7 @@ use ridelab_model::equilibrium::static_equilibrium;
 use ridelab_model::presets::by_name;
 use ridelab_model::solver::exprk::{self, ExpRkOptions};
 use ridelab_model::solver::split::SplitAssembly;
-use ridelab_model::solver::{integrate, Dopri5Options, OdeSystem};
+use ridelab_model::solver::{integrate, Dopri5Options};
 use ridelab_model::{Assembly, VehicleFile};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -29,16 +29,6 @@ unsafe impl GlobalAlloc for Counting {
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
-
-struct Sys<'a>(&'a Assembly, Inputs<'a>);
-impl OdeSystem for Sys<'_> {
-    fn state_len(&self) -> usize {
-        self.0.n_state()
-    }
-    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
-        self.0.rhs(t, y, dy, &self.1);
-    }
-}
 
 fn allocations_during(f: impl FnOnce()) -> usize {
     let before = ALLOCATIONS.load(Ordering::SeqCst);
@@ -67,7 +57,7 @@ fn rhs_and_integration_loop_do_not_allocate() {
         });
         assert_eq!(n, 0, "{kind}: the RHS allocated {n} times in 1000 calls");
         // The integrator allocates its work arrays once: the count does not grow with the duration.
-        let sys = Sys(&asm, inp);
+        let sys = ridelab_model::AssemblyOde { asm: &asm, inputs: inp };
         let count = |t_end: f64| {
             let mut y0 = y.clone();
             allocations_during(|| {

@@ -1,4 +1,4 @@
-//! The built-in preset against the model specification (sections 5 and 9).
+//! The built-in preset against docs/model-jiao2020.md (sections 5 and 9).
 
 use ridelab_model::assembly::{Assembly, Inputs};
 use ridelab_model::equilibrium::static_equilibrium;
@@ -44,7 +44,7 @@ fn static_equilibrium_matches_spec_section_5() {
         let got = state(name);
         assert!(((got - want) / want).abs() < 1e-4, "{name}: {got} vs {want}");
     }
-    // The soil "half compressions" of spec §5 are the Kelvin-Voigt compressions
+    // The soil "half compressions" of model §5 are the Kelvin-Voigt compressions
     // s_kv = k_sp*Delta/(k_sp + k_se) (0.870 of the penetration Delta).
     for (name, want) in
         [("soil under drum, left half.s_kv", 2.19152e-3), ("soil under drum, right half.s_kv", 2.16051e-3)]
@@ -58,7 +58,7 @@ fn static_equilibrium_matches_spec_section_5() {
 
 #[test]
 fn joint_heave_bushing_is_in_tension_at_rest() {
-    // spec §3 note J: about -21 kN.
+    // model §3 note J: about -21 kN.
     let asm = assembly("tri");
     let eq = static_equilibrium(&asm, &flat()).unwrap();
     let forces = asm.connection_forces(0.0, &eq.state, &flat());
@@ -84,7 +84,7 @@ fn linearised_tri_modes_match_spec_section_9() {
 #[test]
 fn every_mount_kind_has_an_equilibrium_with_the_same_static_cab_position() {
     // HPI/PI keep the TRI static stiffness (k_e = k_r) and v = delta at rest, so
-    // every kind's equilibrium equals TRI's (spec §4.3: "k_r = k_e").
+    // every kind's equilibrium equals TRI's (model §4.3: "k_r = k_e").
     let tri = static_equilibrium(&assembly("tri"), &flat()).unwrap();
     for kind in jiao2020::MOUNT_KINDS {
         let asm = assembly(kind);

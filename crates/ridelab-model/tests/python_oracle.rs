@@ -1,5 +1,5 @@
 //! Independent re-computation: the preset against `tools/spec_check/roller11.py`,
-//! a separate Python/scipy implementation of the model specification
+//! a separate Python/scipy implementation of the preset's model (docs/model-jiao2020.md)
 //! (DOP853, rtol 1e-12), on the same terrain CSV. Reference numbers and the
 //! commands that made them: `tools/spec_check/reference_results.json`.
 //! These runs use DOPRI5 explicitly (the default integrator is the

@@ -49,16 +49,11 @@ fn undamped_period_and_energy_over_100_periods() {
     let omega = (k / m).sqrt();
     let period = 2.0 * PI / omega;
     // Start displaced by 1 cm, at rest: integrate with the engine's integrator directly.
-    use ridelab_model::solver::{integrate, Dopri5Options, OdeSystem};
-    struct S<'a>(&'a Assembly);
-    impl OdeSystem for S<'_> {
-        fn state_len(&self) -> usize {
-            self.0.n_state()
-        }
-        fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
-            self.0.rhs(t, y, dy, &Inputs { terrain: None, speed_m_per_s: 0.0, loads_on: false });
-        }
-    }
+    use ridelab_model::solver::{integrate, Dopri5Options};
+    let ode = ridelab_model::AssemblyOde {
+        asm: &asm,
+        inputs: Inputs { terrain: None, speed_m_per_s: 0.0, loads_on: false },
+    };
     let (rtol, atol) = (1e-10, 1e-13);
     let opts = Dopri5Options { stepping: Stepping::Adaptive { rtol, atol }, ..Default::default() };
     let mut y = vec![0.01, 0.0];
@@ -67,7 +62,7 @@ fn undamped_period_and_energy_over_100_periods() {
     let mut crossings = Vec::new();
     let mut prev = (0.0, 0.01);
     let dt = period / 200.0;
-    integrate(&S(&asm), 0.0, &mut y, 100.0 * period, dt, &opts, |t, ys| {
+    integrate(&ode, 0.0, &mut y, 100.0 * period, dt, &opts, |t, ys| {
         worst_energy = worst_energy.max(((asm.linear_energy(ys) - e0) / e0).abs());
         // Upward zero crossings of the velocity sign change: use displacement maxima via
         // downward zero crossings of z, interpolated linearly.

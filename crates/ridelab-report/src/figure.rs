@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::bar_chart::BarChart;
 use crate::line_plot::PreparedLine;
-use crate::{atomic, font, raster, style, LinePlot, PlotGrid, ReportError};
+use crate::{font, raster, style, LinePlot, PlotGrid, ReportError};
 
 /// What a figure shows.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -211,8 +211,8 @@ pub fn write_figure(fig: &Figure, dir: &Path) -> Result<WrittenFigure, ReportErr
     let png_path = dir.join(format!("{}.png", fig.file_stem));
     let (w, h) = fig.size();
     let png = raster::encode_png_rgb(&rgb, w, h, &png_path)?;
-    atomic::write_atomic(&svg_path, svg.as_bytes())?;
-    atomic::write_atomic(&png_path, &png)?;
+    crate::write_file(&svg_path, svg.as_bytes())?;
+    crate::write_file(&png_path, &png)?;
     Ok(WrittenFigure {
         file_stem: fig.file_stem.clone(),
         title: fig.title().to_string(),

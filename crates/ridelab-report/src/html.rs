@@ -7,7 +7,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::{atomic, ReportError, WrittenFigure};
+use crate::{ReportError, WrittenFigure};
 
 /// A table with a caption, a header row and body rows of plain text cells.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -244,7 +244,7 @@ impl HtmlReport {
 /// # Errors
 /// [`ReportError::Io`] naming `path`.
 pub fn write_html(report: &HtmlReport, path: &Path) -> Result<(), ReportError> {
-    atomic::write_atomic(path, report.render().as_bytes())
+    crate::write_file(path, report.render().as_bytes())
 }
 
 #[cfg(test)]

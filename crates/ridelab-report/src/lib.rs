@@ -42,7 +42,6 @@
 //! ```
 #![deny(missing_docs)]
 
-mod atomic;
 mod axis;
 mod bar_chart;
 mod error;
@@ -55,7 +54,6 @@ mod raster;
 mod series;
 pub mod style;
 
-pub use atomic::write_atomic;
 pub use axis::MAX_LOG_DECADES;
 pub use bar_chart::{BarChart, BarGroup};
 pub use error::ReportError;
@@ -65,3 +63,14 @@ pub use html::{escape_html, inline_svg, write_html, HtmlReport, Section, Table};
 pub use line_plot::LinePlot;
 pub use raster::encode_png_rgb;
 pub use series::{decimate_min_max, Scale, Series};
+
+/// Writes `bytes` to `path` atomically ([`ridelab_io::write_atomic`]):
+/// readers see the old file or the complete new one. The parent directory
+/// must exist.
+///
+/// # Errors
+/// [`ReportError::Io`] naming `path`.
+pub(crate) fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), ReportError> {
+    ridelab_io::write_atomic(path, |w| w.write_all(bytes))
+        .map_err(|source| ReportError::Io { path: path.to_path_buf(), source })
+}

@@ -38,7 +38,7 @@ fn bench(c: &mut Criterion) {
     let results = run_mounts(&v, &label, Some(&profile), &spec, &|_, _| {});
     let integration: f64 = results.iter().map(|(_, r)| r.as_ref().unwrap().wall_time_s).sum();
     eprintln!("integration (sum over mounts, one run each, measured inside simulate): {integration:.3} s");
-    let cmp = compare(results, "tri");
+    let cmp = compare(results, "tri", &v.responses, v.published.as_ref());
     let dir = std::env::temp_dir().join(format!("ridelab-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mut g = c.benchmark_group("report");

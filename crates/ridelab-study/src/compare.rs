@@ -1,5 +1,7 @@
-//! Comparing mount kinds on the same vehicle and terrain (the paper's
-//! section 5), in parallel across cores.
+//! Comparing a vehicle's mount variants on the same terrain, in parallel
+//! across cores, with reductions against a baseline variant and, where the
+//! vehicle file carries published values (`[published]`,
+//! [`ridelab_model::published`]), ours beside them.
 //!
 //! Every mount runs on the same terrain realisation. Runs are independent
 //! and each is single-threaded, so the numbers do not depend on the number
@@ -10,11 +12,12 @@
 //! ([`crate::stream`]), so memory does not grow with the duration.
 
 use crate::accuracy::{AccuracyCheck, AccuracyEstimate, CheckedRun};
-use crate::paper;
 use crate::response::{EvaluationError, EvaluationSettings, ResponseReport};
 use crate::stream::StreamingEvaluation;
 use rayon::prelude::*;
+use ridelab_model::published::{Published, ReductionStatistic};
 use ridelab_model::solver::SolverStats;
+use ridelab_model::vehicle::ResponseDef;
 use ridelab_model::{Assembly, RunConfig, RunError, VehicleError, VehicleFile};
 use ridelab_terrain::Profile;
 use std::collections::BTreeMap;
@@ -196,34 +199,62 @@ pub struct Reduction {
     pub max_psd_below_4hz_percent: Option<f64>,
 }
 
-/// Ours against the paper for one number.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+/// Ours against a published value for one number.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Gap {
     /// ridelab's value.
     pub ours: f64,
-    /// The paper's value.
-    pub paper: f64,
-    /// ours - paper (same unit).
+    /// The published value.
+    pub published: f64,
+    /// ours - published (same unit).
     pub difference: f64,
-    /// 100*(ours - paper)/paper, percent.
+    /// 100*(ours - published)/published, percent.
     pub relative_percent: f64,
 }
 
 impl Gap {
-    fn new(ours: f64, paper: f64) -> Self {
-        Self { ours, paper, difference: ours - paper, relative_percent: 100.0 * (ours - paper) / paper }
+    fn new(ours: f64, published: f64) -> Self {
+        Self {
+            ours,
+            published,
+            difference: ours - published,
+            relative_percent: 100.0 * (ours - published) / published,
+        }
     }
 }
 
-/// The `gap` block: ours against the paper.
-#[derive(Debug, Clone, Default, serde::Serialize)]
+/// Our reduction of one variant against another beside the published one.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ReductionGap {
+    /// The variant compared.
+    pub mount: String,
+    /// The variant it is compared against.
+    pub baseline: String,
+    /// Which statistic.
+    pub statistic: ReductionStatistic,
+    /// Response -> our percent lower against the published percent lower
+    /// (percentage points in `difference`).
+    pub percent: BTreeMap<String, Gap>,
+}
+
+/// The `gap` block: ours against the vehicle's published values.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Gaps {
-    /// mount -> response -> weighted r.m.s. gap (Table 5).
+    /// mount -> response -> weighted r.m.s. gap.
     pub weighted_rms: BTreeMap<String, BTreeMap<String, Gap>>,
-    /// response -> HPI-vs-TRI reduction of the max PSD below 4 Hz, percentage points.
-    pub hpi_max_psd_below_4hz_reduction_percent: BTreeMap<String, Gap>,
-    /// response -> HPI-vs-TRI reduction of the weighted r.m.s., percentage points.
-    pub hpi_weighted_rms_reduction_percent: BTreeMap<String, Gap>,
+    /// One entry per published reduction whose two variants finished.
+    pub reductions: Vec<ReductionGap>,
+}
+
+/// A response as the comparison reports it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ResponseInfo {
+    /// Name (the vehicle's `[[response]]`).
+    pub name: String,
+    /// Unit of its samples (e.g. `m/s^2`).
+    pub unit: String,
+    /// Its ISO 2631-1 weighting, if any.
+    pub weighting: Option<String>,
 }
 
 /// A whole comparison, as reported (JSON and tables).
@@ -231,6 +262,8 @@ pub struct Gaps {
 pub struct Comparison {
     /// Mount kinds in display order.
     pub order: Vec<String>,
+    /// The vehicle's responses, in its order.
+    pub responses: Vec<ResponseInfo>,
     /// Results of the mounts that finished.
     pub mounts: BTreeMap<String, MountRun>,
     /// Mounts that failed, with their error.
@@ -239,17 +272,19 @@ pub struct Comparison {
     pub interrupted: Vec<String>,
     /// Every mount finished (none failed, none interrupted).
     pub complete: bool,
-    /// The baseline mount of the reductions.
+    /// The baseline mount of `reductions`.
     pub baseline: String,
-    /// mount -> response -> reductions against the baseline.
-    pub reductions_vs_tri: BTreeMap<String, BTreeMap<String, Reduction>>,
+    /// mount -> response -> reductions against `baseline`.
+    pub reductions: BTreeMap<String, BTreeMap<String, Reduction>>,
     /// mount -> resonance frequencies, Hz: the PSD peaks of all responses,
     /// merged where closer than 0.15 Hz, ascending.
     pub resonances_hz: BTreeMap<String, Vec<f64>>,
-    /// The paper's published values.
-    pub paper: paper::PaperValues,
-    /// Ours against the paper.
-    pub gap: Gaps,
+    /// The vehicle's published values (absent: it carries none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub published: Option<Published>,
+    /// Ours against them (absent without published values).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gap: Option<Gaps>,
 }
 
 fn pct(x: f64, base: f64) -> f64 {
@@ -270,9 +305,15 @@ fn resonances(run: &MountRun) -> Vec<f64> {
     merged
 }
 
-/// Builds the comparison from the per-mount results; `baseline` is the
-/// mount the reductions are taken against (the paper's `tri`).
-pub fn compare(results: Vec<(String, Result<MountRun, CompareError>)>, baseline: &str) -> Comparison {
+/// Builds the comparison from the per-mount results: `baseline` is the
+/// mount the reductions are taken against, `responses` the vehicle's (in
+/// its order), `published` its published values (gaps only with them).
+pub fn compare(
+    results: Vec<(String, Result<MountRun, CompareError>)>,
+    baseline: &str,
+    responses: &[ResponseDef],
+    published: Option<&Published>,
+) -> Comparison {
     let order: Vec<String> = results.iter().map(|(m, _)| m.clone()).collect();
     let mut mounts = BTreeMap::new();
     let mut failed = BTreeMap::new();
@@ -291,59 +332,95 @@ pub fn compare(results: Vec<(String, Result<MountRun, CompareError>)>, baseline:
     let mut reductions = BTreeMap::new();
     if let Some(base) = mounts.get(baseline) {
         for (m, run) in &mounts {
-            let mut per = BTreeMap::new();
-            for (name, r) in &run.responses {
-                let b = &base.responses[name];
-                per.insert(
-                    name.clone(),
-                    Reduction {
-                        weighted_rms_percent: r.weighted_rms.zip(b.weighted_rms).map(|(x, y)| pct(x, y)),
-                        rms_percent: pct(r.summary.rms, b.summary.rms),
-                        max_psd_below_4hz_percent: r
-                            .max_psd_below_4hz
-                            .zip(b.max_psd_below_4hz)
-                            .map(|(x, y)| pct(x[1], y[1])),
-                    },
-                );
-            }
-            reductions.insert(m.clone(), per);
+            reductions.insert(m.clone(), reductions_of(run, base));
         }
     }
-    let mut gap = Gaps::default();
-    for (m, run) in &mounts {
-        let mut per = BTreeMap::new();
-        for (name, r) in &run.responses {
-            if let (Some(ours), Some(p)) = (r.weighted_rms, paper::weighted_rms(m, name)) {
-                per.insert(name.clone(), Gap::new(ours, p));
+    let infos = responses
+        .iter()
+        .map(|r| {
+            let unit =
+                mounts.values().find_map(|run| run.responses.get(&r.name)).map(|x| x.summary.unit.clone());
+            ResponseInfo {
+                name: r.name.clone(),
+                unit: unit.unwrap_or_default(),
+                weighting: r.weighting.clone(),
             }
-        }
-        if !per.is_empty() {
-            gap.weighted_rms.insert(m.clone(), per);
-        }
-    }
-    if let Some(hpi) = reductions.get("hpi") {
-        for (name, red) in hpi {
-            if let Some((psd_p, rms_p)) = paper::hpi_reductions(name) {
-                if let Some(x) = red.max_psd_below_4hz_percent {
-                    gap.hpi_max_psd_below_4hz_reduction_percent.insert(name.clone(), Gap::new(x, psd_p));
-                }
-                if let Some(x) = red.weighted_rms_percent {
-                    gap.hpi_weighted_rms_reduction_percent.insert(name.clone(), Gap::new(x, rms_p));
-                }
-            }
-        }
-    }
+        })
+        .collect();
+    let gap = published.map(|p| gaps(&mounts, p));
     let resonances_hz = mounts.iter().map(|(m, r)| (m.clone(), resonances(r))).collect();
     Comparison {
         order,
+        responses: infos,
         complete: failed.is_empty() && interrupted.is_empty(),
         mounts,
         failed,
         interrupted,
         baseline: baseline.to_string(),
-        reductions_vs_tri: reductions,
+        reductions,
         resonances_hz,
-        paper: paper::values(),
+        published: published.cloned(),
         gap,
     }
+}
+
+/// Every response's reductions of `run` against `base`.
+fn reductions_of(run: &MountRun, base: &MountRun) -> BTreeMap<String, Reduction> {
+    run.responses
+        .iter()
+        .filter_map(|(name, r)| {
+            let b = base.responses.get(name)?;
+            Some((
+                name.clone(),
+                Reduction {
+                    weighted_rms_percent: r.weighted_rms.zip(b.weighted_rms).map(|(x, y)| pct(x, y)),
+                    rms_percent: pct(r.summary.rms, b.summary.rms),
+                    max_psd_below_4hz_percent: r
+                        .max_psd_below_4hz
+                        .zip(b.max_psd_below_4hz)
+                        .map(|(x, y)| pct(x[1], y[1])),
+                },
+            ))
+        })
+        .collect()
+}
+
+/// Ours against `p` for the mounts that finished.
+fn gaps(mounts: &BTreeMap<String, MountRun>, p: &Published) -> Gaps {
+    let mut gap = Gaps::default();
+    for (m, run) in mounts {
+        let per: BTreeMap<String, Gap> = run
+            .responses
+            .iter()
+            .filter_map(|(name, r)| {
+                Some((name.clone(), Gap::new(r.weighted_rms?, p.weighted_rms_of(m, name)?)))
+            })
+            .collect();
+        if !per.is_empty() {
+            gap.weighted_rms.insert(m.clone(), per);
+        }
+    }
+    for red in &p.reductions {
+        let (Some(run), Some(base)) = (mounts.get(&red.mount), mounts.get(&red.baseline)) else { continue };
+        let ours = reductions_of(run, base);
+        let percent = red
+            .percent
+            .iter()
+            .filter_map(|(name, &published)| {
+                let r = ours.get(name)?;
+                let x = match red.statistic {
+                    ReductionStatistic::WeightedRms => r.weighted_rms_percent,
+                    ReductionStatistic::MaxPsdBelow4hz => r.max_psd_below_4hz_percent,
+                }?;
+                Some((name.clone(), Gap::new(x, published)))
+            })
+            .collect();
+        gap.reductions.push(ReductionGap {
+            mount: red.mount.clone(),
+            baseline: red.baseline.clone(),
+            statistic: red.statistic,
+            percent,
+        });
+    }
+    gap
 }

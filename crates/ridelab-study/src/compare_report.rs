@@ -1,20 +1,15 @@
-//! Figures and the HTML report of a comparison (the paper's Figs. 5-7 and
-//! Tables 4-5, ours beside the paper's).
+//! Tables, figures and the HTML report of a comparison, for any vehicle:
+//! driven by its responses (names, units, weightings) and mount variants,
+//! with published columns only where the vehicle carries published values
+//! (`[published]`; the preset: the paper's Tables 4-5 and Figs. 5-7).
 
-use crate::compare::Comparison;
-use crate::paper;
+use crate::compare::{Comparison, ResponseInfo};
+use ridelab_model::published::ReductionStatistic;
 use ridelab_report::{
     write_figure, write_html, BarChart, BarGroup, Figure, FigureKind, HtmlReport, LinePlot, PlotGrid,
     ReportError, Scale, Section, Series, Table, WrittenFigure,
 };
 use std::path::Path;
-
-/// Labels of the three paper responses: (name, title, PSD unit, acceleration unit).
-const RESPONSES: [(&str, &str, &str, &str); 3] = [
-    ("seat_heave", "Seat heave acceleration", "(m/s²)²/Hz", "m/s²"),
-    ("cab_pitch", "Cab pitch acceleration", "(rad/s²)²/Hz", "rad/s²"),
-    ("cab_roll", "Cab roll acceleration", "(rad/s²)²/Hz", "rad/s²"),
-];
 
 fn fmt(x: Option<f64>, digits: usize) -> String {
     match x {
@@ -24,54 +19,99 @@ fn fmt(x: Option<f64>, digits: usize) -> String {
     }
 }
 
-/// The Table 5 comparison rows: mount, then for each response ours, paper, gap %.
+/// A response's name as a title: `seat_heave` -> `Seat heave`.
+pub fn title_of(name: &str) -> String {
+    let t = name.replace('_', " ");
+    let mut c = t.chars();
+    match c.next() {
+        Some(f) => f.to_uppercase().chain(c).collect(),
+        None => t,
+    }
+}
+
+/// A unit for display: `m/s^2` -> `m/s²`.
+fn pretty(unit: &str) -> String {
+    unit.replace("^2", "²")
+}
+
+/// The responses with a weighting (those with a weighted r.m.s.).
+fn weighted(c: &Comparison) -> impl Iterator<Item = &ResponseInfo> {
+    c.responses.iter().filter(|r| r.weighting.is_some())
+}
+
+/// Whether the vehicle publishes a weighted r.m.s. of `response` for any variant.
+fn published_rms_for(c: &Comparison, response: &str) -> bool {
+    c.published.as_ref().is_some_and(|p| p.weighted_rms.values().any(|per| per.contains_key(response)))
+}
+
+/// The weighted r.m.s. of every weighted response per mount; with the
+/// published value and the gap beside it where the vehicle publishes one.
 pub fn weighted_rms_table(c: &Comparison) -> Table {
     let mut header = vec!["mount".to_string()];
-    for (_, title, _, unit) in RESPONSES {
-        let short = title.trim_end_matches(" acceleration");
-        header.push(format!("{short} a_w ours ({unit})"));
-        header.push("paper".into());
-        header.push("gap %".into());
+    for r in weighted(c) {
+        header.push(format!("{} a_w ({})", title_of(&r.name), pretty(&r.unit)));
+        if published_rms_for(c, &r.name) {
+            header.push("published".into());
+            header.push("gap %".into());
+        }
     }
     let mut rows = Vec::new();
     for m in &c.order {
         let mut row = vec![m.clone()];
         let run = c.mounts.get(m);
-        for (name, ..) in RESPONSES {
-            let ours = run.and_then(|r| r.responses.get(name)).and_then(|r| r.weighted_rms);
-            let p = paper::weighted_rms(m, name);
+        for r in weighted(c) {
+            let ours = run.and_then(|x| x.responses.get(&r.name)).and_then(|x| x.weighted_rms);
             row.push(fmt(ours, 4));
-            row.push(fmt(p, 2));
-            row.push(fmt(ours.zip(p).map(|(o, p)| 100.0 * (o - p) / p), 1));
+            if published_rms_for(c, &r.name) {
+                let p = c.published.as_ref().and_then(|p| p.weighted_rms_of(m, &r.name));
+                row.push(fmt(p, 2));
+                row.push(fmt(ours.zip(p).map(|(o, p)| 100.0 * (o - p) / p), 1));
+            }
         }
         rows.push(row);
     }
+    let weightings: Vec<String> =
+        weighted(c).map(|r| format!("{} {}", r.weighting.as_deref().unwrap_or(""), r.name)).collect();
+    let against = match &c.published {
+        Some(p) if c.responses.iter().any(|r| published_rms_for(c, &r.name)) => {
+            format!(", against {}", p.source)
+        }
+        _ => String::new(),
+    };
     Table {
-        caption: "Weighted r.m.s. (ISO 2631-1: Wk seat heave, We pitch and roll) over the statistics window, ours against the paper's Table 5".into(),
+        caption: format!(
+            "Weighted r.m.s. (ISO 2631-1: {}) over the statistics window{against}",
+            weightings.join(", ")
+        ),
         header,
         rows,
     }
 }
 
-/// Unweighted r.m.s., max PSD below 4 Hz and reductions against the baseline.
+/// Unweighted r.m.s., max PSD below 4 Hz and changes against the baseline,
+/// for every response.
 pub fn details_table(c: &Comparison) -> Table {
     let mut header = vec!["mount".to_string()];
-    for (_, title, psd_unit, unit) in RESPONSES {
-        let short = title.trim_end_matches(" acceleration");
-        header.push(format!("{short} rms ({unit})"));
-        header.push(format!("max PSD <4 Hz ({psd_unit})"));
-        header.push(format!("a_w vs {} %", c.baseline));
+    for r in &c.responses {
+        let (t, u) = (title_of(&r.name), pretty(&r.unit));
+        header.push(format!("{t} rms ({u})"));
+        header.push(format!("max PSD <4 Hz (({u})²/Hz)"));
+        if r.weighting.is_some() {
+            header.push(format!("a_w vs {} %", c.baseline));
+        }
         header.push(format!("PSD vs {} %", c.baseline));
     }
     let mut rows = Vec::new();
     for m in &c.order {
         let mut row = vec![m.clone()];
-        for (name, ..) in RESPONSES {
-            let r = c.mounts.get(m).and_then(|r| r.responses.get(name));
-            let red = c.reductions_vs_tri.get(m).and_then(|x| x.get(name));
+        for info in &c.responses {
+            let r = c.mounts.get(m).and_then(|x| x.responses.get(&info.name));
+            let red = c.reductions.get(m).and_then(|x| x.get(&info.name));
             row.push(fmt(r.map(|r| r.summary.rms), 4));
             row.push(fmt(r.and_then(|r| r.max_psd_below_4hz).map(|x| x[1]), 4));
-            row.push(fmt(red.and_then(|x| x.weighted_rms_percent).map(|x| -x), 1));
+            if info.weighting.is_some() {
+                row.push(fmt(red.and_then(|x| x.weighted_rms_percent).map(|x| -x), 1));
+            }
             row.push(fmt(red.and_then(|x| x.max_psd_below_4hz_percent).map(|x| -x), 1));
         }
         rows.push(row);
@@ -86,64 +126,82 @@ pub fn details_table(c: &Comparison) -> Table {
     }
 }
 
-/// HPI against TRI: our reductions beside the paper's (sections 5.2-5.3).
-pub fn hpi_table(c: &Comparison) -> Table {
-    let mut rows = Vec::new();
-    for (name, title, ..) in RESPONSES {
-        let psd = c.gap.hpi_max_psd_below_4hz_reduction_percent.get(name);
-        let rms = c.gap.hpi_weighted_rms_reduction_percent.get(name);
-        rows.push(vec![
-            title.to_string(),
-            fmt(psd.map(|g| g.ours), 1),
-            fmt(psd.map(|g| g.paper), 1),
-            fmt(rms.map(|g| g.ours), 1),
-            fmt(rms.map(|g| g.paper), 1),
-        ]);
-    }
-    Table {
-        caption: "HPI against TRI, percent lower: ours and the paper's".into(),
-        header: ["response", "max PSD <4 Hz ours", "paper", "weighted r.m.s. ours", "paper"]
-            .map(String::from)
-            .to_vec(),
+/// The published reductions (one variant against another), ours beside
+/// them; None where the vehicle publishes none.
+pub fn published_reductions_table(c: &Comparison) -> Option<Table> {
+    let gap = c.gap.as_ref().filter(|g| !g.reductions.is_empty())?;
+    let source = c.published.as_ref().map(|p| p.source.as_str()).unwrap_or("");
+    let rows = gap
+        .reductions
+        .iter()
+        .flat_map(|red| {
+            let what = match red.statistic {
+                ReductionStatistic::WeightedRms => "weighted r.m.s.",
+                ReductionStatistic::MaxPsdBelow4hz => "max PSD <4 Hz",
+            };
+            let order = c.responses.iter().filter_map(|r| Some((&r.name, red.percent.get(&r.name)?)));
+            order.map(move |(name, g)| {
+                vec![
+                    format!("{} against {}", red.mount, red.baseline),
+                    what.to_string(),
+                    title_of(name),
+                    fmt(Some(g.ours), 1),
+                    fmt(Some(g.published), 1),
+                ]
+            })
+        })
+        .collect();
+    Some(Table {
+        caption: format!("Percent lower, ours and the published values ({source})"),
+        header: ["variants", "statistic", "response", "ours %", "published %"].map(String::from).to_vec(),
         rows,
-    }
+    })
 }
 
-/// Resonance frequencies, ours (PSD peaks of the three responses) and the paper's Table 4.
+/// Resonance frequencies per mount (PSD peaks of every response), with the
+/// published ones where the vehicle publishes them.
 pub fn resonance_table(c: &Comparison) -> Table {
     let list = |v: &[f64]| v.iter().map(|f| format!("{f:.2}")).collect::<Vec<_>>().join(", ");
+    let published = c.published.as_ref().filter(|p| !p.resonances_hz.is_empty());
     let rows = c
         .order
         .iter()
         .map(|m| {
-            vec![
-                m.clone(),
-                c.resonances_hz.get(m).map(|v| list(v)).unwrap_or_else(|| "-".into()),
-                c.paper.resonances_hz.get(m).map(|v| list(v)).unwrap_or_else(|| "-".into()),
-            ]
+            let mut row =
+                vec![m.clone(), c.resonances_hz.get(m).map(|v| list(v)).unwrap_or_else(|| "-".into())];
+            if let Some(p) = published {
+                row.push(p.resonances_hz.get(m).map(|v| list(v)).unwrap_or_else(|| "-".into()));
+            }
+            row
         })
         .collect();
-    Table {
-        caption: "Resonance frequencies (Hz): prominent PSD peaks of the three responses, ours and the paper's Table 4".into(),
-        header: ["mount", "ours", "paper"].map(String::from).to_vec(),
-        rows,
+    let mut header = vec!["mount".to_string(), "ours".to_string()];
+    let mut caption = "Resonance frequencies (Hz): prominent PSD peaks of the responses".to_string();
+    if let Some(p) = published {
+        header.push("published".into());
+        caption.push_str(&format!(", ours and {}", p.source));
     }
+    Table { caption, header, rows }
 }
 
-/// Writes the figures into `dir`; returns them for the report.
+/// Writes the figures into `dir`: the responses' PSDs (`psd`), their time
+/// histories over `history_window_s` (`time_history`) and one bar chart of
+/// the weighted r.m.s. per weighted response (`rms_NAME`); returns them for
+/// the report.
 pub fn write_figures(
     c: &Comparison,
     dir: &Path,
     history_window_s: (f64, f64),
 ) -> Result<Vec<WrittenFigure>, ReportError> {
     let mut figs = Vec::new();
-    // Fig. 5: PSD overlays.
-    let psd_panels = RESPONSES
+    let cf = |fig: &str| if c.published.is_some() { format!(" (cf. {fig})") } else { String::new() };
+    let psd_panels = c
+        .responses
         .iter()
-        .map(|(name, title, unit, _)| LinePlot {
-            title: format!("{title} PSD"),
+        .map(|info| LinePlot {
+            title: format!("{} PSD", title_of(&info.name)),
             x_label: "Frequency (Hz)".into(),
-            y_label: format!("PSD ({unit})"),
+            y_label: format!("PSD (({})²/Hz)", pretty(&info.unit)),
             x_scale: Scale::Log10,
             y_scale: Scale::Log10,
             x_range: Some((0.3, 60.0)),
@@ -151,7 +209,7 @@ pub fn write_figures(
                 .order
                 .iter()
                 .filter_map(|m| {
-                    let r = c.mounts.get(m)?.responses.get(*name)?;
+                    let r = c.mounts.get(m)?.responses.get(&info.name)?;
                     Some(Series::new(m.clone(), r.psd.frequency_hz.clone(), r.psd.density.clone()))
                 })
                 .collect(),
@@ -161,20 +219,20 @@ pub fn write_figures(
         &Figure {
             file_stem: "psd".into(),
             kind: FigureKind::Grid(PlotGrid::column(
-                "Acceleration PSDs per mount (cf. paper Fig. 5)",
+                format!("Response PSDs per mount{}", cf("paper Fig. 5")),
                 psd_panels,
             )),
         },
         dir,
     )?);
-    // Fig. 6: time histories over a window.
     let (t0, t1) = history_window_s;
-    let hist_panels = RESPONSES
+    let hist_panels = c
+        .responses
         .iter()
-        .map(|(name, title, _, unit)| LinePlot {
-            title: title.to_string(),
+        .map(|info| LinePlot {
+            title: title_of(&info.name),
             x_label: "Time (s)".into(),
-            y_label: format!("Acceleration ({unit})"),
+            y_label: format!("{} ({})", title_of(&info.name), pretty(&info.unit)),
             x_scale: Scale::Linear,
             y_scale: Scale::Linear,
             x_range: Some((t0, t1)),
@@ -183,7 +241,7 @@ pub fn write_figures(
                 .iter()
                 .filter_map(|m| {
                     let run = c.mounts.get(m)?;
-                    let y = run.series.get(*name)?;
+                    let y = run.series.get(&info.name)?;
                     let (t, y): (Vec<f64>, Vec<f64>) = run
                         .time_s
                         .iter()
@@ -200,30 +258,32 @@ pub fn write_figures(
         &Figure {
             file_stem: "time_history".into(),
             kind: FigureKind::Grid(PlotGrid::column(
-                format!("Acceleration time histories, {t0}-{t1} s (cf. paper Fig. 6)"),
+                format!("Response time histories, {t0}-{t1} s{}", cf("paper Fig. 6")),
                 hist_panels,
             )),
         },
         dir,
     )?);
-    // Fig. 7: weighted r.m.s. bars, ours beside the paper's.
-    for (name, title, _, unit) in RESPONSES {
+    for info in weighted(c) {
+        let name = &info.name;
         let ours = c
             .order
             .iter()
             .map(|m| c.mounts.get(m).and_then(|r| r.responses.get(name)).and_then(|r| r.weighted_rms))
             .collect();
         let mut groups = vec![BarGroup { label: "ridelab".into(), values: ours }];
-        let p: Vec<Option<f64>> = c.order.iter().map(|m| paper::weighted_rms(m, name)).collect();
-        if p.iter().any(|v| v.is_some()) {
-            groups.push(BarGroup { label: "paper (Table 5)".into(), values: p });
+        if let Some(p) = &c.published {
+            let v: Vec<Option<f64>> = c.order.iter().map(|m| p.weighted_rms_of(m, name)).collect();
+            if v.iter().any(|v| v.is_some()) {
+                groups.push(BarGroup { label: "published".into(), values: v });
+            }
         }
         figs.push(write_figure(
             &Figure {
                 file_stem: format!("rms_{name}"),
                 kind: FigureKind::Bar(BarChart {
-                    title: format!("{title}: weighted r.m.s. (cf. paper Fig. 7)"),
-                    y_label: format!("a_w ({unit})"),
+                    title: format!("{}: weighted r.m.s.{}", title_of(name), cf("paper Fig. 7")),
+                    y_label: format!("a_w ({})", pretty(&info.unit)),
                     categories: c.order.clone(),
                     groups,
                 }),
@@ -245,6 +305,8 @@ pub struct ReportContext {
     pub notes: Vec<String>,
     /// ridelab version.
     pub version: String,
+    /// The vehicle's name (the report's title).
+    pub vehicle: String,
 }
 
 /// Writes `dir/report.html` with the tables and the (already written) figures.
@@ -272,26 +334,34 @@ pub fn write_report(
     });
     let (tables_figs, rest): (Vec<_>, Vec<_>) = figures.into_iter().partition(|f| f.file_stem == "psd");
     let report = HtmlReport {
-        title: "ridelab compare: cab isolation mounts".into(),
-        subtitle: "Ride comfort of the cab mounts on the same machine and ground, ours beside Jiao, Nguyen, Le (2020)".into(),
+        title: format!("ridelab compare: {}", ctx.vehicle),
+        subtitle: match &c.published {
+            Some(p) => format!(
+                "Ride comfort of the mount variants on the same vehicle and ground, ours beside {}",
+                p.source
+            ),
+            None => "Ride comfort of the mount variants on the same vehicle and ground".into(),
+        },
         incomplete,
         parameters: ctx.parameters.clone(),
         provenance: ctx.provenance.clone(),
         sections: vec![
             Section {
-                heading: "Weighted r.m.s. (Table 5, Fig. 7)".into(),
+                heading: "Weighted r.m.s.".into(),
                 paragraphs: ctx.notes.clone(),
-                tables: vec![weighted_rms_table(c), hpi_table(c)],
+                tables: std::iter::once(weighted_rms_table(c)).chain(published_reductions_table(c)).collect(),
                 figures: rest.iter().filter(|f| f.file_stem.starts_with("rms_")).cloned().collect(),
             },
             Section {
-                heading: "Spectra and resonances (Table 4, Fig. 5)".into(),
-                paragraphs: vec!["PSD: Welch, Hann window, 50 % overlap, one-sided, over the statistics window.".into()],
+                heading: "Spectra and resonances".into(),
+                paragraphs: vec![
+                    "PSD: Welch, Hann window, 50 % overlap, one-sided, over the statistics window.".into(),
+                ],
                 tables: vec![resonance_table(c), details_table(c)],
                 figures: tables_figs,
             },
             Section {
-                heading: "Time histories (Fig. 6)".into(),
+                heading: "Time histories".into(),
                 figures: rest.into_iter().filter(|f| f.file_stem == "time_history").collect(),
                 ..Default::default()
             },

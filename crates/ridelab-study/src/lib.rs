@@ -4,8 +4,8 @@
 //!   statistics window (unweighted r.m.s.) and ISO 2631-1 evaluation.
 //! - [`accuracy`]: a global error estimate of a run's statistics (companion run).
 //! - [`compare`]: mount kinds on the same vehicle and terrain, in parallel,
-//!   with reductions against the baseline and the gap to the paper.
-//! - [`paper`]: the values the paper publishes.
+//!   with reductions against the baseline and the gap to the values the
+//!   vehicle file publishes (`[published]`), if any.
 //! - [`calibrate`]: the roughness scale that makes the baseline hit a measured value.
 //! - [`seeds`]: mean and spread over terrain realisations.
 //! - [`element_levels`]: each force element's response level in a run
@@ -20,12 +20,10 @@ pub mod calibrate;
 pub mod compare;
 pub mod compare_report;
 pub mod element_levels;
-pub mod paper;
 pub mod response;
 pub mod seeds;
 pub mod spectral;
 pub mod stream;
 
-pub use response::{
-    evaluate_responses, EvaluationError, EvaluationSettings, ResponseReport, ResponseSummary, StudyError,
-};
+pub use response::{EvaluationError, EvaluationSettings, ResponseReport, ResponseSummary, StudyError};
+pub use stream::evaluate_responses;

@@ -2,15 +2,13 @@
 //!
 //! Statistics use the samples `t_k = k/fs` with `settle <= t_k <= T` (both
 //! ends included); r.m.s. is `sqrt(mean(a^2))` with the mean not removed
-//! (model specification section 8). The report types live here; the
+//! (docs/model-jiao2020.md section 8). The report types live here; the
 //! statistics themselves are computed in [`crate::stream`], online during a
-//! run or, by [`evaluate_responses`], from a recorded one.
+//! run or, by [`crate::stream::evaluate_responses`], from a recorded one.
 
-use crate::stream::StreamingEvaluation;
 use ridelab_model::run::RunOutput;
 use ridelab_model::vehicle::{Quantity, ResponseDef};
 use ridelab_model::Assembly;
-use std::collections::BTreeMap;
 
 /// Errors of studies.
 #[derive(Debug, thiserror::Error)]
@@ -164,46 +162,4 @@ pub fn max_psd_below(psd: &ridelab_signal::Psd, f_max_hz: f64) -> Option<[f64; 2
             _ => Some([*f, *d]),
         },
     )
-}
-
-/// Statistics, PSD peaks and (where the response names a weighting) the
-/// ISO 2631-1 evaluation of every response of a recorded run, keyed by
-/// response name.
-///
-/// One code path with the online statistics: the record's samples are fed,
-/// in order, through a [`StreamingEvaluation`] whose statistics window starts
-/// at the first recorded time `>= settle_s` (within 1e-9 s), so a run
-/// evaluated from its record and one evaluated as it goes give the same
-/// numbers to the last bit. `sample_rate_hz` is the record's sample rate, Hz.
-pub fn evaluate_responses(
-    asm: &Assembly,
-    responses: &[ResponseDef],
-    out: &RunOutput,
-    settle_s: f64,
-    sample_rate_hz: f64,
-    settings: &EvaluationSettings,
-) -> Result<BTreeMap<String, ResponseReport>, EvaluationError> {
-    let start = window_start(&out.time_s, settle_s);
-    if start >= out.time_s.len() {
-        return Err(StudyError::EmptyWindow {
-            settle_s,
-            duration_s: out.time_s.last().copied().unwrap_or(0.0),
-        }
-        .into());
-    }
-    let series = responses.iter().map(|r| response_samples(asm, out, r)).collect::<Result<Vec<_>, _>>()?;
-    let mut stream = StreamingEvaluation::with_window(
-        asm,
-        responses,
-        sample_rate_hz,
-        settle_s,
-        start,
-        out.time_s.len(),
-        settings,
-        None,
-    )?;
-    for (k, &t_s) in out.time_s.iter().enumerate() {
-        stream.push_values(t_s, |i, _| series[i][k])?;
-    }
-    Ok(stream.finish()?.0)
 }

@@ -70,10 +70,7 @@ pub fn spread(runs: &[Comparison]) -> BTreeMap<String, BTreeMap<String, Response
                     weighted_rms: col(&|c| c.mounts[m].responses[name].weighted_rms),
                     max_psd_below_4hz: col(&|c| c.mounts[m].responses[name].max_psd_below_4hz.map(|x| x[1])),
                     weighted_rms_reduction_percent: col(&|c| {
-                        c.reductions_vs_tri
-                            .get(m)
-                            .and_then(|r| r.get(name))
-                            .and_then(|r| r.weighted_rms_percent)
+                        c.reductions.get(m).and_then(|r| r.get(name)).and_then(|r| r.weighted_rms_percent)
                     }),
                 },
             );

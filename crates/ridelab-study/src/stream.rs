@@ -1,6 +1,6 @@
 //! Online statistics of a run's named responses: the one implementation of
 //! them, fed sample by sample by a run or, from a record, by
-//! [`crate::response::evaluate_responses`].
+//! [`evaluate_responses`].
 //!
 //! [`StreamingEvaluation`] is a [`SampleSink`]: it takes each sample as the
 //! run produces it and keeps, per response, only running sums (r.m.s.,
@@ -21,12 +21,13 @@
 //! sample times `t_k = k/fs` the integrator produces.
 
 use crate::response::{
-    unit_of, EvaluationError, EvaluationSettings, ResponseReport, ResponseSummary, StudyError,
+    response_samples, unit_of, window_start, EvaluationError, EvaluationSettings, ResponseReport,
+    ResponseSummary, StudyError,
 };
 use ridelab_comfort::{
     ComfortError, ExactWeightingStream, IirWeightingFilter, MetricsAccumulator, Realisation, Weighting,
 };
-use ridelab_model::run::{sample_count, SampleSink};
+use ridelab_model::run::{sample_count, RunOutput, SampleSink};
 use ridelab_model::vehicle::{Quantity, ResponseDef};
 use ridelab_model::{Assembly, RunConfig, RunError};
 use ridelab_signal::WelchAccumulator;
@@ -110,7 +111,7 @@ fn first_window_sample(settle_s: f64, dt: f64) -> usize {
 
 impl StreamingEvaluation {
     /// A sink for a run of `config` of `asm`, evaluating `responses` over
-    /// `[settle_s, T]` like [`crate::response::evaluate_responses`] with
+    /// `[settle_s, T]` like [`evaluate_responses`] with
     /// `settings`. `keep_window_s = Some((t0, t1))` also keeps the response
     /// samples with `t0 <= t <= t1` (for figures).
     pub fn new(
@@ -133,7 +134,7 @@ impl StreamingEvaluation {
     /// A sink for `expected` samples at `fs` (Hz) whose statistics window
     /// starts at sample `start < expected` (the settle time `settle_s`, s,
     /// only names it in errors); [`Self::new`] finds both from a run's
-    /// configuration, [`crate::response::evaluate_responses`] from a record.
+    /// configuration, [`evaluate_responses`] from a record.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn with_window(
         asm: &Assembly,
@@ -390,4 +391,46 @@ impl SampleSink for Tee<'_> {
     fn cancelled(&self) -> bool {
         self.0.cancelled() || self.1.cancelled()
     }
+}
+
+/// Statistics, PSD peaks and (where the response names a weighting) the
+/// ISO 2631-1 evaluation of every response of a recorded run, keyed by
+/// response name.
+///
+/// One code path with the online statistics: the record's samples are fed,
+/// in order, through a [`StreamingEvaluation`] whose statistics window starts
+/// at the first recorded time `>= settle_s` (within 1e-9 s), so a run
+/// evaluated from its record and one evaluated as it goes give the same
+/// numbers to the last bit. `sample_rate_hz` is the record's sample rate, Hz.
+pub fn evaluate_responses(
+    asm: &Assembly,
+    responses: &[ResponseDef],
+    out: &RunOutput,
+    settle_s: f64,
+    sample_rate_hz: f64,
+    settings: &EvaluationSettings,
+) -> Result<BTreeMap<String, ResponseReport>, EvaluationError> {
+    let start = window_start(&out.time_s, settle_s);
+    if start >= out.time_s.len() {
+        return Err(StudyError::EmptyWindow {
+            settle_s,
+            duration_s: out.time_s.last().copied().unwrap_or(0.0),
+        }
+        .into());
+    }
+    let series = responses.iter().map(|r| response_samples(asm, out, r)).collect::<Result<Vec<_>, _>>()?;
+    let mut stream = StreamingEvaluation::with_window(
+        asm,
+        responses,
+        sample_rate_hz,
+        settle_s,
+        start,
+        out.time_s.len(),
+        settings,
+        None,
+    )?;
+    for (k, &t_s) in out.time_s.iter().enumerate() {
+        stream.push_values(t_s, |i, _| series[i][k])?;
+    }
+    Ok(stream.finish()?.0)
 }

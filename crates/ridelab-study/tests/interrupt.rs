@@ -29,7 +29,7 @@ fn cancel_after_the_first_mount_keeps_it_and_marks_the_rest() {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
     let on_done = |_: &str, _: bool| flag.store(true, Ordering::SeqCst);
     let results = pool.install(|| run_mounts(&v, &label, Some(&profile), &spec, &on_done));
-    let c = compare(results, "tri");
+    let c = compare(results, "tri", &v.responses, v.published.as_ref());
     assert!(!c.complete);
     assert_eq!(c.mounts.len() + c.interrupted.len(), 2, "{:?} {:?}", c.mounts.keys(), c.interrupted);
     assert!(c.failed.is_empty(), "{:?}", c.failed);

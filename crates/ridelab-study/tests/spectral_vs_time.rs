@@ -250,17 +250,8 @@ fn scale_1_contact_loss_and_statistical_contacts() {
     use ridelab_model::assembly::Inputs;
     use ridelab_model::elements::{Element, Linearisations};
     use ridelab_model::equilibrium::static_equilibrium;
-    use ridelab_model::solver::{integrate, Dopri5Options, OdeSystem};
+    use ridelab_model::solver::{integrate, Dopri5Options};
     use ridelab_study::element_levels::element_levels;
-    struct Sys<'a>(&'a Assembly, Inputs<'a>);
-    impl OdeSystem for Sys<'_> {
-        fn state_len(&self) -> usize {
-            self.0.n_state()
-        }
-        fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
-            self.0.rhs(t, y, dy, &self.1)
-        }
-    }
     let scale: f64 = std::env::var("RIDELAB_SCALE").ok().and_then(|s| s.parse().ok()).unwrap_or(1.0);
     let v = by_name("jiao2020").unwrap();
     let mut asm = Assembly::new(&v, Some("tri"), &VehicleFile::preset_label("jiao2020")).unwrap();
@@ -311,17 +302,25 @@ fn scale_1_contact_loss_and_statistical_contacts() {
         let mut y = static_equilibrium(&asm, &inp).unwrap().state;
         let mut zero = vec![0usize; asm.connections.len()];
         let mut count = 0usize;
-        integrate(&Sys(&asm, inp), 0.0, &mut y, duration, 1.0 / fs, &Dopri5Options::default(), |t, ys| {
-            if t >= settle {
-                count += 1;
-                for (ci, f) in asm.connection_forces(t, ys, &inp).iter().enumerate() {
-                    if *f <= 0.0 {
-                        zero[ci] += 1;
+        integrate(
+            &ridelab_model::AssemblyOde { asm: &asm, inputs: inp },
+            0.0,
+            &mut y,
+            duration,
+            1.0 / fs,
+            &Dopri5Options::default(),
+            |t, ys| {
+                if t >= settle {
+                    count += 1;
+                    for (ci, f) in asm.connection_forces(t, ys, &inp).iter().enumerate() {
+                        if *f <= 0.0 {
+                            zero[ci] += 1;
+                        }
                     }
                 }
-            }
-            Ok(())
-        })
+                Ok(())
+            },
+        )
         .unwrap();
         let mut lins = Vec::new();
         for c in &asm.connections {

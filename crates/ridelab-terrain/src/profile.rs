@@ -1,13 +1,13 @@
 //! Sampled two-track profiles: construction, CSV input/output and linear
 //! interpolation.
 //!
-//! The CSV format is the one of the model specification section 6: a header
+//! The CSV format is the one of the docs/model-jiao2020.md section 6: a header
 //! `x_m,left_m,right_m` and one row per sample, `x_m` strictly increasing,
 //! all values finite, in metres.
 
 use crate::TerrainError;
 use std::io::{Read, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// One of the two wheel tracks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
@@ -269,17 +269,11 @@ impl Profile {
         Ok(())
     }
 
-    /// Writes the profile to `path` atomically (temporary file, then rename).
+    /// Writes the profile to `path` atomically ([`ridelab_io::write_atomic`]:
+    /// a temporary sibling renamed into place; nothing is left on failure).
     pub fn write_csv_path(&self, path: &Path) -> Result<(), TerrainError> {
-        let tmp: PathBuf = path.with_extension("csv.partial");
-        let io = |source| TerrainError::Io { path: path.to_path_buf(), source };
-        {
-            let f = std::fs::File::create(&tmp).map_err(io)?;
-            let mut bw = std::io::BufWriter::new(f);
-            self.write_csv(&mut bw).map_err(io)?;
-            bw.flush().map_err(io)?;
-        }
-        std::fs::rename(&tmp, path).map_err(io)
+        ridelab_io::write_atomic(path, |w| self.write_csv(w))
+            .map_err(|source| TerrainError::Io { path: path.to_path_buf(), source })
     }
 }
 

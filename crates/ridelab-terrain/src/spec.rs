@@ -65,7 +65,7 @@ pub struct TerrainSpec {
 }
 
 impl TerrainSpec {
-    /// The preset's default terrain (model specification section 6; Jiao et
+    /// The preset's default terrain (docs/model-jiao2020.md section 6; Jiao et
     /// al. 2020, source \[T3\] there): `G_d(n0) = 3782.5e-6` m^3, `w = 2.14`, band
     /// 0.01 .. 10 cycle/m, independent tracks, seed 1, spacing
     /// [`DEFAULT_SPACING_M`], scale 1.

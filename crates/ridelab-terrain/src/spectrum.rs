@@ -20,7 +20,7 @@ pub struct Band {
 }
 
 impl Band {
-    /// The band of the model specification section 6: 0.01 .. 10 cycles/m.
+    /// The band of the docs/model-jiao2020.md section 6: 0.01 .. 10 cycles/m.
     pub const JIAO2020: Band = Band { n_min: 0.01, n_max: 10.0 };
 
     /// A validated band (cycles/m); errors unless `0 < n_min < n_max`, both finite.

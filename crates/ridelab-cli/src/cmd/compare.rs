@@ -1,8 +1,9 @@
-//! `ridelab compare`: every mount kind on the same machine and ground (the
-//! paper's section 5), in parallel; tables beside the paper's; figures and
-//! report.html in `--out DIR`; optional calibration of the roughness scale.
+//! `ridelab compare`: every mount variant of a vehicle on the same ground,
+//! in parallel; tables of its responses, beside the values the vehicle file
+//! publishes (`[published]`) if any; figures and report.html in `--out DIR`;
+//! calibration of the roughness scale (`--calibrate`, or by default to the
+//! published value the vehicle names in `published.calibrate_to`).
 
-use super::output::write_atomic;
 use super::vehicle_args::VehicleArgs;
 use anyhow::Context;
 use ridelab_model::Assembly;
@@ -33,8 +34,13 @@ pub struct Args {
     run: super::run_args::RunArgs,
     /// Calibrate the roughness scale so that the baseline's RESPONSE.METRIC equals VALUE
     /// (metrics: rms, weighted_rms, vdv, mtvv), e.g. `seat_heave.weighted_rms=0.65`.
-    #[arg(long, value_name = "RESPONSE.METRIC=VALUE")]
+    #[arg(long, value_name = "RESPONSE.METRIC=VALUE", conflicts_with = "no_calibrate")]
     calibrate: Option<String>,
+    /// Do not calibrate by default: a vehicle that names a published calibration target
+    /// (`published.calibrate_to`; the preset: tri's seat a_w of the paper's Table 5) is
+    /// otherwise calibrated to it when no terrain option is given.
+    #[arg(long)]
+    no_calibrate: bool,
     /// Worker threads (default: all cores). Results do not depend on it.
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
     threads: Option<usize>,
@@ -82,6 +88,33 @@ fn metric_of(run: &ridelab_study::compare::MountRun, t: &CalibrationTarget) -> R
     v.ok_or_else(|| format!("response `{}` has no weighting, so no {}", t.response, t.metric))
 }
 
+/// The calibration to make, as (target, mount, origin): `--calibrate` on the
+/// baseline, or by default the vehicle's published target
+/// (`published.calibrate_to`) when no terrain option changes the vehicle's
+/// default terrain and `--no-calibrate` is not given; None otherwise.
+fn choose_calibration(
+    args: &Args,
+    vehicle: &ridelab_model::VehicleFile,
+    baseline: &str,
+) -> anyhow::Result<Option<(CalibrationTarget, String, String)>> {
+    if let Some(s) = args.calibrate.as_deref() {
+        return Ok(Some((parse_calibration(s)?, baseline.to_string(), "--calibrate".into())));
+    }
+    let t = &args.run.terrain;
+    let default_terrain = t.terrain.is_none()
+        && t.terrain_csv.is_none()
+        && t.terrain_band.is_none()
+        && t.roughness_scale.is_none()
+        && t.track_coherence.is_none();
+    if args.no_calibrate || !default_terrain {
+        return Ok(None);
+    }
+    let Some(p) = &vehicle.published else { return Ok(None) };
+    let Some((mount, response, value)) = p.calibration_target() else { return Ok(None) };
+    let target = CalibrationTarget { response: response.to_string(), metric: "weighted_rms".into(), value };
+    Ok(Some((target, mount.to_string(), "the published value; --no-calibrate for scale 1".into())))
+}
+
 /// Runs `ridelab compare`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(n) = args.threads {
@@ -116,7 +149,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if args.seeds > 1 && args.run.terrain.terrain_csv.is_some() {
         crate::usage!("--seeds: a CSV terrain has one realisation; drop --seeds or --terrain-csv");
     }
-    let calibration_target = args.calibrate.as_deref().map(parse_calibration).transpose()?;
+    let calibration = choose_calibration(&args, &vehicle, &baseline)?;
     let default_terrain = vehicle.default_terrain();
     let base_spec = args.run.terrain.spec(&default_terrain)?;
     let asm = Assembly::new(&vehicle, Some(&baseline), &label)?;
@@ -158,9 +191,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Ok(Some(ridelab_terrain::generate(&s, lo, hi)?))
     };
     let wall = std::time::Instant::now();
-    let mut calibration: Option<Calibration> = None;
+    let mut calibrated: Option<Calibration> = None;
     let mut scale = 1.0;
-    if let Some(t) = &calibration_target {
+    if let Some((t, cal_mount, _)) = &calibration {
         let p0 = profile_for(0)?;
         let mut single = spec.clone();
         single.keep_series = false;
@@ -169,7 +202,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 Some(p) => Some(p.clone().scaled(s).map_err(|e| e.to_string())?),
                 None => None,
             };
-            let r = run_mount(&vehicle, &label, &baseline, p.as_ref(), &single).map_err(|e| e.to_string())?;
+            let r = run_mount(&vehicle, &label, cal_mount, p.as_ref(), &single).map_err(|e| e.to_string())?;
             metric_of(&r, t)
         })
         .map_err(|e| {
@@ -182,7 +215,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
         })?;
         scale = c.scale;
-        calibration = Some(c);
+        calibrated = Some(c);
     }
     let bar = progress_bar((mounts.len() as u64) * args.seeds);
     let mut comparisons: Vec<Comparison> = Vec::new();
@@ -193,7 +226,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             bar.set_message(format!("{m} {}", if ok { "done" } else { "FAILED" }));
         };
         let results = run_mounts(&vehicle, &label, p.as_ref(), &spec, &on_done);
-        comparisons.push(compare(results, &baseline));
+        comparisons.push(compare(results, &baseline, &vehicle.responses, vehicle.published.as_ref()));
         if cancel.load(Ordering::SeqCst) {
             break;
         }
@@ -240,7 +273,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "terrain": terrain_json,
         }),
     );
-    obj.insert("calibration".into(), json!(calibration));
+    obj.insert("calibration".into(), json!(calibrated));
+    if let (Some(cal), Some((t, m, origin))) = (&mut obj.get_mut("calibration"), &calibration) {
+        if let Some(o) = cal.as_object_mut() {
+            o.insert("mount".into(), json!(m));
+            o.insert("response".into(), json!(t.response));
+            o.insert("metric".into(), json!(t.metric));
+            o.insert("origin".into(), json!(origin));
+        }
+    }
     if let Some(s) = &seeds_block {
         obj.insert("seeds".into(), s.clone());
     }
@@ -252,12 +293,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         obj.insert("seeds_completed".into(), json!(comparisons.iter().filter(|c| c.complete).count()));
     }
     if let Some(dir) = &args.out {
-        write_outputs(dir, &doc, first, &args, &vehicle, calibration.as_ref(), &terrain_json)?;
+        let cal = calibrated.as_ref().zip(calibration.as_ref());
+        write_outputs(dir, &doc, first, &args, &vehicle, cal, &terrain_json)?;
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&doc)?);
     } else {
-        print_tables(first, &doc, calibration.as_ref(), seeds_block.as_ref());
+        print_tables(
+            first,
+            &doc,
+            calibrated.as_ref().zip(calibration.as_ref()),
+            &vehicle,
+            seeds_block.as_ref(),
+        );
     }
     if interrupted {
         return Err(anyhow::Error::new(super::Interrupted(format!(
@@ -299,40 +347,53 @@ fn progress_bar(n: u64) -> indicatif::ProgressBar {
     bar
 }
 
+/// The calibration made: its result and (target, mount, origin).
+type Calibrated<'a> = Option<(&'a Calibration, &'a (CalibrationTarget, String, String))>;
+
+/// One line on the calibration (or its absence), for the screen and the report.
+fn calibration_line(cal: Calibrated<'_>, vehicle: &ridelab_model::VehicleFile) -> Option<String> {
+    match cal {
+        Some((c, (t, mount, origin))) => Some(format!(
+            "calibrated: roughness scale {:.5} makes {mount}'s {}.{} {:.4} ({origin}; {} runs, residual {:+.3} %)",
+            c.scale,
+            t.response,
+            t.metric,
+            c.value,
+            c.iterates.len(),
+            c.relative_residual_percent
+        )),
+        None => vehicle.published.as_ref().and_then(|p| p.calibrate_to.as_ref()).map(|_| {
+            "uncalibrated: the vehicle's terrain as given (the published values come from a model tuned to a measurement; without --no-calibrate or a terrain option, compare calibrates to them)".to_string()
+        }),
+    }
+}
+
 fn write_outputs(
     dir: &std::path::Path,
     doc: &serde_json::Value,
     c: &Comparison,
     args: &Args,
     vehicle: &ridelab_model::VehicleFile,
-    calibration: Option<&Calibration>,
+    calibration: Calibrated<'_>,
     terrain: &serde_json::Value,
 ) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir)
         .with_context(|| format!("--out {}: cannot create directory", dir.display()))?;
-    write_atomic(&dir.join("comparison.json"), |w| {
+    let path = dir.join("comparison.json");
+    ridelab_io::write_atomic::<anyhow::Error>(&path, |w| {
         serde_json::to_writer_pretty(&mut *w, doc)?;
         Ok(writeln!(w)?)
-    })?;
+    })
+    .with_context(|| format!("writing {}", path.display()))?;
     let t0 = args.run.settle;
     let window = (t0, (t0 + 5.0).min(args.run.duration));
     // No mount finished (all failed or interrupted): no figure to draw.
     let figures =
         if c.mounts.is_empty() { Vec::new() } else { compare_report::write_figures(c, dir, window)? };
-    let mut notes = Vec::new();
-    if let Some(cal) = calibration {
-        notes.push(format!(
-            "Calibrated: roughness scale {:.5} makes the baseline's {} = {:.5} (target {}, residual {:+.3} %, {} runs).",
-            cal.scale,
-            args.calibrate.as_deref().unwrap_or("").split('=').next().unwrap_or(""),
-            cal.value,
-            cal.target,
-            cal.relative_residual_percent,
-            cal.iterates.len()
-        ));
-    } else {
-        notes.push("Uncalibrated: the terrain is the vehicle's default roughness at scale 1 (see the parameters); the paper tuned its model to a TRI measurement, see README.".into());
-    }
+    let notes = calibration_line(calibration, vehicle)
+        .into_iter()
+        .map(|l| format!("{}{}", l[..1].to_uppercase(), &l[1..]))
+        .collect();
     let parameters = vec![
         ("vehicle".to_string(), vehicle.vehicle.name.clone()),
         ("mounts".into(), c.order.join(", ")),
@@ -344,13 +405,21 @@ fn write_outputs(
         ("integrator".into(), args.run.integrator_description()),
         ("seeds".into(), args.seeds.to_string()),
     ];
-    let provenance = vec![
-        ("paper".to_string(), "Jiao, Nguyen, Le (2020), J. Vibroengineering, doi 10.21595/jve.2020.21345".to_string()),
-        ("model".into(), "model specification roller-11dof.md; every parameter's source is in `ridelab preset export jiao2020`".into()),
-        ("vehicle source".into(), vehicle.vehicle.source.clone()),
-        ("weighting".into(), "ISO 2631-1:1997 / ISO 8041-1 (Wk seat heave, We pitch and roll), exact frequency-domain realisation".into()),
-    ];
-    let ctx = ReportContext { parameters, provenance, notes, version: env!("CARGO_PKG_VERSION").into() };
+    let mut provenance = vec![("vehicle source".to_string(), vehicle.vehicle.source.clone())];
+    if let Some(p) = &vehicle.published {
+        provenance.push(("published values".into(), p.source.clone()));
+    }
+    provenance.push((
+        "weighting".into(),
+        "ISO 2631-1:1997 / ISO 8041-1 weightings as each response names them, exact frequency-domain realisation".into(),
+    ));
+    let ctx = ReportContext {
+        parameters,
+        provenance,
+        notes,
+        version: env!("CARGO_PKG_VERSION").into(),
+        vehicle: vehicle.vehicle.name.clone(),
+    };
     compare_report::write_report(c, figures, &ctx, dir)?;
     Ok(())
 }
@@ -358,34 +427,27 @@ fn write_outputs(
 fn print_tables(
     c: &Comparison,
     doc: &serde_json::Value,
-    calibration: Option<&Calibration>,
+    calibration: Calibrated<'_>,
+    vehicle: &ridelab_model::VehicleFile,
     seeds: Option<&serde_json::Value>,
 ) {
     let cfg = &doc["config"];
+    let vehicle_name = doc["vehicle"].as_str().unwrap_or("?");
+    match calibration_line(calibration, vehicle) {
+        Some(line) => println!("ridelab compare: {vehicle_name}, {line}"),
+        None => println!("ridelab compare: {vehicle_name}"),
+    }
     println!(
-        "ridelab compare: {} on {}, {} s at {} m/s, statistics from {} s",
-        doc["vehicle"].as_str().unwrap_or("?"),
+        "  on {}, {} s at {} m/s, statistics from {} s",
         cfg["terrain"]["summary"].as_str().unwrap_or("?"),
         cfg["duration_s"],
         cfg["speed_m_per_s"],
         cfg["settle_s"]
     );
-    if let Some(cal) = calibration {
-        println!(
-            "calibrated roughness scale {:.5}: baseline value {:.5} (target {}, residual {:+.4} %, {} runs)",
-            cal.scale,
-            cal.value,
-            cal.target,
-            cal.relative_residual_percent,
-            cal.iterates.len()
-        );
-    }
-    for t in [
-        compare_report::weighted_rms_table(c),
-        compare_report::hpi_table(c),
-        compare_report::resonance_table(c),
-        compare_report::details_table(c),
-    ] {
+    let tables = std::iter::once(compare_report::weighted_rms_table(c))
+        .chain(compare_report::published_reductions_table(c))
+        .chain([compare_report::resonance_table(c), compare_report::details_table(c)]);
+    for t in tables {
         println!();
         println!("{}", t.caption);
         print_table(&t.header, &t.rows);

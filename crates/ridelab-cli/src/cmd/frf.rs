@@ -92,7 +92,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let cols = columns(&r, args.speed)?;
     std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     let csv_path = args.out.join("frf.csv");
-    super::output::write_atomic(&csv_path, |w| {
+    ridelab_io::write_atomic::<anyhow::Error>(&csv_path, |w| {
         let mut cw = csv::Writer::from_writer(w);
         let mut header = vec!["frequency [Hz]".to_string()];
         for (o, out) in r.outputs.iter().enumerate() {
@@ -116,7 +116,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         cw.flush()?;
         Ok(())
-    })?;
+    })
+    .with_context(|| format!("writing {}", csv_path.display()))?;
     // One magnitude plot per output and input unit (terrain m; force N).
     let mut written = vec![csv_path.display().to_string()];
     for (o, out) in r.outputs.iter().enumerate() {

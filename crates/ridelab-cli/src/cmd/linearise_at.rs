@@ -160,7 +160,7 @@ pub fn choose(
             Ok((lin, text))
         }
         (v, None) => {
-            let lin = super::modes::linearisation(v)?;
+            let lin = linearisation(v)?;
             let text = match lin {
                 Linearisation::Statistical { velocity_rms_m_per_s: s } => format!(
                     "statistical, Gaussian velocity r.m.s. {s} m/s across each nonlinear damper ({FORMULA})"
@@ -169,5 +169,14 @@ pub fn choose(
             };
             Ok((lin.into(), text))
         }
+    }
+}
+
+/// The linearisation chosen by `--velocity-rms` (usage error if it is not finite and >= 0).
+pub fn linearisation(velocity_rms: Option<f64>) -> anyhow::Result<Linearisation> {
+    match velocity_rms {
+        None => Ok(Linearisation::Tangent),
+        Some(s) if s.is_finite() && s >= 0.0 => Ok(Linearisation::Statistical { velocity_rms_m_per_s: s }),
+        Some(s) => crate::usage!("--velocity-rms: must be a finite number of m/s >= 0, got {s}"),
     }
 }

@@ -11,7 +11,6 @@ pub mod frf;
 pub mod linearisation_args;
 pub mod linearise_at;
 pub mod modes;
-pub mod output;
 pub mod preset;
 pub mod run_args;
 pub mod simulate;

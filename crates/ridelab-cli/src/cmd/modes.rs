@@ -12,7 +12,7 @@
 //! stiffness times `P(delta > 0) = Phi(mean/std)`.
 
 use super::linearisation_args::LinearisationArgs;
-use ridelab_model::modal::{modal_analysis_with, Linearisation, ModalAnalysis, Mode};
+use ridelab_model::modal::{modal_analysis_with, ModalAnalysis, Mode};
 use ridelab_model::{Assembly, VehicleFile};
 use serde_json::json;
 use std::collections::HashMap;
@@ -157,14 +157,5 @@ fn print_human(asm: &Assembly, m: &ModalAnalysis, labels: &HashMap<String, Strin
             let tau = f.time_constant_s.map_or("inf".to_string(), |t| format!("{t:.4e}"));
             println!("{:>3} {:>14.4e} {:>14}  {}", i + 1, f.lambda_per_s, tau, f.dominant_state);
         }
-    }
-}
-
-/// The linearisation chosen by `--velocity-rms` (usage error if it is not finite and >= 0).
-pub fn linearisation(velocity_rms: Option<f64>) -> anyhow::Result<Linearisation> {
-    match velocity_rms {
-        None => Ok(Linearisation::Tangent),
-        Some(s) if s.is_finite() && s >= 0.0 => Ok(Linearisation::Statistical { velocity_rms_m_per_s: s }),
-        Some(s) => crate::usage!("--velocity-rms: must be a finite number of m/s >= 0, got {s}"),
     }
 }

@@ -44,7 +44,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             println!("# Units are in the key names (m, kg, s, N, rad). `source` fields give provenance:");
             println!("# [T1]-[T3] the paper's tables, [Eq n] its equations, [A] assumptions of the model");
             println!(
-                "# specification roller-11dof.md, spec §n its sections. Edit and load with --vehicle FILE."
+                "# document docs/model-jiao2020.md, model §n its sections. Edit and load with --vehicle FILE."
             );
             println!();
             print!("{}", v.to_toml_string());

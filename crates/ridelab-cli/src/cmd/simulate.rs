@@ -120,7 +120,7 @@ pub fn prepare(args: &Args) -> anyhow::Result<(ridelab_model::VehicleFile, Assem
         if args.out.is_some() {
             crate::usage!("--method spectral writes no time series; drop --out");
         }
-        super::modes::linearisation(args.velocity_rms)?;
+        super::linearise_at::linearisation(args.velocity_rms)?;
     } else if args.velocity_rms.is_some() {
         crate::usage!("--velocity-rms: only used with --method spectral");
     } else if args.linearise_at.is_some() {
@@ -187,7 +187,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             std::fs::create_dir_all(dir)
                 .with_context(|| format!("--out {}: cannot create directory", dir.display()))?;
             let mut result = None;
-            super::output::write_atomic(&dir.join("timeseries.csv"), |w| {
+            let csv_path = dir.join("timeseries.csv");
+            ridelab_io::write_atomic::<anyhow::Error>(&csv_path, |w| {
                 let mut csv = CsvSink::new(w, &asm)?;
                 let mut both = ridelab_study::stream::Tee(&mut levels, &mut csv);
                 let r = run(&mut ridelab_study::stream::Tee(&mut stats, &mut both));
@@ -202,6 +203,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 }
                 Ok(())
             })
+            .with_context(|| format!("writing {}", csv_path.display()))
             .or_else(|e| {
                 if result.as_ref().is_some_and(|r| r.is_err()) {
                     Ok(())
@@ -299,10 +301,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         },
     });
     if let Some(dir) = &args.out {
-        super::output::write_atomic(&dir.join("summary.json"), |w| {
+        let path = dir.join("summary.json");
+        ridelab_io::write_atomic::<anyhow::Error>(&path, |w| {
             serde_json::to_writer_pretty(&mut *w, &summary)?;
             Ok(writeln!(w)?)
-        })?;
+        })
+        .with_context(|| format!("writing {}", path.display()))?;
     }
     for w in &warnings {
         eprintln!("warning: {w}");

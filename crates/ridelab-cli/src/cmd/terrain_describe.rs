@@ -32,6 +32,12 @@ pub fn summary(s: &TerrainSpec) -> String {
     };
     format!(
         "{rough}, band {}-{} cycle/m, {:?} tracks, seed {}, spacing {} m, scale {}",
-        s.band.n_min, s.band.n_max, s.coherence, s.seed, s.spacing_m, s.scale
+        s.band.n_min,
+        s.band.n_max,
+        s.coherence,
+        s.seed,
+        s.spacing_m,
+        // Five significant digits of a calibrated scale; the exact value is in the JSON.
+        format!("{:.5}", s.scale).trim_end_matches('0').trim_end_matches('.')
     )
 }

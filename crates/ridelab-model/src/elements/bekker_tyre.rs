@@ -1,5 +1,5 @@
 //! Tyre on deformable (Bekker) soil through a massless contact node (paper
-//! Eq. 17, model specification section 4.5).
+//! Eq. 17, docs/model-jiao2020.md section 4.5).
 //!
 //! The tyre is a Kelvin-Voigt element (k_t, c_t) between the wheel point
 //! (upper) and a massless node at elevation `u`; the node rests on the soil,

@@ -1,4 +1,4 @@
-//! Elastoplastic soil under a rigid drum (paper Eq. 16, model specification
+//! Elastoplastic soil under a rigid drum (paper Eq. 16, docs/model-jiao2020.md
 //! section 4.4): a plastic spring `k_sp` in series with a Kelvin-Voigt
 //! element (`k_se`, `c_se`).
 //!

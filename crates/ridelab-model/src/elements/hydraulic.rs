@@ -2,7 +2,7 @@
 //! quadratic orifice damping.
 //!
 //! `F = k*delta + c*delta_dot + c_h*|delta_dot|*delta_dot` (paper Eq. 7-8 for
-//! the orifice term; the model specification section 4.3 for the HI mount).
+//! the orifice term; the docs/model-jiao2020.md section 4.3 for the HI mount).
 
 use super::Kinematics;
 

@@ -1,7 +1,7 @@
 //! Hydro-pneumatic isolation mount (HPI), and the pneumatic mount (PI) as its
 //! special case `c_h = 0`.
 //!
-//! Paper Eq. 2-9 in the reading of the model specification section 4.2. The
+//! Paper Eq. 2-9 in the reading of the docs/model-jiao2020.md section 4.2. The
 //! air bag is a static spring `k_e` in parallel with a viscous-stiffness
 //! branch `k_v` that drives the air column in the surge pipe (displacement
 //! `v`, effective mass `M`, loss `c_beta*|v_dot|^beta*sign(v_dot)`), plus
@@ -36,7 +36,7 @@ pub struct HydroPneumatic {
     /// Surge-pipe loss coefficient c_beta, N (s/m)^beta (N s^2/m^2 for beta = 2), >= 0.
     pub surge_damping: f64,
     /// Exponent beta of the surge-pipe loss, dimensionless (default 2:
-    /// turbulent loss; model specification section 4.2).
+    /// turbulent loss; docs/model-jiao2020.md section 4.2).
     #[serde(default = "default_beta")]
     pub surge_damping_exponent: f64,
     /// Hydraulic orifice damping c_h, N s^2/m^2 (>= 0; 0 gives the pneumatic mount PI).

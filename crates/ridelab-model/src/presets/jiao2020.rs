@@ -1,17 +1,18 @@
 //! The single-drum vibratory roller of Jiao, Nguyen, Le (2020), "Ride comfort
 //! performance of hydro pneumatic isolation for soil compactors cab in low
 //! frequency region", J. Vibroengineering, doi 10.21595/jve.2020.21345,
-//! exactly as the model specification `roller-11dof.md` reads it.
+//! exactly as docs/model-jiao2020.md reads it.
 //!
 //! Provenance tags in the `source` fields: `[T1]`-`[T3]` the paper's
 //! Tables 1-3, `[Eq n]` derived from the paper's equation n, `[A]` an
-//! assumption of the specification (with its reason there), `spec §n` the
+//! assumption of the specification (with its reason there), `model §n` the
 //! specification's section.
 
 use crate::elements::{
     BekkerTyre, ElastoplasticSoil, Element, HydraulicMount, HydroPneumatic, KelvinVoigt, TorsionalKelvinVoigt,
 };
 use crate::loads::RotatingEccentric;
+use crate::published::{CalibrateTo, Published, PublishedReduction, ReductionStatistic};
 use crate::vehicle::*;
 use ridelab_terrain::Track;
 use std::collections::BTreeMap;
@@ -34,7 +35,7 @@ fn body(name: &str, mass: f64, pitch: f64, roll: f64, z: &str, p: Option<&str>, 
         pitch_inertia_kg_m2: pitch,
         roll_inertia_kg_m2: roll,
         dofs: DofNames { z: Some(z.into()), pitch: p.map(Into::into), roll: r.map(Into::into) },
-        source: "[T1]; spec §2".into(),
+        source: "[T1]; model §2".into(),
     }
 }
 
@@ -82,7 +83,7 @@ fn variant(description: &str, source: &str, f: impl Fn(bool) -> Element) -> Moun
     MountVariant { description: description.into(), source: source.into(), elements }
 }
 
-/// Soil half: `[T3]` via spec §4.4 (each half k_sp/2, k_se/2, c_se/2).
+/// Soil half: `[T3]` via model §4.4 (each half k_sp/2, k_se/2, c_se/2).
 fn soil_half() -> Element {
     Element::ElastoplasticSoil(ElastoplasticSoil {
         plastic_stiffness_n_per_m: 141.5e6,
@@ -92,7 +93,7 @@ fn soil_half() -> Element {
     })
 }
 
-/// Tyre on Grenville loam: `[T1]` k_t, c_t; `[T3]` Bekker n, k_c, k_phi; `[A]` b_t, A_t (spec §3 note B).
+/// Tyre on Grenville loam: `[T1]` k_t, c_t; `[T3]` Bekker n, k_c, k_phi; `[A]` b_t, A_t (model §3 note B).
 fn tyre() -> Element {
     Element::BekkerTyre(BekkerTyre {
         tyre_stiffness_n_per_m: 0.5e6,
@@ -114,14 +115,14 @@ pub fn vehicle() -> VehicleFile {
         body("rear_frame", 4464.0, 1.2e4, 3.1e3, "z_rf", Some("phi_rf"), Some("theta_rf")),
         body("drum", 4378.0, 0.0, 3.0e3, "z_d", None, Some("theta_d")),
     ];
-    let s14 = "spec §3 (Eq 14, 15); element per spec §4.3 (default: TRI [T2])";
+    let s14 = "model §3 (Eq 14, 15); element per model §4.3 (default: TRI [T2])";
     let connections = vec![
         conn(
             "seat suspension",
             pt("seat", 0.0, 0.0),
             pt("cab", 0.383, 0.55),
             kv(1.2e4, 1.2e2),
-            "[T1] k_s, c_s; spec §3 (Eq 12, 14, 15)",
+            "[T1] k_s, c_s; model §3 (Eq 12, 14, 15)",
         ),
         conn(CAB_MOUNTS[0], pt("cab", 0.1, 0.7), pt("rear_frame", 0.9, 0.7), kv(TRI[0].0, TRI[0].1), s14),
         conn(CAB_MOUNTS[1], pt("cab", 0.1, -0.68), pt("rear_frame", 0.9, -0.68), kv(TRI[0].0, TRI[0].1), s14),
@@ -144,21 +145,21 @@ pub fn vehicle() -> VehicleFile {
             pt("front_frame", 0.0, 0.945),
             pt("drum", 0.0, 0.945),
             kv(3.9e6, 2.9e3),
-            "[T1] k_d, c_d; spec §3 (Eq 16)",
+            "[T1] k_d, c_d; model §3 (Eq 16)",
         ),
         conn(
             "drum mount right",
             pt("front_frame", 0.0, -0.945),
             pt("drum", 0.0, -0.945),
             kv(3.9e6, 2.9e3),
-            "[T1] k_d, c_d; spec §3 (Eq 16)",
+            "[T1] k_d, c_d; model §3 (Eq 16)",
         ),
         conn(
             "articulation joint, vertical",
             pt("front_frame", -0.6, 0.0),
             pt("rear_frame", 1.5, 0.0),
             kv(2.0e8, 2.0e5),
-            "[A] spec §3 note J",
+            "[A] model §3 note J",
         ),
         conn(
             "articulation joint, roll",
@@ -168,51 +169,51 @@ pub fn vehicle() -> VehicleFile {
                 stiffness_n_m_per_rad: 2.0e8,
                 damping_n_m_s_per_rad: 1.0e5,
             }),
-            "[A] spec §3 note J",
+            "[A] model §3 note J",
         ),
         conn(
             "soil under drum, left half",
             pt("drum", 0.0, 0.615),
             ground(Track::Left, 2.1),
             soil_half(),
-            "[T3], [Eq 16]; spec §3 note S, §4.4",
+            "[T3], [Eq 16]; model §3 note S, §4.4",
         ),
         conn(
             "soil under drum, right half",
             pt("drum", 0.0, -0.615),
             ground(Track::Right, 2.1),
             soil_half(),
-            "[T3], [Eq 16]; spec §3 note S, §4.4",
+            "[T3], [Eq 16]; model §3 note S, §4.4",
         ),
         conn(
             "rear tyre left",
             pt("rear_frame", -0.76, 0.945),
             ground(Track::Left, -0.76),
             tyre(),
-            "[T1], [T3], [Eq 17]; spec §3 note B, §4.5",
+            "[T1], [T3], [Eq 17]; model §3 note B, §4.5",
         ),
         conn(
             "rear tyre right",
             pt("rear_frame", -0.76, -0.945),
             ground(Track::Right, -0.76),
             tyre(),
-            "[T1], [T3], [Eq 17]; spec §3 note B, §4.5",
+            "[T1], [T3], [Eq 17]; model §3 note B, §4.5",
         ),
     ];
     let mut variants = BTreeMap::new();
     variants.insert(
         "hpi".to_string(),
-        variant("hydro-pneumatic isolation", "[T2]; spec §4.2, §4.3", |f| hpi(f, true)),
+        variant("hydro-pneumatic isolation", "[T2]; model §4.2, §4.3", |f| hpi(f, true)),
     );
     variants.insert(
         "pi".to_string(),
-        variant("pneumatic isolation: HPI with c_h = 0", "[A] spec §4.3", |f| hpi(f, false)),
+        variant("pneumatic isolation: HPI with c_h = 0", "[A] model §4.3", |f| hpi(f, false)),
     );
     variants.insert(
         "hi".to_string(),
         variant(
             "hydraulic isolation: TRI spring and damping plus HPI orifice damping",
-            "[A] spec §4.3",
+            "[A] model §4.3",
             |f| {
                 let (k, c) = if f { TRI[0] } else { TRI[1] };
                 Element::HydraulicMount(HydraulicMount {
@@ -227,7 +228,7 @@ pub fn vehicle() -> VehicleFile {
         "ahi".to_string(),
         variant(
             "TRI plus an auxiliary linear hydraulic damper c_aux = 1.8e3 N s/m on the rear mounts (29 + 1800 N s/m)",
-            "[A] spec §4.3",
+            "[A] model §4.3",
             |f| if f { kv(TRI[0].0, TRI[0].1) } else { kv(TRI[1].0, TRI[1].1 + 1.8e3) },
         ),
     );
@@ -235,7 +236,7 @@ pub fn vehicle() -> VehicleFile {
         vehicle: VehicleInfo {
             name: "jiao2020".into(),
             description: "11-DOF single-drum vibratory soil compactor with cab isolation mounts (Jiao, Nguyen, Le 2020)".into(),
-            source: "Jiao, Nguyen, Le, J. Vibroengineering 2020, doi 10.21595/jve.2020.21345, read per the ridelab model specification roller-11dof.md".into(),
+            source: "Jiao, Nguyen, Le, J. Vibroengineering 2020, doi 10.21595/jve.2020.21345, read per docs/model-jiao2020.md (the ridelab model document; `model §n` below are its sections)".into(),
             gravity_m_per_s2: 9.81,
             track_start_m: 0.76,
             dof_order: ["z_s", "z_c", "z_ff", "z_rf", "z_d", "phi_c", "phi_rf", "theta_c", "theta_ff", "theta_rf", "theta_d"]
@@ -250,7 +251,7 @@ pub fn vehicle() -> VehicleFile {
             x_m: 0.0,
             y_m: 0.0,
             law: LoadLaw::RotatingEccentric(RotatingEccentric { eccentric_moment_kg_m: 3.93, frequency_hz: 35.0, phase_rad: 0.0 }),
-            source: "[T1] f = 35 Hz; [A] m_e*e = 3.93 kg m (190 kN at 35 Hz); spec §4.6".into(),
+            source: "[T1] f = 35 Hz; [A] m_e*e = 3.93 kg m (190 kN at 35 Hz); model §4.6".into(),
         }],
         responses: vec![
             ResponseDef { name: "seat_heave".into(), dof: "z_s".into(), quantity: Quantity::Acceleration, weighting: Some("Wk".into()) },
@@ -262,8 +263,55 @@ pub fn vehicle() -> VehicleFile {
             order: MOUNT_KINDS.map(String::from).to_vec(),
             variants,
         }),
-        // spec §6: ISO 8608 form, G_d(n0) = 3782.5e-6 m^3 [T3], w = 2.14 [T3], band
+        // model §6: ISO 8608 form, G_d(n0) = 3782.5e-6 m^3 [T3], w = 2.14 [T3], band
         // 0.01-10 cycle/m, independent tracks, seeded.
         terrain: Some(TerrainDefault { default: ridelab_terrain::TerrainSpec::jiao2020() }),
+        published: Some(published()),
+    }
+}
+
+/// What the paper publishes (model §9): Table 5 (weighted r.m.s.: seat
+/// heave m/s^2, cab pitch rad/s^2), Table 4 (resonances, Hz) and sections
+/// 5.2-5.3 (`hpi` against `tri`, percent lower); the paper tuned its model
+/// to a measurement on the `tri` machine, so `compare` calibrates to
+/// `tri`'s seat value by default.
+fn published() -> Published {
+    let per = |v: [f64; 3]| {
+        ["seat_heave", "cab_pitch", "cab_roll"].iter().zip(v).map(|(r, x)| (r.to_string(), x)).collect()
+    };
+    let table5 = [
+        ("tri", 0.65, 0.33),
+        ("pi", 0.63, 0.32),
+        ("hi", 0.51, 0.24),
+        ("ahi", 0.58, 0.21),
+        ("hpi", 0.42, 0.19),
+    ];
+    Published {
+        source: "Jiao, Nguyen, Le (2020), J. Vibroengineering, doi 10.21595/jve.2020.21345: Tables 4 and 5, sections 5.2-5.3 (model §9)".into(),
+        weighted_rms: table5
+            .iter()
+            .map(|&(m, seat, pitch)| {
+                (m.to_string(), BTreeMap::from([("seat_heave".to_string(), seat), ("cab_pitch".to_string(), pitch)]))
+            })
+            .collect(),
+        resonances_hz: BTreeMap::from([
+            ("tri".to_string(), vec![1.69, 1.89, 2.09, 2.49, 5.69, 8.59, 35.18]),
+            ("hpi".to_string(), vec![1.7, 2.1, 2.2, 35.10]),
+        ]),
+        reductions: vec![
+            PublishedReduction {
+                mount: "hpi".into(),
+                baseline: "tri".into(),
+                statistic: ReductionStatistic::MaxPsdBelow4hz,
+                percent: per([38.9, 59.5, 64.8]),
+            },
+            PublishedReduction {
+                mount: "hpi".into(),
+                baseline: "tri".into(),
+                statistic: ReductionStatistic::WeightedRms,
+                percent: per([35.4, 42.4, 52.7]),
+            },
+        ],
+        calibrate_to: Some(CalibrateTo { mount: "tri".into(), response: "seat_heave".into() }),
     }
 }
