@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Independent Python re-computation of the ridelab 11-DOF roller preset.
 
-Implements the physics contract `roller-11dof.md` (the model specification
-shipped with the project) directly from its text, as an oracle for the Rust
+Implements the preset's physics contract (docs/model-jiao2020.md states its
+reading of the model specification) directly from the text, as an oracle for the Rust
 engine's tests and as a peer baseline for benchmarks.
 
 Requirements (install before use):
