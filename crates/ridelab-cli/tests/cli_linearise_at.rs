@@ -148,8 +148,15 @@ fn bad_run_files_name_the_file_and_the_field() {
     };
     write(&serde_json::json!({ "vehicle": name, "mount": "hpi" }));
     fails_with(&["modes", "--mount", "hpi", "--linearise-at", r], &[r, "missing field `elements`"]);
+    // A level without its fields: the path and the field.
     write(&serde_json::json!({ "vehicle": name, "mount": "hpi", "elements": {
         "cab mount 1 (front left)": { "compression_mean_m": 0.0 } } }));
+    fails_with(
+        &["modes", "--mount", "hpi", "--linearise-at", r],
+        &[r, "elements.cab mount 1 (front left): missing field `velocity_rms_m_per_s`"],
+    );
+    // A connection without a level.
+    write(&serde_json::json!({ "vehicle": name, "mount": "hpi", "elements": {} }));
     fails_with(
         &["modes", "--mount", "hpi", "--linearise-at", r],
         &[r, "missing field `elements.cab mount 1 (front left).velocity_rms_m_per_s`"],

@@ -546,3 +546,17 @@ fn terrain_negative_length() {
     );
     assert!(!dir.path("t.csv").exists(), "no file written for a bad length");
 }
+
+/// `simulate --json` is the typed run summary of the library
+/// (`ridelab_study::run_report::RunReport`): it reads back into it, and
+/// writing that again gives the same JSON (every key typed, none lost).
+#[test]
+fn simulate_json_is_the_typed_run_report_and_round_trips() {
+    let v = simulate_json(&[&SHORT[..], &["--mount", "hpi"]].concat());
+    let report: ridelab_study::run_report::RunReport =
+        serde_json::from_value(v.clone()).expect("a RunReport");
+    assert_eq!(report.mount.as_deref(), Some("hpi"));
+    assert!(report.solver.stats.steps > 0 && report.responses.contains_key("seat_heave"));
+    assert!(report.elements["cab mount 1 (front left)"].velocity_rms_m_per_s > 0.0);
+    assert_eq!(serde_json::to_value(&report).unwrap(), v);
+}

@@ -585,11 +585,7 @@ impl Assembly {
                 End::Terrain { .. } => 0.0,
             };
             let d = wl - c.upper.dot(q);
-            let k = match &c.element {
-                Element::KelvinVoigt(kv) => kv.stiffness_n_per_m,
-                Element::TorsionalKelvinVoigt(kv) => kv.stiffness_n_m_per_rad,
-                _ => 0.0,
-            };
+            let k = c.element.linear_spring_stiffness().unwrap_or(0.0);
             e += 0.5 * k * d * d;
         }
         e

@@ -25,19 +25,22 @@
 use crate::response::{window_start, StudyError};
 use ridelab_model::assembly::{End, Inputs};
 use ridelab_model::compression::Compressions;
-use ridelab_model::elements::{gaussian_contact_probability, Element, Motion};
+use ridelab_model::elements::{
+    gaussian_contact_probability, Element, LevelDependence, Linearisation, Linearisations, Motion,
+};
 use ridelab_model::run::{RunOutput, SampleSink};
 use ridelab_model::{Assembly, RunError};
 use ridelab_terrain::Profile;
 
 /// The response level of one connection over the statistics window.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ElementLevel {
-    /// Connection name.
+    /// Connection name (the key of the `elements` block; empty when read back).
     #[serde(skip)]
     pub connection: String,
     /// Element kind as in the vehicle file.
-    pub kind: &'static str,
+    #[serde(default)]
+    pub kind: String,
     /// r.m.s. of the compression rate across the element, m/s.
     pub velocity_rms_m_per_s: f64,
     /// Mean compression, m.
@@ -52,13 +55,9 @@ pub struct ElementLevel {
     pub contact_probability_gaussian: Option<f64>,
 }
 
-/// Whether an element is a unilateral contact.
+/// Whether an element is a unilateral contact ([`Element::is_unilateral_contact`]).
 pub fn is_unilateral(e: &Element) -> bool {
-    match e {
-        Element::BekkerTyre(_) => true,
-        Element::ElastoplasticSoil(s) => s.unilateral,
-        _ => false,
-    }
+    e.is_unilateral_contact()
 }
 
 /// Running sums of one connection.
@@ -146,7 +145,7 @@ impl<'a> ElementLevels<'a> {
                 let uni = is_unilateral(&c.element);
                 ElementLevel {
                     connection: c.name.clone(),
-                    kind: c.element.kind_name(),
+                    kind: c.element.kind_name().to_string(),
                     velocity_rms_m_per_s: (s.rate2 / m).sqrt(),
                     compression_mean_m: mean,
                     compression_std_m: std,
@@ -206,4 +205,73 @@ pub fn element_levels(
         acc.last_t_s = t;
     }
     acc.finish()
+}
+
+/// Why response levels cannot linearise a vehicle.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LevelError {
+    /// No level for an amplitude-dependent connection.
+    #[error("missing field `elements.{connection}.{field}`")]
+    Missing {
+        /// Connection name.
+        connection: String,
+        /// The level it needs.
+        field: &'static str,
+    },
+    /// A level that is not a finite number >= 0 where it must be.
+    #[error("field `elements.{connection}.{field}` is {value}, not a finite number{}", if *.value < 0.0 { " >= 0" } else { "" })]
+    Bad {
+        /// Connection name.
+        connection: String,
+        /// The level.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+}
+
+/// The statistical linearisation of each amplitude-dependent connection of
+/// `asm` at its response level in a run (`levels`, connection name ->
+/// level; `ridelab simulate`'s `elements`): a damper gets the Gaussian
+/// equivalent damping at its velocity r.m.s., a unilateral contact its
+/// stiffness times `P(delta > 0) = Phi(mean/std)` of its compression; the
+/// linear connections their tangent.
+pub fn linearisations_at(
+    asm: &Assembly,
+    levels: &std::collections::BTreeMap<String, ElementLevel>,
+) -> Result<Linearisations, LevelError> {
+    let mut lins = Vec::with_capacity(asm.connections.len());
+    for c in &asm.connections {
+        let LevelDependence { velocity, contact } = c.element.level_dependence();
+        if !velocity && !contact {
+            lins.push(Linearisation::Tangent);
+            continue;
+        }
+        let level = |field: &'static str| -> Result<&ElementLevel, LevelError> {
+            levels.get(&c.name).ok_or_else(|| LevelError::Missing { connection: c.name.clone(), field })
+        };
+        let check = |field: &'static str, value: f64, non_negative: bool| {
+            if value.is_finite() && (!non_negative || value >= 0.0) {
+                Ok(value)
+            } else {
+                Err(LevelError::Bad { connection: c.name.clone(), field, value })
+            }
+        };
+        let sigma = if velocity {
+            let f = "velocity_rms_m_per_s";
+            check(f, level(f)?.velocity_rms_m_per_s, true)?
+        } else {
+            0.0
+        };
+        let p = if contact {
+            let l = level("compression_mean_m")?;
+            let mean = check("compression_mean_m", l.compression_mean_m, false)?;
+            let std = check("compression_std_m", l.compression_std_m, true)?;
+            gaussian_contact_probability(mean, std)
+        } else {
+            1.0
+        };
+        lins.push(Linearisation::Gaussian { velocity_rms_m_per_s: sigma, contact_probability: p });
+    }
+    Ok(Linearisations::PerConnection(lins))
 }

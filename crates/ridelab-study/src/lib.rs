@@ -7,6 +7,7 @@
 //!   with reductions against the baseline and the gap to the values the
 //!   vehicle file publishes (`[published]`), if any.
 //! - [`calibrate`]: the roughness scale that makes the baseline hit a measured value.
+//! - [`run_report`]: the typed summary of one run (`simulate --json`).
 //! - [`seeds`]: mean and spread over terrain realisations.
 //! - [`element_levels`]: each force element's response level in a run
 //!   (for statistical linearisation).
@@ -21,6 +22,7 @@ pub mod compare;
 pub mod compare_report;
 pub mod element_levels;
 pub mod response;
+pub mod run_report;
 pub mod seeds;
 pub mod spectral;
 pub mod stream;

@@ -35,7 +35,7 @@ pub enum StudyError {
 }
 
 /// Statistics of one response.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ResponseSummary {
     /// DOF name.
     pub dof: String,
@@ -91,7 +91,7 @@ pub struct EvaluationSettings {
 }
 
 /// Statistics and ISO 2631-1 evaluation of one response.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct ResponseReport {
     /// Unweighted statistics.
     #[serde(flatten)]

@@ -16,8 +16,10 @@
 //!   from the compression's mean and standard deviation;
 //! - every other element is linear and taken as is.
 
-use ridelab_model::elements::{gaussian_contact_probability, Element, Linearisation, Linearisations};
+use ridelab_model::elements::{Linearisation, Linearisations};
 use ridelab_model::Assembly;
+use ridelab_study::element_levels::linearisations_at;
+use ridelab_study::run_report::RunLevels;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -36,20 +38,11 @@ fn summary_path(path: &Path) -> PathBuf {
     }
 }
 
-/// Whether the element's linearisation depends on the response level, and how.
-fn needs(e: &Element) -> (bool, bool) {
-    match e {
-        Element::HydraulicMount(h) => (h.orifice_damping_n_s2_per_m2 > 0.0, false),
-        Element::HydroPneumatic(h) => (h.orifice_damping_n_s2_per_m2 > 0.0 || h.surge_damping > 0.0, false),
-        Element::BekkerTyre(_) => (false, true),
-        Element::ElastoplasticSoil(s) => (false, s.unilateral),
-        _ => (false, false),
-    }
-}
-
-/// Reads the per-element response levels of `path` for the connections of
-/// `asm` (the run must be of the same vehicle and mount kind). Errors name
-/// the file and the missing or bad field (usage errors, exit code 2).
+/// Reads the per-element response levels of `path` (the typed run summary,
+/// [`ridelab_study::run_report::RunLevels`]) and linearises the connections
+/// of `asm` at them ([`ridelab_study::element_levels::linearisations_at`]);
+/// the run must be of the same vehicle and mount kind. Errors name the file
+/// and the missing or bad field (usage errors, exit code 2).
 pub fn read(path: &Path, asm: &Assembly) -> anyhow::Result<Linearisations> {
     let file = summary_path(path);
     let shown = file.display();
@@ -61,64 +54,31 @@ pub fn read(path: &Path, asm: &Assembly) -> anyhow::Result<Linearisations> {
         Ok(v) => v,
         Err(e) => crate::usage!("--linearise-at {shown}: not JSON ({e}); expected the summary of `ridelab simulate --json` or `--out DIR`"),
     };
-    if let Some(name) = v["vehicle"].as_str() {
-        if name != asm.name {
-            crate::usage!("--linearise-at {shown}: the run is of vehicle `{name}`, not `{}`", asm.name);
-        }
-    }
-    if let (Some(run_mount), Some(mount)) = (v["mount"].as_str(), asm.mount.as_deref()) {
-        if run_mount != mount {
-            crate::usage!("--linearise-at {shown}: the run is of mount kind `{run_mount}`, not `{mount}`");
-        }
-    }
     if v.get("config").and_then(|c| c.get("method")).and_then(Value::as_str) == Some("spectral") {
         crate::usage!(
             "--linearise-at {shown}: a spectral-method summary has no response levels; use a time-domain run"
         );
     }
-    let Some(elements) = v.get("elements").and_then(Value::as_object) else {
-        crate::usage!("--linearise-at {shown}: missing field `elements` (written by `ridelab simulate --json` or `--out DIR`)");
+    let run = match RunLevels::from_json(&text) {
+        Ok(r) => r,
+        Err(e) => {
+            crate::usage!("--linearise-at {shown}: {e} (written by `ridelab simulate --json` or `--out DIR`)")
+        }
     };
-    let mut lins = Vec::with_capacity(asm.connections.len());
-    for c in &asm.connections {
-        let (velocity, contact) = needs(&c.element);
-        if !velocity && !contact {
-            lins.push(Linearisation::Tangent);
-            continue;
+    if let Some(name) = run.vehicle.as_deref() {
+        if name != asm.name {
+            crate::usage!("--linearise-at {shown}: the run is of vehicle `{name}`, not `{}`", asm.name);
         }
-        let field = |key: &str| -> anyhow::Result<f64> {
-            let x = elements.get(&c.name).and_then(|e| e.get(key)).and_then(Value::as_f64);
-            match x {
-                Some(x) if x.is_finite() => Ok(x),
-                Some(x) => crate::usage!(
-                    "--linearise-at {shown}: field `elements.{}.{key}` is {x}, not a finite number",
-                    c.name
-                ),
-                None => crate::usage!("--linearise-at {shown}: missing field `elements.{}.{key}`", c.name),
-            }
-        };
-        let sigma = if velocity { field("velocity_rms_m_per_s")? } else { 0.0 };
-        if sigma < 0.0 {
-            crate::usage!(
-                "--linearise-at {shown}: field `elements.{}.velocity_rms_m_per_s` is negative",
-                c.name
-            );
-        }
-        let p = if contact {
-            let (mean, std) = (field("compression_mean_m")?, field("compression_std_m")?);
-            if std < 0.0 {
-                crate::usage!(
-                    "--linearise-at {shown}: field `elements.{}.compression_std_m` is negative",
-                    c.name
-                );
-            }
-            gaussian_contact_probability(mean, std)
-        } else {
-            1.0
-        };
-        lins.push(Linearisation::Gaussian { velocity_rms_m_per_s: sigma, contact_probability: p });
     }
-    Ok(Linearisations::PerConnection(lins))
+    if let (Some(run_mount), Some(mount)) = (run.mount.as_deref(), asm.mount.as_deref()) {
+        if run_mount != mount {
+            crate::usage!("--linearise-at {shown}: the run is of mount kind `{run_mount}`, not `{mount}`");
+        }
+    }
+    match linearisations_at(asm, &run.elements) {
+        Ok(l) => Ok(l),
+        Err(e) => crate::usage!("--linearise-at {shown}: {e}"),
+    }
 }
 
 /// The per-connection linearisation as JSON (for the outputs that record it).

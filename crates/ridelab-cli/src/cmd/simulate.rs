@@ -237,69 +237,54 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut warnings = out.warnings.clone();
     warnings.extend(accuracy.warning());
     // Each element's response level (for `--linearise-at`).
-    let elements: serde_json::Map<String, serde_json::Value> =
-        levels.finish()?.iter().map(|l| (l.connection.clone(), json!(l))).collect();
+    let elements = levels.finish()?.into_iter().map(|l| (l.connection.clone(), l)).collect();
     let n = asm.n_dof();
-    let mut eq = serde_json::Map::new();
-    for i in 0..n {
-        eq.insert(asm.dof_names[i].clone(), json!(out.equilibrium.state[i]));
-    }
-    let internal: serde_json::Map<String, serde_json::Value> = asm
+    let equilibrium = (0..n).map(|i| (asm.dof_names[i].clone(), out.equilibrium.state[i])).collect();
+    let internal = asm
         .state_names
         .iter()
         .enumerate()
-        .map(|(j, (s, _))| (s.clone(), json!(out.equilibrium.state[2 * n + j])))
+        .map(|(j, (s, _))| (s.clone(), out.equilibrium.state[2 * n + j]))
         .collect();
     let tol = args.run.tolerance();
-    let (rtol, atol) = (tol.rtol, tol.atol);
-    let summary = json!({
-        "ridelab_version": env!("CARGO_PKG_VERSION"),
-        "vehicle": asm.name,
-        "mount": asm.mount.clone().or_else(|| vehicle.mounts.as_ref().map(|m| m.default.clone())),
-        "config": {
+    let report = ridelab_study::run_report::RunReport {
+        ridelab_version: env!("CARGO_PKG_VERSION").into(),
+        vehicle: asm.name.clone(),
+        mount: asm.mount.clone().or_else(|| vehicle.mounts.as_ref().map(|m| m.default.clone())),
+        config: json!({
             "duration_s": args.run.duration,
             "speed_m_per_s": args.run.speed,
             "sample_rate_hz": args.run.sample_rate,
             "settle_s": args.run.settle,
             "terrain": args.run.terrain.describe(&default_terrain),
             "loads": super::run_args::RunArgs::loads_json(&vehicle),
-        },
-        "equilibrium": eq,
-        "equilibrium_internal_states": internal,
-        "equilibrium_newton_iterations": out.equilibrium.iterations,
-        "responses": responses,
-        "elements": elements,
-        "elements_note": "per connection over the statistics window: velocity_rms_m_per_s = r.m.s. of the compression rate (m/s); compression_mean_m, compression_std_m (m); unilateral contacts: open_fraction (compression <= 0) and contact_probability_gaussian = Phi(mean/std)",
-        "solver": {
-            "integrator": match args.run.integrator {
+        }),
+        equilibrium,
+        equilibrium_internal_states: internal,
+        equilibrium_newton_iterations: out.equilibrium.iterations,
+        responses,
+        elements,
+        elements_note: ridelab_study::run_report::ELEMENTS_NOTE.into(),
+        solver: ridelab_study::run_report::SolverReport {
+            integrator: match args.run.integrator {
                 super::run_args::IntegratorChoice::Exponential => "exponential",
                 super::run_args::IntegratorChoice::Dopri5 => "dopri5",
-            },
-            "method": args.run.integrator_description(),
-            "rtol": rtol, "atol": atol,
-            "steps": out.stats.steps, "accepted": out.stats.accepted, "rejected": out.stats.rejected,
-            "switch_rejected": out.stats.switch_rejected,
-            "unmet_steps": out.stats.unmet_steps,
-            "max_error_ratio": out.stats.max_error_ratio,
-            "smallest_step_s": out.stats.smallest_step_s,
-            "rhs_evaluations": out.stats.rhs_evaluations,
-            "linear_parts": out.stats.linear_parts,
-            "weight_levels": out.stats.weight_levels,
-            "contact_switches": out.stats.contact_switches,
-            "stats_note": "rejected: steps retaken smaller (switch_rejected of them because a unilateral contact was made or lost within the step); unmet_steps: accepted above the local tolerance at the finest level; max_error_ratio: the largest local error estimate of an accepted step in units of the tolerance; linear_parts: contact sets whose linearisation the exponential integrator set up (re-linearisations); weight_levels: step sizes of those whose weights it computed; contact_switches: unilateral contacts made or lost between accepted steps",
-            "accuracy": accuracy,
-            "accuracy_note": "global error estimate of the statistics (docs/accuracy.md): estimated_error is the largest relative difference of a response's rms or weighted_rms from a companion run at companion_rtol/companion_atol (4x the tolerance); a warning where it exceeds target",
-            "warnings": warnings,
-            "wall_time_s": wall_s,
-            "timing_note": "s of wall_time_s: equilibrium_s (static equilibrium and its stability check), setup_s (the integrator's set-up, to the first sample), integration_s (the steps and the per-sample accelerations; the exponential integrator's phi-functions of each contact set, computed at its first visit), sink_s (the streaming ISO 2631-1 evaluation, the element levels and any file output)",
-            "timing": {
-                "equilibrium_s": out.timing.equilibrium_s,
-                "setup_s": out.timing.setup_s,
-                "integration_s": out.timing.integration_s(),
-                "sink_s": out.timing.sink_s,
-            },
+            }
+            .into(),
+            method: args.run.integrator_description(),
+            rtol: tol.rtol,
+            atol: tol.atol,
+            stats: out.stats,
+            stats_note: ridelab_study::run_report::STATS_NOTE.into(),
+            accuracy,
+            accuracy_note: ridelab_study::run_report::ACCURACY_NOTE.into(),
+            warnings: warnings.clone(),
+            wall_time_s: wall_s,
+            timing_note: ridelab_study::run_report::TIMING_NOTE.into(),
+            timing: (&out.timing).into(),
         },
-    });
+    };
+    let summary = serde_json::to_value(&report)?;
     if let Some(dir) = &args.out {
         let path = dir.join("summary.json");
         ridelab_io::write_atomic::<anyhow::Error>(&path, |w| {

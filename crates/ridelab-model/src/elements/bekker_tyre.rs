@@ -123,6 +123,47 @@ impl BekkerTyre {
     }
 }
 
+impl super::ForceLaw for BekkerTyre {
+    const KIND: &'static str = "bekker_tyre";
+    const STATE_NAMES: &'static [(&'static str, &'static str)] = STATE_NAMES;
+    fn motion(&self) -> super::Motion {
+        super::Motion::Translational
+    }
+    fn validate(&self) -> Result<(), String> {
+        BekkerTyre::validate(self)
+    }
+    #[inline(always)]
+    fn force(&self, k: &Kinematics, states: &[f64], rates: &mut [f64]) -> f64 {
+        BekkerTyre::force(self, k, states, rates)
+    }
+    fn jacobian_with(
+        &self,
+        k: &Kinematics,
+        states: &[f64],
+        lin: super::Linearisation,
+    ) -> super::ElementJacobian {
+        BekkerTyre::jacobian_with(self, k, states, lin)
+    }
+    fn initial_states(&self, k: &Kinematics, states: &mut [f64]) {
+        states[0] = self.initial_node(k);
+    }
+    fn is_unilateral_contact(&self) -> bool {
+        true
+    }
+    fn is_linear(&self) -> bool {
+        false
+    }
+    fn level_dependence(&self) -> super::LevelDependence {
+        super::LevelDependence { velocity: false, contact: true }
+    }
+    fn ground_damper_n_s_per_m(&self) -> Option<f64> {
+        // Its damper acts on the massless node, not on the ground.
+        None
+    }
+    fn linear_spring_stiffness(&self) -> Option<f64> {
+        None
+    }
+}
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -100,6 +100,54 @@ impl ElastoplasticSoil {
     }
 }
 
+impl super::ForceLaw for ElastoplasticSoil {
+    const KIND: &'static str = "elastoplastic_soil";
+    const STATE_NAMES: &'static [(&'static str, &'static str)] = STATE_NAMES;
+    fn motion(&self) -> super::Motion {
+        super::Motion::Translational
+    }
+    fn validate(&self) -> Result<(), String> {
+        ElastoplasticSoil::validate(self)
+    }
+    #[inline(always)]
+    fn force(&self, k: &Kinematics, states: &[f64], rates: &mut [f64]) -> f64 {
+        ElastoplasticSoil::force(self, k, states, rates)
+    }
+    fn jacobian_with(
+        &self,
+        k: &Kinematics,
+        states: &[f64],
+        lin: super::Linearisation,
+    ) -> super::ElementJacobian {
+        ElastoplasticSoil::jacobian_with(self, k, states, lin)
+    }
+    fn initial_states(&self, k: &Kinematics, states: &mut [f64]) {
+        // A unilateral contact starts closed (as the Bekker node does), so
+        // that Newton sees its stiffness even where the terrain under it is
+        // below the unloaded body point.
+        states[0] = if self.unilateral && k.delta() <= 0.0 {
+            k.delta() - 1e-4
+        } else {
+            self.static_kv_compression(k.delta())
+        };
+    }
+    fn is_unilateral_contact(&self) -> bool {
+        self.unilateral
+    }
+    fn is_linear(&self) -> bool {
+        !self.unilateral
+    }
+    fn level_dependence(&self) -> super::LevelDependence {
+        super::LevelDependence { velocity: false, contact: self.unilateral }
+    }
+    fn ground_damper_n_s_per_m(&self) -> Option<f64> {
+        // Its damping acts through the Kelvin-Voigt state.
+        None
+    }
+    fn linear_spring_stiffness(&self) -> Option<f64> {
+        None
+    }
+}
 #[cfg(test)]
 mod tests {
     use super::*;

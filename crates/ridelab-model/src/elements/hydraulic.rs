@@ -51,6 +51,45 @@ impl HydraulicMount {
     }
 }
 
+impl super::ForceLaw for HydraulicMount {
+    const KIND: &'static str = "hydraulic_mount";
+    const STATE_NAMES: &'static [(&'static str, &'static str)] = &[];
+    fn motion(&self) -> super::Motion {
+        super::Motion::Translational
+    }
+    fn validate(&self) -> Result<(), String> {
+        HydraulicMount::validate(self)
+    }
+    #[inline(always)]
+    fn force(&self, k: &Kinematics, _states: &[f64], _rates: &mut [f64]) -> f64 {
+        HydraulicMount::force(self, k)
+    }
+    fn jacobian_with(
+        &self,
+        k: &Kinematics,
+        _states: &[f64],
+        lin: super::Linearisation,
+    ) -> super::ElementJacobian {
+        self.jacobian(k, lin)
+    }
+    fn initial_states(&self, _k: &Kinematics, _states: &mut [f64]) {}
+    fn is_unilateral_contact(&self) -> bool {
+        false
+    }
+    fn is_linear(&self) -> bool {
+        // The orifice term c_h |v| v.
+        false
+    }
+    fn level_dependence(&self) -> super::LevelDependence {
+        super::LevelDependence { velocity: self.orifice_damping_n_s2_per_m2 > 0.0, contact: false }
+    }
+    fn ground_damper_n_s_per_m(&self) -> Option<f64> {
+        None
+    }
+    fn linear_spring_stiffness(&self) -> Option<f64> {
+        None
+    }
+}
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -118,6 +118,51 @@ impl HydroPneumatic {
     }
 }
 
+impl super::ForceLaw for HydroPneumatic {
+    const KIND: &'static str = "hydro_pneumatic";
+    const STATE_NAMES: &'static [(&'static str, &'static str)] = STATE_NAMES;
+    fn motion(&self) -> super::Motion {
+        super::Motion::Translational
+    }
+    fn validate(&self) -> Result<(), String> {
+        HydroPneumatic::validate(self)
+    }
+    #[inline(always)]
+    fn force(&self, k: &Kinematics, states: &[f64], rates: &mut [f64]) -> f64 {
+        HydroPneumatic::force(self, k, states, rates)
+    }
+    fn jacobian_with(
+        &self,
+        k: &Kinematics,
+        states: &[f64],
+        lin: super::Linearisation,
+    ) -> super::ElementJacobian {
+        self.jacobian(k, states, lin)
+    }
+    fn initial_states(&self, k: &Kinematics, states: &mut [f64]) {
+        // At rest the air column sits at the mount's compression.
+        states[0] = k.delta();
+        states[1] = 0.0;
+    }
+    fn is_unilateral_contact(&self) -> bool {
+        false
+    }
+    fn is_linear(&self) -> bool {
+        false
+    }
+    fn level_dependence(&self) -> super::LevelDependence {
+        super::LevelDependence {
+            velocity: self.orifice_damping_n_s2_per_m2 > 0.0 || self.surge_damping > 0.0,
+            contact: false,
+        }
+    }
+    fn ground_damper_n_s_per_m(&self) -> Option<f64> {
+        None
+    }
+    fn linear_spring_stiffness(&self) -> Option<f64> {
+        None
+    }
+}
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -54,6 +54,84 @@ impl TorsionalKelvinVoigt {
     }
 }
 
+impl super::ForceLaw for KelvinVoigt {
+    const KIND: &'static str = "kelvin_voigt";
+    const STATE_NAMES: &'static [(&'static str, &'static str)] = &[];
+    fn motion(&self) -> super::Motion {
+        super::Motion::Translational
+    }
+    fn validate(&self) -> Result<(), String> {
+        KelvinVoigt::validate(self)
+    }
+    #[inline(always)]
+    fn force(&self, k: &Kinematics, _states: &[f64], _rates: &mut [f64]) -> f64 {
+        KelvinVoigt::force(self, k)
+    }
+    fn jacobian_with(
+        &self,
+        _k: &Kinematics,
+        _states: &[f64],
+        _lin: super::Linearisation,
+    ) -> super::ElementJacobian {
+        super::ElementJacobian::spring_damper(self.stiffness_n_per_m, self.damping_n_s_per_m)
+    }
+    fn initial_states(&self, _k: &Kinematics, _states: &mut [f64]) {}
+    fn is_unilateral_contact(&self) -> bool {
+        false
+    }
+    fn is_linear(&self) -> bool {
+        true
+    }
+    fn level_dependence(&self) -> super::LevelDependence {
+        super::LevelDependence::default()
+    }
+    fn ground_damper_n_s_per_m(&self) -> Option<f64> {
+        Some(self.damping_n_s_per_m)
+    }
+    fn linear_spring_stiffness(&self) -> Option<f64> {
+        Some(self.stiffness_n_per_m)
+    }
+}
+
+impl super::ForceLaw for TorsionalKelvinVoigt {
+    const KIND: &'static str = "torsional_kelvin_voigt";
+    const STATE_NAMES: &'static [(&'static str, &'static str)] = &[];
+    fn motion(&self) -> super::Motion {
+        super::Motion::Torsional
+    }
+    fn validate(&self) -> Result<(), String> {
+        TorsionalKelvinVoigt::validate(self)
+    }
+    #[inline(always)]
+    fn force(&self, k: &Kinematics, _states: &[f64], _rates: &mut [f64]) -> f64 {
+        self.moment(k)
+    }
+    fn jacobian_with(
+        &self,
+        _k: &Kinematics,
+        _states: &[f64],
+        _lin: super::Linearisation,
+    ) -> super::ElementJacobian {
+        super::ElementJacobian::spring_damper(self.stiffness_n_m_per_rad, self.damping_n_m_s_per_rad)
+    }
+    fn initial_states(&self, _k: &Kinematics, _states: &mut [f64]) {}
+    fn is_unilateral_contact(&self) -> bool {
+        false
+    }
+    fn is_linear(&self) -> bool {
+        true
+    }
+    fn level_dependence(&self) -> super::LevelDependence {
+        super::LevelDependence::default()
+    }
+    fn ground_damper_n_s_per_m(&self) -> Option<f64> {
+        // A rotation has no ground end.
+        None
+    }
+    fn linear_spring_stiffness(&self) -> Option<f64> {
+        Some(self.stiffness_n_m_per_rad)
+    }
+}
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -13,12 +13,14 @@ pub mod elastoplastic_soil;
 pub mod hydraulic;
 pub mod hydro_pneumatic;
 pub mod kelvin_voigt;
+pub mod law;
 
 pub use bekker_tyre::BekkerTyre;
 pub use elastoplastic_soil::ElastoplasticSoil;
 pub use hydraulic::HydraulicMount;
 pub use hydro_pneumatic::HydroPneumatic;
 pub use kelvin_voigt::{KelvinVoigt, TorsionalKelvinVoigt};
+pub use law::{ForceLaw, LevelDependence};
 
 /// Displacements and velocities of the two points of a connection.
 ///
@@ -262,68 +264,61 @@ pub enum Element {
     BekkerTyre(BekkerTyre),
 }
 
+/// `match` over every law of [`Element`], binding its parameters to `$e`:
+/// the one place that lists the laws (with the enum itself). A law missing
+/// here does not compile.
+macro_rules! dispatch {
+    ($self:expr, $e:ident => $body:expr) => {
+        match $self {
+            Element::KelvinVoigt($e) => $body,
+            Element::TorsionalKelvinVoigt($e) => $body,
+            Element::HydroPneumatic($e) => $body,
+            Element::HydraulicMount($e) => $body,
+            Element::ElastoplasticSoil($e) => $body,
+            Element::BekkerTyre($e) => $body,
+        }
+    };
+}
+
+/// The kind name of a law's parameters (its [`ForceLaw::KIND`]).
+fn kind_of<L: ForceLaw>(_: &L) -> &'static str {
+    L::KIND
+}
+
+/// The internal-state names of a law's parameters (its [`ForceLaw::STATE_NAMES`]).
+fn state_names_of<L: ForceLaw>(_: &L) -> &'static [(&'static str, &'static str)] {
+    L::STATE_NAMES
+}
+
 impl Element {
     /// Number of internal states the element owns.
     pub fn n_states(&self) -> usize {
-        match self {
-            Element::HydroPneumatic(_) => 2,
-            Element::ElastoplasticSoil(_) | Element::BekkerTyre(_) => 1,
-            _ => 0,
-        }
+        self.state_names().len()
     }
 
     /// Names and units of the internal states, in state order.
     pub fn state_names(&self) -> &'static [(&'static str, &'static str)] {
-        match self {
-            Element::HydroPneumatic(_) => hydro_pneumatic::STATE_NAMES,
-            Element::ElastoplasticSoil(_) => elastoplastic_soil::STATE_NAMES,
-            Element::BekkerTyre(_) => bekker_tyre::STATE_NAMES,
-            _ => &[],
-        }
+        dispatch!(self, e => state_names_of(e))
     }
 
-    /// A contact that cannot pull (a Bekker tyre node on its soil, a
-    /// unilateral elastoplastic soil): its force law switches branch where
-    /// the force reaches zero, and it is in contact exactly when its force
-    /// is positive.
+    /// A contact that cannot pull ([`ForceLaw::is_unilateral_contact`]).
     pub fn is_unilateral_contact(&self) -> bool {
-        match self {
-            Element::BekkerTyre(_) => true,
-            Element::ElastoplasticSoil(s) => s.unilateral,
-            _ => false,
-        }
+        dispatch!(self, e => e.is_unilateral_contact())
     }
 
     /// Translational or torsional.
     pub fn motion(&self) -> Motion {
-        match self {
-            Element::TorsionalKelvinVoigt(_) => Motion::Torsional,
-            _ => Motion::Translational,
-        }
+        dispatch!(self, e => ForceLaw::motion(e))
     }
 
     /// Short kind name as in the vehicle file.
     pub fn kind_name(&self) -> &'static str {
-        match self {
-            Element::KelvinVoigt(_) => "kelvin_voigt",
-            Element::TorsionalKelvinVoigt(_) => "torsional_kelvin_voigt",
-            Element::HydroPneumatic(_) => "hydro_pneumatic",
-            Element::HydraulicMount(_) => "hydraulic_mount",
-            Element::ElastoplasticSoil(_) => "elastoplastic_soil",
-            Element::BekkerTyre(_) => "bekker_tyre",
-        }
+        dispatch!(self, e => kind_of(e))
     }
 
     /// Checks the parameters; the message names the offending key.
     pub fn validate(&self) -> Result<(), String> {
-        match self {
-            Element::KelvinVoigt(e) => e.validate(),
-            Element::TorsionalKelvinVoigt(e) => e.validate(),
-            Element::HydroPneumatic(e) => e.validate(),
-            Element::HydraulicMount(e) => e.validate(),
-            Element::ElastoplasticSoil(e) => e.validate(),
-            Element::BekkerTyre(e) => e.validate(),
-        }
+        dispatch!(self, e => ForceLaw::validate(e))
     }
 
     /// Force (positive in compression) and internal-state derivatives.
@@ -331,14 +326,7 @@ impl Element {
     /// `states` and `rates` have length [`Element::n_states`]. Does not allocate.
     #[inline(always)]
     pub fn force(&self, k: &Kinematics, states: &[f64], rates: &mut [f64]) -> f64 {
-        match self {
-            Element::KelvinVoigt(e) => e.force(k),
-            Element::TorsionalKelvinVoigt(e) => e.moment(k),
-            Element::HydroPneumatic(e) => e.force(k, states, rates),
-            Element::HydraulicMount(e) => e.force(k),
-            Element::ElastoplasticSoil(e) => e.force(k, states, rates),
-            Element::BekkerTyre(e) => e.force(k, states, rates),
-        }
+        dispatch!(self, e => ForceLaw::force(e, k, states, rates))
     }
 
     /// Partial derivatives of the force and the internal-state rates at
@@ -351,41 +339,33 @@ impl Element {
     /// As [`Element::jacobian`], with the amplitude-dependent dampers
     /// linearised by `lin`.
     pub fn jacobian_with(&self, k: &Kinematics, states: &[f64], lin: Linearisation) -> ElementJacobian {
-        match self {
-            Element::KelvinVoigt(e) => {
-                ElementJacobian::spring_damper(e.stiffness_n_per_m, e.damping_n_s_per_m)
-            }
-            Element::TorsionalKelvinVoigt(e) => {
-                ElementJacobian::spring_damper(e.stiffness_n_m_per_rad, e.damping_n_m_s_per_rad)
-            }
-            Element::HydroPneumatic(e) => e.jacobian(k, states, lin),
-            Element::HydraulicMount(e) => e.jacobian(k, lin),
-            Element::ElastoplasticSoil(e) => e.jacobian_with(k, states, lin),
-            Element::BekkerTyre(e) => e.jacobian_with(k, states, lin),
-        }
+        dispatch!(self, e => ForceLaw::jacobian_with(e, k, states, lin))
     }
 
     /// A starting guess of the internal states for the static-equilibrium
     /// Newton iteration, given the connection's kinematics at rest.
     pub fn initial_states(&self, k: &Kinematics, states: &mut [f64]) {
-        match self {
-            Element::HydroPneumatic(_) => {
-                states[0] = k.delta();
-                states[1] = 0.0;
-            }
-            Element::ElastoplasticSoil(e) => {
-                // A unilateral contact starts closed (as the Bekker node
-                // does), so that Newton sees its stiffness even where the
-                // terrain under it is below the unloaded body point.
-                states[0] = if e.unilateral && k.delta() <= 0.0 {
-                    k.delta() - 1e-4
-                } else {
-                    e.static_kv_compression(k.delta())
-                };
-            }
-            Element::BekkerTyre(e) => states[0] = e.initial_node(k),
-            _ => {}
-        }
+        dispatch!(self, e => ForceLaw::initial_states(e, k, states))
+    }
+
+    /// Linear in kinematics and states ([`ForceLaw::is_linear`]).
+    pub fn is_linear(&self) -> bool {
+        dispatch!(self, e => e.is_linear())
+    }
+
+    /// How the linearisation depends on a run's response level ([`ForceLaw::level_dependence`]).
+    pub fn level_dependence(&self) -> LevelDependence {
+        dispatch!(self, e => e.level_dependence())
+    }
+
+    /// A linear damper on the lower end's velocity ([`ForceLaw::ground_damper_n_s_per_m`]).
+    pub fn ground_damper_n_s_per_m(&self) -> Option<f64> {
+        dispatch!(self, e => e.ground_damper_n_s_per_m())
+    }
+
+    /// The stiffness of a linear spring without states ([`ForceLaw::linear_spring_stiffness`]).
+    pub fn linear_spring_stiffness(&self) -> Option<f64> {
+        dispatch!(self, e => e.linear_spring_stiffness())
     }
 }
 

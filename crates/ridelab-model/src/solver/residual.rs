@@ -21,7 +21,7 @@
 //! bits.
 
 use crate::assembly::{Assembly, End, Inputs, Row};
-use crate::elements::{Element, ElementJacobian, Kinematics, Linearisations};
+use crate::elements::{ElementJacobian, Kinematics, Linearisations};
 
 /// One connection's reference values and linearisation.
 struct Term {
@@ -56,12 +56,7 @@ pub(crate) struct Residual {
 /// Whether connection `c`'s remainder is identically zero.
 fn is_linear_between_bodies(asm: &Assembly, ci: usize) -> bool {
     let c = &asm.connections[ci];
-    let linear = match &c.element {
-        Element::KelvinVoigt(_) | Element::TorsionalKelvinVoigt(_) => true,
-        Element::ElastoplasticSoil(s) => !s.unilateral,
-        _ => false,
-    };
-    linear && matches!(c.lower, End::Body(_))
+    c.element.is_linear() && matches!(c.lower, End::Body(_))
 }
 
 impl Residual {

@@ -40,7 +40,7 @@ use super::dense::Dense;
 use super::exprk::SemilinearSystem;
 use super::residual::Residual;
 use crate::assembly::{Assembly, End, Inputs};
-use crate::elements::{Element, Linearisation, Linearisations};
+use crate::elements::{Linearisation, Linearisations};
 use faer::Mat;
 
 /// Most unilateral contacts given one linear part per contact set (`2^4 = 16` branches).
@@ -147,13 +147,9 @@ impl<'a> SplitAssembly<'a> {
         let ground_dampers = (0..asm.connections.len())
             .filter_map(|ci| {
                 let c = &asm.connections[ci];
-                match (&c.lower, &c.element) {
-                    (End::Terrain { .. }, Element::KelvinVoigt(kv)) if kv.damping_n_s_per_m > 0.0 => Some((
-                        ci,
-                        c.upper.terms().map(|(j, cj)| (j, inv_mass[j] * cj * kv.damping_n_s_per_m)).collect(),
-                    )),
-                    _ => None,
-                }
+                let damping = c.element.ground_damper_n_s_per_m().filter(|&d| d > 0.0)?;
+                matches!(c.lower, End::Terrain { .. })
+                    .then(|| (ci, c.upper.terms().map(|(j, cj)| (j, inv_mass[j] * cj * damping)).collect()))
             })
             .collect();
         let ground = GroundMemo::new(residuals[0].ground_connections());
