@@ -117,9 +117,91 @@ fn finish(scale: f64, value: f64, target: f64, iterates: Vec<Iterate>) -> Calibr
     }
 }
 
+/// The statistic a calibration matches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Metric {
+    /// Unweighted r.m.s.
+    Rms,
+    /// Weighted r.m.s. (ISO 2631-1).
+    WeightedRms,
+    /// Vibration dose value.
+    Vdv,
+    /// Maximum transient vibration value.
+    Mtvv,
+}
+
+impl Metric {
+    /// The key in files and options.
+    pub fn key(self) -> &'static str {
+        match self {
+            Metric::Rms => "rms",
+            Metric::WeightedRms => "weighted_rms",
+            Metric::Vdv => "vdv",
+            Metric::Mtvv => "mtvv",
+        }
+    }
+}
+
+/// What to calibrate to: `RESPONSE.METRIC=VALUE` (`--calibrate`), the
+/// value in the response's unit.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CalibrationTarget {
+    /// Response name.
+    pub response: String,
+    /// Statistic.
+    pub metric: Metric,
+    /// Target value, in the response's unit (finite, > 0).
+    pub value: f64,
+}
+
+impl std::str::FromStr for CalibrationTarget {
+    type Err = String;
+
+    /// Parses `RESPONSE.METRIC=VALUE`, e.g. `seat_heave.weighted_rms=0.65`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || "expected RESPONSE.METRIC=VALUE, e.g. seat_heave.weighted_rms=0.65".to_string();
+        let (lhs, rhs) = s.split_once('=').ok_or_else(bad)?;
+        let (response, metric) = lhs.trim().split_once('.').ok_or_else(bad)?;
+        let value: f64 = rhs.trim().parse().map_err(|_| bad())?;
+        let metric = [Metric::Rms, Metric::WeightedRms, Metric::Vdv, Metric::Mtvv]
+            .into_iter()
+            .find(|m| m.key() == metric)
+            .ok_or_else(|| format!("unknown metric `{metric}`; use rms, weighted_rms, vdv or mtvv"))?;
+        if !(value.is_finite() && value > 0.0) {
+            return Err(format!("the target must be a finite number > 0, got {value}"));
+        }
+        Ok(Self { response: response.to_string(), metric, value })
+    }
+}
+
+impl CalibrationTarget {
+    /// The target's statistic in a finished run.
+    pub fn metric_of(&self, run: &crate::compare::MountRun) -> Result<f64, String> {
+        let r =
+            run.responses.get(&self.response).ok_or_else(|| format!("no response `{}`", self.response))?;
+        let v = match self.metric {
+            Metric::Rms => Some(r.summary.rms),
+            Metric::WeightedRms => r.weighted_rms,
+            Metric::Vdv => r.vdv,
+            Metric::Mtvv => r.mtvv,
+        };
+        v.ok_or_else(|| format!("response `{}` has no weighting, so no {}", self.response, self.metric.key()))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn targets_parse_and_bad_ones_say_why() {
+        let t: CalibrationTarget = "seat_heave.weighted_rms=0.65".parse().unwrap();
+        assert_eq!((t.response.as_str(), t.metric, t.value), ("seat_heave", Metric::WeightedRms, 0.65));
+        assert!("foo".parse::<CalibrationTarget>().unwrap_err().contains("expected RESPONSE.METRIC=VALUE"));
+        assert!("a.peak=1".parse::<CalibrationTarget>().unwrap_err().contains("unknown metric `peak`"));
+        assert!("a.rms=-1".parse::<CalibrationTarget>().unwrap_err().contains("finite number > 0"));
+    }
 
     #[test]
     fn exact_model_converges_in_one_secant_step() {

@@ -7,7 +7,7 @@
 use super::vehicle_args::VehicleArgs;
 use anyhow::Context;
 use ridelab_model::Assembly;
-use ridelab_study::calibrate::{calibrate_scale, Calibration};
+use ridelab_study::calibrate::{calibrate_scale, Calibration, CalibrationTarget, Metric};
 use ridelab_study::compare::{compare, run_mount, run_mounts, CompareSpec, Comparison};
 use ridelab_study::compare_report::{self, ReportContext};
 use ridelab_terrain::Profile;
@@ -53,39 +53,11 @@ pub struct Args {
     json: bool,
 }
 
-struct CalibrationTarget {
-    response: String,
-    metric: String,
-    value: f64,
-}
-
 fn parse_calibration(s: &str) -> anyhow::Result<CalibrationTarget> {
-    let bad = || {
-        anyhow::Error::new(super::UsageError(format!(
-            "--calibrate `{s}`: expected RESPONSE.METRIC=VALUE, e.g. seat_heave.weighted_rms=0.65"
-        )))
-    };
-    let (lhs, rhs) = s.split_once('=').ok_or_else(bad)?;
-    let (response, metric) = lhs.trim().split_once('.').ok_or_else(bad)?;
-    let value: f64 = rhs.trim().parse().map_err(|_| bad())?;
-    if !["rms", "weighted_rms", "vdv", "mtvv"].contains(&metric) {
-        crate::usage!("--calibrate: unknown metric `{metric}`; use rms, weighted_rms, vdv or mtvv");
+    match s.parse::<CalibrationTarget>() {
+        Ok(t) => Ok(t),
+        Err(e) => crate::usage!("--calibrate `{s}`: {e}"),
     }
-    if !(value.is_finite() && value > 0.0) {
-        crate::usage!("--calibrate: the target must be a finite number > 0, got {value}");
-    }
-    Ok(CalibrationTarget { response: response.to_string(), metric: metric.to_string(), value })
-}
-
-fn metric_of(run: &ridelab_study::compare::MountRun, t: &CalibrationTarget) -> Result<f64, String> {
-    let r = run.responses.get(&t.response).ok_or_else(|| format!("no response `{}`", t.response))?;
-    let v = match t.metric.as_str() {
-        "rms" => Some(r.summary.rms),
-        "weighted_rms" => r.weighted_rms,
-        "vdv" => r.vdv,
-        _ => r.mtvv,
-    };
-    v.ok_or_else(|| format!("response `{}` has no weighting, so no {}", t.response, t.metric))
 }
 
 /// The calibration to make, as (target, mount, origin): `--calibrate` on the
@@ -111,7 +83,7 @@ fn choose_calibration(
     }
     let Some(p) = &vehicle.published else { return Ok(None) };
     let Some((mount, response, value)) = p.calibration_target() else { return Ok(None) };
-    let target = CalibrationTarget { response: response.to_string(), metric: "weighted_rms".into(), value };
+    let target = CalibrationTarget { response: response.to_string(), metric: Metric::WeightedRms, value };
     Ok(Some((target, mount.to_string(), "the published value; --no-calibrate for scale 1".into())))
 }
 
@@ -203,7 +175,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 None => None,
             };
             let r = run_mount(&vehicle, &label, cal_mount, p.as_ref(), &single).map_err(|e| e.to_string())?;
-            metric_of(&r, t)
+            t.metric_of(&r)
         })
         .map_err(|e| {
             if cancel.load(Ordering::SeqCst) {
@@ -278,7 +250,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         if let Some(o) = cal.as_object_mut() {
             o.insert("mount".into(), json!(m));
             o.insert("response".into(), json!(t.response));
-            o.insert("metric".into(), json!(t.metric));
+            o.insert("metric".into(), json!(t.metric.key()));
             o.insert("origin".into(), json!(origin));
         }
     }
@@ -357,7 +329,7 @@ fn calibration_line(cal: Calibrated<'_>, vehicle: &ridelab_model::VehicleFile) -
             "calibrated: roughness scale {:.5} makes {mount}'s {}.{} {:.4} ({origin}; {} runs, residual {:+.3} %)",
             c.scale,
             t.response,
-            t.metric,
+            t.metric.key(),
             c.value,
             c.iterates.len(),
             c.relative_residual_percent

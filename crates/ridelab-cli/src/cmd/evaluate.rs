@@ -136,7 +136,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let has_seat = seat_xyz.iter().any(Option::is_some);
     let a_w = seat_xyz.map(|c| c.map_or(0.0, |c| c.eval.weighted_rms));
     let (health_total, health, directive) = if has_seat {
-        let health_terms: Vec<(f64, f64)> = [1.4, 1.4, 1.0].into_iter().zip(a_w).collect();
+        // The health k factors of the seat's x, y, z (ISO 2631-1 7.2.3), from the library.
+        let k = [Axis::X, Axis::Y, Axis::Z]
+            .map(|axis| ChannelPlace { location: Location::Seat, axis }.k_factor(Purpose::Health));
+        let health_terms: Vec<(f64, f64)> = k
+            .into_iter()
+            .zip(a_w)
+            .map(|(k, a)| Ok((k?, a)))
+            .collect::<Result<_, ridelab_comfort::ComfortError>>()?;
         let highest = health_terms.iter().map(|(k, a)| k * a).fold(0.0, f64::max);
         let vdv = MeasuredVdv {
             xyz: seat_xyz.map(|c| c.map_or(0.0, |c| c.eval.vdv)),
