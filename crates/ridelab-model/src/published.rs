@@ -75,16 +75,6 @@ pub enum ReductionStatistic {
     MaxPsdBelow4hz,
 }
 
-impl ReductionStatistic {
-    /// The key in files and JSON.
-    pub fn key(self) -> &'static str {
-        match self {
-            ReductionStatistic::WeightedRms => "weighted_rms",
-            ReductionStatistic::MaxPsdBelow4hz => "max_psd_below_4hz",
-        }
-    }
-}
-
 /// The target of the default calibration (see [`Published::calibrate_to`]).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -236,29 +236,23 @@ pub fn check(
         companion_error: None,
     };
     let companion = companion_integrator(&run.config.integrator);
-    est.reason = match (mode, &companion) {
-        (AccuracyCheck::Off, _) => "off (--accuracy-check off)".into(),
-        (_, None) => "not available for a fixed-step run (no tolerance to loosen)".into(),
-        (AccuracyCheck::Always, _) => "always (--accuracy-check always)".into(),
+    // One decision: whether to run the companion, and why.
+    let (needed, reason) = match (mode, &companion) {
+        (AccuracyCheck::Off, _) => (false, "off (--accuracy-check off)".into()),
+        (_, None) => (false, "not available for a fixed-step run (no tolerance to loosen)".into()),
+        (AccuracyCheck::Always, _) => (true, "always (--accuracy-check always)".into()),
         (AccuracyCheck::Auto, _) if stats.unmet_steps > 0 => {
-            format!("auto: {} steps accepted above the tolerance", stats.unmet_steps)
+            (true, format!("auto: {} steps accepted above the tolerance", stats.unmet_steps))
         }
-        (AccuracyCheck::Auto, _) if rate > AUTO_SWITCH_RATE_HZ => format!(
+        (AccuracyCheck::Auto, _) if rate > AUTO_SWITCH_RATE_HZ => (true, format!(
             "auto: {rate:.1} contact switches per second (> {AUTO_SWITCH_RATE_HZ}), where runs can amplify local errors"
-        ),
-        (AccuracyCheck::Auto, _) => format!(
+        )),
+        (AccuracyCheck::Auto, _) => (false, format!(
             "auto: not needed ({rate:.1} contact switches per second <= {AUTO_SWITCH_RATE_HZ}, every step within tolerance); --accuracy-check always to check anyway"
-        ),
+        )),
     };
-    let Some((integrator, tol)) = companion else { return est };
-    let needed = match mode {
-        AccuracyCheck::Off => false,
-        AccuracyCheck::Always => true,
-        AccuracyCheck::Auto => stats.unmet_steps > 0 || rate > AUTO_SWITCH_RATE_HZ,
-    };
-    if !needed {
-        return est;
-    }
+    est.reason = reason;
+    let Some((integrator, tol)) = companion.filter(|_| needed) else { return est };
     est.checked = true;
     est.companion_rtol = Some(tol.rtol);
     est.companion_atol = Some(tol.atol);

@@ -26,7 +26,7 @@ use crate::response::{window_start, StudyError};
 use ridelab_model::assembly::{End, Inputs};
 use ridelab_model::compression::Compressions;
 use ridelab_model::elements::{
-    gaussian_contact_probability, Element, LevelDependence, Linearisation, Linearisations, Motion,
+    gaussian_contact_probability, LevelDependence, Linearisation, Linearisations, Motion,
 };
 use ridelab_model::run::{RunOutput, SampleSink};
 use ridelab_model::{Assembly, RunError};
@@ -53,11 +53,6 @@ pub struct ElementLevel {
     /// Unilateral contacts: `Phi(mean/std)`, 0..1.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contact_probability_gaussian: Option<f64>,
-}
-
-/// Whether an element is a unilateral contact ([`Element::is_unilateral_contact`]).
-pub fn is_unilateral(e: &Element) -> bool {
-    e.is_unilateral_contact()
 }
 
 /// Running sums of one connection.
@@ -142,7 +137,7 @@ impl<'a> ElementLevels<'a> {
                 let c = &self.asm.connections[ci];
                 let mean = s.delta / m;
                 let std = (s.delta2 / m - mean * mean).max(0.0).sqrt();
-                let uni = is_unilateral(&c.element);
+                let uni = c.element.is_unilateral_contact();
                 ElementLevel {
                     connection: c.name.clone(),
                     kind: c.element.kind_name().to_string(),
