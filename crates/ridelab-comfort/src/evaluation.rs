@@ -60,7 +60,7 @@ impl Default for EvaluationOptions {
 }
 
 /// Evaluation of one channel. Accelerations in m/s² (rad/s² for rotational channels).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ChannelEvaluation {
     /// Weighting applied.
     pub weighting: Weighting,
@@ -101,7 +101,7 @@ pub struct ChannelEvaluation {
     /// Resonance peaks of the PSD of the unweighted statistics window.
     pub peaks: Vec<ridelab_signal::Peak>,
     /// That PSD ((m/s²)²/Hz); not serialised.
-    #[serde(skip)]
+    #[serde(skip, default)]
     pub psd: ridelab_signal::Psd,
 }
 

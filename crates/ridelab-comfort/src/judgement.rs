@@ -3,12 +3,12 @@
 //!
 //! Accelerations are in m/s², VDV in m/s^1.75, times in hours unless a name says `_s`.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::ComfortError;
 
 /// Reactions of ISO 2631-1 Annex C (C.2.3), in increasing order.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ComfortClass {
     /// Less than 0.315 m/s².
@@ -36,7 +36,7 @@ pub const COMFORT_BANDS: [(ComfortClass, f64, f64); 6] = [
 ];
 
 /// A comfort judgement.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ComfortJudgement {
     /// Total value judged, m/s².
     pub total_value: f64,
@@ -67,7 +67,7 @@ pub fn comfort_judgement(total_value: f64) -> Result<ComfortJudgement, ComfortEr
 }
 
 /// Position relative to the health guidance caution zone.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum HealthZone {
     /// Below the zone: health effects not clearly documented.
@@ -84,7 +84,7 @@ pub const HEALTH_LOWER_8H: f64 = 0.45;
 pub const HEALTH_UPPER_8H: f64 = 0.9;
 
 /// A health guidance judgement (ISO 2631-1 Annex B, eq. (B.1)).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct HealthJudgement {
     /// Weighted acceleration judged (highest `k · a_w` of the seat axes), m/s².
     pub weighted_acceleration: f64,
@@ -135,12 +135,12 @@ pub const VDV_ACTION: f64 = 9.1;
 pub const VDV_LIMIT: f64 = 21.0;
 
 /// Daily exposure by directive 2002/44/EC.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DirectiveJudgement {
     /// Daily exposure time, h.
     pub exposure_hours: f64,
     /// Axis giving the highest of `1.4 a_wx, 1.4 a_wy, a_wz` ("x", "y" or "z").
-    pub dominant_axis: &'static str,
+    pub dominant_axis: String,
     /// `A(8) = max(1.4 a_wx, 1.4 a_wy, a_wz) · sqrt(T / 8 h)`, m/s².
     pub a8: f64,
     /// `A(8) ≥ 0.5 m/s²`.
@@ -190,7 +190,7 @@ pub fn directive_judgement(
     let hours_to = |value: f64| if top > 0.0 { 8.0 * (value / top).powi(2) } else { f64::INFINITY };
     let mut j = DirectiveJudgement {
         exposure_hours,
-        dominant_axis: ["x", "y", "z"][idx],
+        dominant_axis: ["x", "y", "z"][idx].to_string(),
         a8,
         exceeds_action_value: a8 >= A8_ACTION,
         exceeds_limit_value: a8 >= A8_LIMIT,

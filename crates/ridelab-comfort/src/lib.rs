@@ -12,12 +12,14 @@
 //!
 //! # Modules
 //! [`weighting`] (analog definition), [`filter_exact`], [`filter_iir`], [`metrics`],
-//! [`judgement`], [`total_value`], [`csv_input`], and [`evaluate_channel`].
+//! [`judgement`], [`total_value`], [`csv_input`], [`evaluate_channel`], and
+//! [`assessment`] (comfort, health and 2002/44/EC over a set of channels).
 #![deny(missing_docs)]
 
 mod error;
 mod evaluation;
 
+pub mod assessment;
 pub mod csv_input;
 pub mod filter_exact;
 pub mod filter_iir;

@@ -9,7 +9,7 @@
 //! s = 1; each iterate is one run. It stops when `|m/target - 1| < rel_tol`.
 
 /// One evaluation of the metric.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Iterate {
     /// Roughness scale, dimensionless.
     pub scale: f64,
@@ -18,7 +18,7 @@ pub struct Iterate {
 }
 
 /// Result of a calibration.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Calibration {
     /// Calibrated roughness scale, dimensionless.
     pub scale: f64,

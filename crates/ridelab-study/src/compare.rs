@@ -73,7 +73,7 @@ pub enum CompareError {
 }
 
 /// One mount's results.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct MountRun {
     /// Mount kind.
     pub mount: String,
@@ -189,7 +189,7 @@ pub fn run_mounts(
 }
 
 /// Percent reductions of one response against the baseline: `100*(1 - x/x_base)`.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Reduction {
     /// Of the weighted r.m.s., percent.
     pub weighted_rms_percent: Option<f64>,
@@ -258,7 +258,7 @@ pub struct ResponseInfo {
 }
 
 /// A whole comparison, as reported (JSON and tables).
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Comparison {
     /// Mount kinds in display order.
     pub order: Vec<String>,

@@ -6,11 +6,18 @@
 //! - [`compare`]: mount kinds on the same vehicle and terrain, in parallel,
 //!   with reductions against the baseline and the gap to the values the
 //!   vehicle file publishes (`[published]`), if any.
+//! - [`compare_run`]: the whole `compare` job, request in, typed document out
+//!   (calibration, seeds, the spread).
 //! - [`calibrate`]: the roughness scale that makes the baseline hit a measured value.
+//! - [`scenario`]: a run request as data (vehicle, mount, terrain,
+//!   excitation, solver), its checks, and its lowering to the engine.
+//! - [`simulate`]: one run of a scenario, start to typed summary.
 //! - [`run_report`]: the typed summary of one run (`simulate --json`).
+//! - [`timeseries`]: a run's time series as CSV, streamed.
 //! - [`seeds`]: mean and spread over terrain realisations.
 //! - [`element_levels`]: each force element's response level in a run
 //!   (for statistical linearisation).
+//! - [`linear_report`]: typed modes and FRF results of the linearised vehicle.
 //! - [`spectral`]: the spectral method (response PSDs without integration).
 #![deny(missing_docs)]
 // `!(x > 0.0)` is used on purpose: it rejects NaN along with non-positive values.
@@ -20,12 +27,17 @@ pub mod accuracy;
 pub mod calibrate;
 pub mod compare;
 pub mod compare_report;
+pub mod compare_run;
 pub mod element_levels;
+pub mod linear_report;
 pub mod response;
 pub mod run_report;
+pub mod scenario;
 pub mod seeds;
+pub mod simulate;
 pub mod spectral;
 pub mod stream;
+pub mod timeseries;
 
 pub use response::{EvaluationError, EvaluationSettings, ResponseReport, ResponseSummary, StudyError};
 pub use stream::evaluate_responses;

@@ -9,11 +9,13 @@
 //! `equilibrium_internal_states` (internal state name -> value),
 //! `equilibrium_newton_iterations`, `responses` (name ->
 //! [`ResponseReport`]), `elements` (connection name -> [`ElementLevel`]),
-//! `elements_note`, `solver` ([`SolverReport`]).
+//! `elements_note`, `solver` ([`SolverReport`]), `scenario` (the request,
+//! [`crate::scenario::Scenario`]).
 
 use crate::accuracy::AccuracyEstimate;
 use crate::element_levels::ElementLevel;
 use crate::response::ResponseReport;
+use crate::scenario::{LoadReport, Scenario, TerrainReport};
 use ridelab_model::run::RunTiming;
 use ridelab_model::solver::SolverStats;
 use serde::{Deserialize, Serialize};
@@ -40,9 +42,8 @@ pub struct RunReport {
     pub vehicle: String,
     /// The mount variant run (None: the vehicle has none).
     pub mount: Option<String>,
-    /// The run's settings as given (duration, speed, sample rate, settle,
-    /// terrain, loads).
-    pub config: serde_json::Value,
+    /// The run's settings: duration, speed, sample rate, settle, terrain, loads.
+    pub config: RunSettings,
     /// DOF name -> static displacement, m or rad.
     pub equilibrium: BTreeMap<String, f64>,
     /// Internal state name -> static value (in the state's unit).
@@ -57,6 +58,25 @@ pub struct RunReport {
     pub elements_note: String,
     /// What the integrator did.
     pub solver: SolverReport,
+    /// The request that made it (runs again as given).
+    pub scenario: Scenario,
+}
+
+/// The `config` block: the settings the run used.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSettings {
+    /// Simulated time, s.
+    pub duration_s: f64,
+    /// Travel speed, m/s.
+    pub speed_m_per_s: f64,
+    /// Output sample rate, Hz.
+    pub sample_rate_hz: f64,
+    /// Statistics start, s.
+    pub settle_s: f64,
+    /// The terrain driven on.
+    pub terrain: TerrainReport,
+    /// The rotating eccentric loads.
+    pub loads: Vec<LoadReport>,
 }
 
 /// The `solver` block.

@@ -4,7 +4,7 @@ use crate::compare::Comparison;
 use std::collections::BTreeMap;
 
 /// Mean, sample standard deviation, minimum and maximum of one number.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Spread {
     /// Mean.
     pub mean: f64,
@@ -36,7 +36,7 @@ impl Spread {
 }
 
 /// Spreads of the main numbers of one response.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ResponseSpread {
     /// Unweighted r.m.s.
     pub rms: Spread,

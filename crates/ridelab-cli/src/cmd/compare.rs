@@ -4,14 +4,15 @@
 //! calibration of the roughness scale (`--calibrate`, or by default to the
 //! published value the vehicle names in `published.calibrate_to`).
 
+use super::scenario_flags::lift;
 use super::vehicle_args::VehicleArgs;
 use anyhow::Context;
-use ridelab_model::Assembly;
-use ridelab_study::calibrate::{calibrate_scale, Calibration, CalibrationTarget, Metric};
-use ridelab_study::compare::{compare, run_mount, run_mounts, CompareSpec, Comparison};
+use ridelab_study::calibrate::CalibrationTarget;
 use ridelab_study::compare_report::{self, ReportContext};
-use ridelab_terrain::Profile;
-use serde_json::json;
+use ridelab_study::compare_run::{
+    self, CalibrationRequest, CompareHooks, CompareReport, CompareRequest, CompareRunError,
+    PreparedComparison,
+};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -53,81 +54,51 @@ pub struct Args {
     json: bool,
 }
 
-fn parse_calibration(s: &str) -> anyhow::Result<CalibrationTarget> {
-    match s.parse::<CalibrationTarget>() {
-        Ok(t) => Ok(t),
-        Err(e) => crate::usage!("--calibrate `{s}`: {e}"),
+/// The comparison request these flags ask for.
+pub fn request(args: &Args) -> anyhow::Result<CompareRequest> {
+    let calibration = match (args.calibrate.as_deref(), args.no_calibrate) {
+        (Some(s), _) => match s.parse::<CalibrationTarget>() {
+            Ok(t) => CalibrationRequest::Target(t),
+            Err(e) => crate::usage!("--calibrate `{s}`: {e}"),
+        },
+        (None, true) => CalibrationRequest::Off,
+        (None, false) => CalibrationRequest::Published,
+    };
+    Ok(CompareRequest {
+        scenario: args.run.scenario(&args.vehicle, None)?,
+        mounts: args.mounts.clone(),
+        baseline: args.baseline.clone(),
+        seeds: args.seeds,
+        calibration,
+        keep_series: args.out.is_some(),
+    })
+}
+
+/// A comparison's error as the flags' user reads it.
+fn lift_compare(e: CompareRunError) -> anyhow::Error {
+    match e {
+        CompareRunError::Scenario(s) => lift(s),
+        e @ CompareRunError::NoVariants { .. } => anyhow::Error::new(super::UsageError(e.to_string())),
+        CompareRunError::Calibration(c) => anyhow::Error::new(c).context("--calibrate"),
+        CompareRunError::CalibrationInterrupted => anyhow::Error::new(super::Interrupted(
+            "calibration interrupted by Ctrl-C; nothing written".into(),
+        )),
     }
 }
 
-/// The calibration to make, as (target, mount, origin): `--calibrate` on the
-/// baseline, or by default the vehicle's published target
-/// (`published.calibrate_to`) when no terrain option changes the vehicle's
-/// default terrain and `--no-calibrate` is not given; None otherwise.
-fn choose_calibration(
-    args: &Args,
-    vehicle: &ridelab_model::VehicleFile,
-    baseline: &str,
-) -> anyhow::Result<Option<(CalibrationTarget, String, String)>> {
-    if let Some(s) = args.calibrate.as_deref() {
-        return Ok(Some((parse_calibration(s)?, baseline.to_string(), "--calibrate".into())));
+/// Checks the flags before any work (usage and input errors, exit code 2).
+pub fn prepare(args: &Args) -> anyhow::Result<PreparedComparison> {
+    if args.threads == Some(0) {
+        crate::usage!("--threads: must be at least 1");
     }
-    let t = &args.run.terrain;
-    let default_terrain = t.terrain.is_none()
-        && t.terrain_csv.is_none()
-        && t.terrain_band.is_none()
-        && t.roughness_scale.is_none()
-        && t.track_coherence.is_none();
-    if args.no_calibrate || !default_terrain {
-        return Ok(None);
-    }
-    let Some(p) = &vehicle.published else { return Ok(None) };
-    let Some((mount, response, value)) = p.calibration_target() else { return Ok(None) };
-    let target = CalibrationTarget { response: response.to_string(), metric: Metric::WeightedRms, value };
-    Ok(Some((target, mount.to_string(), "the published value; --no-calibrate for scale 1".into())))
+    compare_run::prepare(&request(args)?).map_err(lift_compare)
 }
 
 /// Runs `ridelab compare`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    let pc = prepare(&args)?;
     if let Some(n) = args.threads {
-        if n == 0 {
-            crate::usage!("--threads: must be at least 1");
-        }
         rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("--threads")?;
-    }
-    let (mut vehicle, label) = args.vehicle.load()?;
-    args.run.apply_eccentric(&mut vehicle)?;
-    let kinds = vehicle.mount_kinds();
-    if kinds.is_empty() {
-        crate::usage!(
-            "{}: this vehicle defines no mount kinds ([mounts]); nothing to compare",
-            label.display()
-        );
-    }
-    let mounts = args.mounts.clone().unwrap_or_else(|| kinds.clone());
-    for m in &mounts {
-        if !kinds.contains(m) {
-            crate::usage!("--mounts: unknown mount kind `{m}`; this vehicle has: {}", kinds.join(", "));
-        }
-    }
-    let baseline = args.baseline.clone().unwrap_or_else(|| kinds[0].clone());
-    if !kinds.contains(&baseline) {
-        crate::usage!("--baseline: unknown mount kind `{baseline}`; this vehicle has: {}", kinds.join(", "));
-    }
-    args.run.check()?;
-    if args.seeds == 0 {
-        crate::usage!("--seeds: must be at least 1");
-    }
-    if args.seeds > 1 && args.run.terrain.terrain_csv.is_some() {
-        crate::usage!("--seeds: a CSV terrain has one realisation; drop --seeds or --terrain-csv");
-    }
-    let calibration = choose_calibration(&args, &vehicle, &baseline)?;
-    let default_terrain = vehicle.default_terrain();
-    let base_spec = args.run.terrain.spec(&default_terrain)?;
-    let asm = Assembly::new(&vehicle, Some(&baseline), &label)?;
-    let range = asm.terrain_range_m(args.run.speed, args.run.duration);
-    if let Some((lo, hi)) = range {
-        args.run.check_terrain_memory(&default_terrain, lo, hi)?;
     }
     // Ctrl-C sets the flag: running mounts stop, finished ones are kept and
     // written, marked incomplete (exit code 130). A second Ctrl-C exits at once.
@@ -141,145 +112,37 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         })
         .context("cannot install the Ctrl-C handler")?;
     }
-    let spec = CompareSpec {
-        mounts: mounts.clone(),
-        run: args.run.config(),
-        settle_s: args.run.settle,
-        evaluation: Default::default(),
-        keep_series: args.out.is_some(),
-        // The figures show the first 5 s of the statistics window: keep only those.
-        series_window_s: Some((args.run.settle, (args.run.settle + 5.0).min(args.run.duration))),
-        cancel: Some(cancel.clone()),
-        accuracy_check: args.run.accuracy_check(),
+    let bar = progress_bar((pc.mounts.len() as u64) * args.seeds);
+    let on_done = |m: &str, ok: bool| {
+        bar.inc(1);
+        bar.set_message(format!("{m} {}", if ok { "done" } else { "FAILED" }));
     };
-    // The terrain of seed k (scale 1 relative to the options; calibration rescales it).
-    let profile_for = |k: u64| -> anyhow::Result<Option<Profile>> {
-        let Some((lo, hi)) = range else { return Ok(None) };
-        if args.run.terrain.terrain_csv.is_some() {
-            return Ok(Some(args.run.terrain.build_profile(&default_terrain, lo, hi)?));
-        }
-        let mut s = base_spec;
-        s.seed = base_spec.seed.wrapping_add(k);
-        Ok(Some(ridelab_terrain::generate(&s, lo, hi)?))
-    };
-    let wall = std::time::Instant::now();
-    let mut calibrated: Option<Calibration> = None;
-    let mut scale = 1.0;
-    if let Some((t, cal_mount, _)) = &calibration {
-        let p0 = profile_for(0)?;
-        let mut single = spec.clone();
-        single.keep_series = false;
-        let c = calibrate_scale(t.value, 1e-4, 12, |s| {
-            let p = match &p0 {
-                Some(p) => Some(p.clone().scaled(s).map_err(|e| e.to_string())?),
-                None => None,
-            };
-            let r = run_mount(&vehicle, &label, cal_mount, p.as_ref(), &single).map_err(|e| e.to_string())?;
-            t.metric_of(&r)
-        })
-        .map_err(|e| {
-            if cancel.load(Ordering::SeqCst) {
-                anyhow::Error::new(super::Interrupted(
-                    "calibration interrupted by Ctrl-C; nothing written".into(),
-                ))
-            } else {
-                anyhow::Error::new(e).context("--calibrate")
-            }
-        })?;
-        scale = c.scale;
-        calibrated = Some(c);
-    }
-    let bar = progress_bar((mounts.len() as u64) * args.seeds);
-    let mut comparisons: Vec<Comparison> = Vec::new();
-    for k in 0..args.seeds {
-        let p = profile_for(k)?.map(|p| p.scaled(scale)).transpose()?;
-        let on_done = |m: &str, ok: bool| {
-            bar.inc(1);
-            bar.set_message(format!("{m} {}", if ok { "done" } else { "FAILED" }));
-        };
-        let results = run_mounts(&vehicle, &label, p.as_ref(), &spec, &on_done);
-        comparisons.push(compare(results, &baseline, &vehicle.responses, vehicle.published.as_ref()));
-        if cancel.load(Ordering::SeqCst) {
-            break;
-        }
-    }
-    let interrupted = cancel.load(Ordering::SeqCst);
+    let hooks =
+        CompareHooks { on_done: Some(&on_done), cancel: Some(cancel), cancel_cause: Some("Ctrl-C (SIGINT)") };
+    let report = compare_run::run(&pc, &hooks).map_err(lift_compare)?;
     bar.finish_and_clear();
-    for (k, c) in comparisons.iter().enumerate() {
+    for (k, c) in report.per_seed.iter().enumerate() {
         for (m, r) in &c.mounts {
             for w in &r.warnings {
-                let seed = if args.seeds > 1 {
-                    format!(" (seed {})", base_spec.seed.wrapping_add(k as u64))
-                } else {
-                    String::new()
+                let seed = match &report.seeds {
+                    Some(s) => format!(" (seed {})", s.seeds[k]),
+                    None => String::new(),
                 };
                 eprintln!("warning: mount {m}{seed}: {w}");
             }
         }
     }
-    let wall_s = wall.elapsed().as_secs_f64();
-    let first = &comparisons[0];
-    let seeds_block = (args.seeds > 1).then(|| {
-        json!({
-            "seeds": (0..args.seeds).map(|k| base_spec.seed.wrapping_add(k)).collect::<Vec<_>>(),
-            "spread": ridelab_study::seeds::spread(&comparisons),
-        })
-    });
-    let terrain_json = if args.run.terrain.terrain_csv.is_some() {
-        args.run.terrain.describe(&default_terrain)
-    } else {
-        let mut s = base_spec;
-        s.scale *= scale;
-        json!({"summary": super::terrain_describe::summary(&s), "spec": s})
-    };
-    let mut doc = serde_json::to_value(first)?;
-    let obj = doc.as_object_mut().expect("a comparison is an object");
-    obj.insert("ridelab_version".into(), json!(env!("CARGO_PKG_VERSION")));
-    obj.insert("vehicle".into(), json!(vehicle.vehicle.name));
-    obj.insert(
-        "config".into(),
-        json!({
-            "duration_s": args.run.duration, "speed_m_per_s": args.run.speed, "sample_rate_hz": args.run.sample_rate,
-            "settle_s": args.run.settle, "rtol": args.run.tolerance().rtol, "atol": args.run.tolerance().atol,
-            "loads": super::run_args::RunArgs::loads_json(&vehicle),
-            "terrain": terrain_json,
-        }),
-    );
-    obj.insert("calibration".into(), json!(calibrated));
-    if let (Some(cal), Some((t, m, origin))) = (&mut obj.get_mut("calibration"), &calibration) {
-        if let Some(o) = cal.as_object_mut() {
-            o.insert("mount".into(), json!(m));
-            o.insert("response".into(), json!(t.response));
-            o.insert("metric".into(), json!(t.metric.key()));
-            o.insert("origin".into(), json!(origin));
-        }
-    }
-    if let Some(s) = &seeds_block {
-        obj.insert("seeds".into(), s.clone());
-    }
-    obj.insert("wall_time_s".into(), json!(wall_s));
-    if interrupted {
-        // Also when a later seed was cut short: the spread covers only the seeds done.
-        obj.insert("complete".into(), json!(false));
-        obj.insert("interrupted_by".into(), json!("Ctrl-C (SIGINT)"));
-        obj.insert("seeds_completed".into(), json!(comparisons.iter().filter(|c| c.complete).count()));
-    }
+    let doc = serde_json::to_value(&report)?;
     if let Some(dir) = &args.out {
-        let cal = calibrated.as_ref().zip(calibration.as_ref());
-        write_outputs(dir, &doc, first, &args, &vehicle, cal, &terrain_json)?;
+        write_outputs(dir, &doc, &report, &pc)?;
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&doc)?);
     } else {
-        print_tables(
-            first,
-            &doc,
-            calibrated.as_ref().zip(calibration.as_ref()),
-            &vehicle,
-            seeds_block.as_ref(),
-        );
+        print_tables(&report, &pc);
     }
-    if interrupted {
+    let first = &report.comparison;
+    if report.interrupted_by.is_some() {
         return Err(anyhow::Error::new(super::Interrupted(format!(
             "comparison interrupted by Ctrl-C: {} of {} mounts finished{}; interrupted: {}",
             first.mounts.len(),
@@ -319,20 +182,19 @@ fn progress_bar(n: u64) -> indicatif::ProgressBar {
     bar
 }
 
-/// The calibration made: its result and (target, mount, origin).
-type Calibrated<'a> = Option<(&'a Calibration, &'a (CalibrationTarget, String, String))>;
-
 /// One line on the calibration (or its absence), for the screen and the report.
-fn calibration_line(cal: Calibrated<'_>, vehicle: &ridelab_model::VehicleFile) -> Option<String> {
-    match cal {
-        Some((c, (t, mount, origin))) => Some(format!(
-            "calibrated: roughness scale {:.5} makes {mount}'s {}.{} {:.4} ({origin}; {} runs, residual {:+.3} %)",
-            c.scale,
-            t.response,
-            t.metric.key(),
-            c.value,
-            c.iterates.len(),
-            c.relative_residual_percent
+fn calibration_line(report: &CompareReport, vehicle: &ridelab_model::VehicleFile) -> Option<String> {
+    match &report.calibration {
+        Some(c) => Some(format!(
+            "calibrated: roughness scale {:.5} makes {}'s {}.{} {:.4} ({}; {} runs, residual {:+.3} %)",
+            c.result.scale,
+            c.mount,
+            c.response,
+            c.metric.key(),
+            c.result.value,
+            c.origin,
+            c.result.iterates.len(),
+            c.result.relative_residual_percent
         )),
         None => vehicle.published.as_ref().and_then(|p| p.calibrate_to.as_ref()).map(|_| {
             "uncalibrated: the vehicle's terrain as given (the published values come from a model tuned to a measurement; without --no-calibrate or a terrain option, compare calibrates to them)".to_string()
@@ -343,12 +205,12 @@ fn calibration_line(cal: Calibrated<'_>, vehicle: &ridelab_model::VehicleFile) -
 fn write_outputs(
     dir: &std::path::Path,
     doc: &serde_json::Value,
-    c: &Comparison,
-    args: &Args,
-    vehicle: &ridelab_model::VehicleFile,
-    calibration: Calibrated<'_>,
-    terrain: &serde_json::Value,
+    report: &CompareReport,
+    pc: &PreparedComparison,
 ) -> anyhow::Result<()> {
+    let c = &report.comparison;
+    let vehicle = &pc.prepared.vehicle;
+    let s = &pc.prepared.scenario;
     std::fs::create_dir_all(dir)
         .with_context(|| format!("--out {}: cannot create directory", dir.display()))?;
     let path = dir.join("comparison.json");
@@ -357,25 +219,25 @@ fn write_outputs(
         Ok(writeln!(w)?)
     })
     .with_context(|| format!("writing {}", path.display()))?;
-    let t0 = args.run.settle;
-    let window = (t0, (t0 + 5.0).min(args.run.duration));
+    let t0 = s.settle_s;
+    let window = (t0, (t0 + compare_run::FIGURE_WINDOW_S).min(s.duration_s));
     // No mount finished (all failed or interrupted): no figure to draw.
     let figures =
         if c.mounts.is_empty() { Vec::new() } else { compare_report::write_figures(c, dir, window)? };
-    let notes = calibration_line(calibration, vehicle)
+    let notes = calibration_line(report, vehicle)
         .into_iter()
         .map(|l| format!("{}{}", l[..1].to_uppercase(), &l[1..]))
         .collect();
     let parameters = vec![
         ("vehicle".to_string(), vehicle.vehicle.name.clone()),
         ("mounts".into(), c.order.join(", ")),
-        ("duration".into(), format!("{} s", args.run.duration)),
-        ("speed".into(), format!("{} m/s", args.run.speed)),
-        ("sample rate".into(), format!("{} Hz", args.run.sample_rate)),
-        ("statistics window".into(), format!("{} s to {} s", args.run.settle, args.run.duration)),
-        ("terrain".into(), terrain["summary"].as_str().unwrap_or("").to_string()),
-        ("integrator".into(), args.run.integrator_description()),
-        ("seeds".into(), args.seeds.to_string()),
+        ("duration".into(), format!("{} s", s.duration_s)),
+        ("speed".into(), format!("{} m/s", s.speed_m_per_s)),
+        ("sample rate".into(), format!("{} Hz", s.sample_rate_hz)),
+        ("statistics window".into(), format!("{} s to {} s", s.settle_s, s.duration_s)),
+        ("terrain".into(), report.config.terrain.summary.clone()),
+        ("integrator".into(), s.run_config().integrator.describe()),
+        ("seeds".into(), pc.request.seeds.to_string()),
     ];
     let mut provenance = vec![("vehicle source".to_string(), vehicle.vehicle.source.clone())];
     if let Some(p) = &vehicle.published {
@@ -396,25 +258,17 @@ fn write_outputs(
     Ok(())
 }
 
-fn print_tables(
-    c: &Comparison,
-    doc: &serde_json::Value,
-    calibration: Calibrated<'_>,
-    vehicle: &ridelab_model::VehicleFile,
-    seeds: Option<&serde_json::Value>,
-) {
-    let cfg = &doc["config"];
-    let vehicle_name = doc["vehicle"].as_str().unwrap_or("?");
-    match calibration_line(calibration, vehicle) {
+fn print_tables(report: &CompareReport, pc: &PreparedComparison) {
+    let c = &report.comparison;
+    let cfg = &report.config;
+    let vehicle_name = &report.vehicle;
+    match calibration_line(report, &pc.prepared.vehicle) {
         Some(line) => println!("ridelab compare: {vehicle_name}, {line}"),
         None => println!("ridelab compare: {vehicle_name}"),
     }
     println!(
         "  on {}, {} s at {} m/s, statistics from {} s",
-        cfg["terrain"]["summary"].as_str().unwrap_or("?"),
-        cfg["duration_s"],
-        cfg["speed_m_per_s"],
-        cfg["settle_s"]
+        cfg.terrain.summary, cfg.duration_s, cfg.speed_m_per_s, cfg.settle_s
     );
     let tables = std::iter::once(compare_report::weighted_rms_table(c))
         .chain(compare_report::published_reductions_table(c))
@@ -424,24 +278,19 @@ fn print_tables(
         println!("{}", t.caption);
         print_table(&t.header, &t.rows);
     }
-    if let Some(s) = seeds {
+    if let Some(s) = &report.seeds {
         println!();
-        println!("Spread over seeds {}: weighted r.m.s. mean ± std", s["seeds"]);
-        if let Some(m) = s["spread"].as_object() {
-            for kind in &c.order {
-                if let Some(per) = m.get(kind).and_then(|v| v.as_object()) {
-                    let cells: Vec<String> = per
-                        .iter()
-                        .map(|(r, v)| {
-                            format!(
-                                "{r} {:.4} ± {:.4}",
-                                v["weighted_rms"]["mean"].as_f64().unwrap_or(f64::NAN),
-                                v["weighted_rms"]["std"].as_f64().unwrap_or(f64::NAN)
-                            )
-                        })
-                        .collect();
-                    println!("  {kind:<6} {}", cells.join("   "));
-                }
+        println!("Spread over seeds {:?}: weighted r.m.s. mean ± std", s.seeds);
+        for kind in &c.order {
+            if let Some(per) = s.spread.get(kind) {
+                let cells: Vec<String> = per
+                    .iter()
+                    .map(|(r, v)| {
+                        let (mean, std) = v.weighted_rms.map_or((f64::NAN, f64::NAN), |w| (w.mean, w.std));
+                        format!("{r} {mean:.4} ± {std:.4}")
+                    })
+                    .collect();
+                println!("  {kind:<6} {}", cells.join("   "));
             }
         }
     }

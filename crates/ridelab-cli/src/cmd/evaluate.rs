@@ -5,11 +5,10 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use anyhow::Context;
+use ridelab_comfort::assessment::{assess, EvaluationReport};
 use ridelab_comfort::csv_input::{read_csv, TimeBase};
-use ridelab_comfort::judgement::{comfort_judgement, directive_judgement, health_judgement, MeasuredVdv};
-use ridelab_comfort::total_value::{vibration_total_value, Axis, ChannelPlace, Location, Purpose};
+use ridelab_comfort::total_value::ChannelPlace;
 use ridelab_comfort::{evaluate_channel, ChannelEvaluation, EvaluationOptions, Realisation, Weighting};
-use serde_json::{json, Value};
 
 /// Arguments of `ridelab evaluate`.
 #[derive(clap::Args)]
@@ -44,12 +43,6 @@ pub struct Args {
     /// Weighting filter realisation: exact (frequency domain) or iir (causal).
     #[arg(long, default_value = "exact", value_name = "exact|iir")]
     realisation: String,
-}
-
-struct Channel {
-    name: String,
-    place: ChannelPlace,
-    eval: ChannelEvaluation,
 }
 
 /// The checked options of `ridelab evaluate`, before the file is read.
@@ -119,85 +112,38 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         };
         let eval = evaluate_channel(samples, signals.sample_rate_hz, weighting, &opts)
             .with_context(|| format!("{}: channel `{name}`", args.file.display()))?;
-        channels.push(Channel { name, place, eval });
+        channels.push((name, place, eval));
     }
-
-    // Comfort: total over every channel with its comfort k.
-    let mut comfort_terms = Vec::new();
-    for c in &channels {
-        comfort_terms.push((c.place.k_factor(Purpose::Comfort)?, c.eval.weighted_rms));
-    }
-    let comfort_total = vibration_total_value(&comfort_terms);
-    let comfort = comfort_judgement(comfort_total)?;
-    // Health and directive: seat translational channels.
-    let seat =
-        |axis: Axis| channels.iter().find(|c| c.place == ChannelPlace { location: Location::Seat, axis });
-    let seat_xyz = [seat(Axis::X), seat(Axis::Y), seat(Axis::Z)];
-    let has_seat = seat_xyz.iter().any(Option::is_some);
-    let a_w = seat_xyz.map(|c| c.map_or(0.0, |c| c.eval.weighted_rms));
-    let (health_total, health, directive) = if has_seat {
-        // The health k factors of the seat's x, y, z (ISO 2631-1 7.2.3), from the library.
-        let k = [Axis::X, Axis::Y, Axis::Z]
-            .map(|axis| ChannelPlace { location: Location::Seat, axis }.k_factor(Purpose::Health));
-        let health_terms: Vec<(f64, f64)> = k
-            .into_iter()
-            .zip(a_w)
-            .map(|(k, a)| Ok((k?, a)))
-            .collect::<Result<_, ridelab_comfort::ComfortError>>()?;
-        let highest = health_terms.iter().map(|(k, a)| k * a).fold(0.0, f64::max);
-        let vdv = MeasuredVdv {
-            xyz: seat_xyz.map(|c| c.map_or(0.0, |c| c.eval.vdv)),
-            duration_s: channels[0].eval.duration_s,
-        };
-        (
-            Some(vibration_total_value(&health_terms)),
-            Some(health_judgement(highest, args.exposure_hours)?),
-            Some(directive_judgement(a_w, args.exposure_hours, Some(vdv))?),
-        )
-    } else {
-        (None, None, None)
-    };
-
     if let Some(path) = &args.psd {
         write_psd(path, &channels).with_context(|| format!("option --psd: writing {}", path.display()))?;
     }
-
+    let report = EvaluationReport {
+        file: args.file.display().to_string(),
+        sample_rate_hz: signals.sample_rate_hz,
+        realisation,
+        assessment: assess(channels, args.exposure_hours)?,
+    };
     if args.json {
-        let mut map = serde_json::Map::new();
-        for c in &channels {
-            let mut v = serde_json::to_value(&c.eval)?;
-            if let Value::Object(o) = &mut v {
-                o.insert("location".into(), json!(c.place.location));
-                o.insert("axis".into(), json!(c.place.axis));
-                o.insert("k_comfort".into(), json!(c.place.k_factor(Purpose::Comfort)?));
-            }
-            map.insert(c.name.clone(), v);
-        }
-        let out = json!({
-            "file": args.file.display().to_string(),
-            "sample_rate_hz": signals.sample_rate_hz,
-            "realisation": realisation,
-            "exposure_hours": args.exposure_hours,
-            "channels": map,
-            "total_value": { "comfort": comfort_total, "health": health_total },
-            "comfort": comfort,
-            "health": health,
-            "directive": directive,
-        });
-        return emit(&format!("{}\n", serde_json::to_string_pretty(&out)?));
+        return emit(&format!("{}\n", serde_json::to_string_pretty(&report)?));
     }
+    emit(&render(&report, &args.realisation)?)
+}
 
+/// The report in words.
+fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String> {
     use std::fmt::Write as _;
+    let a = &report.assessment;
     let mut r = String::new();
-    writeln!(r, "{}: {} Hz, realisation {}", args.file.display(), signals.sample_rate_hz, args.realisation)?;
-    for c in &channels {
-        let e = &c.eval;
-        let unit = if c.place.axis.is_rotational() { "rad/s^2" } else { "m/s^2" };
+    writeln!(r, "{}: {} Hz, realisation {realisation}", report.file, report.sample_rate_hz)?;
+    for (name, c) in &a.channels {
+        let e = &c.evaluation;
+        let place = ChannelPlace { location: c.location, axis: c.axis };
+        let unit = if c.axis.is_rotational() { "rad/s^2" } else { "m/s^2" };
         writeln!(
             r,
             "  {:<10} {:<11} {}  rms {:.4} {unit}  a_w {:.4}  VDV {:.4}  MTVV lin {:.4} exp {:.4}  crest {:.2}{}{}",
-            c.name,
-            c.place.to_string(),
+            name,
+            place.to_string(),
             e.weighting,
             e.rms,
             e.weighted_rms,
@@ -212,8 +158,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             writeln!(r, "      peak {:.3} Hz  {:.4e} ({unit})^2/Hz", p.frequency_hz, p.density)?;
         }
     }
-    writeln!(r, "  comfort: total value {:.4} m/s^2 -> {:?}", comfort_total, comfort.class)?;
-    if let (Some(h), Some(d)) = (&health, &directive) {
+    writeln!(r, "  comfort: total value {:.4} m/s^2 -> {:?}", a.total_value.comfort, a.comfort.class)?;
+    if let (Some(h), Some(d)) = (&a.health, &a.directive) {
         writeln!(
             r,
             "  health ({} h): {:.4} m/s^2, caution zone {:.3}..{:.3} -> {:?}",
@@ -227,21 +173,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     } else {
         writeln!(r, "  health / 2002/44/EC: no seat channel given")?;
     }
-    emit(&r)
+    Ok(r)
 }
 
-fn write_psd(path: &PathBuf, channels: &[Channel]) -> anyhow::Result<()> {
+fn write_psd(path: &PathBuf, channels: &[(String, ChannelPlace, ChannelEvaluation)]) -> anyhow::Result<()> {
     let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
     let mut header = vec!["frequency [Hz]".to_string()];
-    for c in channels {
-        let unit = if c.place.axis.is_rotational() { "(rad/s^2)^2/Hz" } else { "(m/s^2)^2/Hz" };
-        header.push(format!("{} [{unit}]", c.name));
+    for (name, place, _) in channels {
+        let unit = if place.axis.is_rotational() { "(rad/s^2)^2/Hz" } else { "(m/s^2)^2/Hz" };
+        header.push(format!("{name} [{unit}]"));
     }
     writeln!(f, "{}", header.join(","))?;
-    let n = channels.iter().map(|c| c.eval.psd.frequency_hz.len()).min().unwrap_or(0);
+    let n = channels.iter().map(|c| c.2.psd.frequency_hz.len()).min().unwrap_or(0);
     for k in 0..n {
-        let mut row = vec![format!("{}", channels[0].eval.psd.frequency_hz[k])];
-        row.extend(channels.iter().map(|c| format!("{:e}", c.eval.psd.density[k])));
+        let mut row = vec![format!("{}", channels[0].2.psd.frequency_hz[k])];
+        row.extend(channels.iter().map(|c| format!("{:e}", c.2.psd.density[k])));
         writeln!(f, "{}", row.join(","))?;
     }
     f.flush()?;

@@ -1,13 +1,14 @@
 //! `ridelab frf`: frequency responses of the linearised vehicle from each
 //! input (terrain under each ground contact, each load's force, and each
 //! track with the wheelbase delay) to the vehicle's responses; a CSV and a
-//! magnitude plot per output into `--out DIR`.
+//! magnitude plot per output into `--out DIR` (the typed result is
+//! [`ridelab_study::linear_report::FrfReport`]; `--json` prints it).
 
 use super::linearisation_args::LinearisationArgs;
 use anyhow::Context;
-use ridelab_model::frf::{default_outputs, frf_with, log_frequencies, Complex, Frf};
+use ridelab_model::frf::{default_outputs, frf_with, log_frequencies};
 use ridelab_report::{write_figure, Figure, FigureKind, LinePlot, Scale, Series};
-use ridelab_terrain::Track;
+use ridelab_study::linear_report::FrfReport;
 use std::path::PathBuf;
 
 /// Arguments of `ridelab frf`.
@@ -30,41 +31,10 @@ pub struct Args {
     /// Travel speed for the wheelbase delay of the per-track responses, m/s.
     #[arg(long, default_value_t = 0.83, value_name = "M_PER_S", allow_negative_numbers = true)]
     speed: f64,
-}
-
-fn mag_phase(c: Complex) -> (f64, f64) {
-    (c.0.hypot(c.1), c.1.atan2(c.0).to_degrees())
-}
-
-/// One column group: a name, the input's unit and the response per frequency and output.
-struct Column {
-    name: String,
-    unit: &'static str,
-    /// `[frequency][output]`.
-    h: Vec<Vec<Complex>>,
-}
-
-fn columns(r: &Frf, speed: f64) -> anyhow::Result<Vec<Column>> {
-    let mut cols: Vec<Column> = r
-        .inputs
-        .iter()
-        .enumerate()
-        .map(|(i, inp)| Column {
-            name: inp.name.clone(),
-            unit: inp.unit,
-            h: r.h.iter().map(|hf| hf.iter().map(|ho| ho[i]).collect()).collect(),
-        })
-        .collect();
-    for (track, label) in [(Track::Left, "left"), (Track::Right, "right")] {
-        if let Some(h) = r.track(track, speed)? {
-            cols.push(Column {
-                name: format!("{label} track at {speed} m/s (wheelbase delay)"),
-                unit: "m",
-                h,
-            });
-        }
-    }
-    Ok(cols)
+    /// Also print the responses as JSON on stdout (magnitude and phase per
+    /// output, input and frequency), instead of the list of files written.
+    #[arg(long)]
+    json: bool,
 }
 
 /// Runs `ridelab frf`.
@@ -87,48 +57,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         crate::usage!("the vehicle defines no responses: nothing to compute");
     }
     let freqs = log_frequencies(args.f_min, args.f_max, args.points);
-    let (lin, _) = args.model.choose(&asm)?;
+    let (lin, lin_text) = args.model.choose(&asm)?;
     let r = frf_with(&asm, &outputs, &freqs, &lin)?;
-    let cols = columns(&r, args.speed)?;
+    let report = FrfReport::new(&asm, &r, args.speed, &lin_text)?;
     std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     let csv_path = args.out.join("frf.csv");
-    ridelab_io::write_atomic::<anyhow::Error>(&csv_path, |w| {
-        let mut cw = csv::Writer::from_writer(w);
-        let mut header = vec!["frequency [Hz]".to_string()];
-        for (o, out) in r.outputs.iter().enumerate() {
-            for c in &cols {
-                let unit = format!("({})/{}", r.output_units[o], c.unit);
-                header.push(format!("{} / {} magnitude [{unit}]", out.name, c.name));
-                header.push(format!("{} / {} phase [deg]", out.name, c.name));
-            }
-        }
-        cw.write_record(&header)?;
-        for (k, f) in freqs.iter().enumerate() {
-            let mut rec = vec![format!("{f:.6e}")];
-            for o in 0..r.outputs.len() {
-                for c in &cols {
-                    let (m, p) = mag_phase(c.h[k][o]);
-                    rec.push(format!("{m:.9e}"));
-                    rec.push(format!("{p:.6}"));
-                }
-            }
-            cw.write_record(&rec)?;
-        }
-        cw.flush()?;
-        Ok(())
-    })
-    .with_context(|| format!("writing {}", csv_path.display()))?;
+    ridelab_io::write_atomic::<anyhow::Error>(&csv_path, |w| Ok(report.write_csv(w)?))
+        .with_context(|| format!("writing {}", csv_path.display()))?;
     // One magnitude plot per output and input unit (terrain m; force N).
     let mut written = vec![csv_path.display().to_string()];
-    for (o, out) in r.outputs.iter().enumerate() {
+    for (o, out) in report.outputs.iter().enumerate() {
         for unit in ["m", "N"] {
-            let series: Vec<Series> = cols
+            let series: Vec<Series> = report
+                .inputs
                 .iter()
-                .filter(|c| c.unit == unit)
-                .map(|c| {
-                    let y: Vec<f64> = c.h.iter().map(|hf| mag_phase(hf[o]).0).collect();
-                    Series::new(c.name.clone(), freqs.clone(), y)
-                })
+                .enumerate()
+                .filter(|(_, inp)| inp.unit == unit)
+                .map(|(i, inp)| Series::new(inp.name.clone(), freqs.clone(), report.magnitude[o][i].clone()))
                 .collect();
             if series.is_empty() {
                 continue;
@@ -143,7 +88,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                         asm.mount.as_deref().unwrap_or("default")
                     ),
                     x_label: "Frequency (Hz)".into(),
-                    y_label: format!("|H| (({})/{unit})", r.output_units[o]),
+                    y_label: format!("|H| (({})/{unit})", out.unit),
                     x_scale: Scale::Log10,
                     y_scale: Scale::Log10,
                     x_range: Some((args.f_min, args.f_max)),
@@ -154,12 +99,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             written.push(format!("{} (and .png)", wf.svg_path.display()));
         }
     }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+        return Ok(());
+    }
     println!(
         "ridelab frf: {} ({}), {} inputs x {} outputs at {} frequencies {}-{} Hz",
         asm.name,
         asm.mount.as_deref().unwrap_or("default mounts"),
-        cols.len(),
-        r.outputs.len(),
+        report.inputs.len(),
+        report.outputs.len(),
         freqs.len(),
         args.f_min,
         args.f_max

@@ -81,26 +81,6 @@ pub fn read(path: &Path, asm: &Assembly) -> anyhow::Result<Linearisations> {
     }
 }
 
-/// The per-connection linearisation as JSON (for the outputs that record it).
-pub fn to_json(asm: &Assembly, lin: &Linearisations) -> Value {
-    let m: serde_json::Map<String, Value> = asm
-        .connections
-        .iter()
-        .enumerate()
-        .filter_map(|(ci, c)| match lin.get(ci) {
-            Linearisation::Tangent => None,
-            Linearisation::Statistical { velocity_rms_m_per_s: s } => {
-                Some((c.name.clone(), serde_json::json!({ "velocity_rms_m_per_s": s })))
-            }
-            Linearisation::Gaussian { velocity_rms_m_per_s: s, contact_probability: p } => Some((
-                c.name.clone(),
-                serde_json::json!({ "velocity_rms_m_per_s": s, "contact_probability": p }),
-            )),
-        })
-        .collect();
-    Value::Object(m)
-}
-
 /// The linearisation chosen by `--velocity-rms` (one level for every
 /// damper) or `--linearise-at` (each element at its level in a run; the two
 /// options exclude each other), with a description for the output.

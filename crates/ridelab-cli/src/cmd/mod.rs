@@ -13,9 +13,9 @@ pub mod linearise_at;
 pub mod modes;
 pub mod preset;
 pub mod run_args;
+pub mod scenario_flags;
 pub mod simulate;
 pub mod terrain;
-pub mod terrain_describe;
 pub mod vehicle_args;
 
 /// A bad option value or combination (exit code 2).
@@ -78,6 +78,7 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
     for cause in e.chain() {
         if cause.is::<UsageError>()
             || cause.is::<ridelab_model::VehicleError>()
+            || cause.is::<ridelab_study::scenario::ScenarioError>()
             || cause.is::<ridelab_terrain::TerrainError>()
             || cause.is::<ridelab_comfort::ComfortError>()
             || cause.is::<ridelab_comfort::csv_input::CsvError>()

@@ -14,7 +14,7 @@
 use super::linearisation_args::LinearisationArgs;
 use ridelab_model::modal::{modal_analysis_with, ModalAnalysis, Mode};
 use ridelab_model::{Assembly, VehicleFile};
-use serde_json::json;
+use ridelab_study::linear_report::ModesReport;
 use std::collections::HashMap;
 
 /// Arguments of `ridelab modes`.
@@ -47,69 +47,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let m = modal_analysis_with(&asm, &lin)?;
     let labels = dof_labels(&vehicle);
     if args.json {
-        let mut j = to_json(&asm, &m, &lin_text);
-        j["linearisation_by_connection"] = super::linearise_at::to_json(&asm, &lin);
-        println!("{}", serde_json::to_string_pretty(&j)?);
+        let report = ModesReport::new(&asm, &m, &lin, &lin_text);
+        println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
         print_human(&asm, &m, &labels, &lin_text);
     }
     Ok(())
-}
-
-fn to_json(asm: &Assembly, m: &ModalAnalysis, lin_text: &str) -> serde_json::Value {
-    let modes: Vec<serde_json::Value> = m
-        .modes
-        .iter()
-        .map(|md| {
-            let map = |f: &dyn Fn(usize) -> (String, f64)| -> serde_json::Map<String, serde_json::Value> {
-                (0..md.shape.len()).map(f).map(|(k, v)| (k, json!(v))).collect()
-            };
-            let shape = map(&|i| (md.shape[i].dof.clone(), md.shape[i].re));
-            let shape_im = map(&|i| (md.shape[i].dof.clone(), md.shape[i].im));
-            let ke_dof = map(&|i| (md.shape[i].dof.clone(), md.shape[i].kinetic_share));
-            let body: serde_json::Map<String, serde_json::Value> =
-                md.kinetic_energy.iter().map(|s| (s.name.clone(), json!(s.share))).collect();
-            let strain: serde_json::Map<String, serde_json::Value> =
-                md.strain_energy.iter().map(|s| (s.name.clone(), json!(s.share))).collect();
-            json!({
-                "frequency_hz": md.frequency_hz,
-                "damping_ratio": md.damping_ratio,
-                "eigenvalue": { "re_per_s": md.eigenvalue.re, "im_rad_per_s": md.eigenvalue.im },
-                "shape": shape,
-                "shape_imag": shape_im,
-                "energy_share": body,
-                "kinetic_energy_share_by_dof": ke_dof,
-                "strain_energy_share": strain,
-            })
-        })
-        .collect();
-    let first: Vec<serde_json::Value> = m
-        .first_order
-        .iter()
-        .map(|f| {
-            json!({
-                "lambda_per_s": f.lambda_per_s,
-                "time_constant_s": f.time_constant_s,
-                "dominant_state": f.dominant_state,
-            })
-        })
-        .collect();
-    json!({
-        "vehicle": asm.name,
-        "mount": asm.mount,
-        "linearised_about": "static equilibrium, flat ground, loads off",
-        "linearisation": lin_text,
-        "units": {
-            "frequency_hz": "Hz",
-            "damping_ratio": "1",
-            "shape": "m or rad per unit of the largest entry (normalised to 1)",
-            "energy_share": "fraction of the mode's kinetic energy per body",
-            "strain_energy_share": "fraction of the mode's strain energy per connection",
-            "time_constant_s": "s",
-        },
-        "modes": modes,
-        "first_order": first,
-    })
 }
 
 fn pct(x: f64) -> String {

@@ -1,13 +1,10 @@
-//! Run options shared by `simulate` and `compare`.
+//! Run options shared by `simulate` and `compare`, lowered into a
+//! [`ridelab_study::scenario::Scenario`] (which checks them).
 
 use super::terrain::TerrainOptions;
-use ridelab_model::solver::exprk::{ExpRkOptions, Scheme};
-use ridelab_model::solver::{
-    Dopri5Options, Integrator, Stepping, Tolerance, DEFAULT_DOPRI5_TOLERANCE, DEFAULT_EXPONENTIAL_STEP_S,
-    DEFAULT_TOLERANCE,
-};
-use ridelab_model::vehicle::LoadLaw;
-use ridelab_model::{RunConfig, VehicleFile};
+use super::vehicle_args::VehicleArgs;
+use ridelab_study::accuracy::AccuracyCheck;
+use ridelab_study::scenario::{Excitation, IntegratorKind, Scenario, SchemeKind, SolverRequest};
 
 /// Duration, speed, excitation, terrain, sampling, statistics window and tolerances.
 #[derive(clap::Args, Clone, Debug)]
@@ -83,14 +80,6 @@ pub struct RunArgs {
     pub max_memory_mb: f64,
 }
 
-/// Estimated peak memory of generating a terrain profile, bytes per sample
-/// position (both tracks): `docs/performance.md` measured 54-62 bytes (10 km
-/// at 5 mm: 108 MB independent tracks, 124 MB isotropic).
-const TERRAIN_BYTES_PER_SAMPLE: f64 = 64.0;
-
-/// Largest `--refine-levels`: a step halved 20 times (1/256 s to 3.7 ns).
-const MAX_REFINE_LEVELS: u32 = 20;
-
 /// The `--scheme` choices.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SchemeChoice {
@@ -123,186 +112,45 @@ pub enum IntegratorChoice {
 }
 
 impl RunArgs {
-    /// The accuracy check of `--accuracy-check`.
-    pub fn accuracy_check(&self) -> ridelab_study::accuracy::AccuracyCheck {
-        use ridelab_study::accuracy::AccuracyCheck;
-        match self.accuracy_check {
-            AccuracyCheckChoice::Auto => AccuracyCheck::Auto,
-            AccuracyCheckChoice::Always => AccuracyCheck::Always,
-            AccuracyCheckChoice::Off => AccuracyCheck::Off,
-        }
-    }
-
-    /// Checks the options (usage errors, exit code 2).
-    pub fn check(&self) -> anyhow::Result<()> {
-        let (duration, speed, sample_rate, settle) =
-            (self.duration, self.speed, self.sample_rate, self.settle);
-        if !(duration.is_finite() && duration > 0.0) {
-            crate::usage!("--duration: must be a finite number of seconds > 0, got {duration}");
-        }
-        if !(speed.is_finite() && speed >= 0.0) {
-            crate::usage!("--speed: must be a finite number of m/s >= 0, got {speed}");
-        }
-        if !(sample_rate.is_finite() && sample_rate > 0.0) {
-            crate::usage!("--sample-rate: must be a finite number of Hz > 0, got {sample_rate}");
-        }
-        if let Some(step) = self.step {
-            if !(step.is_finite() && step > 0.0) {
-                crate::usage!("--step: must be a finite number of seconds > 0, got {step}");
-            }
-        }
-        for (name, levels) in [("--refine-levels", self.refine_levels), ("--error-levels", self.error_levels)]
-        {
-            if let Some(l) = levels.filter(|&l| l > MAX_REFINE_LEVELS) {
-                crate::usage!(
-                    "{name}: must be at most {MAX_REFINE_LEVELS} (a step halved {MAX_REFINE_LEVELS} times), got {l}"
-                );
-            }
-        }
-        if self.integrator == IntegratorChoice::Dopri5 {
-            let exponential_only = [
-                ("--refine-levels", self.refine_levels.is_some()),
-                ("--error-levels", self.error_levels.is_some()),
-                ("--scheme", self.scheme.is_some()),
-                ("--fixed-step", self.fixed_step),
-            ];
-            if let Some((name, _)) = exponential_only.iter().find(|(_, set)| *set) {
-                crate::usage!("{name}: applies to --integrator exponential only, not dopri5");
-            }
-        }
-        if !(settle >= 0.0 && settle < duration) {
-            crate::usage!("--settle: must be >= 0 and below --duration ({duration} s), got {settle} s");
-        }
-        let t = self.tolerance();
-        for (name, tol) in [("--rtol", t.rtol), ("--atol", t.atol)] {
-            if !(tol.is_finite() && tol > 0.0) {
-                crate::usage!("{name}: must be a finite number > 0, got {tol}");
-            }
-        }
-        Ok(())
-    }
-
-    /// Refuses a generated terrain over `--max-memory-mb` for the track
-    /// range `lo..hi` (m), with the size it would need (exit code 2). A CSV
-    /// terrain is read as given; a flat one takes no memory.
-    pub fn check_terrain_memory(
-        &self,
-        default: &ridelab_terrain::TerrainSpec,
-        lo_m: f64,
-        hi_m: f64,
-    ) -> anyhow::Result<()> {
-        let limit = self.max_memory_mb;
-        if !(limit.is_finite() && limit > 0.0) {
-            crate::usage!("--max-memory-mb: must be a finite number of MB > 0, got {limit}");
-        }
-        if self.terrain.terrain_csv.is_some() {
-            return Ok(());
-        }
-        let spec = self.terrain.spec(default)?;
-        if spec.psd().is_none() {
-            return Ok(());
-        }
-        let samples = (hi_m - lo_m) / spec.spacing_m + 2.0;
-        let bytes = samples * TERRAIN_BYTES_PER_SAMPLE;
-        if bytes > limit * 1e6 {
-            crate::usage!(
-                "terrain: {:.3} km at {} m spacing is {:.0} samples per track and needs about {:.0} MB while it is generated (64 bytes per sample); the limit is --max-memory-mb {limit} MB. Shorten --duration or lower --speed, coarsen --terrain-spacing, or raise --max-memory-mb",
-                (hi_m - lo_m) / 1e3,
-                spec.spacing_m,
-                samples,
-                bytes / 1e6
-            );
-        }
-        Ok(())
-    }
-
-    /// The engine's run configuration.
-    pub fn config(&self) -> RunConfig {
-        RunConfig {
+    /// The scenario these flags ask for, with the vehicle and mount given
+    /// (its checks run in [`Scenario::prepare`]; map its errors with
+    /// [`super::scenario_flags::lift`]).
+    pub fn scenario(&self, vehicle: &VehicleArgs, mount: Option<String>) -> anyhow::Result<Scenario> {
+        Ok(Scenario {
+            vehicle: vehicle.source(),
+            mount,
             duration_s: self.duration,
             speed_m_per_s: self.speed,
             sample_rate_hz: self.sample_rate,
-            integrator: self.integrator(),
-            ..Default::default()
-        }
-    }
-
-    /// The tolerance from `--rtol`/`--atol`, each defaulting to the chosen
-    /// integrator's default.
-    pub fn tolerance(&self) -> Tolerance {
-        let d = match self.integrator {
-            IntegratorChoice::Exponential => DEFAULT_TOLERANCE,
-            IntegratorChoice::Dopri5 => DEFAULT_DOPRI5_TOLERANCE,
-        };
-        Tolerance { rtol: self.rtol.unwrap_or(d.rtol), atol: self.atol.unwrap_or(d.atol) }
-    }
-
-    /// The integrator with its options from the flags.
-    pub fn integrator(&self) -> Integrator {
-        let tolerance = self.tolerance();
-        match self.integrator {
-            IntegratorChoice::Exponential => {
-                let d = ExpRkOptions::default();
-                Integrator::Exponential(ExpRkOptions {
-                    scheme: match self.scheme.unwrap_or(SchemeChoice::Etdrk4) {
-                        SchemeChoice::Etdrk4 => Scheme::Etdrk4,
-                        SchemeChoice::HochbruckOstermann => Scheme::HochbruckOstermann,
-                        SchemeChoice::Etd2rk => Scheme::Etd2rk,
-                    },
-                    max_step_s: self.step.unwrap_or(DEFAULT_EXPONENTIAL_STEP_S),
-                    refine_levels: self.refine_levels.unwrap_or(d.refine_levels),
-                    error_levels: self.error_levels.unwrap_or(d.error_levels),
-                    tolerance: (!self.fixed_step).then_some(tolerance),
-                    ..d
-                })
-            }
-            IntegratorChoice::Dopri5 => Integrator::Dopri5(Dopri5Options {
-                stepping: Stepping::Adaptive { rtol: tolerance.rtol, atol: tolerance.atol },
-                max_step_s: self.step.unwrap_or(f64::INFINITY),
-                ..Default::default()
-            }),
-        }
-    }
-
-    /// A one-line description of the integrator and its setting.
-    pub fn integrator_description(&self) -> String {
-        self.integrator().describe()
-    }
-
-    /// Applies `--drum-frequency` / `--eccentric-moment` to every rotating eccentric.
-    pub fn apply_eccentric(&self, v: &mut VehicleFile) -> anyhow::Result<()> {
-        let (frequency_hz, moment_kg_m) = (self.drum_frequency, self.eccentric_moment);
-        if (frequency_hz.is_some() || moment_kg_m.is_some()) && v.loads.is_empty() {
-            crate::usage!("--drum-frequency/--eccentric-moment: this vehicle has no rotating eccentric load");
-        }
-        for (name, val) in [("--drum-frequency", frequency_hz), ("--eccentric-moment", moment_kg_m)] {
-            if let Some(x) = val {
-                if !(x.is_finite() && x >= 0.0) {
-                    crate::usage!("{name}: must be finite and >= 0, got {x}");
-                }
-            }
-        }
-        for l in &mut v.loads {
-            let LoadLaw::RotatingEccentric(e) = &mut l.law;
-            if let Some(f) = frequency_hz {
-                e.frequency_hz = f;
-            }
-            if let Some(m) = moment_kg_m {
-                e.eccentric_moment_kg_m = m;
-            }
-        }
-        Ok(())
-    }
-
-    /// The loads as JSON (name, frequency, eccentric moment, amplitude).
-    pub fn loads_json(v: &VehicleFile) -> serde_json::Value {
-        v.loads
-            .iter()
-            .map(|l| {
-                let LoadLaw::RotatingEccentric(e) = &l.law;
-                serde_json::json!({"name": l.name, "frequency_hz": e.frequency_hz,
-                    "eccentric_moment_kg_m": e.eccentric_moment_kg_m, "amplitude_n": e.amplitude_n()})
-            })
-            .collect()
+            settle_s: self.settle,
+            excitation: Excitation {
+                frequency_hz: self.drum_frequency,
+                eccentric_moment_kg_m: self.eccentric_moment,
+            },
+            terrain: self.terrain.request()?,
+            solver: SolverRequest {
+                integrator: match self.integrator {
+                    IntegratorChoice::Exponential => IntegratorKind::Exponential,
+                    IntegratorChoice::Dopri5 => IntegratorKind::Dopri5,
+                },
+                max_step_s: self.step,
+                refine_levels: self.refine_levels,
+                error_levels: self.error_levels,
+                scheme: self.scheme.map(|c| match c {
+                    SchemeChoice::Etdrk4 => SchemeKind::Etdrk4,
+                    SchemeChoice::HochbruckOstermann => SchemeKind::HochbruckOstermann,
+                    SchemeChoice::Etd2rk => SchemeKind::Etd2rk,
+                }),
+                rtol: self.rtol,
+                atol: self.atol,
+                fixed_step: self.fixed_step,
+            },
+            accuracy_check: match self.accuracy_check {
+                AccuracyCheckChoice::Auto => AccuracyCheck::Auto,
+                AccuracyCheckChoice::Always => AccuracyCheck::Always,
+                AccuracyCheckChoice::Off => AccuracyCheck::Off,
+            },
+            max_terrain_memory_mb: self.max_memory_mb,
+        })
     }
 }

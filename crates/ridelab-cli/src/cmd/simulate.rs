@@ -1,8 +1,12 @@
-//! `ridelab simulate`: one vehicle, one terrain, one run.
+//! `ridelab simulate`: one vehicle, one terrain, one run. The flags are
+//! lowered into a [`ridelab_study::scenario::Scenario`]; the run is
+//! [`ridelab_study::simulate::run`]; this module renders its summary.
 
+use super::scenario_flags::{lift, lift_run};
 use super::vehicle_args::VehicleArgs;
 use anyhow::Context;
-use ridelab_model::Assembly;
+use ridelab_study::scenario::Prepared;
+use ridelab_study::timeseries::{csv_columns, csv_size_estimate, CsvSink};
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -54,22 +58,24 @@ pub enum Method {
     Spectral,
 }
 
-fn run_spectral(args: &Args, vehicle: &ridelab_model::VehicleFile, asm: &Assembly) -> anyhow::Result<()> {
-    let spec = args.run.terrain.spec(&vehicle.default_terrain())?;
+fn run_spectral(args: &Args, prepared: &Prepared) -> anyhow::Result<()> {
+    let (vehicle, asm) = (&prepared.vehicle, &prepared.assembly);
+    let spec = prepared.terrain.expect("checked in prepare: a spectral run has a terrain spec");
     let (lin, lin_text) = super::linearise_at::choose(args.velocity_rms, args.linearise_at.as_deref(), asm)?;
     let wall = std::time::Instant::now();
-    let r = ridelab_study::spectral::spectral_response(vehicle, asm, &spec, args.run.speed, 4000, &lin)?;
+    let speed = prepared.scenario.speed_m_per_s;
+    let r = ridelab_study::spectral::spectral_response(vehicle, asm, &spec, speed, 4000, &lin)?;
     let summary = json!({
         "ridelab_version": env!("CARGO_PKG_VERSION"),
         "vehicle": asm.name,
-        "mount": asm.mount.clone().or_else(|| vehicle.mounts.as_ref().map(|m| m.default.clone())),
+        "mount": prepared.mount_name(),
         "config": {
             "method": "spectral",
-            "speed_m_per_s": args.run.speed,
+            "speed_m_per_s": speed,
             "linearisation": lin_text,
-            "linearisation_by_connection": super::linearise_at::to_json(asm, &lin),
-            "terrain": args.run.terrain.describe(&vehicle.default_terrain()),
-            "loads": super::run_args::RunArgs::loads_json(vehicle),
+            "linearisation_by_connection": ridelab_study::linear_report::linearisation_by_connection(asm, &lin),
+            "terrain": prepared.terrain_report(0, 1.0),
+            "loads": prepared.loads_report(),
         },
         "responses": r.responses,
         "method": r.method,
@@ -103,18 +109,16 @@ fn run_spectral(args: &Args, vehicle: &ridelab_model::VehicleFile, asm: &Assembl
     Ok(())
 }
 
-/// Every check `run` makes before it starts work: loads the vehicle, applies
-/// the eccentric options, assembles the mount and validates the run, terrain
-/// and method options (usage and input errors, exit code 2). Cheap and
-/// bounded: it generates no terrain, reads no terrain file and integrates
-/// nothing.
-pub fn prepare(args: &Args) -> anyhow::Result<(ridelab_model::VehicleFile, Assembly)> {
-    let (mut vehicle, label) = args.vehicle.load()?;
-    args.run.apply_eccentric(&mut vehicle)?;
-    let asm = Assembly::new(&vehicle, args.mount.as_deref(), &label)?;
-    args.run.check()?;
+/// Every check `run` makes before it starts work: the flags lowered into a
+/// scenario and prepared (the vehicle loaded, the excitation applied, the
+/// mount assembled, the run and terrain options checked), and the method's
+/// options (usage and input errors, exit code 2). Cheap and bounded: it
+/// generates no terrain, reads no terrain file and integrates nothing.
+pub fn prepare(args: &Args) -> anyhow::Result<Prepared> {
+    let scenario = args.run.scenario(&args.vehicle, args.mount.clone())?;
+    let prepared = scenario.prepare().map_err(lift)?;
     if args.method == Method::Spectral {
-        if args.run.terrain.terrain_csv.is_some() {
+        if prepared.terrain.is_none() {
             crate::usage!("--method spectral needs a terrain PSD (--terrain ...), not --terrain-csv");
         }
         if args.out.is_some() {
@@ -126,163 +130,21 @@ pub fn prepare(args: &Args) -> anyhow::Result<(ridelab_model::VehicleFile, Assem
     } else if args.linearise_at.is_some() {
         crate::usage!("--linearise-at: only used with --method spectral");
     }
-    if args.run.terrain.terrain_csv.is_none() {
-        args.run.terrain.spec(&vehicle.default_terrain())?;
+    if !(args.max_output_mb.is_finite() && args.max_output_mb > 0.0) {
+        crate::usage!("--max-output-mb: must be a finite number of MB > 0, got {}", args.max_output_mb);
     }
-    Ok((vehicle, asm))
+    Ok(prepared)
 }
 
 /// Runs `ridelab simulate`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let (vehicle, asm) = prepare(&args)?;
+    let prepared = prepare(&args)?;
     if args.method == Method::Spectral {
-        return run_spectral(&args, &vehicle, &asm);
+        return run_spectral(&args, &prepared);
     }
-    let default_terrain = vehicle.default_terrain();
-    let terrain = match asm.terrain_range_m(args.run.speed, args.run.duration) {
-        Some((lo, hi)) => {
-            args.run.check_terrain_memory(&default_terrain, lo, hi)?;
-            Some(args.run.terrain.build_profile(&default_terrain, lo, hi)?)
-        }
-        None => None,
-    };
-    let config = args.run.config();
-    if !(args.max_output_mb.is_finite() && args.max_output_mb > 0.0) {
-        crate::usage!("--max-output-mb: must be a finite number of MB > 0, got {}", args.max_output_mb);
-    }
-    if args.out.is_some() {
-        let bytes = csv_size_estimate(&asm, &config);
-        if bytes > args.max_output_mb * 1e6 {
-            crate::usage!(
-                "--out: timeseries.csv would need about {} MB ({} samples x {} columns at about 24 bytes per value); the limit is --max-output-mb {} MB. Shorten --duration, lower --sample-rate, drop --out (statistics only), or raise --max-output-mb",
-                if bytes >= 1e8 { format!("{:.0}", bytes / 1e6) } else { format!("{:.2}", bytes / 1e6) },
-                ridelab_model::run::sample_count(&config),
-                1 + 3 * asm.n_dof(),
-                args.max_output_mb
-            );
-        }
-    }
-    let settings = ridelab_study::EvaluationSettings::default();
-    let mut stats = ridelab_study::stream::StreamingEvaluation::new(
-        &asm,
-        &vehicle.responses,
-        &config,
-        args.run.settle,
-        &settings,
-        None,
-    )?;
-    let mut levels = ridelab_study::element_levels::ElementLevels::new(
-        &asm,
-        terrain.as_ref(),
-        args.run.speed,
-        args.run.settle,
-    );
-    let wall = std::time::Instant::now();
-    let run = |sink: &mut dyn ridelab_model::SampleSink| {
-        ridelab_model::simulate_into(&asm, terrain.as_ref(), &config, sink)
-    };
-    let out = match &args.out {
-        None => run(&mut ridelab_study::stream::Tee(&mut stats, &mut levels)),
-        Some(dir) => {
-            std::fs::create_dir_all(dir)
-                .with_context(|| format!("--out {}: cannot create directory", dir.display()))?;
-            let mut result = None;
-            let csv_path = dir.join("timeseries.csv");
-            ridelab_io::write_atomic::<anyhow::Error>(&csv_path, |w| {
-                let mut csv = CsvSink::new(w, &asm)?;
-                let mut both = ridelab_study::stream::Tee(&mut levels, &mut csv);
-                let r = run(&mut ridelab_study::stream::Tee(&mut stats, &mut both));
-                if let Some(e) = csv.error.take() {
-                    return Err(anyhow::Error::new(e).context("writing the time series"));
-                }
-                let failed = r.is_err();
-                result = Some(r);
-                if failed {
-                    // Leave no complete-looking file behind.
-                    anyhow::bail!("the run failed");
-                }
-                Ok(())
-            })
-            .with_context(|| format!("writing {}", csv_path.display()))
-            .or_else(|e| {
-                if result.as_ref().is_some_and(|r| r.is_err()) {
-                    Ok(())
-                } else {
-                    Err(e)
-                }
-            })?;
-            result.expect("the time series writer ran")
-        }
-    };
-    let out = match out {
-        Err(ridelab_model::RunError::Sink { .. }) => match stats.finish() {
-            Err(e) => return Err(e.into()),
-            Ok(_) => anyhow::bail!("the statistics failed"),
-        },
-        other => other?,
-    };
-    let wall_s = wall.elapsed().as_secs_f64();
-    let (responses, _, _) = stats.finish()?;
-    let checked = ridelab_study::accuracy::CheckedRun {
-        asm: &asm,
-        responses: &vehicle.responses,
-        profile: terrain.as_ref(),
-        config: &config,
-        settle_s: args.run.settle,
-        evaluation: &settings,
-        cancel: None,
-    };
-    let accuracy =
-        ridelab_study::accuracy::check(args.run.accuracy_check(), &checked, &out.stats, &responses);
-    let mut warnings = out.warnings.clone();
-    warnings.extend(accuracy.warning());
-    // Each element's response level (for `--linearise-at`).
-    let elements = levels.finish()?.into_iter().map(|l| (l.connection.clone(), l)).collect();
-    let n = asm.n_dof();
-    let equilibrium = (0..n).map(|i| (asm.dof_names[i].clone(), out.equilibrium.state[i])).collect();
-    let internal = asm
-        .state_names
-        .iter()
-        .enumerate()
-        .map(|(j, (s, _))| (s.clone(), out.equilibrium.state[2 * n + j]))
-        .collect();
-    let tol = args.run.tolerance();
-    let report = ridelab_study::run_report::RunReport {
-        ridelab_version: env!("CARGO_PKG_VERSION").into(),
-        vehicle: asm.name.clone(),
-        mount: asm.mount.clone().or_else(|| vehicle.mounts.as_ref().map(|m| m.default.clone())),
-        config: json!({
-            "duration_s": args.run.duration,
-            "speed_m_per_s": args.run.speed,
-            "sample_rate_hz": args.run.sample_rate,
-            "settle_s": args.run.settle,
-            "terrain": args.run.terrain.describe(&default_terrain),
-            "loads": super::run_args::RunArgs::loads_json(&vehicle),
-        }),
-        equilibrium,
-        equilibrium_internal_states: internal,
-        equilibrium_newton_iterations: out.equilibrium.iterations,
-        responses,
-        elements,
-        elements_note: ridelab_study::run_report::ELEMENTS_NOTE.into(),
-        solver: ridelab_study::run_report::SolverReport {
-            integrator: match args.run.integrator {
-                super::run_args::IntegratorChoice::Exponential => "exponential",
-                super::run_args::IntegratorChoice::Dopri5 => "dopri5",
-            }
-            .into(),
-            method: args.run.integrator_description(),
-            rtol: tol.rtol,
-            atol: tol.atol,
-            stats: out.stats,
-            stats_note: ridelab_study::run_report::STATS_NOTE.into(),
-            accuracy,
-            accuracy_note: ridelab_study::run_report::ACCURACY_NOTE.into(),
-            warnings: warnings.clone(),
-            wall_time_s: wall_s,
-            timing_note: ridelab_study::run_report::TIMING_NOTE.into(),
-            timing: (&out.timing).into(),
-        },
+    let report = match &args.out {
+        None => ridelab_study::simulate::run(&prepared, None).map_err(lift_run)?,
+        Some(dir) => run_writing_series(&args, &prepared, dir)?,
     };
     let summary = serde_json::to_value(&report)?;
     if let Some(dir) = &args.out {
@@ -293,7 +155,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         })
         .with_context(|| format!("writing {}", path.display()))?;
     }
-    for w in &warnings {
+    for w in &report.solver.warnings {
         eprintln!("warning: {w}");
     }
     if args.json {
@@ -304,57 +166,47 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-use std::io::Write;
-
-/// Estimated size of timeseries.csv, bytes: a time column and three columns
-/// per DOF, about 24 bytes per value (`{:e}` of an f64 and a comma).
-fn csv_size_estimate(asm: &Assembly, config: &ridelab_model::RunConfig) -> f64 {
-    ridelab_model::run::sample_count(config) as f64 * (1 + 3 * asm.n_dof()) as f64 * 24.0
-}
-
-/// Writes each sample as a CSV row as the run produces it.
-struct CsvSink<'a> {
-    w: &'a mut dyn Write,
-    n: usize,
-    error: Option<std::io::Error>,
-}
-
-impl<'a> CsvSink<'a> {
-    fn new(w: &'a mut dyn Write, asm: &Assembly) -> anyhow::Result<Self> {
-        let unit = |base: &str, suffix: &str| match (base, suffix) {
-            ("m", "") => "m".to_string(),
-            ("rad", "") => "rad".to_string(),
-            (b, "d") => format!("{b}_per_s"),
-            (b, _) => format!("{b}_per_s2"),
-        };
-        let mut header = vec!["time_s".to_string()];
-        for (name, base) in asm.dof_names.iter().zip(&asm.dof_units) {
-            header.push(format!("{name}_{}", unit(base, "")));
-            header.push(format!("{name}_dot_{}", unit(base, "d")));
-            header.push(format!("{name}_ddot_{}", unit(base, "dd")));
+/// The run with its time series streamed to `DIR/timeseries.csv` (written
+/// atomically: a failed run leaves no complete-looking file), refused
+/// before it starts if the file would exceed `--max-output-mb`.
+fn run_writing_series(
+    args: &Args,
+    prepared: &Prepared,
+    dir: &std::path::Path,
+) -> anyhow::Result<ridelab_study::run_report::RunReport> {
+    let asm = &prepared.assembly;
+    let config = prepared.scenario.run_config();
+    let bytes = csv_size_estimate(asm, &config);
+    if bytes > args.max_output_mb * 1e6 {
+        crate::usage!(
+            "--out: timeseries.csv would need about {} MB ({} samples x {} columns at about 24 bytes per value); the limit is --max-output-mb {} MB. Shorten --duration, lower --sample-rate, drop --out (statistics only), or raise --max-output-mb",
+            if bytes >= 1e8 { format!("{:.0}", bytes / 1e6) } else { format!("{:.2}", bytes / 1e6) },
+            ridelab_model::run::sample_count(&config),
+            csv_columns(asm),
+            args.max_output_mb
+        );
+    }
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("--out {}: cannot create directory", dir.display()))?;
+    let csv_path = dir.join("timeseries.csv");
+    let mut result = None;
+    ridelab_io::write_atomic::<anyhow::Error>(&csv_path, |w| {
+        let mut csv = CsvSink::new(w, asm)?;
+        let r = ridelab_study::simulate::run(prepared, Some(&mut csv));
+        if let Some(e) = csv.take_error() {
+            return Err(anyhow::Error::new(e).context("writing the time series"));
         }
-        writeln!(w, "{}", header.join(","))?;
-        Ok(Self { w, n: asm.n_dof(), error: None })
-    }
-
-    fn row(&mut self, t: f64, y: &[f64], dy: &[f64]) -> std::io::Result<()> {
-        let n = self.n;
-        write!(self.w, "{t}")?;
-        for d in 0..n {
-            write!(self.w, ",{:e},{:e},{:e}", y[d], y[n + d], dy[n + d])?;
+        let failed = r.is_err();
+        result = Some(r);
+        if failed {
+            // Leave no complete-looking file behind.
+            anyhow::bail!("the run failed");
         }
-        writeln!(self.w)
-    }
-}
-
-impl ridelab_model::SampleSink for CsvSink<'_> {
-    fn push(&mut self, t_s: f64, y: &[f64], dy: &[f64]) -> Result<(), ridelab_model::RunError> {
-        self.row(t_s, y, dy).map_err(|e| {
-            let reason = format!("writing the time series: {e}");
-            self.error = Some(e);
-            ridelab_model::RunError::Sink { reason }
-        })
-    }
+        Ok(())
+    })
+    .with_context(|| format!("writing {}", csv_path.display()))
+    .or_else(|e| if result.as_ref().is_some_and(|r| r.is_err()) { Ok(()) } else { Err(e) })?;
+    result.expect("the time series writer ran").map_err(lift_run)
 }
 
 fn print_human(s: &serde_json::Value) {

@@ -1,9 +1,11 @@
 //! `ridelab terrain`, and the terrain options shared by the run commands
 //! ([`TerrainOptions`], flattened into `simulate` and `compare`).
 
+use super::scenario_flags::lift;
 use anyhow::Context;
-use ridelab_terrain::spec_parse::{parse_band, parse_coherence, parse_roughness};
-use ridelab_terrain::{check, generate, Coherence, Profile, TerrainSpec};
+use ridelab_study::scenario::{ScenarioError, TerrainRequest};
+use ridelab_terrain::spec_parse::parse_band;
+use ridelab_terrain::{check, generate, Profile, TerrainSpec};
 use std::path::PathBuf;
 
 /// Terrain options of a run. Unset options keep the vehicle's default
@@ -45,75 +47,51 @@ pub struct TerrainOptions {
 }
 
 impl TerrainOptions {
-    /// The terrain specification: `default` (the vehicle's default terrain)
-    /// with the given options applied. Errors name the option at fault.
-    pub fn spec(&self, default: &TerrainSpec) -> anyhow::Result<TerrainSpec> {
-        let mut s = *default;
-        if let Some(t) = &self.terrain {
-            s.roughness = parse_roughness(t)?;
-        }
-        if let Some(b) = &self.terrain_band {
-            s.band = parse_band(b)?;
-        }
-        if let Some(k) = self.roughness_scale {
-            if !(k.is_finite() && k >= 0.0) {
-                crate::usage!("--roughness-scale: must be a finite number >= 0, got {k}");
-            }
-            s.scale = k;
-        }
-        match (&self.track_coherence, self.track_width) {
-            (Some(c), w) => {
-                let inherited = match default.coherence {
-                    Coherence::Isotropic { track_width_m } => Some(track_width_m),
-                    _ => None,
-                };
-                s.coherence = parse_coherence(c, w.or(inherited))?;
-                if w.is_some() && !matches!(s.coherence, Coherence::Isotropic { .. }) {
-                    crate::usage!("--track-width: only used with --track-coherence isotropic");
+    /// The scenario's terrain request these options make. `--terrain-band`
+    /// is parsed here (its errors name the option).
+    pub fn request(&self) -> anyhow::Result<TerrainRequest> {
+        Ok(TerrainRequest {
+            roughness: self.terrain.clone(),
+            band_cycles_per_m: match &self.terrain_band {
+                Some(b) => {
+                    let band = parse_band(b)?;
+                    Some([band.n_min, band.n_max])
                 }
-            }
-            (None, Some(w)) => match s.coherence {
-                Coherence::Isotropic { .. } => {
-                    s.coherence = Coherence::Isotropic { track_width_m: w };
-                    s.coherence.validate()?;
-                }
-                _ => crate::usage!("--track-width: only used with --track-coherence isotropic"),
+                None => None,
             },
-            (None, None) => {}
-        }
-        if let Some(seed) = self.seed {
-            s.seed = seed;
-        }
-        if let Some(dx) = self.terrain_spacing {
-            s.spacing_m = dx;
-        }
-        s.validate()?;
-        Ok(s)
+            scale: self.roughness_scale,
+            coherence: self.track_coherence.clone(),
+            track_width_m: self.track_width,
+            seed: self.seed,
+            spacing_m: self.terrain_spacing,
+            csv: self.terrain_csv.clone(),
+        })
     }
 
-    /// The profile of a run that needs `need_start_m .. need_end_m` (m along
-    /// the tracks): the CSV file, checked to cover the range and scaled; or
-    /// the generated terrain covering it (flat: a flat profile). A profile
-    /// written by `ridelab terrain` and read back gives the same look-ups bit
-    /// for bit as generating it here.
+    /// The generated terrain's specification: `default` with the options
+    /// applied (None: `--terrain-csv`). Errors name the option at fault.
+    pub fn spec(&self, default: &TerrainSpec) -> anyhow::Result<Option<TerrainSpec>> {
+        self.request()?.spec(default).map_err(lift)
+    }
+
+    /// The profile over `need_start_m .. need_end_m` (m along the tracks):
+    /// the CSV file, checked to cover the range and scaled; or the
+    /// generated terrain covering it. A profile written by `ridelab terrain`
+    /// and read back gives the same look-ups bit for bit as generating it
+    /// in a run.
     pub fn build_profile(
         &self,
         default: &TerrainSpec,
         need_start_m: f64,
         need_end_m: f64,
     ) -> anyhow::Result<Profile> {
-        if let Some(path) = &self.terrain_csv {
-            let p =
-                Profile::read_csv_path(path).with_context(|| format!("--terrain-csv {}", path.display()))?;
-            p.check_covers(need_start_m, need_end_m)
-                .with_context(|| format!("--terrain-csv {}", path.display()))?;
-            let k = self.roughness_scale.unwrap_or(1.0);
-            if !(k.is_finite() && k >= 0.0) {
-                crate::usage!("--roughness-scale: must be a finite number >= 0, got {k}");
-            }
-            return Ok(p.scaled(k)?);
-        }
-        let spec = self.spec(default)?;
+        let Some(spec) = self.spec(default)? else {
+            let path = self.terrain_csv.as_ref().expect("no spec means a CSV file");
+            let csv = |e| lift(ScenarioError::TerrainCsv { path: path.clone(), source: e });
+            let p = Profile::read_csv_path(path).map_err(csv)?;
+            p.check_covers(need_start_m, need_end_m).map_err(csv)?;
+            return Ok(p.scaled(self.roughness_scale.unwrap_or(1.0))?);
+        };
         Ok(generate(&spec, need_start_m, need_end_m)?)
     }
 }
@@ -175,7 +153,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let (a, b) = profile.range_m();
     eprintln!("wrote {} samples, x = {a} .. {b} m, to {}", profile.x_m().len(), args.out.display());
     if args.check {
-        let spec = opts.spec(&default)?;
+        // A CSV profile is checked against the default spectrum at its scale.
+        let scaled_default = TerrainSpec { scale: opts.roughness_scale.unwrap_or(1.0), ..default };
+        let spec = opts.spec(&default)?.unwrap_or(scaled_default);
         match spec.psd() {
             Some(mut psd) if spec.scale > 0.0 => {
                 // Elevations times `scale`: the PSD times `scale^2`.
@@ -195,7 +175,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ridelab_terrain::Track;
+    use ridelab_terrain::{Coherence, Track};
 
     /// `ridelab terrain` then `--terrain-csv` gives the same profile look-ups,
     /// bit for bit, as generating the terrain inside the run.
@@ -239,7 +219,7 @@ mod tests {
     #[test]
     fn options_override_the_default_and_name_bad_values() {
         let d = TerrainSpec::jiao2020();
-        assert_eq!(TerrainOptions::default().spec(&d).unwrap(), d);
+        assert_eq!(TerrainOptions::default().spec(&d).unwrap(), Some(d));
         let o = TerrainOptions {
             terrain: Some("iso8608:C".into()),
             terrain_band: Some("0.05,5".into()),
@@ -248,7 +228,7 @@ mod tests {
             seed: Some(7),
             ..Default::default()
         };
-        let s = o.spec(&d).unwrap();
+        let s = o.spec(&d).unwrap().unwrap();
         assert_eq!(s.roughness, ridelab_terrain::Roughness::Iso8608(ridelab_terrain::IsoClass::C));
         assert_eq!(s.coherence, Coherence::Isotropic { track_width_m: 1.89 });
         assert_eq!((s.seed, s.band.n_min, s.band.n_max), (7, 0.05, 5.0));

@@ -3,6 +3,7 @@
 use anyhow::Context;
 use ridelab_model::presets;
 use ridelab_model::VehicleFile;
+use ridelab_study::scenario::VehicleSource;
 use std::path::PathBuf;
 
 /// Vehicle selection options shared by the run commands.
@@ -17,6 +18,14 @@ pub struct VehicleArgs {
 }
 
 impl VehicleArgs {
+    /// The vehicle as a scenario names it.
+    pub fn source(&self) -> VehicleSource {
+        match &self.vehicle {
+            Some(p) => VehicleSource::File(p.clone()),
+            None => VehicleSource::Preset(self.preset.clone()),
+        }
+    }
+
     /// Loads the vehicle and returns it with the label that names it in errors.
     pub fn load(&self) -> anyhow::Result<(VehicleFile, PathBuf)> {
         match &self.vehicle {

@@ -1,0 +1,385 @@
+//! The whole `compare` job as a request and a typed result: a
+//! [`CompareRequest`] (a [`Scenario`] plus the variants, the baseline, the
+//! seeds and the calibration; `serde` both ways) goes in, a
+//! [`CompareReport`] (what `ridelab compare --json` prints and `--out`
+//! writes as `comparison.json`; `Serialize` and `Deserialize`) comes out.
+//!
+//! The steps: check the request and the vehicle's variants; calibrate the
+//! roughness scale (to the request's target, or by default to the value the
+//! vehicle publishes in `published.calibrate_to` when the terrain is the
+//! vehicle's own); then for each seed run every variant in parallel on the
+//! same terrain ([`crate::compare::run_mounts`]) and compare
+//! ([`crate::compare::compare`]); the spread over seeds
+//! ([`crate::seeds::spread`]). A cancel flag stops it between and inside
+//! runs; what finished is kept and the report says it is incomplete.
+
+use crate::calibrate::{calibrate_scale, Calibration, CalibrationError, CalibrationTarget, Metric};
+use crate::compare::{compare, run_mount, run_mounts, CompareSpec, Comparison};
+use crate::scenario::{LoadReport, Prepared, Scenario, ScenarioError, TerrainReport};
+use crate::seeds::ResponseSpread;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+/// Relative tolerance of the calibration: `|m/target - 1|` below it.
+pub const CALIBRATION_REL_TOL: f64 = 1e-4;
+
+/// Most runs the calibration makes.
+pub const CALIBRATION_MAX_RUNS: usize = 12;
+
+/// Length of the time series kept for the figures, s (from the settle time).
+pub const FIGURE_WINDOW_S: f64 = 5.0;
+
+/// A comparison request.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CompareRequest {
+    /// The vehicle, terrain and run options (its `mount` must be unset: the
+    /// variants are `mounts`).
+    pub scenario: Scenario,
+    /// Variants to compare, in display order (None: all of the vehicle's).
+    pub mounts: Option<Vec<String>>,
+    /// Baseline of the reductions and the calibration (None: the vehicle's default variant).
+    pub baseline: Option<String>,
+    /// Terrain realisations: seeds `seed .. seed + seeds - 1` (at least 1).
+    pub seeds: u64,
+    /// The calibration of the roughness scale.
+    pub calibration: CalibrationRequest,
+    /// Keep the first seconds of the time series ([`FIGURE_WINDOW_S`]) for figures.
+    pub keep_series: bool,
+}
+
+impl Default for CompareRequest {
+    fn default() -> Self {
+        Self {
+            scenario: Scenario::default(),
+            mounts: None,
+            baseline: None,
+            seeds: 1,
+            calibration: CalibrationRequest::Published,
+            keep_series: false,
+        }
+    }
+}
+
+/// Which calibration a comparison makes.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CalibrationRequest {
+    /// The vehicle's published target (`published.calibrate_to`) when the
+    /// terrain's roughness is the vehicle's own; none otherwise.
+    #[default]
+    Published,
+    /// None: the terrain as given.
+    Off,
+    /// The baseline's statistic to this value.
+    Target(CalibrationTarget),
+}
+
+/// A calibration as made: the target, on which variant, and why.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CalibrationPlan {
+    /// What is matched.
+    pub target: CalibrationTarget,
+    /// The variant it is matched on.
+    pub mount: String,
+    /// Where the target comes from (`--calibrate`, the published value).
+    pub origin: String,
+}
+
+/// The `calibration` block of a comparison.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CalibrationReport {
+    /// The result.
+    #[serde(flatten)]
+    pub result: Calibration,
+    /// The variant calibrated on.
+    pub mount: String,
+    /// The response matched.
+    pub response: String,
+    /// The statistic matched.
+    pub metric: Metric,
+    /// Where the target comes from.
+    pub origin: String,
+}
+
+/// The `config` block of a comparison: the settings every variant ran with.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CompareSettings {
+    /// Simulated time, s.
+    pub duration_s: f64,
+    /// Travel speed, m/s.
+    pub speed_m_per_s: f64,
+    /// Output sample rate, Hz.
+    pub sample_rate_hz: f64,
+    /// Statistics start, s.
+    pub settle_s: f64,
+    /// Relative local tolerance.
+    pub rtol: f64,
+    /// Absolute local tolerance (state units).
+    pub atol: f64,
+    /// The rotating eccentric loads.
+    pub loads: Vec<LoadReport>,
+    /// The terrain of the first seed, calibrated scale applied.
+    pub terrain: TerrainReport,
+}
+
+/// The `seeds` block: the seeds run and the spread over them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SeedsReport {
+    /// The terrain seeds, in order.
+    pub seeds: Vec<u64>,
+    /// Variant -> response -> spread over the seeds that finished.
+    pub spread: BTreeMap<String, BTreeMap<String, ResponseSpread>>,
+}
+
+/// A comparison's document: the first seed's [`Comparison`] with the
+/// settings, calibration, seeds and timing around it.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct CompareReport {
+    /// The ridelab version that made it.
+    pub ridelab_version: String,
+    /// The vehicle's name.
+    pub vehicle: String,
+    /// The first seed's comparison (its `complete` is false when any seed
+    /// was cut short).
+    #[serde(flatten)]
+    pub comparison: Comparison,
+    /// The settings.
+    pub config: CompareSettings,
+    /// The calibration made (None: none).
+    pub calibration: Option<CalibrationReport>,
+    /// With more than one seed: the seeds and the spread.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seeds: Option<SeedsReport>,
+    /// Wall time of the whole comparison, s (not reproducible).
+    pub wall_time_s: f64,
+    /// Set when it was interrupted: by what.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub interrupted_by: Option<String>,
+    /// Set when it was interrupted: the seeds that finished completely.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seeds_completed: Option<usize>,
+    /// The request that made it.
+    pub request: CompareRequest,
+    /// Every seed's comparison (the first is `comparison`); not in the document.
+    #[serde(skip)]
+    pub per_seed: Vec<Comparison>,
+    /// The calibration plan (target, variant, origin); not in the document
+    /// apart from `calibration`.
+    #[serde(skip)]
+    pub plan: Option<CalibrationPlan>,
+}
+
+impl CompareReport {
+    /// True when every variant of every seed finished.
+    pub fn is_complete(&self) -> bool {
+        self.comparison.complete && self.interrupted_by.is_none()
+    }
+}
+
+/// Errors of a comparison (the per-variant failures are in the report).
+#[derive(Debug, thiserror::Error)]
+pub enum CompareRunError {
+    /// The request is invalid (bad input).
+    #[error("{0}")]
+    Scenario(#[from] ScenarioError),
+    /// The vehicle has no variants to compare.
+    #[error("{}: this vehicle defines no mount kinds ([mounts]); nothing to compare", label.display())]
+    NoVariants {
+        /// The vehicle's label.
+        label: PathBuf,
+    },
+    /// The calibration failed.
+    #[error("calibration: {0}")]
+    Calibration(#[source] CalibrationError),
+    /// The calibration was cancelled; nothing was compared.
+    #[error("calibration interrupted; nothing compared")]
+    CalibrationInterrupted,
+}
+
+/// A request checked against its vehicle: what [`run`] needs.
+#[derive(Debug, Clone)]
+pub struct PreparedComparison {
+    /// The request.
+    pub request: CompareRequest,
+    /// The scenario prepared on the baseline variant.
+    pub prepared: Prepared,
+    /// The variants to run, in order.
+    pub mounts: Vec<String>,
+    /// The baseline variant.
+    pub baseline: String,
+    /// The calibration to make.
+    pub calibration: Option<CalibrationPlan>,
+}
+
+/// Checks a request: its scenario, the variants and baseline against the
+/// vehicle's, the seeds, and chooses the calibration. Cheap: no terrain is
+/// generated and nothing runs.
+pub fn prepare(request: &CompareRequest) -> Result<PreparedComparison, CompareRunError> {
+    if request.scenario.mount.is_some() {
+        return Err(ScenarioError::field(
+            "scenario.mount",
+            "compare runs the variants in `mounts`; leave it unset",
+        )
+        .into());
+    }
+    request.scenario.check_run()?;
+    let (vehicle, label) = request.scenario.load_vehicle()?;
+    let kinds = vehicle.mount_kinds();
+    if kinds.is_empty() {
+        return Err(CompareRunError::NoVariants { label });
+    }
+    let mounts = request.mounts.clone().unwrap_or_else(|| kinds.clone());
+    if let Some(m) = mounts.iter().find(|m| !kinds.contains(m)) {
+        let reason = format!("unknown mount kind `{m}`; this vehicle has: {}", kinds.join(", "));
+        return Err(ScenarioError::field("mounts", reason).into());
+    }
+    let baseline = request.baseline.clone().unwrap_or_else(|| kinds[0].clone());
+    if !kinds.contains(&baseline) {
+        let reason = format!("unknown mount kind `{baseline}`; this vehicle has: {}", kinds.join(", "));
+        return Err(ScenarioError::field("baseline", reason).into());
+    }
+    if request.seeds == 0 {
+        return Err(ScenarioError::field("seeds", "must be at least 1").into());
+    }
+    if request.seeds > 1 && request.scenario.terrain.csv.is_some() {
+        return Err(ScenarioError::field(
+            "seeds",
+            "a terrain file has one realisation; drop `seeds` or `terrain.csv`",
+        )
+        .into());
+    }
+    let scenario = Scenario { mount: Some(baseline.clone()), ..request.scenario.clone() };
+    let prepared = scenario.prepare()?;
+    let calibration = match &request.calibration {
+        CalibrationRequest::Off => None,
+        CalibrationRequest::Target(t) => {
+            Some(CalibrationPlan { target: t.clone(), mount: baseline.clone(), origin: "--calibrate".into() })
+        }
+        CalibrationRequest::Published if request.scenario.terrain.is_default_roughness() => {
+            vehicle.published.as_ref().and_then(|p| p.calibration_target()).map(|(mount, response, value)| {
+                CalibrationPlan {
+                    target: CalibrationTarget {
+                        response: response.to_string(),
+                        metric: Metric::WeightedRms,
+                        value,
+                    },
+                    mount: mount.to_string(),
+                    origin: "the published value; --no-calibrate for scale 1".into(),
+                }
+            })
+        }
+        CalibrationRequest::Published => None,
+    };
+    Ok(PreparedComparison { request: request.clone(), prepared, mounts, baseline, calibration })
+}
+
+/// Called as each variant of each seed finishes: `(variant, ok)`.
+pub type OnDone<'a> = &'a (dyn Fn(&str, bool) + Sync);
+
+/// What a comparison reports as it goes, and how it is stopped.
+#[derive(Default)]
+pub struct CompareHooks<'a> {
+    /// Called as each variant of each seed finishes: `(variant, ok)`.
+    pub on_done: Option<OnDone<'a>>,
+    /// When set, the runs stop (Ctrl-C); what finished is kept.
+    pub cancel: Option<Arc<AtomicBool>>,
+    /// What sets `cancel`, for the report's `interrupted_by` (default `cancelled`).
+    pub cancel_cause: Option<&'a str>,
+}
+
+/// Runs a prepared comparison.
+pub fn run(pc: &PreparedComparison, hooks: &CompareHooks<'_>) -> Result<CompareReport, CompareRunError> {
+    let request = &pc.request;
+    let s = &pc.prepared.scenario;
+    let vehicle = &pc.prepared.vehicle;
+    let label = &pc.prepared.label;
+    let spec = CompareSpec {
+        mounts: pc.mounts.clone(),
+        run: s.run_config(),
+        settle_s: s.settle_s,
+        evaluation: Default::default(),
+        keep_series: request.keep_series,
+        series_window_s: Some((s.settle_s, (s.settle_s + FIGURE_WINDOW_S).min(s.duration_s))),
+        cancel: hooks.cancel.clone(),
+        accuracy_check: s.accuracy_check,
+    };
+    let cancelled = || hooks.cancel.as_ref().is_some_and(|c| c.load(Ordering::SeqCst));
+    let wall = std::time::Instant::now();
+    let mut calibration = None;
+    let mut scale = 1.0;
+    if let Some(plan) = &pc.calibration {
+        let p0 = pc.prepared.profile(0, 1.0)?;
+        let single = CompareSpec { keep_series: false, ..spec.clone() };
+        let t = &plan.target;
+        let c = calibrate_scale(t.value, CALIBRATION_REL_TOL, CALIBRATION_MAX_RUNS, |k| {
+            let p = p0.clone().map(|p| p.scaled(k)).transpose().map_err(|e| e.to_string())?;
+            let r = run_mount(vehicle, label, &plan.mount, p.as_ref(), &single).map_err(|e| e.to_string())?;
+            t.metric_of(&r)
+        })
+        .map_err(|e| {
+            if cancelled() {
+                CompareRunError::CalibrationInterrupted
+            } else {
+                CompareRunError::Calibration(e)
+            }
+        })?;
+        scale = c.scale;
+        calibration = Some(CalibrationReport {
+            result: c,
+            mount: plan.mount.clone(),
+            response: t.response.clone(),
+            metric: t.metric,
+            origin: plan.origin.clone(),
+        });
+    }
+    let noop = |_: &str, _: bool| {};
+    let on_done = hooks.on_done.unwrap_or(&noop);
+    let mut per_seed: Vec<Comparison> = Vec::new();
+    for k in 0..request.seeds {
+        let p = pc.prepared.profile(k, scale)?;
+        let results = run_mounts(vehicle, label, p.as_ref(), &spec, on_done);
+        per_seed.push(compare(results, &pc.baseline, &vehicle.responses, vehicle.published.as_ref()));
+        if cancelled() {
+            break;
+        }
+    }
+    let interrupted = cancelled();
+    let first_seed = pc.prepared.terrain.map_or(0, |t| t.seed);
+    let seeds = (request.seeds > 1).then(|| SeedsReport {
+        seeds: (0..request.seeds).map(|k| first_seed.wrapping_add(k)).collect(),
+        spread: crate::seeds::spread(&per_seed),
+    });
+    let tol = s.solver.tolerance();
+    let mut comparison = per_seed[0].clone();
+    if interrupted {
+        // Also when a later seed was cut short: the spread covers only the seeds done.
+        comparison.complete = false;
+    }
+    Ok(CompareReport {
+        ridelab_version: env!("CARGO_PKG_VERSION").into(),
+        vehicle: vehicle.vehicle.name.clone(),
+        comparison,
+        config: CompareSettings {
+            duration_s: s.duration_s,
+            speed_m_per_s: s.speed_m_per_s,
+            sample_rate_hz: s.sample_rate_hz,
+            settle_s: s.settle_s,
+            rtol: tol.rtol,
+            atol: tol.atol,
+            loads: pc.prepared.loads_report(),
+            terrain: pc.prepared.terrain_report(0, scale),
+        },
+        calibration,
+        seeds,
+        wall_time_s: wall.elapsed().as_secs_f64(),
+        interrupted_by: interrupted.then(|| hooks.cancel_cause.unwrap_or("cancelled").to_string()),
+        seeds_completed: interrupted.then(|| per_seed.iter().filter(|c| c.complete).count()),
+        request: request.clone(),
+        per_seed,
+        plan: pc.calibration.clone(),
+    })
+}

@@ -1,0 +1,815 @@
+//! A run request as data: the vehicle, mount, terrain, excitation and
+//! solver options of one simulation ([`Scenario`], `serde` both ways), and
+//! its lowering to what the engine runs ([`Scenario::prepare`] ->
+//! [`Prepared`]).
+//!
+//! Every command-line face of a run (`ridelab simulate`, `compare`, a study
+//! runner, a Python binding) builds a [`Scenario`] and hands it here; the
+//! checks of the options live in this module alone. Errors name the
+//! scenario's field by its key path ([`ScenarioError::Field`]:
+//! `settle_s`, `terrain.scale`, `solver.rtol`, ...), so a front end can map
+//! them to its own spelling (the CLI maps them to its flags).
+//!
+//! Keys (units in the names; every key has a default, `Scenario::default()`):
+//!
+//! | key | meaning | default |
+//! |---|---|---|
+//! | `vehicle` | `{ preset = "NAME" }`, `{ file = "PATH" }` or `{ inline = { ...vehicle file... } }` | `{ preset = "jiao2020" }` |
+//! | `mount` | mount variant (None: the vehicle's default) | None |
+//! | `duration_s` | simulated time, s | 60 |
+//! | `speed_m_per_s` | travel speed, m/s | 0.83 |
+//! | `sample_rate_hz` | output sample rate, Hz | 512 |
+//! | `settle_s` | statistics start, s | 5 |
+//! | `excitation.frequency_hz` | every rotating eccentric's frequency, Hz | the vehicle's |
+//! | `excitation.eccentric_moment_kg_m` | every rotating eccentric's `m_e*e`, kg m | the vehicle's |
+//! | `terrain.*` | overrides of the vehicle's default terrain ([`TerrainRequest`]) | none |
+//! | `solver.*` | integrator and tolerances ([`SolverRequest`]) | exponential, its defaults |
+//! | `accuracy_check` | `auto`, `always` or `off` ([`crate::accuracy`]) | `auto` |
+//! | `max_terrain_memory_mb` | largest memory a generated terrain may take, MB (10^6 bytes) | 2000 |
+
+use crate::accuracy::AccuracyCheck;
+use ridelab_model::solver::exprk::{ExpRkOptions, Scheme};
+use ridelab_model::solver::{
+    Dopri5Options, Integrator, Stepping, Tolerance, DEFAULT_DOPRI5_TOLERANCE, DEFAULT_EXPONENTIAL_STEP_S,
+    DEFAULT_TOLERANCE,
+};
+use ridelab_model::vehicle::LoadLaw;
+use ridelab_model::{Assembly, RunConfig, VehicleError, VehicleFile};
+use ridelab_terrain::spec::Roughness;
+use ridelab_terrain::spec_parse::{parse_coherence, parse_roughness};
+use ridelab_terrain::{Band, Coherence, Profile, TerrainError, TerrainSpec};
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// Estimated peak memory of generating a terrain profile, bytes per sample
+/// position (both tracks): `docs/performance.md` measured 54-62 bytes (10 km
+/// at 5 mm: 108 MB independent tracks, 124 MB isotropic).
+pub const TERRAIN_BYTES_PER_SAMPLE: f64 = 64.0;
+
+/// Most halvings of a step (`solver.refine_levels`, `solver.error_levels`):
+/// 1/256 s halved 20 times is 3.7 ns.
+pub const MAX_REFINE_LEVELS: u32 = 20;
+
+/// One run request. See the [module](self) docs for the keys.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scenario {
+    /// The vehicle.
+    pub vehicle: VehicleSource,
+    /// Mount variant (None: the vehicle's default variant or its own elements).
+    pub mount: Option<String>,
+    /// Simulated time, s.
+    pub duration_s: f64,
+    /// Travel speed, m/s.
+    pub speed_m_per_s: f64,
+    /// Output sample rate, Hz.
+    pub sample_rate_hz: f64,
+    /// Statistics start at this time, s (the start-up transient before it is ignored).
+    pub settle_s: f64,
+    /// Overrides of the rotating eccentrics.
+    pub excitation: Excitation,
+    /// Overrides of the vehicle's default terrain, or a profile file.
+    pub terrain: TerrainRequest,
+    /// Integrator and tolerances.
+    pub solver: SolverRequest,
+    /// When a global error estimate of the statistics is made ([`crate::accuracy`]).
+    pub accuracy_check: AccuracyCheck,
+    /// Largest memory a generated terrain may take, MB (10^6 bytes).
+    pub max_terrain_memory_mb: f64,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Self {
+            vehicle: VehicleSource::default(),
+            mount: None,
+            duration_s: 60.0,
+            speed_m_per_s: 0.83,
+            sample_rate_hz: 512.0,
+            settle_s: 5.0,
+            excitation: Excitation::default(),
+            terrain: TerrainRequest::default(),
+            solver: SolverRequest::default(),
+            accuracy_check: AccuracyCheck::Auto,
+            max_terrain_memory_mb: 2000.0,
+        }
+    }
+}
+
+/// Where the vehicle comes from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum VehicleSource {
+    /// A built-in vehicle by name (`ridelab preset list`).
+    Preset(String),
+    /// A vehicle file (TOML), by path.
+    File(PathBuf),
+    /// A vehicle given in full (the vehicle-file structure).
+    Inline(Box<VehicleFile>),
+}
+
+impl Default for VehicleSource {
+    fn default() -> Self {
+        Self::Preset("jiao2020".into())
+    }
+}
+
+/// Overrides of every rotating eccentric load of the vehicle.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Excitation {
+    /// Frequency, Hz (None: the vehicle's; jiao2020: 35).
+    pub frequency_hz: Option<f64>,
+    /// Eccentric moment `m_e*e`, kg m (None: the vehicle's; jiao2020: 3.93).
+    pub eccentric_moment_kg_m: Option<f64>,
+}
+
+/// Overrides of the vehicle's default terrain (unset keys keep it), or a
+/// profile file (`csv`) in place of generation. Keys as in a vehicle file's
+/// `[terrain.default]` table (`ridelab_terrain::spec`).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TerrainRequest {
+    /// Roughness: `flat`, `iso8608:CLASS` (A..H, w = 2) or `psd:gd=G,w=W`
+    /// (G = G_d(n0) in m^3 at n0 = 0.1 cycle/m, W = waviness).
+    pub roughness: Option<String>,
+    /// Spatial band of generated roughness, `[n_min, n_max]`, cycles/m.
+    pub band_cycles_per_m: Option<[f64; 2]>,
+    /// Roughness scale: multiplies every elevation (generated or read), dimensionless.
+    pub scale: Option<f64>,
+    /// Coherence of the two tracks: `independent`, `identical` or `isotropic`
+    /// (needs `track_width_m`, or the vehicle's).
+    pub coherence: Option<String>,
+    /// Lateral distance between the tracks, m (isotropic coherence only).
+    pub track_width_m: Option<f64>,
+    /// Seed of the terrain's random stream.
+    pub seed: Option<u64>,
+    /// Sample spacing of generated terrain, m.
+    pub spacing_m: Option<f64>,
+    /// A profile file (`x_m,left_m,right_m`, metres) read instead of
+    /// generating; only `scale` applies to it.
+    pub csv: Option<PathBuf>,
+}
+
+impl TerrainRequest {
+    /// True when nothing overrides the vehicle's default terrain's
+    /// roughness, band, scale or coherence, and no file replaces it (the seed,
+    /// spacing and track width may differ).
+    pub fn is_default_roughness(&self) -> bool {
+        self.roughness.is_none()
+            && self.csv.is_none()
+            && self.band_cycles_per_m.is_none()
+            && self.scale.is_none()
+            && self.coherence.is_none()
+    }
+
+    /// The terrain specification: `default` (the vehicle's default terrain)
+    /// with these overrides applied. `Ok(None)` when a CSV file replaces it.
+    pub fn spec(&self, default: &TerrainSpec) -> Result<Option<TerrainSpec>, ScenarioError> {
+        if self.csv.is_some() {
+            let generated_only = [
+                ("terrain.roughness", self.roughness.is_some()),
+                ("terrain.band_cycles_per_m", self.band_cycles_per_m.is_some()),
+                ("terrain.coherence", self.coherence.is_some()),
+                ("terrain.track_width_m", self.track_width_m.is_some()),
+                ("terrain.seed", self.seed.is_some()),
+                ("terrain.spacing_m", self.spacing_m.is_some()),
+            ];
+            if let Some((field, _)) = generated_only.iter().find(|(_, set)| *set) {
+                return Err(ScenarioError::field(
+                    field,
+                    "applies to generated terrain only, not to a profile file (`terrain.csv`)",
+                ));
+            }
+            check_scale(self.scale)?;
+            return Ok(None);
+        }
+        let mut s = *default;
+        if let Some(t) = &self.roughness {
+            s.roughness = parse_roughness(t).map_err(|e| ScenarioError::from_spec("terrain.roughness", e))?;
+        }
+        if let Some([n_min, n_max]) = self.band_cycles_per_m {
+            s.band = Band::new(n_min, n_max)
+                .map_err(|e| ScenarioError::from_spec("terrain.band_cycles_per_m", e))?;
+        }
+        if let Some(k) = check_scale(self.scale)? {
+            s.scale = k;
+        }
+        s.coherence = self.coherence(default)?;
+        if let Some(seed) = self.seed {
+            s.seed = seed;
+        }
+        if let Some(dx) = self.spacing_m {
+            s.spacing_m = dx;
+        }
+        s.validate()?;
+        Ok(Some(s))
+    }
+
+    fn coherence(&self, default: &TerrainSpec) -> Result<Coherence, ScenarioError> {
+        let inherited = match default.coherence {
+            Coherence::Isotropic { track_width_m } => Some(track_width_m),
+            _ => None,
+        };
+        let c = match &self.coherence {
+            Some(c) => parse_coherence(c, self.track_width_m.or(inherited))
+                .map_err(|e| ScenarioError::from_spec("terrain.coherence", e))?,
+            None => match (default.coherence, self.track_width_m) {
+                (Coherence::Isotropic { .. }, Some(w)) => Coherence::Isotropic { track_width_m: w },
+                (c, _) => c,
+            },
+        };
+        if self.track_width_m.is_some() && !matches!(c, Coherence::Isotropic { .. }) {
+            return Err(ScenarioError::field(
+                "terrain.track_width_m",
+                "only used with `terrain.coherence` isotropic",
+            ));
+        }
+        c.validate().map_err(|e| ScenarioError::from_spec("terrain.track_width_m", e))?;
+        Ok(c)
+    }
+}
+
+fn check_scale(scale: Option<f64>) -> Result<Option<f64>, ScenarioError> {
+    match scale {
+        Some(k) if !(k.is_finite() && k >= 0.0) => {
+            Err(ScenarioError::field("terrain.scale", format!("must be a finite number >= 0, got {k}")))
+        }
+        other => Ok(other),
+    }
+}
+
+/// The time integrator.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum IntegratorKind {
+    /// ETDRK4 on the linearisation at the static equilibrium, local error
+    /// control, steps up to `max_step_s`.
+    #[default]
+    Exponential,
+    /// Explicit Dormand-Prince 5(4), adaptive (stability-limited on stiff soil; for references).
+    Dopri5,
+}
+
+/// The exponential integrator's scheme.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SchemeKind {
+    /// Cox-Matthews ETDRK4, order 4.
+    #[default]
+    Etdrk4,
+    /// Hochbruck-Ostermann, stiff order 4 (5 stages).
+    HochbruckOstermann,
+    /// Cox-Matthews ETD2RK, order 2.
+    Etd2rk,
+}
+
+/// Integrator and tolerances. Unset values take the chosen integrator's defaults.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SolverRequest {
+    /// The integrator.
+    pub integrator: IntegratorKind,
+    /// Largest step, s. Exponential: the sample interval times the largest
+    /// power of two up to 8, or divided by the smallest integer, that brings
+    /// the step to or below this (default 1/256 s); dopri5: a cap on its
+    /// adaptive step (default none).
+    pub max_step_s: Option<f64>,
+    /// Exponential only: halvings of a step across which a unilateral contact
+    /// is made or lost (default 2, at most 20).
+    pub refine_levels: Option<u32>,
+    /// Exponential only: most halvings by the local error control (default 12, at most 20).
+    pub error_levels: Option<u32>,
+    /// Exponential only: the scheme (default etdrk4).
+    pub scheme: Option<SchemeKind>,
+    /// Relative local tolerance (default 1e-2 exponential, 1e-6 dopri5).
+    pub rtol: Option<f64>,
+    /// Absolute local tolerance, in each state's unit (default 1e-5 exponential, 1e-9 dopri5).
+    pub atol: Option<f64>,
+    /// Exponential only: fixed steps (no local error control), for convergence studies.
+    pub fixed_step: bool,
+}
+
+impl SolverRequest {
+    /// Checks the values (errors name the field).
+    pub fn check(&self) -> Result<(), ScenarioError> {
+        if let Some(step) = self.max_step_s {
+            if !(step.is_finite() && step > 0.0) {
+                return Err(ScenarioError::field(
+                    "solver.max_step_s",
+                    format!("must be a finite number of seconds > 0, got {step}"),
+                ));
+            }
+        }
+        for (field, levels) in
+            [("solver.refine_levels", self.refine_levels), ("solver.error_levels", self.error_levels)]
+        {
+            if let Some(l) = levels.filter(|&l| l > MAX_REFINE_LEVELS) {
+                return Err(ScenarioError::field(
+                    field,
+                    format!("must be at most {MAX_REFINE_LEVELS} (a step halved {MAX_REFINE_LEVELS} times), got {l}"),
+                ));
+            }
+        }
+        if self.integrator == IntegratorKind::Dopri5 {
+            let exponential_only = [
+                ("solver.refine_levels", self.refine_levels.is_some()),
+                ("solver.error_levels", self.error_levels.is_some()),
+                ("solver.scheme", self.scheme.is_some()),
+                ("solver.fixed_step", self.fixed_step),
+            ];
+            if let Some((field, _)) = exponential_only.iter().find(|(_, set)| *set) {
+                return Err(ScenarioError::field(
+                    field,
+                    "applies to `solver.integrator` exponential only, not dopri5",
+                ));
+            }
+        }
+        let t = self.tolerance();
+        for (field, tol) in [("solver.rtol", t.rtol), ("solver.atol", t.atol)] {
+            if !(tol.is_finite() && tol > 0.0) {
+                return Err(ScenarioError::field(field, format!("must be a finite number > 0, got {tol}")));
+            }
+        }
+        Ok(())
+    }
+
+    /// The tolerance, each part defaulting to the chosen integrator's default.
+    pub fn tolerance(&self) -> Tolerance {
+        let d = match self.integrator {
+            IntegratorKind::Exponential => DEFAULT_TOLERANCE,
+            IntegratorKind::Dopri5 => DEFAULT_DOPRI5_TOLERANCE,
+        };
+        Tolerance { rtol: self.rtol.unwrap_or(d.rtol), atol: self.atol.unwrap_or(d.atol) }
+    }
+
+    /// The engine's integrator with its options.
+    pub fn integrator(&self) -> Integrator {
+        let tolerance = self.tolerance();
+        match self.integrator {
+            IntegratorKind::Exponential => {
+                let d = ExpRkOptions::default();
+                Integrator::Exponential(ExpRkOptions {
+                    scheme: match self.scheme.unwrap_or_default() {
+                        SchemeKind::Etdrk4 => Scheme::Etdrk4,
+                        SchemeKind::HochbruckOstermann => Scheme::HochbruckOstermann,
+                        SchemeKind::Etd2rk => Scheme::Etd2rk,
+                    },
+                    max_step_s: self.max_step_s.unwrap_or(DEFAULT_EXPONENTIAL_STEP_S),
+                    refine_levels: self.refine_levels.unwrap_or(d.refine_levels),
+                    error_levels: self.error_levels.unwrap_or(d.error_levels),
+                    tolerance: (!self.fixed_step).then_some(tolerance),
+                    ..d
+                })
+            }
+            IntegratorKind::Dopri5 => Integrator::Dopri5(Dopri5Options {
+                stepping: Stepping::Adaptive { rtol: tolerance.rtol, atol: tolerance.atol },
+                max_step_s: self.max_step_s.unwrap_or(f64::INFINITY),
+                ..Default::default()
+            }),
+        }
+    }
+
+    /// The integrator's name as reported (`exponential`, `dopri5`).
+    pub fn name(&self) -> &'static str {
+        match self.integrator {
+            IntegratorKind::Exponential => "exponential",
+            IntegratorKind::Dopri5 => "dopri5",
+        }
+    }
+}
+
+/// Errors of a scenario: every one is bad input.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// A field's value is invalid or does not fit the others.
+    #[error("{field}: {reason}")]
+    Field {
+        /// The field's key path (`settle_s`, `terrain.scale`, ...).
+        field: &'static str,
+        /// What is wrong and what is expected.
+        reason: String,
+    },
+    /// The preset name is unknown.
+    #[error("vehicle.preset {name}: {source}")]
+    Preset {
+        /// The name given.
+        name: String,
+        /// Cause.
+        source: VehicleError,
+    },
+    /// The vehicle or the mount is invalid.
+    #[error(transparent)]
+    Vehicle(#[from] VehicleError),
+    /// The terrain specification is invalid.
+    #[error(transparent)]
+    Terrain(#[from] TerrainError),
+    /// The terrain profile file cannot be read or does not cover the run.
+    #[error("terrain.csv {path}: {source}")]
+    TerrainCsv {
+        /// The file.
+        path: PathBuf,
+        /// Cause.
+        source: TerrainError,
+    },
+    /// The generated terrain would need more memory than allowed.
+    #[error("terrain: {length_km:.3} km at {spacing_m} m spacing is {samples:.0} samples per track and needs about {needed_mb:.0} MB while it is generated (64 bytes per sample); the limit is max_terrain_memory_mb = {limit_mb} MB. Shorten the run or lower the speed, coarsen the terrain spacing, or raise the limit")]
+    TerrainMemory {
+        /// Length of track to generate, km.
+        length_km: f64,
+        /// Sample spacing, m.
+        spacing_m: f64,
+        /// Samples per track.
+        samples: f64,
+        /// Memory it would need, MB.
+        needed_mb: f64,
+        /// The limit, MB.
+        limit_mb: f64,
+    },
+}
+
+impl ScenarioError {
+    /// A [`ScenarioError::Field`].
+    pub fn field(field: &'static str, reason: impl Into<String>) -> Self {
+        Self::Field { field, reason: reason.into() }
+    }
+
+    /// A terrain specification error renamed to `field` (its reason kept).
+    fn from_spec(field: &'static str, e: TerrainError) -> Self {
+        match e {
+            TerrainError::Spec { reason, .. } => Self::Field { field, reason },
+            other => Self::Terrain(other),
+        }
+    }
+}
+
+impl Scenario {
+    /// Checks the run options that need no vehicle (errors name the field).
+    pub fn check_run(&self) -> Result<(), ScenarioError> {
+        let f = ScenarioError::field;
+        let (duration, speed, rate, settle) =
+            (self.duration_s, self.speed_m_per_s, self.sample_rate_hz, self.settle_s);
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(f("duration_s", format!("must be a finite number of seconds > 0, got {duration}")));
+        }
+        if !(speed.is_finite() && speed >= 0.0) {
+            return Err(f("speed_m_per_s", format!("must be a finite number of m/s >= 0, got {speed}")));
+        }
+        if !(rate.is_finite() && rate > 0.0) {
+            return Err(f("sample_rate_hz", format!("must be a finite number of Hz > 0, got {rate}")));
+        }
+        self.solver.check()?;
+        if !(settle >= 0.0 && settle < duration) {
+            return Err(f(
+                "settle_s",
+                format!("must be >= 0 and below `duration_s` ({duration} s), got {settle} s"),
+            ));
+        }
+        let limit = self.max_terrain_memory_mb;
+        if !(limit.is_finite() && limit > 0.0) {
+            return Err(f(
+                "max_terrain_memory_mb",
+                format!("must be a finite number of MB > 0, got {limit}"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The vehicle, with the excitation overrides applied, and the label
+    /// that names it in errors (the file, or `<preset NAME>`).
+    pub fn load_vehicle(&self) -> Result<(VehicleFile, PathBuf), ScenarioError> {
+        let (mut v, label) = match &self.vehicle {
+            VehicleSource::Preset(name) => {
+                let v = ridelab_model::presets::by_name(name)
+                    .map_err(|source| ScenarioError::Preset { name: name.clone(), source })?;
+                (v, VehicleFile::preset_label(name))
+            }
+            VehicleSource::File(path) => (VehicleFile::from_path(path)?, path.clone()),
+            VehicleSource::Inline(v) => {
+                let label = PathBuf::from(format!("<inline vehicle {}>", v.vehicle.name));
+                ((**v).clone(), label)
+            }
+        };
+        self.apply_excitation(&mut v)?;
+        Ok((v, label))
+    }
+
+    fn apply_excitation(&self, v: &mut VehicleFile) -> Result<(), ScenarioError> {
+        let Excitation { frequency_hz, eccentric_moment_kg_m } = self.excitation;
+        if (frequency_hz.is_some() || eccentric_moment_kg_m.is_some()) && v.loads.is_empty() {
+            return Err(ScenarioError::field("excitation", "this vehicle has no rotating eccentric load"));
+        }
+        for (field, val) in [
+            ("excitation.frequency_hz", frequency_hz),
+            ("excitation.eccentric_moment_kg_m", eccentric_moment_kg_m),
+        ] {
+            if let Some(x) = val.filter(|x| !(x.is_finite() && *x >= 0.0)) {
+                return Err(ScenarioError::field(field, format!("must be finite and >= 0, got {x}")));
+            }
+        }
+        for l in &mut v.loads {
+            let LoadLaw::RotatingEccentric(e) = &mut l.law;
+            if let Some(f) = frequency_hz {
+                e.frequency_hz = f;
+            }
+            if let Some(m) = eccentric_moment_kg_m {
+                e.eccentric_moment_kg_m = m;
+            }
+        }
+        Ok(())
+    }
+
+    /// The engine's run configuration.
+    pub fn run_config(&self) -> RunConfig {
+        RunConfig {
+            duration_s: self.duration_s,
+            speed_m_per_s: self.speed_m_per_s,
+            sample_rate_hz: self.sample_rate_hz,
+            integrator: self.solver.integrator(),
+            ..Default::default()
+        }
+    }
+
+    /// Every check before work starts: the run options, the vehicle (loaded,
+    /// excitation applied), the mount (assembled), the terrain options and
+    /// the terrain's memory. Cheap and bounded: it generates no terrain,
+    /// reads no terrain file and integrates nothing.
+    pub fn prepare(&self) -> Result<Prepared, ScenarioError> {
+        self.check_run()?;
+        let (vehicle, label) = self.load_vehicle()?;
+        let assembly = Assembly::new(&vehicle, self.mount.as_deref(), &label)?;
+        let terrain = self.terrain.spec(&vehicle.default_terrain())?;
+        let prepared = Prepared { scenario: self.clone(), vehicle, label, assembly, terrain };
+        prepared.check_terrain_memory()?;
+        Ok(prepared)
+    }
+}
+
+/// A checked scenario with its vehicle and assembly: what a run needs.
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    /// The request.
+    pub scenario: Scenario,
+    /// The vehicle, excitation overrides applied.
+    pub vehicle: VehicleFile,
+    /// The label that names the vehicle in errors.
+    pub label: PathBuf,
+    /// The vehicle assembled with the scenario's mount.
+    pub assembly: Assembly,
+    /// The generated terrain's specification (None: a profile file).
+    pub terrain: Option<TerrainSpec>,
+}
+
+impl Prepared {
+    /// The track range the run needs, m (None: nothing touches the ground).
+    pub fn terrain_range_m(&self) -> Option<(f64, f64)> {
+        self.assembly.terrain_range_m(self.scenario.speed_m_per_s, self.scenario.duration_s)
+    }
+
+    /// Refuses a generated terrain over the memory limit. A profile file is
+    /// read as given; a flat terrain takes no memory.
+    pub fn check_terrain_memory(&self) -> Result<(), ScenarioError> {
+        let (Some(spec), Some((lo, hi))) = (self.terrain, self.terrain_range_m()) else { return Ok(()) };
+        if spec.psd().is_none() {
+            return Ok(());
+        }
+        let samples = (hi - lo) / spec.spacing_m + 2.0;
+        let needed = samples * TERRAIN_BYTES_PER_SAMPLE;
+        let limit_mb = self.scenario.max_terrain_memory_mb;
+        if needed > limit_mb * 1e6 {
+            return Err(ScenarioError::TerrainMemory {
+                length_km: (hi - lo) / 1e3,
+                spacing_m: spec.spacing_m,
+                samples,
+                needed_mb: needed / 1e6,
+                limit_mb,
+            });
+        }
+        Ok(())
+    }
+
+    /// The terrain the run drives on: the profile file (checked to cover the
+    /// run, then scaled) or the generated profile (None: nothing touches the
+    /// ground). `scale` multiplies the scenario's scale (calibration).
+    pub fn profile(&self, seed_offset: u64, scale: f64) -> Result<Option<Profile>, ScenarioError> {
+        let Some((lo, hi)) = self.terrain_range_m() else { return Ok(None) };
+        let p = match (&self.terrain, &self.scenario.terrain.csv) {
+            (Some(spec), _) => {
+                let mut s = *spec;
+                s.seed = s.seed.wrapping_add(seed_offset);
+                s.scale *= scale;
+                ridelab_terrain::generate(&s, lo, hi)?
+            }
+            (None, Some(path)) => {
+                let csv = |source| ScenarioError::TerrainCsv { path: path.clone(), source };
+                let p = Profile::read_csv_path(path).map_err(csv)?;
+                p.check_covers(lo, hi).map_err(csv)?;
+                p.scaled(self.scenario.terrain.scale.unwrap_or(1.0) * scale)?
+            }
+            (None, None) => unreachable!("a scenario without a terrain spec has a profile file"),
+        };
+        Ok(Some(p))
+    }
+
+    /// The terrain as reported (`config.terrain` of a run summary), with
+    /// `scale` applied as in [`Prepared::profile`] and the seed offset.
+    pub fn terrain_report(&self, seed_offset: u64, scale: f64) -> TerrainReport {
+        match (&self.terrain, &self.scenario.terrain.csv) {
+            (Some(spec), _) => {
+                let mut s = *spec;
+                s.seed = s.seed.wrapping_add(seed_offset);
+                s.scale *= scale;
+                TerrainReport { summary: terrain_summary(&s), spec: Some(s), csv: None, scale: None }
+            }
+            (None, csv) => {
+                let path = csv.as_ref().map(|p| p.display().to_string()).unwrap_or_default();
+                let k = self.scenario.terrain.scale.unwrap_or(1.0) * scale;
+                TerrainReport {
+                    summary: format!("CSV profile {path} (scale {k})"),
+                    spec: None,
+                    csv: Some(path),
+                    scale: Some(k),
+                }
+            }
+        }
+    }
+
+    /// The vehicle's rotating eccentric loads as reported.
+    pub fn loads_report(&self) -> Vec<LoadReport> {
+        self.vehicle
+            .loads
+            .iter()
+            .map(|l| {
+                let LoadLaw::RotatingEccentric(e) = &l.law;
+                LoadReport {
+                    name: l.name.clone(),
+                    frequency_hz: e.frequency_hz,
+                    eccentric_moment_kg_m: e.eccentric_moment_kg_m,
+                    amplitude_n: e.amplitude_n(),
+                }
+            })
+            .collect()
+    }
+
+    /// The mount run as reported: the scenario's, else the vehicle's default
+    /// variant (None: the vehicle has none).
+    pub fn mount_name(&self) -> Option<String> {
+        self.assembly.mount.clone().or_else(|| self.vehicle.mounts.as_ref().map(|m| m.default.clone()))
+    }
+}
+
+/// A run's terrain as reported: `summary` always; `spec` for generated
+/// terrain; `csv` and `scale` for a profile file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TerrainReport {
+    /// One line describing it.
+    pub summary: String,
+    /// The generated terrain's specification.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spec: Option<TerrainSpec>,
+    /// The profile file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub csv: Option<String>,
+    /// The profile file's scale, dimensionless.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<f64>,
+}
+
+/// One rotating eccentric load as reported.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LoadReport {
+    /// The load's name.
+    pub name: String,
+    /// Frequency, Hz.
+    pub frequency_hz: f64,
+    /// Eccentric moment `m_e*e`, kg m.
+    pub eccentric_moment_kg_m: f64,
+    /// Force amplitude `m_e*e*omega^2`, N.
+    pub amplitude_n: f64,
+}
+
+/// One line describing a terrain specification.
+pub fn terrain_summary(s: &TerrainSpec) -> String {
+    let rough = match s.roughness {
+        Roughness::Flat => return "flat".to_string(),
+        Roughness::Iso8608(c) => format!("ISO 8608 class {c:?}"),
+        Roughness::PowerLaw { gd_n0_m3, waviness } => format!("G_d(n0) = {gd_n0_m3:e} m^3, w = {waviness}"),
+    };
+    format!(
+        "{rough}, band {}-{} cycle/m, {:?} tracks, seed {}, spacing {} m, scale {}",
+        s.band.n_min,
+        s.band.n_max,
+        s.coherence,
+        s.seed,
+        s.spacing_m,
+        // Five significant digits of a calibrated scale; the exact value is in the JSON.
+        format!("{:.5}", s.scale).trim_end_matches('0').trim_end_matches('.')
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_scenario_round_trips_through_json_and_toml() {
+        let s = Scenario {
+            mount: Some("hpi".into()),
+            terrain: TerrainRequest {
+                roughness: Some("iso8608:C".into()),
+                seed: Some(7),
+                ..Default::default()
+            },
+            solver: SolverRequest { rtol: Some(1e-3), ..Default::default() },
+            ..Default::default()
+        };
+        let json = serde_json::to_string(&s).unwrap();
+        assert_eq!(serde_json::from_str::<Scenario>(&json).unwrap(), s);
+        let toml = toml::to_string(&s).unwrap();
+        assert_eq!(toml::from_str::<Scenario>(&toml).unwrap(), s);
+        // Every key has a default: an empty request is the default scenario.
+        assert_eq!(toml::from_str::<Scenario>("").unwrap(), Scenario::default());
+    }
+
+    #[test]
+    fn unknown_keys_are_refused_with_their_name() {
+        let e = toml::from_str::<Scenario>("duration = 10").unwrap_err().to_string();
+        assert!(e.contains("unknown field `duration`"), "{e}");
+        let e = toml::from_str::<Scenario>("[terrain]\nclass = \"C\"").unwrap_err().to_string();
+        assert!(e.contains("unknown field `class`"), "{e}");
+    }
+
+    #[test]
+    fn bad_values_name_their_field() {
+        let cases: [(Scenario, &str); 6] = [
+            (Scenario { duration_s: f64::NAN, ..Default::default() }, "duration_s: must be a finite"),
+            (
+                Scenario { settle_s: 70.0, ..Default::default() },
+                "settle_s: must be >= 0 and below `duration_s` (60 s)",
+            ),
+            (
+                Scenario {
+                    solver: SolverRequest {
+                        integrator: IntegratorKind::Dopri5,
+                        fixed_step: true,
+                        ..Default::default()
+                    },
+                    ..Default::default()
+                },
+                "solver.fixed_step: applies to `solver.integrator` exponential only",
+            ),
+            (
+                Scenario {
+                    terrain: TerrainRequest { scale: Some(-1.0), ..Default::default() },
+                    ..Default::default()
+                },
+                "terrain.scale: must be a finite number >= 0, got -1",
+            ),
+            (
+                Scenario {
+                    terrain: TerrainRequest { roughness: Some("bumpy".into()), ..Default::default() },
+                    ..Default::default()
+                },
+                "terrain.roughness: cannot read `bumpy`",
+            ),
+            (
+                Scenario {
+                    terrain: TerrainRequest {
+                        track_width_m: Some(1.0),
+                        coherence: Some("identical".into()),
+                        ..Default::default()
+                    },
+                    ..Default::default()
+                },
+                "terrain.track_width_m: only used with `terrain.coherence` isotropic",
+            ),
+        ];
+        for (s, want) in cases {
+            let e = s.prepare().unwrap_err().to_string();
+            assert!(e.starts_with(want), "{e}\nwanted: {want}");
+        }
+    }
+
+    #[test]
+    fn overrides_apply_to_the_vehicle_default_terrain() {
+        let s = Scenario {
+            terrain: TerrainRequest {
+                roughness: Some("iso8608:C".into()),
+                band_cycles_per_m: Some([0.05, 5.0]),
+                coherence: Some("isotropic".into()),
+                track_width_m: Some(1.89),
+                seed: Some(7),
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let p = s.prepare().unwrap();
+        let t = p.terrain.unwrap();
+        assert_eq!(t.roughness, Roughness::Iso8608(ridelab_terrain::IsoClass::C));
+        assert_eq!(t.coherence, Coherence::Isotropic { track_width_m: 1.89 });
+        assert_eq!((t.seed, t.band.n_min, t.band.n_max), (7, 0.05, 5.0));
+        // No override: the vehicle's own default terrain.
+        let d = Scenario::default().prepare().unwrap();
+        assert_eq!(d.terrain, Some(d.vehicle.default_terrain()));
+    }
+}

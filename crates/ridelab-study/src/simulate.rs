@@ -1,0 +1,119 @@
+//! One time-domain run of a [`Scenario`], start to summary: the terrain
+//! built, the run streamed into the ISO 2631-1 evaluation and the element
+//! levels (and any extra sink, e.g. [`crate::timeseries::CsvSink`]), the
+//! global accuracy check, and the typed [`RunReport`]. What
+//! `ridelab simulate` does, for any front end.
+
+use crate::accuracy::{self, CheckedRun};
+use crate::element_levels::ElementLevels;
+use crate::response::{EvaluationError, EvaluationSettings, StudyError};
+use crate::run_report::{self, RunReport, RunSettings, SolverReport};
+use crate::scenario::{Prepared, Scenario, ScenarioError};
+use crate::stream::{StreamingEvaluation, Tee};
+use ridelab_model::{RunError, SampleSink};
+
+/// Errors of a run.
+#[derive(Debug, thiserror::Error)]
+pub enum SimulateError {
+    /// The request is invalid (bad input).
+    #[error("{0}")]
+    Scenario(#[from] ScenarioError),
+    /// The run failed (no equilibrium, divergence, a sink's failure).
+    #[error("{0}")]
+    Run(#[from] RunError),
+    /// The evaluation of the responses failed.
+    #[error("{0}")]
+    Evaluation(#[from] EvaluationError),
+    /// The element levels failed.
+    #[error("{0}")]
+    Levels(#[from] StudyError),
+}
+
+/// Checks `scenario` ([`Scenario::prepare`]) and runs it ([`run`]).
+pub fn simulate(scenario: &Scenario) -> Result<RunReport, SimulateError> {
+    run(&scenario.prepare()?, None)
+}
+
+/// Runs a prepared scenario, feeding every sample also to `extra` if given.
+/// A failure of `extra` stops the run with its [`RunError::Sink`].
+pub fn run(prepared: &Prepared, extra: Option<&mut dyn SampleSink>) -> Result<RunReport, SimulateError> {
+    let s = &prepared.scenario;
+    let asm = &prepared.assembly;
+    let terrain = prepared.profile(0, 1.0)?;
+    let config = s.run_config();
+    let settings = EvaluationSettings::default();
+    let responses = &prepared.vehicle.responses;
+    let mut stats = StreamingEvaluation::new(asm, responses, &config, s.settle_s, &settings, None)?;
+    let mut levels = ElementLevels::new(asm, terrain.as_ref(), s.speed_m_per_s, s.settle_s);
+    let wall = std::time::Instant::now();
+    let out = {
+        let mut both = Tee(&mut stats, &mut levels);
+        let r = match extra {
+            None => ridelab_model::simulate_into(asm, terrain.as_ref(), &config, &mut both),
+            Some(x) => ridelab_model::simulate_into(asm, terrain.as_ref(), &config, &mut Tee(&mut both, x)),
+        };
+        match r {
+            // The statistics' own failure first, if it was theirs.
+            Err(e @ RunError::Sink { .. }) => return Err(stats.finish().err().map_or(e.into(), Into::into)),
+            other => other?,
+        }
+    };
+    let wall_time_s = wall.elapsed().as_secs_f64();
+    let (responses_report, _, _) = stats.finish()?;
+    let checked = CheckedRun {
+        asm,
+        responses,
+        profile: terrain.as_ref(),
+        config: &config,
+        settle_s: s.settle_s,
+        evaluation: &settings,
+        cancel: None,
+    };
+    let accuracy = accuracy::check(s.accuracy_check, &checked, &out.stats, &responses_report);
+    let mut warnings = out.warnings.clone();
+    warnings.extend(accuracy.warning());
+    let elements = levels.finish()?.into_iter().map(|l| (l.connection.clone(), l)).collect();
+    let n = asm.n_dof();
+    let equilibrium = (0..n).map(|i| (asm.dof_names[i].clone(), out.equilibrium.state[i])).collect();
+    let internal = asm
+        .state_names
+        .iter()
+        .enumerate()
+        .map(|(j, (name, _))| (name.clone(), out.equilibrium.state[2 * n + j]))
+        .collect();
+    let tol = s.solver.tolerance();
+    Ok(RunReport {
+        ridelab_version: env!("CARGO_PKG_VERSION").into(),
+        vehicle: asm.name.clone(),
+        mount: prepared.mount_name(),
+        config: RunSettings {
+            duration_s: s.duration_s,
+            speed_m_per_s: s.speed_m_per_s,
+            sample_rate_hz: s.sample_rate_hz,
+            settle_s: s.settle_s,
+            terrain: prepared.terrain_report(0, 1.0),
+            loads: prepared.loads_report(),
+        },
+        equilibrium,
+        equilibrium_internal_states: internal,
+        equilibrium_newton_iterations: out.equilibrium.iterations,
+        responses: responses_report,
+        elements,
+        elements_note: run_report::ELEMENTS_NOTE.into(),
+        solver: SolverReport {
+            integrator: s.solver.name().into(),
+            method: config.integrator.describe(),
+            rtol: tol.rtol,
+            atol: tol.atol,
+            stats: out.stats,
+            stats_note: run_report::STATS_NOTE.into(),
+            accuracy,
+            accuracy_note: run_report::ACCURACY_NOTE.into(),
+            warnings,
+            wall_time_s,
+            timing_note: run_report::TIMING_NOTE.into(),
+            timing: (&out.timing).into(),
+        },
+        scenario: s.clone(),
+    })
+}

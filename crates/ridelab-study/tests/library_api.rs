@@ -1,0 +1,174 @@
+//! The library face of ridelab (issue 16): requests in, typed results out,
+//! on a vehicle that is not the preset (`examples/vehicles/cab_chassis.toml`:
+//! seat, cab on four mounts with three variants, chassis on four tyres).
+//!
+//! - A [`Scenario`] runs through [`simulate`] to a [`RunReport`] whose JSON
+//!   reads back into an equal report, and whose element levels
+//!   `--linearise-at` reads ([`RunLevels`]).
+//! - A [`CompareRequest`] runs to a [`CompareReport`] that reads back from
+//!   its JSON; each variant's numbers there equal a single run of the same
+//!   scenario with that mount, bit for bit (the same engine, terrain and
+//!   sinks: nothing in the comparison changes a run).
+//! - The typed modes and FRF results read back from their JSON.
+
+use ridelab_model::modal::modal_analysis_with;
+use ridelab_model::Assembly;
+use ridelab_study::compare_run::{self, CalibrationRequest, CompareHooks, CompareReport, CompareRequest};
+use ridelab_study::linear_report::{FrfReport, ModesReport};
+use ridelab_study::run_report::{RunLevels, RunReport};
+use ridelab_study::scenario::{Scenario, ScenarioError, TerrainRequest, VehicleSource};
+use ridelab_study::simulate::simulate;
+use std::path::PathBuf;
+
+fn cab_chassis() -> VehicleSource {
+    VehicleSource::File(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/vehicles/cab_chassis.toml"),
+    )
+}
+
+/// A short run of the cab-and-chassis machine on its own ISO 8608 class C terrain.
+fn short(mount: Option<&str>) -> Scenario {
+    Scenario {
+        vehicle: cab_chassis(),
+        mount: mount.map(str::to_string),
+        duration_s: 6.0,
+        settle_s: 2.0,
+        sample_rate_hz: 256.0,
+        speed_m_per_s: 3.0,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn a_scenario_runs_to_a_typed_summary_that_reads_back() {
+    let report = simulate(&short(Some("soft"))).unwrap();
+    assert_eq!(report.vehicle, "cab_chassis");
+    assert_eq!(report.mount.as_deref(), Some("soft"));
+    assert!(report.responses["seat_heave"].weighted_rms.unwrap() > 0.0);
+    assert_eq!(report.scenario, short(Some("soft")));
+    let json = serde_json::to_string(&report).unwrap();
+    let back: RunReport = serde_json::from_str(&json).unwrap();
+    // Equal after the round trip (compared as JSON values: the structs hold f64s).
+    assert_eq!(serde_json::to_value(&back).unwrap(), serde_json::to_value(&report).unwrap());
+    // The part `--linearise-at` reads.
+    let levels = RunLevels::from_json(&json).unwrap();
+    assert_eq!(levels.mount.as_deref(), Some("soft"));
+    assert_eq!(levels.elements.len(), report.elements.len());
+    // The summary's scenario runs again to the same numbers.
+    let again = simulate(&back.scenario).unwrap();
+    assert_eq!(again.responses["seat_heave"].weighted_rms, report.responses["seat_heave"].weighted_rms);
+}
+
+#[test]
+fn a_comparison_equals_single_runs_and_reads_back() {
+    let request = CompareRequest {
+        scenario: short(None),
+        mounts: Some(vec!["rubber".into(), "hydraulic".into()]),
+        baseline: Some("rubber".into()),
+        calibration: CalibrationRequest::Off,
+        ..Default::default()
+    };
+    let pc = compare_run::prepare(&request).unwrap();
+    let report = compare_run::run(&pc, &CompareHooks::default()).unwrap();
+    assert!(report.is_complete());
+    assert!(report.calibration.is_none());
+    for mount in ["rubber", "hydraulic"] {
+        let single = simulate(&short(Some(mount))).unwrap();
+        for (name, r) in &single.responses {
+            let c = &report.comparison.mounts[mount].responses[name];
+            assert_eq!(c.summary.rms, r.summary.rms, "{mount} {name} rms");
+            assert_eq!(c.weighted_rms, r.weighted_rms, "{mount} {name} weighted rms");
+        }
+    }
+    let json = serde_json::to_string(&report).unwrap();
+    let back: CompareReport = serde_json::from_str(&json).unwrap();
+    assert_eq!(serde_json::to_value(&back).unwrap(), serde_json::to_value(&report).unwrap());
+    assert_eq!(back.request, request);
+    assert_eq!(back.comparison.baseline, "rubber");
+    // No published values: no gaps.
+    assert!(back.comparison.gap.is_none() && back.comparison.published.is_none());
+}
+
+#[test]
+fn bad_comparison_requests_name_the_field() {
+    let base = CompareRequest { scenario: short(None), ..Default::default() };
+    let cases = [
+        (
+            CompareRequest { baseline: Some("xyz".into()), ..base.clone() },
+            "baseline: unknown mount kind `xyz`; this vehicle has: rubber, soft, hydraulic",
+        ),
+        (
+            CompareRequest { mounts: Some(vec!["tri".into()]), ..base.clone() },
+            "mounts: unknown mount kind `tri`",
+        ),
+        (CompareRequest { seeds: 0, ..base.clone() }, "seeds: must be at least 1"),
+        (
+            CompareRequest {
+                scenario: Scenario { mount: Some("soft".into()), ..short(None) },
+                ..base.clone()
+            },
+            "scenario.mount: compare runs the variants in `mounts`",
+        ),
+        (
+            CompareRequest {
+                seeds: 2,
+                scenario: Scenario {
+                    terrain: TerrainRequest { csv: Some("t.csv".into()), ..Default::default() },
+                    ..short(None)
+                },
+                ..base.clone()
+            },
+            "seeds: a terrain file has one realisation",
+        ),
+    ];
+    for (request, want) in cases {
+        let e = compare_run::prepare(&request).unwrap_err().to_string();
+        assert!(e.starts_with(want), "{e}\nwanted: {want}");
+    }
+    // A vehicle without variants says so.
+    let quarter = VehicleSource::File(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/vehicles/quarter_car_liftoff.toml"),
+    );
+    let request = CompareRequest { scenario: Scenario { vehicle: quarter, ..short(None) }, ..base };
+    let e = compare_run::prepare(&request).unwrap_err().to_string();
+    assert!(e.ends_with("this vehicle defines no mount kinds ([mounts]); nothing to compare"), "{e}");
+}
+
+#[test]
+fn a_scenario_file_is_checked_before_any_work() {
+    // A request read from TOML, with a typo in a key and a bad value.
+    let e = toml::from_str::<Scenario>("duration_s = 5\nsettle = 1").unwrap_err().to_string();
+    assert!(e.contains("unknown field `settle`"), "{e}");
+    let s: Scenario = toml::from_str("duration_s = 5\nsettle_s = 6").unwrap();
+    let e = s.prepare().unwrap_err();
+    assert!(matches!(e, ScenarioError::Field { field: "settle_s", .. }), "{e}");
+}
+
+#[test]
+fn modes_and_frf_reports_read_back() {
+    let (vehicle, label) = short(Some("hydraulic")).load_vehicle().unwrap();
+    let asm = Assembly::new(&vehicle, Some("hydraulic"), &label).unwrap();
+    let lin = ridelab_model::elements::Linearisations::Uniform(
+        ridelab_model::elements::Linearisation::Statistical { velocity_rms_m_per_s: 0.05 },
+    );
+    let m = modal_analysis_with(&asm, &lin).unwrap();
+    let modes = ModesReport::new(&asm, &m, &lin, "statistical at 0.05 m/s");
+    assert!(!modes.modes.is_empty());
+    assert!(!modes.linearisation_by_connection.is_empty(), "the hydraulic mounts are linearised");
+    let back: ModesReport = serde_json::from_str(&serde_json::to_string(&modes).unwrap()).unwrap();
+    assert_eq!(back, modes);
+    let outputs = ridelab_model::frf::default_outputs(&vehicle);
+    let freqs = ridelab_model::frf::log_frequencies(0.5, 30.0, 20);
+    let r = ridelab_model::frf::frf_with(&asm, &outputs, &freqs, &lin).unwrap();
+    let frf = FrfReport::new(&asm, &r, 3.0, "statistical at 0.05 m/s").unwrap();
+    // Terrain under each of four tyres, and both tracks with the wheelbase delay.
+    assert_eq!(frf.inputs.iter().filter(|i| i.name.contains("track")).count(), 2);
+    assert_eq!(frf.magnitude.len(), frf.outputs.len());
+    let back: FrfReport = serde_json::from_str(&serde_json::to_string(&frf).unwrap()).unwrap();
+    assert_eq!(back, frf);
+    let mut csv = Vec::new();
+    frf.write_csv(&mut csv).unwrap();
+    let text = String::from_utf8(csv).unwrap();
+    assert_eq!(text.lines().count(), 1 + freqs.len());
+    assert_eq!(text.lines().next().unwrap().split(',').count(), 1 + 2 * frf.outputs.len() * frf.inputs.len());
+}
