@@ -1,4 +1,29 @@
-//! Studies over ridelab runs.
+//! Studies over ridelab runs, and ridelab's workflows as a library:
+//! requests in ([`scenario::Scenario`], [`compare_run::CompareRequest`];
+//! `serde` both ways), typed results out ([`run_report::RunReport`],
+//! [`compare_run::CompareReport`], [`linear_report::ModesReport`],
+//! [`linear_report::FrfReport`]; `Serialize` and `Deserialize`). The
+//! `ridelab` command line is one face of it: it lowers its flags into these
+//! requests and renders the results.
+//!
+//! ```
+//! use ridelab_study::scenario::{Scenario, TerrainRequest};
+//! // The preset with hydro-pneumatic cab mounts, 3 s on ISO 8608 class C ground.
+//! let scenario = Scenario {
+//!     mount: Some("hpi".into()),
+//!     duration_s: 3.0,
+//!     settle_s: 1.0,
+//!     terrain: TerrainRequest { roughness: Some("iso8608:C".into()), ..Default::default() },
+//!     ..Default::default()
+//! };
+//! let report = ridelab_study::simulate::simulate(&scenario)?;
+//! let a_w = report.responses["seat_heave"].weighted_rms.expect("seat_heave is Wk-weighted");
+//! assert!(a_w > 0.0);
+//! // The same request as TOML (every key has a default).
+//! let again: Scenario = toml::from_str(&toml::to_string(&scenario).unwrap()).unwrap();
+//! assert_eq!(again, scenario);
+//! # Ok::<(), ridelab_study::simulate::SimulateError>(())
+//! ```
 //!
 //! - [`response`]: one run's named responses, their statistics over the
 //!   statistics window (unweighted r.m.s.) and ISO 2631-1 evaluation.

@@ -45,7 +45,7 @@ use ridelab_terrain::{TerrainSpec, Track};
 use std::collections::BTreeMap;
 
 /// One response by the spectral method.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct SpectralResponse {
     /// Unit of the response (e.g. `m/s^2`).
     pub unit: String,
@@ -60,7 +60,7 @@ pub struct SpectralResponse {
     /// r.m.s. of the eccentric lines alone, in `unit`.
     pub eccentric_rms: f64,
     /// The continuous PSD on `frequency_hz`, unit^2/Hz (not serialised).
-    #[serde(skip)]
+    #[serde(skip, default)]
     pub psd: Vec<f64>,
 }
 
@@ -74,6 +74,76 @@ pub struct SpectralResult {
     pub responses: BTreeMap<String, SpectralResponse>,
     /// What was assumed.
     pub method: &'static str,
+}
+
+/// What `ridelab simulate --method spectral --json` prints.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct SpectralReport {
+    /// The ridelab version that made it.
+    pub ridelab_version: String,
+    /// The vehicle's name.
+    pub vehicle: String,
+    /// The mount variant (None: the vehicle has none).
+    pub mount: Option<String>,
+    /// The settings.
+    pub config: SpectralSettings,
+    /// Responses by name.
+    pub responses: BTreeMap<String, SpectralResponse>,
+    /// What was assumed.
+    pub method: String,
+    /// Wall time, s (not reproducible).
+    pub wall_time_s: f64,
+}
+
+/// The `config` block of a spectral summary.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct SpectralSettings {
+    /// Always `spectral` (what `--linearise-at` refuses to read levels from).
+    pub method: String,
+    /// Travel speed, m/s.
+    pub speed_m_per_s: f64,
+    /// The linearisation, in words.
+    pub linearisation: String,
+    /// Connection -> its linearisation (those not at their tangent).
+    pub linearisation_by_connection: BTreeMap<String, crate::linear_report::ConnectionLinearisation>,
+    /// The terrain whose PSD drives it.
+    pub terrain: crate::scenario::TerrainReport,
+    /// The rotating eccentric loads.
+    pub loads: Vec<crate::scenario::LoadReport>,
+}
+
+/// Frequencies of the spectral method's continuous part.
+pub const SPECTRAL_POINTS: usize = 4000;
+
+/// The spectral method on a prepared scenario (its generated terrain's PSD,
+/// its speed and loads), linearised as `lin` (`lin_text` describes it).
+pub fn spectral_report(
+    prepared: &crate::scenario::Prepared,
+    lin: &Linearisations,
+    lin_text: &str,
+) -> Result<SpectralReport, SpectralError> {
+    let Some(spec) = prepared.terrain else {
+        return Err(SpectralError::Invalid("needs a terrain PSD, not a profile file".into()));
+    };
+    let (asm, speed) = (&prepared.assembly, prepared.scenario.speed_m_per_s);
+    let wall = std::time::Instant::now();
+    let r = spectral_response(&prepared.vehicle, asm, &spec, speed, SPECTRAL_POINTS, lin.clone())?;
+    Ok(SpectralReport {
+        ridelab_version: env!("CARGO_PKG_VERSION").into(),
+        vehicle: asm.name.clone(),
+        mount: prepared.mount_name(),
+        config: SpectralSettings {
+            method: "spectral".into(),
+            speed_m_per_s: speed,
+            linearisation: lin_text.into(),
+            linearisation_by_connection: crate::linear_report::linearisation_by_connection(asm, lin),
+            terrain: prepared.terrain_report(0, 1.0),
+            loads: prepared.loads_report(),
+        },
+        responses: r.responses,
+        method: r.method.into(),
+        wall_time_s: wall.elapsed().as_secs_f64(),
+    })
 }
 
 /// Errors of the spectral method.

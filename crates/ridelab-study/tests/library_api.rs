@@ -172,3 +172,18 @@ fn modes_and_frf_reports_read_back() {
     assert_eq!(text.lines().count(), 1 + freqs.len());
     assert_eq!(text.lines().next().unwrap().split(',').count(), 1 + 2 * frf.outputs.len() * frf.inputs.len());
 }
+
+/// The scenario of `docs/library.md` parses and passes every check, so the
+/// document cannot drift from the type.
+#[test]
+fn the_documented_scenario_is_valid() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let doc = std::fs::read_to_string(root.join("docs/library.md")).unwrap();
+    let block = doc.split("```toml\n").nth(1).and_then(|b| b.split("```").next()).expect("a toml block");
+    let s: Scenario = toml::from_str(block).unwrap();
+    let prepared = s.prepare().unwrap();
+    assert_eq!(prepared.mount_name().as_deref(), Some("hpi"));
+    let t = prepared.terrain.unwrap();
+    assert_eq!((t.seed, t.coherence), (7, ridelab_terrain::Coherence::Isotropic { track_width_m: 2.0 }));
+    assert_eq!(prepared.loads_report()[0].frequency_hz, 30.0);
+}

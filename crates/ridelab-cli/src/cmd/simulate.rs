@@ -7,7 +7,6 @@ use super::vehicle_args::VehicleArgs;
 use anyhow::Context;
 use ridelab_study::scenario::Prepared;
 use ridelab_study::timeseries::{csv_columns, csv_size_estimate, CsvSink};
-use serde_json::json;
 use std::path::PathBuf;
 
 /// Arguments of `ridelab simulate`.
@@ -59,52 +58,33 @@ pub enum Method {
 }
 
 fn run_spectral(args: &Args, prepared: &Prepared) -> anyhow::Result<()> {
-    let (vehicle, asm) = (&prepared.vehicle, &prepared.assembly);
-    let spec = prepared.terrain.expect("checked in prepare: a spectral run has a terrain spec");
+    let asm = &prepared.assembly;
     let (lin, lin_text) = super::linearise_at::choose(args.velocity_rms, args.linearise_at.as_deref(), asm)?;
-    let wall = std::time::Instant::now();
-    let speed = prepared.scenario.speed_m_per_s;
-    let r = ridelab_study::spectral::spectral_response(vehicle, asm, &spec, speed, 4000, &lin)?;
-    let summary = json!({
-        "ridelab_version": env!("CARGO_PKG_VERSION"),
-        "vehicle": asm.name,
-        "mount": prepared.mount_name(),
-        "config": {
-            "method": "spectral",
-            "speed_m_per_s": speed,
-            "linearisation": lin_text,
-            "linearisation_by_connection": ridelab_study::linear_report::linearisation_by_connection(asm, &lin),
-            "terrain": prepared.terrain_report(0, 1.0),
-            "loads": prepared.loads_report(),
-        },
-        "responses": r.responses,
-        "method": r.method,
-        "wall_time_s": wall.elapsed().as_secs_f64(),
-    });
+    let r = ridelab_study::spectral::spectral_report(prepared, &lin, &lin_text)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
-    } else {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+        return Ok(());
+    }
+    println!(
+        "ridelab simulate --method spectral: vehicle {}, mount {}",
+        r.vehicle,
+        r.mount.as_deref().unwrap_or("-")
+    );
+    println!("  {}", r.method);
+    println!(
+        "  {:<14} {:>12} {:>12} {:>12} {:>12} {:>10}",
+        "response", "rms", "weighted", "terrain rms", "drum rms", "unit"
+    );
+    for (name, v) in &r.responses {
         println!(
-            "ridelab simulate --method spectral: vehicle {}, mount {}",
-            asm.name,
-            summary["mount"].as_str().unwrap_or("-")
+            "  {:<14} {:>12.5} {:>12.5} {:>12.5} {:>12.5} {:>10}",
+            name,
+            v.rms,
+            v.weighted_rms.unwrap_or(f64::NAN),
+            v.terrain_rms,
+            v.eccentric_rms,
+            v.unit
         );
-        println!("  {}", r.method);
-        println!(
-            "  {:<14} {:>12} {:>12} {:>12} {:>12} {:>10}",
-            "response", "rms", "weighted", "terrain rms", "drum rms", "unit"
-        );
-        for (name, v) in &r.responses {
-            println!(
-                "  {:<14} {:>12.5} {:>12.5} {:>12.5} {:>12.5} {:>10}",
-                name,
-                v.rms,
-                v.weighted_rms.unwrap_or(f64::NAN),
-                v.terrain_rms,
-                v.eccentric_rms,
-                v.unit
-            );
-        }
     }
     Ok(())
 }
