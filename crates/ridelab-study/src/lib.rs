@@ -36,6 +36,9 @@
 //! - [`calibrate`]: the roughness scale that makes the baseline hit a measured value.
 //! - [`scenario`]: a run request as data (vehicle, mount, terrain,
 //!   excitation, solver), its checks, and its lowering to the engine.
+//! - [`param_path`]: any value of a vehicle file or a run request by its
+//!   keys (`connection."seat suspension".element.stiffness_n_per_m`), set
+//!   to a new value (`--set`, a study's parameters).
 //! - [`simulate`]: one run of a scenario, start to typed summary.
 //! - [`run_report`]: the typed summary of one run (`simulate --json`).
 //! - [`timeseries`]: a run's time series as CSV, streamed.
@@ -55,6 +58,7 @@ pub mod compare_report;
 pub mod compare_run;
 pub mod element_levels;
 pub mod linear_report;
+pub mod param_path;
 pub mod response;
 pub mod run_report;
 pub mod scenario;

@@ -412,6 +412,20 @@ pub enum ScenarioError {
         /// Cause.
         source: TerrainError,
     },
+    /// A parameter path does not apply ([`crate::param_path`]).
+    #[error("{0}")]
+    Path(#[from] crate::param_path::PathError),
+    /// An edited request or vehicle does not read back (a value of the wrong
+    /// kind for its field).
+    #[error("{what} after {edits}: {reason}")]
+    Edited {
+        /// `the run request` or the vehicle's label.
+        what: String,
+        /// The edits, `PATH=VALUE, ...`.
+        edits: String,
+        /// The field and the reason.
+        reason: String,
+    },
     /// The generated terrain would need more memory than allowed.
     #[error("terrain: {length_km:.3} km at {spacing_m} m spacing is {samples:.0} samples per track and needs about {needed_mb:.0} MB while it is generated (64 bytes per sample); the limit is max_terrain_memory_mb = {limit_mb} MB. Shorten the run or lower the speed, coarsen the terrain spacing, or raise the limit")]
     TerrainMemory {
@@ -478,7 +492,60 @@ impl Scenario {
     /// The vehicle, with the excitation overrides applied, and the label
     /// that names it in errors (the file, or `<preset NAME>`).
     pub fn load_vehicle(&self) -> Result<(VehicleFile, PathBuf), ScenarioError> {
-        let (mut v, label) = match &self.vehicle {
+        let (mut v, label) = self.raw_vehicle()?;
+        if let VehicleSource::Inline(_) = &self.vehicle {
+            v.validate(&label)?;
+        }
+        self.apply_excitation(&mut v)?;
+        Ok((v, label))
+    }
+
+    /// This request with `edits` applied ([`crate::param_path`]): `run.`
+    /// paths edit the request, the others the vehicle (which becomes an
+    /// inline vehicle, validated like a file read from disk).
+    pub fn with_edits(&self, edits: &[crate::param_path::Edit]) -> Result<Scenario, ScenarioError> {
+        use crate::param_path::set;
+        if edits.is_empty() {
+            return Ok(self.clone());
+        }
+        let shown = |list: &[&crate::param_path::Edit]| {
+            list.iter().map(|e| format!("{}={}", e.path, e.value)).collect::<Vec<_>>().join(", ")
+        };
+        let (run, vehicle): (Vec<_>, Vec<_>) = edits.iter().partition(|e| e.path.is_run());
+        let mut out = self.clone();
+        if !run.is_empty() {
+            let mut doc = serde_json::to_value(&out).expect("a scenario serialises");
+            for e in &run {
+                set(&mut doc, &e.path.tail(), &e.value).map_err(|err| err.under("run"))?;
+            }
+            out = from_value(doc).map_err(|reason| ScenarioError::Edited {
+                what: "the run request".into(),
+                edits: shown(&run),
+                reason,
+            })?;
+        }
+        if !vehicle.is_empty() {
+            let (v, label) = out.raw_vehicle()?;
+            let mut doc = serde_json::to_value(&v).expect("a vehicle serialises");
+            for e in &vehicle {
+                set(&mut doc, &e.path, &e.value)?;
+            }
+            let what = label.display().to_string();
+            let edited: VehicleFile = from_value(doc).map_err(|reason| ScenarioError::Edited {
+                what: what.clone(),
+                edits: shown(&vehicle),
+                reason,
+            })?;
+            let described = PathBuf::from(format!("{what} with {}", shown(&vehicle)));
+            edited.validate(&described)?;
+            out.vehicle = VehicleSource::Inline(Box::new(edited));
+        }
+        Ok(out)
+    }
+
+    /// The vehicle as its source gives it (no excitation overrides), and its label.
+    fn raw_vehicle(&self) -> Result<(VehicleFile, PathBuf), ScenarioError> {
+        Ok(match &self.vehicle {
             VehicleSource::Preset(name) => {
                 let v = ridelab_model::presets::by_name(name)
                     .map_err(|source| ScenarioError::Preset { name: name.clone(), source })?;
@@ -486,12 +553,9 @@ impl Scenario {
             }
             VehicleSource::File(path) => (VehicleFile::from_path(path)?, path.clone()),
             VehicleSource::Inline(v) => {
-                let label = PathBuf::from(format!("<inline vehicle {}>", v.vehicle.name));
-                ((**v).clone(), label)
+                ((**v).clone(), PathBuf::from(format!("<inline vehicle {}>", v.vehicle.name)))
             }
-        };
-        self.apply_excitation(&mut v)?;
-        Ok((v, label))
+        })
     }
 
     fn apply_excitation(&self, v: &mut VehicleFile) -> Result<(), ScenarioError> {
@@ -686,6 +750,18 @@ pub struct LoadReport {
     pub eccentric_moment_kg_m: f64,
     /// Force amplitude `m_e*e*omega^2`, N.
     pub amplitude_n: f64,
+}
+
+/// Deserialises an edited document; an error names the field.
+fn from_value<T: serde::de::DeserializeOwned>(doc: serde_json::Value) -> Result<T, String> {
+    serde_path_to_error::deserialize(doc).map_err(|e| {
+        let path = e.path().to_string();
+        if path == "." {
+            e.into_inner().to_string()
+        } else {
+            format!("{path}: {}", e.into_inner())
+        }
+    })
 }
 
 /// One line describing a terrain specification.

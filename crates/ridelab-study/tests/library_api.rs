@@ -187,3 +187,46 @@ fn the_documented_scenario_is_valid() {
     assert_eq!((t.seed, t.coherence), (7, ridelab_terrain::Coherence::Isotropic { track_width_m: 2.0 }));
     assert_eq!(prepared.loads_report()[0].frequency_hz, 30.0);
 }
+
+/// `--set`-style edits on a vehicle that is not the preset: a named
+/// connection's value, every variant element under `*`, and a run option;
+/// the edited scenario runs and differs from the unedited one only by them.
+#[test]
+fn edits_reach_the_vehicle_and_the_run() {
+    use ridelab_study::param_path::Edit;
+    let edits: Vec<Edit> = [
+        "connection.seat_suspension.element.stiffness_n_per_m=30000",
+        "mounts.variants.hydraulic.elements.*.orifice_damping_n_s2_per_m2=5000",
+        "run.terrain.scale=0.5",
+    ]
+    .iter()
+    .map(|s| s.parse().unwrap())
+    .collect();
+    let base = short(Some("hydraulic"));
+    let edited = base.with_edits(&edits).unwrap();
+    assert_eq!(edited.terrain.scale, Some(0.5));
+    let (v, _) = edited.load_vehicle().unwrap();
+    let seat = v.connections.iter().find(|c| c.name == "seat_suspension").unwrap();
+    let text = toml::to_string(&seat.element).unwrap();
+    assert!(text.contains("stiffness_n_per_m = 30000"), "{text}");
+    let variants = &v.mounts.as_ref().unwrap().variants["hydraulic"].elements;
+    assert!(!variants.is_empty());
+    for e in variants.values() {
+        assert!(toml::to_string(e).unwrap().contains("orifice_damping_n_s2_per_m2 = 5000"));
+    }
+    let a = simulate(&base).unwrap().responses["seat_heave"].weighted_rms.unwrap();
+    let b = simulate(&edited).unwrap().responses["seat_heave"].weighted_rms.unwrap();
+    assert!((a - b).abs() > 1e-3 * a, "the edits change the ride: {a} vs {b}");
+    // The summary records the edited request, inline vehicle included, and it runs again.
+    let r = simulate(&edited).unwrap();
+    assert_eq!(r.scenario, edited);
+    // Bad edits name the path or the field.
+    let bad = |s: &str| {
+        base.with_edits(&[s.parse().unwrap()]).and_then(|s| s.prepare().map(|_| ())).unwrap_err().to_string()
+    };
+    assert!(bad("connection.seat_suspenson.element.stiffness_n_per_m=1").contains("nearest: seat_suspension"));
+    assert!(bad("run.seed=3").contains("no key `seed` at `run`"));
+    assert!(
+        bad("connection.seat_suspension.element.stiffness_n_per_m=-1").contains("must be finite and >= 0")
+    );
+}

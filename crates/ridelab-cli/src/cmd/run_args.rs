@@ -116,6 +116,15 @@ impl RunArgs {
     /// (its checks run in [`Scenario::prepare`]; map its errors with
     /// [`super::scenario_flags::lift`]).
     pub fn scenario(&self, vehicle: &VehicleArgs, mount: Option<String>) -> anyhow::Result<Scenario> {
+        let s = self.scenario_without_edits(vehicle, mount)?;
+        s.with_edits(&vehicle.set).map_err(super::scenario_flags::lift)
+    }
+
+    fn scenario_without_edits(
+        &self,
+        vehicle: &VehicleArgs,
+        mount: Option<String>,
+    ) -> anyhow::Result<Scenario> {
         Ok(Scenario {
             vehicle: vehicle.source(),
             mount,
