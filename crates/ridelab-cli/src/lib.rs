@@ -33,6 +33,8 @@ pub enum Command {
     Compare(cmd::compare::Args),
     /// Simulate one vehicle on one terrain and report the ride responses.
     Simulate(cmd::simulate::Args),
+    /// A design study over any vehicle or run value: sweep, sensitivity, optimisation.
+    Study(cmd::study::Args),
     /// Evaluate measured accelerations (CSV) to ISO 2631-1 and 2002/44/EC.
     Evaluate(cmd::evaluate::Args),
     /// Frequency responses (magnitude, phase) of the linearised vehicle: CSV and plots.
@@ -51,6 +53,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Compare(a) => cmd::compare::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),
+        Command::Study(a) => cmd::study::run(a),
         Command::Evaluate(a) => cmd::evaluate::run(a),
         Command::Frf(a) => cmd::frf::run(a),
         Command::Modes(a) => cmd::modes::run(a),

@@ -33,6 +33,8 @@
 //!   vehicle file publishes (`[published]`), if any.
 //! - [`compare_run`]: the whole `compare` job, request in, typed document out
 //!   (calibration, seeds, the spread).
+//! - [`design`]: design studies (sweeps, Sobol sensitivity, COBYLA
+//!   optimisation) over parameter paths, resumable and shardable.
 //! - [`calibrate`]: the roughness scale that makes the baseline hit a measured value.
 //! - [`scenario`]: a run request as data (vehicle, mount, terrain,
 //!   excitation, solver), its checks, and its lowering to the engine.
@@ -56,6 +58,7 @@ pub mod calibrate;
 pub mod compare;
 pub mod compare_report;
 pub mod compare_run;
+pub mod design;
 pub mod element_levels;
 pub mod linear_report;
 pub mod param_path;

@@ -492,7 +492,7 @@ impl Scenario {
     /// The vehicle, with the excitation overrides applied, and the label
     /// that names it in errors (the file, or `<preset NAME>`).
     pub fn load_vehicle(&self) -> Result<(VehicleFile, PathBuf), ScenarioError> {
-        let (mut v, label) = self.raw_vehicle()?;
+        let (mut v, label) = self.load_vehicle_unmodified()?;
         if let VehicleSource::Inline(_) = &self.vehicle {
             v.validate(&label)?;
         }
@@ -525,7 +525,7 @@ impl Scenario {
             })?;
         }
         if !vehicle.is_empty() {
-            let (v, label) = out.raw_vehicle()?;
+            let (v, label) = out.load_vehicle_unmodified()?;
             let mut doc = serde_json::to_value(&v).expect("a vehicle serialises");
             for e in &vehicle {
                 set(&mut doc, &e.path, &e.value)?;
@@ -543,8 +543,9 @@ impl Scenario {
         Ok(out)
     }
 
-    /// The vehicle as its source gives it (no excitation overrides), and its label.
-    fn raw_vehicle(&self) -> Result<(VehicleFile, PathBuf), ScenarioError> {
+    /// The vehicle as its source gives it (no excitation overrides, an inline
+    /// one not yet validated), and its label.
+    pub fn load_vehicle_unmodified(&self) -> Result<(VehicleFile, PathBuf), ScenarioError> {
         Ok(match &self.vehicle {
             VehicleSource::Preset(name) => {
                 let v = ridelab_model::presets::by_name(name)

@@ -37,20 +37,30 @@ pub fn simulate(scenario: &Scenario) -> Result<RunReport, SimulateError> {
 /// Runs a prepared scenario, feeding every sample also to `extra` if given.
 /// A failure of `extra` stops the run with its [`RunError::Sink`].
 pub fn run(prepared: &Prepared, extra: Option<&mut dyn SampleSink>) -> Result<RunReport, SimulateError> {
+    let terrain = prepared.profile(0, 1.0)?;
+    run_on(prepared, terrain.as_ref(), extra)
+}
+
+/// As [`run`], on a terrain profile already built for it
+/// ([`Prepared::profile`]`(0, 1.0)`; a study reuses one across its points).
+pub fn run_on(
+    prepared: &Prepared,
+    terrain: Option<&ridelab_terrain::Profile>,
+    extra: Option<&mut dyn SampleSink>,
+) -> Result<RunReport, SimulateError> {
     let s = &prepared.scenario;
     let asm = &prepared.assembly;
-    let terrain = prepared.profile(0, 1.0)?;
     let config = s.run_config();
     let settings = EvaluationSettings::default();
     let responses = &prepared.vehicle.responses;
     let mut stats = StreamingEvaluation::new(asm, responses, &config, s.settle_s, &settings, None)?;
-    let mut levels = ElementLevels::new(asm, terrain.as_ref(), s.speed_m_per_s, s.settle_s);
+    let mut levels = ElementLevels::new(asm, terrain, s.speed_m_per_s, s.settle_s);
     let wall = std::time::Instant::now();
     let out = {
         let mut both = Tee(&mut stats, &mut levels);
         let r = match extra {
-            None => ridelab_model::simulate_into(asm, terrain.as_ref(), &config, &mut both),
-            Some(x) => ridelab_model::simulate_into(asm, terrain.as_ref(), &config, &mut Tee(&mut both, x)),
+            None => ridelab_model::simulate_into(asm, terrain, &config, &mut both),
+            Some(x) => ridelab_model::simulate_into(asm, terrain, &config, &mut Tee(&mut both, x)),
         };
         match r {
             // The statistics' own failure first, if it was theirs.
@@ -63,7 +73,7 @@ pub fn run(prepared: &Prepared, extra: Option<&mut dyn SampleSink>) -> Result<Ru
     let checked = CheckedRun {
         asm,
         responses,
-        profile: terrain.as_ref(),
+        profile: terrain,
         config: &config,
         settle_s: s.settle_s,
         evaluation: &settings,

@@ -15,6 +15,7 @@ pub mod preset;
 pub mod run_args;
 pub mod scenario_flags;
 pub mod simulate;
+pub mod study;
 pub mod terrain;
 pub mod vehicle_args;
 

@@ -1,0 +1,316 @@
+//! `ridelab study FILE.toml`: a design study (sweep, sensitivity,
+//! optimisation) over any value of the vehicle file or the run
+//! ([`ridelab_study::design`]); `ridelab study merge DIR...`: the points of
+//! its shards as one study.
+//!
+//! `--out DIR` gets `study.toml` (the study as read, its vehicle path made
+//! absolute), `points.jsonl` (one JSON object per finished point, appended
+//! and flushed as each finishes, in the order they finish; pandas reads it
+//! with `read_json(path, lines=True)`, polars with `read_ndjson`) and, at
+//! the end, `study.json` (what `--json` prints). `--resume` continues a
+//! study in its `--out` folder without running a point twice.
+
+use anyhow::Context;
+use ridelab_study::design::spec::StudyFile;
+use ridelab_study::design::{self, Point, RunOptions, Study, StudyReport};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+
+/// Arguments of `ridelab study`.
+#[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct Args {
+    /// `merge DIR...`: one study from its shards' --out folders.
+    #[command(subcommand)]
+    merge: Option<MergeCommand>,
+    /// The study file (TOML; docs/studies.md).
+    #[arg(value_name = "FILE.toml")]
+    file: Option<PathBuf>,
+    /// Print the study's result as JSON on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Write study.toml, points.jsonl (each point as it finishes) and study.json into DIR.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Worker threads (default: all cores). Points do not depend on it.
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// Continue the study in --out DIR: its finished points are kept, not run again.
+    #[arg(long, requires = "out")]
+    resume: bool,
+    /// Run the K-th of N slices of the points (1-based; points i with i mod N = K-1),
+    /// e.g. from a Slurm job array: --shard $((SLURM_ARRAY_TASK_ID+1))/32.
+    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+    shard: Option<(usize, usize)>,
+}
+
+/// `ridelab study merge`.
+#[derive(clap::Subcommand)]
+enum MergeCommand {
+    /// Merge the --out folders of a study's shards; refuses a missing or duplicated point.
+    Merge {
+        /// The shards' --out folders.
+        #[arg(required = true, value_name = "DIR")]
+        dirs: Vec<PathBuf>,
+        /// Print the merged result as JSON (as `study --json` does).
+        #[arg(long)]
+        json: bool,
+        /// Also write the merged study.json into DIR.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
+}
+
+fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("`{s}` is not K/N with 1 <= K <= N (e.g. 3/8)");
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    if k == 0 || k > n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
+/// Reads and checks a study file (bad input: exit code 2).
+fn load(path: &Path) -> anyhow::Result<Study> {
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) => crate::usage!("{}: cannot read the study file: {e}", path.display()),
+    };
+    let label = path.display().to_string();
+    let file = StudyFile::from_toml_str(&text, path).map_err(usage)?;
+    Study::new(file, &label).map_err(usage)
+}
+
+fn usage(e: impl std::fmt::Display) -> anyhow::Error {
+    anyhow::Error::new(super::UsageError(e.to_string()))
+}
+
+/// The points of `DIR/points.jsonl` (a torn last line, from a kill, is dropped).
+fn read_points(dir: &Path) -> anyhow::Result<Vec<Point>> {
+    let path = dir.join("points.jsonl");
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => crate::usage!("{}: cannot read: {e}", path.display()),
+    };
+    let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
+    let mut points = Vec::new();
+    for (i, line) in lines.iter().enumerate() {
+        match serde_json::from_str::<Point>(line) {
+            Ok(p) => points.push(p),
+            Err(_) if i + 1 == lines.len() && !text.ends_with('\n') => {}
+            Err(e) => crate::usage!("{}: line {}: not a point: {e}", path.display(), i + 1),
+        }
+    }
+    Ok(points)
+}
+
+/// The study recorded in an --out folder.
+fn recorded_study(dir: &Path) -> anyhow::Result<Study> {
+    let path = dir.join("study.toml");
+    if !path.is_file() {
+        crate::usage!("{}: no study.toml: not the --out folder of a study", dir.display());
+    }
+    load(&path)
+}
+
+/// Runs `ridelab study`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    if let Some(MergeCommand::Merge { dirs, json, out }) = args.merge {
+        return merge(&dirs, json, out.as_deref());
+    }
+    let Some(file) = &args.file else {
+        crate::usage!("ridelab study: give a study file (FILE.toml) or `merge DIR...`")
+    };
+    let study = load(file)?;
+    if let Some(n) = args.threads {
+        if n == 0 {
+            crate::usage!("--threads: must be at least 1");
+        }
+        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("--threads")?;
+    }
+    let mut done = Vec::new();
+    if let Some(dir) = &args.out {
+        let points = dir.join("points.jsonl");
+        if args.resume {
+            let recorded = recorded_study(dir)?;
+            if recorded.file != study.file {
+                crate::usage!("--resume: {} holds another study than {}", dir.display(), file.display());
+            }
+            done = read_points(dir)?;
+        } else if points.exists() {
+            crate::usage!(
+                "--out {}: already holds a study's points; --resume to continue it, or choose another folder",
+                dir.display()
+            );
+        }
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("--out {}: cannot create directory", dir.display()))?;
+        let toml_text = study.file.to_toml_string().context("the study as TOML")?;
+        let path = dir.join("study.toml");
+        ridelab_io::write_atomic::<anyhow::Error>(&path, |w| Ok(w.write_all(toml_text.as_bytes())?))
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    let writer = match &args.out {
+        Some(dir) => {
+            let path = dir.join("points.jsonl");
+            let f = std::fs::OpenOptions::new()
+                .create(true)
+                .append(true)
+                .open(&path)
+                .with_context(|| format!("opening {}", path.display()))?;
+            Some(Mutex::new((f, path)))
+        }
+        None => None,
+    };
+    let failed_write: Mutex<Option<String>> = Mutex::new(None);
+    let cancel = Arc::new(AtomicBool::new(false));
+    {
+        let flag = cancel.clone();
+        ctrlc::set_handler(move || {
+            if flag.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+        })
+        .context("cannot install the Ctrl-C handler")?;
+    }
+    let planned = study.design().len();
+    let bar = progress_bar(planned.max(study.file.study.max_runs.unwrap_or(0)) as u64, done.len() as u64);
+    let on_point = |p: &Point| {
+        bar.inc(1);
+        if let Some(w) = &writer {
+            let mut g = w.lock().expect("the points file");
+            let line = serde_json::to_string(p).expect("a point serialises");
+            if let Err(e) = writeln!(g.0, "{line}").and_then(|()| g.0.flush()) {
+                *failed_write.lock().expect("flag") = Some(format!("writing {}: {e}", g.1.display()));
+                cancel.store(true, Ordering::SeqCst);
+            }
+        }
+    };
+    let opts =
+        RunOptions { done, shard: args.shard, on_point: Some(&on_point), cancel: Some(cancel.clone()) };
+    let report = design::run(&study, &opts).map_err(usage)?;
+    bar.finish_and_clear();
+    if let Some(e) = failed_write.lock().expect("flag").take() {
+        anyhow::bail!("{e}; the points written so far are kept (--resume continues)");
+    }
+    finish(&report, args.json, args.out.as_deref())?;
+    if cancel.load(Ordering::SeqCst) {
+        return Err(anyhow::Error::new(super::Interrupted(format!(
+            "study interrupted by Ctrl-C: {} of {} points finished{}",
+            report.points.len(),
+            report.planned,
+            if args.out.is_some() { " and were written; --resume continues" } else { "" }
+        ))));
+    }
+    Ok(())
+}
+
+fn merge(dirs: &[PathBuf], json: bool, out: Option<&Path>) -> anyhow::Result<()> {
+    let study = recorded_study(&dirs[0])?;
+    let mut shards = Vec::new();
+    for d in dirs {
+        if recorded_study(d)?.file != study.file {
+            crate::usage!("merge: {} holds another study than {}", d.display(), dirs[0].display());
+        }
+        shards.push(read_points(d)?);
+    }
+    let report = design::merge(&study, shards).map_err(usage)?;
+    finish(&report, json, out)
+}
+
+/// Writes study.json (with --out) and prints the result.
+fn finish(report: &StudyReport, json: bool, out: Option<&Path>) -> anyhow::Result<()> {
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("--out {}: cannot create directory", dir.display()))?;
+        let path = dir.join("study.json");
+        ridelab_io::write_atomic::<anyhow::Error>(&path, |w| {
+            serde_json::to_writer_pretty(&mut *w, report)?;
+            Ok(writeln!(w)?)
+        })
+        .with_context(|| format!("writing {}", path.display()))?;
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(report)?);
+    } else {
+        print_human(report);
+    }
+    Ok(())
+}
+
+fn print_human(r: &StudyReport) {
+    let f = &r.study;
+    let failed = r.points.iter().filter(|p| !p.ok()).count();
+    println!(
+        "ridelab study: {:?}, {} of {} points{}{}",
+        r.kind,
+        r.points.len(),
+        r.planned,
+        if failed > 0 { format!(", {failed} failed") } else { String::new() },
+        if r.complete { "" } else { " (incomplete)" }
+    );
+    let quantities: Vec<_> =
+        f.objective.iter().map(|o| &o.quantity).chain(f.constraint.iter().map(|c| &c.quantity)).collect();
+    if r.points.len() <= 40 {
+        let mut header: Vec<String> = vec!["#".into()];
+        header.extend(f.parameter.iter().map(|p| p.path.clone()));
+        header.extend(quantities.iter().map(|q| q.key()));
+        println!("  {}", header.join("  "));
+        for p in &r.points {
+            let mut row = vec![p.index.to_string()];
+            row.extend(
+                f.parameter.iter().map(|q| p.parameters.get(&q.path).map_or("-".into(), |v| v.to_string())),
+            );
+            row.extend(quantities.iter().map(|q| p.value(q).map_or("-".into(), |v| format!("{v:.5}"))));
+            if !p.ok() {
+                row.push(format!("FAILED: {}", p.status));
+            }
+            println!("  {}", row.join("  "));
+        }
+    }
+    if let Some(b) = &r.best {
+        println!("best (point {}): objective {:.6}", b.index, b.objective);
+        for (k, v) in &b.parameters {
+            println!("  {k} = {v}");
+        }
+        for (k, v) in &b.constraints {
+            println!("  constraint {k} = {v:.6}");
+        }
+    }
+    if let Some(idx) = &r.indices {
+        println!("Sobol indices of {} (95 % bootstrap half-widths):", f.objective[0].quantity.key());
+        for (k, s) in idx {
+            println!(
+                "  {k}: first order {:.3} ± {:.3}, total {:.3} ± {:.3}",
+                s.first_order, s.first_order_conf, s.total, s.total_conf
+            );
+        }
+    }
+    if let Some(n) = &r.note {
+        println!("note: {n}");
+    }
+    if let Some(o) = &r.optimiser {
+        println!("optimiser: {o}");
+    }
+}
+
+fn progress_bar(n: u64, done: u64) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() || n == 0 {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(n);
+    bar.set_position(done);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} points, ETA {eta}",
+        )
+        .expect("valid template"),
+    );
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    bar
+}

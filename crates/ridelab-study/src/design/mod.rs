@@ -1,0 +1,676 @@
+//! Design studies over any value of a vehicle file or run request:
+//! sweeps (grid, Latin hypercube, scrambled Sobol), variance-based
+//! sensitivity (Sobol indices), and constrained optimisation (COBYLA).
+//!
+//! A study is a list of points. Each point is one run of the study's
+//! scenario with its parameters set ([`crate::param_path`]) and gives a
+//! [`Point`]: its parameters, every scalar metric of every response and of
+//! every connection's response level, and its status (`ok` or the error).
+//! A point holds no timing, so it is bit-identical whatever the thread
+//! count, resume or shard. Points run in parallel (one single-threaded run
+//! each); a sweep's or a sensitivity study's points are fixed in advance,
+//! so a study can be cut into shards and resumed; an optimisation's points
+//! follow one another.
+//!
+//! - [`spec`]: the study file and its checks.
+//! - [`sobol_indices`]: Saltelli's design and the Saltelli/Jansen estimators.
+
+pub mod sobol_indices;
+pub mod spec;
+
+use crate::param_path::{Edit, ParamPath};
+use crate::scenario::{Prepared, Scenario, ScenarioError, VehicleSource};
+use rand::{RngExt, SeedableRng};
+use rayon::prelude::*;
+use ridelab_terrain::{Profile, TerrainSpec};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use sobol_indices::SobolIndex;
+use spec::{Goal, Quantity, Sampling, SpecError, StudyFile, StudyKind};
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+/// One point of a study.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Point {
+    /// Its place in the study's design (0-based).
+    pub index: usize,
+    /// Parameter path -> value.
+    pub parameters: BTreeMap<String, Value>,
+    /// Response -> metric -> value (every scalar metric of `simulate --json`).
+    pub responses: BTreeMap<String, BTreeMap<String, f64>>,
+    /// Connection -> its response level (`velocity_rms_m_per_s`, `compression_std_m`, ...).
+    pub elements: BTreeMap<String, BTreeMap<String, f64>>,
+    /// `ok`, or the error that stopped the run.
+    pub status: String,
+}
+
+impl Point {
+    /// The value of a quantity, if the point has it.
+    pub fn value(&self, q: &Quantity) -> Option<f64> {
+        let table = match (&q.response, &q.element) {
+            (Some(r), _) => self.responses.get(r),
+            (None, Some(e)) => self.elements.get(e),
+            (None, None) => None,
+        };
+        table.and_then(|t| t.get(&q.metric)).copied()
+    }
+
+    /// True when the run finished.
+    pub fn ok(&self) -> bool {
+        self.status == "ok"
+    }
+}
+
+/// The numeric scalars of a serialised table.
+fn scalars(v: &Value) -> BTreeMap<String, f64> {
+    v.as_object()
+        .map(|m| m.iter().filter_map(|(k, v)| v.as_f64().map(|x| (k.clone(), x))).collect())
+        .unwrap_or_default()
+}
+
+/// Generated terrain profiles by specification and track range, shared by
+/// a study's points (most points drive on the same ground; generating it is
+/// most of a short run's cost otherwise).
+#[derive(Debug, Default)]
+pub struct TerrainCache {
+    entries: std::sync::Mutex<Vec<CachedTerrain>>,
+}
+
+/// A cached profile: its specification, track range (m) and samples.
+type CachedTerrain = (TerrainSpec, (f64, f64), Arc<Profile>);
+
+impl TerrainCache {
+    /// The profile a prepared run drives on, from the cache where it can be.
+    fn profile(&self, p: &Prepared) -> Result<Option<Arc<Profile>>, ScenarioError> {
+        let (Some(spec), Some(range)) = (p.terrain, p.terrain_range_m()) else {
+            return Ok(p.profile(0, 1.0)?.map(Arc::new));
+        };
+        if let Some(hit) = self.entries.lock().expect("cache").iter().find(|e| e.0 == spec && e.1 == range) {
+            return Ok(Some(hit.2.clone()));
+        }
+        let profile = Arc::new(p.profile(0, 1.0)?.expect("a range means a profile"));
+        let mut entries = self.entries.lock().expect("cache");
+        if entries.len() >= 8 {
+            entries.remove(0);
+        }
+        entries.push((spec, range, profile.clone()));
+        Ok(Some(profile))
+    }
+}
+
+/// Runs one point: `base` with `parameters` set.
+pub fn evaluate(base: &Scenario, index: usize, parameters: &[(ParamPath, Value)]) -> Point {
+    evaluate_with(base, index, parameters, &TerrainCache::default())
+}
+
+/// As [`evaluate`], with generated terrain shared through `cache`.
+pub fn evaluate_with(
+    base: &Scenario,
+    index: usize,
+    parameters: &[(ParamPath, Value)],
+    cache: &TerrainCache,
+) -> Point {
+    let shown = parameters.iter().map(|(p, v)| (p.to_string(), v.clone())).collect();
+    let edits: Vec<Edit> =
+        parameters.iter().map(|(p, v)| Edit { path: p.clone(), value: v.clone() }).collect();
+    let mut point = Point {
+        index,
+        parameters: shown,
+        responses: BTreeMap::new(),
+        elements: BTreeMap::new(),
+        status: "ok".into(),
+    };
+    let run = base
+        .with_edits(&edits)
+        .and_then(|s| s.prepare())
+        .map_err(crate::simulate::SimulateError::from)
+        .and_then(|p| {
+            let terrain = cache.profile(&p)?;
+            crate::simulate::run_on(&p, terrain.as_deref(), None)
+        });
+    match run {
+        Ok(r) => {
+            for (name, resp) in &r.responses {
+                let v = serde_json::to_value(resp).expect("a report serialises");
+                point.responses.insert(name.clone(), scalars(&v));
+            }
+            for (name, level) in &r.elements {
+                let v = serde_json::to_value(level).expect("a level serialises");
+                point.elements.insert(name.clone(), scalars(&v));
+            }
+        }
+        Err(e) => point.status = e.to_string(),
+    }
+    point
+}
+
+/// Errors of a study.
+#[derive(Debug, thiserror::Error)]
+pub enum StudyError {
+    /// The study file is bad.
+    #[error(transparent)]
+    Spec(#[from] SpecError),
+    /// The study's scenario is bad.
+    #[error("{file}: [run]: {source}")]
+    Scenario {
+        /// The study file.
+        file: String,
+        /// Cause.
+        source: Box<ScenarioError>,
+    },
+    /// Resumed or merged points do not belong to this study.
+    #[error("{0}")]
+    Points(String),
+}
+
+/// A checked study: its file, base scenario (vehicle loaded once, inline)
+/// and parameter paths.
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// The study file as read.
+    pub file: StudyFile,
+    /// Its name in errors.
+    pub label: String,
+    /// The run of every point.
+    pub base: Scenario,
+    /// The parameters' paths.
+    pub paths: Vec<ParamPath>,
+    /// Terrain shared by the points.
+    pub terrain: Arc<TerrainCache>,
+}
+
+impl Study {
+    /// Checks a study file against its vehicle: the header, the parameters
+    /// (each path set once on the base scenario, to its first value or the
+    /// middle of its range), and the objectives and constraints against the
+    /// vehicle's responses and connections. Runs nothing.
+    pub fn new(file: StudyFile, label: &str) -> Result<Self, StudyError> {
+        file.check(label)?;
+        let paths = file.paths(label)?;
+        let scenario_err = |source| StudyError::Scenario { file: label.into(), source: Box::new(source) };
+        let mut base = file.base_scenario();
+        // The vehicle read once: every point edits the same inline copy.
+        let (vehicle, _) = base.load_vehicle_unmodified().map_err(scenario_err)?;
+        base.vehicle = VehicleSource::Inline(Box::new(vehicle.clone()));
+        let study = Self { file, label: label.into(), base, paths, terrain: Arc::default() };
+        for (i, (p, v)) in study.paths.iter().zip(study.trial_values()).enumerate() {
+            let edit = Edit { path: p.clone(), value: v };
+            study.base.with_edits(&[edit]).and_then(|s| s.prepare().map(|_| ())).map_err(|e| {
+                StudyError::Spec(SpecError {
+                    file: label.into(),
+                    key: format!("parameter[{i}].path"),
+                    reason: e.to_string(),
+                })
+            })?;
+        }
+        study.base.prepare().map_err(scenario_err)?;
+        let names = |q: &Quantity| -> Result<(), String> {
+            match (&q.response, &q.element) {
+                (Some(r), _) if !vehicle.responses.iter().any(|d| &d.name == r) => Err(format!(
+                    "no response `{r}`; the vehicle has: {}",
+                    vehicle.responses.iter().map(|d| d.name.as_str()).collect::<Vec<_>>().join(", ")
+                )),
+                (None, Some(e)) if !vehicle.connections.iter().any(|c| &c.name == e) => {
+                    Err(format!("no connection `{e}`"))
+                }
+                _ => Ok(()),
+            }
+        };
+        let metric_ok = |q: &Quantity| -> Result<(), String> {
+            let known: &[&str] = if q.response.is_some() { RESPONSE_METRICS } else { ELEMENT_METRICS };
+            if known.contains(&q.metric.as_str()) {
+                Ok(())
+            } else {
+                Err(format!("unknown metric `{}`; use one of {}", q.metric, known.join(", ")))
+            }
+        };
+        let all = study
+            .file
+            .objective
+            .iter()
+            .map(|o| ("objective", &o.quantity))
+            .chain(study.file.constraint.iter().map(|c| ("constraint", &c.quantity)));
+        let mut counts = BTreeMap::new();
+        for (what, q) in all {
+            let i = counts.entry(what).or_insert(0usize);
+            names(q).and_then(|()| metric_ok(q)).map_err(|reason| {
+                StudyError::Spec(SpecError { file: label.into(), key: format!("{what}[{i}]"), reason })
+            })?;
+            *i += 1;
+        }
+        Ok(study)
+    }
+
+    /// A value of each parameter to check its path with.
+    fn trial_values(&self) -> Vec<Value> {
+        self.file
+            .parameter
+            .iter()
+            .map(|p| match (&p.values, p.range) {
+                (Some(v), _) => v[0].clone(),
+                (None, Some(_)) => Value::from(p.at(0.5)),
+                (None, None) => Value::Null,
+            })
+            .collect()
+    }
+
+    /// The design: each point's parameter values, in order (sweep and
+    /// sensitivity; an optimisation has none in advance).
+    pub fn design(&self) -> Vec<Vec<Value>> {
+        let f = &self.file;
+        let h = &f.study;
+        let seed = h.seed.unwrap_or(1);
+        let d = f.parameter.len();
+        let to_values = |rows: Vec<Vec<f64>>| -> Vec<Vec<Value>> {
+            rows.into_iter()
+                .map(|u| u.iter().zip(&f.parameter).map(|(u, p)| Value::from(p.at(*u))).collect())
+                .collect()
+        };
+        match (h.kind, h.sampling.unwrap_or(Sampling::Grid)) {
+            (StudyKind::Sweep, Sampling::Grid) => {
+                let mut rows: Vec<Vec<Value>> = vec![Vec::new()];
+                for p in &f.parameter {
+                    let vals = p.values.as_ref().expect("checked");
+                    rows = rows
+                        .iter()
+                        .flat_map(|r| vals.iter().map(move |v| [r.clone(), vec![v.clone()]].concat()))
+                        .collect();
+                }
+                rows
+            }
+            (StudyKind::Sweep, Sampling::Lhs) => to_values(latin_hypercube(h.samples.unwrap_or(1), d, seed)),
+            (StudyKind::Sweep, Sampling::Sobol) => {
+                let n = h.samples.unwrap_or(1);
+                to_values(
+                    (0..n)
+                        .map(|j| {
+                            (0..d)
+                                .map(|k| sobol_burley::sample(j as u32, k as u32, seed as u32) as f64)
+                                .collect()
+                        })
+                        .collect(),
+                )
+            }
+            (StudyKind::Sensitivity, _) => {
+                to_values(sobol_indices::saltelli_design(h.samples.unwrap_or(256), d, seed as u32))
+            }
+            (StudyKind::Optimise, _) => Vec::new(),
+        }
+    }
+
+    /// Runs the point at `index` with `values`.
+    pub fn evaluate(&self, index: usize, values: &[Value]) -> Point {
+        let params: Vec<(ParamPath, Value)> =
+            self.paths.iter().cloned().zip(values.iter().cloned()).collect();
+        evaluate_with(&self.base, index, &params, &self.terrain)
+    }
+}
+
+/// The metrics a response's point holds.
+pub const RESPONSE_METRICS: &[&str] =
+    &["rms", "mean", "weighted_rms", "vdv", "msdv", "mtvv", "mtvv_exponential", "peak", "crest_factor"];
+
+/// The metrics a connection's point holds.
+pub const ELEMENT_METRICS: &[&str] = &[
+    "velocity_rms_m_per_s",
+    "compression_mean_m",
+    "compression_std_m",
+    "open_fraction",
+    "contact_probability_gaussian",
+];
+
+/// `n` points of a Latin hypercube in `[0, 1)^d`: each coordinate's `n`
+/// strata hit once, a uniform position within each, the strata permuted
+/// independently per coordinate (a seeded ChaCha8 stream).
+pub fn latin_hypercube(n: usize, d: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut cols: Vec<Vec<f64>> = Vec::with_capacity(d);
+    for _ in 0..d {
+        let mut strata: Vec<usize> = (0..n).collect();
+        for i in (1..n).rev() {
+            let j = rng.random_range(0..=i);
+            strata.swap(i, j);
+        }
+        cols.push(strata.iter().map(|&s| (s as f64 + rng.random::<f64>()) / n as f64).collect());
+    }
+    (0..n).map(|j| cols.iter().map(|c| c[j]).collect()).collect()
+}
+
+/// How a study is run.
+#[derive(Default)]
+pub struct RunOptions<'a> {
+    /// Points already made (resume): not run again.
+    pub done: Vec<Point>,
+    /// Run only the points `i` with `i % n == k - 1` (`Some((k, n))`, 1-based).
+    pub shard: Option<(usize, usize)>,
+    /// Called with each point as it finishes (to write it at once).
+    pub on_point: Option<&'a (dyn Fn(&Point) + Sync)>,
+    /// When set, no further point starts; what finished is kept.
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+/// The best design of a study.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Best {
+    /// The point's index.
+    pub index: usize,
+    /// Its parameters.
+    pub parameters: BTreeMap<String, Value>,
+    /// The objective's value there.
+    pub objective: f64,
+    /// Each constraint's quantity there (`response.metric` -> value).
+    pub constraints: BTreeMap<String, f64>,
+}
+
+/// A study's result: what `ridelab study --json` prints.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct StudyReport {
+    /// The kind.
+    pub kind: StudyKind,
+    /// Every point made, by index.
+    pub points: Vec<Point>,
+    /// Points the design has (an optimisation: the runs it made).
+    pub planned: usize,
+    /// True when every planned point is here (a shard or an interrupted study is not).
+    pub complete: bool,
+    /// Optimise, and a sweep with an objective: the best feasible point.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub best: Option<Best>,
+    /// Sensitivity: parameter path -> Sobol indices of the objective.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub indices: Option<BTreeMap<String, SobolIndex>>,
+    /// Why `indices` or `best` is missing, if it is.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
+    /// Optimise: the outcome of the optimiser.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub optimiser: Option<String>,
+    /// The study file.
+    pub study: StudyFile,
+}
+
+/// True when `p` keeps every constraint.
+fn feasible(study: &StudyFile, p: &Point) -> bool {
+    p.ok()
+        && study.constraint.iter().all(|c| match p.value(&c.quantity) {
+            Some(x) => c.max.is_none_or(|m| x <= m) && c.min.is_none_or(|m| x >= m),
+            None => false,
+        })
+}
+
+/// The best feasible point for the first objective.
+fn best_of(study: &StudyFile, points: &[Point]) -> Option<Best> {
+    let o = study.objective.first()?;
+    let sign = if o.goal == Goal::Maximise { -1.0 } else { 1.0 };
+    let p = points
+        .iter()
+        .filter(|p| feasible(study, p))
+        .filter_map(|p| p.value(&o.quantity).map(|v| (p, v)))
+        .min_by(|a, b| (sign * a.1).total_cmp(&(sign * b.1)))?;
+    Some(Best {
+        index: p.0.index,
+        parameters: p.0.parameters.clone(),
+        objective: p.1,
+        constraints: study
+            .constraint
+            .iter()
+            .filter_map(|c| p.0.value(&c.quantity).map(|v| (c.quantity.key(), v)))
+            .collect(),
+    })
+}
+
+/// Summarises a complete or partial list of points (also for `merge`).
+pub fn summarise(
+    study: &Study,
+    mut points: Vec<Point>,
+    planned: usize,
+    optimiser: Option<String>,
+) -> StudyReport {
+    points.sort_by_key(|p| p.index);
+    let complete = points.len() == planned && points.iter().enumerate().all(|(i, p)| p.index == i);
+    let f = &study.file;
+    let mut note = None;
+    let indices = if f.study.kind == StudyKind::Sensitivity {
+        let q = &f.objective[0].quantity;
+        let y: Option<Vec<f64>> = points.iter().map(|p| p.value(q)).collect();
+        match (complete, y) {
+            (true, Some(y)) => {
+                let d = f.parameter.len();
+                let idx = sobol_indices::sobol_indices(
+                    &y,
+                    d,
+                    f.study.bootstrap.unwrap_or(200),
+                    f.study.seed.unwrap_or(1),
+                );
+                Some(f.parameter.iter().map(|p| p.path.clone()).zip(idx).collect())
+            }
+            (false, _) => {
+                note = Some(format!("indices need every point: {} of {planned} here", points.len()));
+                None
+            }
+            (true, None) => {
+                note = Some(format!(
+                    "indices need every point: {} failed",
+                    points.iter().filter(|p| !p.ok()).count()
+                ));
+                None
+            }
+        }
+    } else {
+        None
+    };
+    let best = match f.study.kind {
+        StudyKind::Sensitivity => None,
+        _ => best_of(f, &points),
+    };
+    if best.is_none() && f.study.kind == StudyKind::Optimise {
+        note = Some("no feasible point".into());
+    }
+    StudyReport {
+        kind: f.study.kind,
+        points,
+        planned,
+        complete,
+        best,
+        indices,
+        note,
+        optimiser,
+        study: f.clone(),
+    }
+}
+
+/// Runs a study: the design's points not yet `done` (of this shard), in
+/// parallel; an optimisation's runs one after another.
+pub fn run(study: &Study, opts: &RunOptions<'_>) -> Result<StudyReport, StudyError> {
+    let cancelled = || opts.cancel.as_ref().is_some_and(|c| c.load(Ordering::SeqCst));
+    if study.file.study.kind == StudyKind::Optimise {
+        if opts.shard.is_some() {
+            return Err(StudyError::Points(
+                "--shard: an optimisation's runs depend on each other; it cannot be cut into shards".into(),
+            ));
+        }
+        return optimise(study, opts);
+    }
+    let design = study.design();
+    let planned = design.len();
+    let mut done: BTreeMap<usize, Point> = BTreeMap::new();
+    for p in &opts.done {
+        check_point(study, &design, p)?;
+        done.insert(p.index, p.clone());
+    }
+    let todo: Vec<usize> = (0..planned)
+        .filter(|i| !done.contains_key(i))
+        .filter(|i| opts.shard.is_none_or(|(k, n)| i % n == k - 1))
+        .collect();
+    let new: Vec<Point> = todo
+        .par_iter()
+        .filter_map(|&i| {
+            if cancelled() {
+                return None;
+            }
+            let p = study.evaluate(i, &design[i]);
+            if let Some(f) = opts.on_point {
+                f(&p);
+            }
+            Some(p)
+        })
+        .collect();
+    let points: Vec<Point> = done.into_values().chain(new).collect();
+    Ok(summarise(study, points, planned, None))
+}
+
+/// Refuses a point that is not this study's (another design or index).
+pub fn check_point(study: &Study, design: &[Vec<Value>], p: &Point) -> Result<(), StudyError> {
+    let Some(values) = design.get(p.index) else {
+        return Err(StudyError::Points(format!(
+            "point {} is not in this study (it has {} points)",
+            p.index,
+            design.len()
+        )));
+    };
+    let expected: BTreeMap<String, Value> =
+        study.paths.iter().map(|p| p.to_string()).zip(values.iter().cloned()).collect();
+    if expected != p.parameters {
+        return Err(StudyError::Points(format!(
+            "point {} has other parameters than this study's point {}: another study's points",
+            p.index, p.index
+        )));
+    }
+    Ok(())
+}
+
+/// One constraint of the optimiser: `>= 0` when kept.
+type ConstraintFn<'a> = Box<dyn Fn(&[f64], &mut ()) -> f64 + 'a>;
+
+/// Objective and constraint values of one optimiser evaluation.
+type Evaluated = (f64, Vec<f64>);
+
+/// The optimisation: COBYLA (Powell 1994, the `cobyla` crate's translation
+/// of NLopt) on the parameters scaled to `[0, 1]`, with each constraint as
+/// an inequality; each evaluation is one run (memoised, so that the
+/// objective and the constraints share it). A failed run counts as
+/// infeasible. Resumed points replay the same sequence without running.
+fn optimise(study: &Study, opts: &RunOptions<'_>) -> Result<StudyReport, StudyError> {
+    use std::sync::Mutex;
+    let f = &study.file;
+    let o = &f.objective[0];
+    let sign = if o.goal == Goal::Maximise { -1.0 } else { 1.0 };
+    let points: Mutex<Vec<Point>> = Mutex::new(Vec::new());
+    let memo: Mutex<Vec<(Vec<f64>, Evaluated)>> = Mutex::new(Vec::new());
+    let done = &opts.done;
+    let max_runs = f.study.max_runs.unwrap_or(60);
+    let eval = |u: &[f64]| -> Evaluated {
+        if let Some((_, r)) = memo.lock().expect("memo").iter().find(|(x, _)| x.as_slice() == u) {
+            return r.clone();
+        }
+        let values: Vec<Value> =
+            u.iter().zip(&f.parameter).map(|(u, p)| Value::from(p.at(u.clamp(0.0, 1.0)))).collect();
+        let index = points.lock().expect("points").len();
+        let p = match done.iter().find(|p| p.index == index) {
+            Some(p) => p.clone(),
+            None if opts.cancel.as_ref().is_some_and(|c| c.load(Ordering::SeqCst)) => Point {
+                index,
+                parameters: BTreeMap::new(),
+                responses: BTreeMap::new(),
+                elements: BTreeMap::new(),
+                status: "cancelled".into(),
+            },
+            None => {
+                let p = study.evaluate(index, &values);
+                if let Some(cb) = opts.on_point {
+                    cb(&p);
+                }
+                p
+            }
+        };
+        let penalty = 1e30;
+        let obj = p.value(&o.quantity).filter(|_| p.ok()).map_or(penalty, |v| sign * v);
+        let cons = f
+            .constraint
+            .iter()
+            .flat_map(|c| {
+                let x = p.value(&c.quantity).filter(|_| p.ok());
+                let upper = c.max.map(|m| x.map_or(-penalty, |x| m - x));
+                let lower = c.min.map(|m| x.map_or(-penalty, |x| x - m));
+                upper.into_iter().chain(lower)
+            })
+            .collect::<Vec<f64>>();
+        if p.status != "cancelled" {
+            points.lock().expect("points").push(p);
+        }
+        memo.lock().expect("memo").push((u.to_vec(), (obj, cons.clone())));
+        (obj, cons)
+    };
+    let x0: Vec<f64> = f.parameter.iter().map(|p| p.initial.map_or(0.5, |x| p.unit_of(x))).collect();
+    let bounds = vec![(0.0, 1.0); x0.len()];
+    let n_cons: usize =
+        f.constraint.iter().map(|c| c.max.is_some() as usize + c.min.is_some() as usize).sum();
+    let cons: Vec<ConstraintFn<'_>> = (0..n_cons)
+        .map(|k| Box::new(move |u: &[f64], _: &mut ()| eval(u).1[k]) as Box<dyn Fn(&[f64], &mut ()) -> f64>)
+        .collect();
+    let cons_refs: Vec<&dyn cobyla::Func<()>> = cons.iter().map(|c| c as &dyn cobyla::Func<()>).collect();
+    let stop = cobyla::StopTols { xtol_abs: vec![1e-3; x0.len()], ..Default::default() };
+    let outcome = cobyla::minimize(
+        |u: &[f64], _: &mut ()| eval(u).0,
+        &x0,
+        &bounds,
+        &cons_refs,
+        (),
+        max_runs,
+        cobyla::RhoBeg::All(0.2),
+        Some(stop),
+    );
+    let optimiser = match outcome {
+        Ok((status, _, _)) => format!("COBYLA: {status:?}"),
+        Err((status, _, _)) => format!("COBYLA failed: {status:?}"),
+    };
+    drop(cons_refs);
+    drop(cons);
+    let points = std::mem::take(&mut *points.lock().expect("points"));
+    let planned = points.len();
+    Ok(summarise(study, points, planned, Some(optimiser)))
+}
+
+/// Merges the points of shards of one study; refuses a missing or a
+/// duplicated point.
+pub fn merge(study: &Study, shards: Vec<Vec<Point>>) -> Result<StudyReport, StudyError> {
+    let design = study.design();
+    let mut all: BTreeMap<usize, Point> = BTreeMap::new();
+    for (s, points) in shards.into_iter().enumerate() {
+        for p in points {
+            check_point(study, &design, &p)?;
+            if all.insert(p.index, p).is_some() {
+                return Err(StudyError::Points(format!(
+                    "a point is in two shards (found again in shard {})",
+                    s + 1
+                )));
+            }
+        }
+    }
+    if let Some(i) = (0..design.len()).find(|i| !all.contains_key(i)) {
+        let missing = (0..design.len()).filter(|i| !all.contains_key(i)).count();
+        return Err(StudyError::Points(format!(
+            "{missing} of {} points missing (the first: point {i})",
+            design.len()
+        )));
+    }
+    Ok(summarise(study, all.into_values().collect(), design.len(), None))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_latin_hypercube_hits_every_stratum_once() {
+        let x = latin_hypercube(50, 3, 9);
+        for k in 0..3 {
+            let mut strata: Vec<usize> = x.iter().map(|r| (r[k] * 50.0) as usize).collect();
+            strata.sort();
+            assert_eq!(strata, (0..50).collect::<Vec<_>>());
+        }
+        assert_eq!(x, latin_hypercube(50, 3, 9), "seeded");
+    }
+}
