@@ -230,3 +230,56 @@ fn edits_reach_the_vehicle_and_the_run() {
         bad("connection.seat_suspension.element.stiffness_n_per_m=-1").contains("must be finite and >= 0")
     );
 }
+
+/// A fit recovers the seat stiffness that produced its targets (the seat's
+/// weighted and unweighted r.m.s. of a run at 12 kN/m), from 20 kN/m.
+#[test]
+fn a_fit_recovers_the_parameter_that_made_its_targets() {
+    use ridelab_study::design::spec::StudyFile;
+    use ridelab_study::design::{run, RunOptions, Study};
+    let truth = short(Some("soft"))
+        .with_edits(&["connection.seat_suspension.element.stiffness_n_per_m=12000".parse().unwrap()])
+        .unwrap();
+    let r = simulate(&truth).unwrap();
+    let seat = &r.responses["seat_heave"];
+    let VehicleSource::File(v) = cab_chassis() else { unreachable!() };
+    let text = format!(
+        r#"[study]
+kind = "fit"
+vehicle = "{}"
+mount = "soft"
+max_runs = 40
+[run]
+duration_s = 6.0
+settle_s = 2.0
+sample_rate_hz = 256.0
+speed_m_per_s = 3.0
+[[parameter]]
+path = "connection.seat_suspension.element.stiffness_n_per_m"
+range = [6000.0, 30000.0]
+scale = "log"
+initial = 20000.0
+[[objective]]
+response = "seat_heave"
+metric = "weighted_rms"
+target = {}
+[[objective]]
+response = "seat_heave"
+metric = "rms"
+target = {}
+"#,
+        v.display(),
+        seat.weighted_rms.unwrap(),
+        seat.summary.rms
+    );
+    let file = StudyFile::from_toml_str(&text, std::path::Path::new("fit.toml")).unwrap();
+    let study = Study::new(file, "fit.toml").unwrap();
+    let rep = run(&study, &RunOptions::default()).unwrap();
+    let fit = rep.fit.as_ref().unwrap();
+    let best = rep.best.as_ref().unwrap();
+    let k = best.parameters["connection.seat_suspension.element.stiffness_n_per_m"].as_f64().unwrap();
+    assert!((k / 12000.0 - 1.0).abs() < 0.01, "recovered {k} N/m ({})", fit.stopped);
+    assert!(fit.rms_relative_residual < 1e-3, "{fit:?}");
+    let se = fit.standard_errors.as_ref().expect("two targets, one parameter: estimable");
+    assert!(se["connection.seat_suspension.element.stiffness_n_per_m"] < 0.01 * k, "{se:?}");
+}

@@ -290,6 +290,30 @@ fn print_human(r: &StudyReport) {
             );
         }
     }
+    if let Some(fit) = &r.fit {
+        println!(
+            "fit: rms relative residual {:.3e} after {} steps ({})",
+            fit.rms_relative_residual, fit.iterations, fit.stopped
+        );
+        for (k, v) in &fit.residuals {
+            println!(
+                "  {k}: {:.6} against the target {:.6} ({:+.3} %)",
+                v.value,
+                v.target,
+                100.0 * v.relative
+            );
+        }
+        match &fit.standard_errors {
+            Some(se) => {
+                for (k, v) in se {
+                    println!("  standard error of {k}: {v:.4e}");
+                }
+            }
+            None => println!(
+                "  standard errors: not estimable (as many targets as parameters, or a singular Jacobian)"
+            ),
+        }
+    }
     if let Some(n) = &r.note {
         println!("note: {n}");
     }

@@ -14,7 +14,9 @@
 //!
 //! - [`spec`]: the study file and its checks.
 //! - [`sobol_indices`]: Saltelli's design and the Saltelli/Jansen estimators.
+//! - [`fit`]: least-squares fitting to targets (Levenberg-Marquardt).
 
+pub mod fit;
 pub mod sobol_indices;
 pub mod spec;
 
@@ -296,7 +298,7 @@ impl Study {
             (StudyKind::Sensitivity, _) => {
                 to_values(sobol_indices::saltelli_design(h.samples.unwrap_or(256), d, seed as u32))
             }
-            (StudyKind::Optimise, _) => Vec::new(),
+            (StudyKind::Optimise | StudyKind::Fit, _) => Vec::new(),
         }
     }
 
@@ -387,6 +389,9 @@ pub struct StudyReport {
     /// Optimise: the outcome of the optimiser.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub optimiser: Option<String>,
+    /// Fit: the residuals, the parameters' standard errors, why it stopped.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fit: Option<fit::FitReport>,
     /// The study file.
     pub study: StudyFile,
 }
@@ -462,7 +467,7 @@ pub fn summarise(
         None
     };
     let best = match f.study.kind {
-        StudyKind::Sensitivity => None,
+        StudyKind::Sensitivity | StudyKind::Fit => None,
         _ => best_of(f, &points),
     };
     if best.is_none() && f.study.kind == StudyKind::Optimise {
@@ -477,6 +482,7 @@ pub fn summarise(
         indices,
         note,
         optimiser,
+        fit: None,
         study: f.clone(),
     }
 }
@@ -492,6 +498,14 @@ pub fn run(study: &Study, opts: &RunOptions<'_>) -> Result<StudyReport, StudyErr
             ));
         }
         return optimise(study, opts);
+    }
+    if study.file.study.kind == StudyKind::Fit {
+        if opts.shard.is_some() {
+            return Err(StudyError::Points(
+                "--shard: a fit's runs depend on each other; it cannot be cut into shards".into(),
+            ));
+        }
+        return Ok(fit::fit(study, opts));
     }
     let design = study.design();
     let planned = design.len();

@@ -3,13 +3,13 @@
 //!
 //! ```toml
 //! [study]
-//! kind = "sweep"            # sweep | sensitivity | optimise
+//! kind = "sweep"            # sweep | sensitivity | optimise | fit
 //! preset = "jiao2020"       # or: vehicle = "machine.toml" (relative to the study file)
 //! mount = "hpi"
 //! # sampling = "grid"       # sweep: grid (of `values`) | lhs | sobol (of `range`s, `samples` points)
 //! # samples = 256           # lhs/sobol points; sensitivity: the base sample N (N*(d+2) runs)
 //! # seed = 1                # of the sampling and the bootstrap
-//! # max_runs = 60           # optimise
+//! # max_runs = 60           # optimise, fit
 //! [run]                     # the run request's keys (docs/library.md): duration_s, settle_s, terrain.*, solver.*
 //! duration_s = 30
 //! [[parameter]]
@@ -21,6 +21,7 @@
 //! response = "seat_heave"         # or element = "CONNECTION" (its level: velocity_rms_m_per_s, compression_std_m, ...)
 //! metric = "weighted_rms"         # any scalar metric of simulate --json's responses (or elements)
 //! # goal = "minimise"             # minimise (default) | maximise
+//! # target = 0.65                 # fit: the value to meet (several objectives at once)
 //! [[constraint]]
 //! element = "front mount left"
 //! metric = "compression_std_m"
@@ -94,6 +95,9 @@ pub enum StudyKind {
     Sensitivity,
     /// The best design within the ranges under the constraints (COBYLA).
     Optimise,
+    /// The parameters whose run meets the objectives' targets best in the
+    /// least-squares sense (Levenberg-Marquardt), with their uncertainty.
+    Fit,
 }
 
 /// How a sweep places its points.
@@ -190,6 +194,10 @@ pub struct Objective {
     /// Minimise (default) or maximise.
     #[serde(default)]
     pub goal: Goal,
+    /// A fit's target value, in the quantity's unit (its residual is
+    /// `value/target - 1`, so that targets of different units weigh alike).
+    #[serde(default)]
+    pub target: Option<f64>,
 }
 
 /// Direction of an objective.
@@ -365,6 +373,41 @@ impl StudyFile {
             StudyKind::Sensitivity => one_objective("a sensitivity study")?,
             StudyKind::Optimise => one_objective("an optimisation")?,
             StudyKind::Sweep => {}
+            StudyKind::Fit => {
+                if self.objective.is_empty() {
+                    return bad(
+                        "objective".into(),
+                        "a fit needs at least one [[objective]] with a `target`".into(),
+                    );
+                }
+                if !self.constraint.is_empty() {
+                    return bad(
+                        "constraint".into(),
+                        "a fit takes no constraints (its parameters' ranges bound it)".into(),
+                    );
+                }
+            }
+        }
+        for (i, o) in self.objective.iter().enumerate() {
+            match (kind, o.target) {
+                (StudyKind::Fit, None) => {
+                    return bad(
+                        format!("objective[{i}].target"),
+                        "a fit needs a target for every objective".into(),
+                    )
+                }
+                (StudyKind::Fit, Some(t)) if !(t.is_finite() && t != 0.0) => {
+                    return bad(
+                        format!("objective[{i}].target"),
+                        format!("must be finite and not 0, got {t}"),
+                    )
+                }
+                (StudyKind::Fit, Some(_)) => {}
+                (_, Some(_)) => {
+                    return bad(format!("objective[{i}].target"), "only a fit has targets".into())
+                }
+                (_, None) => {}
+            }
         }
         if kind == StudyKind::Sweep && sampling != Sampling::Grid && self.study.samples.is_none() {
             return bad("study.samples".into(), "an lhs or sobol sweep needs `samples`".into());
