@@ -7,7 +7,9 @@
 //! an array of named tables (`body`, `connection`, `load`, `response`, ...)
 //! an element is addressed by its `name`; `*` stands for every key (or
 //! every element) at one level
-//! (`mounts.variants.hpi.elements.*.orifice_damping_n_s2_per_m2`).
+//! (`mounts.variants.hpi.elements.*.orifice_damping_n_s2_per_m2`), and
+//! inside a key for any run of characters
+//! (`mounts.variants.hpi.elements."cab mount * (front *)".surge_damping`).
 //!
 //! A path that starts with `run.` addresses the run request
 //! ([`crate::scenario::Scenario`]: `run.speed_m_per_s`, `run.terrain.scale`,
@@ -29,6 +31,29 @@ pub enum Segment {
     Key(String),
     /// Every key (or element) at this level.
     Any,
+    /// Every key (or element name) matching a pattern with `*` for any run
+    /// of characters (`"cab mount * (front *)"`).
+    Glob(String),
+}
+
+/// True when `name` matches `pattern` (`*`: any run of characters, none included).
+pub fn glob_match(pattern: &str, name: &str) -> bool {
+    let parts: Vec<&str> = pattern.split('*').collect();
+    let (first, last) = (parts[0], parts[parts.len() - 1]);
+    if parts.len() == 1 {
+        return pattern == name;
+    }
+    if !name.starts_with(first) || name.len() < first.len() + last.len() || !name.ends_with(last) {
+        return false;
+    }
+    let mut rest = &name[first.len()..name.len() - last.len()];
+    for mid in &parts[1..parts.len() - 1] {
+        match rest.find(mid) {
+            Some(i) => rest = &rest[i + mid.len()..],
+            None => return false,
+        }
+    }
+    true
 }
 
 /// A parsed parameter path.
@@ -131,7 +156,11 @@ impl std::str::FromStr for ParamPath {
                         None => return Err(bad("a quoted key is not closed")),
                     }
                 }
-                Segment::Key(key)
+                if key.contains('*') {
+                    Segment::Glob(key)
+                } else {
+                    Segment::Key(key)
+                }
             } else {
                 let mut key = String::new();
                 while let Some(&c) = chars.peek() {
@@ -147,6 +176,7 @@ impl std::str::FromStr for ParamPath {
                     k if k.contains(['"', ' ']) => {
                         return Err(bad("a key with spaces or quotes must be quoted whole: \"...\""))
                     }
+                    k if k.contains('*') => Segment::Glob(k.to_string()),
                     k => Segment::Key(k.to_string()),
                 }
             };
@@ -169,6 +199,8 @@ impl fmt::Display for ParamPath {
             }
             match s {
                 Segment::Any => f.write_str("*")?,
+                Segment::Glob(g) if g.contains(['.', ' ', '"', '=']) => write!(f, "\"{g}\"")?,
+                Segment::Glob(g) => f.write_str(g)?,
                 Segment::Key(k) if k.contains(['.', ' ', '"', '=']) || k.is_empty() => write!(f, "\"{k}\"")?,
                 Segment::Key(k) => f.write_str(k)?,
             }
@@ -207,6 +239,9 @@ fn select<'v>(v: &'v mut Value, seg: &Segment) -> Vec<(String, &'v mut Value)> {
     match (v, seg) {
         (Value::Object(m), Segment::Any) => m.iter_mut().map(|(k, v)| (k.clone(), v)).collect(),
         (Value::Object(m), Segment::Key(k)) => m.get_mut(k).map(|v| vec![(k.clone(), v)]).unwrap_or_default(),
+        (Value::Object(m), Segment::Glob(g)) => {
+            m.iter_mut().filter(|(k, _)| glob_match(g, k)).map(|(k, v)| (k.clone(), v)).collect()
+        }
         (Value::Array(a), seg) => a
             .iter_mut()
             .enumerate()
@@ -216,6 +251,7 @@ fn select<'v>(v: &'v mut Value, seg: &Segment) -> Vec<(String, &'v mut Value)> {
                 let hit = match seg {
                     Segment::Any => true,
                     Segment::Key(k) => *k == name,
+                    Segment::Glob(g) => glob_match(g, &name),
                 };
                 hit.then_some((name, e))
             })
@@ -262,7 +298,7 @@ pub fn set(root: &mut Value, path: &ParamPath, new: &Value) -> Result<usize, Pat
         }
         if next.is_empty() {
             let key = match seg {
-                Segment::Key(k) => k.clone(),
+                Segment::Key(k) | Segment::Glob(k) => k.clone(),
                 Segment::Any => "*".into(),
             };
             return Err(PathError::NoMatch {
@@ -400,6 +436,19 @@ mod tests {
         assert!(e.contains("is a table or a list, not a value"), "{e}");
         let e = set(&mut d, &"run.speed_m_per_s".parse().unwrap(), &json!("fast")).unwrap_err().to_string();
         assert!(e.contains("holds a number, got a string"), "{e}");
+    }
+
+    #[test]
+    fn patterns_inside_keys_match_names() {
+        assert!(glob_match("cab mount * (front *)", "cab mount 1 (front left)"));
+        assert!(!glob_match("cab mount * (front *)", "cab mount 3 (rear left)"));
+        assert!(glob_match("*", ""));
+        assert!(glob_match("a*b*c", "abc") && glob_match("a*b*c", "aXbYc") && !glob_match("a*b*c", "acb"));
+        let mut d = json!({"m": {"cab mount 1 (front left)": {"c": 1.0}, "cab mount 2 (front right)": {"c": 1.0}, "cab mount 3 (rear left)": {"c": 1.0}}});
+        let p: ParamPath = "m.\"cab mount * (front *)\".c".parse().unwrap();
+        assert_eq!(p.to_string(), "m.\"cab mount * (front *)\".c");
+        assert_eq!(set(&mut d, &p, &json!(2.0)).unwrap(), 2);
+        assert_eq!(d["m"]["cab mount 3 (rear left)"]["c"], json!(1.0));
     }
 
     #[test]

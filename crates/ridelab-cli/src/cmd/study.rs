@@ -26,8 +26,14 @@ pub struct Args {
     #[command(subcommand)]
     merge: Option<MergeCommand>,
     /// The study file (TOML; docs/studies.md).
-    #[arg(value_name = "FILE.toml")]
+    #[arg(value_name = "FILE.toml", conflicts_with = "builtin")]
     file: Option<PathBuf>,
+    /// A built-in study instead of a file (jiao2020-hpi-damping).
+    #[arg(long, value_name = "NAME")]
+    builtin: Option<String>,
+    /// With --builtin: print its study file instead of running it.
+    #[arg(long, requires = "builtin")]
+    export: bool,
     /// Print the study's result as JSON on stdout.
     #[arg(long)]
     json: bool,
@@ -79,8 +85,12 @@ fn load(path: &Path) -> anyhow::Result<Study> {
         Ok(t) => t,
         Err(e) => crate::usage!("{}: cannot read the study file: {e}", path.display()),
     };
+    load_text(&text, path)
+}
+
+fn load_text(text: &str, path: &Path) -> anyhow::Result<Study> {
     let label = path.display().to_string();
-    let file = StudyFile::from_toml_str(&text, path).map_err(usage)?;
+    let file = StudyFile::from_toml_str(text, path).map_err(usage)?;
     Study::new(file, &label).map_err(usage)
 }
 
@@ -122,10 +132,27 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(MergeCommand::Merge { dirs, json, out }) = args.merge {
         return merge(&dirs, json, out.as_deref());
     }
-    let Some(file) = &args.file else {
-        crate::usage!("ridelab study: give a study file (FILE.toml) or `merge DIR...`")
+    let (study, file) = match (&args.file, &args.builtin) {
+        (Some(f), _) => (load(f)?, f.clone()),
+        (None, Some(name)) => {
+            let Some(text) = ridelab_study::design::builtin::by_name(name) else {
+                crate::usage!(
+                    "--builtin: no built-in study `{name}`; there are: {}",
+                    ridelab_study::design::builtin::names().join(", ")
+                );
+            };
+            if args.export {
+                print!("{text}");
+                return Ok(());
+            }
+            let label = PathBuf::from(format!("<builtin {name}>"));
+            (load_text(text, &label)?, label)
+        }
+        (None, None) => {
+            crate::usage!("ridelab study: give a study file (FILE.toml), --builtin NAME or `merge DIR...`")
+        }
     };
-    let study = load(file)?;
+    let file = &file;
     if let Some(n) = args.threads {
         if n == 0 {
             crate::usage!("--threads: must be at least 1");

@@ -14,8 +14,10 @@
 //!
 //! - [`spec`]: the study file and its checks.
 //! - [`sobol_indices`]: Saltelli's design and the Saltelli/Jansen estimators.
+//! - [`builtin`]: the studies shipped with ridelab.
 //! - [`fit`]: least-squares fitting to targets (Levenberg-Marquardt).
 
+pub mod builtin;
 pub mod fit;
 pub mod sobol_indices;
 pub mod spec;
