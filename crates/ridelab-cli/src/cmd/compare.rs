@@ -14,8 +14,6 @@ use ridelab_study::compare_run::{
     PreparedComparison,
 };
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 
 /// Arguments of `ridelab compare`.
 #[derive(clap::Args)]
@@ -100,19 +98,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(n) = args.threads {
         rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("--threads")?;
     }
-    // Ctrl-C sets the flag: running mounts stop, finished ones are kept and
-    // written, marked incomplete (exit code 130). A second Ctrl-C exits at once.
-    let cancel = Arc::new(AtomicBool::new(false));
-    {
-        let flag = cancel.clone();
-        ctrlc::set_handler(move || {
-            if flag.swap(true, Ordering::SeqCst) {
-                std::process::exit(130);
-            }
-        })
-        .context("cannot install the Ctrl-C handler")?;
-    }
-    let bar = progress_bar((pc.mounts.len() as u64) * args.seeds);
+    // Ctrl-C: running mounts stop, finished ones are kept and written, marked incomplete.
+    let cancel = super::long_run::ctrl_c_flag()?;
+    let bar = super::long_run::progress_bar((pc.mounts.len() as u64) * args.seeds, 0, "runs");
     let on_done = |m: &str, ok: bool| {
         bar.inc(1);
         bar.set_message(format!("{m} {}", if ok { "done" } else { "FAILED" }));
@@ -164,22 +152,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         );
     }
     Ok(())
-}
-
-fn progress_bar(n: u64) -> indicatif::ProgressBar {
-    use std::io::IsTerminal;
-    if !std::io::stderr().is_terminal() {
-        return indicatif::ProgressBar::hidden();
-    }
-    let bar = indicatif::ProgressBar::new(n);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} runs {msg}",
-        )
-        .expect("valid template"),
-    );
-    bar.enable_steady_tick(std::time::Duration::from_millis(200));
-    bar
 }
 
 /// One line on the calibration (or its absence), for the screen and the report.

@@ -10,6 +10,7 @@ pub mod evaluate;
 pub mod frf;
 pub mod linearisation_args;
 pub mod linearise_at;
+pub mod long_run;
 pub mod modes;
 pub mod preset;
 pub mod run_args;

@@ -15,8 +15,8 @@ use ridelab_study::design::spec::StudyFile;
 use ridelab_study::design::{self, Point, RunOptions, Study, StudyReport};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::atomic::Ordering;
+use std::sync::Mutex;
 
 /// Arguments of `ridelab study`.
 #[derive(clap::Args)]
@@ -194,18 +194,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         None => None,
     };
     let failed_write: Mutex<Option<String>> = Mutex::new(None);
-    let cancel = Arc::new(AtomicBool::new(false));
-    {
-        let flag = cancel.clone();
-        ctrlc::set_handler(move || {
-            if flag.swap(true, Ordering::SeqCst) {
-                std::process::exit(130);
-            }
-        })
-        .context("cannot install the Ctrl-C handler")?;
-    }
+    let cancel = super::long_run::ctrl_c_flag()?;
     let planned = study.design().len();
-    let bar = progress_bar(planned.max(study.file.study.max_runs.unwrap_or(0)) as u64, done.len() as u64);
+    let total = planned.max(study.file.study.max_runs.unwrap_or(0)) as u64;
+    let bar = super::long_run::progress_bar(total, done.len() as u64, "points");
     let on_point = |p: &Point| {
         bar.inc(1);
         if let Some(w) = &writer {
@@ -347,21 +339,4 @@ fn print_human(r: &StudyReport) {
     if let Some(o) = &r.optimiser {
         println!("optimiser: {o}");
     }
-}
-
-fn progress_bar(n: u64, done: u64) -> indicatif::ProgressBar {
-    use std::io::IsTerminal;
-    if !std::io::stderr().is_terminal() || n == 0 {
-        return indicatif::ProgressBar::hidden();
-    }
-    let bar = indicatif::ProgressBar::new(n);
-    bar.set_position(done);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} points, ETA {eta}",
-        )
-        .expect("valid template"),
-    );
-    bar.enable_steady_tick(std::time::Duration::from_millis(200));
-    bar
 }
