@@ -89,7 +89,9 @@ fn points_do_not_depend_on_threads_shards_or_resume() {
     assert_eq!(one["points"][0]["status"], "ok");
     assert!(one["points"][0]["responses"]["seat_heave"]["weighted_rms"].as_f64().unwrap() > 0.0);
     assert!(one["best"]["objective"].as_f64().is_some());
-    for f in ["study.toml", "points.jsonl", "study.json"] {
+    for f in
+        ["study.toml", "points.jsonl", "study.json", "report.html", "main_effect_0.svg", "interaction.svg"]
+    {
         assert!(Path::new(&s.path("all")).join(f).is_file(), "{f}");
     }
     assert_eq!(lines(&Path::new(&s.path("all")).join("points.jsonl")), 6);

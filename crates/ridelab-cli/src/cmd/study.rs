@@ -7,8 +7,9 @@
 //! absolute), `points.jsonl` (one JSON object per finished point, appended
 //! and flushed as each finishes, in the order they finish; pandas reads it
 //! with `read_json(path, lines=True)`, polars with `read_ndjson`) and, at
-//! the end, `study.json` (what `--json` prints). `--resume` continues a
-//! study in its `--out` folder without running a point twice.
+//! the end, `study.json` (what `--json` prints), `report.html` and its
+//! figures. `--resume` continues a study in its `--out` folder without
+//! running a point twice.
 
 use anyhow::Context;
 use ridelab_study::design::spec::StudyFile;
@@ -37,7 +38,8 @@ pub struct Args {
     /// Print the study's result as JSON on stdout.
     #[arg(long)]
     json: bool,
-    /// Write study.toml, points.jsonl (each point as it finishes) and study.json into DIR.
+    /// Write study.toml, points.jsonl (each point as it finishes), study.json and
+    /// report.html (with its figures) into DIR.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Worker threads (default: all cores). Points do not depend on it.
@@ -216,7 +218,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(e) = failed_write.lock().expect("flag").take() {
         anyhow::bail!("{e}; the points written so far are kept (--resume continues)");
     }
-    finish(&report, args.json, args.out.as_deref())?;
+    finish(&study, &report, args.json, args.out.as_deref())?;
     if cancel.load(Ordering::SeqCst) {
         return Err(anyhow::Error::new(super::Interrupted(format!(
             "study interrupted by Ctrl-C: {} of {} points finished{}",
@@ -238,11 +240,12 @@ fn merge(dirs: &[PathBuf], json: bool, out: Option<&Path>) -> anyhow::Result<()>
         shards.push(read_points(d)?);
     }
     let report = design::merge(&study, shards).map_err(usage)?;
-    finish(&report, json, out)
+    finish(&study, &report, json, out)
 }
 
-/// Writes study.json (with --out) and prints the result.
-fn finish(report: &StudyReport, json: bool, out: Option<&Path>) -> anyhow::Result<()> {
+/// Writes study.json, report.html and its figures (with --out; the report
+/// runs the baseline once more) and prints the result.
+fn finish(study: &Study, report: &StudyReport, json: bool, out: Option<&Path>) -> anyhow::Result<()> {
     if let Some(dir) = out {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("--out {}: cannot create directory", dir.display()))?;
@@ -252,6 +255,9 @@ fn finish(report: &StudyReport, json: bool, out: Option<&Path>) -> anyhow::Resul
             Ok(writeln!(w)?)
         })
         .with_context(|| format!("writing {}", path.display()))?;
+        let baseline = study.baseline();
+        design::report::write_report(report, baseline.ok().then_some(&baseline), dir)
+            .with_context(|| format!("writing {}", dir.join("report.html").display()))?;
     }
     if json {
         println!("{}", serde_json::to_string_pretty(report)?);

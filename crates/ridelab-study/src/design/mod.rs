@@ -16,9 +16,11 @@
 //! - [`sobol_indices`]: Saltelli's design and the Saltelli/Jansen estimators.
 //! - [`builtin`]: the studies shipped with ridelab.
 //! - [`fit`]: least-squares fitting to targets (Levenberg-Marquardt).
+//! - [`report`]: the study's `report.html` and figures.
 
 pub mod builtin;
 pub mod fit;
+pub mod report;
 pub mod sobol_indices;
 pub mod spec;
 
@@ -302,6 +304,11 @@ impl Study {
             }
             (StudyKind::Optimise | StudyKind::Fit, _) => Vec::new(),
         }
+    }
+
+    /// The study's run with no parameter changed (the report's baseline).
+    pub fn baseline(&self) -> Point {
+        evaluate_with(&self.base, 0, &[], &self.terrain)
     }
 
     /// Runs the point at `index` with `values`.
