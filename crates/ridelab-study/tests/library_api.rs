@@ -283,3 +283,80 @@ target = {}
     let se = fit.standard_errors.as_ref().expect("two targets, one parameter: estimable");
     assert!(se["connection.seat_suspension.element.stiffness_n_per_m"] < 0.01 * k, "{se:?}");
 }
+
+/// A comparison study on the cab-and-chassis machine: each point compares
+/// two variants, names their responses `MOUNT.RESPONSE` and their
+/// reductions `reduction.MOUNT.RESPONSE`, and a sweep with targets picks
+/// the least sum of squared relative residuals; a point's numbers equal a
+/// direct comparison's.
+#[test]
+fn a_comparison_study_names_mounts_and_reductions() {
+    use ridelab_study::design::spec::StudyFile;
+    use ridelab_study::design::{run, squared_residuals, RunOptions, Study};
+    let VehicleSource::File(v) = cab_chassis() else { unreachable!() };
+    let text = format!(
+        r#"[study]
+kind = "sweep"
+vehicle = "{}"
+compare = ["rubber", "hydraulic"]
+[run]
+duration_s = 4.0
+settle_s = 1.0
+sample_rate_hz = 256.0
+speed_m_per_s = 3.0
+[[parameter]]
+path = "run.terrain.scale"
+values = [0.5, 1.0]
+[[objective]]
+response = "hydraulic.seat_heave"
+metric = "weighted_rms"
+target = 1.0
+[[objective]]
+response = "reduction.hydraulic.seat_heave"
+metric = "weighted_rms_percent"
+target = 10.0
+"#,
+        v.display()
+    );
+    let study =
+        Study::new(StudyFile::from_toml_str(&text, std::path::Path::new("c.toml")).unwrap(), "c.toml")
+            .unwrap();
+    let rep = run(&study, &RunOptions::default()).unwrap();
+    assert_eq!(rep.points.len(), 2);
+    let p = &rep.points[1];
+    assert!(p.ok(), "{}", p.status);
+    // The point's numbers are a comparison's at scale 1.
+    let request = CompareRequest {
+        scenario: Scenario {
+            terrain: TerrainRequest { scale: Some(1.0), ..Default::default() },
+            duration_s: 4.0,
+            settle_s: 1.0,
+            ..short(None)
+        },
+        mounts: Some(vec!["rubber".into(), "hydraulic".into()]),
+        calibration: CalibrationRequest::Off,
+        ..Default::default()
+    };
+    let direct =
+        compare_run::run(&compare_run::prepare(&request).unwrap(), &CompareHooks::default()).unwrap();
+    let c = &direct.comparison;
+    assert_eq!(
+        p.responses["hydraulic.seat_heave"]["weighted_rms"],
+        c.mounts["hydraulic"].responses["seat_heave"].weighted_rms.unwrap()
+    );
+    assert_eq!(
+        p.responses["reduction.hydraulic.seat_heave"]["weighted_rms_percent"],
+        c.reductions["hydraulic"]["seat_heave"].weighted_rms_percent.unwrap()
+    );
+    let best = rep.best.unwrap();
+    let ssr: Vec<f64> = rep.points.iter().map(|p| squared_residuals(&study.file, p).unwrap()).collect();
+    assert_eq!(best.objective, ssr.iter().copied().fold(f64::INFINITY, f64::min));
+    // A response not named MOUNT.RESPONSE is refused.
+    let bad = text.replace(
+        "hydraulic.seat_heave\"\nmetric = \"weighted_rms\"",
+        "seat_heave\"\nmetric = \"weighted_rms\"",
+    );
+    let e = Study::new(StudyFile::from_toml_str(&bad, std::path::Path::new("c.toml")).unwrap(), "c.toml")
+        .unwrap_err();
+    assert!(e.to_string().contains("MOUNT.RESPONSE"), "{e}");
+}

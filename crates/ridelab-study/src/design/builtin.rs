@@ -2,8 +2,10 @@
 //! and exportable (`ridelab study --builtin NAME --export`).
 
 /// Name -> the study file's text.
-pub const BUILTIN: &[(&str, &str)] =
-    &[("jiao2020-hpi-damping", include_str!("../../studies/jiao2020-hpi-damping.toml"))];
+pub const BUILTIN: &[(&str, &str)] = &[
+    ("jiao2020-hpi-damping", include_str!("../../studies/jiao2020-hpi-damping.toml")),
+    ("jiao2020-reproduction", include_str!("../../studies/jiao2020-reproduction.toml")),
+];
 
 /// The study file of a built-in study.
 pub fn by_name(name: &str) -> Option<&'static str> {

@@ -152,6 +152,65 @@ pub fn evaluate_with(
     point
 }
 
+/// Runs one point of a comparison study: `base` with `parameters` set,
+/// every variant of `mounts` on the same ground (no calibration: the
+/// roughness is the study's). The point's responses are keyed
+/// `MOUNT.RESPONSE` (every scalar metric) and `reduction.MOUNT.RESPONSE`
+/// (`weighted_rms_percent`, `rms_percent`, `max_psd_below_4hz_percent`:
+/// percent lower than the first mount).
+pub fn evaluate_compare(
+    base: &Scenario,
+    index: usize,
+    parameters: &[(ParamPath, Value)],
+    mounts: &[String],
+) -> Point {
+    use crate::compare_run::{self, CalibrationRequest, CompareHooks, CompareRequest};
+    let edits: Vec<Edit> =
+        parameters.iter().map(|(p, v)| Edit { path: p.clone(), value: v.clone() }).collect();
+    let mut point = Point {
+        index,
+        parameters: parameters.iter().map(|(p, v)| (p.to_string(), v.clone())).collect(),
+        responses: BTreeMap::new(),
+        elements: BTreeMap::new(),
+        status: "ok".into(),
+    };
+    let run = base.with_edits(&edits).map_err(|e| e.to_string()).and_then(|s| {
+        let request = CompareRequest {
+            scenario: Scenario { mount: None, ..s },
+            mounts: Some(mounts.to_vec()),
+            baseline: Some(mounts[0].clone()),
+            seeds: 1,
+            calibration: CalibrationRequest::Off,
+            keep_series: false,
+        };
+        let pc = compare_run::prepare(&request).map_err(|e| e.to_string())?;
+        compare_run::run(&pc, &CompareHooks::default()).map_err(|e| e.to_string())
+    });
+    match run {
+        Ok(r) if r.is_complete() => {
+            let c = &r.comparison;
+            for (m, run) in &c.mounts {
+                for (name, resp) in &run.responses {
+                    let v = serde_json::to_value(resp).expect("a report serialises");
+                    point.responses.insert(format!("{m}.{name}"), scalars(&v));
+                }
+            }
+            for (m, per) in &c.reductions {
+                for (name, red) in per {
+                    let v = serde_json::to_value(red).expect("a reduction serialises");
+                    point.responses.insert(format!("reduction.{m}.{name}"), scalars(&v));
+                }
+            }
+        }
+        Ok(r) => {
+            let failed: Vec<String> = r.comparison.failed.iter().map(|(m, e)| format!("{m}: {e}")).collect();
+            point.status = format!("a variant failed: {}", failed.join("; "));
+        }
+        Err(e) => point.status = e,
+    }
+    point
+}
+
 /// Errors of a study.
 #[derive(Debug, thiserror::Error)]
 pub enum StudyError {
@@ -212,7 +271,41 @@ impl Study {
             })?;
         }
         study.base.prepare().map_err(scenario_err)?;
+        let compare = study.file.study.compare.clone();
+        let kinds = vehicle.mount_kinds();
+        if let Some(m) = compare.as_ref().and_then(|ms| ms.iter().find(|m| !kinds.contains(m))) {
+            return Err(StudyError::Spec(SpecError {
+                file: label.into(),
+                key: "study.compare".into(),
+                reason: format!("unknown mount kind `{m}`; this vehicle has: {}", kinds.join(", ")),
+            }));
+        }
+        // In a comparison study a response is `MOUNT.RESPONSE` or `reduction.MOUNT.RESPONSE`.
+        let response_name = |r: &str| -> Result<(String, bool), String> {
+            let Some(ms) = &compare else { return Ok((r.to_string(), false)) };
+            let (reduction, rest) = match r.strip_prefix("reduction.") {
+                Some(rest) => (true, rest),
+                None => (false, r),
+            };
+            let Some((m, name)) = rest.split_once('.') else {
+                return Err(format!(
+                    "`{r}`: a comparison study names responses MOUNT.RESPONSE or reduction.MOUNT.RESPONSE"
+                ));
+            };
+            if !ms.iter().any(|x| x == m) {
+                return Err(format!("`{r}`: `{m}` is not one of the compared mounts ({})", ms.join(", ")));
+            }
+            Ok((name.to_string(), reduction))
+        };
         let names = |q: &Quantity| -> Result<(), String> {
+            if compare.is_some() && q.element.is_some() {
+                return Err("a comparison study has no element levels; name a response".into());
+            }
+            let resolved = match &q.response {
+                Some(r) => Some(response_name(r)?),
+                None => None,
+            };
+            let q = &Quantity { response: resolved.as_ref().map(|(n, _)| n.clone()), ..q.clone() };
             match (&q.response, &q.element) {
                 (Some(r), _) if !vehicle.responses.iter().any(|d| &d.name == r) => Err(format!(
                     "no response `{r}`; the vehicle has: {}",
@@ -225,7 +318,13 @@ impl Study {
             }
         };
         let metric_ok = |q: &Quantity| -> Result<(), String> {
-            let known: &[&str] = if q.response.is_some() { RESPONSE_METRICS } else { ELEMENT_METRICS };
+            let reduction =
+                q.response.as_deref().is_some_and(|r| compare.is_some() && r.starts_with("reduction."));
+            let known: &[&str] = match (reduction, q.response.is_some()) {
+                (true, _) => REDUCTION_METRICS,
+                (false, true) => RESPONSE_METRICS,
+                (false, false) => ELEMENT_METRICS,
+            };
             if known.contains(&q.metric.as_str()) {
                 Ok(())
             } else {
@@ -308,20 +407,26 @@ impl Study {
 
     /// The study's run with no parameter changed (the report's baseline).
     pub fn baseline(&self) -> Point {
-        evaluate_with(&self.base, 0, &[], &self.terrain)
+        self.evaluate(0, &[])
     }
 
     /// Runs the point at `index` with `values`.
     pub fn evaluate(&self, index: usize, values: &[Value]) -> Point {
         let params: Vec<(ParamPath, Value)> =
             self.paths.iter().cloned().zip(values.iter().cloned()).collect();
-        evaluate_with(&self.base, index, &params, &self.terrain)
+        match &self.file.study.compare {
+            Some(mounts) => evaluate_compare(&self.base, index, &params, mounts),
+            None => evaluate_with(&self.base, index, &params, &self.terrain),
+        }
     }
 }
 
 /// The metrics a response's point holds.
 pub const RESPONSE_METRICS: &[&str] =
     &["rms", "mean", "weighted_rms", "vdv", "msdv", "mtvv", "mtvv_exponential", "peak", "crest_factor"];
+
+/// The metrics of a comparison study's `reduction.MOUNT.RESPONSE`, percent.
+pub const REDUCTION_METRICS: &[&str] = &["weighted_rms_percent", "rms_percent", "max_psd_below_4hz_percent"];
 
 /// The metrics a connection's point holds.
 pub const ELEMENT_METRICS: &[&str] = &[
@@ -369,7 +474,7 @@ pub struct Best {
     pub index: usize,
     /// Its parameters.
     pub parameters: BTreeMap<String, Value>,
-    /// The objective's value there.
+    /// The objective's value there (with targets: the sum of squared relative residuals).
     pub objective: f64,
     /// Each constraint's quantity there (`response.metric` -> value).
     pub constraints: BTreeMap<String, f64>,
@@ -414,14 +519,27 @@ fn feasible(study: &StudyFile, p: &Point) -> bool {
         })
 }
 
-/// The best feasible point for the first objective.
+/// The sum of squared relative residuals `(value/target - 1)^2` of a
+/// point's objectives, when every objective has a target.
+pub fn squared_residuals(study: &StudyFile, p: &Point) -> Option<f64> {
+    study
+        .objective
+        .iter()
+        .map(|o| Some((p.value(&o.quantity)? / o.target? - 1.0).powi(2)))
+        .sum::<Option<f64>>()
+}
+
+/// The best feasible point: for the first objective, or, where every
+/// objective has a target, the least sum of squared relative residuals.
 fn best_of(study: &StudyFile, points: &[Point]) -> Option<Best> {
     let o = study.objective.first()?;
-    let sign = if o.goal == Goal::Maximise { -1.0 } else { 1.0 };
+    let targets = study.objective.iter().all(|o| o.target.is_some());
+    let sign = if o.goal == Goal::Maximise && !targets { -1.0 } else { 1.0 };
+    let score = |p: &Point| if targets { squared_residuals(study, p) } else { p.value(&o.quantity) };
     let p = points
         .iter()
         .filter(|p| feasible(study, p))
-        .filter_map(|p| p.value(&o.quantity).map(|v| (p, v)))
+        .filter_map(|p| score(p).map(|v| (p, v)))
         .min_by(|a, b| (sign * a.1).total_cmp(&(sign * b.1)))?;
     Some(Best {
         index: p.0.index,

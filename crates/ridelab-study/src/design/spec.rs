@@ -5,7 +5,7 @@
 //! [study]
 //! kind = "sweep"            # sweep | sensitivity | optimise | fit
 //! preset = "jiao2020"       # or: vehicle = "machine.toml" (relative to the study file)
-//! mount = "hpi"
+//! mount = "hpi"            # or: compare = ["tri", "hpi"] (responses named tri.seat_heave, reduction.hpi.seat_heave)
 //! # sampling = "grid"       # sweep: grid (of `values`) | lhs | sobol (of `range`s, `samples` points)
 //! # samples = 256           # lhs/sobol points; sensitivity: the base sample N (N*(d+2) runs)
 //! # seed = 1                # of the sampling and the bootstrap
@@ -21,7 +21,8 @@
 //! response = "seat_heave"         # or element = "CONNECTION" (its level: velocity_rms_m_per_s, compression_std_m, ...)
 //! metric = "weighted_rms"         # any scalar metric of simulate --json's responses (or elements)
 //! # goal = "minimise"             # minimise (default) | maximise
-//! # target = 0.65                 # fit: the value to meet (several objectives at once)
+//! # target = 0.65                 # fit, sweep: the value to meet (several objectives at once;
+//!                                 # a sweep's best is then the least sum of squared relative residuals)
 //! [[constraint]]
 //! element = "front mount left"
 //! metric = "compression_std_m"
@@ -68,6 +69,11 @@ pub struct StudyHeader {
     /// The mount variant.
     #[serde(default)]
     pub mount: Option<String>,
+    /// Instead of one mount: compare these variants at every point (the
+    /// first is the baseline of the reductions; responses are then named
+    /// `MOUNT.RESPONSE` and `reduction.MOUNT.RESPONSE`).
+    #[serde(default)]
+    pub compare: Option<Vec<String>>,
     /// How a sweep places its points (default grid).
     #[serde(default)]
     pub sampling: Option<Sampling>,
@@ -305,6 +311,12 @@ impl StudyFile {
         if self.study.preset.is_some() && self.study.vehicle.is_some() {
             return bad("study.vehicle".into(), "give `preset` or `vehicle`, not both".into());
         }
+        if self.study.compare.is_some() && self.study.mount.is_some() {
+            return bad("study.compare".into(), "give `mount` or `compare`, not both".into());
+        }
+        if self.study.compare.as_ref().is_some_and(|c| c.len() < 2) {
+            return bad("study.compare".into(), "compare two or more mount variants".into());
+        }
         if self.parameter.is_empty() {
             return bad("parameter".into(), "a study needs at least one [[parameter]]".into());
         }
@@ -403,8 +415,24 @@ impl StudyFile {
                     )
                 }
                 (StudyKind::Fit, Some(_)) => {}
+                (StudyKind::Sweep, Some(t)) if !(t.is_finite() && t != 0.0) => {
+                    return bad(
+                        format!("objective[{i}].target"),
+                        format!("must be finite and not 0, got {t}"),
+                    )
+                }
+                (StudyKind::Sweep, _)
+                    if self.objective.iter().any(|o| o.target.is_some())
+                        != self.objective.iter().all(|o| o.target.is_some()) =>
+                {
+                    return bad(
+                        format!("objective[{i}].target"),
+                        "a sweep with targets needs one for every objective".into(),
+                    )
+                }
+                (StudyKind::Sweep, _) => {}
                 (_, Some(_)) => {
-                    return bad(format!("objective[{i}].target"), "only a fit has targets".into())
+                    return bad(format!("objective[{i}].target"), "only a fit or a sweep has targets".into())
                 }
                 (_, None) => {}
             }
