@@ -168,8 +168,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             y_label: "Weighted r.m.s. (m/s²)".into(),
             categories: MOUNTS.iter().map(|m| m.to_string()).collect(),
             groups: vec![
-                BarGroup { label: "ridelab".into(), values: ours.iter().map(|v| Some(*v)).collect() },
-                BarGroup { label: "paper".into(), values: paper.to_vec() },
+                BarGroup::new("ridelab", ours.iter().map(|v| Some(*v)).collect()),
+                BarGroup::new("paper", paper.to_vec()),
             ],
         }),
     };

@@ -41,18 +41,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         y_label: "Reduction (%)".into(),
         categories: ["tri", "pi", "hi", "ahi", "hpi"].iter().map(|s| s.to_string()).collect(),
         groups: vec![
-            BarGroup {
-                label: "seat heave".into(),
-                values: vec![Some(0.0), Some(12.4), Some(-5.1), Some(33.6), Some(40.3)],
-            },
-            BarGroup {
-                label: "cab pitch".into(),
-                values: vec![Some(0.0), Some(-8.0), Some(10.0), None, Some(25.0)],
-            },
-            BarGroup {
-                label: "cab roll".into(),
-                values: vec![Some(0.0), Some(3.0), Some(7.5), Some(15.0), Some(21.0)],
-            },
+            BarGroup::new("seat heave", vec![Some(0.0), Some(12.4), Some(-5.1), Some(33.6), Some(40.3)]),
+            BarGroup::new("cab pitch", vec![Some(0.0), Some(-8.0), Some(10.0), None, Some(25.0)]),
+            BarGroup::new("cab roll", vec![Some(0.0), Some(3.0), Some(7.5), Some(15.0), Some(21.0)]),
         ],
     };
     for fig in [

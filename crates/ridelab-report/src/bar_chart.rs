@@ -17,6 +17,22 @@ pub struct BarGroup {
     /// One value per category, in the chart's y unit; `None` (or a NaN) draws
     /// no bar and writes "n/a".
     pub values: Vec<Option<f64>>,
+    /// Half-widths of an error bar per category, in the y unit (e.g. a 95 %
+    /// confidence half-width); empty, or `None` for a category: no error bar.
+    #[serde(default)]
+    pub errors: Vec<Option<f64>>,
+}
+
+impl BarGroup {
+    /// A group without error bars.
+    pub fn new(label: impl Into<String>, values: Vec<Option<f64>>) -> Self {
+        Self { label: label.into(), values, errors: Vec::new() }
+    }
+
+    /// The error half-width of category `ci`, if it has a finite one.
+    fn error(&self, ci: usize) -> Option<f64> {
+        self.errors.get(ci).copied().flatten().filter(|e| e.is_finite() && *e > 0.0)
+    }
 }
 
 /// A grouped bar chart.
@@ -60,6 +76,15 @@ impl BarChart {
             return Err(invalid(format!("bar chart `{}` has no groups", self.title)));
         }
         for g in &self.groups {
+            if !g.errors.is_empty() && g.errors.len() != self.categories.len() {
+                return Err(invalid(format!(
+                    "bar chart `{}`: group `{}` has {} error bars for {} categories",
+                    self.title,
+                    g.label,
+                    g.errors.len(),
+                    self.categories.len()
+                )));
+            }
             if g.values.len() != self.categories.len() {
                 return Err(invalid(format!(
                     "bar chart `{}`: group `{}` has {} values for {} categories",
@@ -70,8 +95,14 @@ impl BarChart {
                 )));
             }
         }
-        let vals = self.groups.iter().flat_map(|g| g.values.iter().flatten()).filter(|v| v.is_finite());
-        let (lo, hi) = vals.fold((0.0f64, 0.0f64), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
+        // The extent covers the bars and their error bars.
+        let vals = self.groups.iter().flat_map(|g| {
+            g.values
+                .iter()
+                .enumerate()
+                .filter_map(|(ci, v)| v.filter(|v| v.is_finite()).map(|v| (v, g.error(ci).unwrap_or(0.0))))
+        });
+        let (lo, hi) = vals.fold((0.0f64, 0.0f64), |(lo, hi), (v, e)| (lo.min(v - e), hi.max(v + e)));
         let (lo, hi) = if hi - lo <= 0.0 { (0.0, 1.0) } else { (lo, hi) };
         // Headroom above for value labels and the legend.
         let span = hi - lo;
@@ -154,8 +185,22 @@ impl BarChart {
                 .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 14, y + 6)], color.filled()));
             for (ci, v) in group.values.iter().enumerate() {
                 let xc = x0(ci) + w / 2.0;
+                let e = v.filter(|v| v.is_finite()).and_then(|_| group.error(ci));
+                if let (Some(v), Some(e)) = (v, e) {
+                    // The error bar: a whisker from v - e to v + e with caps.
+                    let cap = w / 6.0;
+                    let lines = [
+                        vec![(xc, v - e), (xc, v + e)],
+                        vec![(xc - cap, v - e), (xc + cap, v - e)],
+                        vec![(xc - cap, v + e), (xc + cap, v + e)],
+                    ];
+                    chart
+                        .draw_series(lines.into_iter().map(|l| PathElement::new(l, BLACK.stroke_width(1))))
+                        .map_err(|e| err(e.to_string()))?;
+                }
                 let (text, at, st, vpos) = match v.filter(|v| v.is_finite()) {
-                    Some(v) => (sig3(v), v, &value_style, if v >= 0.0 { VPos::Bottom } else { VPos::Top }),
+                    Some(v) if v >= 0.0 => (sig3(v), v + e.unwrap_or(0.0), &value_style, VPos::Bottom),
+                    Some(v) => (sig3(v), v - e.unwrap_or(0.0), &value_style, VPos::Top),
                     None => ("n/a".to_string(), 0.0, &na_style, VPos::Bottom),
                 };
                 let st = st.clone().pos(Pos::new(HPos::Center, vpos));

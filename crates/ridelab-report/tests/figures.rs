@@ -182,14 +182,8 @@ fn bar_chart_with_missing_values_and_shape_errors() {
         y_label: "r.m.s. (m/s²)".into(),
         categories: ["tri", "pi", "hi", "ahi", "hpi"].iter().map(|s| s.to_string()).collect(),
         groups: vec![
-            BarGroup {
-                label: "ridelab".into(),
-                values: vec![Some(0.65), Some(0.5), Some(0.4), Some(f64::NAN), Some(0.3)],
-            },
-            BarGroup {
-                label: "paper".into(),
-                values: vec![Some(0.6), None, Some(0.45), Some(0.35), Some(0.31)],
-            },
+            BarGroup::new("ridelab", vec![Some(0.65), Some(0.5), Some(0.4), Some(f64::NAN), Some(0.3)]),
+            BarGroup::new("paper", vec![Some(0.6), None, Some(0.45), Some(0.35), Some(0.31)]),
         ],
     };
     let w = write_figure(&Figure { file_stem: "bar".into(), kind: FigureKind::Bar(chart.clone()) }, &dir)
@@ -246,4 +240,37 @@ fn single_points_constant_series_and_new_directories_work() {
     let w = write_figure(&line("single", plot), &dir).unwrap();
     assert!(w.svg_path.exists() && w.png_path.exists());
     assert!(w.svg.contains("<circle"), "single points are drawn as dots");
+}
+
+/// Error bars: drawn as whiskers (a vertical line and two caps) within the
+/// y extent, and refused when their count does not match the categories.
+#[test]
+fn bar_error_bars_are_drawn_within_the_extent() {
+    let dir = std::env::temp_dir().join(format!("ridelab-report-errbars-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let group = BarGroup {
+        label: "first order".into(),
+        values: vec![Some(0.5), Some(0.1)],
+        errors: vec![Some(0.2), None],
+    };
+    // A second group reaching 0.7 = 0.5 + 0.2 gives both charts the same y extent (and ticks).
+    let other = BarGroup::new("total", vec![Some(0.7), None]);
+    let chart = BarChart {
+        title: "Sobol indices".into(),
+        y_label: "index".into(),
+        categories: vec!["a".into(), "b".into()],
+        groups: vec![group.clone(), other.clone()],
+    };
+    let w = write_figure(&Figure { file_stem: "errbars".into(), kind: FigureKind::Bar(chart.clone()) }, &dir)
+        .unwrap();
+    assert_svg(&w.svg);
+    let plain =
+        BarChart { groups: vec![BarGroup::new("first order", group.values.clone()), other], ..chart.clone() };
+    let p = write_figure(&Figure { file_stem: "plain".into(), kind: FigureKind::Bar(plain) }, &dir).unwrap();
+    let count = |svg: &str| svg.matches("<polyline").count();
+    assert_eq!(count(&w.svg), count(&p.svg) + 3, "the whisker and its two caps");
+    let bad = BarChart { groups: vec![BarGroup { errors: vec![Some(0.1)], ..group }], ..chart };
+    let e = write_figure(&Figure { file_stem: "bad".into(), kind: FigureKind::Bar(bad) }, &dir).unwrap_err();
+    assert!(e.to_string().contains("1 error bars for 2 categories"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -271,11 +271,11 @@ pub fn write_figures(
             .iter()
             .map(|m| c.mounts.get(m).and_then(|r| r.responses.get(name)).and_then(|r| r.weighted_rms))
             .collect();
-        let mut groups = vec![BarGroup { label: "ridelab".into(), values: ours }];
+        let mut groups = vec![BarGroup::new("ridelab", ours)];
         if let Some(p) = &c.published {
             let v: Vec<Option<f64>> = c.order.iter().map(|m| p.weighted_rms_of(m, name)).collect();
             if v.iter().any(|v| v.is_some()) {
-                groups.push(BarGroup { label: "published".into(), values: v });
+                groups.push(BarGroup::new("published", v));
             }
         }
         figs.push(write_figure(

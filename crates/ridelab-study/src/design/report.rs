@@ -2,8 +2,8 @@
 //! the points' table; for a sweep, main effects (the objective's mean at
 //! each value of each parameter, or in eight bins of a sampled range) and,
 //! for a grid of two or more parameters, the interaction of the first two;
-//! for a sensitivity study, the indices as bars with their confidence in a
-//! table; for an optimisation or a fit, the convergence history; and the
+//! for a sensitivity study, the indices as bars with their 95 % confidence
+//! as error bars (and in a table); for an optimisation or a fit, the convergence history; and the
 //! best design's responses beside the baseline's (the study's run with no
 //! parameter changed).
 
@@ -192,8 +192,16 @@ fn figures(r: &StudyReport, q: Option<&Quantity>) -> Vec<Figure> {
                         y_label: "index (dimensionless)".into(),
                         categories: cats,
                         groups: vec![
-                            BarGroup { label: "first order".into(), values: get(|s| s.first_order) },
-                            BarGroup { label: "total".into(), values: get(|s| s.total) },
+                            BarGroup {
+                                label: "first order".into(),
+                                values: get(|s| s.first_order),
+                                errors: get(|s| s.first_order_conf),
+                            },
+                            BarGroup {
+                                label: "total".into(),
+                                values: get(|s| s.total),
+                                errors: get(|s| s.total_conf),
+                            },
                         ],
                     }),
                 });
