@@ -253,7 +253,7 @@ pub fn prepare(request: &CompareRequest) -> Result<PreparedComparison, CompareRu
         .into());
     }
     let scenario = Scenario { mount: Some(baseline.clone()), ..request.scenario.clone() };
-    let prepared = scenario.prepare()?;
+    let prepared = scenario.prepare_loaded(vehicle.clone(), label)?;
     let calibration = match &request.calibration {
         CalibrationRequest::Off => None,
         CalibrationRequest::Target(t) => {

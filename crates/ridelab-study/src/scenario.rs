@@ -602,6 +602,12 @@ impl Scenario {
     pub fn prepare(&self) -> Result<Prepared, ScenarioError> {
         self.check_run()?;
         let (vehicle, label) = self.load_vehicle()?;
+        self.prepare_loaded(vehicle, label)
+    }
+
+    /// The rest of [`Scenario::prepare`] for a vehicle already loaded by
+    /// [`Scenario::load_vehicle`] (the run options already checked).
+    pub fn prepare_loaded(&self, vehicle: VehicleFile, label: PathBuf) -> Result<Prepared, ScenarioError> {
         let assembly = Assembly::new(&vehicle, self.mount.as_deref(), &label)?;
         let terrain = self.terrain.spec(&vehicle.default_terrain())?;
         let prepared = Prepared { scenario: self.clone(), vehicle, label, assembly, terrain };
@@ -666,10 +672,7 @@ impl Prepared {
                 ridelab_terrain::generate(&s, lo, hi)?
             }
             (None, Some(path)) => {
-                let csv = |source| ScenarioError::TerrainCsv { path: path.clone(), source };
-                let p = Profile::read_csv_path(path).map_err(csv)?;
-                p.check_covers(lo, hi).map_err(csv)?;
-                p.scaled(self.scenario.terrain.scale.unwrap_or(1.0) * scale)?
+                read_profile(path, lo, hi, self.scenario.terrain.scale.unwrap_or(1.0) * scale)?
             }
             (None, None) => unreachable!("a scenario without a terrain spec has a profile file"),
         };
@@ -721,6 +724,20 @@ impl Prepared {
     pub fn mount_name(&self) -> Option<String> {
         self.assembly.mount.clone().or_else(|| self.vehicle.mounts.as_ref().map(|m| m.default.clone()))
     }
+}
+
+/// A terrain profile file (`x_m,left_m,right_m`), checked to cover
+/// `lo_m .. hi_m` (m along the tracks) and scaled by `scale`; errors name the file.
+pub fn read_profile(
+    path: &std::path::Path,
+    lo_m: f64,
+    hi_m: f64,
+    scale: f64,
+) -> Result<Profile, ScenarioError> {
+    let csv = |source| ScenarioError::TerrainCsv { path: path.to_path_buf(), source };
+    let p = Profile::read_csv_path(path).map_err(csv)?;
+    p.check_covers(lo_m, hi_m).map_err(csv)?;
+    Ok(p.scaled(scale)?)
 }
 
 /// A run's terrain as reported: `summary` always; `spec` for generated

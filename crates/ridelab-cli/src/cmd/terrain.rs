@@ -3,7 +3,7 @@
 
 use super::scenario_flags::lift;
 use anyhow::Context;
-use ridelab_study::scenario::{ScenarioError, TerrainRequest};
+use ridelab_study::scenario::{read_profile, TerrainRequest};
 use ridelab_terrain::spec_parse::parse_band;
 use ridelab_terrain::{check, generate, Profile, TerrainSpec};
 use std::path::PathBuf;
@@ -87,10 +87,8 @@ impl TerrainOptions {
     ) -> anyhow::Result<Profile> {
         let Some(spec) = self.spec(default)? else {
             let path = self.terrain_csv.as_ref().expect("no spec means a CSV file");
-            let csv = |e| lift(ScenarioError::TerrainCsv { path: path.clone(), source: e });
-            let p = Profile::read_csv_path(path).map_err(csv)?;
-            p.check_covers(need_start_m, need_end_m).map_err(csv)?;
-            return Ok(p.scaled(self.roughness_scale.unwrap_or(1.0))?);
+            let scale = self.roughness_scale.unwrap_or(1.0);
+            return read_profile(path, need_start_m, need_end_m, scale).map_err(lift);
         };
         Ok(generate(&spec, need_start_m, need_end_m)?)
     }

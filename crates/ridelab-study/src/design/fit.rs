@@ -224,11 +224,7 @@ pub fn fit(study: &Study, opts: &RunOptions<'_>) -> StudyReport {
             let target = o.target.expect("checked");
             (
                 o.quantity.key(),
-                super::fit::FitResidual {
-                    value: best.value(&o.quantity).unwrap_or(f64::NAN),
-                    target,
-                    relative: *rel,
-                },
+                FitResidual { value: best.value(&o.quantity).unwrap_or(f64::NAN), target, relative: *rel },
             )
         })
         .collect();

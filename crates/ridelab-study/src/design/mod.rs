@@ -53,6 +53,17 @@ pub struct Point {
 }
 
 impl Point {
+    /// A point with its parameters and no results yet, status `status`.
+    fn pending(index: usize, parameters: &[(ParamPath, Value)], status: &str) -> Self {
+        Point {
+            index,
+            parameters: parameters.iter().map(|(p, v)| (p.to_string(), v.clone())).collect(),
+            responses: BTreeMap::new(),
+            elements: BTreeMap::new(),
+            status: status.into(),
+        }
+    }
+
     /// The value of a quantity, if the point has it.
     pub fn value(&self, q: &Quantity) -> Option<f64> {
         let table = match (&q.response, &q.element) {
@@ -106,28 +117,17 @@ impl TerrainCache {
     }
 }
 
-/// Runs one point: `base` with `parameters` set.
-pub fn evaluate(base: &Scenario, index: usize, parameters: &[(ParamPath, Value)]) -> Point {
-    evaluate_with(base, index, parameters, &TerrainCache::default())
-}
-
-/// As [`evaluate`], with generated terrain shared through `cache`.
+/// Runs one point: `base` with `parameters` set, generated terrain shared
+/// through `cache`.
 pub fn evaluate_with(
     base: &Scenario,
     index: usize,
     parameters: &[(ParamPath, Value)],
     cache: &TerrainCache,
 ) -> Point {
-    let shown = parameters.iter().map(|(p, v)| (p.to_string(), v.clone())).collect();
     let edits: Vec<Edit> =
         parameters.iter().map(|(p, v)| Edit { path: p.clone(), value: v.clone() }).collect();
-    let mut point = Point {
-        index,
-        parameters: shown,
-        responses: BTreeMap::new(),
-        elements: BTreeMap::new(),
-        status: "ok".into(),
-    };
+    let mut point = Point::pending(index, parameters, "ok");
     let run = base
         .with_edits(&edits)
         .and_then(|s| s.prepare())
@@ -167,13 +167,7 @@ pub fn evaluate_compare(
     use crate::compare_run::{self, CalibrationRequest, CompareHooks, CompareRequest};
     let edits: Vec<Edit> =
         parameters.iter().map(|(p, v)| Edit { path: p.clone(), value: v.clone() }).collect();
-    let mut point = Point {
-        index,
-        parameters: parameters.iter().map(|(p, v)| (p.to_string(), v.clone())).collect(),
-        responses: BTreeMap::new(),
-        elements: BTreeMap::new(),
-        status: "ok".into(),
-    };
+    let mut point = Point::pending(index, parameters, "ok");
     let run = base.with_edits(&edits).map_err(|e| e.to_string()).and_then(|s| {
         let request = CompareRequest {
             scenario: Scenario { mount: None, ..s },
@@ -711,13 +705,9 @@ fn optimise(study: &Study, opts: &RunOptions<'_>) -> Result<StudyReport, StudyEr
         let index = points.lock().expect("points").len();
         let p = match done.iter().find(|p| p.index == index) {
             Some(p) => p.clone(),
-            None if opts.cancel.as_ref().is_some_and(|c| c.load(Ordering::SeqCst)) => Point {
-                index,
-                parameters: BTreeMap::new(),
-                responses: BTreeMap::new(),
-                elements: BTreeMap::new(),
-                status: "cancelled".into(),
-            },
+            None if opts.cancel.as_ref().is_some_and(|c| c.load(Ordering::SeqCst)) => {
+                Point::pending(index, &[], "cancelled")
+            }
             None => {
                 let p = study.evaluate(index, &values);
                 if let Some(cb) = opts.on_point {

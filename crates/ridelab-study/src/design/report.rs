@@ -60,11 +60,8 @@ fn line(stem: &str, title: String, x_label: String, y_label: String, series: Vec
 
 /// Mean of `q` at each distinct value of parameter `path` (or in bins).
 fn main_effect(points: &[Point], path: &str, q: &Quantity, grid: bool) -> Series {
-    let xy: Vec<(f64, f64)> = points
-        .iter()
-        .filter_map(|p| Some((num(p.parameters.get(path)?)?, p.value(q)?)))
-        .filter(|_| true)
-        .collect();
+    let xy: Vec<(f64, f64)> =
+        points.iter().filter_map(|p| Some((num(p.parameters.get(path)?)?, p.value(q)?))).collect();
     let mut groups: BTreeMap<i64, (f64, f64, usize)> = BTreeMap::new();
     let (lo, hi) =
         xy.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (x, _)| (a.min(*x), b.max(*x)));
