@@ -42,6 +42,8 @@
 //!   keys (`connection."seat suspension".element.stiffness_n_per_m`), set
 //!   to a new value (`--set`, a study's parameters).
 //! - [`simulate`]: one run of a scenario, start to typed summary.
+//! - [`run_options`]: run options by the command line's long names
+//!   (`duration`, `roughness_scale`), for other front ends.
 //! - [`run_report`]: the typed summary of one run (`simulate --json`).
 //! - [`timeseries`]: a run's time series as CSV, streamed.
 //! - [`seeds`]: mean and spread over terrain realisations.
@@ -63,6 +65,7 @@ pub mod element_levels;
 pub mod linear_report;
 pub mod param_path;
 pub mod response;
+pub mod run_options;
 pub mod run_report;
 pub mod scenario;
 pub mod seeds;

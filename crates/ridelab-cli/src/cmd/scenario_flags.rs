@@ -40,6 +40,7 @@ pub fn flag_of(field: &str) -> &str {
         "solver.atol" => "--atol",
         "solver.fixed_step" => "--fixed-step",
         "max_terrain_memory_mb" => "--max-memory-mb",
+        "accuracy_check" => "--accuracy-check",
         other => other,
     }
 }
@@ -47,26 +48,10 @@ pub fn flag_of(field: &str) -> &str {
 /// `reason` with every field it quotes in backticks (`` `duration_s` ``)
 /// spelled as its flag (`--duration`); other quoted text is kept.
 pub fn with_flags(reason: &str) -> String {
-    let parts: Vec<&str> = reason.split('`').collect();
-    let mut out = String::new();
-    for (i, part) in parts.iter().enumerate() {
-        let quoted = i % 2 == 1;
-        let closed = i + 1 < parts.len();
-        match flag_of(part) {
-            flag if quoted && closed && flag != *part => out.push_str(flag),
-            _ if quoted && closed => {
-                out.push('`');
-                out.push_str(part);
-                out.push('`');
-            }
-            _ if quoted => {
-                out.push('`');
-                out.push_str(part);
-            }
-            _ => out.push_str(part),
-        }
-    }
-    out
+    ridelab_study::run_options::respell(reason, |field| {
+        let flag = flag_of(field);
+        (flag != field).then(|| flag.to_string())
+    })
 }
 
 /// A scenario error as the flags' user reads it.
@@ -117,5 +102,14 @@ mod tests {
         assert_eq!(with_flags("no quotes"), "no quotes");
         // An unmatched backtick is kept.
         assert_eq!(with_flags("odd ` quote"), "odd ` quote");
+    }
+
+    #[test]
+    fn the_library_run_options_are_these_flags() {
+        // `ridelab_study::run_options` spells the flags for other front ends
+        // (`duration` for `--duration`); it must name the same fields.
+        for (option, field) in ridelab_study::run_options::RUN_OPTIONS {
+            assert_eq!(flag_of(field), format!("--{}", option.replace('_', "-")), "{field}");
+        }
     }
 }
