@@ -17,6 +17,27 @@ use ridelab_terrain::Track;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
+/// The statistical-linearisation formula, for help texts and JSON output.
+pub const STATISTICAL_FORMULA: &str =
+    "Gaussian statistical linearisation: a damper F = c*|v|^beta*sign(v) gets \
+c_eq = E[F*v]/E[v^2] = beta*c*sigma^(beta-1)*2^((beta-1)/2)*Gamma(beta/2)/sqrt(pi) \
+(c*sigma*sqrt(8/pi) for beta = 2) at the r.m.s. sigma of its relative velocity; a unilateral \
+contact gets its contact stiffness times P(delta > 0) = Phi(mean/std) of its compression";
+
+/// The linearisation of every amplitude-dependent element by one Gaussian
+/// velocity r.m.s. across each damper, m/s (`None`: the tangent at rest),
+/// and its description; an error says why the level is refused.
+pub fn damper_linearisation(velocity_rms_m_per_s: Option<f64>) -> Result<(Linearisation, String), String> {
+    match velocity_rms_m_per_s {
+        None => Ok((Linearisation::Tangent, "tangent".to_string())),
+        Some(s) if s.is_finite() && s >= 0.0 => Ok((
+            Linearisation::Statistical { velocity_rms_m_per_s: s },
+            format!("statistical, Gaussian velocity r.m.s. {s} m/s across each nonlinear damper ({STATISTICAL_FORMULA})"),
+        )),
+        Some(s) => Err(format!("must be a finite number of m/s >= 0, got {s}")),
+    }
+}
+
 /// How one amplitude-dependent connection was linearised.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ConnectionLinearisation {

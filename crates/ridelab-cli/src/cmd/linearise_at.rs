@@ -24,10 +24,7 @@ use serde_json::Value;
 use std::path::{Path, PathBuf};
 
 /// The statistical-linearisation formula, for `--help` texts and JSON output.
-pub const FORMULA: &str = "Gaussian statistical linearisation: a damper F = c*|v|^beta*sign(v) gets \
-c_eq = E[F*v]/E[v^2] = beta*c*sigma^(beta-1)*2^((beta-1)/2)*Gamma(beta/2)/sqrt(pi) \
-(c*sigma*sqrt(8/pi) for beta = 2) at the r.m.s. sigma of its relative velocity; a unilateral \
-contact gets its contact stiffness times P(delta > 0) = Phi(mean/std) of its compression";
+pub use ridelab_study::linear_report::STATISTICAL_FORMULA as FORMULA;
 
 /// The summary file named by `path` (a directory means `DIR/summary.json`).
 fn summary_path(path: &Path) -> PathBuf {
@@ -100,13 +97,8 @@ pub fn choose(
             Ok((lin, text))
         }
         (v, None) => {
-            let lin = linearisation(v)?;
-            let text = match lin {
-                Linearisation::Statistical { velocity_rms_m_per_s: s } => format!(
-                    "statistical, Gaussian velocity r.m.s. {s} m/s across each nonlinear damper ({FORMULA})"
-                ),
-                _ => "tangent".to_string(),
-            };
+            let (lin, text) = ridelab_study::linear_report::damper_linearisation(v)
+                .map_err(|e| super::UsageError(format!("--velocity-rms: {e}")))?;
             Ok((lin.into(), text))
         }
     }
@@ -114,9 +106,7 @@ pub fn choose(
 
 /// The linearisation chosen by `--velocity-rms` (usage error if it is not finite and >= 0).
 pub fn linearisation(velocity_rms: Option<f64>) -> anyhow::Result<Linearisation> {
-    match velocity_rms {
-        None => Ok(Linearisation::Tangent),
-        Some(s) if s.is_finite() && s >= 0.0 => Ok(Linearisation::Statistical { velocity_rms_m_per_s: s }),
-        Some(s) => crate::usage!("--velocity-rms: must be a finite number of m/s >= 0, got {s}"),
-    }
+    ridelab_study::linear_report::damper_linearisation(velocity_rms)
+        .map(|(l, _)| l)
+        .map_err(|e| anyhow::Error::new(super::UsageError(format!("--velocity-rms: {e}"))))
 }

@@ -258,15 +258,34 @@ impl StudyFile {
             key: e.path().to_string(),
             reason: e.into_inner().message().to_string(),
         })?;
-        // The vehicle file is relative to the study file; kept absolute, so
-        // that the study recorded in an --out folder finds it too.
-        if let Some(v) = &s.study.vehicle {
+        s.resolve_vehicle(file.parent().unwrap_or(Path::new(".")));
+        Ok(s)
+    }
+
+    /// Reads a study given as JSON with the structure of a study file (the
+    /// Python package's `ridelab.study(dict)`); a relative vehicle path is
+    /// relative to `base_dir`. An error names `label` and the key.
+    pub fn from_json_str(text: &str, label: &str, base_dir: &Path) -> Result<Self, SpecError> {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        let mut s: StudyFile = serde_path_to_error::deserialize(de).map_err(|e| SpecError {
+            file: label.into(),
+            key: e.path().to_string(),
+            reason: e.into_inner().to_string(),
+        })?;
+        s.resolve_vehicle(base_dir);
+        Ok(s)
+    }
+
+    /// The vehicle file is relative to the study file; kept absolute, so
+    /// that the study recorded in an --out folder (or sent to another
+    /// process) finds it too.
+    fn resolve_vehicle(&mut self, base_dir: &Path) {
+        if let Some(v) = &self.study.vehicle {
             if v.is_relative() {
-                let joined = file.parent().unwrap_or(Path::new(".")).join(v);
-                s.study.vehicle = Some(std::path::absolute(&joined).unwrap_or(joined));
+                let joined = base_dir.join(v);
+                self.study.vehicle = Some(std::path::absolute(&joined).unwrap_or(joined));
             }
         }
-        Ok(s)
     }
 
     /// The study as TOML text that [`StudyFile::from_toml_str`] reads back.

@@ -1,0 +1,180 @@
+"""The package's documents against the command line's JSON (the same library
+behind both, so the same keys and the same numbers), on the preset and on a
+vehicle that is not the preset; the recorded time series against the
+run's own statistics; bad input."""
+
+import csv
+import json
+import math
+import pickle
+
+import numpy as np
+import pytest
+
+import ridelab
+from conftest import CAB_CHASSIS, without_timing
+
+
+def test_simulate_equals_the_cli_on_the_preset(cli_json):
+    args = dict(mount="hpi", duration=6, settle=1, roughness_scale=0.3)
+    py = ridelab.simulate(**args)
+    cli = cli_json("simulate", "--mount", "hpi", "--duration", "6", "--settle", "1", "--roughness-scale", "0.3")
+    assert without_timing(py) == without_timing(cli)
+    assert py["responses"]["seat_heave"]["weighted_rms"] > 0
+
+
+def test_simulate_equals_the_cli_on_another_vehicle(cli_json):
+    path = str(CAB_CHASSIS)
+    edit = 'connection.seat_suspension.element.stiffness_n_per_m'
+    py = ridelab.simulate(vehicle=path, mount="soft", duration=5, settle=1, speed=3.0, set={edit: 12000})
+    cli = cli_json(
+        "simulate", "--vehicle", path, "--mount", "soft", "--duration", "5", "--settle", "1",
+        "--speed", "3", "--set", f"{edit}=12000",
+    )
+    assert without_timing(py) == without_timing(cli)
+    assert py["vehicle"] == "cab_chassis"
+
+
+def test_a_vehicle_as_a_dict_equals_its_file(cli_json):
+    import tomllib  # Python >= 3.11 in CI; the package itself needs no TOML reader
+
+    with open(CAB_CHASSIS, "rb") as f:
+        vehicle = tomllib.load(f)
+    py = ridelab.simulate(vehicle=vehicle, mount="rubber", duration=4, settle=1)
+    file = ridelab.simulate(vehicle=str(CAB_CHASSIS), mount="rubber", duration=4, settle=1)
+    assert py["responses"] == file["responses"]
+
+
+def test_record_holds_the_series_the_statistics_came_from():
+    r = ridelab.simulate(duration=4, settle=1, record=True, mount="tri")
+    rec = r["record"]
+    t = rec["time_s"]
+    assert len(t) == 4 * 512 + 1 and t[0] == 0.0 and math.isclose(t[-1], 4.0)
+    assert all(isinstance(v, np.ndarray) and v.shape == t.shape for v in rec.values())
+    # The seat's heave acceleration over the statistics window has the
+    # unweighted r.m.s. the summary reports for seat_heave.
+    window = t >= 1.0 - 1e-12
+    acc = rec["z_s_ddot_m_per_s2"][window]
+    assert math.isclose(np.sqrt(np.mean(acc**2)), r["responses"]["seat_heave"]["rms"], rel_tol=1e-9)
+    assert "record" not in ridelab.simulate(duration=2, settle=1)
+
+
+def test_compare_modes_frf_equal_the_cli(cli_json, tmp_path):
+    py = ridelab.compare(mounts=["tri", "hpi"], duration=5, settle=1)
+    cli = cli_json("compare", "--mounts", "tri,hpi", "--duration", "5", "--settle", "1")
+    for doc in (py, cli):
+        doc.pop("wall_time_s")
+        for run in doc["mounts"].values():
+            run.pop("wall_time_s")
+    assert py == cli
+    assert ridelab.modes(vehicle=str(CAB_CHASSIS), mount="soft") == cli_json(
+        "modes", "--vehicle", str(CAB_CHASSIS), "--mount", "soft"
+    )
+    assert ridelab.frf(mount="hpi", points=50, velocity_rms=0.05) == cli_json(
+        "frf", "--mount", "hpi", "--points", "50", "--velocity-rms", "0.05", "--out", tmp_path / "frf"
+    )
+
+
+def test_terrain_equals_the_cli_file(cli, tmp_path):
+    out = tmp_path / "road.csv"
+    code, _, err = cli("terrain", "--length", "20", "--seed", "3", "--terrain", "iso8608:B", "--out", out)
+    assert code == 0, err
+    py = ridelab.terrain(20.0, seed=3, terrain="iso8608:B")
+    with open(out) as f:
+        rows = [r for r in csv.reader(f) if r and not r[0].startswith("#")]
+    data = np.array([[float(x) for x in r] for r in rows[1:]])
+    np.testing.assert_array_equal(py["x_m"], data[:, 0])
+    np.testing.assert_array_equal(py["left_m"], data[:, 1])
+    np.testing.assert_array_equal(py["right_m"], data[:, 2])
+    assert "ISO 8608 class B" in py["summary"]
+
+
+def test_evaluate_on_numpy_equals_evaluate_on_the_csv(cli_json, tmp_path):
+    fs = 256.0
+    rng = np.random.default_rng(7)
+    t = np.arange(int(60 * fs)) / fs
+    az = 0.6 * np.sin(2 * np.pi * 4.0 * t) + rng.normal(0, 0.3, t.size)
+    ax = 0.2 * np.sin(2 * np.pi * 1.5 * t) + rng.normal(0, 0.1, t.size)
+    path = tmp_path / "meas.csv"
+    with open(path, "w") as f:
+        f.write("time_s,az,ax\n")
+        for row in zip(t, az, ax):
+            f.write(",".join(repr(float(v)) for v in row) + "\n")
+    cli = cli_json(
+        "evaluate", path, "--channel", "az=seat:z", "--channel", "ax=seat:x", "--sample-rate", fs,
+        "--exposure-hours", "4",
+    )
+    py = ridelab.evaluate({"az": az, "ax": ax}, fs, place={"az": "seat:z", "ax": "seat:x"}, exposure_hours=4)
+    assert py.pop("file") == "<numpy>"
+    cli.pop("file")
+    assert py == cli
+    # One channel as a 1-D array, and the same channels as a 2-D array.
+    one = ridelab.evaluate(az, fs, name="az")
+    assert one["channels"]["az"] == py["channels"]["az"]
+    two = ridelab.evaluate(np.vstack([az, ax]), fs, place=["seat:z", "seat:x"])
+    assert two["channels"]["ch0"] == py["channels"]["az"]
+
+
+@pytest.mark.parametrize(
+    "kwargs, flags",
+    [
+        (dict(duration=-1), ["--duration", "-1"]),
+        (dict(settle=100, duration=10), ["--settle", "100", "--duration", "10"]),
+        (dict(roughness_scale=-2), ["--roughness-scale", "-2"]),
+        (dict(mount="nope"), ["--mount", "nope"]),
+        (dict(set={"connection.nope.x": 1}), ["--set", "connection.nope.x=1"]),
+    ],
+)
+def test_bad_input_raises_the_cli_message(cli, kwargs, flags):
+    with pytest.raises(ValueError) as e:
+        ridelab.simulate(**kwargs)
+    code, _, err = cli("simulate", *flags)
+    assert code == 2
+    cli_message = err.strip().removeprefix("error: ")
+    # The same message, its options spelled as keyword arguments.
+    spelled = cli_message
+    for flag in ("--duration", "--settle", "--roughness-scale", "--mount", "--set"):
+        spelled = spelled.replace(flag, flag[2:].replace("-", "_"))
+    assert str(e.value) == spelled.splitlines()[0], (str(e.value), cli_message)
+
+
+def test_wrong_types_and_unknown_arguments():
+    with pytest.raises(TypeError, match="unexpected keyword argument 'duraton'"):
+        ridelab.simulate(duraton=3)
+    with pytest.raises(TypeError, match="vehicle must be"):
+        ridelab.simulate(vehicle=3)
+    with pytest.raises(TypeError, match="set must be"):
+        ridelab.simulate(set=["a"])
+    with pytest.raises(TypeError, match="record must be a bool"):
+        ridelab.simulate(record="yes")
+    with pytest.raises(ValueError, match="roughness_scale"):
+        ridelab.simulate(roughness_scale="rough")
+    with pytest.raises(TypeError, match="mount"):
+        ridelab.terrain(10.0, mount="hpi")
+    with pytest.raises(ValueError, match="seeds"):
+        ridelab.compare(seeds=0)
+
+
+def test_evaluate_refuses_non_finite_samples():
+    x = np.zeros(4096)
+    x[100] = np.inf
+    with pytest.raises(ValueError, match="sample 100 is inf"):
+        ridelab.evaluate(x, 512.0)
+    x[100] = np.nan
+    with pytest.raises(ValueError, match="sample 100 is NaN"):
+        ridelab.evaluate(x, 512.0)
+    with pytest.raises(ValueError, match="sample_rate_hz"):
+        ridelab.evaluate(np.zeros(4096), -1.0)
+
+
+def test_functions_and_errors_pickle():
+    for f in (ridelab.simulate, ridelab.evaluate, ridelab.study, ridelab._study_points):
+        assert pickle.loads(pickle.dumps(f)) is f
+    e = pickle.loads(pickle.dumps(ridelab.RunError("diverged at t = 1 s")))
+    assert isinstance(e, ridelab.RunError) and isinstance(e, RuntimeError)
+    assert ridelab.RunError.__module__ == "ridelab"
+
+
+def test_help_states_units():
+    doc = ridelab.simulate.__doc__
+    assert "duration" in doc and "(s, default 60)" in doc and "m/s" in doc
