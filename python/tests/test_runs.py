@@ -75,6 +75,32 @@ def test_compare_modes_frf_equal_the_cli(cli_json, tmp_path):
     )
 
 
+def test_compare_and_frf_on_another_vehicle_equal_the_cli(cli_json, tmp_path):
+    path = str(CAB_CHASSIS)
+    py = ridelab.compare(vehicle=path, mounts=["rubber", "soft"], duration=4, settle=1, speed=3.0)
+    cli = cli_json("compare", "--vehicle", path, "--mounts", "rubber,soft", "--duration", "4", "--settle", "1",
+                   "--speed", "3")
+    for doc in (py, cli):
+        doc.pop("wall_time_s")
+        for run in doc["mounts"].values():
+            run.pop("wall_time_s")
+    assert py == cli
+    assert py["vehicle"] == "cab_chassis"
+    assert ridelab.frf(vehicle=path, mount="hydraulic", points=40) == cli_json(
+        "frf", "--vehicle", path, "--mount", "hydraulic", "--points", "40", "--out", tmp_path / "frf"
+    )
+
+
+def test_a_diverging_run_raises_run_error_with_the_cli_message(cli):
+    with pytest.raises(ridelab.RunError) as e:
+        ridelab.simulate(integrator="dopri5", rtol=1, atol=1, duration=5, settle=1)
+    code, _, err = cli("simulate", "--integrator", "dopri5", "--rtol", "1", "--atol", "1", "--duration", "5",
+                       "--settle", "1")
+    assert code == 1
+    assert str(e.value) == err.strip().removeprefix("error: ")
+    assert "grows without bound at t = " in str(e.value)
+
+
 def test_terrain_equals_the_cli_file(cli, tmp_path):
     out = tmp_path / "road.csv"
     code, _, err = cli("terrain", "--length", "20", "--seed", "3", "--terrain", "iso8608:B", "--out", out)
