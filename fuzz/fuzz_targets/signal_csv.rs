@@ -1,11 +1,12 @@
 //! The measured-signal CSV reader (`ridelab-comfort` `csv_input`) and, for
 //! short signals, the ISO 2631-1 evaluation of its first channel, as
-//! `ridelab evaluate` does. The first byte picks the time base and the
-//! weighting; the rest is the file.
+//! `ridelab evaluate` does. The first byte picks the time base, whether a
+//! time column is ignored, and the weighting; the rest is the file (dialect
+//! detected).
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use ridelab_comfort::csv_input::{parse_csv, TimeBase};
+use ridelab_comfort::csv_input::{parse_csv, ReadOptions, TimeBase};
 use ridelab_comfort::{evaluate_channel, EvaluationOptions, Realisation, Weighting};
 use std::path::Path;
 
@@ -22,7 +23,8 @@ fuzz_target!(|data: &[u8]| {
         2 => TimeBase::SampleRate(100.0),
         _ => TimeBase::SampleRate(1000.0),
     };
-    let Ok(s) = parse_csv(text, Path::new("fuzz.csv"), &time) else { return };
+    let opts = ReadOptions { time, ignore_time_column: sel & 0x20 != 0, ..Default::default() };
+    let Ok(s) = parse_csv(text, Path::new("fuzz.csv"), &opts) else { return };
     assert!(s.sample_rate_hz.is_finite() && s.sample_rate_hz > 0.0, "rate {}", s.sample_rate_hz);
     assert_eq!(s.names.len(), s.channels.len());
     let x = &s.channels[0];

@@ -181,6 +181,17 @@ def test_wrong_types_and_unknown_arguments():
         ridelab.compare(seeds=0)
 
 
+def test_evaluate_refuses_two_channels_at_one_place():
+    x = np.zeros(4096)
+    with pytest.raises(ValueError, match="both mapped to seat:z"):
+        ridelab.evaluate({"a": x, "b": x}, 512.0, place="seat:z")
+
+
+def test_a_short_record_is_warned_of():
+    e = ridelab.evaluate(np.sin(np.arange(2048) / 10.0), 512.0)
+    assert len(e["warnings"]) == 1 and "50 s" in e["warnings"][0]
+
+
 def test_evaluate_refuses_non_finite_samples():
     x = np.zeros(4096)
     x[100] = np.inf

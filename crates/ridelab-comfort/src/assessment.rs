@@ -18,7 +18,7 @@ use crate::judgement::{
     HealthJudgement, MeasuredVdv,
 };
 use crate::total_value::{vibration_total_value, Axis, ChannelPlace, Location, Purpose};
-use crate::{ChannelEvaluation, ComfortError};
+use crate::{ChannelEvaluation, ComfortError, Weighting};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -60,6 +60,31 @@ pub struct Assessment {
     pub health: Option<HealthJudgement>,
     /// 2002/44/EC A(8) and VDV (None: no seat translational channel).
     pub directive: Option<DirectiveJudgement>,
+    /// What limits the result: channels whose record is too short
+    /// ([`short_record_warning`]).
+    #[serde(default)]
+    pub warnings: Vec<String>,
+}
+
+/// Periods of a weighting's lower band-limiting frequency a record should
+/// span for its statistics to mean something ([`short_record_warning`]).
+pub const MIN_PERIODS_OF_LOWEST_BAND: f64 = 20.0;
+
+/// A warning where a channel's statistics window is shorter than
+/// [`MIN_PERIODS_OF_LOWEST_BAND`] periods of its weighting's band-limiting
+/// high-pass frequency f1 (Wk, Wd, Wc, We: 0.4 Hz, so 50 s; Wf: 0.08 Hz,
+/// 250 s). ridelab's bound, stated: at 20 periods of the lowest band the
+/// r.m.s. of a narrow-band random signal there still scatters by roughly
+/// 1/sqrt(20) (about 20 %) between records.
+pub fn short_record_warning(name: &str, e: &ChannelEvaluation) -> Option<String> {
+    let f1 = e.weighting.parameters().f1_hz;
+    let needed = MIN_PERIODS_OF_LOWEST_BAND / f1;
+    (e.duration_s < needed).then(|| {
+        format!(
+            "channel `{name}`: the statistics window is {:.3} s, shorter than {MIN_PERIODS_OF_LOWEST_BAND} periods of {}'s lowest band-limiting frequency ({f1} Hz), {needed} s: its values are not statistically meaningful",
+            e.duration_s, e.weighting
+        )
+    })
 }
 
 /// Assesses evaluated channels, named, for a daily exposure of
@@ -69,14 +94,22 @@ pub fn assess(
     channels: Vec<(String, ChannelPlace, ChannelEvaluation)>,
     exposure_hours: f64,
 ) -> Result<Assessment, ComfortError> {
+    // A Wf-weighted channel is for motion sickness only (its MSDV), a
+    // band-limited one (`band`) for unweighted values: neither enters the
+    // comfort total, health or the directive.
+    let judged = |w: Weighting| !matches!(w, Weighting::Wf | Weighting::Band);
     let mut comfort_terms = Vec::new();
-    for (_, place, e) in &channels {
+    for (_, place, e) in channels.iter().filter(|c| judged(c.2.weighting)) {
         comfort_terms.push((place.k_factor(Purpose::Comfort)?, e.weighted_rms));
     }
     let comfort_total = vibration_total_value(&comfort_terms);
     let comfort = comfort_judgement(comfort_total)?;
     let seat = |axis: Axis| {
-        channels.iter().find(|(_, p, _)| *p == ChannelPlace { location: Location::Seat, axis }).map(|c| &c.2)
+        channels
+            .iter()
+            .filter(|c| judged(c.2.weighting))
+            .find(|(_, p, _)| *p == ChannelPlace { location: Location::Seat, axis })
+            .map(|c| &c.2)
     };
     let seat_xyz = [seat(Axis::X), seat(Axis::Y), seat(Axis::Z)];
     let (health_total, health, directive) = if seat_xyz.iter().any(Option::is_some) {
@@ -97,6 +130,7 @@ pub fn assess(
     } else {
         (None, None, None)
     };
+    let warnings = channels.iter().filter_map(|(name, _, e)| short_record_warning(name, e)).collect();
     let mut out = BTreeMap::new();
     for (name, place, evaluation) in channels {
         let k_comfort = place.k_factor(Purpose::Comfort)?;
@@ -112,6 +146,7 @@ pub fn assess(
         comfort,
         health,
         directive,
+        warnings,
     })
 }
 
@@ -127,4 +162,66 @@ pub struct EvaluationReport {
     /// The assessment.
     #[serde(flatten)]
     pub assessment: Assessment,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{evaluate_channel, EvaluationOptions};
+
+    fn signal(fs: f64) -> Vec<f64> {
+        (0..(120.0 * fs) as usize)
+            .map(|k| {
+                let t = k as f64 / fs;
+                0.8 * (2.0 * std::f64::consts::PI * 0.2 * t).sin()
+                    + 0.5 * (2.0 * std::f64::consts::PI * 5.0 * t).sin()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn msdv_is_wf_weighted_whatever_the_channel_weighting() {
+        let (fs, x) = (256.0, signal(256.0));
+        let opts = EvaluationOptions::default();
+        let wk = evaluate_channel(&x, fs, Weighting::Wk, &opts).unwrap();
+        let wf = evaluate_channel(&x, fs, Weighting::Wf, &opts).unwrap();
+        assert_eq!(wk.msdv, wf.msdv);
+        // MSDV = a_w(Wf) sqrt(T) for the Wf-weighted signal.
+        assert!((wf.msdv / (wf.weighted_rms * wf.duration_s.sqrt()) - 1.0).abs() < 1e-12);
+        assert!(wk.weighted_rms != wf.weighted_rms);
+    }
+
+    #[test]
+    fn a_wf_channel_counts_for_motion_sickness_only() {
+        let (fs, x) = (256.0, signal(256.0));
+        let opts = EvaluationOptions::default();
+        let seat_z = ChannelPlace { location: Location::Seat, axis: Axis::Z };
+        let wf = evaluate_channel(&x, fs, Weighting::Wf, &opts).unwrap();
+        let a = assess(vec![("az".into(), seat_z, wf.clone())], 8.0).unwrap();
+        assert!(a.health.is_none() && a.directive.is_none());
+        assert_eq!(a.total_value.comfort, 0.0);
+        assert_eq!(a.channels["az"].evaluation.msdv, wf.msdv);
+        // With the Wk channel beside it, health and A(8) are the Wk channel's.
+        let wk = evaluate_channel(&x, fs, Weighting::Wk, &opts).unwrap();
+        let a = assess(vec![("az_mot".into(), seat_z, wf), ("az".into(), seat_z, wk.clone())], 8.0).unwrap();
+        assert_eq!(a.health.unwrap().weighted_acceleration, wk.weighted_rms);
+        // 120 s is long enough for Wk (50 s) but not for Wf (250 s).
+        assert_eq!(a.warnings.len(), 1, "{:?}", a.warnings);
+        assert!(a.warnings[0].starts_with("channel `az_mot`"), "{:?}", a.warnings);
+    }
+
+    #[test]
+    fn a_short_record_is_warned_of_with_the_bound() {
+        let fs = 256.0;
+        let x: Vec<f64> = signal(fs)[..(10.0 * fs) as usize].to_vec();
+        let e = evaluate_channel(&x, fs, Weighting::Wk, &EvaluationOptions::default()).unwrap();
+        let a = assess(vec![("az".into(), ChannelPlace { location: Location::Seat, axis: Axis::Z }, e)], 8.0)
+            .unwrap();
+        assert_eq!(a.warnings.len(), 1);
+        assert!(
+            a.warnings[0].contains("Wk's lowest band-limiting frequency (0.4 Hz), 50 s"),
+            "{}",
+            a.warnings[0]
+        );
+    }
 }

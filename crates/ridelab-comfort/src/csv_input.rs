@@ -1,30 +1,121 @@
-//! Reader for measured signals in CSV: a header row of channel names, then one row per
-//! sample. The sample rate comes either from a time column (in s, strictly increasing and
-//! uniform within 1 % of the mean step) or from a stated rate.
+//! Reader for measured signals as instruments and spreadsheets export them.
+//!
+//! A file is a header row of column names, optionally a units row, then one
+//! row per sample; before the header there may be a preamble (instrument,
+//! date, ...) and anywhere `#` comment lines. The reader finds, unless told
+//! ([`ReadOptions`]):
+//!
+//! - the **delimiter** (`,`, `;` or tab) and the **decimal mark** (`.`, or
+//!   `,` where the delimiter is not a comma): the delimiter whose split gives
+//!   the longest run of numeric rows with one cell count (ties: more
+//!   columns, then the order `,` `;` tab);
+//! - the **header**: the row just before that run, or the one before it when
+//!   that row is a units row (every cell a unit, bare or in brackets); rows
+//!   before the header are preamble;
+//! - the **time column** by name (`t`, `time`, `zeit`, `timestamp`, with a
+//!   unit as in `t_s`, `time (s)`, `Time [s]`, `t [ms]`), converted to s;
+//! - each **channel's unit** from its header (`az [m/s^2]`, `Z (g)`) or the
+//!   units row, converted to m/s^2 (`m/s^2`, `g` = 9.80665 m/s^2, `mm/s^2`,
+//!   `cm/s^2`; `rad/s^2` for rotations), or from [`ReadOptions::units`].
+//!
+//! Cells are split by the `csv` crate (quotes, BOM and CRLF handled). Only
+//! the time column and the channels asked for are read: an empty or
+//! non-numeric cell elsewhere does not matter. A stated sample rate that
+//! contradicts the file's time column is an error unless
+//! [`ReadOptions::ignore_time_column`] says to use it anyway. Rows in errors
+//! are 1-based lines of the file.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// How the sample rate is found.
 #[derive(Debug, Clone, PartialEq)]
 pub enum TimeBase {
-    /// Use the named column as time in s.
+    /// Use the named column as time (its header's unit, default s).
     Column(String),
-    /// Samples are uniform at this rate, Hz; no time column is read unless one named
-    /// `t`, `time` or `time_s` exists (it is then dropped, not checked).
+    /// Samples are uniform at this rate, Hz. A time column found by name is
+    /// checked against it (see [`ReadOptions::ignore_time_column`]).
     SampleRate(f64),
-    /// Use a column named `t`, `time` or `time_s` (case-insensitive).
+    /// Use the column found by name (`t`, `time`, `t_s`, `Time [s]`, ...).
     Auto,
 }
 
-/// A signal table read from CSV.
+/// The decimal mark of the numbers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Decimal {
+    /// `0.5`.
+    Point,
+    /// `0,5` (only with a delimiter other than `,`).
+    Comma,
+}
+
+/// What the reader is told; everything else it detects.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReadOptions {
+    /// Where the sample rate comes from. Default [`TimeBase::Auto`].
+    pub time: TimeBase,
+    /// With [`TimeBase::SampleRate`]: use the stated rate even where the
+    /// file's time column says otherwise (the column is then not read).
+    pub ignore_time_column: bool,
+    /// The delimiter (`b','`, `b';'`, `b'\t'`), or detect.
+    pub delimiter: Option<u8>,
+    /// The decimal mark, or detect.
+    pub decimal: Option<Decimal>,
+    /// Lines skipped before detection starts.
+    pub skip_rows: usize,
+    /// Units by channel name, overriding the file's (`g`, `m/s^2`, ...).
+    pub units: BTreeMap<String, String>,
+    /// The channels to read (None: every column but time).
+    pub channels: Option<Vec<String>>,
+}
+
+impl Default for ReadOptions {
+    fn default() -> Self {
+        Self {
+            time: TimeBase::Auto,
+            ignore_time_column: false,
+            delimiter: None,
+            decimal: None,
+            skip_rows: 0,
+            units: BTreeMap::new(),
+            channels: None,
+        }
+    }
+}
+
+/// How the file was read.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Dialect {
+    /// The delimiter.
+    pub delimiter: char,
+    /// The decimal mark.
+    pub decimal: Decimal,
+    /// The header's row (1-based line).
+    pub header_row: u64,
+    /// The units row, if any.
+    pub units_row: Option<u64>,
+    /// Rows before the header that were not comments (preamble).
+    pub preamble_rows: usize,
+    /// The time column as written in the header, if one was read.
+    pub time_column: Option<String>,
+}
+
+/// A signal table read from a file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CsvSignals {
     /// Sample rate, Hz.
     pub sample_rate_hz: f64,
-    /// Channel names (header cells, the time column excluded), in file order.
+    /// Channel names (the header's names without their units), in file order.
     pub names: Vec<String>,
-    /// One vector of samples per channel, in the file's unit.
+    /// One vector of samples per channel, converted to m/s^2 (rad/s^2).
     pub channels: Vec<Vec<f64>>,
+    /// Each channel's unit as the file or the options gave it (`m/s^2` where none was given).
+    pub units: Vec<String>,
+    /// Every column of the header by name (read or not), in file order.
+    pub columns: Vec<String>,
+    /// How the file was read.
+    pub dialect: Dialect,
 }
 
 impl CsvSignals {
@@ -34,7 +125,7 @@ impl CsvSignals {
     }
 }
 
-/// Why a CSV file could not be read. Rows are 1-based file lines (the header is row 1).
+/// Why a file could not be read. Rows are 1-based file lines.
 #[derive(Debug, thiserror::Error)]
 pub enum CsvError {
     /// The file could not be opened or read.
@@ -51,20 +142,30 @@ pub enum CsvError {
         /// File.
         file: PathBuf,
     },
+    /// No run of numeric rows under a header was found.
+    #[error("{file}: {reason}")]
+    Dialect {
+        /// File.
+        file: PathBuf,
+        /// What was found and the option that would help.
+        reason: String,
+    },
     /// A row has a different number of cells than the header.
-    #[error("{file}: row {row} has {found} cells, the header has {expected}")]
+    #[error("{file}: row {row} has {found} cells, the header (row {header_row}) has {expected}")]
     Ragged {
         /// File.
         file: PathBuf,
         /// Row.
         row: u64,
+        /// The header's row.
+        header_row: u64,
         /// Cells in the header.
         expected: usize,
         /// Cells in this row.
         found: usize,
     },
     /// A cell is not a finite number.
-    #[error("{file}: row {row}, column `{column}`: `{value}` is not a finite number")]
+    #[error("{file}: row {row}, column `{column}`: `{value}` is not a finite number{hint}")]
     NotNumeric {
         /// File.
         file: PathBuf,
@@ -74,6 +175,22 @@ pub enum CsvError {
         column: String,
         /// Cell text (control characters escaped, as shown to the user).
         value: String,
+        /// A suggestion, with its leading separator, or empty.
+        hint: String,
+    },
+    /// A unit is not one the reader converts.
+    #[error(
+        "{file}: column `{column}`: unit `{unit}` is not known ({known}); state it with --unit {column}=UNIT"
+    )]
+    Unit {
+        /// File.
+        file: PathBuf,
+        /// Column.
+        column: String,
+        /// The unit text.
+        unit: String,
+        /// The units known for this kind of column.
+        known: &'static str,
     },
     /// Time does not increase strictly.
     #[error("{file}: row {row}, column `{column}`: time {time} s does not increase (previous {previous} s)")]
@@ -103,23 +220,49 @@ pub enum CsvError {
         /// Mean step, s.
         mean: f64,
     },
+    /// The stated sample rate contradicts the time column.
+    #[error("{file}: --sample-rate {stated} Hz contradicts the time column `{column}`, which says {found:.6} Hz; drop --sample-rate, or add --ignore-time-column to use {stated} Hz")]
+    RateContradiction {
+        /// File.
+        file: PathBuf,
+        /// Time column.
+        column: String,
+        /// The stated rate, Hz.
+        stated: f64,
+        /// The time column's rate, Hz.
+        found: f64,
+    },
     /// No time column was found and no sample rate was stated.
-    #[error("{file}: no time column (t, time or time_s) and no sample rate given (option --sample-rate)")]
+    #[error("{file}: no time column (a header such as t, time, t_s, `time (s)`, `Time [s]` or `t [ms]`; columns: {columns}) and no sample rate given; name it with --time-column or give --sample-rate")]
     NoTimeBase {
         /// File.
         file: PathBuf,
+        /// The header's columns.
+        columns: String,
     },
     /// The named time column is not in the header.
-    #[error("{file}: time column `{column}` not found in the header")]
+    #[error("{file}: time column `{column}` not found in the header (columns: {columns})")]
     NoSuchColumn {
         /// File.
         file: PathBuf,
         /// Column asked for.
         column: String,
+        /// The header's columns.
+        columns: String,
     },
     /// The stated sample rate is not positive and finite.
     #[error("option --sample-rate: must be positive and finite, got {0} Hz")]
     BadSampleRate(f64),
+    /// A channel asked for is not a column of the file.
+    #[error("option --channel: column `{column}` is not in {file} (columns: {columns})")]
+    NoSuchChannel {
+        /// File.
+        file: PathBuf,
+        /// The channel asked for.
+        column: String,
+        /// The file's columns (time excluded).
+        columns: String,
+    },
     /// The header has no channel besides time.
     #[error("{file}: no signal column besides time")]
     NoChannels {
@@ -128,14 +271,21 @@ pub enum CsvError {
     },
 }
 
-/// Reads `path` with the given time base.
-pub fn read_csv(path: &Path, time: &TimeBase) -> Result<CsvSignals, CsvError> {
+/// Largest measured-signal file read, bytes (1 GB: e.g. 8 h of 3 axes and
+/// time at 1 kHz in 9 significant digits). The file is held in memory
+/// while it is parsed.
+pub const MAX_SIGNAL_FILE_BYTES: u64 = 1_000_000_000;
+
+/// Standard gravity, m/s^2 (the unit `g`).
+pub const STANDARD_GRAVITY: f64 = 9.80665;
+
+/// Lines examined to detect the dialect.
+const DETECT_LINES: usize = 400;
+
+/// Reads `path`.
+pub fn read_csv(path: &Path, opts: &ReadOptions) -> Result<CsvSignals, CsvError> {
     let file = path.to_path_buf();
-    if let TimeBase::SampleRate(fs) = time {
-        if !(fs.is_finite() && *fs > 0.0) {
-            return Err(CsvError::BadSampleRate(*fs));
-        }
-    }
+    check_rate(opts)?;
     let io = |cause| CsvError::Io { file: file.clone(), cause };
     let meta = std::fs::metadata(path).map_err(io)?;
     if !meta.is_file() {
@@ -150,116 +300,571 @@ pub fn read_csv(path: &Path, time: &TimeBase) -> Result<CsvSignals, CsvError> {
             MAX_SIGNAL_FILE_BYTES / 1_000_000
         ))));
     }
-    let text = std::fs::read_to_string(path).map_err(io)?;
-    parse_csv(&text, path, time)
+    let bytes = std::fs::read(path).map_err(io)?;
+    let text = match String::from_utf8(bytes) {
+        Ok(t) => t,
+        Err(e) => {
+            let bytes = e.into_bytes();
+            let control = bytes.iter().filter(|&&b| b < 0x20 && !matches!(b, b'\t' | b'\r' | b'\n')).count();
+            if control > bytes.len() / 100 {
+                return Err(io(std::io::Error::other("stream did not contain valid UTF-8")));
+            }
+            // Instruments still write Latin-1 (`m/s²` as 0xB2): read it as such.
+            bytes.iter().map(|&b| b as char).collect()
+        }
+    };
+    parse_csv(&text, path, opts)
 }
 
-/// Largest measured-signal CSV read, bytes (1 GB: e.g. 8 h of 3 axes and
-/// time at 1 kHz in 9 significant digits). The file is held in memory
-/// while it is parsed.
-pub const MAX_SIGNAL_FILE_BYTES: u64 = 1_000_000_000;
+fn check_rate(opts: &ReadOptions) -> Result<(), CsvError> {
+    match opts.time {
+        TimeBase::SampleRate(fs) if !(fs.is_finite() && fs > 0.0) => Err(CsvError::BadSampleRate(fs)),
+        _ => Ok(()),
+    }
+}
 
-/// Parses CSV `text` with the given time base; `path` names it in errors.
-pub fn parse_csv(text: &str, path: &Path, time: &TimeBase) -> Result<CsvSignals, CsvError> {
+/// One line of the file: its 1-based number and its cells.
+struct Line {
+    row: u64,
+    cells: Vec<String>,
+}
+
+/// Parses `text`; `path` names it in errors.
+pub fn parse_csv(text: &str, path: &Path, opts: &ReadOptions) -> Result<CsvSignals, CsvError> {
     let file = path.to_path_buf();
-    if let TimeBase::SampleRate(fs) = time {
-        if !(fs.is_finite() && *fs > 0.0) {
-            return Err(CsvError::BadSampleRate(*fs));
+    check_rate(opts)?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    // Lines to detect from: after --skip-rows, comments and blank lines dropped.
+    let mut offsets = Vec::new();
+    let mut start = 0usize;
+    for (i, l) in text.split_inclusive('\n').enumerate() {
+        offsets.push((i as u64 + 1, start, l));
+        start += l.len();
+    }
+    let candidates: Vec<(u64, usize, &str)> = offsets
+        .iter()
+        .skip(opts.skip_rows)
+        .filter(|(_, _, l)| {
+            let t = l.trim();
+            !t.is_empty() && !t.starts_with('#')
+        })
+        .take(DETECT_LINES)
+        .copied()
+        .collect();
+    if candidates.is_empty() {
+        return Err(CsvError::Empty { file });
+    }
+    let delimiters: Vec<u8> = match opts.delimiter {
+        Some(d) => vec![d],
+        None => vec![b',', b';', b'\t'],
+    };
+    // Strict rows (every cell a number) first; a text column (an event
+    // log, notes) breaks every strict run, so rows where most cells are
+    // numbers count too when that gives a run more than twice as long.
+    let (mut strict, mut relaxed): (Option<Detected>, Option<Detected>) = (None, None);
+    for d in delimiters {
+        let lines: Vec<Line> =
+            candidates.iter().map(|(row, _, l)| Line { row: *row, cells: split_line(l, d) }).collect();
+        let decimal = opts.decimal.unwrap_or_else(|| detect_decimal(&lines, d));
+        for (mode, best) in [(Rows::Strict, &mut strict), (Rows::Mostly, &mut relaxed)] {
+            if let Some(found) = detect(&lines, d, decimal, mode) {
+                if best.as_ref().is_none_or(|b| (found.run, found.width) > (b.run, b.width)) {
+                    *best = Some(found);
+                }
+            }
         }
     }
+    let best = match (strict, relaxed) {
+        (Some(s), Some(r)) if r.run > 2 * s.run => Some(r),
+        (None, r) => r,
+        (s, _) => s,
+    };
+    let Some(det) = best else {
+        if candidates.len() <= 1 {
+            return Err(CsvError::Empty { file });
+        }
+        return Err(CsvError::Dialect {
+            file,
+            reason: "found no header row followed by rows of numbers; if the file has a preamble the reader does not see past, give --skip-rows N; if its delimiter or decimal mark is unusual, give --delimiter and --decimal".into(),
+        });
+    };
+    let Some(header_idx) = det.header else {
+        return Err(CsvError::Dialect {
+            file,
+            reason: format!(
+                "the rows of numbers start at row {} with no header row of column names above them; add a header (e.g. `t,az`)",
+                det.first_data_row
+            ),
+        });
+    };
+    let header_line = &candidates[header_idx];
+    let header = split_line(header_line.2, det.delimiter);
+    let units_line = det.units.map(|i| split_line(candidates[i].2, det.delimiter));
+    let parsed: Vec<(String, Option<String>)> = header.iter().map(|h| split_unit(h)).collect();
+    let columns_text = header.iter().filter(|h| !h.is_empty()).cloned().collect::<Vec<_>>().join(", ");
+    let unit_of = |c: usize| -> Option<String> {
+        parsed[c].1.clone().or_else(|| {
+            units_line
+                .as_ref()
+                .and_then(|u| u.get(c))
+                .map(|u| strip_brackets(u).to_string())
+                .filter(|u| !u.is_empty())
+        })
+    };
+    // The time column.
+    let found_time = parsed.iter().position(|(n, u)| is_time_name(n, u.as_deref()));
+    let time_col = match &opts.time {
+        TimeBase::Column(name) => {
+            Some(header.iter().zip(&parsed).position(|(h, (n, _))| h == name || n == name).ok_or_else(
+                || CsvError::NoSuchColumn {
+                    file: file.clone(),
+                    column: name.clone(),
+                    columns: columns_text.clone(),
+                },
+            )?)
+        }
+        TimeBase::SampleRate(_) if opts.ignore_time_column => None,
+        _ => found_time,
+    };
+    if matches!(opts.time, TimeBase::Auto) && time_col.is_none() {
+        return Err(CsvError::NoTimeBase { file, columns: columns_text });
+    }
+    let time_factor = match time_col {
+        Some(c) => {
+            let unit = unit_of(c)
+                .or_else(|| parsed[c].0.to_ascii_lowercase().strip_suffix("_ms").map(|_| "ms".into()));
+            time_unit_factor(unit.as_deref()).ok_or_else(|| CsvError::Unit {
+                file: file.clone(),
+                column: parsed[c].0.clone(),
+                unit: unit.clone().unwrap_or_default(),
+                known: "s, ms, us, min",
+            })?
+        }
+        None => 1.0,
+    };
+    // The channels: every named column but time (and a time column ignored), or those asked for.
+    let skip_col = |c: usize| Some(c) == time_col || (opts.ignore_time_column && Some(c) == found_time);
+    let mut wanted: Vec<usize> = Vec::new();
+    if (0..header.len()).all(|c| skip_col(c) || header[c].is_empty()) {
+        return Err(CsvError::NoChannels { file });
+    }
+    match &opts.channels {
+        Some(list) => {
+            for name in list {
+                let Some(c) = parsed
+                    .iter()
+                    .position(|(n, _)| n == name)
+                    .or_else(|| header.iter().position(|h| h == name))
+                else {
+                    let columns = (0..header.len())
+                        .filter(|&c| !skip_col(c) && !header[c].is_empty())
+                        .map(|c| parsed[c].0.clone())
+                        .collect::<Vec<_>>()
+                        .join(", ");
+                    return Err(CsvError::NoSuchChannel { file, column: name.clone(), columns });
+                };
+                if !wanted.contains(&c) {
+                    wanted.push(c);
+                }
+            }
+        }
+        None => wanted = (0..header.len()).filter(|&c| !skip_col(c) && !header[c].is_empty()).collect(),
+    }
+    wanted.sort_unstable();
+    if wanted.is_empty() {
+        return Err(CsvError::NoChannels { file });
+    }
+    let mut factors = Vec::new();
+    let mut units = Vec::new();
+    for &c in &wanted {
+        let name = &parsed[c].0;
+        let unit = opts.units.get(name).cloned().or_else(|| unit_of(c)).or_else(|| suffix_unit(name));
+        let factor = match &unit {
+            None => 1.0,
+            Some(u) => accel_unit_factor(u).ok_or_else(|| CsvError::Unit {
+                file: file.clone(),
+                column: name.clone(),
+                unit: u.clone(),
+                known: "m/s^2, g, mm/s^2, cm/s^2, rad/s^2",
+            })?,
+        };
+        factors.push(factor);
+        units.push(unit.unwrap_or_else(|| "m/s^2".into()));
+    }
+    // The data, from the first data row on.
+    let data_start = candidates[det.first_idx].1;
+    let first_row = candidates[det.first_idx].0;
     let mut rdr = csv::ReaderBuilder::new()
         .has_headers(false)
         .flexible(true)
         .trim(csv::Trim::All)
-        .from_reader(text.as_bytes());
-    let mut records = rdr.records();
-    let header: Vec<String> = match records.next() {
-        None => return Err(CsvError::Empty { file }),
-        Some(r) => r
-            .map_err(|e| CsvError::Io { file: file.clone(), cause: std::io::Error::other(e.to_string()) })?
-            .iter()
-            .map(str::to_string)
-            .collect(),
-    };
-    if header.iter().all(|h| h.is_empty()) {
-        return Err(CsvError::Empty { file });
-    }
-    let is_time = |h: &str| matches!(h.to_ascii_lowercase().as_str(), "t" | "time" | "time_s");
-    let time_col = match time {
-        TimeBase::Column(name) => Some(
-            header
-                .iter()
-                .position(|h| h == name)
-                .ok_or(CsvError::NoSuchColumn { file: file.clone(), column: name.clone() })?,
-        ),
-        TimeBase::Auto | TimeBase::SampleRate(_) => header.iter().position(|h| is_time(h)),
-    };
-    if matches!(time, TimeBase::Auto) && time_col.is_none() {
-        return Err(CsvError::NoTimeBase { file });
-    }
-    let names: Vec<String> =
-        header.iter().enumerate().filter(|(i, _)| Some(*i) != time_col).map(|(_, h)| h.clone()).collect();
-    if names.is_empty() {
-        return Err(CsvError::NoChannels { file });
-    }
-    let mut channels = vec![Vec::new(); names.len()];
+        .delimiter(det.delimiter)
+        .comment(Some(b'#'))
+        .from_reader(&text.as_bytes()[data_start..]);
+    let mut channels = vec![Vec::new(); wanted.len()];
     let mut times = Vec::new();
-    for (i, rec) in records.enumerate() {
-        let row = i as u64 + 2;
+    let comma_hint = det.delimiter != b',' && det.decimal == Decimal::Point;
+    for rec in rdr.records() {
         let rec = rec
             .map_err(|e| CsvError::Io { file: file.clone(), cause: std::io::Error::other(e.to_string()) })?;
-        if rec.len() == 1 && rec.get(0) == Some("") {
+        let row = first_row + rec.position().map_or(0, |p| p.line()) - 1;
+        if rec.iter().all(|c| c.is_empty()) {
             continue; // blank line
         }
         if rec.len() != header.len() {
-            return Err(CsvError::Ragged { file, row, expected: header.len(), found: rec.len() });
+            return Err(CsvError::Ragged {
+                file,
+                row,
+                header_row: header_line.0,
+                expected: header.len(),
+                found: rec.len(),
+            });
         }
-        let mut ch = 0;
-        for (c, cell) in rec.iter().enumerate() {
-            let v: f64 =
-                cell.parse().ok().filter(|v: &f64| v.is_finite()).ok_or_else(|| CsvError::NotNumeric {
-                    file: file.clone(),
-                    row,
-                    column: header[c].escape_debug().to_string(),
-                    value: cell.escape_debug().to_string(),
-                })?;
-            if Some(c) == time_col {
-                times.push((row, v));
-            } else {
-                channels[ch].push(v);
-                ch += 1;
-            }
+        let cell = |c: usize| -> Result<f64, CsvError> {
+            let text = &rec[c];
+            parse_number(text, det.decimal).ok_or_else(|| CsvError::NotNumeric {
+                file: file.clone(),
+                row,
+                column: header[c].escape_debug().to_string(),
+                value: text.escape_debug().to_string(),
+                hint: if comma_hint && text.contains(',') {
+                    "; the file may use a decimal comma: --decimal comma".into()
+                } else {
+                    String::new()
+                },
+            })
+        };
+        if let Some(c) = time_col {
+            times.push((row, cell(c)? * time_factor));
+        }
+        for (k, &c) in wanted.iter().enumerate() {
+            channels[k].push(cell(c)? * factors[k]);
         }
     }
     if channels[0].len() < 2 {
         return Err(CsvError::Empty { file });
     }
-    let sample_rate_hz = match (time, time_col) {
-        (TimeBase::SampleRate(fs), _) => *fs,
-        (_, Some(c)) => {
-            let column = header[c].clone();
-            for w in times.windows(2) {
-                if w[1].1 <= w[0].1 {
-                    return Err(CsvError::NonMonotonicTime {
+    let time_column = time_col.map(|c| header[c].clone());
+    let sample_rate_hz = match (&opts.time, time_col) {
+        (TimeBase::SampleRate(fs), None) => *fs,
+        (time, Some(c)) => {
+            let found = rate_of(&times, &file, &header[c])?;
+            match time {
+                TimeBase::SampleRate(fs) if (fs / found - 1.0).abs() > 1e-3 => {
+                    return Err(CsvError::RateContradiction {
                         file,
-                        row: w[1].0,
-                        column,
-                        time: w[1].1,
-                        previous: w[0].1,
+                        column: header[c].clone(),
+                        stated: *fs,
+                        found,
                     });
                 }
+                TimeBase::SampleRate(fs) => *fs,
+                _ => found,
             }
-            let n = times.len();
-            let mean = (times[n - 1].1 - times[0].1) / (n - 1) as f64;
-            for w in times.windows(2) {
-                let step = w[1].1 - w[0].1;
-                if (step - mean).abs() > 0.01 * mean {
-                    return Err(CsvError::IrregularTime { file, row: w[1].0, column, step, mean });
+        }
+        (_, None) => return Err(CsvError::NoTimeBase { file, columns: columns_text }),
+    };
+    let names = wanted.iter().map(|&c| parsed[c].0.clone()).collect();
+    let dialect = Dialect {
+        delimiter: det.delimiter as char,
+        decimal: det.decimal,
+        header_row: header_line.0,
+        units_row: det.units.map(|i| candidates[i].0),
+        preamble_rows: header_idx,
+        time_column,
+    };
+    let columns = parsed.into_iter().map(|(n, _)| n).filter(|n| !n.is_empty()).collect();
+    Ok(CsvSignals { sample_rate_hz, names, channels, units, columns, dialect })
+}
+
+/// The sample rate of a time column: strictly increasing, uniform within 1 %.
+fn rate_of(times: &[(u64, f64)], file: &Path, column: &str) -> Result<f64, CsvError> {
+    let file = file.to_path_buf();
+    let column = column.to_string();
+    for w in times.windows(2) {
+        if w[1].1 <= w[0].1 {
+            return Err(CsvError::NonMonotonicTime {
+                file,
+                row: w[1].0,
+                column,
+                time: w[1].1,
+                previous: w[0].1,
+            });
+        }
+    }
+    let n = times.len();
+    let mean = (times[n - 1].1 - times[0].1) / (n - 1) as f64;
+    for w in times.windows(2) {
+        let step = w[1].1 - w[0].1;
+        if (step - mean).abs() > 0.01 * mean {
+            return Err(CsvError::IrregularTime { file, row: w[1].0, column, step, mean });
+        }
+    }
+    Ok(1.0 / mean)
+}
+
+/// The result of detection with one delimiter (indices into the candidate lines).
+struct Detected {
+    delimiter: u8,
+    decimal: Decimal,
+    /// Rows in the longest run of numeric rows.
+    run: usize,
+    /// Their cell count.
+    width: usize,
+    first_idx: usize,
+    first_data_row: u64,
+    header: Option<usize>,
+    units: Option<usize>,
+}
+
+fn split_line(line: &str, delimiter: u8) -> Vec<String> {
+    let mut rdr = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .trim(csv::Trim::All)
+        .delimiter(delimiter)
+        .from_reader(line.as_bytes());
+    match rdr.records().next() {
+        Some(Ok(r)) => r.iter().map(str::to_string).collect(),
+        _ => vec![line.trim().to_string()],
+    }
+}
+
+fn parse_number(cell: &str, decimal: Decimal) -> Option<f64> {
+    let t = cell.trim();
+    let v: f64 = match decimal {
+        Decimal::Point => t.parse().ok()?,
+        Decimal::Comma if t.contains('.') => return None,
+        Decimal::Comma => t.replace(',', ".").parse().ok()?,
+    };
+    v.is_finite().then_some(v)
+}
+
+/// Which rows count as rows of numbers in detection.
+#[derive(Clone, Copy, PartialEq)]
+enum Rows {
+    /// Every non-empty cell a number.
+    Strict,
+    /// At least one number, and no fewer numbers than other non-empty cells.
+    Mostly,
+}
+
+fn is_numeric_row(cells: &[String], decimal: Decimal) -> bool {
+    is_data_row(cells, decimal, Rows::Strict)
+}
+
+fn is_data_row(cells: &[String], decimal: Decimal, mode: Rows) -> bool {
+    let numbers = cells.iter().filter(|c| parse_number(c, decimal).is_some()).count();
+    let text = cells.iter().filter(|c| !c.is_empty()).count() - numbers;
+    match mode {
+        Rows::Strict => numbers > 0 && text == 0,
+        Rows::Mostly => numbers > 0 && numbers >= text,
+    }
+}
+
+fn detect_decimal(lines: &[Line], delimiter: u8) -> Decimal {
+    if delimiter == b',' {
+        return Decimal::Point;
+    }
+    let comma = lines.iter().filter(|l| is_numeric_row(&l.cells, Decimal::Comma)).count();
+    let point = lines.iter().filter(|l| is_numeric_row(&l.cells, Decimal::Point)).count();
+    if comma > point {
+        Decimal::Comma
+    } else {
+        Decimal::Point
+    }
+}
+
+fn detect(lines: &[Line], delimiter: u8, decimal: Decimal, mode: Rows) -> Option<Detected> {
+    // The longest run of consecutive numeric rows of one width.
+    let (mut best, mut i) = (None::<(usize, usize, usize)>, 0);
+    while i < lines.len() {
+        if !is_data_row(&lines[i].cells, decimal, mode) {
+            i += 1;
+            continue;
+        }
+        let w = lines[i].cells.len();
+        let mut j = i;
+        while j < lines.len() && lines[j].cells.len() == w && is_data_row(&lines[j].cells, decimal, mode) {
+            j += 1;
+        }
+        if best.is_none_or(|(_, len, _)| j - i > len) {
+            best = Some((i, j - i, w));
+        }
+        i = j;
+    }
+    let (first, run, width) = best?;
+    // The header is the nearest row above the run without a number in it;
+    // rows between hold numbers and are data with a fault (a bad cell, a
+    // wrong cell count), which the parse then reports by row.
+    let names_row = |k: usize| lines[k].cells.iter().all(|c| parse_number(c, decimal).is_none());
+    let above = (0..first).rev().find(|&k| names_row(k));
+    let (header, units) = match above {
+        Some(k)
+            if k > 0
+                && is_units_row(&lines[k].cells)
+                && names_row(k - 1)
+                && !is_units_row(&lines[k - 1].cells) =>
+        {
+            (Some(k - 1), Some(k))
+        }
+        other => (other, None),
+    };
+    let first_idx = units.or(header).map_or(first, |k| k + 1);
+    Some(Detected {
+        delimiter,
+        decimal,
+        run,
+        width,
+        first_idx,
+        first_data_row: lines[first].row,
+        header,
+        units,
+    })
+}
+
+fn is_units_row(cells: &[String]) -> bool {
+    cells.iter().any(|c| !c.is_empty())
+        && cells.iter().all(|c| {
+            let u = strip_brackets(c);
+            u.is_empty() || accel_unit_factor(u).is_some() || time_unit_factor(Some(u)).is_some()
+        })
+}
+
+fn strip_brackets(s: &str) -> &str {
+    let t = s.trim();
+    for (open, close) in [('[', ']'), ('(', ')'), ('{', '}')] {
+        if let Some(inner) = t.strip_prefix(open).and_then(|r| r.strip_suffix(close)) {
+            return inner.trim();
+        }
+    }
+    t
+}
+
+/// A header cell's name and its unit in brackets (`Time [s]`, `az (m/s^2)`), if any.
+pub fn split_unit(cell: &str) -> (String, Option<String>) {
+    let t = cell.trim();
+    for (open, close) in [('[', ']'), ('(', ')')] {
+        if let Some(body) = t.strip_suffix(close) {
+            if let Some(i) = body.rfind(open) {
+                let name = body[..i].trim();
+                if !name.is_empty() {
+                    return (name.to_string(), Some(body[i + 1..].trim().to_string()));
                 }
             }
-            1.0 / mean
         }
-        (_, None) => return Err(CsvError::NoTimeBase { file }),
-    };
-    Ok(CsvSignals { sample_rate_hz, names, channels })
+    }
+    (t.to_string(), None)
+}
+
+fn is_time_name(name: &str, unit: Option<&str>) -> bool {
+    let n = name.to_ascii_lowercase();
+    let bare = matches!(n.as_str(), "t" | "time" | "zeit" | "timestamp" | "temps" | "tiempo");
+    let suffixed = ["t_s", "time_s", "t_ms", "time_ms"].contains(&n.as_str());
+    (bare || suffixed) && unit.is_none_or(|u| time_unit_factor(Some(u)).is_some())
+}
+
+fn time_unit_factor(unit: Option<&str>) -> Option<f64> {
+    match unit.map(|u| u.trim().to_ascii_lowercase()).as_deref() {
+        None | Some("") | Some("s") | Some("sec") | Some("seconds") => Some(1.0),
+        Some("ms") => Some(1e-3),
+        Some("us") | Some("µs") | Some("μs") => Some(1e-6),
+        Some("min") => Some(60.0),
+        _ => None,
+    }
+}
+
+/// The factor that converts a value in `unit` to m/s^2 (rad/s^2 for `rad/s^2`).
+pub fn accel_unit_factor(unit: &str) -> Option<f64> {
+    let u: String = unit.trim().to_lowercase().chars().filter(|c| !c.is_whitespace()).collect();
+    match u.replace('²', "^2").as_str() {
+        "m/s^2" | "m/s2" | "m/s/s" | "ms^-2" | "ms-2" | "rad/s^2" | "rad/s2" => Some(1.0),
+        "g" | "gn" | "g0" => Some(STANDARD_GRAVITY),
+        "mm/s^2" | "mm/s2" => Some(1e-3),
+        "cm/s^2" | "cm/s2" => Some(1e-2),
+        _ => None,
+    }
+}
+
+/// A unit written into a column's name (`az_m_per_s2`, as ridelab writes them).
+fn suffix_unit(name: &str) -> Option<String> {
+    let n = name.to_ascii_lowercase();
+    if n.ends_with("_m_per_s2") {
+        Some("m/s^2".into())
+    } else if n.ends_with("_rad_per_s2") {
+        Some("rad/s^2".into())
+    } else {
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn read(text: &str, opts: &ReadOptions) -> Result<CsvSignals, CsvError> {
+        parse_csv(text, Path::new("m.csv"), opts)
+    }
+
+    #[test]
+    fn units_convert_to_si() {
+        for (u, f) in
+            [("m/s^2", 1.0), ("m/s²", 1.0), ("m/s2", 1.0), ("g", 9.80665), ("mm/s^2", 1e-3), ("m s-2", 1.0)]
+        {
+            assert_eq!(accel_unit_factor(u), Some(f), "{u}");
+        }
+        assert_eq!(accel_unit_factor("furlong"), None);
+        assert_eq!(split_unit("Time [s]"), ("Time".into(), Some("s".into())));
+        assert_eq!(split_unit("az (m/s^2)"), ("az".into(), Some("m/s^2".into())));
+        assert_eq!(split_unit("az"), ("az".into(), None));
+    }
+
+    #[test]
+    fn the_units_row_and_preamble_are_found() {
+        let text = "Instrument;HVM200\nDate;2026-01-05\nTime;Z\ns;m/s^2\n0,000;0,5\n0,001;0,25\n0,002;-0,5\n";
+        let s = read(text, &ReadOptions::default()).unwrap();
+        assert_eq!(s.dialect.delimiter, ';');
+        assert_eq!(s.dialect.decimal, Decimal::Comma);
+        assert_eq!((s.dialect.header_row, s.dialect.units_row, s.dialect.preamble_rows), (3, Some(4), 2));
+        assert_eq!(s.names, vec!["Z"]);
+        assert_eq!(s.channels[0], vec![0.5, 0.25, -0.5]);
+        assert!((s.sample_rate_hz - 1000.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_contradicting_sample_rate_is_an_error_unless_overridden() {
+        let text = "t,az\n0,1\n0.001,2\n0.002,3\n";
+        let opts = ReadOptions { time: TimeBase::SampleRate(500.0), ..Default::default() };
+        let e = read(text, &opts).unwrap_err().to_string();
+        assert!(
+            e.contains("--sample-rate 500 Hz contradicts the time column `t`") && e.contains("1000"),
+            "{e}"
+        );
+        let s = read(text, &ReadOptions { ignore_time_column: true, ..opts }).unwrap();
+        assert_eq!(s.sample_rate_hz, 500.0);
+        assert_eq!(s.names, vec!["az"]);
+    }
+
+    #[test]
+    fn unmapped_columns_are_not_read() {
+        let text = "t,az,notes\n0,1,\n0.001,2,bad\n0.002,3,\n";
+        let opts = ReadOptions { channels: Some(vec!["az".into()]), ..Default::default() };
+        assert_eq!(read(text, &opts).unwrap().channels, vec![vec![1.0, 2.0, 3.0]]);
+        // Read whole, the file's empty cell is an error that names it.
+        let e = read(text, &ReadOptions::default()).unwrap_err().to_string();
+        assert!(e.contains("row 2, column `notes`: `` is not a finite number"), "{e}");
+    }
+
+    #[test]
+    fn errors_name_the_row_column_and_fix() {
+        let e =
+            read("t;az\n0;0.5\n0.5;1.5\n1;0,5\n1.5;2\n", &ReadOptions::default()).unwrap_err().to_string();
+        assert!(e.contains("row 4, column `az`: `0,5`") && e.contains("--decimal comma"), "{e}");
+        let e = read("1,2\n3,4\n", &ReadOptions::default()).unwrap_err().to_string();
+        assert!(e.contains("no header row"), "{e}");
+        let e = read("x,az\n0,1\n1,2\n", &ReadOptions::default()).unwrap_err().to_string();
+        assert!(e.contains("no time column") && e.contains("columns: x, az"), "{e}");
+        let e = read("t [h],az\n0,1\n1,2\n", &ReadOptions::default()).unwrap_err().to_string();
+        assert!(e.contains("no time column"), "{e}");
+    }
 }

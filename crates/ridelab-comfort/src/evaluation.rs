@@ -78,7 +78,8 @@ pub struct ChannelEvaluation {
     pub weighted_rms: f64,
     /// Vibration dose value, m/s^1.75.
     pub vdv: f64,
-    /// Motion sickness dose value, m/s^1.5.
+    /// Motion sickness dose value of the Wf-weighted signal (ISO 2631-1 9.2.2,
+    /// whatever the channel's own weighting; meaningful for vertical motion), m/s^1.5.
     pub msdv: f64,
     /// MTVV, linear integration over τ, m/s².
     pub mtvv_linear: f64,
@@ -137,6 +138,15 @@ pub fn evaluate_channel(
     };
     let window = &samples[k0..];
     let m = compute_metrics(&weighted[k0..], sample_rate_hz, opts.integration_time_s)?;
+    let msdv = if weighting == Weighting::Wf {
+        m.msdv
+    } else {
+        let wf = match opts.realisation {
+            Realisation::Exact => weight_exact(samples, sample_rate_hz, Weighting::Wf)?,
+            Realisation::Iir => weight_iir(samples, sample_rate_hz, Weighting::Wf)?,
+        };
+        crate::metrics::msdv(&wf[k0..], sample_rate_hz)
+    };
     let mut welch_opts = opts.welch.clone();
     if window.len() < welch_opts.segment_length {
         welch_opts.segment_length = 1usize << (usize::BITS - 1 - window.len().max(2).leading_zeros());
@@ -152,7 +162,7 @@ pub fn evaluate_channel(
         rms: crate::metrics::rms(window),
         weighted_rms: m.rms,
         vdv: m.vdv,
-        msdv: m.msdv,
+        msdv,
         mtvv_linear: m.mtvv_linear,
         mtvv_exponential: m.mtvv_exponential,
         peak: m.peak,

@@ -35,6 +35,11 @@ pub enum Weighting {
     Wj,
     /// Vertical, railway vehicles (ISO 2631-4).
     Wb,
+    /// Band-limiting only (ISO 8041-1's whole-body band limits, 0.4 Hz to
+    /// 100 Hz; no frequency weighting): for band-limited unweighted values.
+    /// Named `band`.
+    #[serde(rename = "band")]
+    Band,
 }
 
 /// The ISO 8041-1 parameters of one weighting (frequencies in Hz).
@@ -85,7 +90,7 @@ const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
 
 impl Weighting {
     /// All weightings.
-    pub const ALL: [Weighting; 7] = [
+    pub const ALL: [Weighting; 8] = [
         Weighting::Wk,
         Weighting::Wd,
         Weighting::Wf,
@@ -93,6 +98,7 @@ impl Weighting {
         Weighting::We,
         Weighting::Wj,
         Weighting::Wb,
+        Weighting::Band,
     ];
 
     /// The ISO 8041-1 filter parameters.
@@ -149,6 +155,7 @@ impl Weighting {
                 k: 1.024,
                 ..base
             },
+            Weighting::Band => base,
         }
     }
 
@@ -246,6 +253,7 @@ impl fmt::Display for Weighting {
             Weighting::We => "We",
             Weighting::Wj => "Wj",
             Weighting::Wb => "Wb",
+            Weighting::Band => "band",
         };
         f.write_str(s)
     }

@@ -80,3 +80,33 @@ fn errors() {
     assert!(evaluate_channel(&[], 512.0, Weighting::Wk, &EvaluationOptions::default()).is_err());
     assert!("iir".parse::<Realisation>().is_ok() && "fir".parse::<Realisation>().is_err());
 }
+
+/// The running r.m.s. behind MTVV at ISO 8041-1's other integration times:
+/// a short tone burst (energy E) inside windows of 0.125 s and of 8 s gives
+/// a linear running r.m.s. peak of sqrt(E/tau) for both, so the two MTVVs
+/// are in the ratio sqrt(8/0.125) = 8. With the band-limiting-only
+/// weighting at 16 Hz (gain 1 to 1e-4), E is the burst's own, A^2 T_b / 2.
+#[test]
+fn mtvv_scales_with_the_integration_time() {
+    let fs = 1024.0;
+    let (a, f, t0, tb) = (2.0, 16.0, 20.0, 0.0625);
+    let x: Vec<f64> = (0..(40.0 * fs) as usize)
+        .map(|k| {
+            let t = k as f64 / fs;
+            if (t0..t0 + tb).contains(&t) {
+                a * (2.0 * std::f64::consts::PI * f * (t - t0)).sin()
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let mtvv = |tau: f64| {
+        let opts = EvaluationOptions { integration_time_s: tau, ..Default::default() };
+        evaluate_channel(&x, fs, Weighting::Band, &opts).unwrap().mtvv_linear
+    };
+    let (short, long) = (mtvv(0.125), mtvv(8.0));
+    let energy = a * a * tb / 2.0;
+    assert!((short / (energy / 0.125).sqrt() - 1.0).abs() < 0.02, "tau 0.125 s: {short}");
+    assert!((long / (energy / 8.0).sqrt() - 1.0).abs() < 0.02, "tau 8 s: {long}");
+    assert!((short / long / 8.0 - 1.0).abs() < 0.02, "ratio {}", short / long);
+}

@@ -427,6 +427,13 @@ fn evaluate(py: Python<'_>, request: &str, data: &[u8]) -> PyResult<String> {
         }
         let place: ChannelPlace =
             c.place.parse().map_err(|e| Failure::Input(format!("place of `{}`: {}", c.name, chain(&e))))?;
+        if let Some((other, _, _)) = channels.iter().find(|(_, p, _)| *p == place) {
+            return Err(Failure::Input(format!(
+                "place: `{other}` and `{}` are both mapped to {place}; one channel per location and axis",
+                c.name
+            ))
+            .into());
+        }
         let weighting: Weighting = match &c.weighting {
             Some(w) => {
                 w.parse().map_err(|e| Failure::Input(format!("weighting of `{}`: {}", c.name, chain(&e))))?

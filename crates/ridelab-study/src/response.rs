@@ -102,7 +102,8 @@ pub struct ResponseReport {
     pub weighted_rms: Option<f64>,
     /// Vibration dose value of the weighted signal over the window, `unit`*s^0.25.
     pub vdv: Option<f64>,
-    /// Motion sickness dose value, `unit`*s^0.5.
+    /// Motion sickness dose value of the Wf-weighted signal (ISO 2631-1 9.2.2,
+    /// whatever the response's own weighting; None for a rotational response), `unit`*s^0.5.
     pub msdv: Option<f64>,
     /// Maximum transient vibration value (linear running r.m.s., 1 s), in `unit`.
     pub mtvv: Option<f64>,

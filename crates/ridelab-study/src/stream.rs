@@ -6,8 +6,9 @@
 //! run produces it and keeps, per response, only running sums (r.m.s.,
 //! mean, peak), the frequency weighting's block state
 //! ([`ridelab_comfort::ExactWeightingStream`] or the IIR filter), the
-//! weighted metrics' accumulator (VDV, MSDV, crest factor, and a ring buffer
-//! of one integration time for the running r.m.s./MTVV) and a Welch
+//! weighted metrics' accumulator (VDV, crest factor, and a ring buffer of
+//! one integration time for the running r.m.s./MTVV), the Wf-weighted
+//! signal's for the MSDV and a Welch
 //! accumulator (one segment). Memory does not grow with the duration (a few
 //! hundred kB per response at 512 Hz), against 24 bytes per sample and
 //! response in memory.
@@ -65,6 +66,9 @@ pub(crate) struct Channel {
     count: usize,
     welch: WelchAccumulator,
     weighted: Option<Weighted>,
+    /// The Wf-weighted signal of a weighted response, for its MSDV (ISO
+    /// 2631-1 9.2.2), where its own weighting is another.
+    motion: Option<Weighted>,
     kept: Vec<f64>,
 }
 
@@ -163,25 +167,36 @@ impl StreamingEvaluation {
             }
             let welch = WelchAccumulator::new(fs, &welch_opts)
                 .map_err(|source| EvaluationError::Signal { response: r.name.clone(), source })?;
-            let weighted = match &r.weighting {
-                None => None,
+            let comfort =
+                |source: ComfortError| EvaluationError::Comfort { response: r.name.clone(), source };
+            let weighter = |w: Weighting| -> Result<Weighted, EvaluationError> {
+                let filter = match opts.realisation {
+                    Realisation::Exact => {
+                        Weighter::Exact(Box::new(ExactWeightingStream::new(fs, w).map_err(comfort)?))
+                    }
+                    Realisation::Iir => {
+                        Weighter::Iir(Box::new(IirWeightingFilter::new(w, fs).map_err(comfort)?))
+                    }
+                };
+                let metrics = MetricsAccumulator::new(fs, opts.integration_time_s).map_err(comfort)?;
+                Ok(Weighted { weighting: w, filter, out: Vec::new(), next: 0, metrics })
+            };
+            let (weighted, motion) = match &r.weighting {
+                None => (None, None),
                 Some(wname) => {
                     let w: Weighting = wname.parse().map_err(|_| EvaluationError::UnknownWeighting {
                         response: r.name.clone(),
                         weighting: wname.clone(),
                     })?;
-                    let comfort =
-                        |source: ComfortError| EvaluationError::Comfort { response: r.name.clone(), source };
-                    let filter = match opts.realisation {
-                        Realisation::Exact => {
-                            Weighter::Exact(Box::new(ExactWeightingStream::new(fs, w).map_err(comfort)?))
-                        }
-                        Realisation::Iir => {
-                            Weighter::Iir(Box::new(IirWeightingFilter::new(w, fs).map_err(comfort)?))
-                        }
+                    // MSDV is defined for translation (ISO 2631-1 9.2.2: vertical); a
+                    // rotational response has none.
+                    let translational = asm.dof_units[d] == "m";
+                    let motion = if w == Weighting::Wf || !translational {
+                        None
+                    } else {
+                        Some(weighter(Weighting::Wf)?)
                     };
-                    let metrics = MetricsAccumulator::new(fs, opts.integration_time_s).map_err(comfort)?;
-                    Some(Weighted { weighting: w, filter, out: Vec::new(), next: 0, metrics })
+                    (Some(weighter(w)?), motion)
                 }
             };
             channels.push(Channel {
@@ -197,6 +212,7 @@ impl StreamingEvaluation {
                 count: 0,
                 welch,
                 weighted,
+                motion,
                 kept: Vec::new(),
             });
         }
@@ -269,7 +285,7 @@ impl StreamingEvaluation {
             if keep {
                 c.kept.push(x);
             }
-            if let Some(w) = &mut c.weighted {
+            for w in [&mut c.weighted, &mut c.motion].into_iter().flatten() {
                 let comfort = |source| EvaluationError::Comfort { response: c.name.clone(), source };
                 match &mut w.filter {
                     Weighter::Exact(f) => f.push(x, &mut w.out).map_err(comfort)?,
@@ -334,17 +350,30 @@ impl StreamingEvaluation {
                 max_psd_below_4hz,
                 psd,
             };
-            if let Some(mut w) = c.weighted.take() {
-                let comfort = |source| EvaluationError::Comfort { response: name.clone(), source };
-                if let Weighter::Exact(f) = &mut w.filter {
-                    f.finish(&mut w.out).map_err(comfort)?;
-                }
-                Self::take_weighted(&mut w, k0).map_err(comfort)?;
-                let m = w.metrics.finish().map_err(comfort)?;
-                rep.weighting = Some(w.weighting.to_string());
+            let comfort = |source| EvaluationError::Comfort { response: name.clone(), source };
+            let finish =
+                |mut w: Weighted| -> Result<(Weighting, ridelab_comfort::metrics::Metrics), EvaluationError> {
+                    if let Weighter::Exact(f) = &mut w.filter {
+                        f.finish(&mut w.out).map_err(comfort)?;
+                    }
+                    Self::take_weighted(&mut w, k0).map_err(comfort)?;
+                    Ok((w.weighting, w.metrics.finish().map_err(comfort)?))
+                };
+            let translational = c.unit.starts_with("m/") || c.unit == "m";
+            let motion_msdv = match c.motion.take() {
+                Some(w) => Some(finish(w)?.1.msdv),
+                None => None,
+            };
+            if let Some(w) = c.weighted.take() {
+                let (weighting, m) = finish(w)?;
+                rep.weighting = Some(weighting.to_string());
                 rep.weighted_rms = Some(m.rms);
                 rep.vdv = Some(m.vdv);
-                rep.msdv = Some(m.msdv);
+                rep.msdv = match (weighting, translational) {
+                    (_, false) => None,
+                    (Weighting::Wf, true) => Some(m.msdv),
+                    (_, true) => motion_msdv,
+                };
                 rep.mtvv = Some(m.mtvv_linear);
                 rep.mtvv_exponential = Some(m.mtvv_exponential);
                 rep.crest_factor = Some(m.crest_factor);

@@ -100,6 +100,11 @@ fn against_whole_record(
         assert_eq!(s.weighting.as_deref(), Some(ev.weighting.to_string().as_str()), "{name}");
         let want = [ev.weighted_rms, ev.vdv, ev.msdv, ev.mtvv_linear, ev.mtvv_exponential, ev.crest_factor];
         for ((what, got), want) in weighted_metrics(s).into_iter().zip(want) {
+            if what == "msdv" && s.summary.unit.starts_with("rad") {
+                // MSDV (Wf) is for translation; a rotational response has none.
+                assert_eq!(got, None, "{name} msdv");
+                continue;
+            }
             close(&format!("{name} {what} (whole record)"), want, got.unwrap());
         }
         assert_eq!(Some(ev.basic_method_sufficient), s.basic_method_sufficient, "{name}");

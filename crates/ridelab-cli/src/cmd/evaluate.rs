@@ -6,29 +6,56 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use ridelab_comfort::assessment::{assess, EvaluationReport};
-use ridelab_comfort::csv_input::{read_csv, TimeBase};
+use ridelab_comfort::csv_input::{read_csv, Decimal, ReadOptions, TimeBase};
 use ridelab_comfort::total_value::ChannelPlace;
 use ridelab_comfort::{evaluate_channel, ChannelEvaluation, EvaluationOptions, Realisation, Weighting};
 
 /// Arguments of `ridelab evaluate`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// CSV file: a header row of channel names, one row per sample (m/s², rad/s² rotational).
+    /// Measurement file: a header row of channel names (units in brackets allowed,
+    /// `az [m/s^2]`, `Z (g)`), optionally a units row, one row per sample; delimiter
+    /// (`,` `;` tab), decimal mark, preamble and `#` comments detected. Values are
+    /// converted to m/s² (rad/s² rotational).
     file: PathBuf,
     /// Map a column to a location and axis, e.g. `az=seat:z`, `rx=seat:rx`, `bx=backrest:x`
     /// (locations: seat, backrest, feet, floor; axes: x, y, z, rx, ry, rz). Repeatable.
     #[arg(long = "channel", value_name = "NAME=LOCATION:AXIS", required = true)]
     channels: Vec<String>,
-    /// Sample rate, Hz, when the file has no time column (t, time or time_s).
+    /// Sample rate, Hz, when the file has no time column (t, time, t_s, `time (s)`,
+    /// `Time [s]`, `t [ms]`, ...); checked against one if it has.
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     sample_rate: Option<f64>,
-    /// Name of the time column (s), if it is not t, time or time_s.
+    /// Name of the time column, if the reader does not recognise it (its unit from
+    /// the header, default s).
     #[arg(long, value_name = "NAME")]
     time_column: Option<String>,
+    /// With --sample-rate: use that rate even where the file's time column says
+    /// otherwise (the time column is then not read). Without it, a stated rate
+    /// that contradicts the time column is an error.
+    #[arg(long, requires = "sample_rate")]
+    ignore_time_column: bool,
+    /// The file's delimiter: `,`, `;`, `tab` (default: detected).
+    #[arg(long, value_name = "CHAR")]
+    delimiter: Option<String>,
+    /// The file's decimal mark: `point` or `comma` (default: detected).
+    #[arg(long, value_name = "point|comma")]
+    decimal: Option<String>,
+    /// Lines to skip before the reader looks for the header (a preamble it does not see past).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    skip_rows: usize,
+    /// A channel's unit where the file does not state it or states it wrongly:
+    /// `m/s^2`, `g` (9.80665 m/s^2), `mm/s^2`, `cm/s^2`, `rad/s^2` (repeatable).
+    #[arg(long = "unit", value_name = "NAME=UNIT")]
+    units: Vec<String>,
     /// Daily exposure time for the health zone and A(8), h.
     #[arg(long, default_value_t = 8.0, value_name = "H", allow_negative_numbers = true)]
     exposure_hours: f64,
     /// Statistics start at this time, s.
+    /// Integration time of the running r.m.s. behind MTVV, s (ISO 2631-1: 1 s;
+    /// ISO 8041-1 also tests 0.125 s and 8 s).
+    #[arg(long, default_value_t = 1.0, value_name = "S", allow_negative_numbers = true)]
+    integration_time: f64,
     #[arg(long, default_value_t = 0.0, value_name = "S", allow_negative_numbers = true)]
     stats_start: f64,
     /// Print the result as JSON on stdout.
@@ -37,7 +64,9 @@ pub struct Args {
     /// Write the PSD of every channel (CSV, units in the header) to this file.
     #[arg(long, value_name = "OUT.csv")]
     psd: Option<PathBuf>,
-    /// Override the weighting a channel's axis implies, e.g. `az=Wb`. Repeatable.
+    /// Override the weighting a channel's axis implies, e.g. `az=Wb`; `Wf` (motion
+    /// sickness) and `band` (band-limiting only: unweighted values) are not judged for
+    /// comfort, health or 2002/44/EC. Repeatable.
     #[arg(long = "weighting", value_name = "NAME=W")]
     weightings: Vec<String>,
     /// Weighting filter realisation: exact (frequency domain) or iir (causal).
@@ -48,7 +77,7 @@ pub struct Args {
 /// The checked options of `ridelab evaluate`, before the file is read.
 pub struct Plan {
     realisation: Realisation,
-    time: TimeBase,
+    read: ReadOptions,
     overrides: BTreeMap<String, Weighting>,
     places: Vec<(String, ChannelPlace)>,
 }
@@ -68,6 +97,34 @@ pub fn prepare(args: &Args) -> anyhow::Result<Plan> {
         (None, Some(fs)) => TimeBase::SampleRate(fs),
         (None, None) => TimeBase::Auto,
     };
+    let delimiter = match args.delimiter.as_deref() {
+        None => None,
+        Some(",") => Some(b','),
+        Some(";") => Some(b';'),
+        Some("tab") | Some("\\t") | Some("\t") => Some(b'\t'),
+        Some(other) => crate::usage!("option --delimiter: `{other}` is not `,`, `;` or `tab`"),
+    };
+    let decimal = match args.decimal.as_deref() {
+        None => None,
+        Some("point") | Some(".") => Some(Decimal::Point),
+        Some("comma") | Some(",") => Some(Decimal::Comma),
+        Some(other) => crate::usage!("option --decimal: `{other}` is neither `point` nor `comma`"),
+    };
+    if decimal == Some(Decimal::Comma) && delimiter == Some(b',') {
+        crate::usage!("options --decimal comma and --delimiter , exclude each other");
+    }
+    let mut units = BTreeMap::new();
+    for spec in &args.units {
+        let Some((name, unit)) = spec.split_once('=') else {
+            crate::usage!("option --unit: `{spec}` is not NAME=UNIT (e.g. az=g)");
+        };
+        if ridelab_comfort::csv_input::accel_unit_factor(unit).is_none() {
+            crate::usage!(
+                "option --unit `{spec}`: unit `{unit}` is not one of m/s^2, g, mm/s^2, cm/s^2, rad/s^2"
+            );
+        }
+        units.insert(name.trim().to_string(), unit.trim().to_string());
+    }
     let mut overrides: BTreeMap<String, Weighting> = BTreeMap::new();
     for spec in &args.weightings {
         let Some((name, w)) = spec.split_once('=') else {
@@ -89,21 +146,50 @@ pub fn prepare(args: &Args) -> anyhow::Result<Plan> {
             crate::usage!("option --weighting: `{name}` is not a channel given with --channel");
         }
     }
-    Ok(Plan { realisation, time, overrides, places })
+    for name in units.keys() {
+        if !places.iter().any(|(n, _)| n == name) {
+            crate::usage!("option --unit: `{name}` is not a channel given with --channel");
+        }
+    }
+    for (i, (name, place)) in places.iter().enumerate() {
+        if let Some((other, _)) = places[..i].iter().find(|(n, p)| p == place || n == name) {
+            if other == name {
+                crate::usage!("option --channel: column `{name}` is mapped twice");
+            }
+            crate::usage!(
+                "option --channel: `{other}` and `{name}` are both mapped to {place}; one channel per location and axis"
+            );
+        }
+    }
+    let read = ReadOptions {
+        time,
+        ignore_time_column: args.ignore_time_column,
+        delimiter,
+        decimal,
+        skip_rows: args.skip_rows,
+        units,
+        channels: Some(places.iter().map(|(n, _)| n.clone()).collect()),
+    };
+    Ok(Plan { realisation, read, overrides, places })
 }
 
 /// Runs `ridelab evaluate`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let Plan { realisation, time, overrides, places } = prepare(&args)?;
-    let signals = read_csv(&args.file, &time)?;
-    let opts = EvaluationOptions { realisation, stats_start_s: args.stats_start, ..Default::default() };
+    let Plan { realisation, read, overrides, places } = prepare(&args)?;
+    let signals = read_csv(&args.file, &read)?;
+    let opts = EvaluationOptions {
+        realisation,
+        stats_start_s: args.stats_start,
+        integration_time_s: args.integration_time,
+        ..Default::default()
+    };
     let mut channels = Vec::new();
     for (name, place) in places {
         let Some(samples) = signals.channel(&name) else {
             crate::usage!(
                 "option --channel: column `{name}` is not in {} (columns: {})",
                 args.file.display(),
-                signals.names.join(", ")
+                signals.columns.join(", ")
             );
         };
         let weighting = match overrides.get(&name) {
@@ -123,6 +209,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         realisation,
         assessment: assess(channels, args.exposure_hours)?,
     };
+    for w in &report.assessment.warnings {
+        eprintln!("warning: {w}");
+    }
     if args.json {
         return emit(&format!("{}\n", serde_json::to_string_pretty(&report)?));
     }
@@ -171,7 +260,7 @@ fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String
             d.a8, d.dominant_axis, d.hours_to_action_value, d.hours_to_limit_value
         )?;
     } else {
-        writeln!(r, "  health / 2002/44/EC: no seat channel given")?;
+        writeln!(r, "  health / 2002/44/EC: no seat x, y or z channel with a health weighting (Wf channels count for motion sickness only)")?;
     }
     Ok(r)
 }
