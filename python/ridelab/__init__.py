@@ -347,6 +347,7 @@ def evaluate(
     exposure_hours: float = 8.0,
     stats_start: float = 0.0,
     realisation: str = "exact",
+    integration_time: float = 1.0,
 ) -> Dict[str, Any]:
     """ISO 2631-1 evaluation of measured accelerations: ``ridelab evaluate --json``.
 
@@ -357,8 +358,10 @@ def evaluate(
             ``{name: 1-D array}``. Every sample must be finite.
         sample_rate_hz: the sample rate, Hz.
         weighting: the frequency weighting (``"Wk"``, ``"Wd"``, ``"Wc"``,
-            ``"We"``, ``"Wb"``, ``"Wf"``): one for all channels, a list, or a
-            dict by channel name; default the place's (Wk for ``seat:z``).
+            ``"We"``, ``"Wb"``, ``"Wf"``, ``"band"`` for band-limiting only):
+            one for all channels, a list, or a dict by channel name; default
+            the place's (Wk for ``seat:z``). Wf and band channels are not
+            judged for comfort, health or 2002/44/EC.
         place: where each channel was measured, ``LOCATION:AXIS``
             (``"seat:z"``, ``"seat:x"``, ``"backrest:x"``, ``"feet:z"``,
             ``"seat:rx"`` ...): one, a list or a dict by channel name.
@@ -366,6 +369,7 @@ def evaluate(
             2002/44/EC, h.
         stats_start: statistics start at this time, s.
         realisation: ``"exact"`` (frequency-domain weighting) or ``"iir"``.
+        integration_time: the running r.m.s. behind MTVV, s (ISO 2631-1: 1 s).
 
     Returns:
         The document of ``evaluate --json`` (``file`` is ``"<numpy>"``).
@@ -379,6 +383,7 @@ def evaluate(
         "exposure_hours": exposure_hours,
         "stats_start": stats_start,
         "realisation": realisation,
+        "integration_time": integration_time,
     }
     data = b"".join(c[3].tobytes() for c in chans)
     return json.loads(_ridelab.evaluate(_dumps(req), data))

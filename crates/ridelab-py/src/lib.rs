@@ -375,6 +375,8 @@ struct EvaluateCall {
     stats_start: Option<f64>,
     #[serde(default)]
     realisation: Option<String>,
+    #[serde(default)]
+    integration_time: Option<f64>,
 }
 
 /// ISO 2631-1 evaluation of sampled channels (`ridelab evaluate --json`);
@@ -413,6 +415,7 @@ fn evaluate(py: Python<'_>, request: &str, data: &[u8]) -> PyResult<String> {
     let opts = EvaluationOptions {
         realisation,
         stats_start_s: call.stats_start.unwrap_or(0.0),
+        integration_time_s: call.integration_time.unwrap_or(1.0),
         ..Default::default()
     };
     let mut channels = Vec::new();
