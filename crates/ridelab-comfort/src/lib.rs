@@ -13,7 +13,9 @@
 //! # Modules
 //! [`weighting`] (analog definition), [`filter_exact`], [`filter_iir`], [`metrics`],
 //! [`judgement`], [`total_value`], [`csv_input`], [`evaluate_channel`], and
-//! [`assessment`] (comfort, health and 2002/44/EC over a set of channels).
+//! [`assessment`] (comfort, health and 2002/44/EC over a set of channels),
+//! [`measurement`] (a measurement file read and evaluated), [`exposure`] (a working
+//! day of several operations: A(8), daily VDV, the Directive's action and limit values).
 #![deny(missing_docs)]
 
 mod error;
@@ -21,9 +23,11 @@ mod evaluation;
 
 pub mod assessment;
 pub mod csv_input;
+pub mod exposure;
 pub mod filter_exact;
 pub mod filter_iir;
 pub mod judgement;
+pub mod measurement;
 pub mod metrics;
 pub mod total_value;
 pub mod weighting;

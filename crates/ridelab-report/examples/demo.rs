@@ -164,6 +164,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let fig7 = Figure {
         file_stem: "fig7_rms_seat".into(),
         kind: FigureKind::Bar(BarChart {
+            lines: Vec::new(),
             title: "Weighted r.m.s. seat heave acceleration (cf. paper Fig. 7)".into(),
             y_label: "Weighted r.m.s. (m/s²)".into(),
             categories: MOUNTS.iter().map(|m| m.to_string()).collect(),

@@ -37,6 +37,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ],
     };
     let bars = BarChart {
+        lines: Vec::new(),
         title: "Reduction against tri".into(),
         y_label: "Reduction (%)".into(),
         categories: ["tri", "pi", "hi", "ahi", "hpi"].iter().map(|s| s.to_string()).collect(),

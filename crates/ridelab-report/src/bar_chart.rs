@@ -46,6 +46,10 @@ pub struct BarChart {
     pub categories: Vec<String>,
     /// The groups of bars; each has one value per category.
     pub groups: Vec<BarGroup>,
+    /// Horizontal reference lines across the chart, `(label, y)` in the y
+    /// unit (e.g. an action value), drawn dashed and named in the legend.
+    #[serde(default)]
+    pub lines: Vec<(String, f64)>,
 }
 
 /// Fraction of a category's width covered by its bars.
@@ -102,7 +106,9 @@ impl BarChart {
                 .enumerate()
                 .filter_map(|(ci, v)| v.filter(|v| v.is_finite()).map(|v| (v, g.error(ci).unwrap_or(0.0))))
         });
-        let (lo, hi) = vals.fold((0.0f64, 0.0f64), |(lo, hi), (v, e)| (lo.min(v - e), hi.max(v + e)));
+        let (lo, hi) = vals
+            .chain(self.lines.iter().map(|(_, y)| *y).filter(|y| y.is_finite()).map(|y| (y, 0.0)))
+            .fold((0.0f64, 0.0f64), |(lo, hi), (v, e)| (lo.min(v - e), hi.max(v + e)));
         let (lo, hi) = if hi - lo <= 0.0 { (0.0, 1.0) } else { (lo, hi) };
         // Headroom above for value labels and the legend.
         let span = hi - lo;
@@ -209,6 +215,24 @@ impl BarChart {
                     .draw_series(std::iter::once(EmptyElement::at((xc, at)) + Text::new(text, (0, dy), st)))
                     .map_err(|e| err(e.to_string()))?;
             }
+        }
+        let lines = self.lines.iter().filter(|(_, y)| y.is_finite());
+        for (li, (label, yv)) in lines.enumerate() {
+            let color = if li == 0 { RGBColor(200, 120, 0) } else { RGBColor(190, 20, 20) };
+            // Dashes as short segments across the chart's width.
+            let (a, b) = (-0.5, n as f64 - 0.5);
+            let dashes = (0..(8 * n).max(16))
+                .step_by(2)
+                .map(move |k| {
+                    let step = (b - a) / (8 * n).max(16) as f64;
+                    vec![(a + k as f64 * step, *yv), (a + (k + 1) as f64 * step, *yv)]
+                })
+                .map(move |l| PathElement::new(l, color.stroke_width(2)));
+            chart
+                .draw_series(dashes)
+                .map_err(|e| err(e.to_string()))?
+                .label(format!("{label} ({})", sig3(*yv)))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], color.stroke_width(2)));
         }
         chart
             .configure_series_labels()

@@ -178,6 +178,7 @@ fn decimation_keeps_extremes_and_order() {
 fn bar_chart_with_missing_values_and_shape_errors() {
     let dir = temp_dir("bar");
     let chart = BarChart {
+        lines: Vec::new(),
         title: "Weighted r.m.s.".into(),
         y_label: "r.m.s. (m/s²)".into(),
         categories: ["tri", "pi", "hi", "ahi", "hpi"].iter().map(|s| s.to_string()).collect(),
@@ -256,6 +257,7 @@ fn bar_error_bars_are_drawn_within_the_extent() {
     // A second group reaching 0.7 = 0.5 + 0.2 gives both charts the same y extent (and ticks).
     let other = BarGroup::new("total", vec![Some(0.7), None]);
     let chart = BarChart {
+        lines: Vec::new(),
         title: "Sobol indices".into(),
         y_label: "index".into(),
         categories: vec!["a".into(), "b".into()],

@@ -282,6 +282,7 @@ pub fn write_figures(
             &Figure {
                 file_stem: format!("rms_{name}"),
                 kind: FigureKind::Bar(BarChart {
+                    lines: Vec::new(),
                     title: format!("{}: weighted r.m.s.{}", title_of(name), cf("paper Fig. 7")),
                     y_label: format!("a_w ({})", pretty(&info.unit)),
                     categories: c.order.clone(),

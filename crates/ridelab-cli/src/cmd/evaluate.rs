@@ -6,18 +6,37 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use ridelab_comfort::assessment::{assess, EvaluationReport};
-use ridelab_comfort::csv_input::{read_csv, Decimal, ReadOptions, TimeBase};
+use ridelab_comfort::csv_input::{Decimal, ReadOptions, TimeBase};
+use ridelab_comfort::measurement::{evaluate_file, ChannelMap};
 use ridelab_comfort::total_value::ChannelPlace;
-use ridelab_comfort::{evaluate_channel, ChannelEvaluation, EvaluationOptions, Realisation, Weighting};
+use ridelab_comfort::{ChannelEvaluation, EvaluationOptions, Realisation, Weighting};
 
 /// Arguments of `ridelab evaluate`.
 #[derive(clap::Args)]
 pub struct Args {
+    /// converted to m/s² (rad/s² rotational).
+    file: PathBuf,
+    /// Daily exposure time for the health zone and A(8), h.
+    #[arg(long, default_value_t = 8.0, value_name = "H", allow_negative_numbers = true)]
+    exposure_hours: f64,
+    /// Print the result as JSON on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Write the PSD of every channel (CSV, units in the header) to this file.
+    #[arg(long, value_name = "OUT.csv")]
+    psd: Option<PathBuf>,
+    /// How the file is read and evaluated.
+    #[command(flatten)]
+    pub measurement: MeasurementArgs,
+}
+
+/// How a measurement file is read and its channels evaluated (shared by
+/// `evaluate` and `exposure`).
+#[derive(clap::Args, Clone, Debug)]
+pub struct MeasurementArgs {
     /// Measurement file: a header row of channel names (units in brackets allowed,
     /// `az [m/s^2]`, `Z (g)`), optionally a units row, one row per sample; delimiter
     /// (`,` `;` tab), decimal mark, preamble and `#` comments detected. Values are
-    /// converted to m/s² (rad/s² rotational).
-    file: PathBuf,
     /// Map a column to a location and axis, e.g. `az=seat:z`, `rx=seat:rx`, `bx=backrest:x`
     /// (locations: seat, backrest, feet, floor; axes: x, y, z, rx, ry, rz). Repeatable.
     #[arg(long = "channel", value_name = "NAME=LOCATION:AXIS", required = true)]
@@ -48,9 +67,6 @@ pub struct Args {
     /// `m/s^2`, `g` (9.80665 m/s^2), `mm/s^2`, `cm/s^2`, `rad/s^2` (repeatable).
     #[arg(long = "unit", value_name = "NAME=UNIT")]
     units: Vec<String>,
-    /// Daily exposure time for the health zone and A(8), h.
-    #[arg(long, default_value_t = 8.0, value_name = "H", allow_negative_numbers = true)]
-    exposure_hours: f64,
     /// Statistics start at this time, s.
     /// Integration time of the running r.m.s. behind MTVV, s (ISO 2631-1: 1 s;
     /// ISO 8041-1 also tests 0.125 s and 8 s).
@@ -58,12 +74,6 @@ pub struct Args {
     integration_time: f64,
     #[arg(long, default_value_t = 0.0, value_name = "S", allow_negative_numbers = true)]
     stats_start: f64,
-    /// Print the result as JSON on stdout.
-    #[arg(long)]
-    json: bool,
-    /// Write the PSD of every channel (CSV, units in the header) to this file.
-    #[arg(long, value_name = "OUT.csv")]
-    psd: Option<PathBuf>,
     /// Override the weighting a channel's axis implies, e.g. `az=Wb`; `Wf` (motion
     /// sickness) and `band` (band-limiting only: unweighted values) are not judged for
     /// comfort, health or 2002/44/EC. Repeatable.
@@ -74,138 +84,147 @@ pub struct Args {
     realisation: String,
 }
 
-/// The checked options of `ridelab evaluate`, before the file is read.
+/// The checked options of a measurement, before the file is read.
 pub struct Plan {
-    realisation: Realisation,
-    read: ReadOptions,
-    overrides: BTreeMap<String, Weighting>,
-    places: Vec<(String, ChannelPlace)>,
+    /// The weighting filters' realisation.
+    pub realisation: Realisation,
+    /// How the file is read.
+    pub read: ReadOptions,
+    /// The channels mapped, each with its weighting.
+    pub maps: Vec<ChannelMap>,
+    /// The evaluation's options.
+    pub options: EvaluationOptions,
 }
 
-/// Checks every option of `ridelab evaluate` (usage errors, exit code 2)
-/// without reading the file.
+/// Checks `evaluate`'s options (usage errors, exit code 2) before any file is read.
 pub fn prepare(args: &Args) -> anyhow::Result<Plan> {
-    let Ok(realisation) = args.realisation.parse::<Realisation>() else {
-        crate::usage!("option --realisation: `{}` is neither `exact` nor `iir`", args.realisation);
-    };
     if !(args.exposure_hours.is_finite() && args.exposure_hours > 0.0) {
         crate::usage!("option --exposure-hours: must be positive, got {}", args.exposure_hours);
     }
-    let time = match (&args.time_column, args.sample_rate) {
-        (Some(_), Some(_)) => crate::usage!("options --time-column and --sample-rate exclude each other"),
-        (Some(c), None) => TimeBase::Column(c.clone()),
-        (None, Some(fs)) => TimeBase::SampleRate(fs),
-        (None, None) => TimeBase::Auto,
-    };
-    let delimiter = match args.delimiter.as_deref() {
-        None => None,
-        Some(",") => Some(b','),
-        Some(";") => Some(b';'),
-        Some("tab") | Some("\\t") | Some("\t") => Some(b'\t'),
-        Some(other) => crate::usage!("option --delimiter: `{other}` is not `,`, `;` or `tab`"),
-    };
-    let decimal = match args.decimal.as_deref() {
-        None => None,
-        Some("point") | Some(".") => Some(Decimal::Point),
-        Some("comma") | Some(",") => Some(Decimal::Comma),
-        Some(other) => crate::usage!("option --decimal: `{other}` is neither `point` nor `comma`"),
-    };
-    if decimal == Some(Decimal::Comma) && delimiter == Some(b',') {
-        crate::usage!("options --decimal comma and --delimiter , exclude each other");
-    }
-    let mut units = BTreeMap::new();
-    for spec in &args.units {
-        let Some((name, unit)) = spec.split_once('=') else {
-            crate::usage!("option --unit: `{spec}` is not NAME=UNIT (e.g. az=g)");
+    args.measurement.plan()
+}
+
+impl MeasurementArgs {
+    /// The checked plan of reading and evaluation.
+    pub fn plan(&self) -> anyhow::Result<Plan> {
+        let args = self;
+        let Ok(realisation) = args.realisation.parse::<Realisation>() else {
+            crate::usage!("option --realisation: `{}` is neither `exact` nor `iir`", args.realisation);
         };
-        if ridelab_comfort::csv_input::accel_unit_factor(unit).is_none() {
-            crate::usage!(
-                "option --unit `{spec}`: unit `{unit}` is not one of m/s^2, g, mm/s^2, cm/s^2, rad/s^2"
-            );
-        }
-        units.insert(name.trim().to_string(), unit.trim().to_string());
-    }
-    let mut overrides: BTreeMap<String, Weighting> = BTreeMap::new();
-    for spec in &args.weightings {
-        let Some((name, w)) = spec.split_once('=') else {
-            crate::usage!("option --weighting: `{spec}` is not NAME=W (e.g. az=Wb)");
+        let time = match (&args.time_column, args.sample_rate) {
+            (Some(_), Some(_)) => crate::usage!("options --time-column and --sample-rate exclude each other"),
+            (Some(c), None) => TimeBase::Column(c.clone()),
+            (None, Some(fs)) => TimeBase::SampleRate(fs),
+            (None, None) => TimeBase::Auto,
         };
-        let w: Weighting = w.parse().with_context(|| format!("option --weighting `{spec}`"))?;
-        overrides.insert(name.trim().to_string(), w);
-    }
-    let mut places = Vec::new();
-    for spec in &args.channels {
-        let Some((name, place)) = spec.split_once('=') else {
-            crate::usage!("option --channel: `{spec}` is not NAME=LOCATION:AXIS (e.g. az=seat:z)");
+        let delimiter = match args.delimiter.as_deref() {
+            None => None,
+            Some(",") => Some(b','),
+            Some(";") => Some(b';'),
+            Some("tab") | Some("\\t") | Some("\t") => Some(b'\t'),
+            Some(other) => crate::usage!("option --delimiter: `{other}` is not `,`, `;` or `tab`"),
         };
-        let place: ChannelPlace = place.parse().with_context(|| format!("option --channel `{spec}`"))?;
-        places.push((name.trim().to_string(), place));
-    }
-    for name in overrides.keys() {
-        if !places.iter().any(|(n, _)| n == name) {
-            crate::usage!("option --weighting: `{name}` is not a channel given with --channel");
+        let decimal = match args.decimal.as_deref() {
+            None => None,
+            Some("point") | Some(".") => Some(Decimal::Point),
+            Some("comma") | Some(",") => Some(Decimal::Comma),
+            Some(other) => crate::usage!("option --decimal: `{other}` is neither `point` nor `comma`"),
+        };
+        if decimal == Some(Decimal::Comma) && delimiter == Some(b',') {
+            crate::usage!("options --decimal comma and --delimiter , exclude each other");
         }
-    }
-    for name in units.keys() {
-        if !places.iter().any(|(n, _)| n == name) {
-            crate::usage!("option --unit: `{name}` is not a channel given with --channel");
-        }
-    }
-    for (i, (name, place)) in places.iter().enumerate() {
-        if let Some((other, _)) = places[..i].iter().find(|(n, p)| p == place || n == name) {
-            if other == name {
-                crate::usage!("option --channel: column `{name}` is mapped twice");
+        let mut units = BTreeMap::new();
+        for spec in &args.units {
+            let Some((name, unit)) = spec.split_once('=') else {
+                crate::usage!("option --unit: `{spec}` is not NAME=UNIT (e.g. az=g)");
+            };
+            if ridelab_comfort::csv_input::accel_unit_factor(unit).is_none() {
+                crate::usage!(
+                    "option --unit `{spec}`: unit `{unit}` is not one of m/s^2, g, mm/s^2, cm/s^2, rad/s^2"
+                );
             }
-            crate::usage!(
+            units.insert(name.trim().to_string(), unit.trim().to_string());
+        }
+        let mut overrides: BTreeMap<String, Weighting> = BTreeMap::new();
+        for spec in &args.weightings {
+            let Some((name, w)) = spec.split_once('=') else {
+                crate::usage!("option --weighting: `{spec}` is not NAME=W (e.g. az=Wb)");
+            };
+            let w: Weighting = w.parse().with_context(|| format!("option --weighting `{spec}`"))?;
+            overrides.insert(name.trim().to_string(), w);
+        }
+        let mut places = Vec::new();
+        for spec in &args.channels {
+            let Some((name, place)) = spec.split_once('=') else {
+                crate::usage!("option --channel: `{spec}` is not NAME=LOCATION:AXIS (e.g. az=seat:z)");
+            };
+            let place: ChannelPlace = place.parse().with_context(|| format!("option --channel `{spec}`"))?;
+            places.push((name.trim().to_string(), place));
+        }
+        for name in overrides.keys() {
+            if !places.iter().any(|(n, _)| n == name) {
+                crate::usage!("option --weighting: `{name}` is not a channel given with --channel");
+            }
+        }
+        for name in units.keys() {
+            if !places.iter().any(|(n, _)| n == name) {
+                crate::usage!("option --unit: `{name}` is not a channel given with --channel");
+            }
+        }
+        for (i, (name, place)) in places.iter().enumerate() {
+            if let Some((other, _)) = places[..i].iter().find(|(n, p)| p == place || n == name) {
+                if other == name {
+                    crate::usage!("option --channel: column `{name}` is mapped twice");
+                }
+                crate::usage!(
                 "option --channel: `{other}` and `{name}` are both mapped to {place}; one channel per location and axis"
             );
+            }
         }
+        let read = ReadOptions {
+            time,
+            ignore_time_column: args.ignore_time_column,
+            delimiter,
+            decimal,
+            skip_rows: args.skip_rows,
+            units,
+            channels: Some(places.iter().map(|(n, _)| n.clone()).collect()),
+        };
+        let mut maps = Vec::new();
+        for (name, place) in places {
+            let weighting = match overrides.get(&name) {
+                Some(w) => *w,
+                None => place.default_weighting().with_context(|| format!("option --channel `{name}`"))?,
+            };
+            maps.push(ChannelMap { name, place, weighting });
+        }
+        if !(args.integration_time.is_finite() && args.integration_time > 0.0) {
+            crate::usage!(
+                "option --integration-time: must be a positive number of seconds, got {}",
+                args.integration_time
+            );
+        }
+        let options = EvaluationOptions {
+            realisation,
+            stats_start_s: args.stats_start,
+            integration_time_s: args.integration_time,
+            ..Default::default()
+        };
+        Ok(Plan { realisation, read, maps, options })
     }
-    let read = ReadOptions {
-        time,
-        ignore_time_column: args.ignore_time_column,
-        delimiter,
-        decimal,
-        skip_rows: args.skip_rows,
-        units,
-        channels: Some(places.iter().map(|(n, _)| n.clone()).collect()),
-    };
-    Ok(Plan { realisation, read, overrides, places })
 }
 
 /// Runs `ridelab evaluate`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let Plan { realisation, read, overrides, places } = prepare(&args)?;
-    let signals = read_csv(&args.file, &read)?;
-    let opts = EvaluationOptions {
-        realisation,
-        stats_start_s: args.stats_start,
-        integration_time_s: args.integration_time,
-        ..Default::default()
-    };
-    let mut channels = Vec::new();
-    for (name, place) in places {
-        let Some(samples) = signals.channel(&name) else {
-            crate::usage!(
-                "option --channel: column `{name}` is not in {} (columns: {})",
-                args.file.display(),
-                signals.columns.join(", ")
-            );
-        };
-        let weighting = match overrides.get(&name) {
-            Some(w) => *w,
-            None => place.default_weighting().with_context(|| format!("option --channel `{name}`"))?,
-        };
-        let eval = evaluate_channel(samples, signals.sample_rate_hz, weighting, &opts)
-            .with_context(|| format!("{}: channel `{name}`", args.file.display()))?;
-        channels.push((name, place, eval));
-    }
+    let Plan { realisation, read, maps, options } = prepare(&args)?;
+    let m = evaluate_file(&args.file, &read, &maps, &options)?;
+    let channels = m.channels;
     if let Some(path) = &args.psd {
         write_psd(path, &channels).with_context(|| format!("option --psd: writing {}", path.display()))?;
     }
     let report = EvaluationReport {
         file: args.file.display().to_string(),
-        sample_rate_hz: signals.sample_rate_hz,
+        sample_rate_hz: m.sample_rate_hz,
         realisation,
         assessment: assess(channels, args.exposure_hours)?,
     };
@@ -215,10 +234,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if args.json {
         return emit(&format!("{}\n", serde_json::to_string_pretty(&report)?));
     }
-    emit(&render(&report, &args.realisation)?)
+    emit(&render(&report, &args.measurement.realisation)?)
 }
 
-/// The report in words.
 fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String> {
     use std::fmt::Write as _;
     let a = &report.assessment;

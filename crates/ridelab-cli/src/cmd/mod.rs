@@ -84,6 +84,7 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
             || cause.is::<ridelab_terrain::TerrainError>()
             || cause.is::<ridelab_comfort::ComfortError>()
             || cause.is::<ridelab_comfort::csv_input::CsvError>()
+            || cause.is::<ridelab_comfort::measurement::MeasurementError>()
             || matches!(
                 cause.downcast_ref::<RunError>(),
                 Some(RunError::Parameter { .. } | RunError::Terrain(_))

@@ -185,6 +185,7 @@ fn figures(r: &StudyReport, q: Option<&Quantity>) -> Vec<Figure> {
                 out.push(Figure {
                     file_stem: "indices".into(),
                     kind: FigureKind::Bar(BarChart {
+                        lines: Vec::new(),
                         title: "Sobol indices".into(),
                         y_label: "index (dimensionless)".into(),
                         categories: cats,
