@@ -26,6 +26,7 @@ fuzz_target!(|data: &[u8]| {
         Command::Simulate(a) => cmd::simulate::prepare(a).map(|_| ()),
         Command::Compare(a) => cmd::compare::prepare(a).map(|_| ()),
         Command::Evaluate(a) => cmd::evaluate::prepare(a).map(|_| ()),
+        Command::Exposure(a) => cmd::exposure::prepare(a),
         Command::Terrain(a) => cmd::terrain::prepare(a).map(|_| ()),
         _ => Ok(()),
     };

@@ -37,6 +37,8 @@ pub enum Command {
     Study(cmd::study::Args),
     /// Evaluate measured accelerations (CSV) to ISO 2631-1 and 2002/44/EC.
     Evaluate(cmd::evaluate::Args),
+    /// The operator's working day: A(8), daily VDV and the 2002/44/EC values from several operations.
+    Exposure(cmd::exposure::Args),
     /// Frequency responses (magnitude, phase) of the linearised vehicle: CSV and plots.
     Frf(cmd::frf::Args),
     /// Natural frequencies, damping and mode shapes of the linearised vehicle.
@@ -55,6 +57,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Study(a) => cmd::study::run(a),
         Command::Evaluate(a) => cmd::evaluate::run(a),
+        Command::Exposure(a) => cmd::exposure::run(a),
         Command::Frf(a) => cmd::frf::run(a),
         Command::Modes(a) => cmd::modes::run(a),
         Command::Preset(a) => cmd::preset::run(a),

@@ -101,7 +101,7 @@ const CASES: &[Case] = &[
     Case { name: "evaluate_missing_file", args: &["evaluate", "nope.csv", "--channel", "az=seat:z"], code: 2, line: "nope.csv: No such file or directory (os error 2)" },
     Case { name: "evaluate_directory", args: &["evaluate", ".", "--channel", "az=seat:z"], code: 2, line: ".: not a regular file (signals are read from a CSV file on disk)" },
     Case { name: "evaluate_endless_file", args: &["evaluate", "/dev/zero", "--channel", "az=seat:z"], code: 2, line: "/dev/zero: not a regular file (signals are read from a CSV file on disk)" },
-    Case { name: "evaluate_no_channel", args: &["evaluate", "signal.csv"], code: 2, line: "the following required arguments were not provided:\n  --channel <NAME=LOCATION:AXIS>" },
+    Case { name: "evaluate_no_channel", args: &["evaluate", "signal.csv"], code: 2, line: "option --channel: map at least one column, e.g. --channel az=seat:z" },
     Case { name: "evaluate_channel_syntax", args: &["evaluate", "signal.csv", "--channel", "az"], code: 2, line: "option --channel: `az` is not NAME=LOCATION:AXIS (e.g. az=seat:z)" },
     Case { name: "evaluate_channel_location", args: &["evaluate", "signal.csv", "--channel", "az=roof:z"], code: 2, line: "option --channel `az=roof:z`: unknown location `roof` (expected one of seat, backrest, feet, floor)" },
     Case { name: "evaluate_channel_axis", args: &["evaluate", "signal.csv", "--channel", "az=seat:q"], code: 2, line: "option --channel `az=seat:q`: unknown axis `q` (expected one of x, y, z, rx, ry, rz)" },

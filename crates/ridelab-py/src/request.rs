@@ -22,17 +22,7 @@ pub enum Failure {
 
 /// An error and its causes, `: `-separated (as the command line prints them).
 pub fn chain(e: &(dyn std::error::Error + 'static)) -> String {
-    let mut out = e.to_string();
-    let mut cause = e.source();
-    while let Some(c) = cause {
-        let text = c.to_string();
-        if !out.contains(&text) {
-            out.push_str(": ");
-            out.push_str(&text);
-        }
-        cause = c.source();
-    }
-    out
+    ridelab_study::error_chain(e)
 }
 
 /// A request read from the Python layer's JSON.

@@ -42,6 +42,8 @@
 //!   keys (`connection."seat suspension".element.stiffness_n_per_m`), set
 //!   to a new value (`--set`, a study's parameters).
 //! - [`simulate`]: one run of a scenario, start to typed summary.
+//! - [`exposure_day`]: a working day of measured and simulated operations
+//!   (a day file) and its daily exposure.
 //! - [`run_options`]: run options by the command line's long names
 //!   (`duration`, `roughness_scale`), for other front ends.
 //! - [`run_report`]: the typed summary of one run (`simulate --json`).
@@ -62,6 +64,7 @@ pub mod compare_report;
 pub mod compare_run;
 pub mod design;
 pub mod element_levels;
+pub mod exposure_day;
 pub mod linear_report;
 pub mod param_path;
 pub mod response;
@@ -76,3 +79,19 @@ pub mod timeseries;
 
 pub use response::{EvaluationError, EvaluationSettings, ResponseReport, ResponseSummary, StudyError};
 pub use stream::evaluate_responses;
+
+/// An error and its causes, `: `-separated, each cause once (as the
+/// command line prints them), for front ends that take one message.
+pub fn error_chain(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut out = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        let text = c.to_string();
+        if !out.contains(&text) {
+            out.push_str(": ");
+            out.push_str(&text);
+        }
+        cause = c.source();
+    }
+    out
+}

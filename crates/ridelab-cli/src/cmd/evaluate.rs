@@ -39,7 +39,7 @@ pub struct MeasurementArgs {
     /// (`,` `;` tab), decimal mark, preamble and `#` comments detected. Values are
     /// Map a column to a location and axis, e.g. `az=seat:z`, `rx=seat:rx`, `bx=backrest:x`
     /// (locations: seat, backrest, feet, floor; axes: x, y, z, rx, ry, rz). Repeatable.
-    #[arg(long = "channel", value_name = "NAME=LOCATION:AXIS", required = true)]
+    #[arg(long = "channel", value_name = "NAME=LOCATION:AXIS")]
     channels: Vec<String>,
     /// Sample rate, Hz, when the file has no time column (t, time, t_s, `time (s)`,
     /// `Time [s]`, `t [ms]`, ...); checked against one if it has.
@@ -105,6 +105,22 @@ pub fn prepare(args: &Args) -> anyhow::Result<Plan> {
 }
 
 impl MeasurementArgs {
+    /// No option given (every value its default).
+    pub fn is_default(&self) -> bool {
+        self.channels.is_empty()
+            && self.sample_rate.is_none()
+            && self.time_column.is_none()
+            && !self.ignore_time_column
+            && self.delimiter.is_none()
+            && self.decimal.is_none()
+            && self.skip_rows == 0
+            && self.units.is_empty()
+            && self.weightings.is_empty()
+            && self.realisation == "exact"
+            && self.stats_start == 0.0
+            && self.integration_time == 1.0
+    }
+
     /// The checked plan of reading and evaluation.
     pub fn plan(&self) -> anyhow::Result<Plan> {
         let args = self;
@@ -152,6 +168,9 @@ impl MeasurementArgs {
             };
             let w: Weighting = w.parse().with_context(|| format!("option --weighting `{spec}`"))?;
             overrides.insert(name.trim().to_string(), w);
+        }
+        if args.channels.is_empty() {
+            crate::usage!("option --channel: map at least one column, e.g. --channel az=seat:z");
         }
         let mut places = Vec::new();
         for spec in &args.channels {

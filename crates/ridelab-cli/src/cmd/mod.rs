@@ -7,6 +7,7 @@
 
 pub mod compare;
 pub mod evaluate;
+pub mod exposure;
 pub mod frf;
 pub mod linearisation_args;
 pub mod linearise_at;

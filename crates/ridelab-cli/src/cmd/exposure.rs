@@ -1,0 +1,278 @@
+//! `ridelab exposure`: the operator's working day from several operations
+//! (measured files, or a day file with measured and simulated operations):
+//! A(8) per axis and the Directive's basis, the daily VDV, the action and
+//! limit values and the hours to each ([`ridelab_comfort::exposure`]).
+
+use super::evaluate::MeasurementArgs;
+use anyhow::Context;
+use ridelab_comfort::csv_input::CsvError;
+use ridelab_comfort::exposure::{daily_exposure, DailyExposure, Operation};
+use ridelab_comfort::measurement::{evaluate_file, MeasurementError};
+use ridelab_report::{BarChart, BarGroup, Figure, FigureKind, HtmlReport, Section, Table};
+use ridelab_study::exposure_day::{DayError, DayFile};
+use std::path::{Path, PathBuf};
+
+/// Arguments of `ridelab exposure`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// An operation measured in a file and its daily duration, `NAME=FILE:HOURS`, e.g.
+    /// `compacting=day1.csv:5` (repeatable); every file's columns are mapped with
+    /// --channel and read with the reading options below.
+    #[arg(long = "operation", value_name = "NAME=FILE:HOURS")]
+    operations: Vec<String>,
+    /// A day file (TOML) of measured and simulated operations instead of --operation
+    /// (docs/exposure.md).
+    #[arg(long, value_name = "DAY.toml", conflicts_with = "operations")]
+    day: Option<PathBuf>,
+    /// How the files are read and evaluated (with --operation).
+    #[command(flatten)]
+    measurement: MeasurementArgs,
+    /// Print the day's exposure as JSON.
+    #[arg(long)]
+    json: bool,
+    /// Write exposure.json, the figure (SVG, PNG) and report.html into DIR.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+}
+
+/// One `--operation NAME=FILE:HOURS`.
+fn parse_operation(spec: &str) -> anyhow::Result<(String, PathBuf, f64)> {
+    let usage = || {
+        super::UsageError(format!(
+            "option --operation: `{spec}` is not NAME=FILE:HOURS (e.g. compacting=day1.csv:5)"
+        ))
+    };
+    let (name, rest) = spec.split_once('=').ok_or_else(usage)?;
+    let (file, hours) = rest.rsplit_once(':').ok_or_else(usage)?;
+    let hours: f64 = hours.trim().parse().map_err(|_| usage())?;
+    if name.trim().is_empty() || file.is_empty() {
+        return Err(usage().into());
+    }
+    Ok((name.trim().to_string(), PathBuf::from(file), hours))
+}
+
+/// Checks the options before any file is read.
+pub fn prepare(args: &Args) -> anyhow::Result<()> {
+    match (&args.day, args.operations.is_empty()) {
+        (None, true) => {
+            crate::usage!("give the day's operations: --operation NAME=FILE:HOURS ... or --day DAY.toml")
+        }
+        (Some(_), _) if !args.measurement.is_default() => {
+            crate::usage!("--day: each operation of a day file states its own channels and reading options")
+        }
+        (Some(_), _) => Ok(()),
+        (None, false) => {
+            args.measurement.plan()?;
+            for spec in &args.operations {
+                parse_operation(spec)?;
+            }
+            Ok(())
+        }
+    }
+}
+
+fn lift_day(e: DayError) -> anyhow::Error {
+    if e.input {
+        anyhow::Error::new(super::UsageError(e.to_string()))
+    } else {
+        anyhow::Error::msg(e.to_string())
+    }
+}
+
+/// The operations of the day.
+fn operations(args: &Args) -> anyhow::Result<Vec<Operation>> {
+    if let Some(path) = &args.day {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| super::UsageError(format!("--day {}: cannot read: {e}", path.display())))?;
+        let day = DayFile::from_toml_str(&text, path).map_err(lift_day)?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        return day.operations(&path.display().to_string(), base).map_err(lift_day);
+    }
+    let plan = args.measurement.plan()?;
+    let mut ops = Vec::new();
+    let mut used = std::collections::BTreeSet::new();
+    for spec in &args.operations {
+        let (name, file, hours) = parse_operation(spec)?;
+        // The files of a day may hold different channels: a mapped column a
+        // file lacks is skipped there (one that no file has is an error below).
+        let mut maps = plan.maps.clone();
+        let m = loop {
+            match evaluate_file(&file, &plan.read, &maps, &plan.options) {
+                Err(MeasurementError::Read(CsvError::NoSuchChannel { column, .. })) if maps.len() > 1 => {
+                    maps.retain(|m| m.name != column);
+                }
+                other => break other?,
+            }
+        };
+        used.extend(maps.iter().map(|m| m.name.clone()));
+        let op = m.operation(&name, hours).ok_or_else(|| {
+            super::UsageError(format!(
+                "operation `{name}` ({}): no seat x, y or z channel with a health weighting (map one with --channel az=seat:z)",
+                file.display()
+            ))
+        })?;
+        ops.push(op);
+    }
+    if let Some(m) = plan.maps.iter().find(|m| !used.contains(&m.name)) {
+        crate::usage!("option --channel: column `{}` is in none of the operations' files", m.name);
+    }
+    Ok(ops)
+}
+
+/// Runs `ridelab exposure`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    prepare(&args)?;
+    let ops = operations(&args)?;
+    let day = daily_exposure(&ops).map_err(|e| super::UsageError(e.to_string()))?;
+    if let Some(dir) = &args.out {
+        write_out(&day, dir).with_context(|| format!("--out {}", dir.display()))?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&day)?);
+    } else {
+        print!("{}", render(&day));
+    }
+    Ok(())
+}
+
+fn hours_text(h: f64) -> String {
+    if h.is_finite() {
+        format!("{h:.1} h")
+    } else {
+        "never".into()
+    }
+}
+
+/// The day in words and a table.
+pub fn render(d: &DailyExposure) -> String {
+    let mut r = String::new();
+    r.push_str(&format!("working day of {:.2} h, {} operations\n", d.hours, d.operations.len()));
+    r.push_str(&format!(
+        "  {:<16} {:>6} {:>23} {:>26} {:>24}\n",
+        "operation", "hours", "a_w x/y/z (m/s^2)", "partial A(8) x/y/z (m/s^2)", "VDV x/y/z (m/s^1.75)"
+    ));
+    for o in &d.operations {
+        let (a, p, v) = (&o.a_w_m_per_s2, &o.partial_a8_m_per_s2, &o.vdv_m_per_s1_75);
+        r.push_str(&format!(
+            "  {:<16} {:>6.2} {:>7.3} {:>7.3} {:>7.3} {:>8.3} {:>8.3} {:>8.3} {:>7.2} {:>7.2} {:>7.2}\n",
+            o.name, o.hours, a.x, a.y, a.z, p.x, p.y, p.z, v.x, v.y, v.z
+        ));
+    }
+    let v = &d.values;
+    let a8 = &d.a8_by_axis;
+    r.push_str(&format!(
+        "  A(8) {:.3} m/s^2 on axis {} (x {:.3}, y {:.3}, z {:.3}), dominated by `{}`\n",
+        d.a8_m_per_s2, d.dominant_axis, a8.x, a8.y, a8.z, d.dominant_operation
+    ));
+    let verdict = |exceeds_limit: bool, exceeds_action: bool| {
+        if exceeds_limit {
+            "ABOVE THE LIMIT VALUE"
+        } else if exceeds_action {
+            "above the action value, below the limit value"
+        } else {
+            "below the action value"
+        }
+    };
+    r.push_str(&format!(
+        "  A(8): {} (action {} m/s^2 after {} of this mix, limit {} m/s^2 after {})\n",
+        verdict(d.exceeds_limit_value, d.exceeds_action_value),
+        v.a8_action_m_per_s2,
+        hours_text(d.hours_to_action_value),
+        v.a8_limit_m_per_s2,
+        hours_text(d.hours_to_limit_value)
+    ));
+    r.push_str(&format!(
+        "  daily VDV {:.2} m/s^1.75: {} (action {} m/s^1.75 after {}, limit {} m/s^1.75 after {})\n",
+        d.vdv_m_per_s1_75,
+        verdict(d.vdv_exceeds_limit_value, d.vdv_exceeds_action_value),
+        v.vdv_action_m_per_s1_75,
+        hours_text(d.hours_to_vdv_action_value),
+        v.vdv_limit_m_per_s1_75,
+        hours_text(d.hours_to_vdv_limit_value)
+    ));
+    r
+}
+
+fn write_out(d: &DailyExposure, dir: &Path) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir).context("cannot create the directory")?;
+    let json = dir.join("exposure.json");
+    ridelab_io::write_atomic::<anyhow::Error>(&json, |w| {
+        serde_json::to_writer_pretty(&mut *w, d)?;
+        Ok(writeln!(w)?)
+    })
+    .with_context(|| format!("writing {}", json.display()))?;
+    let mut categories: Vec<String> = d.operations.iter().map(|o| o.name.clone()).collect();
+    categories.push("day".into());
+    let axis = |f: &dyn Fn(&ridelab_comfort::exposure::ByAxis) -> f64, day: f64| -> Vec<Option<f64>> {
+        d.operations
+            .iter()
+            .map(|o| Some(f(&o.partial_a8_m_per_s2)))
+            .chain(std::iter::once(Some(day)))
+            .collect()
+    };
+    let chart = BarChart {
+        title: "Daily exposure: partial A(8) by operation and the day's A(8) per axis".into(),
+        y_label: "A(8) (m/s²; x, y with k = 1.4)".into(),
+        categories,
+        groups: vec![
+            BarGroup::new("x", axis(&|a| a.x, d.a8_by_axis.x)),
+            BarGroup::new("y", axis(&|a| a.y, d.a8_by_axis.y)),
+            BarGroup::new("z", axis(&|a| a.z, d.a8_by_axis.z)),
+        ],
+        lines: vec![
+            ("action value".into(), d.values.a8_action_m_per_s2),
+            ("limit value".into(), d.values.a8_limit_m_per_s2),
+        ],
+    };
+    let fig = Figure { file_stem: "a8_by_operation".into(), kind: FigureKind::Bar(chart) };
+    let written = ridelab_report::write_figure(&fig, dir)?;
+    let rows = d
+        .operations
+        .iter()
+        .map(|o| {
+            let (a, p, v) = (&o.a_w_m_per_s2, &o.partial_a8_m_per_s2, &o.vdv_m_per_s1_75);
+            vec![
+                o.name.clone(),
+                format!("{:.2}", o.hours),
+                format!("{:.3} / {:.3} / {:.3}", a.x, a.y, a.z),
+                format!("{:.3} / {:.3} / {:.3}", p.x, p.y, p.z),
+                format!("{:.2} / {:.2} / {:.2}", v.x, v.y, v.z),
+            ]
+        })
+        .collect();
+    let report = HtmlReport {
+        title: "ridelab exposure: the working day".into(),
+        subtitle: format!("{} operations, {:.2} h", d.operations.len(), d.hours),
+        incomplete: None,
+        parameters: vec![
+            ("A(8) action / limit value".into(), "0.5 / 1.15 m/s²".into()),
+            ("VDV action / limit value".into(), "9.1 / 21 m/s^1.75".into()),
+            ("basis".into(), "the highest of 1.4 a_wx, 1.4 a_wy, a_wz (2002/44/EC Annex A)".into()),
+        ],
+        provenance: vec![("command".into(), std::env::args().collect::<Vec<_>>().join(" "))],
+        sections: vec![Section {
+            heading: "Daily exposure".into(),
+            paragraphs: render(d)
+                .lines()
+                .map(str::trim)
+                .filter(|l| l.starts_with("A(8)") || l.starts_with("daily VDV"))
+                .map(str::to_string)
+                .collect(),
+            tables: vec![Table {
+                caption: "Operations".into(),
+                header: vec![
+                    "operation".into(),
+                    "hours".into(),
+                    "a_w x / y / z (m/s²)".into(),
+                    "partial A(8) x / y / z (m/s²)".into(),
+                    "VDV x / y / z (m/s^1.75)".into(),
+                ],
+                rows,
+            }],
+            figures: vec![written],
+        }],
+        version: env!("CARGO_PKG_VERSION").into(),
+    };
+    ridelab_report::write_html(&report, &dir.join("report.html"))?;
+    Ok(())
+}
