@@ -171,13 +171,15 @@ def simulate(
             ``terrain_spacing`` (m), ``terrain_csv`` (path), ``integrator``,
             ``step`` (s), ``rtol``, ``atol``, ``fixed_step``,
             ``accuracy_check`` (``"auto"``, ``"always"``, ``"off"``),
-            ``max_memory_mb`` (MB). See :data:`RUN_OPTIONS`.
+            ``max_memory_mb`` (MB), ``exposure_hours`` (h, 8: the daily
+            exposure of the ``operator`` judgements). See :data:`RUN_OPTIONS`.
 
     Returns:
         The run's summary: ``responses`` (per response ``rms``,
         ``weighted_rms``, ``vdv``, ... in the response's ``unit``),
-        ``elements``, ``solver``, ``scenario`` (the request, which runs again
-        to the same numbers), ...
+        ``elements``, ``solver``, ``operator`` (the seat's comfort class,
+        health zone and 2002/44/EC A(8) at ``exposure_hours``), ``scenario``
+        (the request, which runs again to the same numbers), ...
 
     Raises:
         TypeError: an unknown keyword argument or a value of the wrong type.

@@ -164,6 +164,10 @@ pub struct CompareReport {
     pub seeds_completed: Option<usize>,
     /// The request that made it.
     pub request: CompareRequest,
+    /// Each variant's simulated operator judged (comfort, health, 2002/44/EC
+    /// at the request's `exposure_hours`), on the first seed's terrain.
+    #[serde(default)]
+    pub operator: BTreeMap<String, crate::operator::OperatorJudgement>,
     /// Every seed's comparison (the first is `comparison`); not in the document.
     #[serde(skip)]
     pub per_seed: Vec<Comparison>,
@@ -359,7 +363,17 @@ pub fn run(pc: &PreparedComparison, hooks: &CompareHooks<'_>) -> Result<CompareR
         // Also when a later seed was cut short: the spread covers only the seeds done.
         comparison.complete = false;
     }
+    let window_s = s.duration_s - s.settle_s;
+    let operator = comparison
+        .mounts
+        .iter()
+        .filter_map(|(m, run)| {
+            crate::operator::judge(&vehicle.responses, &run.responses, s.exposure_hours, window_s)
+                .map(|j| (m.clone(), j))
+        })
+        .collect();
     Ok(CompareReport {
+        operator,
         ridelab_version: env!("CARGO_PKG_VERSION").into(),
         vehicle: vehicle.vehicle.name.clone(),
         comparison,

@@ -38,6 +38,8 @@
 //! - [`calibrate`]: the roughness scale that makes the baseline hit a measured value.
 //! - [`scenario`]: a run request as data (vehicle, mount, terrain,
 //!   excitation, solver), its checks, and its lowering to the engine.
+//! - [`operator`]: the simulated operator's comfort class, health zone and
+//!   A(8) at a stated daily exposure.
 //! - [`param_path`]: any value of a vehicle file or a run request by its
 //!   keys (`connection."seat suspension".element.stiffness_n_per_m`), set
 //!   to a new value (`--set`, a study's parameters).
@@ -66,6 +68,7 @@ pub mod design;
 pub mod element_levels;
 pub mod exposure_day;
 pub mod linear_report;
+pub mod operator;
 pub mod param_path;
 pub mod response;
 pub mod run_options;

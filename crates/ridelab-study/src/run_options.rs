@@ -39,6 +39,7 @@ pub const RUN_OPTIONS: &[(&str, &str)] = &[
     ("fixed_step", "solver.fixed_step"),
     ("accuracy_check", "accuracy_check"),
     ("max_memory_mb", "max_terrain_memory_mb"),
+    ("exposure_hours", "exposure_hours"),
 ];
 
 /// The option that sets a scenario field, if one does.

@@ -60,6 +60,11 @@ pub struct RunReport {
     pub solver: SolverReport,
     /// The request that made it (runs again as given).
     pub scenario: Scenario,
+    /// The simulated operator's comfort, health and 2002/44/EC judgements
+    /// at `scenario.exposure_hours` (None: the vehicle has no Wk-weighted
+    /// seat response).
+    #[serde(default)]
+    pub operator: Option<crate::operator::OperatorJudgement>,
 }
 
 /// The `config` block: the settings the run used.

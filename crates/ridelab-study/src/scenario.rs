@@ -26,6 +26,7 @@
 //! | `solver.*` | integrator and tolerances ([`SolverRequest`]) | exponential, its defaults |
 //! | `accuracy_check` | `auto`, `always` or `off` ([`crate::accuracy`]) | `auto` |
 //! | `max_terrain_memory_mb` | largest memory a generated terrain may take, MB (10^6 bytes) | 2000 |
+//! | `exposure_hours` | the operator's daily exposure the judgements assume, h ([`crate::operator`]) | 8 |
 
 use crate::accuracy::AccuracyCheck;
 use ridelab_model::solver::exprk::{ExpRkOptions, Scheme};
@@ -76,6 +77,9 @@ pub struct Scenario {
     pub accuracy_check: AccuracyCheck,
     /// Largest memory a generated terrain may take, MB (10^6 bytes).
     pub max_terrain_memory_mb: f64,
+    /// The operator's daily exposure the comfort, health and 2002/44/EC
+    /// judgements of the run assume, h ([`crate::operator`]).
+    pub exposure_hours: f64,
 }
 
 impl Default for Scenario {
@@ -92,6 +96,7 @@ impl Default for Scenario {
             solver: SolverRequest::default(),
             accuracy_check: AccuracyCheck::Auto,
             max_terrain_memory_mb: 2000.0,
+            exposure_hours: 8.0,
         }
     }
 }
@@ -485,6 +490,10 @@ impl Scenario {
                 "max_terrain_memory_mb",
                 format!("must be a finite number of MB > 0, got {limit}"),
             ));
+        }
+        let hours = self.exposure_hours;
+        if !(hours.is_finite() && hours > 0.0 && hours <= 24.0) {
+            return Err(f("exposure_hours", format!("must be in (0, 24] h, got {hours}")));
         }
         Ok(())
     }

@@ -92,7 +92,10 @@ pub fn run_on(
         .map(|(j, (name, _))| (name.clone(), out.equilibrium.state[2 * n + j]))
         .collect();
     let tol = s.solver.tolerance();
+    let operator =
+        crate::operator::judge(responses, &responses_report, s.exposure_hours, s.duration_s - s.settle_s);
     Ok(RunReport {
+        operator,
         ridelab_version: env!("CARGO_PKG_VERSION").into(),
         vehicle: asm.name.clone(),
         mount: prepared.mount_name(),

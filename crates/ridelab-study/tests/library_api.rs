@@ -360,3 +360,39 @@ target = 10.0
         .unwrap_err();
     assert!(e.to_string().contains("MOUNT.RESPONSE"), "{e}");
 }
+
+/// The simulated operator's judgements (issue 19, item 5) on the
+/// cab-and-chassis machine, held to the formulas: A(8) = a_w sqrt(T/8 h)
+/// for the seat's Wk response, the comfort total its a_w, the health zone
+/// by the guidance bounds at T, the daily VDV scaled from the window.
+#[test]
+fn the_operator_is_judged_for_the_stated_exposure() {
+    let s = Scenario { exposure_hours: 3.0, ..short(Some("rubber")) };
+    let r = simulate(&s).unwrap();
+    let j = r.operator.clone().expect("the vehicle has a Wk seat response");
+    let seat = &r.responses["seat_heave"];
+    let (a_w, vdv) = (seat.weighted_rms.unwrap(), seat.vdv.unwrap());
+    assert_eq!(j.seat_response, "seat_heave");
+    assert_eq!(j.exposure_hours, 3.0);
+    assert_eq!(j.comfort.total_value, a_w);
+    assert!((j.directive.a8 - a_w * (3.0f64 / 8.0).sqrt()).abs() < 1e-12);
+    let daily_vdv = vdv * (3.0f64 * 3600.0 / (6.0 - 2.0)).powf(0.25);
+    assert!((j.directive.daily_vdv.unwrap() - daily_vdv).abs() < 1e-9 * daily_vdv);
+    let h = &j.health;
+    assert!(h.lower_bound < h.upper_bound && h.weighted_acceleration == a_w);
+    use ridelab_comfort::judgement::HealthZone;
+    let zone = if a_w < h.lower_bound {
+        HealthZone::Below
+    } else if a_w <= h.upper_bound {
+        HealthZone::Caution
+    } else {
+        HealthZone::Above
+    };
+    assert_eq!(h.zone, zone);
+    // The same request at 8 h a day scales A(8) by sqrt(8/3).
+    let eight = simulate(&short(Some("rubber"))).unwrap().operator.unwrap();
+    assert!((eight.directive.a8 / j.directive.a8 - (8.0f64 / 3.0).sqrt()).abs() < 1e-12);
+    // A day longer than a day is refused by field.
+    let e = Scenario { exposure_hours: 30.0, ..short(None) }.prepare().unwrap_err().to_string();
+    assert!(e.starts_with("exposure_hours: must be in (0, 24] h"), "{e}");
+}

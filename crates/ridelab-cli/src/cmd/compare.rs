@@ -266,6 +266,15 @@ fn print_tables(report: &CompareReport, pc: &PreparedComparison) {
             }
         }
     }
+    if !report.operator.is_empty() {
+        println!();
+        println!("The simulated operator (ISO 2631-1 comfort and health, 2002/44/EC):");
+        for kind in &c.order {
+            if let Some(j) = report.operator.get(kind) {
+                println!("  {kind:<6} {}", j.summary());
+            }
+        }
+    }
     for (m, e) in &c.failed {
         println!("FAILED {m}: {e}");
     }

@@ -78,6 +78,10 @@ pub struct RunArgs {
     /// more is refused before it starts, with the size it would need.
     #[arg(long, value_name = "MB", default_value_t = 2000.0, allow_negative_numbers = true)]
     pub max_memory_mb: f64,
+    /// The operator's daily exposure, h: the run's comfort class, health zone and
+    /// 2002/44/EC A(8) of the seat are judged for it.
+    #[arg(long, value_name = "H", default_value_t = 8.0, allow_negative_numbers = true)]
+    pub exposure_hours: f64,
 }
 
 /// The `--scheme` choices.
@@ -160,6 +164,7 @@ impl RunArgs {
                 AccuracyCheckChoice::Off => AccuracyCheck::Off,
             },
             max_terrain_memory_mb: self.max_memory_mb,
+            exposure_hours: self.exposure_hours,
         })
     }
 }

@@ -41,6 +41,7 @@ pub fn flag_of(field: &str) -> &str {
         "solver.fixed_step" => "--fixed-step",
         "max_terrain_memory_mb" => "--max-memory-mb",
         "accuracy_check" => "--accuracy-check",
+        "exposure_hours" => "--exposure-hours",
         other => other,
     }
 }

@@ -232,4 +232,8 @@ fn print_human(s: &serde_json::Value) {
     if let Some(w) = sv["warnings"].as_array().filter(|w| !w.is_empty()) {
         println!("  warnings: {} (on stderr)", w.len());
     }
+    if let Ok(j) = serde_json::from_value::<ridelab_study::operator::OperatorJudgement>(s["operator"].clone())
+    {
+        println!("  operator: {}", j.summary());
+    }
 }
