@@ -49,6 +49,31 @@ pub struct ComfortJudgement {
     pub overlapping: Vec<ComfortClass>,
 }
 
+impl ComfortClass {
+    /// The class in Annex C's words (`fairly uncomfortable`).
+    pub fn words(self) -> &'static str {
+        match self {
+            ComfortClass::NotUncomfortable => "not uncomfortable",
+            ComfortClass::ALittleUncomfortable => "a little uncomfortable",
+            ComfortClass::FairlyUncomfortable => "fairly uncomfortable",
+            ComfortClass::Uncomfortable => "uncomfortable",
+            ComfortClass::VeryUncomfortable => "very uncomfortable",
+            ComfortClass::ExtremelyUncomfortable => "extremely uncomfortable",
+        }
+    }
+}
+
+impl HealthZone {
+    /// The zone in words, with what Annex B says of it.
+    pub fn words(self) -> &'static str {
+        match self {
+            HealthZone::Below => "below the caution zone (health effects not clearly documented)",
+            HealthZone::Caution => "in the caution zone (potential health risks)",
+            HealthZone::Above => "above the caution zone (health risks likely)",
+        }
+    }
+}
+
 /// Judges a total value `a_v` (m/s²) on the Annex C scale.
 pub fn comfort_judgement(total_value: f64) -> Result<ComfortJudgement, ComfortError> {
     check_non_negative("total_value", total_value)?;

@@ -65,21 +65,9 @@ pub fn judge(
 impl OperatorJudgement {
     /// The judgements in words, one line (for the command line's text).
     pub fn summary(&self) -> String {
-        use ridelab_comfort::judgement::{ComfortClass as C, HealthZone as H};
-        let class = match self.comfort.class {
-            C::NotUncomfortable => "not uncomfortable",
-            C::ALittleUncomfortable => "a little uncomfortable",
-            C::FairlyUncomfortable => "fairly uncomfortable",
-            C::Uncomfortable => "uncomfortable",
-            C::VeryUncomfortable => "very uncomfortable",
-            C::ExtremelyUncomfortable => "extremely uncomfortable",
-        };
+        let class = self.comfort.class.words();
         let h = &self.health;
-        let zone = match h.zone {
-            H::Below => "below the caution zone",
-            H::Caution => "in the caution zone",
-            H::Above => "above the caution zone (health risks likely)",
-        };
+        let zone = h.zone.words();
         let d = &self.directive;
         let hours = |x: f64| if x.is_finite() { format!("{x:.1} h") } else { "never".into() };
         let level = |action: bool, limit: bool| match (action, limit) {

@@ -265,9 +265,10 @@ fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String
         let e = &c.evaluation;
         let place = ChannelPlace { location: c.location, axis: c.axis };
         let unit = if c.axis.is_rotational() { "rad/s^2" } else { "m/s^2" };
+        let vdv_unit = if c.axis.is_rotational() { "rad/s^1.75" } else { "m/s^1.75" };
         writeln!(
             r,
-            "  {:<10} {:<11} {}  rms {:.4} {unit}  a_w {:.4}  VDV {:.4}  MTVV lin {:.4} exp {:.4}  crest {:.2}{}{}",
+            "  {:<10} {:<11} {}  rms {:.4} {unit}  a_w {:.4} {unit}  VDV {:.4} {vdv_unit}  MTVV lin {:.4} exp {:.4} {unit}  crest {:.2}{}{}",
             name,
             place.to_string(),
             e.weighting,
@@ -284,18 +285,44 @@ fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String
             writeln!(r, "      peak {:.3} Hz  {:.4e} ({unit})^2/Hz", p.frequency_hz, p.density)?;
         }
     }
-    writeln!(r, "  comfort: total value {:.4} m/s^2 -> {:?}", a.total_value.comfort, a.comfort.class)?;
+    writeln!(r, "  comfort: total value {:.4} m/s^2: {}", a.total_value.comfort, a.comfort.class.words())?;
     if let (Some(h), Some(d)) = (&a.health, &a.directive) {
         writeln!(
             r,
-            "  health ({} h): {:.4} m/s^2, caution zone {:.3}..{:.3} -> {:?}",
-            h.exposure_hours, h.weighted_acceleration, h.lower_bound, h.upper_bound, h.zone
+            "  health ({} h a day): {:.4} m/s^2, {} (caution zone {:.3} to {:.3} m/s^2)",
+            h.exposure_hours,
+            h.weighted_acceleration,
+            h.zone.words(),
+            h.lower_bound,
+            h.upper_bound
         )?;
+        let level = |action: bool, limit: bool| match (action, limit) {
+            (_, true) => "ABOVE THE LIMIT VALUE",
+            (true, false) => "above the action value",
+            _ => "below the action value",
+        };
         writeln!(
             r,
-            "  2002/44/EC: A(8) {:.4} m/s^2 ({}), action value after {:.2} h, limit value after {:.2} h",
-            d.a8, d.dominant_axis, d.hours_to_action_value, d.hours_to_limit_value
+            "  2002/44/EC ({} h a day): A(8) {:.4} m/s^2 (axis {}), {}; the action value (0.5 m/s^2) is reached after {:.2} h, the limit value (1.15 m/s^2) after {:.2} h",
+            d.exposure_hours,
+            d.a8,
+            d.dominant_axis,
+            level(d.exceeds_action_value, d.exceeds_limit_value),
+            d.hours_to_action_value,
+            d.hours_to_limit_value
         )?;
+        if let (Some(v), Some(act), Some(lim)) =
+            (d.daily_vdv, d.vdv_exceeds_action_value, d.vdv_exceeds_limit_value)
+        {
+            writeln!(
+                r,
+                "  2002/44/EC daily VDV {:.3} m/s^1.75, {}; 9.1 m/s^1.75 after {:.2} h, 21 m/s^1.75 after {:.2} h",
+                v,
+                level(act, lim),
+                d.hours_to_vdv_action_value.unwrap_or(f64::NAN),
+                d.hours_to_vdv_limit_value.unwrap_or(f64::NAN)
+            )?;
+        }
     } else {
         writeln!(r, "  health / 2002/44/EC: no seat x, y or z channel with a health weighting (Wf channels count for motion sickness only)")?;
     }
