@@ -19,7 +19,7 @@
 //!   shortened) in proportion until A(8) reaches the value.
 //! - The dominant operation: the largest partial exposure on the dominant axis.
 
-use crate::judgement::{A8_ACTION, A8_LIMIT, VDV_ACTION, VDV_LIMIT};
+use crate::judgement::{argmax, A8_ACTION, A8_LIMIT, VDV_ACTION, VDV_LIMIT};
 use crate::ComfortError;
 use serde::{Deserialize, Serialize};
 
@@ -205,17 +205,6 @@ pub fn daily_exposure(ops: &[Operation]) -> Result<DailyExposure, ComfortError> 
             vdv_limit_m_per_s1_75: VDV_LIMIT,
         },
     })
-}
-
-/// Index and value of the largest (z wins ties, as in [`crate::judgement`]).
-fn argmax(v: [f64; 3]) -> (usize, f64) {
-    let mut best = (2, v[2]);
-    for (i, &x) in v.iter().enumerate().take(2) {
-        if x > best.1 {
-            best = (i, x);
-        }
-    }
-    best
 }
 
 #[cfg(test)]

@@ -74,6 +74,16 @@ impl HealthZone {
     }
 }
 
+/// A 2002/44/EC verdict in words from whether the action and the limit
+/// value are reached.
+pub fn exposure_verdict(exceeds_action: bool, exceeds_limit: bool) -> &'static str {
+    match (exceeds_action, exceeds_limit) {
+        (_, true) => "ABOVE THE LIMIT VALUE",
+        (true, false) => "above the action value, below the limit value",
+        _ => "below the action value",
+    }
+}
+
 /// Judges a total value `a_v` (m/s²) on the Annex C scale.
 pub fn comfort_judgement(total_value: f64) -> Result<ComfortJudgement, ComfortError> {
     check_non_negative("total_value", total_value)?;
@@ -247,7 +257,8 @@ pub fn directive_judgement(
     Ok(j)
 }
 
-fn argmax(v: [f64; 3]) -> (usize, f64) {
+/// Index and value of the largest of x, y, z (z wins ties).
+pub(crate) fn argmax(v: [f64; 3]) -> (usize, f64) {
     let mut best = (2, v[2]);
     for (i, &x) in v.iter().enumerate().take(2) {
         if x > best.1 {

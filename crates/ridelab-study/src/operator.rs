@@ -70,11 +70,7 @@ impl OperatorJudgement {
         let zone = h.zone.words();
         let d = &self.directive;
         let hours = |x: f64| if x.is_finite() { format!("{x:.1} h") } else { "never".into() };
-        let level = |action: bool, limit: bool| match (action, limit) {
-            (_, true) => "ABOVE THE LIMIT VALUE",
-            (true, false) => "above the action value",
-            _ => "below the action value",
-        };
+        let level = ridelab_comfort::judgement::exposure_verdict;
         format!(
             "{} for {} h a day: comfort {} (a_w {:.3} m/s^2); health {} ({:.2}-{:.2} m/s^2 at {} h); 2002/44/EC A(8) {:.3} m/s^2, {} (0.5 m/s^2 after {}, 1.15 m/s^2 after {})",
             self.seat_response,

@@ -296,11 +296,7 @@ fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String
             h.lower_bound,
             h.upper_bound
         )?;
-        let level = |action: bool, limit: bool| match (action, limit) {
-            (_, true) => "ABOVE THE LIMIT VALUE",
-            (true, false) => "above the action value",
-            _ => "below the action value",
-        };
+        let level = ridelab_comfort::judgement::exposure_verdict;
         writeln!(
             r,
             "  2002/44/EC ({} h a day): A(8) {:.4} m/s^2 (axis {}), {}; the action value (0.5 m/s^2) is reached after {:.2} h, the limit value (1.15 m/s^2) after {:.2} h",

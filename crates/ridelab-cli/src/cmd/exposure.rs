@@ -165,13 +165,7 @@ pub fn render(d: &DailyExposure) -> String {
         d.a8_m_per_s2, d.dominant_axis, a8.x, a8.y, a8.z, d.dominant_operation
     ));
     let verdict = |exceeds_limit: bool, exceeds_action: bool| {
-        if exceeds_limit {
-            "ABOVE THE LIMIT VALUE"
-        } else if exceeds_action {
-            "above the action value, below the limit value"
-        } else {
-            "below the action value"
-        }
+        ridelab_comfort::judgement::exposure_verdict(exceeds_action, exceeds_limit)
     };
     r.push_str(&format!(
         "  A(8): {} (action {} m/s^2 after {} of this mix, limit {} m/s^2 after {})\n",
