@@ -50,17 +50,26 @@ def main():
         clients[n] = (cluster, Client(cluster))
         ridelab.study(STUDY, client=clients[n][1])  # warm-up: imports, each worker's terrain
     times = {1: [], 2: []}
+    # The same study in this process on rayon threads, in the same rounds: the
+    # host's own two-core speed-up, the baseline for Dask's.
+    threads = {1: [], 2: []}
     for r in range(rounds):
         for n in (1, 2) if r % 2 == 0 else (2, 1):
             t = time.perf_counter()
             result = ridelab.study(STUDY, client=clients[n][1], batch_size=batch)
             times[n].append(time.perf_counter() - t)
             assert json.dumps(result, sort_keys=True) == local, "a distributed result differs from the local one"
+            t = time.perf_counter()
+            result = ridelab.study(STUDY, threads=n)
+            threads[n].append(time.perf_counter() - t)
+            assert json.dumps(result, sort_keys=True) == local
     med = statistics.median
     print(f"200 points of {STUDY['run']['duration_s']:g} s, batch size {batch or 'default'}, {rounds} alternated rounds; every result equal to the local run")
     print(f"1 worker : {', '.join(f'{x:.2f}' for x in times[1])} s (median {med(times[1]):.2f})")
     print(f"2 workers: {', '.join(f'{x:.2f}' for x in times[2])} s (median {med(times[2]):.2f})")
     print(f"speed-up (median 1 / median 2): {med(times[1]) / med(times[2]):.2f}x")
+    print(f"in-process rayon, same rounds: 1 thread {med(threads[1]):.2f} s, 2 threads {med(threads[2]):.2f} s, "
+          f"{med(threads[1]) / med(threads[2]):.2f}x")
     for cluster, client in clients.values():
         client.close()
         cluster.close()
