@@ -50,6 +50,26 @@ pub enum Decimal {
     Comma,
 }
 
+/// A delimiter as a user spells it (`,`, `;`, `tab` or `\t`); the error
+/// says what is accepted.
+pub fn parse_delimiter(text: &str) -> Result<u8, String> {
+    match text {
+        "," => Ok(b','),
+        ";" => Ok(b';'),
+        "tab" | "\\t" | "\t" => Ok(b'\t'),
+        other => Err(format!("`{other}` is not `,`, `;` or `tab`")),
+    }
+}
+
+/// A decimal mark as a user spells it (`point` or `.`, `comma` or `,`).
+pub fn parse_decimal(text: &str) -> Result<Decimal, String> {
+    match text {
+        "point" | "." => Ok(Decimal::Point),
+        "comma" | "," => Ok(Decimal::Comma),
+        other => Err(format!("`{other}` is neither `point` nor `comma`")),
+    }
+}
+
 /// What the reader is told; everything else it detects.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReadOptions {

@@ -29,7 +29,7 @@
 //! (`duration_s - settle_s`), scaled to the operation's hours.
 
 use crate::scenario::{Scenario, VehicleSource};
-use ridelab_comfort::csv_input::{Decimal, ReadOptions, TimeBase};
+use ridelab_comfort::csv_input::{parse_decimal, parse_delimiter, ReadOptions, TimeBase};
 use ridelab_comfort::exposure::Operation;
 use ridelab_comfort::measurement::{evaluate_file, ChannelMap};
 use ridelab_comfort::total_value::ChannelPlace;
@@ -180,21 +180,14 @@ impl DayOperation {
                 place.default_weighting().map_err(|e| err(&format!("channels[{k}]"), e.to_string(), true))?;
             maps.push(ChannelMap { name: name.trim().into(), place, weighting });
         }
-        let delimiter = match self.delimiter.as_deref() {
-            None => None,
-            Some(",") => Some(b','),
-            Some(";") => Some(b';'),
-            Some("tab") => Some(b'\t'),
-            Some(other) => return Err(err("delimiter", format!("`{other}` is not `,`, `;` or `tab`"), true)),
-        };
-        let decimal = match self.decimal.as_deref() {
-            None => None,
-            Some("point") => Some(Decimal::Point),
-            Some("comma") => Some(Decimal::Comma),
-            Some(other) => {
-                return Err(err("decimal", format!("`{other}` is neither `point` nor `comma`"), true))
-            }
-        };
+        let delimiter = self
+            .delimiter
+            .as_deref()
+            .map(parse_delimiter)
+            .transpose()
+            .map_err(|e| err("delimiter", e, true))?;
+        let decimal =
+            self.decimal.as_deref().map(parse_decimal).transpose().map_err(|e| err("decimal", e, true))?;
         let time = match (&self.time_column, self.sample_rate_hz) {
             (Some(_), Some(_)) => {
                 return Err(err("sample_rate_hz", "and `time_column` exclude each other".into(), true));

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use ridelab_comfort::assessment::{assess, EvaluationReport};
-use ridelab_comfort::csv_input::{Decimal, ReadOptions, TimeBase};
+use ridelab_comfort::csv_input::{parse_decimal, parse_delimiter, Decimal, ReadOptions, TimeBase};
 use ridelab_comfort::measurement::{evaluate_file, ChannelMap};
 use ridelab_comfort::total_value::ChannelPlace;
 use ridelab_comfort::{ChannelEvaluation, EvaluationOptions, Realisation, Weighting};
@@ -133,18 +133,13 @@ impl MeasurementArgs {
             (None, Some(fs)) => TimeBase::SampleRate(fs),
             (None, None) => TimeBase::Auto,
         };
-        let delimiter = match args.delimiter.as_deref() {
-            None => None,
-            Some(",") => Some(b','),
-            Some(";") => Some(b';'),
-            Some("tab") | Some("\\t") | Some("\t") => Some(b'\t'),
-            Some(other) => crate::usage!("option --delimiter: `{other}` is not `,`, `;` or `tab`"),
+        let delimiter = match args.delimiter.as_deref().map(parse_delimiter).transpose() {
+            Ok(d) => d,
+            Err(e) => crate::usage!("option --delimiter: {e}"),
         };
-        let decimal = match args.decimal.as_deref() {
-            None => None,
-            Some("point") | Some(".") => Some(Decimal::Point),
-            Some("comma") | Some(",") => Some(Decimal::Comma),
-            Some(other) => crate::usage!("option --decimal: `{other}` is neither `point` nor `comma`"),
+        let decimal = match args.decimal.as_deref().map(parse_decimal).transpose() {
+            Ok(d) => d,
+            Err(e) => crate::usage!("option --decimal: {e}"),
         };
         if decimal == Some(Decimal::Comma) && delimiter == Some(b',') {
             crate::usage!("options --decimal comma and --delimiter , exclude each other");
