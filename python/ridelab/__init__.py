@@ -360,10 +360,11 @@ def evaluate(
             ``{name: 1-D array}``. Every sample must be finite.
         sample_rate_hz: the sample rate, Hz.
         weighting: the frequency weighting (``"Wk"``, ``"Wd"``, ``"Wc"``,
-            ``"We"``, ``"Wb"``, ``"Wf"``, ``"band"`` for band-limiting only):
-            one for all channels, a list, or a dict by channel name; default
-            the place's (Wk for ``seat:z``). Wf and band channels are not
-            judged for comfort, health or 2002/44/EC.
+            ``"We"``, ``"Wj"``, ``"Wb"``, ``"Wf"``, ``"Wm"`` (buildings,
+            ISO 2631-2), ``"band"`` for band-limiting only): one for all
+            channels, a list, or a dict by channel name; default the place's
+            (Wk for ``seat:z``). Wf, Wm and band channels are not judged for
+            comfort, health or 2002/44/EC.
         place: where each channel was measured, ``LOCATION:AXIS``
             (``"seat:z"``, ``"seat:x"``, ``"backrest:x"``, ``"feet:z"``,
             ``"seat:rx"`` ...): one, a list or a dict by channel name.

@@ -94,10 +94,10 @@ pub fn assess(
     channels: Vec<(String, ChannelPlace, ChannelEvaluation)>,
     exposure_hours: f64,
 ) -> Result<Assessment, ComfortError> {
-    // A Wf-weighted channel is for motion sickness only (its MSDV), a
-    // band-limited one (`band`) for unweighted values: neither enters the
-    // comfort total, health or the directive.
-    let judged = |w: Weighting| !matches!(w, Weighting::Wf | Weighting::Band);
+    // A Wf-weighted channel is for motion sickness only (its MSDV), a Wm one
+    // for buildings, a band-limited one (`band`) for unweighted values: none
+    // enters the comfort total, health or the directive.
+    let judged = Weighting::judged_by_iso2631_1;
     let mut comfort_terms = Vec::new();
     for (_, place, e) in channels.iter().filter(|c| judged(c.2.weighting)) {
         comfort_terms.push((place.k_factor(Purpose::Comfort)?, e.weighted_rms));

@@ -17,8 +17,8 @@ pub enum ComfortError {
         /// The lowest sample rate accepted, Hz.
         minimum_hz: f64,
     },
-    /// A weighting name that is none of Wk, Wd, Wf, Wc, We, Wj, Wb, band.
-    #[error("unknown weighting `{0}` (expected one of Wk, Wd, Wf, Wc, We, Wj, Wb, band)")]
+    /// A weighting name that is none of Wk, Wd, Wf, Wc, We, Wj, Wb, Wm, band.
+    #[error("unknown weighting `{0}` (expected one of Wk, Wd, Wf, Wc, We, Wj, Wb, Wm, band)")]
     UnknownWeighting(String),
     /// A location name that is none of seat, backrest, feet, floor.
     #[error("unknown location `{0}` (expected one of seat, backrest, feet, floor)")]

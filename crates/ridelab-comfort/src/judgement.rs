@@ -178,6 +178,9 @@ pub struct DirectiveJudgement {
     pub dominant_axis: String,
     /// `A(8) = max(1.4 a_wx, 1.4 a_wy, a_wz) · sqrt(T / 8 h)`, m/s².
     pub a8: f64,
+    /// Each axis's A(8), `k a_w sqrt(T / 8 h)` with k = 1.4, 1.4, 1.0, m/s²
+    /// (`a8` is the highest of them).
+    pub a8_by_axis: crate::exposure::ByAxis,
     /// `A(8) ≥ 0.5 m/s²`.
     pub exceeds_action_value: bool,
     /// `A(8) ≥ 1.15 m/s²`.
@@ -222,11 +225,13 @@ pub fn directive_judgement(
     let scaled = [1.4 * a_w_xyz[0], 1.4 * a_w_xyz[1], a_w_xyz[2]];
     let (idx, top) = argmax(scaled);
     let a8 = top * (exposure_hours / 8.0).sqrt();
+    let a8_by_axis = scaled.map(|a| a * (exposure_hours / 8.0).sqrt()).into();
     let hours_to = |value: f64| if top > 0.0 { 8.0 * (value / top).powi(2) } else { f64::INFINITY };
     let mut j = DirectiveJudgement {
         exposure_hours,
         dominant_axis: ["x", "y", "z"][idx].to_string(),
         a8,
+        a8_by_axis,
         exceeds_action_value: a8 >= A8_ACTION,
         exceeds_limit_value: a8 >= A8_LIMIT,
         hours_to_action_value: hours_to(A8_ACTION),

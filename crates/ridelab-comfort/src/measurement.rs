@@ -82,10 +82,8 @@ impl Measurement {
         let mut measured_s = None;
         for (j, axis) in [Axis::X, Axis::Y, Axis::Z].into_iter().enumerate() {
             let seat = ChannelPlace { location: Location::Seat, axis };
-            if let Some((_, _, e)) = self
-                .channels
-                .iter()
-                .find(|(_, p, e)| *p == seat && !matches!(e.weighting, Weighting::Wf | Weighting::Band))
+            if let Some((_, _, e)) =
+                self.channels.iter().find(|(_, p, e)| *p == seat && e.weighting.judged_by_iso2631_1())
             {
                 a_w[j] = e.weighted_rms;
                 vdv[j] = e.vdv;

@@ -35,6 +35,10 @@ pub enum Weighting {
     Wj,
     /// Vertical, railway vehicles (ISO 2631-4).
     Wb,
+    /// Vertical and horizontal, people in buildings (ISO 2631-2:2003 Annex A,
+    /// restated in ISO 8041-1:2017): flat in acceleration to about 5.7 Hz, in
+    /// velocity above. Not judged by ISO 2631-1's comfort, health or the directive.
+    Wm,
     /// Band-limiting only (ISO 8041-1's whole-body band limits, 0.4 Hz to
     /// 100 Hz; no frequency weighting): for band-limited unweighted values.
     /// Named `band`.
@@ -90,7 +94,7 @@ const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
 
 impl Weighting {
     /// All weightings.
-    pub const ALL: [Weighting; 8] = [
+    pub const ALL: [Weighting; 9] = [
         Weighting::Wk,
         Weighting::Wd,
         Weighting::Wf,
@@ -98,6 +102,7 @@ impl Weighting {
         Weighting::We,
         Weighting::Wj,
         Weighting::Wb,
+        Weighting::Wm,
         Weighting::Band,
     ];
 
@@ -155,6 +160,16 @@ impl Weighting {
                 k: 1.024,
                 ..base
             },
+            // ISO 2631-2:2003 Annex A: f1 = 10^-0.1 Hz, f2 = 100 Hz,
+            // f3 = f4 = 5.684 Hz, Q4 = 0.5, K = 1. With Q4 = 1/2 the a-v
+            // transition is exactly the first-order low-pass ω4 / (s + ω4).
+            Weighting::Wm => WeightingParameters {
+                f1_hz: 10f64.powf(-0.1),
+                f3_hz: Some(5.684),
+                f4_hz: Some(5.684),
+                q4: 0.5,
+                ..base
+            },
             Weighting::Band => base,
         }
     }
@@ -193,6 +208,13 @@ impl Weighting {
     /// Weighting factor `|W(j 2π f)|` at `f_hz` (Hz), dimensionless.
     pub fn magnitude(self, f_hz: f64) -> f64 {
         self.response(f_hz).norm()
+    }
+
+    /// Whether ISO 2631-1's comfort, health and 2002/44/EC judge a value of
+    /// this weighting: not `Wf` (motion sickness, its MSDV only), `Wm`
+    /// (buildings, ISO 2631-2) or `band` (unweighted values).
+    pub fn judged_by_iso2631_1(self) -> bool {
+        !matches!(self, Weighting::Wf | Weighting::Wm | Weighting::Band)
     }
 
     /// Upper band edge `f2` of the band limiting, in Hz.
@@ -253,6 +275,7 @@ impl fmt::Display for Weighting {
             Weighting::We => "We",
             Weighting::Wj => "Wj",
             Weighting::Wb => "Wb",
+            Weighting::Wm => "Wm",
             Weighting::Band => "band",
         };
         f.write_str(s)

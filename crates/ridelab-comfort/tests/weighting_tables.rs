@@ -191,3 +191,26 @@ fn weighting_names_parse_and_display() {
     }
     assert!("Wz".parse::<Weighting>().is_err());
 }
+
+/// Wm (ISO 2631-2:2003 Annex A: f1 = 10^-0.1 Hz, f2 = 100 Hz, f3 = f4 =
+/// 5.684 Hz, Q4 = 0.5, K = 1). No printed table of Wm is at hand in this
+/// project, so the check is its closed form, computed independently of the
+/// stage cascade: with Q4 = 1/2 and f3 = f4 the a-v transition is the
+/// first-order low-pass 1/(1 + j f/f4), and the band limits are Butterworth,
+/// |H|² = 1/(1 + (f1/f)^4) and 1/(1 + (f/f2)^4).
+#[test]
+fn wm_is_the_band_limited_first_order_low_pass_of_iso_2631_2() {
+    let (f1, f2, f4) = (10f64.powf(-0.1), 100.0, 5.684);
+    for n in -20..=26 {
+        let f = 10f64.powf(n as f64 / 10.0);
+        let closed =
+            1.0 / ((1.0 + (f1 / f).powi(4)) * (1.0 + (f / f2).powi(4)) * (1.0 + (f / f4).powi(2))).sqrt();
+        let got = Weighting::Wm.magnitude(f);
+        assert!((got / closed - 1.0).abs() < 1e-12, "band {n}: {got} vs {closed}");
+    }
+    // Flat in acceleration below f4, in velocity above: 3 dB down at f4, and
+    // f·|Wm| tends to f4 (the constant-velocity line) well inside the band.
+    assert!((Weighting::Wm.magnitude(f4) * 2f64.sqrt() - 1.0).abs() < 1e-3);
+    assert!((20.0 * Weighting::Wm.magnitude(20.0) / f4 - 1.0).abs() < 0.05);
+    assert!(!Weighting::Wm.judged_by_iso2631_1());
+}

@@ -14,6 +14,9 @@ use ridelab_comfort::{ChannelEvaluation, EvaluationOptions, Realisation, Weighti
 /// Arguments of `ridelab evaluate`.
 #[derive(clap::Args)]
 pub struct Args {
+    /// Measurement file: a header row of channel names (units in brackets allowed,
+    /// `az [m/s^2]`, `Z (g)`), optionally a units row, one row per sample; delimiter
+    /// (`,` `;` tab), decimal mark, preamble and `#` comments detected. Values are
     /// converted to m/s² (rad/s² rotational).
     file: PathBuf,
     /// Daily exposure time for the health zone and A(8), h.
@@ -34,9 +37,6 @@ pub struct Args {
 /// `evaluate` and `exposure`).
 #[derive(clap::Args, Clone, Debug)]
 pub struct MeasurementArgs {
-    /// Measurement file: a header row of channel names (units in brackets allowed,
-    /// `az [m/s^2]`, `Z (g)`), optionally a units row, one row per sample; delimiter
-    /// (`,` `;` tab), decimal mark, preamble and `#` comments detected. Values are
     /// Map a column to a location and axis, e.g. `az=seat:z`, `rx=seat:rx`, `bx=backrest:x`
     /// (locations: seat, backrest, feet, floor; axes: x, y, z, rx, ry, rz). Repeatable.
     #[arg(long = "channel", value_name = "NAME=LOCATION:AXIS")]
@@ -67,16 +67,16 @@ pub struct MeasurementArgs {
     /// `m/s^2`, `g` (9.80665 m/s^2), `mm/s^2`, `cm/s^2`, `rad/s^2` (repeatable).
     #[arg(long = "unit", value_name = "NAME=UNIT")]
     units: Vec<String>,
-    /// Statistics start at this time, s.
     /// Integration time of the running r.m.s. behind MTVV, s (ISO 2631-1: 1 s;
     /// ISO 8041-1 also tests 0.125 s and 8 s).
     #[arg(long, default_value_t = 1.0, value_name = "S", allow_negative_numbers = true)]
     integration_time: f64,
+    /// Statistics start at this time, s.
     #[arg(long, default_value_t = 0.0, value_name = "S", allow_negative_numbers = true)]
     stats_start: f64,
     /// Override the weighting a channel's axis implies, e.g. `az=Wb`; `Wf` (motion
-    /// sickness) and `band` (band-limiting only: unweighted values) are not judged for
-    /// comfort, health or 2002/44/EC. Repeatable.
+    /// sickness), `Wm` (buildings, ISO 2631-2) and `band` (band-limiting only:
+    /// unweighted values) are not judged for comfort, health or 2002/44/EC. Repeatable.
     #[arg(long = "weighting", value_name = "NAME=W")]
     weightings: Vec<String>,
     /// Weighting filter realisation: exact (frequency domain) or iir (causal).
@@ -294,10 +294,13 @@ fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String
         let level = ridelab_comfort::judgement::exposure_verdict;
         writeln!(
             r,
-            "  2002/44/EC ({} h a day): A(8) {:.4} m/s^2 (axis {}), {}; the action value (0.5 m/s^2) is reached after {:.2} h, the limit value (1.15 m/s^2) after {:.2} h",
+            "  2002/44/EC ({} h a day): A(8) {:.4} m/s^2 (axis {}; x {:.4}, y {:.4}, z {:.4} m/s^2), {}; the action value (0.5 m/s^2) is reached after {:.2} h, the limit value (1.15 m/s^2) after {:.2} h",
             d.exposure_hours,
             d.a8,
             d.dominant_axis,
+            d.a8_by_axis.x,
+            d.a8_by_axis.y,
+            d.a8_by_axis.z,
             level(d.exceeds_action_value, d.exceeds_limit_value),
             d.hours_to_action_value,
             d.hours_to_limit_value
