@@ -350,6 +350,7 @@ def evaluate(
     stats_start: float = 0.0,
     realisation: str = "exact",
     integration_time: float = 1.0,
+    iso2631_5: Union[bool, Mapping[str, float]] = False,
 ) -> Dict[str, Any]:
     """ISO 2631-1 evaluation of measured accelerations: ``ridelab evaluate --json``.
 
@@ -373,6 +374,11 @@ def evaluate(
         stats_start: statistics start at this time, s.
         realisation: ``"exact"`` (frequency-domain weighting) or ``"iir"``.
         integration_time: the running r.m.s. behind MTVV, s (ISO 2631-1: 1 s).
+        iso2631_5: also evaluate the ``seat:z`` channel for repeated shocks
+            to ISO 2631-5:2018 (``evaluate --iso2631-5``): ``True`` for Annex
+            C's default working life, or a dict with any of
+            ``start_age_years`` (20), ``exposure_years`` (20) and
+            ``days_per_year`` (120). Adds the key ``iso2631_5``.
 
     Returns:
         The document of ``evaluate --json`` (``file`` is ``"<numpy>"``).
@@ -388,6 +394,12 @@ def evaluate(
         "realisation": realisation,
         "integration_time": integration_time,
     }
+    if iso2631_5 is True:
+        req["iso2631_5"] = {}
+    elif isinstance(iso2631_5, Mapping):
+        req["iso2631_5"] = dict(iso2631_5)
+    elif iso2631_5 is not False:
+        raise TypeError(f"iso2631_5: expected a bool or a dict of the working life, got {iso2631_5!r}")
     data = b"".join(c[3].tobytes() for c in chans)
     return json.loads(_ridelab.evaluate(_dumps(req), data))
 

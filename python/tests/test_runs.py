@@ -215,3 +215,37 @@ def test_functions_and_errors_pickle():
 def test_help_states_units():
     doc = ridelab.simulate.__doc__
     assert "duration" in doc and "(s, default 60)" in doc and "m/s" in doc
+
+
+def test_evaluate_iso2631_5_equals_the_cli(cli_json, tmp_path):
+    # 60 s at 512 Hz: a tone and a 20 m/s^2 shock every 4 s.
+    fs = 512.0
+    t = np.arange(int(60 * fs)) / fs
+    phase = t % 4.0
+    az = 0.3 * np.sin(2 * np.pi * 3.0 * t) + np.where(phase < 0.04, 20.0 * np.sin(np.pi * phase / 0.04), 0.0)
+    path = tmp_path / "shocks.csv"
+    with open(path, "w") as f:
+        f.write("t,az\n")
+        for row in zip(t, az):
+            f.write(",".join(repr(float(v)) for v in row) + "\n")
+    cli = cli_json(
+        "evaluate", path, "--channel", "az=seat:z", "--iso2631-5", "--exposure-hours", "6",
+        "--start-age", "30", "--days-per-year", "200",
+    )
+    py = ridelab.evaluate(
+        az, fs, name="az", exposure_hours=6, iso2631_5={"start_age_years": 30, "days_per_year": 200}
+    )
+    # The CLI's sample rate comes from the time column, so compare to 1e-9.
+    for key in ("dz_m_per_s2", "dzd_m_per_s2"):
+        assert py["iso2631_5"][key] == pytest.approx(cli["iso2631_5"][key], rel=1e-9)
+    for key in ("sd_mpa", "r_factor", "probability"):
+        for sex in ("male", "female"):
+            assert py["iso2631_5"][key][sex] == pytest.approx(cli["iso2631_5"][key][sex], rel=1e-9)
+    assert py["iso2631_5"]["working_life"] == {"start_age_years": 30.0, "exposure_years": 20, "days_per_year": 200.0}
+    assert "iso2631_5" not in ridelab.evaluate(az, fs, name="az")
+    with pytest.raises(ValueError, match="iso2631_5: needs a channel at place `seat:z`"):
+        ridelab.evaluate(az, fs, place="floor:z", iso2631_5=True)
+    with pytest.raises(ValueError, match="unknown field `age`"):
+        ridelab.evaluate(az, fs, iso2631_5={"age": 30})
+    with pytest.raises(TypeError, match="iso2631_5: expected a bool"):
+        ridelab.evaluate(az, fs, iso2631_5="yes")

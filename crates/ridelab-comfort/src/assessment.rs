@@ -61,7 +61,8 @@ pub struct Assessment {
     /// 2002/44/EC A(8) and VDV (None: no seat translational channel).
     pub directive: Option<DirectiveJudgement>,
     /// What limits the result: channels whose record is too short
-    /// ([`short_record_warning`]).
+    /// ([`short_record_warning`]) or whose crest factor is above 9
+    /// ([`crest_factor_warning`]).
     #[serde(default)]
     pub warnings: Vec<String>,
 }
@@ -130,7 +131,9 @@ pub fn assess(
     } else {
         (None, None, None)
     };
-    let warnings = channels.iter().filter_map(|(name, _, e)| short_record_warning(name, e)).collect();
+    let mut warnings: Vec<String> =
+        channels.iter().filter_map(|(name, _, e)| short_record_warning(name, e)).collect();
+    warnings.extend(channels.iter().filter_map(|(name, place, e)| crest_factor_warning(name, place, e)));
     let mut out = BTreeMap::new();
     for (name, place, evaluation) in channels {
         let k_comfort = place.k_factor(Purpose::Comfort)?;
@@ -150,6 +153,20 @@ pub fn assess(
     })
 }
 
+/// A warning where a judged channel's crest factor is above 9 (ISO 2631-1
+/// 6.2.1), pointing to ISO 2631-5 for a seat's vertical axis.
+pub fn crest_factor_warning(name: &str, place: &ChannelPlace, e: &ChannelEvaluation) -> Option<String> {
+    let seat_z = *place == ChannelPlace { location: Location::Seat, axis: Axis::Z };
+    (e.crest_factor_exceeded && e.weighting.judged_by_iso2631_1()).then(|| {
+        format!(
+            "channel `{name}`: crest factor {:.2} is above {} (ISO 2631-1 6.2.1): the basic r.m.s. method may underestimate the effect; use the VDV and MTVV{}",
+            e.crest_factor,
+            crate::metrics::CREST_FACTOR_LIMIT,
+            if seat_z { ", and evaluate the repeated shocks to ISO 2631-5" } else { "" }
+        )
+    })
+}
+
 /// The assessment of a measurement file: what `ridelab evaluate --json` prints.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EvaluationReport {
@@ -162,6 +179,9 @@ pub struct EvaluationReport {
     /// The assessment.
     #[serde(flatten)]
     pub assessment: Assessment,
+    /// ISO 2631-5 of the seat's z channel, when asked for.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub iso2631_5: Option<crate::iso2631_5::ShockAssessment>,
 }
 
 #[cfg(test)]

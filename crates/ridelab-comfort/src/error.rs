@@ -17,6 +17,16 @@ pub enum ComfortError {
         /// The lowest sample rate accepted, Hz.
         minimum_hz: f64,
     },
+    /// The sample rate is too low for ISO 2631-5's seat-to-spine response.
+    #[error(
+        "sample rate {sample_rate_hz} Hz is too low for ISO 2631-5 (0.01 Hz to 80 Hz): at least {minimum_hz} Hz is needed"
+    )]
+    ShockSampleRateTooLow {
+        /// The sample rate given, Hz.
+        sample_rate_hz: f64,
+        /// The lowest sample rate accepted, Hz.
+        minimum_hz: f64,
+    },
     /// A weighting name that is none of Wk, Wd, Wf, Wc, We, Wj, Wb, Wm, band.
     #[error("unknown weighting `{0}` (expected one of Wk, Wd, Wf, Wc, We, Wj, Wb, Wm, band)")]
     UnknownWeighting(String),

@@ -97,7 +97,12 @@ pub struct ChannelEvaluation {
     pub mtvv_ratio_exceeded: bool,
     /// `vdv_ratio > 1.75`.
     pub vdv_ratio_exceeded: bool,
-    /// Neither ratio exceeded: the basic (r.m.s.) method is sufficient.
+    /// `crest_factor > 9` (ISO 2631-1 6.2.1): the basic method may
+    /// underestimate; for repeated shocks on a seat see ISO 2631-5
+    /// ([`crate::iso2631_5`]).
+    pub crest_factor_exceeded: bool,
+    /// Crest factor at most 9 and neither ratio exceeded: the basic (r.m.s.)
+    /// method is sufficient (ISO 2631-1 6.2.1, 6.3).
     pub basic_method_sufficient: bool,
     /// Resonance peaks of the PSD of the unweighted statistics window.
     pub peaks: Vec<ridelab_signal::Peak>,
@@ -171,7 +176,8 @@ pub fn evaluate_channel(
         vdv_ratio: m.vdv_ratio,
         mtvv_ratio_exceeded: m.mtvv_ratio_exceeded,
         vdv_ratio_exceeded: m.vdv_ratio_exceeded,
-        basic_method_sufficient: !(m.mtvv_ratio_exceeded || m.vdv_ratio_exceeded),
+        crest_factor_exceeded: m.crest_factor_exceeded,
+        basic_method_sufficient: m.basic_method_sufficient(),
         peaks,
         psd,
     })

@@ -76,17 +76,30 @@ impl ExactWeightingStream {
     /// A filter at rest for samples at `sample_rate_hz` (Hz).
     pub fn new(sample_rate_hz: f64, weighting: Weighting) -> Result<Self, ComfortError> {
         weighting.check_sample_rate(sample_rate_hz)?;
-        let tail =
-            ((sample_rate_hz * (1e9f64).ln() / weighting.slowest_decay_per_s()).ceil() as usize).max(1);
-        let m = (2 * tail).max(4096).next_power_of_two();
-        let block = m - tail;
         let stages = weighting.stages();
         let gain = weighting.parameters().k;
+        Ok(Self::with_response(sample_rate_hz, weighting.slowest_decay_per_s(), |f| {
+            stages.iter().fold(Complex64::new(gain, 0.0), |acc, st| acc * st.response(f))
+        }))
+    }
+
+    /// The same realisation of any stable analog response `response(f)` (`f`
+    /// in Hz) whose slowest pole decays at `slowest_decay_per_s` (1/s, > 0):
+    /// the module's method with that decay rate setting the history `L`.
+    /// Used for ISO 2631-5's seat-to-spine transfer function. The caller
+    /// checks that `sample_rate_hz` suits the response.
+    pub fn with_response(
+        sample_rate_hz: f64,
+        slowest_decay_per_s: f64,
+        response: impl Fn(f64) -> Complex64,
+    ) -> Self {
+        let tail = ((sample_rate_hz * (1e9f64).ln() / slowest_decay_per_s).ceil() as usize).max(1);
+        let m = (2 * tail).max(4096).next_power_of_two();
+        let block = m - tail;
         let df = sample_rate_hz / m as f64;
         let kernel: Vec<Complex64> = (0..=m / 2)
             .map(|k| {
-                let w =
-                    stages.iter().fold(Complex64::new(gain, 0.0), |acc, st| acc * st.response(k as f64 * df));
+                let w = response(k as f64 * df);
                 if k == 0 || k == m / 2 {
                     Complex64::new(w.norm(), 0.0)
                 } else {
@@ -97,7 +110,7 @@ impl ExactWeightingStream {
         let mut planner = RealFftPlanner::<f64>::new();
         let fwd = planner.plan_fft_forward(m);
         let inv = planner.plan_fft_inverse(m);
-        Ok(Self {
+        Self {
             tail,
             m,
             block,
@@ -111,7 +124,7 @@ impl ExactWeightingStream {
             inv,
             history: vec![0.0; tail],
             current: Vec::with_capacity(block),
-        })
+        }
     }
 
     /// Adds one input sample; when a block is full its outputs are appended to `out`.

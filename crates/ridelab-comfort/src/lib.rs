@@ -1,5 +1,6 @@
 //! ridelab-comfort: whole-body vibration evaluation to ISO 2631-1:1997, with the frequency
-//! weightings of ISO 8041-1:2017 and the daily exposure of directive 2002/44/EC.
+//! weightings of ISO 8041-1:2017 (and Wm of ISO 2631-2), the daily exposure of directive
+//! 2002/44/EC and the repeated shocks of ISO 2631-5:2018.
 //!
 //! # Conventions (stated once)
 //! - Frequencies in Hz (`s = j 2π f` inside the analog definitions), times in s unless a
@@ -15,7 +16,9 @@
 //! [`judgement`], [`total_value`], [`csv_input`], [`evaluate_channel`], and
 //! [`assessment`] (comfort, health and 2002/44/EC over a set of channels),
 //! [`measurement`] (a measurement file read and evaluated), [`exposure`] (a working
-//! day of several operations: A(8), daily VDV, the Directive's action and limit values).
+//! day of several operations: A(8), daily VDV, the Directive's action and limit values),
+//! [`iso2631_5`] (ISO 2631-5:2018, repeated shocks: spine response, acceleration dose,
+//! the lumbar spine's risk).
 #![deny(missing_docs)]
 
 mod error;
@@ -26,6 +29,7 @@ pub mod csv_input;
 pub mod exposure;
 pub mod filter_exact;
 pub mod filter_iir;
+pub mod iso2631_5;
 pub mod judgement;
 pub mod measurement;
 pub mod metrics;

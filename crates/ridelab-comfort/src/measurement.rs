@@ -3,7 +3,7 @@
 //! ([`crate::evaluate_channel`]), ready for [`crate::assessment::assess`]
 //! or a day's exposure ([`crate::exposure`]).
 
-use crate::csv_input::{read_csv, CsvError, Dialect, ReadOptions};
+use crate::csv_input::{read_csv, CsvError, CsvSignals, ReadOptions};
 use crate::exposure::Operation;
 use crate::total_value::{Axis, ChannelPlace, Location};
 use crate::{evaluate_channel, ChannelEvaluation, ComfortError, EvaluationOptions, Weighting};
@@ -46,8 +46,9 @@ pub struct Measurement {
     pub sample_rate_hz: f64,
     /// Each mapped channel with its place and evaluation, in the order mapped.
     pub channels: Vec<(String, ChannelPlace, ChannelEvaluation)>,
-    /// How the file was read.
-    pub dialect: Dialect,
+    /// The mapped columns as read (m/s², rad/s²) and how the file was read
+    /// (`signals.dialect`).
+    pub signals: CsvSignals,
 }
 
 /// Reads `path` (only the mapped columns) and evaluates each mapped channel.
@@ -68,10 +69,18 @@ pub fn evaluate_file(
             })?;
         channels.push((m.name.clone(), m.place, eval));
     }
-    Ok(Measurement { sample_rate_hz: signals.sample_rate_hz, channels, dialect: signals.dialect })
+    Ok(Measurement { sample_rate_hz: signals.sample_rate_hz, channels, signals })
 }
 
 impl Measurement {
+    /// The samples (m/s²) of the channel mapped to the seat's z axis, with
+    /// its name: the input of ISO 2631-5 ([`crate::iso2631_5`]).
+    pub fn seat_z(&self) -> Option<(&str, &[f64])> {
+        let seat_z = ChannelPlace { location: Location::Seat, axis: Axis::Z };
+        let (name, _, _) = self.channels.iter().find(|(_, p, _)| *p == seat_z)?;
+        Some((name, self.signals.channel(name)?))
+    }
+
     /// This measurement as an operation of `hours` h of the day: the seat's
     /// x, y and z channels with a health weighting (Wd, Wd, Wk or another
     /// the user chose; not Wf or band) give a_w and VDV, 0 where absent.

@@ -96,6 +96,22 @@ pub struct Metrics {
     pub mtvv_ratio_exceeded: bool,
     /// `vdv_ratio > 1.75`: the basic method may underestimate (ISO 2631-1 6.3).
     pub vdv_ratio_exceeded: bool,
+    /// `crest_factor > 9`: beyond the crest factors for which the basic
+    /// method is normally sufficient (ISO 2631-1 6.2.1); for repeated
+    /// shocks on a seat, ISO 2631-5 applies.
+    pub crest_factor_exceeded: bool,
+}
+
+/// ISO 2631-1 6.2.1: the basic (r.m.s.) method is normally sufficient for
+/// crest factors up to this, dimensionless.
+pub const CREST_FACTOR_LIMIT: f64 = 9.0;
+
+impl Metrics {
+    /// The basic (r.m.s.) method suffices: crest factor at most 9 (6.2.1) and
+    /// neither ratio of 6.3 exceeded.
+    pub fn basic_method_sufficient(&self) -> bool {
+        !(self.mtvv_ratio_exceeded || self.vdv_ratio_exceeded || self.crest_factor_exceeded)
+    }
 }
 
 /// Computes every metric of the weighted signal `a` at `fs` (Hz) with running-r.m.s.
@@ -229,6 +245,7 @@ impl MetricsAccumulator {
             vdv_ratio,
             mtvv_ratio_exceeded: mtvv_ratio > 1.5,
             vdv_ratio_exceeded: vdv_ratio > 1.75,
+            crest_factor_exceeded: ratio(self.pk, rms) > CREST_FACTOR_LIMIT,
         })
     }
 }

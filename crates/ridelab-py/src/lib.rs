@@ -19,7 +19,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 use request::{chain, parse, scenario_failure, Failure, RunCall, VehicleCall};
 use ridelab_comfort::assessment::{assess, EvaluationReport};
-use ridelab_comfort::total_value::ChannelPlace;
+use ridelab_comfort::iso2631_5::{assess_shocks, ShockOptions, WorkingLife};
+use ridelab_comfort::total_value::{Axis, ChannelPlace, Location};
 use ridelab_comfort::{evaluate_channel, EvaluationOptions, Realisation, Weighting};
 use ridelab_model::{Assembly, Recorder};
 use ridelab_study::compare_run::{self, CalibrationRequest, CompareHooks, CompareRequest, CompareRunError};
@@ -377,6 +378,9 @@ struct EvaluateCall {
     realisation: Option<String>,
     #[serde(default)]
     integration_time: Option<f64>,
+    /// ISO 2631-5 of the `seat:z` channel, with this working life (Annex C).
+    #[serde(default)]
+    iso2631_5: Option<WorkingLife>,
 }
 
 /// ISO 2631-1 evaluation of sampled channels (`ridelab evaluate --json`);
@@ -450,8 +454,28 @@ fn evaluate(py: Python<'_>, request: &str, data: &[u8]) -> PyResult<String> {
             .map_err(|e| Failure::Input(format!("signal `{}`: {}", c.name, chain(&e))))?;
         channels.push((c.name.clone(), place, eval));
     }
+    let iso2631_5 = match call.iso2631_5 {
+        Some(working_life) => {
+            let seat_z = ChannelPlace { location: Location::Seat, axis: Axis::Z };
+            let Some(k) = channels.iter().position(|(_, p, _)| *p == seat_z) else {
+                return Err(Failure::Input(
+                    "iso2631_5: needs a channel at place `seat:z` (the seat's vertical acceleration)".into(),
+                )
+                .into());
+            };
+            let k0 = ((opts.stats_start_s * fs - 1e-9).ceil().max(0.0) as usize).min(n);
+            let samples = &values[k * n + k0..(k + 1) * n];
+            let shock = ShockOptions { exposure_hours: hours, working_life };
+            let s = py
+                .detach(|| assess_shocks(samples, fs, &shock))
+                .map_err(|e| Failure::Input(format!("iso2631_5: {}", chain(&e))))?;
+            Some(s)
+        }
+        None => None,
+    };
     let assessment = assess(channels, hours).map_err(|e| Failure::Input(chain(&e)))?;
-    let report = EvaluationReport { file: "<numpy>".into(), sample_rate_hz: fs, realisation, assessment };
+    let report =
+        EvaluationReport { file: "<numpy>".into(), sample_rate_hz: fs, realisation, assessment, iso2631_5 };
     Ok(json(&report)?)
 }
 

@@ -111,7 +111,8 @@ pub struct ResponseReport {
     pub mtvv_exponential: Option<f64>,
     /// Crest factor of the weighted signal (peak / a_w), dimensionless.
     pub crest_factor: Option<f64>,
-    /// Whether ISO 2631-1 6.3's basic method suffices (MTVV/a_w <= 1.5 and VDV/(a_w T^1/4) <= 1.75).
+    /// Whether ISO 2631-1's basic method suffices: crest factor <= 9 (6.2.1),
+    /// MTVV/a_w <= 1.5 and VDV/(a_w T^1/4) <= 1.75 (6.3).
     pub basic_method_sufficient: Option<bool>,
     /// Resonance peaks of the unweighted PSD (Welch, Hann, 50 % overlap, one-sided).
     pub peaks: Vec<ridelab_signal::Peak>,

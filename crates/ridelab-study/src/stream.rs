@@ -377,7 +377,7 @@ impl StreamingEvaluation {
                 rep.mtvv = Some(m.mtvv_linear);
                 rep.mtvv_exponential = Some(m.mtvv_exponential);
                 rep.crest_factor = Some(m.crest_factor);
-                rep.basic_method_sufficient = Some(!(m.mtvv_ratio_exceeded || m.vdv_ratio_exceeded));
+                rep.basic_method_sufficient = Some(m.basic_method_sufficient());
             }
             if self.keep_window_s.is_some() {
                 kept.insert(name.clone(), std::mem::take(&mut c.kept));

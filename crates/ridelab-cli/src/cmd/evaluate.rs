@@ -7,9 +7,11 @@ use std::path::PathBuf;
 use anyhow::Context;
 use ridelab_comfort::assessment::{assess, EvaluationReport};
 use ridelab_comfort::csv_input::{parse_decimal, parse_delimiter, Decimal, ReadOptions, TimeBase};
-use ridelab_comfort::measurement::{evaluate_file, ChannelMap};
-use ridelab_comfort::total_value::ChannelPlace;
-use ridelab_comfort::{ChannelEvaluation, EvaluationOptions, Realisation, Weighting};
+use ridelab_comfort::iso2631_5::{assess_shocks, Sex, ShockAssessment, ShockOptions, WorkingLife};
+use ridelab_comfort::judgement::DirectiveJudgement;
+use ridelab_comfort::measurement::{evaluate_file, ChannelMap, MeasurementError};
+use ridelab_comfort::total_value::{Axis, ChannelPlace, Location};
+use ridelab_comfort::{ChannelEvaluation, ComfortError, EvaluationOptions, Realisation, Weighting};
 
 /// Arguments of `ridelab evaluate`.
 #[derive(clap::Args)]
@@ -28,6 +30,21 @@ pub struct Args {
     /// Write the PSD of every channel (CSV, units in the header) to this file.
     #[arg(long, value_name = "OUT.csv")]
     psd: Option<PathBuf>,
+    /// Also evaluate the seat's z channel for repeated shocks to ISO 2631-5:2018:
+    /// spine response peaks, acceleration dose D_z, daily dose D_zd for
+    /// --exposure-hours, and Annex C's compressive dose S_d, factor R and
+    /// probability P (male and female).
+    #[arg(long = "iso2631-5")]
+    iso2631_5: bool,
+    /// ISO 2631-5 Annex C: age at the start of exposure, years [default: 20].
+    #[arg(long, value_name = "YEARS", requires = "iso2631_5", allow_negative_numbers = true)]
+    start_age: Option<f64>,
+    /// ISO 2631-5 Annex C: years of exposure [default: 20].
+    #[arg(long, value_name = "N", requires = "iso2631_5")]
+    exposure_years: Option<u32>,
+    /// ISO 2631-5 Annex C: exposure days per year [default: 120, Annex C's example].
+    #[arg(long, value_name = "N", requires = "iso2631_5", allow_negative_numbers = true)]
+    days_per_year: Option<f64>,
     /// How the file is read and evaluated.
     #[command(flatten)]
     pub measurement: MeasurementArgs,
@@ -97,11 +114,44 @@ pub struct Plan {
 }
 
 /// Checks `evaluate`'s options (usage errors, exit code 2) before any file is read.
-pub fn prepare(args: &Args) -> anyhow::Result<Plan> {
+pub fn prepare(args: &Args) -> anyhow::Result<(Plan, Option<ShockOptions>)> {
     if !(args.exposure_hours.is_finite() && args.exposure_hours > 0.0) {
         crate::usage!("option --exposure-hours: must be positive, got {}", args.exposure_hours);
     }
-    args.measurement.plan()
+    let plan = args.measurement.plan()?;
+    let shocks = if args.iso2631_5 {
+        let seat_z = ChannelPlace { location: Location::Seat, axis: Axis::Z };
+        if !plan.maps.iter().any(|m| m.place == seat_z) {
+            crate::usage!("option --iso2631-5: map the seat's vertical channel, e.g. --channel az=seat:z");
+        }
+        let d = WorkingLife::default();
+        let working_life = WorkingLife {
+            start_age_years: args.start_age.unwrap_or(d.start_age_years),
+            exposure_years: args.exposure_years.unwrap_or(d.exposure_years),
+            days_per_year: args.days_per_year.unwrap_or(d.days_per_year),
+        };
+        let b = working_life.start_age_years;
+        if !(b.is_finite() && b >= 0.0) {
+            crate::usage!("option --start-age: must be a number of years >= 0, got {b}");
+        }
+        if working_life.exposure_years == 0 {
+            crate::usage!("option --exposure-years: must be at least 1");
+        }
+        let n = working_life.days_per_year;
+        if !(n.is_finite() && n > 0.0 && n <= 366.0) {
+            crate::usage!("option --days-per-year: must be more than 0 and at most 366, got {n}");
+        }
+        // What is left to fail is the age Annex C's strength line reaches.
+        if let Err(ComfortError::BadOption { reason, .. }) =
+            ridelab_comfort::iso2631_5::r_factor(0.0, &working_life, Sex::Male)
+        {
+            crate::usage!("options --start-age and --exposure-years: {reason}");
+        }
+        Some(ShockOptions { exposure_hours: args.exposure_hours, working_life })
+    } else {
+        None
+    };
+    Ok((plan, shocks))
 }
 
 impl MeasurementArgs {
@@ -230,8 +280,23 @@ impl MeasurementArgs {
 
 /// Runs `ridelab evaluate`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let Plan { realisation, read, maps, options } = prepare(&args)?;
+    let (Plan { realisation, read, maps, options }, shocks) = prepare(&args)?;
     let m = evaluate_file(&args.file, &read, &maps, &options)?;
+    let iso2631_5 = match shocks {
+        Some(opts) => {
+            let (name, samples) = m.seat_z().expect("prepare checked a seat:z channel");
+            let k0 = ((options.stats_start_s * m.sample_rate_hz - 1e-9).ceil().max(0.0) as usize)
+                .min(samples.len());
+            let s = assess_shocks(&samples[k0..], m.sample_rate_hz, &opts).map_err(|source| {
+                MeasurementError::Channel { file: args.file.clone(), name: name.to_string(), source }
+            })?;
+            Some(s)
+        }
+        None => None,
+    };
+    let seat_z_crest = m.channels.iter().any(|(_, p, e)| {
+        *p == ChannelPlace { location: Location::Seat, axis: Axis::Z } && e.crest_factor_exceeded
+    });
     let channels = m.channels;
     if let Some(path) = &args.psd {
         write_psd(path, &channels).with_context(|| format!("option --psd: writing {}", path.display()))?;
@@ -241,9 +306,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         sample_rate_hz: m.sample_rate_hz,
         realisation,
         assessment: assess(channels, args.exposure_hours)?,
+        iso2631_5,
     };
-    for w in &report.assessment.warnings {
+    for w in report.assessment.warnings.iter().chain(report.iso2631_5.iter().flat_map(|s| &s.warnings)) {
         eprintln!("warning: {w}");
+    }
+    if seat_z_crest && !args.iso2631_5 {
+        eprintln!("note: add --iso2631-5 to evaluate the seat's repeated shocks to ISO 2631-5");
     }
     if args.json {
         return emit(&format!("{}\n", serde_json::to_string_pretty(&report)?));
@@ -255,7 +324,12 @@ fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String
     use std::fmt::Write as _;
     let a = &report.assessment;
     let mut r = String::new();
-    writeln!(r, "{}: {} Hz, realisation {realisation}", report.file, report.sample_rate_hz)?;
+    writeln!(
+        r,
+        "{}: {} Hz, realisation {realisation}",
+        report.file,
+        sample_rate_text(report.sample_rate_hz)
+    )?;
     for (name, c) in &a.channels {
         let e = &c.evaluation;
         let place = ChannelPlace { location: c.location, axis: c.axis };
@@ -276,6 +350,9 @@ fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String
             if e.mtvv_ratio_exceeded { "  [MTVV/a_w > 1.5]" } else { "" },
             if e.vdv_ratio_exceeded { "  [VDV/(a_w T^1/4) > 1.75]" } else { "" },
         )?;
+        if e.crest_factor_exceeded {
+            writeln!(r, "      crest factor above 9: the basic r.m.s. method may underestimate")?;
+        }
         for p in &e.peaks {
             writeln!(r, "      peak {:.3} Hz  {:.4e} ({unit})^2/Hz", p.frequency_hz, p.density)?;
         }
@@ -294,33 +371,88 @@ fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String
         let level = ridelab_comfort::judgement::exposure_verdict;
         writeln!(
             r,
-            "  2002/44/EC ({} h a day): A(8) {:.4} m/s^2 (axis {}; x {:.4}, y {:.4}, z {:.4} m/s^2), {}; the action value (0.5 m/s^2) is reached after {:.2} h, the limit value (1.15 m/s^2) after {:.2} h",
+            "  2002/44/EC ({} h a day): A(8) {:.4} m/s^2 (axis {}; {}), {}; the action value (0.5 m/s^2) is reached after {}, the limit value (1.15 m/s^2) after {}",
             d.exposure_hours,
             d.a8,
             d.dominant_axis,
-            d.a8_by_axis.x,
-            d.a8_by_axis.y,
-            d.a8_by_axis.z,
+            a8_by_measured_axis(a, d),
             level(d.exceeds_action_value, d.exceeds_limit_value),
-            d.hours_to_action_value,
-            d.hours_to_limit_value
+            super::hours_text(d.hours_to_action_value),
+            super::hours_text(d.hours_to_limit_value)
         )?;
         if let (Some(v), Some(act), Some(lim)) =
             (d.daily_vdv, d.vdv_exceeds_action_value, d.vdv_exceeds_limit_value)
         {
             writeln!(
                 r,
-                "  2002/44/EC daily VDV {:.3} m/s^1.75, {}; 9.1 m/s^1.75 after {:.2} h, 21 m/s^1.75 after {:.2} h",
+                "  2002/44/EC daily VDV {:.3} m/s^1.75, {}; 9.1 m/s^1.75 after {}, 21 m/s^1.75 after {}",
                 v,
                 level(act, lim),
-                d.hours_to_vdv_action_value.unwrap_or(f64::NAN),
-                d.hours_to_vdv_limit_value.unwrap_or(f64::NAN)
+                super::hours_text(d.hours_to_vdv_action_value.unwrap_or(f64::NAN)),
+                super::hours_text(d.hours_to_vdv_limit_value.unwrap_or(f64::NAN))
             )?;
         }
     } else {
         writeln!(r, "  health / 2002/44/EC: no seat x, y or z channel with a health weighting (Wf channels count for motion sickness only)")?;
     }
+    if let Some(s) = &report.iso2631_5 {
+        render_shocks(&mut r, s)?;
+    }
     Ok(r)
+}
+
+/// A sample rate to 6 significant digits (a rate from a time column is
+/// rarely a round number in binary).
+fn sample_rate_text(fs: f64) -> String {
+    let digits = 6 - 1 - fs.abs().log10().floor().max(0.0) as usize;
+    let t = format!("{fs:.digits$}");
+    if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    }
+}
+
+/// Each seat axis measured with a judged weighting and its A(8), e.g.
+/// `A(8) x 0.41, z 0.52 m/s^2`.
+fn a8_by_measured_axis(a: &ridelab_comfort::assessment::Assessment, d: &DirectiveJudgement) -> String {
+    let measured = |axis: Axis| {
+        a.channels.values().any(|c| {
+            c.location == Location::Seat && c.axis == axis && c.evaluation.weighting.judged_by_iso2631_1()
+        })
+    };
+    let parts: Vec<String> =
+        [(Axis::X, "x", d.a8_by_axis.x), (Axis::Y, "y", d.a8_by_axis.y), (Axis::Z, "z", d.a8_by_axis.z)]
+            .into_iter()
+            .filter(|(axis, _, _)| measured(*axis))
+            .map(|(_, name, v)| format!("{name} {v:.4}"))
+            .collect();
+    format!("by axis {} m/s^2", parts.join(", "))
+}
+
+fn render_shocks(r: &mut String, s: &ShockAssessment) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
+    let life = &s.working_life;
+    writeln!(
+        r,
+        "  ISO 2631-5 (seat z, {} h a day): D_z {:.2} m/s^2 over {:.1} s ({} response peaks, largest {:.2} m/s^2); daily dose D_zd {:.2} m/s^2",
+        s.exposure_hours, s.dz_m_per_s2, s.measured_s, s.peaks, s.largest_peak_m_per_s2, s.dzd_m_per_s2
+    )?;
+    writeln!(
+        r,
+        "  ISO 2631-5 Annex C (from age {} for {} years, {} days a year): S_d {:.3} MPa male, {:.3} MPa female; R {:.3} male, {:.3} female; probability of an adverse health effect {:.3} male, {:.3} female{}",
+        life.start_age_years,
+        life.exposure_years,
+        life.days_per_year,
+        s.sd_mpa.male,
+        s.sd_mpa.female,
+        s.r_factor.male,
+        s.r_factor.female,
+        s.probability.male,
+        s.probability.female,
+        if s.scope.within { "" } else { " (outside the standard's scope)" }
+    )?;
+    Ok(())
 }
 
 fn write_psd(path: &PathBuf, channels: &[(String, ChannelPlace, ChannelEvaluation)]) -> anyhow::Result<()> {

@@ -135,13 +135,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn hours_text(h: f64) -> String {
-    if h.is_finite() {
-        format!("{h:.1} h")
-    } else {
-        "never".into()
-    }
-}
+use super::hours_text;
 
 /// The day in words and a table.
 pub fn render(d: &DailyExposure) -> String {
