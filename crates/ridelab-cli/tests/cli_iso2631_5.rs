@@ -12,8 +12,8 @@ fn ridelab(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_ridelab")).current_dir(dir).args(args).output().expect("spawn ridelab")
 }
 
-fn scratch() -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ridelab-iso2631-5-{}", std::process::id()));
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ridelab-iso2631-5-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d
 }
@@ -40,7 +40,7 @@ fn num(v: &Value) -> f64 {
 
 #[test]
 fn evaluate_reports_iso_2631_5_with_the_working_life_given() {
-    let dir = scratch();
+    let dir = scratch("evaluate");
     write_shocks(&dir.join("shocks.csv"));
     let args = [
         "evaluate",
@@ -104,5 +104,77 @@ fn evaluate_reports_iso_2631_5_with_the_working_life_given() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("note: add --iso2631-5"), "{err}");
     assert!(!String::from_utf8_lossy(&o.stdout).contains("ISO 2631-5 ("));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn exposure_combines_the_operations_by_formula_5() {
+    let dir = scratch("day");
+    write_shocks(&dir.join("shocks.csv"));
+    // A calm second operation: the tone alone.
+    let mut calm = String::from("t,az\n");
+    for k in 0..(60 * 512) {
+        let t = k as f64 / 512.0;
+        calm.push_str(&format!("{t},{:e}\n", 0.4 * (2.0 * std::f64::consts::PI * 3.0 * t).sin()));
+    }
+    std::fs::write(dir.join("calm.csv"), calm).unwrap();
+    let json = |args: &[&str]| -> Value {
+        let o = ridelab(&dir, args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let dz_of = |file: &str| {
+        let v = json(&["evaluate", file, "--channel", "az=seat:z", "--iso2631-5", "--json"]);
+        (num(&v["iso2631_5"]["dz_m_per_s2"]), num(&v["iso2631_5"]["measured_s"]))
+    };
+    let (dz_s, tm_s) = dz_of("shocks.csv");
+    let (dz_c, tm_c) = dz_of("calm.csv");
+    let day = json(&[
+        "exposure",
+        "--operation",
+        "rough=shocks.csv:2",
+        "--operation",
+        "smooth=calm.csv:5",
+        "--channel",
+        "az=seat:z",
+        "--iso2631-5",
+        "--exposure-years",
+        "25",
+        "--json",
+    ]);
+    let s = &day["iso2631_5"];
+    let want = (dz_s.powi(6) * 7200.0 / tm_s + dz_c.powi(6) * 18000.0 / tm_c).powf(1.0 / 6.0);
+    assert!((num(&s["dzd_m_per_s2"]) / want - 1.0).abs() < 1e-12, "{} vs {want}", s["dzd_m_per_s2"]);
+    assert_eq!(s["dominant_operation"], "rough");
+    assert_eq!(s["working_life"]["exposure_years"], 25);
+    // The same record as one condition of 5 h, or split into 2 h and 3 h, is the same day.
+    let split = json(&[
+        "exposure",
+        "--operation",
+        "a=shocks.csv:2",
+        "--operation",
+        "b=shocks.csv:3",
+        "--channel",
+        "az=seat:z",
+        "--iso2631-5",
+        "--json",
+    ]);
+    let whole = json(&[
+        "evaluate",
+        "shocks.csv",
+        "--channel",
+        "az=seat:z",
+        "--iso2631-5",
+        "--exposure-hours",
+        "5",
+        "--json",
+    ]);
+    let (a, b) = (num(&split["iso2631_5"]["dzd_m_per_s2"]), num(&whole["iso2631_5"]["dzd_m_per_s2"]));
+    assert!((a / b - 1.0).abs() < 1e-12, "{a} vs {b}");
+    assert!(
+        (num(&split["iso2631_5"]["probability"]["male"]) - num(&whole["iso2631_5"]["probability"]["male"]))
+            .abs()
+            < 1e-12
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -111,6 +111,10 @@ pub struct DailyExposure {
     /// The values judged against, for the reader: A(8) action and limit
     /// (m/s^2), VDV action and limit (m/s^1.75).
     pub values: ExposureValues,
+    /// ISO 2631-5's daily dose over the operations, when asked for (set by
+    /// the caller from [`crate::iso2631_5::daily_shock_dose`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub iso2631_5: Option<crate::iso2631_5::DailyShockDose>,
 }
 
 /// The Directive's action and limit values.
@@ -204,6 +208,7 @@ pub fn daily_exposure(ops: &[Operation]) -> Result<DailyExposure, ComfortError> 
             vdv_action_m_per_s1_75: VDV_ACTION,
             vdv_limit_m_per_s1_75: VDV_LIMIT,
         },
+        iso2631_5: None,
     })
 }
 

@@ -411,10 +411,8 @@ pub fn assess_shocks(
     let dz = acceleration_dose(&peaks);
     let dzd =
         daily_dose(&[DoseCondition { dz_m_per_s2: dz, measured_s, daily_s: opts.exposure_hours * 3600.0 }])?;
-    let sd = BySex::from_fn(|sex| Ok(compressive_dose_mpa(dzd, sex)))?;
     let life = opts.working_life;
-    let r = BySex::from_fn(|sex| r_factor(compressive_dose_mpa(dzd, sex), &life, sex))?;
-    let p = BySex { male: probability(r.male, Sex::Male), female: probability(r.female, Sex::Female) };
+    let AnnexC { sd_mpa: sd, r_factor: r, probability: p } = annex_c(dzd, &life)?;
     let scope = scope_of(a_z, sample_rate_hz)?;
     let mut warnings = Vec::new();
     if scope.peak_input_m_per_s2 > SCOPE_PEAK_M_PER_S2 {
@@ -447,6 +445,91 @@ pub fn assess_shocks(
         static_stress_mpa: STATIC_STRESS_MPA,
         scope,
         warnings,
+    })
+}
+
+/// Annex C's outcome of a daily dose, for each sex.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AnnexC {
+    /// Daily compressive dose `S_d`, MPa.
+    pub sd_mpa: BySex,
+    /// Risk factor `R`, dimensionless.
+    pub r_factor: BySex,
+    /// Probability `P` of an adverse health effect, dimensionless.
+    pub probability: BySex,
+}
+
+/// `S_d`, `R` and `P` of a daily dose `D_zd` (m/s²) over a working life.
+pub fn annex_c(dzd_m_per_s2: f64, life: &WorkingLife) -> Result<AnnexC, ComfortError> {
+    let sd = BySex::from_fn(|sex| Ok(compressive_dose_mpa(dzd_m_per_s2, sex)))?;
+    let r = BySex::from_fn(|sex| r_factor(compressive_dose_mpa(dzd_m_per_s2, sex), life, sex))?;
+    let p = BySex { male: probability(r.male, Sex::Male), female: probability(r.female, Sex::Female) };
+    Ok(AnnexC { sd_mpa: sd, r_factor: r, probability: p })
+}
+
+/// One operation's share of a day's shock dose.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShockCondition {
+    /// The operation's name.
+    pub name: String,
+    /// Its daily duration, h.
+    pub hours: f64,
+    /// Its measured duration `t_m`, s.
+    pub measured_s: f64,
+    /// Its acceleration dose `D_z` over the measurement, m/s².
+    pub dz_m_per_s2: f64,
+    /// Its own daily dose `D_z (t_d / t_m)^{1/6}`, m/s².
+    pub dzd_m_per_s2: f64,
+}
+
+/// A working day's ISO 2631-5 dose over several conditions (Formula 5) and
+/// Annex C's outcome (`iso2631_5` in `ridelab exposure --json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DailyShockDose {
+    /// The day's daily dose `D_zd`, m/s².
+    pub dzd_m_per_s2: f64,
+    /// The conditions, in the day's order.
+    pub operations: Vec<ShockCondition>,
+    /// The condition with the largest own daily dose.
+    pub dominant_operation: String,
+    /// `S_d`, `R`, `P` for each sex.
+    #[serde(flatten)]
+    pub annex_c: AnnexC,
+    /// The working life `R` and `P` assume.
+    pub working_life: WorkingLife,
+}
+
+/// The day's dose from its conditions, each named after its operation.
+pub fn daily_shock_dose(
+    conditions: &[(String, DoseCondition)],
+    life: &WorkingLife,
+) -> Result<DailyShockDose, ComfortError> {
+    if conditions.is_empty() {
+        return Err(bad("operations", "a day's shock dose needs at least one condition".into()));
+    }
+    let all: Vec<DoseCondition> = conditions.iter().map(|(_, c)| *c).collect();
+    let dzd = daily_dose(&all)?;
+    let mut operations = Vec::new();
+    for (name, c) in conditions {
+        operations.push(ShockCondition {
+            name: name.clone(),
+            hours: c.daily_s / 3600.0,
+            measured_s: c.measured_s,
+            dz_m_per_s2: c.dz_m_per_s2,
+            dzd_m_per_s2: daily_dose(&[*c])?,
+        });
+    }
+    let dominant = operations
+        .iter()
+        .max_by(|a, b| a.dzd_m_per_s2.total_cmp(&b.dzd_m_per_s2))
+        .map(|o| o.name.clone())
+        .expect("at least one condition");
+    Ok(DailyShockDose {
+        dzd_m_per_s2: dzd,
+        operations,
+        dominant_operation: dominant,
+        annex_c: annex_c(dzd, life)?,
+        working_life: *life,
     })
 }
 

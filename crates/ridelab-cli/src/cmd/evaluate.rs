@@ -9,7 +9,7 @@ use ridelab_comfort::assessment::{assess, EvaluationReport};
 use ridelab_comfort::csv_input::{parse_decimal, parse_delimiter, Decimal, ReadOptions, TimeBase};
 use ridelab_comfort::iso2631_5::{assess_shocks, Sex, ShockAssessment, ShockOptions, WorkingLife};
 use ridelab_comfort::judgement::DirectiveJudgement;
-use ridelab_comfort::measurement::{evaluate_file, ChannelMap, MeasurementError};
+use ridelab_comfort::measurement::{evaluate_file, ChannelMap, Measurement, MeasurementError};
 use ridelab_comfort::total_value::{Axis, ChannelPlace, Location};
 use ridelab_comfort::{ChannelEvaluation, ComfortError, EvaluationOptions, Realisation, Weighting};
 
@@ -30,12 +30,24 @@ pub struct Args {
     /// Write the PSD of every channel (CSV, units in the header) to this file.
     #[arg(long, value_name = "OUT.csv")]
     psd: Option<PathBuf>,
+    /// ISO 2631-5 of the seat's z channel.
+    #[command(flatten)]
+    shocks: ShockArgs,
+    /// How the file is read and evaluated.
+    #[command(flatten)]
+    pub measurement: MeasurementArgs,
+}
+
+/// ISO 2631-5 (repeated shocks) of the seat's z channel (shared by
+/// `evaluate` and `exposure`).
+#[derive(clap::Args, Clone, Debug)]
+pub struct ShockArgs {
     /// Also evaluate the seat's z channel for repeated shocks to ISO 2631-5:2018:
-    /// spine response peaks, acceleration dose D_z, daily dose D_zd for
-    /// --exposure-hours, and Annex C's compressive dose S_d, factor R and
+    /// spine response peaks, acceleration dose D_z, daily dose D_zd for the
+    /// daily exposure, and Annex C's compressive dose S_d, factor R and
     /// probability P (male and female).
     #[arg(long = "iso2631-5")]
-    iso2631_5: bool,
+    pub iso2631_5: bool,
     /// ISO 2631-5 Annex C: age at the start of exposure, years [default: 20].
     #[arg(long, value_name = "YEARS", requires = "iso2631_5", allow_negative_numbers = true)]
     start_age: Option<f64>,
@@ -45,9 +57,54 @@ pub struct Args {
     /// ISO 2631-5 Annex C: exposure days per year [default: 120, Annex C's example].
     #[arg(long, value_name = "N", requires = "iso2631_5", allow_negative_numbers = true)]
     days_per_year: Option<f64>,
-    /// How the file is read and evaluated.
-    #[command(flatten)]
-    pub measurement: MeasurementArgs,
+}
+
+impl ShockArgs {
+    /// The checked working life, if --iso2631-5 is given (usage errors, exit code 2).
+    pub fn working_life(&self) -> anyhow::Result<Option<WorkingLife>> {
+        if !self.iso2631_5 {
+            return Ok(None);
+        }
+        let d = WorkingLife::default();
+        let working_life = WorkingLife {
+            start_age_years: self.start_age.unwrap_or(d.start_age_years),
+            exposure_years: self.exposure_years.unwrap_or(d.exposure_years),
+            days_per_year: self.days_per_year.unwrap_or(d.days_per_year),
+        };
+        let b = working_life.start_age_years;
+        if !(b.is_finite() && b >= 0.0) {
+            crate::usage!("option --start-age: must be a number of years >= 0, got {b}");
+        }
+        if working_life.exposure_years == 0 {
+            crate::usage!("option --exposure-years: must be at least 1");
+        }
+        let n = working_life.days_per_year;
+        if !(n.is_finite() && n > 0.0 && n <= 366.0) {
+            crate::usage!("option --days-per-year: must be more than 0 and at most 366, got {n}");
+        }
+        // What is left to fail is the age Annex C's strength line reaches.
+        if let Err(ComfortError::BadOption { reason, .. }) =
+            ridelab_comfort::iso2631_5::r_factor(0.0, &working_life, Sex::Male)
+        {
+            crate::usage!("options --start-age and --exposure-years: {reason}");
+        }
+        Ok(Some(working_life))
+    }
+}
+
+/// The seat z channel's samples from the statistics start on, assessed to
+/// ISO 2631-5 (errors name the file and the channel).
+pub fn assess_seat_shocks(
+    file: &std::path::Path,
+    m: &Measurement,
+    stats_start_s: f64,
+    opts: &ShockOptions,
+) -> Result<Option<ShockAssessment>, MeasurementError> {
+    let Some((name, samples)) = m.seat_z() else { return Ok(None) };
+    let k0 = ((stats_start_s * m.sample_rate_hz - 1e-9).ceil().max(0.0) as usize).min(samples.len());
+    assess_shocks(&samples[k0..], m.sample_rate_hz, opts).map(Some).map_err(|source| {
+        MeasurementError::Channel { file: file.to_path_buf(), name: name.to_string(), source }
+    })
 }
 
 /// How a measurement file is read and its channels evaluated (shared by
@@ -119,37 +176,17 @@ pub fn prepare(args: &Args) -> anyhow::Result<(Plan, Option<ShockOptions>)> {
         crate::usage!("option --exposure-hours: must be positive, got {}", args.exposure_hours);
     }
     let plan = args.measurement.plan()?;
-    let shocks = if args.iso2631_5 {
-        let seat_z = ChannelPlace { location: Location::Seat, axis: Axis::Z };
-        if !plan.maps.iter().any(|m| m.place == seat_z) {
-            crate::usage!("option --iso2631-5: map the seat's vertical channel, e.g. --channel az=seat:z");
+    let shocks = match args.shocks.working_life()? {
+        Some(working_life) => {
+            let seat_z = ChannelPlace { location: Location::Seat, axis: Axis::Z };
+            if !plan.maps.iter().any(|m| m.place == seat_z) {
+                crate::usage!(
+                    "option --iso2631-5: map the seat's vertical channel, e.g. --channel az=seat:z"
+                );
+            }
+            Some(ShockOptions { exposure_hours: args.exposure_hours, working_life })
         }
-        let d = WorkingLife::default();
-        let working_life = WorkingLife {
-            start_age_years: args.start_age.unwrap_or(d.start_age_years),
-            exposure_years: args.exposure_years.unwrap_or(d.exposure_years),
-            days_per_year: args.days_per_year.unwrap_or(d.days_per_year),
-        };
-        let b = working_life.start_age_years;
-        if !(b.is_finite() && b >= 0.0) {
-            crate::usage!("option --start-age: must be a number of years >= 0, got {b}");
-        }
-        if working_life.exposure_years == 0 {
-            crate::usage!("option --exposure-years: must be at least 1");
-        }
-        let n = working_life.days_per_year;
-        if !(n.is_finite() && n > 0.0 && n <= 366.0) {
-            crate::usage!("option --days-per-year: must be more than 0 and at most 366, got {n}");
-        }
-        // What is left to fail is the age Annex C's strength line reaches.
-        if let Err(ComfortError::BadOption { reason, .. }) =
-            ridelab_comfort::iso2631_5::r_factor(0.0, &working_life, Sex::Male)
-        {
-            crate::usage!("options --start-age and --exposure-years: {reason}");
-        }
-        Some(ShockOptions { exposure_hours: args.exposure_hours, working_life })
-    } else {
-        None
+        None => None,
     };
     Ok((plan, shocks))
 }
@@ -283,15 +320,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let (Plan { realisation, read, maps, options }, shocks) = prepare(&args)?;
     let m = evaluate_file(&args.file, &read, &maps, &options)?;
     let iso2631_5 = match shocks {
-        Some(opts) => {
-            let (name, samples) = m.seat_z().expect("prepare checked a seat:z channel");
-            let k0 = ((options.stats_start_s * m.sample_rate_hz - 1e-9).ceil().max(0.0) as usize)
-                .min(samples.len());
-            let s = assess_shocks(&samples[k0..], m.sample_rate_hz, &opts).map_err(|source| {
-                MeasurementError::Channel { file: args.file.clone(), name: name.to_string(), source }
-            })?;
-            Some(s)
-        }
+        Some(opts) => assess_seat_shocks(&args.file, &m, options.stats_start_s, &opts)?,
         None => None,
     };
     let seat_z_crest = m.channels.iter().any(|(_, p, e)| {
@@ -311,7 +340,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for w in report.assessment.warnings.iter().chain(report.iso2631_5.iter().flat_map(|s| &s.warnings)) {
         eprintln!("warning: {w}");
     }
-    if seat_z_crest && !args.iso2631_5 {
+    if seat_z_crest && !args.shocks.iso2631_5 {
         eprintln!("note: add --iso2631-5 to evaluate the seat's repeated shocks to ISO 2631-5");
     }
     if args.json {

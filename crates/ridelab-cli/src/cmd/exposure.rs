@@ -3,10 +3,11 @@
 //! A(8) per axis and the Directive's basis, the daily VDV, the action and
 //! limit values and the hours to each ([`ridelab_comfort::exposure`]).
 
-use super::evaluate::MeasurementArgs;
+use super::evaluate::{assess_seat_shocks, MeasurementArgs, ShockArgs};
 use anyhow::Context;
 use ridelab_comfort::csv_input::CsvError;
 use ridelab_comfort::exposure::{daily_exposure, DailyExposure, Operation};
+use ridelab_comfort::iso2631_5::{daily_shock_dose, DoseCondition, ShockOptions};
 use ridelab_comfort::measurement::{evaluate_file, MeasurementError};
 use ridelab_report::{BarChart, BarGroup, Figure, FigureKind, HtmlReport, Section, Table};
 use ridelab_study::exposure_day::{DayError, DayFile};
@@ -27,6 +28,9 @@ pub struct Args {
     /// How the files are read and evaluated (with --operation).
     #[command(flatten)]
     measurement: MeasurementArgs,
+    /// ISO 2631-5 over the day's operations (Formula 5; with --operation).
+    #[command(flatten)]
+    shocks: ShockArgs,
     /// Print the day's exposure as JSON.
     #[arg(long)]
     json: bool,
@@ -60,9 +64,13 @@ pub fn prepare(args: &Args) -> anyhow::Result<()> {
         (Some(_), _) if !args.measurement.is_default() => {
             crate::usage!("--day: each operation of a day file states its own channels and reading options")
         }
+        (Some(_), _) if args.shocks.iso2631_5 => {
+            crate::usage!("option --iso2631-5: works on measured files given with --operation (a day file's simulated operations keep no record)")
+        }
         (Some(_), _) => Ok(()),
         (None, false) => {
             args.measurement.plan()?;
+            args.shocks.working_life()?;
             for spec in &args.operations {
                 parse_operation(spec)?;
             }
@@ -79,16 +87,21 @@ fn lift_day(e: DayError) -> anyhow::Error {
     }
 }
 
-/// The operations of the day.
-fn operations(args: &Args) -> anyhow::Result<Vec<Operation>> {
+/// Each operation's ISO 2631-5 condition, by name.
+type ShockConditions = Vec<(String, DoseCondition)>;
+
+/// The operations of the day, and with --iso2631-5 each one's shock dose.
+fn operations(args: &Args) -> anyhow::Result<(Vec<Operation>, ShockConditions)> {
     if let Some(path) = &args.day {
         let text = std::fs::read_to_string(path)
             .map_err(|e| super::UsageError(format!("--day {}: cannot read: {e}", path.display())))?;
         let day = DayFile::from_toml_str(&text, path).map_err(lift_day)?;
         let base = path.parent().unwrap_or(Path::new("."));
-        return day.operations(&path.display().to_string(), base).map_err(lift_day);
+        return Ok((day.operations(&path.display().to_string(), base).map_err(lift_day)?, Vec::new()));
     }
     let plan = args.measurement.plan()?;
+    let working_life = args.shocks.working_life()?;
+    let mut shocks = Vec::new();
     let mut ops = Vec::new();
     let mut used = std::collections::BTreeSet::new();
     for spec in &args.operations {
@@ -111,19 +124,39 @@ fn operations(args: &Args) -> anyhow::Result<Vec<Operation>> {
                 file.display()
             ))
         })?;
+        if let Some(working_life) = working_life {
+            let opts = ShockOptions { exposure_hours: hours, working_life };
+            let s = assess_seat_shocks(&file, &m, plan.options.stats_start_s, &opts)?.ok_or_else(|| {
+                super::UsageError(format!(
+                    "operation `{name}` ({}): option --iso2631-5 needs a channel mapped to seat:z in every file",
+                    file.display()
+                ))
+            })?;
+            for w in &s.warnings {
+                eprintln!("warning: operation `{name}`: {w}");
+            }
+            let daily_s = hours * 3600.0;
+            shocks.push((
+                name.clone(),
+                DoseCondition { dz_m_per_s2: s.dz_m_per_s2, measured_s: s.measured_s, daily_s },
+            ));
+        }
         ops.push(op);
     }
     if let Some(m) = plan.maps.iter().find(|m| !used.contains(&m.name)) {
         crate::usage!("option --channel: column `{}` is in none of the operations' files", m.name);
     }
-    Ok(ops)
+    Ok((ops, shocks))
 }
 
 /// Runs `ridelab exposure`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     prepare(&args)?;
-    let ops = operations(&args)?;
-    let day = daily_exposure(&ops).map_err(|e| super::UsageError(e.to_string()))?;
+    let (ops, shocks) = operations(&args)?;
+    let mut day = daily_exposure(&ops).map_err(|e| super::UsageError(e.to_string()))?;
+    if let Some(life) = args.shocks.working_life()? {
+        day.iso2631_5 = Some(daily_shock_dose(&shocks, &life).map_err(|e| super::UsageError(e.to_string()))?);
+    }
     if let Some(dir) = &args.out {
         write_out(&day, dir).with_context(|| format!("--out {}", dir.display()))?;
     }
@@ -178,6 +211,27 @@ pub fn render(d: &DailyExposure) -> String {
         v.vdv_limit_m_per_s1_75,
         hours_text(d.hours_to_vdv_limit_value)
     ));
+    if let Some(s) = &d.iso2631_5 {
+        let (c, life) = (&s.annex_c, &s.working_life);
+        r.push_str(&format!(
+            "  ISO 2631-5 daily dose D_zd {:.2} m/s^2 (Formula 5 over {} operations), dominated by `{}`\n",
+            s.dzd_m_per_s2,
+            s.operations.len(),
+            s.dominant_operation
+        ));
+        r.push_str(&format!(
+            "  ISO 2631-5 Annex C (from age {} for {} years, {} days a year): S_d {:.3} MPa male, {:.3} MPa female; R {:.3} male, {:.3} female; probability of an adverse health effect {:.3} male, {:.3} female\n",
+            life.start_age_years,
+            life.exposure_years,
+            life.days_per_year,
+            c.sd_mpa.male,
+            c.sd_mpa.female,
+            c.r_factor.male,
+            c.r_factor.female,
+            c.probability.male,
+            c.probability.female
+        ));
+    }
     r
 }
 
@@ -243,7 +297,9 @@ fn write_out(d: &DailyExposure, dir: &Path) -> anyhow::Result<()> {
             paragraphs: render(d)
                 .lines()
                 .map(str::trim)
-                .filter(|l| l.starts_with("A(8)") || l.starts_with("daily VDV"))
+                .filter(|l| {
+                    l.starts_with("A(8)") || l.starts_with("daily VDV") || l.starts_with("ISO 2631-5")
+                })
                 .map(str::to_string)
                 .collect(),
             tables: vec![Table {
