@@ -172,7 +172,9 @@ def simulate(
             ``step`` (s), ``rtol``, ``atol``, ``fixed_step``,
             ``accuracy_check`` (``"auto"``, ``"always"``, ``"off"``),
             ``max_memory_mb`` (MB), ``exposure_hours`` (h, 8: the daily
-            exposure of the ``operator`` judgements). See :data:`RUN_OPTIONS`.
+            exposure of the ``operator`` judgements), ``soil_contact``
+            (``"bilateral"`` or ``"unilateral"``: drum lift-off). See
+            :data:`RUN_OPTIONS`.
 
     Returns:
         The run's summary: ``responses`` (per response ``rms``,

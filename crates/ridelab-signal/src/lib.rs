@@ -17,6 +17,7 @@
 //! between 0.3 Hz and 100 Hz with a prominence of at least 5 % of the highest density there.
 #![deny(missing_docs)]
 
+pub mod compaction;
 mod error;
 mod peaks;
 mod third_octave;

@@ -40,6 +40,7 @@ pub const RUN_OPTIONS: &[(&str, &str)] = &[
     ("accuracy_check", "accuracy_check"),
     ("max_memory_mb", "max_terrain_memory_mb"),
     ("exposure_hours", "exposure_hours"),
+    ("soil_contact", "soil_contact"),
 ];
 
 /// The option that sets a scenario field, if one does.

@@ -22,6 +22,7 @@
 //! | `settle_s` | statistics start, s | 5 |
 //! | `excitation.frequency_hz` | every rotating eccentric's frequency, Hz | the vehicle's |
 //! | `excitation.eccentric_moment_kg_m` | every rotating eccentric's `m_e*e`, kg m | the vehicle's |
+//! | `soil_contact` | `bilateral` or `unilateral` (drum lift-off) for every `elastoplastic_soil` element | the vehicle's (jiao2020: bilateral) |
 //! | `terrain.*` | overrides of the vehicle's default terrain ([`TerrainRequest`]) | none |
 //! | `solver.*` | integrator and tolerances ([`SolverRequest`]) | exponential, its defaults |
 //! | `accuracy_check` | `auto`, `always` or `off` ([`crate::accuracy`]) | `auto` |
@@ -80,6 +81,20 @@ pub struct Scenario {
     /// The operator's daily exposure the comfort, health and 2002/44/EC
     /// judgements of the run assume, h ([`crate::operator`]).
     pub exposure_hours: f64,
+    /// Whether every elastoplastic soil element can pull the drum down
+    /// (`bilateral`, the paper's) or lets it lift off (`unilateral`); None:
+    /// each element's own `unilateral` key.
+    pub soil_contact: Option<SoilContact>,
+}
+
+/// How a drum's soil carries load.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SoilContact {
+    /// The soil pulls as well as pushes (Jiao et al. 2020).
+    Bilateral,
+    /// The soil only pushes: the drum lifts off when the force would pull.
+    Unilateral,
 }
 
 impl Default for Scenario {
@@ -97,6 +112,7 @@ impl Default for Scenario {
             accuracy_check: AccuracyCheck::Auto,
             max_terrain_memory_mb: 2000.0,
             exposure_hours: 8.0,
+            soil_contact: None,
         }
     }
 }
@@ -506,6 +522,7 @@ impl Scenario {
             v.validate(&label)?;
         }
         self.apply_excitation(&mut v)?;
+        self.apply_soil_contact(&mut v)?;
         Ok((v, label))
     }
 
@@ -566,6 +583,27 @@ impl Scenario {
                 ((**v).clone(), PathBuf::from(format!("<inline vehicle {}>", v.vehicle.name)))
             }
         })
+    }
+
+    fn apply_soil_contact(&self, v: &mut VehicleFile) -> Result<(), ScenarioError> {
+        let Some(contact) = self.soil_contact else { return Ok(()) };
+        let unilateral = contact == SoilContact::Unilateral;
+        let mut found = 0;
+        let variants =
+            v.mounts.iter_mut().flat_map(|m| m.variants.values_mut()).flat_map(|mv| mv.elements.values_mut());
+        for e in v.connections.iter_mut().map(|c| &mut c.element).chain(variants) {
+            if let ridelab_model::elements::Element::ElastoplasticSoil(soil) = e {
+                soil.unilateral = unilateral;
+                found += 1;
+            }
+        }
+        if found == 0 {
+            return Err(ScenarioError::field(
+                "soil_contact",
+                "this vehicle has no elastoplastic_soil element",
+            ));
+        }
+        Ok(())
     }
 
     fn apply_excitation(&self, v: &mut VehicleFile) -> Result<(), ScenarioError> {

@@ -4,7 +4,7 @@
 use super::terrain::TerrainOptions;
 use super::vehicle_args::VehicleArgs;
 use ridelab_study::accuracy::AccuracyCheck;
-use ridelab_study::scenario::{Excitation, IntegratorKind, Scenario, SchemeKind, SolverRequest};
+use ridelab_study::scenario::{Excitation, IntegratorKind, Scenario, SchemeKind, SoilContact, SolverRequest};
 
 /// Duration, speed, excitation, terrain, sampling, statistics window and tolerances.
 #[derive(clap::Args, Clone, Debug)]
@@ -21,6 +21,11 @@ pub struct RunArgs {
     /// Eccentric moment m_e*e of every rotating eccentric, kg m (default: the vehicle's; jiao2020: 3.93).
     #[arg(long, value_name = "KG_M", allow_negative_numbers = true)]
     pub eccentric_moment: Option<f64>,
+    /// Drum on soil: `bilateral` (the soil also pulls, as in Jiao et al. 2020) or
+    /// `unilateral` (the drum lifts off) for every elastoplastic_soil element
+    /// (default: each element's own `unilateral` key; jiao2020: bilateral).
+    #[arg(long, value_enum, value_name = "bilateral|unilateral")]
+    pub soil_contact: Option<SoilContactChoice>,
     /// Terrain options.
     #[command(flatten)]
     pub terrain: TerrainOptions,
@@ -82,6 +87,15 @@ pub struct RunArgs {
     /// 2002/44/EC A(8) of the seat are judged for it.
     #[arg(long, value_name = "H", default_value_t = 8.0, allow_negative_numbers = true)]
     pub exposure_hours: f64,
+}
+
+/// The `--soil-contact` choices ([`SoilContact`]).
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SoilContactChoice {
+    /// The soil pulls as well as pushes.
+    Bilateral,
+    /// The drum lifts off.
+    Unilateral,
 }
 
 /// The `--scheme` choices.
@@ -165,6 +179,10 @@ impl RunArgs {
             },
             max_terrain_memory_mb: self.max_memory_mb,
             exposure_hours: self.exposure_hours,
+            soil_contact: self.soil_contact.map(|c| match c {
+                SoilContactChoice::Bilateral => SoilContact::Bilateral,
+                SoilContactChoice::Unilateral => SoilContact::Unilateral,
+            }),
         })
     }
 }

@@ -23,6 +23,7 @@ pub fn flag_of(field: &str) -> &str {
         "excitation" => "--drum-frequency/--eccentric-moment",
         "excitation.frequency_hz" => "--drum-frequency",
         "excitation.eccentric_moment_kg_m" => "--eccentric-moment",
+        "soil_contact" => "--soil-contact",
         "terrain.roughness" => "--terrain",
         "terrain.band_cycles_per_m" => "--terrain-band",
         "terrain.scale" => "--roughness-scale",

@@ -1,0 +1,325 @@
+//! Compaction meter values from a vibratory drum's vertical acceleration
+//! (intelligent compaction).
+//!
+//! # Definitions and sources
+//! - **Harmonic amplitudes.** `A_h` is the amplitude of the component at
+//!   `h·f` (h = 1/2, 1, 3/2, 2, 3), with `f` the excitation frequency. All of
+//!   them and a constant are fitted jointly by least squares over the
+//!   largest whole number of sub-harmonic periods `2/f` in the record
+//!   ([`harmonics`]). A signal made of these components is recovered exactly,
+//!   up to round-off, whatever the sample rate's ratio to `f`.
+//! - **CMV** (Compaction Meter Value) `= 300 · A_2f / A_f`. This is
+//!   Geodynamik's, used by Dynapac and Caterpillar, after Thurner and
+//!   Sandström (1980). The constant 300 is the commonly used one; vendors
+//!   scale it differently.
+//! - **RMV** (Resonance Meter Value) `= A_{f/2} / A_f`: the amplitude ratio
+//!   of the sub-harmonic to the fundamental. It is the reading of
+//!   RMV, which is tied to jumping (period doubling). The exact vendor
+//!   definition (Geodynamik) is not verified here.
+//! - **The fundamental.** When `f` is not given it is found between 20 Hz and
+//!   60 Hz ([`find_fundamental`]): the highest Welch PSD bin there, refined
+//!   by maximising the fitted amplitude within one bin either side.
+//!
+//! Amplitudes are in the signal's unit (m/s² for an acceleration). CMV and
+//! RMV are dimensionless.
+
+use crate::{welch, SignalError, WelchOptions};
+use faer::linalg::solvers::Solve;
+use faer::Mat;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// The multiples of the excitation frequency fitted by [`harmonics`].
+pub const HARMONIC_ORDERS: [f64; 5] = [0.5, 1.0, 1.5, 2.0, 3.0];
+
+/// Geodynamik's CMV constant, dimensionless.
+pub const CMV_CONSTANT: f64 = 300.0;
+
+/// The band the fundamental is looked for in when not given, Hz.
+pub const FUNDAMENTAL_SEARCH_HZ: (f64, f64) = (20.0, 60.0);
+
+/// One fitted component `A sin(2π f t + φ)`, with `t` from the record's first sample.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Harmonic {
+    /// Its order `h` (a multiple of the excitation frequency).
+    pub order: f64,
+    /// Its frequency `h·f`, Hz.
+    pub frequency_hz: f64,
+    /// Its amplitude, in the signal's unit.
+    pub amplitude: f64,
+    /// Its phase φ against `sin(2π h f t)`, rad.
+    pub phase_rad: f64,
+}
+
+/// The compaction meter values of one record.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CompactionValues {
+    /// The excitation (fundamental) frequency used, Hz.
+    pub fundamental_hz: f64,
+    /// Whether it was found in the record (else given).
+    pub fundamental_found: bool,
+    /// `300 A_2f / A_f`, dimensionless.
+    pub cmv: f64,
+    /// `A_{f/2} / A_f`, dimensionless.
+    pub rmv: f64,
+    /// Amplitude of the fundamental `A_f`, in the signal's unit.
+    pub a_f: f64,
+    /// Amplitude at `2f`, in the signal's unit.
+    pub a_2f: f64,
+    /// Amplitude at `f/2`, in the signal's unit.
+    pub a_half_f: f64,
+    /// Every fitted component ([`HARMONIC_ORDERS`]).
+    pub harmonics: Vec<Harmonic>,
+    /// Sub-harmonic periods `2/f` fitted (the record's whole number of them).
+    pub periods: usize,
+}
+
+fn check(x: &[f64], fs: f64) -> Result<(), SignalError> {
+    if !(fs.is_finite() && fs > 0.0) {
+        return Err(SignalError::BadSampleRate(fs));
+    }
+    if let Some((index, &value)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(SignalError::NonFinite { index, value });
+    }
+    Ok(())
+}
+
+/// Joint least-squares fit of a constant and the components at `h·f` for
+/// each order `h` of `orders`, over the first `n` samples: the amplitudes
+/// and phases, in the order given, and the mean square of the residual.
+fn fit(x: &[f64], fs: f64, f_hz: f64, orders: &[f64], n: usize) -> (Vec<Harmonic>, f64) {
+    let m = 1 + 2 * orders.len();
+    let basis = |k: usize, out: &mut [f64]| {
+        let t = k as f64 / fs;
+        out[0] = 1.0;
+        for (i, h) in orders.iter().enumerate() {
+            let (s, c) = (2.0 * PI * h * f_hz * t).sin_cos();
+            out[1 + 2 * i] = s;
+            out[2 + 2 * i] = c;
+        }
+    };
+    let mut g = Mat::<f64>::zeros(m, m);
+    let mut rhs = Mat::<f64>::zeros(m, 1);
+    let mut phi = vec![0.0; m];
+    let mut xx = 0.0;
+    for (k, &xk) in x.iter().enumerate().take(n) {
+        xx += xk * xk;
+        basis(k, &mut phi);
+        for r in 0..m {
+            rhs[(r, 0)] += phi[r] * xk;
+            for c in r..m {
+                g[(r, c)] += phi[r] * phi[c];
+            }
+        }
+    }
+    for r in 0..m {
+        for c in 0..r {
+            g[(r, c)] = g[(c, r)];
+        }
+    }
+    let b = rhs.clone();
+    g.partial_piv_lu().solve_in_place(&mut rhs);
+    // For the least-squares solution c of G c = b: |x - Φc|² = xᵀx − bᵀc.
+    let explained: f64 = (0..m).map(|r| b[(r, 0)] * rhs[(r, 0)]).sum();
+    let residual = (xx - explained).max(0.0) / n.max(1) as f64;
+    let parts = orders
+        .iter()
+        .enumerate()
+        .map(|(i, &h)| {
+            let (a, b) = (rhs[(1 + 2 * i, 0)], rhs[(2 + 2 * i, 0)]);
+            // a sin + b cos = A sin(θ + φ), A = hypot(a, b), φ = atan2(b, a).
+            Harmonic { order: h, frequency_hz: h * f_hz, amplitude: a.hypot(b), phase_rad: b.atan2(a) }
+        })
+        .collect();
+    (parts, residual)
+}
+
+/// Samples in the largest whole number of periods `1/f_lowest` of the
+/// record, and that number.
+fn whole_periods(len: usize, fs: f64, f_lowest_hz: f64) -> (usize, usize) {
+    let periods = (len as f64 * f_lowest_hz / fs).floor() as usize;
+    (((periods as f64) * fs / f_lowest_hz).round().min(len as f64) as usize, periods)
+}
+
+/// The components of [`HARMONIC_ORDERS`] at excitation frequency `f_hz`
+/// (Hz), fitted over the record's whole sub-harmonic periods (at least 4, and
+/// `3f` below the Nyquist frequency).
+pub fn harmonics(x: &[f64], fs: f64, f_hz: f64) -> Result<(Vec<Harmonic>, usize), SignalError> {
+    check(x, fs)?;
+    if !(f_hz.is_finite() && f_hz > 0.0) {
+        return Err(SignalError::BadOption {
+            option: "frequency",
+            reason: format!("must be > 0 Hz, got {f_hz}"),
+        });
+    }
+    let top = HARMONIC_ORDERS[HARMONIC_ORDERS.len() - 1] * f_hz;
+    if top >= fs / 2.0 {
+        return Err(SignalError::BadOption {
+            option: "frequency",
+            reason: format!(
+                "{top} Hz (3 f) is not below the Nyquist frequency {} Hz: sample at more than {} Hz",
+                fs / 2.0,
+                2.0 * top
+            ),
+        });
+    }
+    let (n, periods) = whole_periods(x.len(), fs, 0.5 * f_hz);
+    if periods < 4 {
+        return Err(SignalError::BadOption {
+            option: "samples",
+            reason: format!(
+                "{} samples at {fs} Hz hold {periods} periods of f/2 = {} Hz; at least 4 are needed",
+                x.len(),
+                0.5 * f_hz
+            ),
+        });
+    }
+    Ok((fit(x, fs, f_hz, &HARMONIC_ORDERS, n).0, periods))
+}
+
+/// The excitation frequency of the record, Hz, between `band_hz.0` and
+/// `band_hz.1`: the Welch PSD's highest bin there, refined by a scan within
+/// one bin either side, in steps of a quarter of the record's resolution
+/// `1/T`, for the largest fitted fundamental, then a golden-section search
+/// around the best step for the frequency whose joint fit of
+/// [`HARMONIC_ORDERS`] leaves the least residual (the single-component
+/// maximum is biased by the other harmonics; the joint fit's residual is
+/// zero at the true frequency of a signal made of them).
+pub fn find_fundamental(x: &[f64], fs: f64, band_hz: (f64, f64)) -> Result<f64, SignalError> {
+    check(x, fs)?;
+    let segment =
+        (fs.round() as usize).next_power_of_two().max(256).min(x.len().next_power_of_two() / 2).max(16);
+    let psd = welch(x, fs, &WelchOptions { segment_length: segment, ..Default::default() })?;
+    let df = fs / segment as f64;
+    let peak = psd
+        .frequency_hz
+        .iter()
+        .zip(&psd.density)
+        .filter(|(f, _)| **f >= band_hz.0 && **f <= band_hz.1)
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(f, _)| *f)
+        .ok_or_else(|| SignalError::BadOption {
+            option: "frequency",
+            reason: format!("no PSD bin between {} Hz and {} Hz at {fs} Hz", band_hz.0, band_hz.1),
+        })?;
+    let residual = |f: f64| {
+        let (n, _) = whole_periods(x.len(), fs, 0.5 * f);
+        fit(x, fs, f, &HARMONIC_ORDERS, n.max(2)).1
+    };
+    let step = 0.25 * fs / x.len() as f64;
+    let steps = (df / step).ceil() as i64;
+    let fundamental = |f: f64| {
+        let (n, _) = whole_periods(x.len(), fs, f);
+        fit(x, fs, f, &[1.0], n.max(2)).0[0].amplitude
+    };
+    let best = (-steps..=steps)
+        .map(|i| peak + i as f64 * step)
+        .filter(|f| *f > 0.0 && 3.0 * f < fs / 2.0)
+        .map(|f| (f, fundamental(f)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(peak, |(f, _)| f);
+    // Golden section for the least residual (written with -residual, the
+    // quantity it maximises).
+    let amplitude = |f: f64| -residual(f);
+    let (mut lo, mut hi) = (best - step, best + step);
+    let r = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut c, mut d) = (hi - r * (hi - lo), lo + r * (hi - lo));
+    let (mut fc, mut fd) = (amplitude(c), amplitude(d));
+    for _ in 0..60 {
+        if fc > fd {
+            hi = d;
+            d = c;
+            fd = fc;
+            c = hi - r * (hi - lo);
+            fc = amplitude(c);
+        } else {
+            lo = c;
+            c = d;
+            fc = fd;
+            d = lo + r * (hi - lo);
+            fd = amplitude(d);
+        }
+        if hi - lo < 1e-8 * peak {
+            break;
+        }
+    }
+    Ok(0.5 * (lo + hi))
+}
+
+/// CMV, RMV and the harmonics of a drum's vertical acceleration `x` at `fs`
+/// (Hz); `f_hz` the excitation frequency, or None to find it
+/// ([`find_fundamental`] in [`FUNDAMENTAL_SEARCH_HZ`]).
+pub fn compaction_values(x: &[f64], fs: f64, f_hz: Option<f64>) -> Result<CompactionValues, SignalError> {
+    let (f, found) = match f_hz {
+        Some(f) => (f, false),
+        None => (find_fundamental(x, fs, FUNDAMENTAL_SEARCH_HZ)?, true),
+    };
+    let (harmonics, periods) = harmonics(x, fs, f)?;
+    let amp = |h: f64| harmonics.iter().find(|c| c.order == h).map_or(0.0, |c| c.amplitude);
+    let (a_f, a_2f, a_half_f) = (amp(1.0), amp(2.0), amp(0.5));
+    let ratio = |a: f64| if a_f > 0.0 { a / a_f } else { 0.0 };
+    Ok(CompactionValues {
+        fundamental_hz: f,
+        fundamental_found: found,
+        cmv: CMV_CONSTANT * ratio(a_2f),
+        rmv: ratio(a_half_f),
+        a_f,
+        a_2f,
+        a_half_f,
+        harmonics,
+        periods,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn signal(fs: f64, seconds: f64, f: f64, parts: &[(f64, f64, f64)]) -> Vec<f64> {
+        (0..(seconds * fs) as usize)
+            .map(|k| {
+                let t = k as f64 / fs;
+                0.3 + parts.iter().map(|(h, a, p)| a * (2.0 * PI * h * f * t + p).sin()).sum::<f64>()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn known_harmonics_give_exact_cmv_and_rmv() {
+        // 31.7 Hz at 512 Hz (no whole number of samples a cycle).
+        let (fs, f) = (512.0, 31.7);
+        let x = signal(fs, 10.0, f, &[(1.0, 40.0, 0.3), (2.0, 6.0, -1.1), (0.5, 8.0, 2.0), (3.0, 1.5, 0.7)]);
+        let v = compaction_values(&x, fs, Some(f)).unwrap();
+        assert!((v.cmv - 300.0 * 6.0 / 40.0).abs() < 1e-9, "{}", v.cmv);
+        assert!((v.rmv - 8.0 / 40.0).abs() < 1e-11, "{}", v.rmv);
+        assert!((v.a_f - 40.0).abs() < 1e-9);
+        let h1 = v.harmonics.iter().find(|h| h.order == 1.0).unwrap();
+        assert!((h1.phase_rad - 0.3).abs() < 1e-10);
+        let h15 = v.harmonics.iter().find(|h| h.order == 1.5).unwrap();
+        assert!(h15.amplitude < 1e-9);
+    }
+
+    #[test]
+    fn the_fundamental_is_found_between_20_and_60_hz() {
+        let (fs, f) = (1000.0, 33.37);
+        let x = signal(fs, 4.0, f, &[(1.0, 30.0, 0.0), (2.0, 3.0, 0.5)]);
+        let v = compaction_values(&x, fs, None).unwrap();
+        assert!(v.fundamental_found);
+        assert!((v.fundamental_hz - f).abs() < 1e-6, "{}", v.fundamental_hz);
+        assert!((v.cmv - 30.0).abs() < 1e-4, "{}", v.cmv);
+    }
+
+    #[test]
+    fn bad_input_is_refused() {
+        let x = vec![0.0; 100];
+        assert!(matches!(harmonics(&x, 512.0, 30.0), Err(SignalError::BadOption { option: "samples", .. })));
+        assert!(matches!(
+            harmonics(&vec![0.0; 10_000], 150.0, 30.0),
+            Err(SignalError::BadOption { option: "frequency", .. })
+        ));
+        assert!(matches!(
+            harmonics(&[0.0, f64::NAN], 512.0, 30.0),
+            Err(SignalError::NonFinite { index: 1, .. })
+        ));
+    }
+}
