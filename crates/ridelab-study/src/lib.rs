@@ -61,6 +61,7 @@
 
 pub mod accuracy;
 pub mod calibrate;
+pub mod compaction;
 pub mod compare;
 pub mod compare_report;
 pub mod compare_run;

@@ -65,6 +65,11 @@ pub struct RunReport {
     /// seat response).
     #[serde(default)]
     pub operator: Option<crate::operator::OperatorJudgement>,
+    /// The drum as compaction engineers see it: CMV, RMV, the share of time
+    /// the soil carries load and the operating mode ([`crate::compaction`];
+    /// None: no soil connection or no eccentric).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compaction: Option<crate::compaction::CompactionReport>,
 }
 
 /// The `config` block: the settings the run used.

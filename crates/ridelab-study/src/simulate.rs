@@ -5,6 +5,7 @@
 //! `ridelab simulate` does, for any front end.
 
 use crate::accuracy::{self, CheckedRun};
+use crate::compaction::CompactionMeter;
 use crate::element_levels::ElementLevels;
 use crate::response::{EvaluationError, EvaluationSettings, StudyError};
 use crate::run_report::{self, RunReport, RunSettings, SolverReport};
@@ -55,12 +56,26 @@ pub fn run_on(
     let responses = &prepared.vehicle.responses;
     let mut stats = StreamingEvaluation::new(asm, responses, &config, s.settle_s, &settings, None)?;
     let mut levels = ElementLevels::new(asm, terrain, s.speed_m_per_s, s.settle_s);
+    let mut meter = CompactionMeter::new(
+        asm,
+        &prepared.vehicle.loads,
+        terrain,
+        s.speed_m_per_s,
+        s.settle_s,
+        s.sample_rate_hz,
+    );
     let wall = std::time::Instant::now();
     let out = {
         let mut both = Tee(&mut stats, &mut levels);
+        let mut none = NoSink;
+        let compaction: &mut dyn SampleSink = match meter.as_mut() {
+            Some(m) => m,
+            None => &mut none,
+        };
+        let mut three = Tee(&mut both, compaction);
         let r = match extra {
-            None => ridelab_model::simulate_into(asm, terrain, &config, &mut both),
-            Some(x) => ridelab_model::simulate_into(asm, terrain, &config, &mut Tee(&mut both, x)),
+            None => ridelab_model::simulate_into(asm, terrain, &config, &mut three),
+            Some(x) => ridelab_model::simulate_into(asm, terrain, &config, &mut Tee(&mut three, x)),
         };
         match r {
             // The statistics' own failure first, if it was theirs.
@@ -95,6 +110,7 @@ pub fn run_on(
     let operator =
         crate::operator::judge(responses, &responses_report, s.exposure_hours, s.duration_s - s.settle_s);
     Ok(RunReport {
+        compaction: meter.as_ref().and_then(CompactionMeter::finish),
         operator,
         ridelab_version: env!("CARGO_PKG_VERSION").into(),
         vehicle: asm.name.clone(),
@@ -129,4 +145,13 @@ pub fn run_on(
         },
         scenario: s.clone(),
     })
+}
+
+/// A sink that takes nothing (where an optional sink is absent).
+struct NoSink;
+
+impl SampleSink for NoSink {
+    fn push(&mut self, _t_s: f64, _y: &[f64], _dy: &[f64]) -> Result<(), RunError> {
+        Ok(())
+    }
 }

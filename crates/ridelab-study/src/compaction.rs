@@ -1,0 +1,308 @@
+//! The drum as compaction engineers see it, for a simulated run:
+//! compaction meter values from the drum's vertical acceleration, the share
+//! of time the soil carries load, and the drum's operating mode
+//! (`compaction` in `ridelab simulate --json`).
+//!
+//! [`CompactionMeter`] is a [`SampleSink`]. It is active for a vehicle with
+//! `elastoplastic_soil` connections and a rotating eccentric, and it takes
+//! every sample from `settle_s` on:
+//! - **The drum's vertical acceleration** `a_d`. This is the mean of the
+//!   upper points' accelerations over the soil connections, which is the drum
+//!   centre for two symmetric halves. It gives CMV and RMV
+//!   ([`ridelab_signal::compaction`]) at the eccentric's frequency.
+//! - **Each soil element's force.** The soil carries load while the force is
+//!   above 0 N. `contact_fraction` is the share of samples with load, averaged
+//!   over the soil elements. A bilateral soil that pulls counts as not
+//!   carrying load.
+//! - **The soil compression at the excitation phase.** This is a Poincaré
+//!   section. The mean compression over the soil elements is taken without
+//!   its slow part, its moving average over two excitation periods (which
+//!   removes the ride motion and keeps the harmonics of f/2). It is then
+//!   interpolated (Catmull-Rom) at the times where the eccentric's phase
+//!   `ω t + φ` is a whole number of turns.
+//!
+//! # The operating mode (ridelab's rule, after Adam and Kopf; Anderegg and Kaufmann 2004)
+//! Let `m_P` be the median of `|p_{j+P} - p_j|` over the Poincaré points `p_j`,
+//! and `S` the standard deviation of that fast compression over the window.
+//! The rules are applied in this order:
+//! 1. `contact`: every soil element carries load at every sample.
+//! 2. `rocking`: of the samples where some element is unloaded, more than half
+//!    have exactly one element unloaded (the halves lift off in turn). This
+//!    needs two or more soil elements.
+//! 3. `partial_uplift`: period 1, `m_1 ≤ 5 % S`.
+//! 4. `double_jump`: period 2, `m_2 ≤ 5 % S` (with `m_1` above it): the odd
+//!    and even cycles differ, which puts a line at f/2.
+//! 5. `chaotic`: otherwise. `period` then reports 4 if `m_4 ≤ 5 % S` (the
+//!    next doubling), else None.
+//!
+//! The bound of 5 % is ridelab's, and the report states it. The rules are
+//! checked on cases built to be in each regime (`tests/compaction.rs`).
+
+use ridelab_model::assembly::Inputs;
+use ridelab_model::run::SampleSink;
+use ridelab_model::vehicle::LoadLaw;
+use ridelab_model::{Assembly, RunError};
+use ridelab_signal::compaction::{compaction_values, CompactionValues};
+use ridelab_terrain::Profile;
+use serde::{Deserialize, Serialize};
+
+/// The drum's operating mode (see the module docs for the rule).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DrumMode {
+    /// The soil carries load throughout.
+    Contact,
+    /// The drum leaves the soil once a cycle, periodically.
+    PartialUplift,
+    /// Period doubling: the drum jumps every other cycle.
+    DoubleJump,
+    /// The drum's halves lift off in turn.
+    Rocking,
+    /// No periodic structure of period 1 or 2.
+    Chaotic,
+}
+
+/// Bound of the period tests, a fraction of the fast compression's standard
+/// deviation `S`.
+pub const PERIOD_BOUND: f64 = 0.05;
+
+/// What `compaction` in `simulate --json` reports.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CompactionReport {
+    /// CMV `300 A_2f / A_f` of the drum's vertical acceleration, dimensionless.
+    pub cmv: f64,
+    /// RMV `A_{f/2} / A_f`, dimensionless.
+    pub rmv: f64,
+    /// Share of the statistics window with the soil carrying load, averaged
+    /// over the soil elements, 0..1.
+    pub contact_fraction: f64,
+    /// Each soil element's share, by connection name.
+    pub contact_fraction_by_element: std::collections::BTreeMap<String, f64>,
+    /// The operating mode.
+    pub mode: DrumMode,
+    /// Excitation cycles in the window with some soil element unloaded at some sample.
+    pub contact_loss_cycles: usize,
+    /// Excitation cycles in the window (Poincaré points).
+    pub cycles: usize,
+    /// `m_1 / S`, `m_2 / S` and `m_4 / S`: the median change of the Poincaré
+    /// points over one, two and four cycles, relative to the fast
+    /// compression's standard deviation `S`.
+    pub poincare_change: [f64; 3],
+    /// The period of the Poincaré points in excitation cycles (1, 2 or 4;
+    /// None: none of them).
+    pub period: Option<u32>,
+    /// The compression's amplitude at the excitation frequency `A`, m.
+    pub compression_amplitude_m: f64,
+    /// The harmonics of the drum's vertical acceleration (m/s²) and the
+    /// frequency used.
+    pub drum_acceleration: CompactionValues,
+    /// The rule, in words.
+    pub rule: String,
+}
+
+/// The rule of [`DrumMode`], in words, for the report.
+pub const MODE_RULE: &str = "contact if every soil element carries load (force > 0) at every sample; rocking if, of the samples with some element unloaded, more than half have exactly one unloaded; else by the period of the Poincare points (the soil compression less its moving average over two excitation periods, at the eccentric's phase): partial_uplift for period 1, double_jump for period 2 (the median change over 1 or 2 cycles at most 5 % of the fast compression's standard deviation), chaotic otherwise";
+
+/// Online collector of a run's drum signals (a [`SampleSink`]).
+pub struct CompactionMeter<'a> {
+    asm: &'a Assembly,
+    inputs: Inputs<'a>,
+    settle_s: f64,
+    /// The soil connections' indices.
+    soil: Vec<usize>,
+    /// Excitation frequency (Hz) and phase (rad).
+    frequency_hz: f64,
+    phase_rad: f64,
+    sample_rate_hz: f64,
+    acceleration: Vec<f64>,
+    compression: Vec<f64>,
+    /// Per sample: bit i set when soil element i is unloaded.
+    unloaded: Vec<u64>,
+    scratch: Vec<f64>,
+    first_t_s: Option<f64>,
+}
+
+impl<'a> CompactionMeter<'a> {
+    /// A meter for a run of `asm` (from `vehicle_loads`' first rotating
+    /// eccentric) at `sample_rate_hz`, or None when the vehicle has no soil
+    /// connection or no eccentric.
+    pub fn new(
+        asm: &'a Assembly,
+        loads: &[ridelab_model::vehicle::LoadDef],
+        terrain: Option<&'a Profile>,
+        speed_m_per_s: f64,
+        settle_s: f64,
+        sample_rate_hz: f64,
+    ) -> Option<Self> {
+        let soil: Vec<usize> = asm
+            .connections
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.element.kind_name() == "elastoplastic_soil")
+            .map(|(i, _)| i)
+            .take(64)
+            .collect();
+        let LoadLaw::RotatingEccentric(e) = &loads.first()?.law;
+        if soil.is_empty() || e.frequency_hz <= 0.0 || e.eccentric_moment_kg_m <= 0.0 {
+            return None;
+        }
+        Some(Self {
+            asm,
+            inputs: Inputs { terrain, speed_m_per_s, loads_on: true },
+            settle_s,
+            soil,
+            frequency_hz: e.frequency_hz,
+            phase_rad: e.phase_rad,
+            sample_rate_hz,
+            acceleration: Vec::new(),
+            compression: Vec::new(),
+            unloaded: Vec::new(),
+            scratch: vec![0.0; asm.n_internal().max(1)],
+            first_t_s: None,
+        })
+    }
+
+    /// The report over the samples seen (None if too short for the harmonics).
+    pub fn finish(&self) -> Option<CompactionReport> {
+        let fs = self.sample_rate_hz;
+        let values = compaction_values(&self.acceleration, fs, Some(self.frequency_hz)).ok()?;
+        let n = self.unloaded.len();
+        let names = |i: usize| self.asm.connections[self.soil[i]].name.clone();
+        let by_element: std::collections::BTreeMap<String, f64> = (0..self.soil.len())
+            .map(|i| {
+                (names(i), self.unloaded.iter().filter(|u| *u & (1 << i) == 0).count() as f64 / n as f64)
+            })
+            .collect();
+        let contact_fraction = by_element.values().sum::<f64>() / by_element.len() as f64;
+        // The Poincaré section of the fast compression.
+        let fast = without_slow_part(&self.compression, (2.0 * fs / self.frequency_hz).round() as usize);
+        let t0 = self.first_t_s?;
+        let w = 2.0 * std::f64::consts::PI * self.frequency_hz;
+        let first_turn = ((w * t0 + self.phase_rad) / (2.0 * std::f64::consts::PI)).ceil();
+        let mut points = Vec::new();
+        let mut loss_cycles = 0;
+        let mut j = first_turn;
+        loop {
+            let t = (2.0 * std::f64::consts::PI * j - self.phase_rad) / w;
+            let next = (2.0 * std::f64::consts::PI * (j + 1.0) - self.phase_rad) / w;
+            let (k_start, k_end) = (((t - t0) * fs).floor(), ((next - t0) * fs).ceil());
+            if k_end as usize + 2 >= n {
+                break;
+            }
+            let x = (t - t0) * fs;
+            points.push(catmull_rom(&fast, x));
+            if self.unloaded[k_start.max(0.0) as usize..k_end as usize].iter().any(|u| *u != 0) {
+                loss_cycles += 1;
+            }
+            j += 1.0;
+        }
+        let (amplitude_harmonics, _) =
+            ridelab_signal::compaction::harmonics(&self.compression, fs, self.frequency_hz).ok()?;
+        let amplitude = amplitude_harmonics.iter().find(|h| h.order == 1.0).map_or(0.0, |h| h.amplitude);
+        let spread = std_dev(&fast);
+        let change = |p: usize| median(points.windows(p + 1).map(|w| (w[p] - w[0]).abs()).collect());
+        let (m1, m2, m4) = (change(1), change(2), change(4));
+        let rel = |m: f64| if spread > 0.0 { m / spread } else { 0.0 };
+        let period = [(1, m1), (2, m2), (4, m4)]
+            .into_iter()
+            .find(|(_, m)| *m <= PERIOD_BOUND * spread)
+            .map(|(p, _)| p);
+        let some_unloaded = self.unloaded.iter().filter(|u| **u != 0).count();
+        let one_unloaded = self.unloaded.iter().filter(|u| u.count_ones() == 1).count();
+        let mode = if some_unloaded == 0 {
+            DrumMode::Contact
+        } else if self.soil.len() >= 2 && 2 * one_unloaded > some_unloaded {
+            DrumMode::Rocking
+        } else {
+            match period {
+                Some(1) => DrumMode::PartialUplift,
+                Some(2) => DrumMode::DoubleJump,
+                _ => DrumMode::Chaotic,
+            }
+        };
+        Some(CompactionReport {
+            cmv: values.cmv,
+            rmv: values.rmv,
+            contact_fraction,
+            contact_fraction_by_element: by_element,
+            mode,
+            contact_loss_cycles: loss_cycles,
+            cycles: points.len(),
+            poincare_change: [rel(m1), rel(m2), rel(m4)],
+            period,
+            compression_amplitude_m: amplitude,
+            drum_acceleration: values,
+            rule: MODE_RULE.into(),
+        })
+    }
+}
+
+/// Catmull-Rom interpolation of `y` at fractional index `x` (1 ≤ x < len − 2).
+fn catmull_rom(y: &[f64], x: f64) -> f64 {
+    let i = (x.floor() as usize).clamp(1, y.len().saturating_sub(3));
+    let u = x - i as f64;
+    let (p0, p1, p2, p3) = (y[i - 1], y[i], y[i + 1], y[i + 2]);
+    0.5 * (2.0 * p1
+        + (p2 - p0) * u
+        + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * u * u
+        + (3.0 * p1 - p0 - 3.0 * p2 + p3) * u * u * u)
+}
+
+/// `y` less its centred moving average over `window` samples.
+fn without_slow_part(y: &[f64], window: usize) -> Vec<f64> {
+    let w = window.max(1);
+    let mut prefix = vec![0.0; y.len() + 1];
+    for (i, v) in y.iter().enumerate() {
+        prefix[i + 1] = prefix[i] + v;
+    }
+    (0..y.len())
+        .map(|i| {
+            let lo = i.saturating_sub(w / 2);
+            let hi = (lo + w).min(y.len());
+            let lo = hi.saturating_sub(w);
+            y[i] - (prefix[hi] - prefix[lo]) / (hi - lo) as f64
+        })
+        .collect()
+}
+
+fn std_dev(v: &[f64]) -> f64 {
+    let n = v.len().max(1) as f64;
+    let mean = v.iter().sum::<f64>() / n;
+    (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt()
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+impl SampleSink for CompactionMeter<'_> {
+    fn push(&mut self, t_s: f64, y: &[f64], dy: &[f64]) -> Result<(), RunError> {
+        if t_s < self.settle_s - 1e-9 {
+            return Ok(());
+        }
+        self.first_t_s.get_or_insert(t_s);
+        let n = self.asm.n_dof();
+        let (mut acc, mut delta, mut unloaded) = (0.0, 0.0, 0u64);
+        for (i, &ci) in self.soil.iter().enumerate() {
+            let c = &self.asm.connections[ci];
+            let k = self.asm.connection_kinematics(ci, t_s, y, &self.inputs);
+            let ns = c.element.n_states();
+            let o = 2 * n + c.state_offset;
+            let force = c.element.force(&k, &y[o..o + ns], &mut self.scratch[..ns]);
+            if force <= 0.0 {
+                unloaded |= 1 << i;
+            }
+            acc += c.upper.dot(&dy[n..2 * n]);
+            delta += k.delta();
+        }
+        let m = self.soil.len() as f64;
+        self.acceleration.push(acc / m);
+        self.compression.push(delta / m);
+        self.unloaded.push(unloaded);
+        Ok(())
+    }
+}

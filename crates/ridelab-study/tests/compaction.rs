@@ -1,0 +1,206 @@
+//! The drum's operating modes and compaction meter values of a simulated run
+//! (issue 21), on two reference problems shipped in `examples/vehicles/`
+//! that are not the preset:
+//! - `drum_sdof.toml` (one DOF): contact loss starts where linear theory says,
+//!   `F0 / (m g) = |K − m ω²| / |K|`, with `K` the soil's complex stiffness;
+//! - `drum_frame.toml` (drum and frame): cases built to be contact, partial
+//!   uplift, double jump, period four and chaos, and CMV rising with the
+//!   soil's stiffness below the double-jump onset.
+//!
+//! Rocking is built from an inline drum with two halves shaken in roll.
+
+use ridelab_study::compaction::{CompactionReport, DrumMode};
+use ridelab_study::param_path::Edit;
+use ridelab_study::scenario::{Excitation, Scenario, SoilContact, TerrainRequest, VehicleSource};
+use ridelab_study::simulate::simulate;
+use std::path::PathBuf;
+
+fn vehicle(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/vehicles").join(name)
+}
+
+fn run(source: VehicleSource, eccentric_moment_kg_m: f64, edits: &[&str]) -> CompactionReport {
+    let s = Scenario {
+        vehicle: source,
+        duration_s: 10.0,
+        settle_s: 5.0,
+        excitation: Excitation { eccentric_moment_kg_m: Some(eccentric_moment_kg_m), frequency_hz: None },
+        terrain: TerrainRequest { roughness: Some("flat".into()), ..Default::default() },
+        ..Default::default()
+    };
+    let edits: Vec<Edit> = edits.iter().map(|e| e.parse().unwrap()).collect();
+    let s = s.with_edits(&edits).unwrap();
+    simulate(&s).unwrap().compaction.expect("a drum on soil with an eccentric")
+}
+
+fn frame(stiffness: f64, eccentric_moment_kg_m: f64) -> CompactionReport {
+    let k = format!("{stiffness}");
+    run(
+        VehicleSource::File(vehicle("drum_frame.toml")),
+        eccentric_moment_kg_m,
+        &[
+            &format!("connection.soil.element.plastic_stiffness_n_per_m={k}"),
+            &format!("connection.soil.element.elastic_stiffness_n_per_m={k}"),
+        ],
+    )
+}
+
+#[test]
+fn contact_loss_starts_at_the_linear_threshold() {
+    // drum_sdof.toml: m = 4000 kg, k_sp = k_se = 20 MN/m, c_se = 200 kN s/m, 30 Hz.
+    let (m, ksp, kse, c, f, g) = (4000.0, 20e6, 20e6, 2e5, 30.0, 9.80665);
+    let w = 2.0 * std::f64::consts::PI * f;
+    // K = k_sp (k_se + j w c) / (k_sp + k_se + j w c), in real and imaginary parts.
+    let (nr, ni) = (ksp * kse, ksp * w * c);
+    let (dr, di) = (ksp + kse, w * c);
+    let d2 = dr * dr + di * di;
+    let (kr, ki) = ((nr * dr + ni * di) / d2, (ni * dr - nr * di) / d2);
+    let ratio = (kr - m * w * w).hypot(ki) / kr.hypot(ki);
+    let threshold = ratio * m * g / (w * w);
+    assert!((threshold - 9.066).abs() < 1e-3, "{threshold}");
+    let below = run(VehicleSource::File(vehicle("drum_sdof.toml")), 0.97 * threshold, &[]);
+    assert_eq!(below.mode, DrumMode::Contact);
+    assert_eq!(below.contact_fraction, 1.0);
+    assert_eq!(below.contact_loss_cycles, 0);
+    let above = run(VehicleSource::File(vehicle("drum_sdof.toml")), 1.03 * threshold, &[]);
+    assert_eq!(above.mode, DrumMode::PartialUplift);
+    assert!(above.contact_fraction < 1.0 && above.contact_fraction > 0.9, "{}", above.contact_fraction);
+    assert_eq!(above.contact_loss_cycles, above.cycles);
+    assert_eq!(above.period, Some(1));
+}
+
+#[test]
+fn cases_built_for_each_regime_are_named_so() {
+    let contact = frame(50e6, 3.0);
+    assert_eq!(contact.mode, DrumMode::Contact);
+    assert!(contact.cmv < 1e-3, "{}", contact.cmv);
+
+    let uplift = frame(100e6, 3.0);
+    assert_eq!((uplift.mode, uplift.period), (DrumMode::PartialUplift, Some(1)));
+    assert!(uplift.contact_fraction < 0.9 && uplift.rmv < 1e-3, "{uplift:?}");
+
+    // Period doubling: the odd and even cycles differ, and the f/2 line is strong.
+    let double = frame(100e6, 5.0);
+    assert_eq!((double.mode, double.period), (DrumMode::DoubleJump, Some(2)));
+    assert!(double.rmv > 0.3, "{}", double.rmv);
+    assert!(
+        double.poincare_change[0] > 1.0 && double.poincare_change[1] < 0.05,
+        "{:?}",
+        double.poincare_change
+    );
+
+    // The next doubling, then chaos.
+    let four = frame(100e6, 8.0);
+    assert_eq!((four.mode, four.period), (DrumMode::Chaotic, Some(4)));
+    let chaos = frame(200e6, 8.0);
+    assert_eq!((chaos.mode, chaos.period), (DrumMode::Chaotic, None));
+    assert!(chaos.poincare_change.iter().all(|m| *m > 0.3), "{:?}", chaos.poincare_change);
+}
+
+#[test]
+fn cmv_rises_with_soil_stiffness_below_the_double_jump() {
+    let cmv: Vec<f64> = [80e6, 120e6, 160e6, 200e6]
+        .iter()
+        .map(|&k| frame(k, 3.0))
+        .map(|r| {
+            assert_eq!(r.mode, DrumMode::PartialUplift);
+            r.cmv
+        })
+        .collect();
+    assert!(cmv.windows(2).all(|w| w[1] > w[0]), "{cmv:?}");
+}
+
+#[test]
+fn halves_shaken_in_turn_rock() {
+    // A drum with roll on two soil halves under a frame; two eccentrics at
+    // the halves in opposite phase shake it in roll only.
+    let toml = r#"
+[vehicle]
+name = "rocking_drum"
+description = "a drum shaken in roll"
+source = "test case"
+
+[[body]]
+name = "frame"
+mass_kg = 5000.0
+dofs = { z = "z_f" }
+source = "test"
+
+[[body]]
+name = "drum"
+mass_kg = 3000.0
+roll_inertia_kg_m2 = 1000.0
+dofs = { z = "z_d", roll = "theta_d" }
+source = "test"
+
+[[connection]]
+name = "buffers"
+upper = { body = "frame" }
+lower = { body = "drum" }
+element = { kind = "kelvin_voigt", stiffness_n_per_m = 2000000.0, damping_n_s_per_m = 20000.0 }
+source = "test"
+
+[[connection]]
+name = "soil left"
+upper = { body = "drum", y_m = 0.6 }
+lower = { track = "left", x_m = 0.0 }
+element = { kind = "elastoplastic_soil", plastic_stiffness_n_per_m = 50000000.0, elastic_stiffness_n_per_m = 50000000.0, elastic_damping_n_s_per_m = 300000.0, unilateral = true }
+source = "test"
+
+[[connection]]
+name = "soil right"
+upper = { body = "drum", y_m = -0.6 }
+lower = { track = "right", x_m = 0.0 }
+element = { kind = "elastoplastic_soil", plastic_stiffness_n_per_m = 50000000.0, elastic_stiffness_n_per_m = 50000000.0, elastic_damping_n_s_per_m = 300000.0, unilateral = true }
+source = "test"
+
+[[load]]
+name = "left eccentric"
+body = "drum"
+y_m = 0.6
+law = { kind = "rotating_eccentric", eccentric_moment_kg_m = 2.0, frequency_hz = 30.0, phase_rad = 0.0 }
+
+[[load]]
+name = "right eccentric"
+body = "drum"
+y_m = -0.6
+law = { kind = "rotating_eccentric", eccentric_moment_kg_m = 2.0, frequency_hz = 30.0, phase_rad = 3.141592653589793 }
+
+[[response]]
+name = "drum_heave"
+dof = "z_d"
+
+[terrain.default]
+kind = "flat"
+"#;
+    let v = ridelab_model::VehicleFile::from_toml_str(toml, std::path::Path::new("<rocking>")).unwrap();
+    let r = run(VehicleSource::Inline(Box::new(v)), 2.0, &[]);
+    assert_eq!(r.mode, DrumMode::Rocking, "{r:?}");
+    assert!(r.contact_fraction < 1.0);
+    // In phase, the same eccentrics lift the whole drum: not rocking.
+    let mut v = ridelab_model::VehicleFile::from_toml_str(toml, std::path::Path::new("<rocking>")).unwrap();
+    let ridelab_model::vehicle::LoadLaw::RotatingEccentric(e) = &mut v.loads[1].law;
+    e.phase_rad = 0.0;
+    let r = run(VehicleSource::Inline(Box::new(v)), 2.0, &[]);
+    assert_ne!(r.mode, DrumMode::Rocking, "{r:?}");
+}
+
+#[test]
+fn soil_contact_overrides_every_soil_element() {
+    let bilateral = Scenario {
+        vehicle: VehicleSource::File(vehicle("drum_frame.toml")),
+        soil_contact: Some(SoilContact::Bilateral),
+        ..Default::default()
+    };
+    let (v, _) = bilateral.load_vehicle().unwrap();
+    let soil = v.connections.iter().find(|c| c.name == "soil").unwrap();
+    assert!(matches!(&soil.element, ridelab_model::elements::Element::ElastoplasticSoil(s) if !s.unilateral));
+    // A vehicle without soil refuses the option, naming it.
+    let none = Scenario {
+        vehicle: VehicleSource::File(vehicle("cab_chassis.toml")),
+        soil_contact: Some(SoilContact::Unilateral),
+        ..Default::default()
+    };
+    let e = none.prepare().unwrap_err().to_string();
+    assert!(e.contains("soil_contact") && e.contains("no elastoplastic_soil"), "{e}");
+}
