@@ -35,6 +35,8 @@ pub enum Command {
     Simulate(cmd::simulate::Args),
     /// A design study over any vehicle or run value: sweep, sensitivity, optimisation.
     Study(cmd::study::Args),
+    /// Compaction meter values (CMV, RMV) of a drum's measured vertical acceleration (CSV).
+    Compaction(cmd::compaction::Args),
     /// Evaluate measured accelerations (CSV) to ISO 2631-1 and 2002/44/EC.
     Evaluate(cmd::evaluate::Args),
     /// The operator's working day: A(8), daily VDV and the 2002/44/EC values from several operations.
@@ -56,6 +58,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Compare(a) => cmd::compare::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Study(a) => cmd::study::run(a),
+        Command::Compaction(a) => cmd::compaction::run(a),
         Command::Evaluate(a) => cmd::evaluate::run(a),
         Command::Exposure(a) => cmd::exposure::run(a),
         Command::Frf(a) => cmd::frf::run(a),

@@ -62,6 +62,19 @@ pub enum DrumMode {
     Chaotic,
 }
 
+impl DrumMode {
+    /// The mode in words.
+    pub fn words(self) -> &'static str {
+        match self {
+            DrumMode::Contact => "in contact",
+            DrumMode::PartialUplift => "partial uplift",
+            DrumMode::DoubleJump => "double jump",
+            DrumMode::Rocking => "rocking",
+            DrumMode::Chaotic => "chaotic",
+        }
+    }
+}
+
 /// Bound of the period tests, a fraction of the fast compression's standard
 /// deviation `S`.
 pub const PERIOD_BOUND: f64 = 0.05;
@@ -93,6 +106,15 @@ pub struct CompactionReport {
     pub period: Option<u32>,
     /// The compression's amplitude at the excitation frequency `A`, m.
     pub compression_amplitude_m: f64,
+    /// The soil's stiffness as the drum sees it (Ammann's `k_B`):
+    /// `ω² (m_d + m_e e cos λ / X)`, with `X` the drum's displacement
+    /// amplitude at `f` and `λ` its phase lag behind the eccentric force, N/m.
+    /// It holds in continuous contact (it is the real part of the dynamic
+    /// stiffness on the drum, the frame's share included); None when
+    /// the drum loses contact.
+    pub soil_stiffness_n_per_m: Option<f64>,
+    /// The drum's mass `m_d` in `k_B`, kg (the first soil connection's body).
+    pub drum_mass_kg: f64,
     /// The harmonics of the drum's vertical acceleration (m/s²) and the
     /// frequency used.
     pub drum_acceleration: CompactionValues,
@@ -113,6 +135,8 @@ pub struct CompactionMeter<'a> {
     /// Excitation frequency (Hz) and phase (rad).
     frequency_hz: f64,
     phase_rad: f64,
+    eccentric_moment_kg_m: f64,
+    drum_mass_kg: f64,
     sample_rate_hz: f64,
     acceleration: Vec<f64>,
     compression: Vec<f64>,
@@ -146,6 +170,10 @@ impl<'a> CompactionMeter<'a> {
         if soil.is_empty() || e.frequency_hz <= 0.0 || e.eccentric_moment_kg_m <= 0.0 {
             return None;
         }
+        // The drum's vertical DOF: the term of unit coefficient of the first
+        // soil connection's upper point.
+        let dof = asm.connections[soil[0]].upper.terms().find(|(_, c)| *c == 1.0).map(|(j, _)| j)?;
+        let drum_mass_kg = 1.0 / asm.inverse_mass()[dof];
         Some(Self {
             asm,
             inputs: Inputs { terrain, speed_m_per_s, loads_on: true },
@@ -153,6 +181,8 @@ impl<'a> CompactionMeter<'a> {
             soil,
             frequency_hz: e.frequency_hz,
             phase_rad: e.phase_rad,
+            eccentric_moment_kg_m: e.eccentric_moment_kg_m,
+            drum_mass_kg,
             sample_rate_hz,
             acceleration: Vec::new(),
             compression: Vec::new(),
@@ -220,7 +250,18 @@ impl<'a> CompactionMeter<'a> {
                 _ => DrumMode::Chaotic,
             }
         };
+        // Ammann's k_B from the fundamental of the acceleration, fitted with
+        // t from the window's first sample t0: a = A sin(ω (t - t0) + φ_a), so
+        // the displacement -a/ω² has phase φ_a + π, the force ω t0 + φ.
+        let soil_stiffness = (mode == DrumMode::Contact).then(|| {
+            let h = values.harmonics.iter().find(|h| h.order == 1.0).expect("the fundamental is fitted");
+            let x = h.amplitude / (w * w);
+            let lag = w * t0 + self.phase_rad - (h.phase_rad + std::f64::consts::PI);
+            w * w * (self.drum_mass_kg + self.eccentric_moment_kg_m * lag.cos() / x)
+        });
         Some(CompactionReport {
+            soil_stiffness_n_per_m: soil_stiffness,
+            drum_mass_kg: self.drum_mass_kg,
             cmv: values.cmv,
             rmv: values.rmv,
             contact_fraction,

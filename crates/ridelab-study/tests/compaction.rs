@@ -74,9 +74,28 @@ fn cases_built_for_each_regime_are_named_so() {
     let contact = frame(50e6, 3.0);
     assert_eq!(contact.mode, DrumMode::Contact);
     assert!(contact.cmv < 1e-3, "{}", contact.cmv);
+    // In contact, Ammann's k_B is the real part of the dynamic stiffness on
+    // the drum: the soil's K(ω) and the frame on its buffers, K_b (−m_f ω²) /
+    // (K_b − m_f ω²), with K_b = k_b + j ω c_b (drum_frame.toml: 50 MN/m,
+    // 50 MN/m, 300 kN s/m; 2 MN/m, 20 kN s/m, 5000 kg; 30 Hz).
+    let w = 2.0 * std::f64::consts::PI * 30.0;
+    let div = |(a, b): (f64, f64), (c, d): (f64, f64)| {
+        let n = c * c + d * d;
+        ((a * c + b * d) / n, (b * c - a * d) / n)
+    };
+    let mul = |(a, b): (f64, f64), (c, d): (f64, f64)| (a * c - b * d, a * d + b * c);
+    let kv = (50e6, w * 3e5);
+    let soil = div(mul((50e6, 0.0), kv), (50e6 + kv.0, kv.1));
+    let kb = (2e6, w * 2e4);
+    let mfw = 5000.0 * w * w;
+    let frame_part = div(mul(kb, (-mfw, 0.0)), (kb.0 - mfw, kb.1));
+    let k_b = contact.soil_stiffness_n_per_m.expect("in contact");
+    assert!((k_b / (soil.0 + frame_part.0) - 1.0).abs() < 5e-3, "{k_b} vs {}", soil.0 + frame_part.0);
+    assert!((contact.drum_mass_kg - 3000.0).abs() < 1e-9);
 
     let uplift = frame(100e6, 3.0);
     assert_eq!((uplift.mode, uplift.period), (DrumMode::PartialUplift, Some(1)));
+    assert_eq!(uplift.soil_stiffness_n_per_m, None);
     assert!(uplift.contact_fraction < 0.9 && uplift.rmv < 1e-3, "{uplift:?}");
 
     // Period doubling: the odd and even cycles differ, and the f/2 line is strong.

@@ -4,9 +4,10 @@ use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::PathBuf;
 
+use super::read_args::ReadArgs;
 use anyhow::Context;
 use ridelab_comfort::assessment::{assess, EvaluationReport};
-use ridelab_comfort::csv_input::{parse_decimal, parse_delimiter, Decimal, ReadOptions, TimeBase};
+use ridelab_comfort::csv_input::ReadOptions;
 use ridelab_comfort::iso2631_5::{assess_shocks, Sex, ShockAssessment, ShockOptions, WorkingLife};
 use ridelab_comfort::judgement::DirectiveJudgement;
 use ridelab_comfort::measurement::{evaluate_file, ChannelMap, Measurement, MeasurementError};
@@ -115,32 +116,9 @@ pub struct MeasurementArgs {
     /// (locations: seat, backrest, feet, floor; axes: x, y, z, rx, ry, rz). Repeatable.
     #[arg(long = "channel", value_name = "NAME=LOCATION:AXIS")]
     channels: Vec<String>,
-    /// Sample rate, Hz, when the file has no time column (t, time, t_s, `time (s)`,
-    /// `Time [s]`, `t [ms]`, ...); checked against one if it has.
-    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
-    sample_rate: Option<f64>,
-    /// Name of the time column, if the reader does not recognise it (its unit from
-    /// the header, default s).
-    #[arg(long, value_name = "NAME")]
-    time_column: Option<String>,
-    /// With --sample-rate: use that rate even where the file's time column says
-    /// otherwise (the time column is then not read). Without it, a stated rate
-    /// that contradicts the time column is an error.
-    #[arg(long, requires = "sample_rate")]
-    ignore_time_column: bool,
-    /// The file's delimiter: `,`, `;`, `tab` (default: detected).
-    #[arg(long, value_name = "CHAR")]
-    delimiter: Option<String>,
-    /// The file's decimal mark: `point` or `comma` (default: detected).
-    #[arg(long, value_name = "point|comma")]
-    decimal: Option<String>,
-    /// Lines to skip before the reader looks for the header (a preamble it does not see past).
-    #[arg(long, value_name = "N", default_value_t = 0)]
-    skip_rows: usize,
-    /// A channel's unit where the file does not state it or states it wrongly:
-    /// `m/s^2`, `g` (9.80665 m/s^2), `mm/s^2`, `cm/s^2`, `rad/s^2` (repeatable).
-    #[arg(long = "unit", value_name = "NAME=UNIT")]
-    units: Vec<String>,
+    /// How the file is read.
+    #[command(flatten)]
+    pub read: ReadArgs,
     /// Integration time of the running r.m.s. behind MTVV, s (ISO 2631-1: 1 s;
     /// ISO 8041-1 also tests 0.125 s and 8 s).
     #[arg(long, default_value_t = 1.0, value_name = "S", allow_negative_numbers = true)]
@@ -195,13 +173,7 @@ impl MeasurementArgs {
     /// No option given (every value its default).
     pub fn is_default(&self) -> bool {
         self.channels.is_empty()
-            && self.sample_rate.is_none()
-            && self.time_column.is_none()
-            && !self.ignore_time_column
-            && self.delimiter.is_none()
-            && self.decimal.is_none()
-            && self.skip_rows == 0
-            && self.units.is_empty()
+            && self.read.is_default()
             && self.weightings.is_empty()
             && self.realisation == "exact"
             && self.stats_start == 0.0
@@ -214,35 +186,6 @@ impl MeasurementArgs {
         let Ok(realisation) = args.realisation.parse::<Realisation>() else {
             crate::usage!("option --realisation: `{}` is neither `exact` nor `iir`", args.realisation);
         };
-        let time = match (&args.time_column, args.sample_rate) {
-            (Some(_), Some(_)) => crate::usage!("options --time-column and --sample-rate exclude each other"),
-            (Some(c), None) => TimeBase::Column(c.clone()),
-            (None, Some(fs)) => TimeBase::SampleRate(fs),
-            (None, None) => TimeBase::Auto,
-        };
-        let delimiter = match args.delimiter.as_deref().map(parse_delimiter).transpose() {
-            Ok(d) => d,
-            Err(e) => crate::usage!("option --delimiter: {e}"),
-        };
-        let decimal = match args.decimal.as_deref().map(parse_decimal).transpose() {
-            Ok(d) => d,
-            Err(e) => crate::usage!("option --decimal: {e}"),
-        };
-        if decimal == Some(Decimal::Comma) && delimiter == Some(b',') {
-            crate::usage!("options --decimal comma and --delimiter , exclude each other");
-        }
-        let mut units = BTreeMap::new();
-        for spec in &args.units {
-            let Some((name, unit)) = spec.split_once('=') else {
-                crate::usage!("option --unit: `{spec}` is not NAME=UNIT (e.g. az=g)");
-            };
-            if ridelab_comfort::csv_input::accel_unit_factor(unit).is_none() {
-                crate::usage!(
-                    "option --unit `{spec}`: unit `{unit}` is not one of m/s^2, g, mm/s^2, cm/s^2, rad/s^2"
-                );
-            }
-            units.insert(name.trim().to_string(), unit.trim().to_string());
-        }
         let mut overrides: BTreeMap<String, Weighting> = BTreeMap::new();
         for spec in &args.weightings {
             let Some((name, w)) = spec.split_once('=') else {
@@ -267,11 +210,6 @@ impl MeasurementArgs {
                 crate::usage!("option --weighting: `{name}` is not a channel given with --channel");
             }
         }
-        for name in units.keys() {
-            if !places.iter().any(|(n, _)| n == name) {
-                crate::usage!("option --unit: `{name}` is not a channel given with --channel");
-            }
-        }
         for (i, (name, place)) in places.iter().enumerate() {
             if let Some((other, _)) = places[..i].iter().find(|(n, p)| p == place || n == name) {
                 if other == name {
@@ -282,15 +220,7 @@ impl MeasurementArgs {
             );
             }
         }
-        let read = ReadOptions {
-            time,
-            ignore_time_column: args.ignore_time_column,
-            delimiter,
-            decimal,
-            skip_rows: args.skip_rows,
-            units,
-            channels: Some(places.iter().map(|(n, _)| n.clone()).collect()),
-        };
+        let read = args.read.options(places.iter().map(|(n, _)| n.clone()).collect())?;
         let mut maps = Vec::new();
         for (name, place) in places {
             let weighting = match overrides.get(&name) {

@@ -5,6 +5,7 @@
 //! error (bad option, unreadable or invalid vehicle, terrain or signal file,
 //! a request over an output limit), 130 interrupted by Ctrl-C (SIGINT).
 
+pub mod compaction;
 pub mod compare;
 pub mod evaluate;
 pub mod exposure;
@@ -14,6 +15,7 @@ pub mod linearise_at;
 pub mod long_run;
 pub mod modes;
 pub mod preset;
+pub mod read_args;
 pub mod run_args;
 pub mod scenario_flags;
 pub mod simulate;

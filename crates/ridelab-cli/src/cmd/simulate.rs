@@ -236,4 +236,19 @@ fn print_human(s: &serde_json::Value) {
     {
         println!("  operator: {}", j.summary());
     }
+    if let Ok(c) =
+        serde_json::from_value::<ridelab_study::compaction::CompactionReport>(s["compaction"].clone())
+    {
+        println!(
+            "  drum: {}{}, the soil carries load {:.1} % of the time (contact lost in {} of {} cycles); CMV {:.2}, RMV {:.3}{}",
+            c.mode.words(),
+            c.period.map_or(String::new(), |p| format!(" (period {p})")),
+            100.0 * c.contact_fraction,
+            c.contact_loss_cycles,
+            c.cycles,
+            c.cmv,
+            c.rmv,
+            c.soil_stiffness_n_per_m.map_or(String::new(), |k| format!(", soil stiffness k_B {:.1} MN/m", k / 1e6))
+        );
+    }
 }
