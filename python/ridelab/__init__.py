@@ -486,8 +486,10 @@ def study(
 
 def to_dataframe(result: Mapping[str, Any]):
     """A study's points as a pandas DataFrame: one row per point, columns
-    ``index``, ``status``, each parameter path, and ``RESPONSE.METRIC`` for
-    every response metric (needs pandas)."""
+    ``index``, ``status``, each parameter path, ``RESPONSE.METRIC`` for
+    every response metric, and for a drum on soil ``compaction.METRIC``
+    (``cmv``, ``rmv``, ``contact_fraction``, ``mode_index``, ...) and
+    ``drum_mode`` (needs pandas)."""
     try:
         import pandas as pd
     except ImportError as e:  # pragma: no cover
@@ -499,5 +501,9 @@ def to_dataframe(result: Mapping[str, Any]):
         for resp, metrics in (p.get("responses") or {}).items():
             for metric, value in metrics.items():
                 row[f"{resp}.{metric}"] = value
+        for metric, value in (p.get("compaction") or {}).items():
+            row[f"compaction.{metric}"] = value
+        if p.get("drum_mode") is not None:
+            row["drum_mode"] = p["drum_mode"]
         rows.append(row)
     return pd.DataFrame(rows)

@@ -118,3 +118,24 @@ def test_refusals_before_any_point_runs(tmp_path):
         ridelab.study(tmp_path / "missing.toml")
     with pytest.raises(TypeError, match="file path or a dict"):
         ridelab.study(42)
+
+
+def test_a_drum_sweep_reads_its_modes_into_pandas():
+    # Two points of the drum-and-frame reference problem: contact, double jump.
+    pytest.importorskip("pandas")
+    result = ridelab.study({
+        "study": {"kind": "sweep", "vehicle": str(ROOT / "examples" / "vehicles" / "drum_frame.toml")},
+        "run": {"duration_s": 10.0, "settle_s": 5.0},
+        "parameter": [
+            {"path": "connection.soil.element.*_stiffness_n_per_m", "values": [50e6, 100e6]},
+            {"path": "run.excitation.eccentric_moment_kg_m", "values": [3.0, 5.0]},
+        ],
+        "objective": [{"response": "compaction", "metric": "rmv", "goal": "maximise"}],
+    })
+    df = ridelab.to_dataframe(result).set_index("index")
+    modes = dict(zip(zip(df["connection.soil.element.*_stiffness_n_per_m"],
+                         df["run.excitation.eccentric_moment_kg_m"]), df["drum_mode"]))
+    assert modes[(50e6, 3.0)] == "contact"
+    assert modes[(100e6, 5.0)] == "double_jump"
+    assert (df["compaction.mode_index"] == df["drum_mode"].map(
+        {"contact": 0, "partial_uplift": 1, "double_jump": 2, "rocking": 3, "chaotic": 4})).all()

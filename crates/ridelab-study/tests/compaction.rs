@@ -223,3 +223,78 @@ fn soil_contact_overrides_every_soil_element() {
     let e = none.prepare().unwrap_err().to_string();
     assert!(e.contains("soil_contact") && e.contains("no elastoplastic_soil"), "{e}");
 }
+
+/// A small mode map as a study: each point of a sweep over the soil's
+/// stiffness and the eccentric moment holds the run's compaction values and
+/// mode, equal to a direct run's; `response = "compaction"` is an objective,
+/// refused on a vehicle without a drum on soil.
+#[test]
+fn a_sweep_holds_each_points_compaction_and_mode() {
+    use ridelab_study::design::spec::StudyFile;
+    use ridelab_study::design::{run as run_study, RunOptions, Study};
+    let text = format!(
+        r#"[study]
+kind = "sweep"
+vehicle = "{}"
+[run]
+duration_s = 10.0
+settle_s = 5.0
+[[parameter]]
+path = "connection.soil.element.*_stiffness_n_per_m"
+values = [50e6, 100e6]
+[[parameter]]
+path = "run.excitation.eccentric_moment_kg_m"
+values = [3.0, 5.0]
+[[objective]]
+response = "compaction"
+metric = "rmv"
+goal = "maximise"
+"#,
+        vehicle("drum_frame.toml").display()
+    );
+    let file = StudyFile::from_toml_str(&text, std::path::Path::new("map.toml")).unwrap();
+    let study = Study::new(file, "map.toml").unwrap();
+    let rep = run_study(&study, &RunOptions::default()).unwrap();
+    assert_eq!(rep.points.len(), 4);
+    let mode_of = |k: f64, me: f64| {
+        let p = rep
+            .points
+            .iter()
+            .find(|p| {
+                p.parameters["connection.soil.element.*_stiffness_n_per_m"].as_f64() == Some(k)
+                    && p.parameters["run.excitation.eccentric_moment_kg_m"].as_f64() == Some(me)
+            })
+            .unwrap();
+        (p.drum_mode.clone().unwrap(), p.compaction.clone())
+    };
+    let (mode, c) = mode_of(100e6, 5.0);
+    assert_eq!(mode, "double_jump");
+    assert_eq!(c["mode_index"], 2.0);
+    assert_eq!(c["period"], 2.0);
+    let direct = frame(100e6, 5.0);
+    assert_eq!(c["cmv"], direct.cmv);
+    assert_eq!(c["rmv"], direct.rmv);
+    assert_eq!(mode_of(50e6, 3.0).0, "contact");
+    assert!(mode_of(50e6, 3.0).1.contains_key("soil_stiffness_n_per_m"));
+    // The best RMV is the double jump.
+    let best = rep.best.as_ref().unwrap();
+    assert_eq!(best.parameters["run.excitation.eccentric_moment_kg_m"].as_f64(), Some(5.0));
+
+    let no_drum = format!(
+        r#"[study]
+kind = "sweep"
+vehicle = "{}"
+mount = "soft"
+[[parameter]]
+path = "run.speed_m_per_s"
+values = [2.0, 3.0]
+[[objective]]
+response = "compaction"
+metric = "cmv"
+"#,
+        vehicle("cab_chassis.toml").display()
+    );
+    let file = StudyFile::from_toml_str(&no_drum, std::path::Path::new("map.toml")).unwrap();
+    let e = Study::new(file, "map.toml").unwrap_err().to_string();
+    assert!(e.contains("compaction") && e.contains("elastoplastic_soil"), "{e}");
+}

@@ -48,6 +48,13 @@ pub struct Point {
     pub responses: BTreeMap<String, BTreeMap<String, f64>>,
     /// Connection -> its response level (`velocity_rms_m_per_s`, `compression_std_m`, ...).
     pub elements: BTreeMap<String, BTreeMap<String, f64>>,
+    /// The drum's compaction values ([`COMPACTION_METRICS`]; empty without
+    /// soil and an eccentric): the quantity `response = "compaction"`.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub compaction: BTreeMap<String, f64>,
+    /// The drum's operating mode (`contact`, `partial_uplift`, ...), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drum_mode: Option<String>,
     /// `ok`, or the error that stopped the run.
     pub status: String,
 }
@@ -60,6 +67,8 @@ impl Point {
             parameters: parameters.iter().map(|(p, v)| (p.to_string(), v.clone())).collect(),
             responses: BTreeMap::new(),
             elements: BTreeMap::new(),
+            compaction: BTreeMap::new(),
+            drum_mode: None,
             status: status.into(),
         }
     }
@@ -67,6 +76,7 @@ impl Point {
     /// The value of a quantity, if the point has it.
     pub fn value(&self, q: &Quantity) -> Option<f64> {
         let table = match (&q.response, &q.element) {
+            (Some(r), _) if r == COMPACTION && !self.responses.contains_key(r) => Some(&self.compaction),
             (Some(r), _) => self.responses.get(r),
             (None, Some(e)) => self.elements.get(e),
             (None, None) => None,
@@ -145,6 +155,11 @@ pub fn evaluate_with(
             for (name, level) in &r.elements {
                 let v = serde_json::to_value(level).expect("a level serialises");
                 point.elements.insert(name.clone(), scalars(&v));
+            }
+            if let Some(c) = &r.compaction {
+                point.compaction = compaction_metrics(c);
+                point.drum_mode =
+                    serde_json::to_value(c.mode).ok().and_then(|v| v.as_str().map(str::to_string));
             }
         }
         Err(e) => point.status = e.to_string(),
@@ -300,7 +315,16 @@ impl Study {
                 None => None,
             };
             let q = &Quantity { response: resolved.as_ref().map(|(n, _)| n.clone()), ..q.clone() };
+            let has_drum = vehicle.connections.iter().any(|c| c.element.kind_name() == "elastoplastic_soil")
+                && !vehicle.loads.is_empty();
             match (&q.response, &q.element) {
+                (Some(r), _) if r == COMPACTION && !vehicle.responses.iter().any(|d| &d.name == r) => {
+                    if has_drum {
+                        Ok(())
+                    } else {
+                        Err("`compaction` needs a vehicle with elastoplastic_soil connections and a rotating eccentric".into())
+                    }
+                }
                 (Some(r), _) if !vehicle.responses.iter().any(|d| &d.name == r) => Err(format!(
                     "no response `{r}`; the vehicle has: {}",
                     vehicle.responses.iter().map(|d| d.name.as_str()).collect::<Vec<_>>().join(", ")
@@ -314,7 +338,9 @@ impl Study {
         let metric_ok = |q: &Quantity| -> Result<(), String> {
             let reduction =
                 q.response.as_deref().is_some_and(|r| compare.is_some() && r.starts_with("reduction."));
+            let compaction = q.response.as_deref() == Some(COMPACTION);
             let known: &[&str] = match (reduction, q.response.is_some()) {
+                _ if compaction => COMPACTION_METRICS,
                 (true, _) => REDUCTION_METRICS,
                 (false, true) => RESPONSE_METRICS,
                 (false, false) => ELEMENT_METRICS,
@@ -418,6 +444,55 @@ impl Study {
 /// The metrics a response's point holds.
 pub const RESPONSE_METRICS: &[&str] =
     &["rms", "mean", "weighted_rms", "vdv", "msdv", "mtvv", "mtvv_exponential", "peak", "crest_factor"];
+
+/// The quantity name of the drum's compaction values (`response = "compaction"`).
+pub const COMPACTION: &str = "compaction";
+
+/// The metrics of `response = "compaction"`: CMV, RMV (dimensionless), the
+/// share of time the soil carries load, contact-loss and all cycles, the
+/// Poincaré period (cycles; absent when none), Ammann's k_B (N/m; in contact
+/// only) and `mode_index`, the [`crate::compaction::DrumMode`] as 0 contact,
+/// 1 partial_uplift, 2 double_jump, 3 rocking, 4 chaotic (for a mode map).
+pub const COMPACTION_METRICS: &[&str] = &[
+    "cmv",
+    "rmv",
+    "contact_fraction",
+    "contact_loss_cycles",
+    "cycles",
+    "period",
+    "soil_stiffness_n_per_m",
+    "mode_index",
+];
+
+/// A compaction report as a point's scalar metrics ([`COMPACTION_METRICS`]).
+pub fn compaction_metrics(c: &crate::compaction::CompactionReport) -> BTreeMap<String, f64> {
+    use crate::compaction::DrumMode;
+    let mode_index = match c.mode {
+        DrumMode::Contact => 0.0,
+        DrumMode::PartialUplift => 1.0,
+        DrumMode::DoubleJump => 2.0,
+        DrumMode::Rocking => 3.0,
+        DrumMode::Chaotic => 4.0,
+    };
+    let mut m: BTreeMap<String, f64> = [
+        ("cmv", c.cmv),
+        ("rmv", c.rmv),
+        ("contact_fraction", c.contact_fraction),
+        ("contact_loss_cycles", c.contact_loss_cycles as f64),
+        ("cycles", c.cycles as f64),
+        ("mode_index", mode_index),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_string(), v))
+    .collect();
+    if let Some(p) = c.period {
+        m.insert("period".into(), f64::from(p));
+    }
+    if let Some(k) = c.soil_stiffness_n_per_m {
+        m.insert("soil_stiffness_n_per_m".into(), k);
+    }
+    m
+}
 
 /// The metrics of a comparison study's `reduction.MOUNT.RESPONSE`, percent.
 pub const REDUCTION_METRICS: &[&str] = &["weighted_rms_percent", "rms_percent", "max_psd_below_4hz_percent"];
