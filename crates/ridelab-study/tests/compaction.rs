@@ -298,3 +298,43 @@ metric = "cmv"
     let e = Study::new(file, "map.toml").unwrap_err().to_string();
     assert!(e.contains("compaction") && e.contains("elastoplastic_soil"), "{e}");
 }
+
+/// What lift-off does to the cab: a comparison study of two mounts whose
+/// parameter is `run.soil_contact`; its unilateral point equals a direct
+/// unilateral run of each mount, and differs from the bilateral one.
+#[test]
+fn a_comparison_study_shows_lift_off_on_the_cab() {
+    use ridelab_study::design::spec::StudyFile;
+    use ridelab_study::design::{run as run_study, RunOptions, Study};
+    let text = r#"[study]
+kind = "sweep"
+preset = "jiao2020"
+compare = ["tri", "hpi"]
+[run]
+duration_s = 8.0
+settle_s = 3.0
+[[parameter]]
+path = "run.soil_contact"
+values = ["bilateral", "unilateral"]
+"#;
+    let file = StudyFile::from_toml_str(text, std::path::Path::new("lift.toml")).unwrap();
+    let rep = run_study(&Study::new(file, "lift.toml").unwrap(), &RunOptions::default()).unwrap();
+    let seat = |contact: &str, mount: &str| {
+        let p = rep.points.iter().find(|p| p.parameters["run.soil_contact"] == contact).unwrap();
+        assert_eq!(p.status, "ok");
+        p.responses[&format!("{mount}.seat_heave")]["weighted_rms"]
+    };
+    for mount in ["tri", "hpi"] {
+        let direct = simulate(&Scenario {
+            mount: Some(mount.into()),
+            duration_s: 8.0,
+            settle_s: 3.0,
+            soil_contact: Some(SoilContact::Unilateral),
+            ..Default::default()
+        })
+        .unwrap();
+        let a_w = direct.responses["seat_heave"].weighted_rms.unwrap();
+        assert!((seat("unilateral", mount) / a_w - 1.0).abs() < 1e-12, "{mount}");
+        assert!((seat("unilateral", mount) / seat("bilateral", mount) - 1.0).abs() > 1e-3, "{mount}");
+    }
+}
