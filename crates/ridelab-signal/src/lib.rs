@@ -19,6 +19,7 @@
 
 pub mod compaction;
 mod error;
+pub mod iso7096;
 mod peaks;
 mod third_octave;
 mod welch;
