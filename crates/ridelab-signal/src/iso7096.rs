@@ -143,7 +143,7 @@ pub fn synthesise(
         return Err(SignalError::BadSampleRate(sample_rate_hz));
     }
     let n = (duration_s * sample_rate_hz).round();
-    if !(n.is_finite() && n >= 16.0 && n <= 1e9) {
+    if !(n.is_finite() && (16.0..=1e9).contains(&n)) {
         return Err(SignalError::BadOption {
             option: "duration_s",
             reason: format!("{duration_s} s at {sample_rate_hz} Hz is not 16 to 10^9 samples"),
