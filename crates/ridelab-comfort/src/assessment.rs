@@ -182,6 +182,10 @@ pub struct EvaluationReport {
     /// ISO 2631-5 of the seat's z channel, when asked for.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub iso2631_5: Option<crate::iso2631_5::ShockAssessment>,
+    /// SEAT and the seat's transmissibility, for a file with `seat:z` and
+    /// `floor:z` channels ([`crate::measurement::SeatTransmission`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seat_transmission: Option<crate::measurement::SeatTransmission>,
 }
 
 #[cfg(test)]

@@ -72,7 +72,80 @@ pub fn evaluate_file(
     Ok(Measurement { sample_rate_hz: signals.sample_rate_hz, channels, signals })
 }
 
+/// The seat's vertical transmission from its floor (ISO 10326-1): what
+/// `evaluate` reports as `seat_transmission` for a file with a `seat:z` and a
+/// `floor:z` channel of the same weighting.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SeatTransmission {
+    /// The seat channel.
+    pub seat_channel: String,
+    /// The floor (platform) channel.
+    pub floor_channel: String,
+    /// SEAT `= a_w(seat z) / a_w(floor z)`, both with the channels' (same)
+    /// weighting (Wk by default, as ISO 10326-1 asks), dimensionless.
+    pub seat_factor: f64,
+    /// Frequency of the largest transmissibility between 0.5 Hz and 20 Hz
+    /// where the floor has input ([`SEAT_MIN_INPUT`]) and the coherence is
+    /// at least [`SEAT_MIN_COHERENCE`], Hz.
+    pub resonance_hz: f64,
+    /// The transmissibility `|H1| = |G_xy / G_xx|` there (floor to seat), dimensionless.
+    pub transmissibility: f64,
+    /// The coherence there, 0..1.
+    pub coherence: f64,
+    /// Welch segment length of the estimate, s (resolution its inverse).
+    pub segment_s: f64,
+}
+
+/// The band in which the transmissibility's peak is looked for, Hz.
+pub const SEAT_RESONANCE_BAND_HZ: (f64, f64) = (0.5, 20.0);
+/// The peak is looked for only where the floor's auto-spectrum is at least
+/// this share of its largest bin (ridelab's bound)...
+pub const SEAT_MIN_INPUT: f64 = 1e-4;
+/// ... and the coherence at least this (ridelab's bound).
+pub const SEAT_MIN_COHERENCE: f64 = 0.5;
+
 impl Measurement {
+    /// SEAT and the seat's transmissibility, if the file has a `seat:z` and a
+    /// `floor:z` channel of the same weighting (over the statistics window).
+    pub fn seat_transmission(&self) -> Option<Result<SeatTransmission, ComfortError>> {
+        let find = |location: Location| {
+            let place = ChannelPlace { location, axis: Axis::Z };
+            self.channels.iter().find(|(_, p, _)| *p == place)
+        };
+        let ((seat, _, es), (floor, _, ef)) = (find(Location::Seat)?, find(Location::Floor)?);
+        if es.weighting != ef.weighting || !es.weighting.judged_by_iso2631_1() {
+            return None;
+        }
+        let fs = self.sample_rate_hz;
+        let k0 = ((es.stats_start_s * fs - 1e-9).ceil().max(0.0)) as usize;
+        let (y, x) = (&self.signals.channel(seat)?[k0..], &self.signals.channel(floor)?[k0..]);
+        let eight_s = (8.0 * fs) as usize;
+        let m = if x.len() >= 4 * eight_s { eight_s } else { (x.len() / 4).max(16) };
+        let m = 1usize << (usize::BITS - 1 - m.leading_zeros());
+        let t = match ridelab_signal::transfer::transfer_h1(x, y, fs, m) {
+            Ok(t) => t,
+            Err(e) => return Some(Err(e.into())),
+        };
+        let (band_lo, band_hi) = SEAT_RESONANCE_BAND_HZ;
+        let k = (0..t.frequency_hz.len())
+            .filter(|&k| t.frequency_hz[k] >= band_lo && t.frequency_hz[k] <= band_hi)
+            .filter(|&k| t.input_relative[k] >= SEAT_MIN_INPUT && t.coherence[k] >= SEAT_MIN_COHERENCE)
+            .max_by(|&a, &b| t.magnitude[a].total_cmp(&t.magnitude[b]))?;
+        Some(Ok(SeatTransmission {
+            seat_channel: seat.clone(),
+            floor_channel: floor.clone(),
+            seat_factor: if ef.weighted_rms > 0.0 {
+                es.weighted_rms / ef.weighted_rms
+            } else {
+                f64::INFINITY
+            },
+            resonance_hz: t.frequency_hz[k],
+            transmissibility: t.magnitude[k],
+            coherence: t.coherence[k],
+            segment_s: m as f64 / fs,
+        }))
+    }
+
     /// The samples (m/s²) of the channel mapped to the seat's z axis, with
     /// its name: the input of ISO 2631-5 ([`crate::iso2631_5`]).
     pub fn seat_z(&self) -> Option<(&str, &[f64])> {

@@ -474,8 +474,14 @@ fn evaluate(py: Python<'_>, request: &str, data: &[u8]) -> PyResult<String> {
         None => None,
     };
     let assessment = assess(channels, hours).map_err(|e| Failure::Input(chain(&e)))?;
-    let report =
-        EvaluationReport { file: "<numpy>".into(), sample_rate_hz: fs, realisation, assessment, iso2631_5 };
+    let report = EvaluationReport {
+        file: "<numpy>".into(),
+        sample_rate_hz: fs,
+        realisation,
+        assessment,
+        iso2631_5,
+        seat_transmission: None,
+    };
     Ok(json(&report)?)
 }
 

@@ -22,6 +22,7 @@ mod error;
 pub mod iso7096;
 mod peaks;
 mod third_octave;
+pub mod transfer;
 mod welch;
 
 pub use error::SignalError;

@@ -253,6 +253,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Some(opts) => assess_seat_shocks(&args.file, &m, options.stats_start_s, &opts)?,
         None => None,
     };
+    let seat_transmission = m.seat_transmission().transpose().map_err(|source| {
+        MeasurementError::Channel { file: args.file.clone(), name: "seat:z / floor:z".into(), source }
+    })?;
     let seat_z_crest = m.channels.iter().any(|(_, p, e)| {
         *p == ChannelPlace { location: Location::Seat, axis: Axis::Z } && e.crest_factor_exceeded
     });
@@ -266,6 +269,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         realisation,
         assessment: assess(channels, args.exposure_hours)?,
         iso2631_5,
+        seat_transmission,
     };
     for w in report.assessment.warnings.iter().chain(report.iso2631_5.iter().flat_map(|s| &s.warnings)) {
         eprintln!("warning: {w}");
@@ -356,6 +360,13 @@ fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String
     }
     if let Some(s) = &report.iso2631_5 {
         render_shocks(&mut r, s)?;
+    }
+    if let Some(t) = &report.seat_transmission {
+        writeln!(
+            r,
+            "  seat (ISO 10326-1): SEAT {:.3} (a_w of `{}` / `{}`); transmissibility peak {:.3} at {:.2} Hz (coherence {:.3}, {} s segments)",
+            t.seat_factor, t.seat_channel, t.floor_channel, t.transmissibility, t.resonance_hz, t.coherence, t.segment_s
+        )?;
     }
     Ok(r)
 }
