@@ -111,6 +111,12 @@ pub struct ChannelEvaluation {
     pub psd: ridelab_signal::Psd,
 }
 
+/// The index of the first sample `t_k = k/fs` at or after `start_s` (s): the
+/// start of a statistics window (a sample within 1e-9 s before counts).
+pub fn first_sample_at(start_s: f64, sample_rate_hz: f64) -> usize {
+    (start_s * sample_rate_hz - 1e-9).ceil().max(0.0) as usize
+}
+
 /// Weights the whole record (so filter start-up lies before `stats_start_s`), then takes
 /// every statistic over samples with `t_k = k/fs ≥ stats_start_s` (both ends included).
 pub fn evaluate_channel(
@@ -129,7 +135,7 @@ pub fn evaluate_channel(
             reason: format!("must be finite and >= 0, got {}", opts.stats_start_s),
         });
     }
-    let k0 = (opts.stats_start_s * sample_rate_hz - 1e-9).ceil().max(0.0) as usize;
+    let k0 = first_sample_at(opts.stats_start_s, sample_rate_hz);
     if k0 >= samples.len() {
         return Err(ComfortError::NoSamples(format!(
             "{} samples at {sample_rate_hz} Hz end before stats_start_s = {} s",

@@ -37,7 +37,7 @@ pub mod total_value;
 pub mod weighting;
 
 pub use error::ComfortError;
-pub use evaluation::{evaluate_channel, ChannelEvaluation, EvaluationOptions, Realisation};
+pub use evaluation::{evaluate_channel, first_sample_at, ChannelEvaluation, EvaluationOptions, Realisation};
 pub use filter_exact::{weight_exact, ExactWeightingStream};
 pub use filter_iir::{weight_iir, Biquad, IirWeightingFilter};
 pub use metrics::MetricsAccumulator;

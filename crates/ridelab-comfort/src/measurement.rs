@@ -117,7 +117,7 @@ impl Measurement {
             return None;
         }
         let fs = self.sample_rate_hz;
-        let k0 = ((es.stats_start_s * fs - 1e-9).ceil().max(0.0)) as usize;
+        let k0 = crate::first_sample_at(es.stats_start_s, fs);
         let (y, x) = (&self.signals.channel(seat)?[k0..], &self.signals.channel(floor)?[k0..]);
         let eight_s = (8.0 * fs) as usize;
         let m = if x.len() >= 4 * eight_s { eight_s } else { (x.len() / 4).max(16) };

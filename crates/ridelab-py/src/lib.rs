@@ -463,7 +463,7 @@ fn evaluate(py: Python<'_>, request: &str, data: &[u8]) -> PyResult<String> {
                 )
                 .into());
             };
-            let k0 = ((opts.stats_start_s * fs - 1e-9).ceil().max(0.0) as usize).min(n);
+            let k0 = ridelab_comfort::first_sample_at(opts.stats_start_s, fs).min(n);
             let samples = &values[k * n + k0..(k + 1) * n];
             let shock = ShockOptions { exposure_hours: hours, working_life };
             let s = py

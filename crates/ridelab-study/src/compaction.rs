@@ -46,7 +46,8 @@ use ridelab_signal::compaction::{compaction_values, CompactionValues};
 use ridelab_terrain::Profile;
 use serde::{Deserialize, Serialize};
 
-/// The drum's operating mode (see the module docs for the rule).
+/// The drum's operating mode (see the module docs for the rule). Declared
+/// in the order of the regimes; `mode as u8` is a study point's `mode_index`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DrumMode {

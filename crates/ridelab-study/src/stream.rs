@@ -264,7 +264,7 @@ impl StreamingEvaluation {
         let in_window = self.k >= self.start;
         if self.k == self.start {
             // As evaluate_channel finds its first sample from the window's start time.
-            self.k0 = Some((t_s * self.sample_rate_hz - 1e-9).ceil().max(0.0) as usize);
+            self.k0 = Some(ridelab_comfort::first_sample_at(t_s, self.sample_rate_hz));
         }
         let keep = self.keep_window_s.is_some_and(|(a, b)| t_s >= a && t_s <= b);
         if keep {

@@ -66,7 +66,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let signals = read_csv(&args.file, &read)?;
     let x = signals.channel(&args.channel).expect("the reader refuses a missing channel");
     let fs = signals.sample_rate_hz;
-    let k0 = (args.stats_start * fs - 1e-9).ceil().max(0.0) as usize;
+    let k0 = ridelab_comfort::first_sample_at(args.stats_start, fs);
     if k0 >= x.len() {
         crate::usage!(
             "{}: {} samples at {fs} Hz end before --stats-start {} s",

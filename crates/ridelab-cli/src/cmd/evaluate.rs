@@ -8,7 +8,7 @@ use super::read_args::ReadArgs;
 use anyhow::Context;
 use ridelab_comfort::assessment::{assess, EvaluationReport};
 use ridelab_comfort::csv_input::ReadOptions;
-use ridelab_comfort::iso2631_5::{assess_shocks, Sex, ShockAssessment, ShockOptions, WorkingLife};
+use ridelab_comfort::iso2631_5::{assess_shocks, AnnexC, Sex, ShockAssessment, ShockOptions, WorkingLife};
 use ridelab_comfort::judgement::DirectiveJudgement;
 use ridelab_comfort::measurement::{evaluate_file, ChannelMap, Measurement, MeasurementError};
 use ridelab_comfort::total_value::{Axis, ChannelPlace, Location};
@@ -102,7 +102,7 @@ pub fn assess_seat_shocks(
     opts: &ShockOptions,
 ) -> Result<Option<ShockAssessment>, MeasurementError> {
     let Some((name, samples)) = m.seat_z() else { return Ok(None) };
-    let k0 = ((stats_start_s * m.sample_rate_hz - 1e-9).ceil().max(0.0) as usize).min(samples.len());
+    let k0 = ridelab_comfort::first_sample_at(stats_start_s, m.sample_rate_hz).min(samples.len());
     assess_shocks(&samples[k0..], m.sample_rate_hz, opts).map(Some).map_err(|source| {
         MeasurementError::Channel { file: file.to_path_buf(), name: name.to_string(), source }
     })
@@ -400,28 +400,32 @@ fn a8_by_measured_axis(a: &ridelab_comfort::assessment::Assessment, d: &Directiv
     format!("by axis {} m/s^2", parts.join(", "))
 }
 
+/// Annex C's outcome in words, for `evaluate` and `exposure`.
+pub fn annex_c_text(life: &WorkingLife, c: &AnnexC) -> String {
+    format!(
+        "ISO 2631-5 Annex C (from age {} for {} years, {} days a year): S_d {:.3} MPa male, {:.3} MPa female; R {:.3} male, {:.3} female; probability of an adverse health effect {:.3} male, {:.3} female",
+        life.start_age_years,
+        life.exposure_years,
+        life.days_per_year,
+        c.sd_mpa.male,
+        c.sd_mpa.female,
+        c.r_factor.male,
+        c.r_factor.female,
+        c.probability.male,
+        c.probability.female
+    )
+}
+
 fn render_shocks(r: &mut String, s: &ShockAssessment) -> anyhow::Result<()> {
     use std::fmt::Write as _;
-    let life = &s.working_life;
     writeln!(
         r,
         "  ISO 2631-5 (seat z, {} h a day): D_z {:.2} m/s^2 over {:.1} s ({} response peaks, largest {:.2} m/s^2); daily dose D_zd {:.2} m/s^2",
         s.exposure_hours, s.dz_m_per_s2, s.measured_s, s.peaks, s.largest_peak_m_per_s2, s.dzd_m_per_s2
     )?;
-    writeln!(
-        r,
-        "  ISO 2631-5 Annex C (from age {} for {} years, {} days a year): S_d {:.3} MPa male, {:.3} MPa female; R {:.3} male, {:.3} female; probability of an adverse health effect {:.3} male, {:.3} female{}",
-        life.start_age_years,
-        life.exposure_years,
-        life.days_per_year,
-        s.sd_mpa.male,
-        s.sd_mpa.female,
-        s.r_factor.male,
-        s.r_factor.female,
-        s.probability.male,
-        s.probability.female,
-        if s.scope.within { "" } else { " (outside the standard's scope)" }
-    )?;
+    let c = AnnexC { sd_mpa: s.sd_mpa, r_factor: s.r_factor, probability: s.probability };
+    let scope = if s.scope.within { "" } else { " (outside the standard's scope)" };
+    writeln!(r, "  {}{scope}", annex_c_text(&s.working_life, &c))?;
     Ok(())
 }
 

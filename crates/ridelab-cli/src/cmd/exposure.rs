@@ -212,25 +212,13 @@ pub fn render(d: &DailyExposure) -> String {
         hours_text(d.hours_to_vdv_limit_value)
     ));
     if let Some(s) = &d.iso2631_5 {
-        let (c, life) = (&s.annex_c, &s.working_life);
         r.push_str(&format!(
             "  ISO 2631-5 daily dose D_zd {:.2} m/s^2 (Formula 5 over {} operations), dominated by `{}`\n",
             s.dzd_m_per_s2,
             s.operations.len(),
             s.dominant_operation
         ));
-        r.push_str(&format!(
-            "  ISO 2631-5 Annex C (from age {} for {} years, {} days a year): S_d {:.3} MPa male, {:.3} MPa female; R {:.3} male, {:.3} female; probability of an adverse health effect {:.3} male, {:.3} female\n",
-            life.start_age_years,
-            life.exposure_years,
-            life.days_per_year,
-            c.sd_mpa.male,
-            c.sd_mpa.female,
-            c.r_factor.male,
-            c.r_factor.female,
-            c.probability.male,
-            c.probability.female
-        ));
+        r.push_str(&format!("  {}\n", super::evaluate::annex_c_text(&s.working_life, &s.annex_c)));
     }
     r
 }

@@ -466,14 +466,7 @@ pub const COMPACTION_METRICS: &[&str] = &[
 
 /// A compaction report as a point's scalar metrics ([`COMPACTION_METRICS`]).
 pub fn compaction_metrics(c: &crate::compaction::CompactionReport) -> BTreeMap<String, f64> {
-    use crate::compaction::DrumMode;
-    let mode_index = match c.mode {
-        DrumMode::Contact => 0.0,
-        DrumMode::PartialUplift => 1.0,
-        DrumMode::DoubleJump => 2.0,
-        DrumMode::Rocking => 3.0,
-        DrumMode::Chaotic => 4.0,
-    };
+    let mode_index = f64::from(c.mode as u8);
     let mut m: BTreeMap<String, f64> = [
         ("cmv", c.cmv),
         ("rmv", c.rmv),
