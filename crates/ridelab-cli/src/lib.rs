@@ -37,6 +37,8 @@ pub enum Command {
     Study(cmd::study::Args),
     /// Compaction meter values (CMV, RMV) of a drum's measured vertical acceleration (CSV).
     Compaction(cmd::compaction::Args),
+    /// A seat on a virtual shaker: SEAT factor of an EN ISO 7096 input class, damping test, end stops.
+    SeatTest(cmd::seat_test::Args),
     /// Evaluate measured accelerations (CSV) to ISO 2631-1 and 2002/44/EC.
     Evaluate(cmd::evaluate::Args),
     /// The operator's working day: A(8), daily VDV and the 2002/44/EC values from several operations.
@@ -59,6 +61,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Study(a) => cmd::study::run(a),
         Command::Compaction(a) => cmd::compaction::run(a),
+        Command::SeatTest(a) => cmd::seat_test::run(a),
         Command::Evaluate(a) => cmd::evaluate::run(a),
         Command::Exposure(a) => cmd::exposure::run(a),
         Command::Frf(a) => cmd::frf::run(a),

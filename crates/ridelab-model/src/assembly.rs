@@ -263,7 +263,7 @@ impl Assembly {
                 }
             })
             .collect();
-        Ok(Self {
+        let mut asm = Self {
             name: v.vehicle.name.clone(),
             mount: mount.map(str::to_string),
             dof_names: dofs.iter().map(|d| d.0.clone()).collect(),
@@ -276,7 +276,41 @@ impl Assembly {
             loads,
             state_names,
             track_start_m: v.vehicle.track_start_m,
-        })
+        };
+        asm.resolve_ride_positions(path)?;
+        Ok(asm)
+    }
+
+    /// Sets the ride position of every weight-adjusted suspension seat
+    /// ([`crate::elements::SuspensionSeat::ride_compression_m`] not given)
+    /// to its compression at the static equilibrium on level ground with
+    /// the loads off. The stops are open while the ride position is unknown,
+    /// and open at the ride position once it is set (|h| < stroke/2), so
+    /// that equilibrium is the equilibrium of the completed model too.
+    fn resolve_ride_positions(&mut self, path: &Path) -> Result<(), VehicleError> {
+        let seats: Vec<usize> = (0..self.connections.len())
+            .filter(|&ci| {
+                matches!(&self.connections[ci].element, Element::SuspensionSeat(s) if s.ride_compression_m.is_none())
+            })
+            .collect();
+        if seats.is_empty() {
+            return Ok(());
+        }
+        let level = Inputs { terrain: None, speed_m_per_s: 0.0, loads_on: false };
+        let eq = crate::equilibrium::static_equilibrium(self, &level).map_err(|e| VehicleError::Invalid {
+            path: path.to_path_buf(),
+            field: format!("connection `{}`", self.connections[seats[0]].name),
+            reason: format!(
+                "the suspension seat's ride position (its static compression) could not be found: {e}"
+            ),
+        })?;
+        for ci in seats {
+            let delta = self.connection_kinematics(ci, 0.0, &eq.state, &level).delta();
+            if let Element::SuspensionSeat(s) = &mut self.connections[ci].element {
+                s.ride_compression_m = Some(delta);
+            }
+        }
+        Ok(())
     }
 
     /// Number of DOFs n.

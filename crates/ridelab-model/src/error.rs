@@ -41,6 +41,16 @@ pub enum VehicleError {
         /// Comma-separated list of the kinds the vehicle defines.
         available: String,
     },
+    /// The requested seat variant does not exist.
+    #[error("{path}: unknown seat `{requested}`; this vehicle has: {available}")]
+    UnknownSeat {
+        /// The file (or `<preset NAME>`).
+        path: PathBuf,
+        /// What was asked for.
+        requested: String,
+        /// Comma-separated list of the seats the vehicle defines.
+        available: String,
+    },
 }
 
 /// A run (equilibrium or integration) that failed.

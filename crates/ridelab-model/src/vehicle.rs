@@ -53,6 +53,11 @@ pub struct VehicleFile {
     /// Alternative element sets (e.g. cab mount kinds).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mounts: Option<MountVariants>,
+    /// Alternative seat elements (`[seats]`, the same form as `[mounts]`):
+    /// a seat variant replaces the elements of named connections on top of
+    /// whichever mount is run ([`VehicleFile::with_seat`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seats: Option<MountVariants>,
     /// Default terrain of the vehicle (used when a run names none).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub terrain: Option<TerrainDefault>,
@@ -265,6 +270,41 @@ pub struct MountVariants {
     pub variants: BTreeMap<String, MountVariant>,
 }
 
+impl MountVariants {
+    /// Checks the set named `set` (`mounts` or `seats`) against the
+    /// vehicle's connection names: (field, reason) of the first fault.
+    fn validate(&self, set: &str, conn_names: &HashSet<&str>) -> Result<(), (String, String)> {
+        for (k, v) in &self.variants {
+            if *k == self.default {
+                return Err((
+                    format!("{set}.variants.{k}"),
+                    "a variant may not repeat the default's name".into(),
+                ));
+            }
+            if !self.order.is_empty() && !self.order.contains(k) {
+                return Err((format!("{set}.order"), format!("does not list variant `{k}`")));
+            }
+            for name in v.elements.keys() {
+                if !conn_names.contains(name.as_str()) {
+                    return Err((
+                        format!("{set}.variants.{k}.elements"),
+                        format!("no connection named `{name}`"),
+                    ));
+                }
+            }
+        }
+        for k in &self.order {
+            if *k != self.default && !self.variants.contains_key(k) {
+                return Err((
+                    format!("{set}.order"),
+                    format!("names `{k}`, which is neither the default nor a variant"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// One variant.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -347,6 +387,50 @@ impl VehicleFile {
             Some(m) if !m.order.is_empty() => m.order.clone(),
             Some(m) => std::iter::once(m.default.clone()).chain(m.variants.keys().cloned()).collect(),
         }
+    }
+
+    /// Names of the seat variants: the default first, then the others.
+    pub fn seat_kinds(&self) -> Vec<String> {
+        match &self.seats {
+            None => Vec::new(),
+            Some(m) if !m.order.is_empty() => m.order.clone(),
+            Some(m) => std::iter::once(m.default.clone()).chain(m.variants.keys().cloned()).collect(),
+        }
+    }
+
+    /// This vehicle with seat variant `seat`: its elements replace those of
+    /// the connections it names, in the base connections and in every mount
+    /// variant that names them too (so the seat holds on every mount). The
+    /// default seat returns the vehicle unchanged.
+    pub fn with_seat(&self, seat: &str, path: &Path) -> Result<VehicleFile, VehicleError> {
+        let unknown = || VehicleError::UnknownSeat {
+            path: path.to_path_buf(),
+            requested: seat.to_string(),
+            available: if self.seat_kinds().is_empty() {
+                "(no seat variants)".into()
+            } else {
+                self.seat_kinds().join(", ")
+            },
+        };
+        let m = self.seats.as_ref().ok_or_else(unknown)?;
+        if seat == m.default {
+            return Ok(self.clone());
+        }
+        let var = m.variants.get(seat).ok_or_else(unknown)?;
+        let mut v = self.clone();
+        for c in &mut v.connections {
+            if let Some(e) = var.elements.get(&c.name) {
+                c.element = e.clone();
+            }
+        }
+        for mv in v.mounts.iter_mut().flat_map(|m| m.variants.values_mut()) {
+            for (name, e) in mv.elements.iter_mut() {
+                if let Some(se) = var.elements.get(name) {
+                    *e = se.clone();
+                }
+            }
+        }
+        Ok(v)
     }
 
     /// The connections with the elements of mount kind `mount` (None: the default).
@@ -446,7 +530,20 @@ impl VehicleFile {
         let mount_kinds = self.mount_kinds();
         let mut all_sets = vec![(None, self.connections.clone())];
         for k in mount_kinds.iter().skip(1) {
-            all_sets.push((Some(k.as_str()), self.connections_for(Some(k), path)?));
+            all_sets.push((Some(format!("mounts.variants.{k}")), self.connections_for(Some(k), path)?));
+        }
+        if let Some(seats) = &self.seats {
+            for (k, var) in &seats.variants {
+                let names: HashSet<&str> = var.elements.keys().map(String::as_str).collect();
+                let mut conns = self.connections.clone();
+                for c in &mut conns {
+                    if let Some(e) = var.elements.get(&c.name) {
+                        c.element = e.clone();
+                    }
+                }
+                conns.retain(|c| names.contains(c.name.as_str()));
+                all_sets.push((Some(format!("seats.variants.{k}")), conns));
+            }
         }
         for (i, c) in self.connections.iter().enumerate() {
             if !conn_names.insert(c.name.as_str()) {
@@ -460,7 +557,7 @@ impl VehicleFile {
             for (i, c) in conns.iter().enumerate() {
                 let at = match variant {
                     None => format!("connection[{i}] `{}`", c.name),
-                    Some(v) => format!("mounts.variants.{v}.elements.\"{}\"", c.name),
+                    Some(v) => format!("{v}.elements.\"{}\"", c.name),
                 };
                 c.element.validate().map_err(|r| bad(format!("{at}.element"), r))?;
                 let torsional = c.element.motion() == crate::elements::Motion::Torsional;
@@ -481,35 +578,9 @@ impl VehicleFile {
                 }
             }
         }
-        if let Some(m) = &self.mounts {
-            for (k, v) in &m.variants {
-                if *k == m.default {
-                    return Err(bad(
-                        format!("mounts.variants.{k}"),
-                        "a variant may not repeat the default's name".into(),
-                    ));
-                }
-                if !m.order.is_empty() && !m.order.contains(k) {
-                    return Err(bad("mounts.order".into(), format!("does not list variant `{k}`")));
-                }
-                for name in v.elements.keys() {
-                    if !conn_names.contains(name.as_str()) {
-                        return Err(bad(
-                            format!("mounts.variants.{k}.elements"),
-                            format!("no connection named `{name}`"),
-                        ));
-                    }
-                }
-            }
-        }
-        if let Some(m) = &self.mounts {
-            for k in &m.order {
-                if *k != m.default && !m.variants.contains_key(k) {
-                    return Err(bad(
-                        "mounts.order".into(),
-                        format!("names `{k}`, which is neither the default nor a variant"),
-                    ));
-                }
+        for (set, m) in [("mounts", &self.mounts), ("seats", &self.seats)] {
+            if let Some(m) = m {
+                m.validate(set, &conn_names).map_err(|(field, reason)| bad(field, reason))?;
             }
         }
         let mut load_names = HashSet::new();

@@ -139,6 +139,28 @@ pub fn synthesise(
     duration_s: f64,
     seed: u64,
 ) -> Result<Vec<f64>, SignalError> {
+    Ok(synthesise_motion(class, sample_rate_hz, duration_s, seed)?.acceleration_m_per_s2)
+}
+
+/// A platform motion of a class: its acceleration and the displacement
+/// that has it as second derivative.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlatformMotion {
+    /// Acceleration, m/s^2 (what [`synthesise`] returns for the same arguments).
+    pub acceleration_m_per_s2: Vec<f64>,
+    /// Displacement, m: every component of the acceleration divided by
+    /// `-(2 pi f)^2`, so periodic with the record and of zero mean.
+    pub displacement_m: Vec<f64>,
+}
+
+/// As [`synthesise`], with the displacement of the same motion (to drive
+/// a shaker, or a model's ground input, by displacement).
+pub fn synthesise_motion(
+    class: &SpectralClass,
+    sample_rate_hz: f64,
+    duration_s: f64,
+    seed: u64,
+) -> Result<PlatformMotion, SignalError> {
     if !(sample_rate_hz.is_finite() && sample_rate_hz > 0.0) {
         return Err(SignalError::BadSampleRate(sample_rate_hz));
     }
@@ -154,7 +176,8 @@ pub fn synthesise(
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let fft = RealFftPlanner::<f64>::new().plan_fft_inverse(n);
     let mut spec = fft.make_input_vec();
-    for (k, c) in spec.iter_mut().enumerate() {
+    let mut disp = fft.make_input_vec();
+    for (k, (c, d)) in spec.iter_mut().zip(disp.iter_mut()).enumerate() {
         // A phase is drawn for every bin, so that a bin's phase does not
         // depend on which bins are non-zero.
         let phase = 2.0 * std::f64::consts::PI * rng.random::<f64>();
@@ -165,12 +188,17 @@ pub fn synthesise(
         // x_j = (1/N) Σ X_k e^{...}: a cosine of amplitude a needs |X_k| = a N / 2.
         let a = (2.0 * class.psd(k as f64 / t) / t).sqrt();
         *c = Complex64::from_polar(a * n as f64 / 2.0, phase);
+        let w = 2.0 * std::f64::consts::PI * k as f64 / t;
+        *d = -*c / (w * w);
     }
-    let mut out = fft.make_output_vec();
-    fft.process(&mut spec, &mut out)
-        .map_err(|e| SignalError::BadOption { option: "samples", reason: format!("FFT: {e}") })?;
     let scale = 1.0 / n as f64;
-    Ok(out.into_iter().map(|v| v * scale).collect())
+    let inverse = |spectrum: &mut Vec<Complex64>| -> Result<Vec<f64>, SignalError> {
+        let mut out = fft.make_output_vec();
+        fft.process(spectrum, &mut out)
+            .map_err(|e| SignalError::BadOption { option: "samples", reason: format!("FFT: {e}") })?;
+        Ok(out.into_iter().map(|v| v * scale).collect())
+    };
+    Ok(PlatformMotion { acceleration_m_per_s2: inverse(&mut spec)?, displacement_m: inverse(&mut disp)? })
 }
 
 #[cfg(test)]

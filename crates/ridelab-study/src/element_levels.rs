@@ -18,6 +18,10 @@
 //!   `Phi(mean/std)`, the probability of `delta > 0` for a Gaussian
 //!   compression, which is what the statistical linearisation uses.
 //!
+//! - for a suspension seat: `end_stops` ([`EndStopLevels`]), the stops'
+//!   contacts, largest force and the stroke used, from the samples (a
+//!   contact shorter than one sample interval can be missed).
+//!
 //! [`ElementLevels`] accumulates them online as a [`SampleSink`] (bounded
 //! memory, any duration); [`element_levels`] computes them from a recorded
 //! run, whose series must then hold every DOF a connection moves with.
@@ -26,7 +30,8 @@ use crate::response::{window_start, StudyError};
 use ridelab_model::assembly::{End, Inputs};
 use ridelab_model::compression::Compressions;
 use ridelab_model::elements::{
-    gaussian_contact_probability, LevelDependence, Linearisation, Linearisations, Motion,
+    gaussian_contact_probability, Element, EndStop, LevelDependence, Linearisation, Linearisations, Motion,
+    SuspensionSeat,
 };
 use ridelab_model::run::{RunOutput, SampleSink};
 use ridelab_model::{Assembly, RunError};
@@ -53,6 +58,87 @@ pub struct ElementLevel {
     /// Unilateral contacts: `Phi(mean/std)`, 0..1.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contact_probability_gaussian: Option<f64>,
+    /// Suspension seats: end-stop contacts and the stroke used.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_stops: Option<EndStopLevels>,
+}
+
+/// What a suspension seat's end stops saw over the statistics window
+/// (from the samples).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EndStopLevels {
+    /// Contacts made with the bump (compression) stop: samples in contact
+    /// whose previous sample was not.
+    pub compression_stop_contacts: usize,
+    /// Contacts made with the top (extension) stop.
+    pub extension_stop_contacts: usize,
+    /// Both together.
+    pub end_stop_contacts: usize,
+    /// Fraction of samples with a stop in contact, 0..1.
+    pub contact_fraction: f64,
+    /// Largest stop force magnitude, N.
+    pub max_stop_force_n: f64,
+    /// Lowest and highest stroke position `delta - delta_r`, m (positive
+    /// toward the bump stop).
+    pub stroke_position_range_m: [f64; 2],
+    /// Free travel in compression and in extension, m.
+    pub free_travel_m: [f64; 2],
+    /// Travel used, `(max - min)` stroke position over the stroke, 0.. (above
+    /// 1 when the stops are penetrated).
+    pub stroke_used_fraction: f64,
+}
+
+/// Running values of one suspension seat.
+#[derive(Debug, Clone, Copy)]
+struct StopSums {
+    contacts: [usize; 2],
+    in_contact: Option<EndStop>,
+    contact_samples: usize,
+    max_force: f64,
+    range: [f64; 2],
+}
+
+impl Default for StopSums {
+    fn default() -> Self {
+        Self {
+            contacts: [0; 2],
+            in_contact: None,
+            contact_samples: 0,
+            max_force: 0.0,
+            range: [f64::INFINITY, f64::NEG_INFINITY],
+        }
+    }
+}
+
+impl StopSums {
+    fn add(&mut self, seat: &SuspensionSeat, delta: f64, rate: f64) {
+        let stop = seat.stop(delta, rate);
+        let which = stop.map(|s| s.0);
+        if let Some((w, f, _, _)) = stop {
+            self.contact_samples += 1;
+            self.max_force = self.max_force.max(f.abs());
+            if self.in_contact != Some(w) {
+                self.contacts[usize::from(w == EndStop::Extension)] += 1;
+            }
+        }
+        self.in_contact = which;
+        if let Some(r) = seat.stroke_position_m(delta) {
+            self.range = [self.range[0].min(r), self.range[1].max(r)];
+        }
+    }
+
+    fn levels(&self, seat: &SuspensionSeat, samples: f64) -> EndStopLevels {
+        EndStopLevels {
+            compression_stop_contacts: self.contacts[0],
+            extension_stop_contacts: self.contacts[1],
+            end_stop_contacts: self.contacts[0] + self.contacts[1],
+            contact_fraction: self.contact_samples as f64 / samples,
+            max_stop_force_n: self.max_force,
+            stroke_position_range_m: self.range,
+            free_travel_m: [seat.compression_travel_m(), seat.extension_travel_m()],
+            stroke_used_fraction: (self.range[1] - self.range[0]).max(0.0) / seat.stroke_m,
+        }
+    }
 }
 
 /// Running sums of one connection.
@@ -62,6 +148,7 @@ struct Sums {
     delta: f64,
     delta2: f64,
     open: usize,
+    stops: Option<StopSums>,
 }
 
 /// Online accumulator of every translational connection's level over the
@@ -91,7 +178,10 @@ impl<'a> ElementLevels<'a> {
             .iter()
             .enumerate()
             .filter(|(_, c)| c.element.motion() == Motion::Translational)
-            .map(|(ci, _)| (ci, Sums::default()))
+            .map(|(ci, c)| {
+                let stops = matches!(c.element, Element::SuspensionSeat(_)).then(StopSums::default);
+                (ci, Sums { stops, ..Sums::default() })
+            })
             .collect();
         let indices: Vec<usize> = sums.iter().map(|&(ci, _)| ci).collect();
         Self {
@@ -114,7 +204,12 @@ impl<'a> ElementLevels<'a> {
         }
         self.samples += 1;
         self.compressions.eval(self.asm, t_s, y, &self.inputs, &mut self.delta, &mut self.rate);
-        for ((_, s), (&delta, &rate)) in self.sums.iter_mut().zip(self.delta.iter().zip(&self.rate)) {
+        for ((ci, s), (&delta, &rate)) in self.sums.iter_mut().zip(self.delta.iter().zip(&self.rate)) {
+            if let (Some(stops), Element::SuspensionSeat(seat)) =
+                (&mut s.stops, &self.asm.connections[*ci].element)
+            {
+                stops.add(seat, delta, rate);
+            }
             s.rate2 += rate * rate;
             s.delta += delta;
             s.delta2 += delta * delta;
@@ -133,7 +228,8 @@ impl<'a> ElementLevels<'a> {
         Ok(self
             .sums
             .iter()
-            .map(|&(ci, s)| {
+            .map(|(ci, s)| {
+                let (ci, s) = (*ci, s);
                 let c = &self.asm.connections[ci];
                 let mean = s.delta / m;
                 let std = (s.delta2 / m - mean * mean).max(0.0).sqrt();
@@ -146,6 +242,10 @@ impl<'a> ElementLevels<'a> {
                     compression_std_m: std,
                     open_fraction: uni.then_some(s.open as f64 / m),
                     contact_probability_gaussian: uni.then(|| gaussian_contact_probability(mean, std)),
+                    end_stops: match (&s.stops, &c.element) {
+                        (Some(st), Element::SuspensionSeat(seat)) => Some(st.levels(seat, m)),
+                        _ => None,
+                    },
                 }
             })
             .collect())

@@ -75,6 +75,7 @@ pub mod response;
 pub mod run_options;
 pub mod run_report;
 pub mod scenario;
+pub mod seat_test;
 pub mod seeds;
 pub mod simulate;
 pub mod spectral;

@@ -15,6 +15,7 @@ use serde_json::{Map, Value};
 /// key path of [`Scenario`]'s serde form).
 pub const RUN_OPTIONS: &[(&str, &str)] = &[
     ("mount", "mount"),
+    ("seat", "seat"),
     ("duration", "duration_s"),
     ("speed", "speed_m_per_s"),
     ("sample_rate", "sample_rate_hz"),

@@ -16,6 +16,7 @@
 //! |---|---|---|
 //! | `vehicle` | `{ preset = "NAME" }`, `{ file = "PATH" }` or `{ inline = { ...vehicle file... } }` | `{ preset = "jiao2020" }` |
 //! | `mount` | mount variant (None: the vehicle's default) | None |
+//! | `seat` | seat variant (`[seats]`, on top of the mount; None: the vehicle's default seat) | None |
 //! | `duration_s` | simulated time, s | 60 |
 //! | `speed_m_per_s` | travel speed, m/s | 0.83 |
 //! | `sample_rate_hz` | output sample rate, Hz | 512 |
@@ -60,6 +61,8 @@ pub struct Scenario {
     pub vehicle: VehicleSource,
     /// Mount variant (None: the vehicle's default variant or its own elements).
     pub mount: Option<String>,
+    /// Seat variant (the vehicle's `[seats]`; None: its default seat).
+    pub seat: Option<String>,
     /// Simulated time, s.
     pub duration_s: f64,
     /// Travel speed, m/s.
@@ -102,6 +105,7 @@ impl Default for Scenario {
         Self {
             vehicle: VehicleSource::default(),
             mount: None,
+            seat: None,
             duration_s: 60.0,
             speed_m_per_s: 0.83,
             sample_rate_hz: 512.0,
@@ -520,6 +524,9 @@ impl Scenario {
         let (mut v, label) = self.load_vehicle_unmodified()?;
         if let VehicleSource::Inline(_) = &self.vehicle {
             v.validate(&label)?;
+        }
+        if let Some(seat) = &self.seat {
+            v = v.with_seat(seat, &label)?;
         }
         self.apply_excitation(&mut v)?;
         self.apply_soil_contact(&mut v)?;

@@ -18,6 +18,7 @@ pub mod preset;
 pub mod read_args;
 pub mod run_args;
 pub mod scenario_flags;
+pub mod seat_test;
 pub mod simulate;
 pub mod study;
 pub mod terrain;

@@ -26,6 +26,11 @@ pub struct RunArgs {
     /// (default: each element's own `unilateral` key; jiao2020: bilateral).
     #[arg(long, value_enum, value_name = "bilateral|unilateral")]
     pub soil_contact: Option<SoilContactChoice>,
+    /// Seat variant of the vehicle's `[seats]`, on top of the mount (default: the
+    /// vehicle's default seat; jiao2020: `linear`, the paper's, or `suspension`, with
+    /// friction and end stops).
+    #[arg(long, value_name = "NAME")]
+    pub seat: Option<String>,
     /// Terrain options.
     #[command(flatten)]
     pub terrain: TerrainOptions,
@@ -146,6 +151,7 @@ impl RunArgs {
         Ok(Scenario {
             vehicle: vehicle.source(),
             mount,
+            seat: self.seat.clone(),
             duration_s: self.duration,
             speed_m_per_s: self.speed,
             sample_rate_hz: self.sample_rate,

@@ -14,6 +14,7 @@ pub fn flag_of(field: &str) -> &str {
     match field {
         "mount" => "--mount",
         "mounts" => "--mounts",
+        "seat" => "--seat",
         "baseline" => "--baseline",
         "seeds" => "--seeds",
         "duration_s" => "--duration",

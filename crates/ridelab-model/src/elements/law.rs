@@ -67,7 +67,7 @@ mod tests {
     fn each_laws_kind_is_its_file_tag() {
         let v = crate::presets::by_name("jiao2020").unwrap();
         let mut elements: Vec<&Element> = v.connections.iter().map(|c| &c.element).collect();
-        for variant in v.mounts.as_ref().unwrap().variants.values() {
+        for variant in v.mounts.iter().chain(&v.seats).flat_map(|m| m.variants.values()) {
             elements.extend(variant.elements.values());
         }
         let mut seen = std::collections::BTreeSet::new();
@@ -77,7 +77,7 @@ mod tests {
             assert_eq!(e.n_states(), e.state_names().len());
             seen.insert(tag);
         }
-        // All six laws appear in the preset.
-        assert_eq!(seen.len(), 6, "{seen:?}");
+        // All seven laws appear in the preset (the suspension seat in its seat variants).
+        assert_eq!(seen.len(), 7, "{seen:?}");
     }
 }

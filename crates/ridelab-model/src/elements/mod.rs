@@ -14,6 +14,7 @@ pub mod hydraulic;
 pub mod hydro_pneumatic;
 pub mod kelvin_voigt;
 pub mod law;
+pub mod suspension_seat;
 
 pub use bekker_tyre::BekkerTyre;
 pub use elastoplastic_soil::ElastoplasticSoil;
@@ -21,6 +22,7 @@ pub use hydraulic::HydraulicMount;
 pub use hydro_pneumatic::HydroPneumatic;
 pub use kelvin_voigt::{KelvinVoigt, TorsionalKelvinVoigt};
 pub use law::{ForceLaw, LevelDependence};
+pub use suspension_seat::{EndStop, SuspensionSeat};
 
 /// Displacements and velocities of the two points of a connection.
 ///
@@ -262,6 +264,8 @@ pub enum Element {
     ElastoplasticSoil(ElastoplasticSoil),
     /// Tyre (Kelvin-Voigt) on Bekker soil through a massless contact node.
     BekkerTyre(BekkerTyre),
+    /// Suspension seat: spring, compression/rebound damping, smoothed friction, end stops.
+    SuspensionSeat(SuspensionSeat),
 }
 
 /// `match` over every law of [`Element`], binding its parameters to `$e`:
@@ -276,6 +280,7 @@ macro_rules! dispatch {
             Element::HydraulicMount($e) => $body,
             Element::ElastoplasticSoil($e) => $body,
             Element::BekkerTyre($e) => $body,
+            Element::SuspensionSeat($e) => $body,
         }
     };
 }

@@ -9,7 +9,8 @@
 //! specification's section.
 
 use crate::elements::{
-    BekkerTyre, ElastoplasticSoil, Element, HydraulicMount, HydroPneumatic, KelvinVoigt, TorsionalKelvinVoigt,
+    BekkerTyre, ElastoplasticSoil, Element, HydraulicMount, HydroPneumatic, KelvinVoigt, SuspensionSeat,
+    TorsionalKelvinVoigt,
 };
 use crate::loads::RotatingEccentric;
 use crate::published::{CalibrateTo, Published, PublishedReduction, ReductionStatistic};
@@ -104,6 +105,45 @@ fn tyre() -> Element {
         contact_width_m: 0.58,
         contact_area_m2: 0.2,
     })
+}
+
+/// The seat variants: the paper's linear seat first.
+pub const SEAT_KINDS: [&str; 2] = ["linear", "suspension"];
+
+/// The `suspension` seat variant: a mechanical suspension seat with
+/// friction and end stops on the paper's spring k_s = 12 kN/m [T1]. The
+/// other values are ridelab's illustration of such a seat (issue 20), not a
+/// measured one: compression and rebound damping 400 and 800 N s/m (damping
+/// ratios 0.2 and 0.4 on the 85 kg seat body), 30 N of friction smoothed
+/// over 0.01 m/s, a 100 mm stroke about mid-ride (weight-adjusted) and
+/// rubber buffers of 200 kN/m and 400 N s/m.
+pub fn suspension_seat() -> Element {
+    Element::SuspensionSeat(SuspensionSeat {
+        stiffness_n_per_m: Some(1.2e4),
+        spring_table: None,
+        compression_damping_n_s_per_m: 400.0,
+        rebound_damping_n_s_per_m: 800.0,
+        friction_n: 30.0,
+        friction_smoothing_m_per_s: Some(0.01),
+        stroke_m: 0.1,
+        height_adjustment_m: 0.0,
+        stop_stiffness_n_per_m: 2.0e5,
+        stop_damping_n_s_per_m: 400.0,
+        ride_compression_m: None,
+    })
+}
+
+fn seats() -> MountVariants {
+    let suspension = MountVariant {
+        description: "suspension seat: the paper's spring, compression/rebound damping, friction, 100 mm stroke with end stops".into(),
+        source: "[A] k_s [T1]; damping, friction, stroke and stops illustrative of mechanical suspension seats (ridelab, issue 20), not a measured seat".into(),
+        elements: BTreeMap::from([("seat suspension".to_string(), suspension_seat())]),
+    };
+    MountVariants {
+        default: SEAT_KINDS[0].into(),
+        order: SEAT_KINDS.map(String::from).to_vec(),
+        variants: BTreeMap::from([(SEAT_KINDS[1].to_string(), suspension)]),
+    }
 }
 
 /// The preset vehicle, default mount kind `tri`.
@@ -263,6 +303,7 @@ pub fn vehicle() -> VehicleFile {
             order: MOUNT_KINDS.map(String::from).to_vec(),
             variants,
         }),
+        seats: Some(seats()),
         // model §6: ISO 8608 form, G_d(n0) = 3782.5e-6 m^3 [T3], w = 2.14 [T3], band
         // 0.01-10 cycle/m, independent tracks, seeded.
         terrain: Some(TerrainDefault { default: ridelab_terrain::TerrainSpec::jiao2020() }),
