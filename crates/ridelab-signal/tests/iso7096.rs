@@ -59,3 +59,33 @@ fn a_seed_gives_the_same_signal_and_another_seed_another() {
     assert_ne!(a, synthesise(c, 100.0, 30.0, 8).unwrap());
     assert!(synthesise(c, 100.0, 0.01, 7).is_err());
 }
+
+/// The displacement of `synthesise_motion` has the synthesised acceleration
+/// as its second derivative: bin by bin of their DFTs, `A_k = -(2 pi f_k)^2 D_k`
+/// (to 1e-9 of the largest bin); the acceleration is `synthesise`'s for the
+/// same arguments, and the displacement has zero mean.
+#[test]
+fn motion_displacement_is_the_double_integral_of_the_acceleration() {
+    let fs = 256.0;
+    let t = 20.0;
+    for class in &CLASSES {
+        let m = ridelab_signal::iso7096::synthesise_motion(class, fs, t, 7).unwrap();
+        assert_eq!(m.acceleration_m_per_s2, ridelab_signal::iso7096::synthesise(class, fs, t, 7).unwrap());
+        let mut planner = realfft::RealFftPlanner::<f64>::new();
+        let fft = planner.plan_fft_forward(m.displacement_m.len());
+        let spectrum = |x: &[f64]| {
+            let mut input = x.to_vec();
+            let mut out = fft.make_output_vec();
+            fft.process(&mut input, &mut out).unwrap();
+            out
+        };
+        let (d, a) = (spectrum(&m.displacement_m), spectrum(&m.acceleration_m_per_s2));
+        let largest = a.iter().map(|c| c.norm()).fold(0.0, f64::max);
+        for (k, (dk, ak)) in d.iter().zip(&a).enumerate() {
+            let w = 2.0 * std::f64::consts::PI * k as f64 / t;
+            let miss = (*ak + *dk * (w * w)).norm();
+            assert!(miss < 1e-9 * largest, "{} bin {k}: {miss:.3e} of {largest:.3e}", class.name);
+        }
+        assert!(d[0].norm() < 1e-9 * largest, "{}: zero mean", class.name);
+    }
+}

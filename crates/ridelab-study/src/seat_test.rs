@@ -8,8 +8,9 @@
 //! preset's `seat suspension`, with any seat variant applied). On the rig
 //! it joins one vertical body, the test mass, to the platform, the ground
 //! input of a one-DOF vehicle built here ([`rig_vehicle`]): the platform's
-//! displacement is the terrain under it at 1 m/s, sampled at the run's
-//! sample rate and interpolated linearly. The seat's element is taken as
+//! displacement is the terrain under it at 1 m/s, sampled at
+//! [`PLATFORM_OVERSAMPLING`] times the run's sample rate and interpolated
+//! linearly. The seat's element is taken as
 //! it is, so a weight-adjusted suspension seat finds its ride position
 //! under the test mass ([`ridelab_model::elements::SuspensionSeat`]). The
 //! runs use the default integrator (exponential, default tolerance).
@@ -30,7 +31,7 @@
 //! The test mass is replaced by the inert mass (75 kg by default, ISO
 //! 10326-1's), and the platform moves as `A*sin(2 pi f t)` at a grid of
 //! frequencies (a stepped sine sweep, [`DampingTest`]). At each
-//! frequency the run settles for `max(settle, 10 periods)` and the
+//! frequency the run settles for `max(settle, 20 periods)` and the
 //! transmissibility is the ratio of the fundamental amplitudes of the mass's
 //! and the platform's accelerations over the next 10 periods (least-squares
 //! fit of a sine, a cosine and a constant). The peak of the coarse grid is
@@ -350,6 +351,16 @@ pub fn rig_vehicle(seat: &SeatUnderTest, mass_kg: f64) -> VehicleFile {
     }
 }
 
+/// The platform's displacement is sampled this many times per output
+/// sample. Interpolated linearly, its velocity is a staircase whose steps
+/// (`a/fs`) a smoothed friction of scale `v_s` responds to. On the
+/// preset's suspension seat under EM1 with its stops hit (the test
+/// `end_stop_runs_with_the_default_integrator_match_a_reference`), SEAT
+/// was 1.3 % below a DOPRI5 reference at 1x, 0.2 % at 8x and 0.05 % at 32x
+/// (the reference itself moving by 0.03 % from 8x to 32x); 16x costs about
+/// half of a seat test's time at 32x.
+pub const PLATFORM_OVERSAMPLING: usize = 16;
+
 /// The platform under the rig: displacement samples `d` at `fs`, as a
 /// profile travelled at 1 m/s from x = 0.
 fn platform(d: Vec<f64>, fs: f64) -> Result<Profile, TerrainError> {
@@ -529,16 +540,18 @@ fn class_run(
     seed: u64,
 ) -> Result<SeatRun, SeatTestError> {
     let fs = request.sample_rate_hz;
+    let fp = fs * PLATFORM_OVERSAMPLING as f64;
     // One period of the motion is the statistics window; the run starts
     // `settle` before it on the same periodic motion.
     let period_s = request.duration_s - request.settle_s;
-    let motion = iso7096::synthesise_motion(class, fs, period_s, seed)?;
+    let motion = iso7096::synthesise_motion(class, fp, period_s, seed)?;
     let np = motion.displacement_m.len();
-    let n = (request.duration_s * fs).round() as usize + 1;
-    let shift = np - ridelab_comfort::first_sample_at(request.settle_s, fs) % np;
+    let n = (request.duration_s * fp).round() as usize + 1;
+    let shift = np - ridelab_comfort::first_sample_at(request.settle_s, fp) % np;
     let periodic = |x: &[f64]| (0..n).map(|k| x[(k + shift) % np]).collect::<Vec<f64>>();
-    let a_platform = periodic(&motion.acceleration_m_per_s2);
-    let profile = platform(periodic(&motion.displacement_m), fs)?;
+    let a_platform: Vec<f64> =
+        periodic(&motion.acceleration_m_per_s2).into_iter().step_by(PLATFORM_OVERSAMPLING).collect();
+    let profile = platform(periodic(&motion.displacement_m), fp)?;
     let what = || format!("class {} run with seed {seed}", class.name);
     let rig = RigSettings {
         integrator: request.solver.integrator(),
@@ -618,13 +631,14 @@ fn damping_point(
 ) -> Result<(f64, usize), SeatTestError> {
     let fs = rig.sample_rate_hz;
     let period = 1.0 / f_hz;
-    let settle = rig.settle_s.max(10.0 * period);
+    let settle = rig.settle_s.max(20.0 * period);
     let measure = 10.0 * period;
     let duration = settle + measure;
-    let n = (duration * fs).ceil() as usize + 2;
+    let fp = fs * PLATFORM_OVERSAMPLING as f64;
+    let n = (duration * fp).ceil() as usize + 2;
     let w = 2.0 * std::f64::consts::PI * f_hz;
-    let d: Vec<f64> = (0..n).map(|k| amplitude_m * (w * k as f64 / fs).sin()).collect();
-    let profile = platform(d, fs)?;
+    let d: Vec<f64> = (0..n).map(|k| amplitude_m * (w * k as f64 / fp).sin()).collect();
+    let profile = platform(d, fp)?;
     let run = run_rig(asm, &profile, duration, RigSettings { settle_s: settle, ..rig })
         .map_err(|source| SeatTestError::Run { what: format!("damping test at {f_hz:.3} Hz"), source })?;
     let k0 = ridelab_comfort::first_sample_at(settle, fs);

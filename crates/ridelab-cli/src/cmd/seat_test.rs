@@ -132,7 +132,9 @@ fn lift(e: SeatTestError) -> anyhow::Error {
         SeatTestError::Field { field, reason } => {
             anyhow::Error::new(super::UsageError(format!("option {}: {reason}", flag_of(&field))))
         }
-        SeatTestError::Signal(s) => anyhow::Error::new(super::UsageError(format!("option --class: {s}"))),
+        SeatTestError::Signal(ridelab_signal::SignalError::BadOption { option: "class", reason }) => {
+            anyhow::Error::new(super::UsageError(format!("option --class: {reason}")))
+        }
         SeatTestError::Scenario(s) => super::scenario_flags::lift(s),
         other => anyhow::Error::new(other),
     }
