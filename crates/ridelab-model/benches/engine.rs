@@ -1,7 +1,8 @@
 //! Engine benchmarks: one RHS evaluation of the preset, and one 60 s run per
 //! mount kind (all five) and integrator (DOPRI5 at rtol 1e-6, the
 //! exponential integrator at its default step) on the preset's random
-//! terrain read from CSV.
+//! terrain read from CSV; and the `hpi` run with the preset's linear and
+//! suspension seats (`seat_60s`).
 //!
 //! `cargo bench -p ridelab-model --bench engine`
 
@@ -61,6 +62,20 @@ fn bench(c: &mut Criterion) {
                 b.iter(|| simulate(&asm, Some(&profile), &cfg).unwrap().stats.steps)
             });
         }
+    }
+    g.finish();
+    // Issue 20's target: the suspension seat's 60 s run against the linear
+    // seat's, same mount (hpi), terrain and default integrator.
+    let mut g = c.benchmark_group("seat_60s");
+    g.sample_size(10);
+    for seat in ["linear", "suspension"] {
+        let label = VehicleFile::preset_label("jiao2020");
+        let v = by_name("jiao2020").unwrap().with_seat(seat, &label).unwrap();
+        let asm = Assembly::new(&v, Some("hpi"), &label).unwrap();
+        let cfg = RunConfig { record_dofs: Some(vec![0, 5, 7]), ..Default::default() };
+        g.bench_function(format!("hpi_{seat}_seat"), |b| {
+            b.iter(|| simulate(&asm, Some(&profile), &cfg).unwrap().stats.steps)
+        });
     }
     g.finish();
 }

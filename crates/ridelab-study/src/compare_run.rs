@@ -103,6 +103,11 @@ pub struct CalibrationReport {
     pub metric: Metric,
     /// Where the target comes from.
     pub origin: String,
+    /// The seat the calibration ran with when the comparison runs another
+    /// one (`--seat`): the vehicle's default seat, whose published value the
+    /// target is, so that the ground is the same for every seat.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seat: Option<String>,
 }
 
 /// The `config` block of a comparison: the settings every variant ran with.
@@ -317,11 +322,24 @@ pub fn run(pc: &PreparedComparison, hooks: &CompareHooks<'_>) -> Result<CompareR
     let mut scale = 1.0;
     if let Some(plan) = &pc.calibration {
         let p0 = pc.prepared.profile(0, 1.0)?;
+        // A published target is the default seat's: calibrate on it.
+        let default_seat = s
+            .seat
+            .as_ref()
+            .and(vehicle.seats.as_ref())
+            .map(|m| m.default.clone())
+            .filter(|d| s.seat.as_ref() != Some(d));
+        let on_default_seat = match &default_seat {
+            Some(_) => Some(crate::scenario::Scenario { seat: None, ..s.clone() }.load_vehicle()?.0),
+            None => None,
+        };
+        let calibration_vehicle = on_default_seat.as_ref().unwrap_or(vehicle);
         let single = CompareSpec { keep_series: false, ..spec.clone() };
         let t = &plan.target;
         let c = calibrate_scale(t.value, CALIBRATION_REL_TOL, CALIBRATION_MAX_RUNS, |k| {
             let p = p0.clone().map(|p| p.scaled(k)).transpose().map_err(|e| e.to_string())?;
-            let r = run_mount(vehicle, label, &plan.mount, p.as_ref(), &single).map_err(|e| e.to_string())?;
+            let r = run_mount(calibration_vehicle, label, &plan.mount, p.as_ref(), &single)
+                .map_err(|e| e.to_string())?;
             t.metric_of(&r)
         })
         .map_err(|e| {
@@ -338,6 +356,7 @@ pub fn run(pc: &PreparedComparison, hooks: &CompareHooks<'_>) -> Result<CompareR
             response: t.response.clone(),
             metric: t.metric,
             origin: plan.origin.clone(),
+            seat: default_seat,
         });
     }
     let noop = |_: &str, _: bool| {};

@@ -191,3 +191,31 @@ fn end_stop_runs_with_the_default_integrator_match_a_reference() {
         "{contacts} contacts against {ref_contacts}"
     );
 }
+
+/// The seat a_w of a 10 s `hpi` run of the preset with `vehicle`.
+fn seat_aw(vehicle: VehicleSource) -> f64 {
+    let s = ridelab_study::scenario::Scenario {
+        vehicle,
+        mount: Some("hpi".into()),
+        duration_s: 10.0,
+        settle_s: 2.0,
+        ..Default::default()
+    };
+    let r = ridelab_study::simulate::simulate(&s).unwrap();
+    r.responses["seat_heave"].weighted_rms.unwrap()
+}
+
+#[test]
+fn suspension_seat_reduces_to_the_linear_seat() {
+    // Equal compression and rebound damping, no friction, stops out of reach:
+    // the law is the Kelvin-Voigt seat's, and so is the run in the full roller.
+    let reduced = preset_with(|s| {
+        s.compression_damping_n_s_per_m = C;
+        s.rebound_damping_n_s_per_m = C;
+        s.friction_n = 0.0;
+        s.stroke_m = 10.0;
+    });
+    let linear = seat_aw(VehicleSource::Preset("jiao2020".into()));
+    let suspension = seat_aw(reduced);
+    assert!((suspension - linear).abs() < 1e-6 * linear, "{suspension} against {linear}");
+}

@@ -158,12 +158,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 fn calibration_line(report: &CompareReport, vehicle: &ridelab_model::VehicleFile) -> Option<String> {
     match &report.calibration {
         Some(c) => Some(format!(
-            "calibrated: roughness scale {:.5} makes {}'s {}.{} {:.4} ({}; {} runs, residual {:+.3} %)",
+            "calibrated: roughness scale {:.5} makes {}'s {}.{} {:.4}{} ({}; {} runs, residual {:+.3} %)",
             c.result.scale,
             c.mount,
             c.response,
             c.metric.key(),
             c.result.value,
+            c.seat.as_ref().map(|s| format!(" with the default seat `{s}`")).unwrap_or_default(),
             c.origin,
             c.result.iterates.len(),
             c.result.relative_residual_percent
