@@ -43,6 +43,7 @@ __all__ = [
     "frf",
     "terrain",
     "evaluate",
+    "seat_test",
     "study",
     "to_dataframe",
 ]
@@ -279,6 +280,53 @@ def frf(
     req = _vehicle("frf", preset, vehicle, set)
     req.update(mount=mount, velocity_rms=velocity_rms, f_min=f_min, f_max=f_max, points=points, speed=speed)
     return json.loads(_ridelab.frf(_dumps(req)))
+
+
+def seat_test(
+    preset: Optional[str] = None,
+    vehicle: Union[PathLike, Dict[str, Any], None] = None,
+    *,
+    set: Optional[Mapping[str, Any]] = None,
+    seat: Optional[str] = None,
+    connection: Optional[str] = None,
+    seat_class: str = "EM5",
+    runs: int = 3,
+    duration: float = 60.0,
+    settle: float = 5.0,
+    seed: int = 1,
+    test_mass: Optional[float] = None,
+    damping_test: bool = True,
+    inert_mass: float = 75.0,
+    damping_amplitude: Optional[float] = None,
+) -> Dict[str, Any]:
+    """A seat on a virtual shaker after EN ISO 7096 and ISO 10326-1:
+    ``ridelab seat-test --json``.
+
+    The seat is the vehicle's seat connection (``connection``; default its
+    only ``suspension_seat``, else its only connection named ``seat...``)
+    with seat variant ``seat`` applied. ``seat_class`` is the input class
+    ``EM1`` to ``EM9``; ``runs`` seeded runs of ``duration`` s (statistics
+    from ``settle`` s) with the ``test_mass`` kg (default: the body above the
+    seat) give the SEAT factor (Wk). The damping test uses ``inert_mass`` kg
+    and a platform amplitude of ``damping_amplitude`` m (default 20 % of the
+    stroke). Returns the report's dict: ``seat_factor``, ``runs``,
+    ``damping_test`` (``resonance_hz``, ``transmissibility``, the curve),
+    ``end_stop_contacts``.
+    """
+    req = _vehicle("seat_test", preset, vehicle, set)
+    test: Dict[str, Any] = {
+        "seat": seat,
+        "connection": connection,
+        "class": seat_class,
+        "runs": runs,
+        "duration_s": duration,
+        "settle_s": settle,
+        "seed": seed,
+        "test_mass_kg": test_mass,
+        "damping_test": {"enabled": bool(damping_test), "inert_mass_kg": inert_mass, "amplitude_m": damping_amplitude},
+    }
+    req["test"] = test
+    return json.loads(_ridelab.seat_test(_dumps(req)))
 
 
 def terrain(length: float, **terrain_options: Any) -> Dict[str, Any]:

@@ -249,3 +249,22 @@ def test_evaluate_iso2631_5_equals_the_cli(cli_json, tmp_path):
         ridelab.evaluate(az, fs, iso2631_5={"age": 30})
     with pytest.raises(TypeError, match="iso2631_5: expected a bool"):
         ridelab.evaluate(az, fs, iso2631_5="yes")
+
+
+def test_seat_test_equals_the_cli_on_another_vehicle(cli_json):
+    path = str(CAB_CHASSIS)
+    py = ridelab.seat_test(vehicle=path, seat="suspension", seat_class="EM6", runs=2, duration=15)
+    cli = cli_json("seat-test", "--vehicle", path, "--seat", "suspension", "--class", "EM6", "--runs", "2", "--duration", "15")
+    py.pop("wall_time_s")
+    cli.pop("wall_time_s")
+    assert py == cli
+    assert py["connection"] == "seat_suspension" and len(py["runs"]) == 2
+    assert py["damping_test"]["resonance_hz"] > 0
+
+
+def test_seat_test_bad_input_raises_the_cli_message(cli):
+    with pytest.raises(ValueError) as e:
+        ridelab.seat_test(seat_class="EM10")
+    assert "no input spectral class `EM10`; the classes are EM1" in str(e.value)
+    code, _, err = cli("seat-test", "--class", "EM10")
+    assert code == 2 and "no input spectral class `EM10`" in err

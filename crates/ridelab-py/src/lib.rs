@@ -485,6 +485,40 @@ fn evaluate(py: Python<'_>, request: &str, data: &[u8]) -> PyResult<String> {
     Ok(json(&report)?)
 }
 
+#[derive(Deserialize)]
+struct SeatTestCall {
+    #[serde(flatten)]
+    vehicle: VehicleCall,
+    /// The request's other fields ([`SeatTestRequest`]'s serde form, without `vehicle`).
+    #[serde(default)]
+    test: serde_json::Value,
+}
+
+/// A seat on a virtual shaker (`ridelab seat-test --json`).
+#[pyfunction]
+fn seat_test(py: Python<'_>, request: &str) -> PyResult<String> {
+    use ridelab_study::seat_test::{SeatTestError, SeatTestRequest};
+    let call: SeatTestCall = parse(request, "seat_test")?;
+    let mut req: SeatTestRequest = match call.test {
+        serde_json::Value::Null => SeatTestRequest::default(),
+        v => serde_path_to_error::deserialize(v).map_err(|e| {
+            let path = e.path().to_string();
+            Failure::Input(format!("seat_test: {path}: {}", e.into_inner()))
+        })?,
+    };
+    req.vehicle = if call.vehicle.set.is_empty() {
+        call.vehicle.source()?
+    } else {
+        ridelab_study::scenario::VehicleSource::Inline(Box::new(call.vehicle.load()?.0))
+    };
+    let report = py.detach(|| ridelab_study::seat_test::seat_test(&req)).map_err(|e| match e {
+        SeatTestError::Scenario(s) => scenario_failure(s),
+        e @ (SeatTestError::Run { .. } | SeatTestError::Comfort(_)) => Failure::Run(chain(&e)),
+        e => Failure::Input(chain(&e)),
+    })?;
+    Ok(json(&report)?)
+}
+
 /// The extension module.
 #[pymodule]
 fn _ridelab(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -498,6 +532,7 @@ fn _ridelab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(frf, m)?)?;
     m.add_function(wrap_pyfunction!(terrain, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(seat_test, m)?)?;
     study::register(m)?;
     Ok(())
 }
