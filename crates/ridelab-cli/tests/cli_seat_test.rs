@@ -68,6 +68,8 @@ fn seat_test_json_has_the_issues_keys_on_a_non_preset_seat() {
     let written: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("seat_test.json")).unwrap()).unwrap();
     assert_eq!(written["seat_factor"], v["seat_factor"]);
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("Damping test") && html.contains("<svg"), "report.html");
     for f in ["seat_transmissibility.svg", "seat_transmissibility.png"] {
         assert!(std::fs::metadata(out.join(f)).unwrap().len() > 1000, "{f}");
     }

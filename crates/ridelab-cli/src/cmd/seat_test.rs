@@ -7,6 +7,7 @@
 use super::vehicle_args::VehicleArgs;
 use anyhow::Context;
 use ridelab_report::{write_figure, Figure, FigureKind, LinePlot, Scale, Series};
+use ridelab_report::{write_html, HtmlReport, Section, Table};
 use ridelab_study::scenario::{IntegratorKind, SolverRequest};
 use ridelab_study::seat_test::{seat_test, DampingTest, SeatTestError, SeatTestReport, SeatTestRequest};
 use std::path::PathBuf;
@@ -62,7 +63,7 @@ pub struct Args {
     /// Print the report as JSON on stdout.
     #[arg(long)]
     json: bool,
-    /// Write seat_test.json and the transmissibility plot (SVG and PNG) here.
+    /// Write seat_test.json, the transmissibility plot (SVG and PNG) and report.html here.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
 }
@@ -160,6 +161,7 @@ fn write_out(report: &SeatTestReport, dir: &std::path::Path) -> anyhow::Result<(
     let json = dir.join("seat_test.json");
     ridelab_io::write_atomic::<anyhow::Error>(&json, |w| Ok(serde_json::to_writer_pretty(w, report)?))
         .with_context(|| format!("writing {}", json.display()))?;
+    let mut figures = Vec::new();
     if let Some(d) = &report.damping_test {
         let fig = Figure {
             file_stem: "seat_transmissibility".into(),
@@ -183,9 +185,105 @@ fn write_out(report: &SeatTestReport, dir: &std::path::Path) -> anyhow::Result<(
                 )],
             }),
         };
-        write_figure(&fig, dir).with_context(|| format!("plot {}", fig.file_stem))?;
+        figures.push(write_figure(&fig, dir).with_context(|| format!("plot {}", fig.file_stem))?);
     }
+    let html = dir.join("report.html");
+    write_html(&html_report(report, figures), &html)
+        .with_context(|| format!("writing {}", html.display()))?;
     Ok(())
+}
+
+/// The report page: the runs, the damping test with its plot, the warnings.
+fn html_report(r: &SeatTestReport, figures: Vec<ridelab_report::WrittenFigure>) -> HtmlReport {
+    let runs = Table {
+        caption: format!(
+            "Class {} runs: Wk-weighted r.m.s. of the platform and the test mass, SEAT",
+            r.class
+        ),
+        header: [
+            "seed",
+            "platform a_w (m/s²)",
+            "seat a_w (m/s²)",
+            "SEAT (-)",
+            "end-stop contacts",
+            "stroke used (%)",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows: r
+            .runs
+            .iter()
+            .map(|run| {
+                vec![
+                    run.seed.to_string(),
+                    format!("{:.4}", run.platform_aw_m_per_s2),
+                    format!("{:.4}", run.seat_aw_m_per_s2),
+                    format!("{:.4}", run.seat_factor),
+                    run.end_stops.map_or("-".into(), |e| e.end_stop_contacts.to_string()),
+                    run.end_stops.map_or("-".into(), |e| format!("{:.0}", 100.0 * e.stroke_used_fraction)),
+                ]
+            })
+            .collect(),
+    };
+    let mut sections = vec![Section {
+        heading: "SEAT factor (EN ISO 7096, ISO 10326-1)".into(),
+        paragraphs: vec![format!(
+            "SEAT {:.3}, the mean of {} runs; their spread is {:.1} % ({} ISO 10326-1's 5 %).",
+            r.seat_factor,
+            r.runs.len(),
+            100.0 * r.runs_spread,
+            if r.runs_agree { "within" } else { "above" }
+        )],
+        tables: vec![runs],
+        figures: Vec::new(),
+    }];
+    if let Some(d) = &r.damping_test {
+        sections.push(Section {
+            heading: "Damping test (ISO 10326-1)".into(),
+            paragraphs: vec![format!(
+                "{} kg inert mass, platform amplitude {:.1} mm: transmissibility {:.3} at {:.3} Hz ({} frequencies, {} end-stop contacts).",
+                d.inert_mass_kg,
+                1e3 * d.amplitude_m,
+                d.transmissibility,
+                d.resonance_hz,
+                d.frequency_hz.len(),
+                d.end_stop_contacts
+            )],
+            tables: Vec::new(),
+            figures,
+        });
+    }
+    if !r.warnings.is_empty() {
+        sections.push(Section {
+            heading: "Warnings".into(),
+            paragraphs: r.warnings.clone(),
+            ..Section::default()
+        });
+    }
+    HtmlReport {
+        title: format!("ridelab seat-test: {} `{}`", r.vehicle, r.connection),
+        subtitle: format!(
+            "{}{} on a rigid shaker platform, class {}",
+            r.element,
+            r.seat.as_deref().map(|v| format!(" (seat `{v}`)")).unwrap_or_default(),
+            r.class
+        ),
+        incomplete: None,
+        parameters: vec![
+            (
+                "class".into(),
+                format!(
+                    "{} ({:.2} m/s² over {}-{} Hz)",
+                    r.class, r.class_band_rms_m_per_s2, r.class_band_hz[0], r.class_band_hz[1]
+                ),
+            ),
+            ("test mass".into(), format!("{} kg", r.test_mass_kg)),
+            ("runs".into(), r.runs.len().to_string()),
+        ],
+        provenance: vec![("vehicle".into(), r.vehicle.clone())],
+        sections,
+        version: env!("CARGO_PKG_VERSION").into(),
+    }
 }
 
 fn text(r: &SeatTestReport) -> String {
