@@ -7,6 +7,7 @@ use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::bar_chart::BarChart;
+use crate::category_map::{CategoryMap, PreparedMap};
 use crate::line_plot::PreparedLine;
 use crate::{font, raster, style, LinePlot, PlotGrid, ReportError};
 
@@ -19,6 +20,8 @@ pub enum FigureKind {
     Bar(BarChart),
     /// Several line plots in a grid.
     Grid(PlotGrid),
+    /// A map of categories over two axes.
+    Map(CategoryMap),
 }
 
 /// A figure to be written as `<file_stem>.svg` and `<file_stem>.png`.
@@ -53,6 +56,7 @@ enum Prepared {
     Line(PreparedLine),
     Bar((f64, f64)),
     Grid(Vec<PreparedLine>),
+    Map(PreparedMap),
 }
 
 impl Figure {
@@ -62,13 +66,14 @@ impl Figure {
             FigureKind::Line(p) => &p.title,
             FigureKind::Bar(b) => &b.title,
             FigureKind::Grid(g) => &g.title,
+            FigureKind::Map(m) => &m.title,
         }
     }
 
     /// Pixel size (width, height) of the rendered figure.
     pub fn size(&self) -> (u32, u32) {
         match &self.kind {
-            FigureKind::Line(_) | FigureKind::Bar(_) => style::SINGLE_SIZE,
+            FigureKind::Line(_) | FigureKind::Bar(_) | FigureKind::Map(_) => style::SINGLE_SIZE,
             FigureKind::Grid(g) => {
                 let cols = g.cols.max(1) as u32;
                 let w = if cols == 1 { style::SINGLE_SIZE.0 } else { style::GRID_COL_PX * cols };
@@ -95,6 +100,7 @@ impl Figure {
         Ok(match &self.kind {
             FigureKind::Line(p) => Prepared::Line(p.prepare(&self.file_stem, w)?),
             FigureKind::Bar(b) => Prepared::Bar(b.prepare(&self.file_stem)?),
+            FigureKind::Map(m) => Prepared::Map(m.prepare(&self.file_stem)?),
             FigureKind::Grid(g) => {
                 if g.rows == 0 || g.cols == 0 {
                     return Err(self.invalid(format!("grid `{}` has {} x {} cells", g.title, g.rows, g.cols)));
@@ -128,6 +134,7 @@ impl Figure {
         match (&self.kind, prepared) {
             (FigureKind::Line(p), Prepared::Line(pp)) => p.draw(pp, root, joined, &err)?,
             (FigureKind::Bar(b), Prepared::Bar(y)) => b.draw(*y, root, &err)?,
+            (FigureKind::Map(m), Prepared::Map(pm)) => m.draw(pm, root, &err)?,
             (FigureKind::Grid(g), Prepared::Grid(pps)) => {
                 let area = if g.title.is_empty() {
                     root.clone()

@@ -44,6 +44,7 @@
 
 mod axis;
 mod bar_chart;
+mod category_map;
 mod error;
 mod figure;
 pub mod font;
@@ -56,6 +57,7 @@ pub mod style;
 
 pub use axis::MAX_LOG_DECADES;
 pub use bar_chart::{BarChart, BarGroup};
+pub use category_map::CategoryMap;
 pub use error::ReportError;
 pub use figure::{write_figure, Figure, FigureKind, WrittenFigure};
 pub use grid::PlotGrid;

@@ -64,6 +64,26 @@ pub enum DrumMode {
 }
 
 impl DrumMode {
+    /// Every mode, in the order of the regimes (`mode as u8` is its index).
+    pub const ALL: [DrumMode; 5] = [
+        DrumMode::Contact,
+        DrumMode::PartialUplift,
+        DrumMode::DoubleJump,
+        DrumMode::Rocking,
+        DrumMode::Chaotic,
+    ];
+
+    /// The mode's key in JSON (`contact`, `partial_uplift`, ...).
+    pub fn key(self) -> &'static str {
+        match self {
+            DrumMode::Contact => "contact",
+            DrumMode::PartialUplift => "partial_uplift",
+            DrumMode::DoubleJump => "double_jump",
+            DrumMode::Rocking => "rocking",
+            DrumMode::Chaotic => "chaotic",
+        }
+    }
+
     /// The mode in words.
     pub fn words(self) -> &'static str {
         match self {
@@ -346,5 +366,19 @@ impl SampleSink for CompactionMeter<'_> {
         self.compression.push(delta / m);
         self.unloaded.push(unloaded);
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod mode_key_tests {
+    use super::DrumMode;
+
+    /// `key` is the serde name and `ALL` is in declared order (`mode as u8`).
+    #[test]
+    fn keys_are_the_serde_names_in_order() {
+        for (i, m) in DrumMode::ALL.iter().enumerate() {
+            assert_eq!(serde_json::to_value(m).unwrap(), m.key());
+            assert_eq!(*m as usize, i);
+        }
     }
 }

@@ -279,6 +279,15 @@ goal = "maximise"
     // The best RMV is the double jump.
     let best = rep.best.as_ref().unwrap();
     assert_eq!(best.parameters["run.excitation.eccentric_moment_kg_m"].as_f64(), Some(5.0));
+    // The report draws the mode map and CMV against the stiffness.
+    let dir = std::env::temp_dir().join(format!("ridelab-mode-map-{}", std::process::id()));
+    ridelab_study::design::report::write_report(&rep, None, &dir).unwrap();
+    let svg = std::fs::read_to_string(dir.join("drum_mode_map.svg")).unwrap();
+    assert!(svg.contains("double jump") && svg.contains("in contact"), "the legend");
+    assert!(dir.join("cmv.png").exists());
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(html.contains("operating mode") && html.contains("drum_mode_map"), "report.html");
+    let _ = std::fs::remove_dir_all(&dir);
 
     let no_drum = format!(
         r#"[study]

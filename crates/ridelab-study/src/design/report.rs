@@ -82,6 +82,89 @@ fn main_effect(points: &[Point], path: &str, q: &Quantity, grid: bool) -> Series
     Series::new(path.to_string(), pts.iter().map(|p| p.0).collect(), pts.iter().map(|p| p.1).collect())
 }
 
+/// The drum's operating mode over a grid of two parameters (the points'
+/// `drum_mode`; None when no point has one), each axis on a log scale when
+/// its values are positive and span more than a decade, and CMV against the
+/// first parameter at up to five values of the second.
+fn mode_map(r: &StudyReport, paths: &[String]) -> Vec<Figure> {
+    use crate::compaction::DrumMode;
+    if !r.points.iter().any(|p| p.drum_mode.is_some()) {
+        return Vec::new();
+    }
+    let sorted = |i: usize| {
+        let mut v: Vec<f64> =
+            r.study.parameter[i].values.clone().unwrap_or_default().iter().filter_map(num).collect();
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    };
+    let (xs, ys) = (sorted(0), sorted(1));
+    let scale = |v: &[f64]| match (v.first(), v.last()) {
+        (Some(&lo), Some(&hi)) if lo > 0.0 && hi > 10.0 * lo => Scale::Log10,
+        _ => Scale::Linear,
+    };
+    let at = |p: &Point, i: usize| p.parameters.get(&paths[i]).and_then(num);
+    let mut cells = vec![None; xs.len() * ys.len()];
+    for p in r.points.iter().filter(|p| p.ok()) {
+        let (Some(x), Some(y)) = (at(p, 0), at(p, 1)) else { continue };
+        let (Some(i), Some(j)) = (xs.iter().position(|&v| v == x), ys.iter().position(|&v| v == y)) else {
+            continue;
+        };
+        cells[j * xs.len() + i] =
+            p.drum_mode.as_deref().and_then(|m| DrumMode::ALL.iter().position(|d| d.key() == m));
+    }
+    let mut out = vec![Figure {
+        file_stem: "drum_mode_map".into(),
+        kind: FigureKind::Map(ridelab_report::CategoryMap {
+            title: "The drum's operating mode".into(),
+            x_label: paths[0].clone(),
+            y_label: paths[1].clone(),
+            x_scale: scale(&xs),
+            y_scale: scale(&ys),
+            x: xs.clone(),
+            y: ys.clone(),
+            categories: DrumMode::ALL.iter().map(|m| m.words().to_string()).collect(),
+            cells,
+        }),
+    }];
+    // CMV against the first parameter at up to five values of the second.
+    let step = ys.len().div_ceil(5).max(1);
+    let series: Vec<Series> = ys
+        .iter()
+        .step_by(step)
+        .map(|&y| {
+            let mut pts: Vec<(f64, f64)> = r
+                .points
+                .iter()
+                .filter(|p| p.ok() && at(p, 1) == Some(y))
+                .filter_map(|p| Some((at(p, 0)?, *p.compaction.get("cmv")?)))
+                .collect();
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            Series::new(
+                format!("{} = {y}", paths[1]),
+                pts.iter().map(|p| p.0).collect(),
+                pts.iter().map(|p| p.1).collect(),
+            )
+        })
+        .filter(|s| !s.x.is_empty())
+        .collect();
+    if !series.is_empty() {
+        out.push(Figure {
+            file_stem: "cmv".into(),
+            kind: FigureKind::Line(LinePlot {
+                title: "CMV against parameter 1".into(),
+                x_label: paths[0].clone(),
+                y_label: "CMV (-)".into(),
+                x_scale: scale(&xs),
+                y_scale: Scale::Linear,
+                x_range: None,
+                series,
+            }),
+        });
+    }
+    out
+}
+
 fn figures(r: &StudyReport, q: Option<&Quantity>) -> Vec<Figure> {
     let mut out = Vec::new();
     let paths: Vec<String> = r.study.parameter.iter().map(|p| p.path.clone()).collect();
@@ -118,6 +201,9 @@ fn figures(r: &StudyReport, q: Option<&Quantity>) -> Vec<Figure> {
                     q.key(),
                     series,
                 ));
+            }
+            if grid && paths.len() == 2 {
+                out.extend(mode_map(r, &paths));
             }
         }
         (StudyKind::Optimise | StudyKind::Fit, _) => {
