@@ -71,7 +71,7 @@ impl CategoryMap {
             let t = t.ok_or_else(|| {
                 invalid(format!("map `{}`: a {name} value cannot be drawn on a {scale:?} axis", self.title))
             })?;
-            if t.windows(2).any(|w| !(w[1] > w[0])) {
+            if t.windows(2).any(|w| w[1] <= w[0]) {
                 return Err(invalid(format!(
                     "map `{}`: the {name} values must increase strictly",
                     self.title
