@@ -1,8 +1,9 @@
 //! Engine benchmarks: one RHS evaluation of the preset, and one 60 s run per
 //! mount kind (all five) and integrator (DOPRI5 at rtol 1e-6, the
 //! exponential integrator at its default step) on the preset's random
-//! terrain read from CSV; and the `hpi` run with the preset's linear and
-//! suspension seats (`seat_60s`).
+//! terrain read from CSV; the `hpi` run with the preset's linear and
+//! suspension seats (`seat_60s`); and the `tri` run with the drum's soil
+//! bilateral and unilateral (`lift_off_60s`).
 //!
 //! `cargo bench -p ridelab-model --bench engine`
 
@@ -76,6 +77,25 @@ fn bench(c: &mut Criterion) {
         g.bench_function(format!("hpi_{seat}_seat"), |b| {
             b.iter(|| simulate(&asm, Some(&profile), &cfg).unwrap().stats.steps)
         });
+    }
+    g.finish();
+    // Issue 21's target: the preset with its drum free to lift off
+    // (`unilateral` soil) against the paper's bilateral soil, `tri`, same
+    // terrain and default integrator (the run alone: no accuracy check).
+    let mut g = c.benchmark_group("lift_off_60s");
+    g.sample_size(10);
+    for unilateral in [false, true] {
+        let label = VehicleFile::preset_label("jiao2020");
+        let mut v = by_name("jiao2020").unwrap();
+        for c in &mut v.connections {
+            if let ridelab_model::elements::Element::ElastoplasticSoil(s) = &mut c.element {
+                s.unilateral = unilateral;
+            }
+        }
+        let asm = Assembly::new(&v, Some("tri"), &label).unwrap();
+        let cfg = RunConfig { record_dofs: Some(vec![0, 5, 7]), ..Default::default() };
+        let name = if unilateral { "tri_unilateral" } else { "tri_bilateral" };
+        g.bench_function(name, |b| b.iter(|| simulate(&asm, Some(&profile), &cfg).unwrap().stats.steps));
     }
     g.finish();
 }

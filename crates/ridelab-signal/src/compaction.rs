@@ -89,11 +89,21 @@ fn check(x: &[f64], fs: f64) -> Result<(), SignalError> {
 /// and phases, in the order given, and the mean square of the residual.
 fn fit(x: &[f64], fs: f64, f_hz: f64, orders: &[f64], n: usize) -> (Vec<Harmonic>, f64) {
     let m = 1 + 2 * orders.len();
+    // Each order's (sin, cos) at sample k by rotating the previous sample's
+    // (one complex product per order and sample instead of a `sin_cos`),
+    // taken afresh every RESYNC samples so that rounding cannot accumulate.
+    const RESYNC: usize = 256;
+    let omega: Vec<f64> = orders.iter().map(|h| 2.0 * PI * h * f_hz / fs).collect();
+    let step: Vec<(f64, f64)> = omega.iter().map(|w| w.sin_cos()).collect();
     let basis = |k: usize, out: &mut [f64]| {
-        let t = k as f64 / fs;
         out[0] = 1.0;
-        for (i, h) in orders.iter().enumerate() {
-            let (s, c) = (2.0 * PI * h * f_hz * t).sin_cos();
+        for (i, (&w, &(ds, dc))) in omega.iter().zip(&step).enumerate() {
+            let (s, c) = if k % RESYNC == 0 {
+                (w * k as f64).sin_cos()
+            } else {
+                let (s0, c0) = (out[1 + 2 * i], out[2 + 2 * i]);
+                (s0 * dc + c0 * ds, c0 * dc - s0 * ds)
+            };
             out[1 + 2 * i] = s;
             out[2 + 2 * i] = c;
         }
