@@ -270,7 +270,26 @@ pub struct MountVariants {
     pub variants: BTreeMap<String, MountVariant>,
 }
 
+/// `names` joined with commas, or `none` when there are none.
+fn listed(names: &[String], none: &str) -> String {
+    if names.is_empty() {
+        none.into()
+    } else {
+        names.join(", ")
+    }
+}
+
 impl MountVariants {
+    /// The names: the default first, then the variants (in `order` if given,
+    /// else alphabetically).
+    pub fn kinds(&self) -> Vec<String> {
+        if self.order.is_empty() {
+            std::iter::once(self.default.clone()).chain(self.variants.keys().cloned()).collect()
+        } else {
+            self.order.clone()
+        }
+    }
+
     /// Checks the set named `set` (`mounts` or `seats`) against the
     /// vehicle's connection names: (field, reason) of the first fault.
     fn validate(&self, set: &str, conn_names: &HashSet<&str>) -> Result<(), (String, String)> {
@@ -382,20 +401,12 @@ impl VehicleFile {
 
     /// Names of the mount kinds: the default first, then the variants.
     pub fn mount_kinds(&self) -> Vec<String> {
-        match &self.mounts {
-            None => Vec::new(),
-            Some(m) if !m.order.is_empty() => m.order.clone(),
-            Some(m) => std::iter::once(m.default.clone()).chain(m.variants.keys().cloned()).collect(),
-        }
+        self.mounts.as_ref().map_or_else(Vec::new, MountVariants::kinds)
     }
 
     /// Names of the seat variants: the default first, then the others.
     pub fn seat_kinds(&self) -> Vec<String> {
-        match &self.seats {
-            None => Vec::new(),
-            Some(m) if !m.order.is_empty() => m.order.clone(),
-            Some(m) => std::iter::once(m.default.clone()).chain(m.variants.keys().cloned()).collect(),
-        }
+        self.seats.as_ref().map_or_else(Vec::new, MountVariants::kinds)
     }
 
     /// This vehicle with seat variant `seat`: its elements replace those of
@@ -406,11 +417,7 @@ impl VehicleFile {
         let unknown = || VehicleError::UnknownSeat {
             path: path.to_path_buf(),
             requested: seat.to_string(),
-            available: if self.seat_kinds().is_empty() {
-                "(no seat variants)".into()
-            } else {
-                self.seat_kinds().join(", ")
-            },
+            available: listed(&self.seat_kinds(), "(no seat variants)"),
         };
         let m = self.seats.as_ref().ok_or_else(unknown)?;
         if seat == m.default {
@@ -444,11 +451,7 @@ impl VehicleFile {
         let unknown = || VehicleError::UnknownMount {
             path: path.to_path_buf(),
             requested: kind.to_string(),
-            available: if self.mount_kinds().is_empty() {
-                "(no mount variants)".into()
-            } else {
-                self.mount_kinds().join(", ")
-            },
+            available: listed(&self.mount_kinds(), "(no mount variants)"),
         };
         let m = self.mounts.as_ref().ok_or_else(unknown)?;
         if kind == m.default {
