@@ -268,3 +268,28 @@ def test_seat_test_bad_input_raises_the_cli_message(cli):
     assert "no input spectral class `EM10`; the classes are EM1" in str(e.value)
     code, _, err = cli("seat-test", "--class", "EM10")
     assert code == 2 and "no input spectral class `EM10`" in err
+
+
+def test_evaluate_seat_transmission_on_numpy_equals_the_cli(cli_json, tmp_path):
+    fs = 256.0
+    rng = np.random.default_rng(3)
+    floor = rng.normal(0, 1.0, int(60 * fs))
+    # A seat: a damped 2 Hz resonator driven by the floor (an exact linear filter: coherence near 1).
+    w, z, h = 2 * np.pi * 2.0, 0.2, 1 / fs
+    seat = np.zeros_like(floor)
+    x = v = 0.0
+    for k, a in enumerate(floor):
+        acc = -2 * z * w * v - w * w * x + a
+        v += h * acc
+        x += h * v
+        seat[k] = a - acc
+    path = tmp_path / "seat.csv"
+    with open(path, "w") as f:
+        f.write("time_s,seat,floor\n")
+        for k in range(floor.size):
+            f.write(f"{k / fs!r},{float(seat[k])!r},{float(floor[k])!r}\n")
+    cli = cli_json("evaluate", path, "--channel", "seat=seat:z", "--channel", "floor=floor:z", "--sample-rate", fs)
+    py = ridelab.evaluate({"seat": seat, "floor": floor}, fs, place={"seat": "seat:z", "floor": "floor:z"})
+    assert py["seat_transmission"] is not None
+    assert py["seat_transmission"] == cli["seat_transmission"]
+    assert py["seat_transmission"]["seat_factor"] == py["channels"]["seat"]["weighted_rms"] / py["channels"]["floor"]["weighted_rms"]

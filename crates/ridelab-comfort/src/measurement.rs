@@ -104,46 +104,55 @@ pub const SEAT_MIN_INPUT: f64 = 1e-4;
 /// ... and the coherence at least this (ridelab's bound).
 pub const SEAT_MIN_COHERENCE: f64 = 0.5;
 
+/// SEAT and the seat's transmissibility from evaluated channels (name,
+/// place, evaluation) whose samples (m/s², at `fs` Hz) `samples` gives by
+/// name: None unless there are a `seat:z` and a `floor:z` channel of the
+/// same weighting judged by ISO 2631-1 (Wk by default). What `evaluate`
+/// reports as `seat_transmission`, for a file or for arrays.
+pub fn seat_transmission_of<'a>(
+    channels: &[(String, ChannelPlace, ChannelEvaluation)],
+    samples: impl Fn(&str) -> Option<&'a [f64]>,
+    fs: f64,
+) -> Option<Result<SeatTransmission, ComfortError>> {
+    let find = |location: Location| {
+        let place = ChannelPlace { location, axis: Axis::Z };
+        channels.iter().find(|(_, p, _)| *p == place)
+    };
+    let ((seat, _, es), (floor, _, ef)) = (find(Location::Seat)?, find(Location::Floor)?);
+    if es.weighting != ef.weighting || !es.weighting.judged_by_iso2631_1() {
+        return None;
+    }
+    let k0 = crate::first_sample_at(es.stats_start_s, fs);
+    let (y, x) = (&samples(seat)?[k0..], &samples(floor)?[k0..]);
+    let eight_s = (8.0 * fs) as usize;
+    let m = if x.len() >= 4 * eight_s { eight_s } else { (x.len() / 4).max(16) };
+    let m = 1usize << (usize::BITS - 1 - m.leading_zeros());
+    let t = match ridelab_signal::transfer::transfer_h1(x, y, fs, m) {
+        Ok(t) => t,
+        Err(e) => return Some(Err(e.into())),
+    };
+    let (band_lo, band_hi) = SEAT_RESONANCE_BAND_HZ;
+    let k = (0..t.frequency_hz.len())
+        .filter(|&k| t.frequency_hz[k] >= band_lo && t.frequency_hz[k] <= band_hi)
+        .filter(|&k| t.input_relative[k] >= SEAT_MIN_INPUT && t.coherence[k] >= SEAT_MIN_COHERENCE)
+        .max_by(|&a, &b| t.magnitude[a].total_cmp(&t.magnitude[b]))?;
+    Some(Ok(SeatTransmission {
+        seat_channel: seat.clone(),
+        floor_channel: floor.clone(),
+        seat_factor: if ef.weighted_rms > 0.0 { es.weighted_rms / ef.weighted_rms } else { f64::INFINITY },
+        resonance_hz: t.frequency_hz[k],
+        transmissibility: t.magnitude[k],
+        coherence: t.coherence[k],
+        segment_s: m as f64 / fs,
+    }))
+}
+
 impl Measurement {
     /// SEAT and the seat's transmissibility, if the file has a `seat:z` and a
-    /// `floor:z` channel of the same weighting (over the statistics window).
+    /// `floor:z` channel of the same weighting (over the statistics window;
+    /// [`seat_transmission_of`]).
     pub fn seat_transmission(&self) -> Option<Result<SeatTransmission, ComfortError>> {
-        let find = |location: Location| {
-            let place = ChannelPlace { location, axis: Axis::Z };
-            self.channels.iter().find(|(_, p, _)| *p == place)
-        };
-        let ((seat, _, es), (floor, _, ef)) = (find(Location::Seat)?, find(Location::Floor)?);
-        if es.weighting != ef.weighting || !es.weighting.judged_by_iso2631_1() {
-            return None;
-        }
-        let fs = self.sample_rate_hz;
-        let k0 = crate::first_sample_at(es.stats_start_s, fs);
-        let (y, x) = (&self.signals.channel(seat)?[k0..], &self.signals.channel(floor)?[k0..]);
-        let eight_s = (8.0 * fs) as usize;
-        let m = if x.len() >= 4 * eight_s { eight_s } else { (x.len() / 4).max(16) };
-        let m = 1usize << (usize::BITS - 1 - m.leading_zeros());
-        let t = match ridelab_signal::transfer::transfer_h1(x, y, fs, m) {
-            Ok(t) => t,
-            Err(e) => return Some(Err(e.into())),
-        };
-        let (band_lo, band_hi) = SEAT_RESONANCE_BAND_HZ;
-        let k = (0..t.frequency_hz.len())
-            .filter(|&k| t.frequency_hz[k] >= band_lo && t.frequency_hz[k] <= band_hi)
-            .filter(|&k| t.input_relative[k] >= SEAT_MIN_INPUT && t.coherence[k] >= SEAT_MIN_COHERENCE)
-            .max_by(|&a, &b| t.magnitude[a].total_cmp(&t.magnitude[b]))?;
-        Some(Ok(SeatTransmission {
-            seat_channel: seat.clone(),
-            floor_channel: floor.clone(),
-            seat_factor: if ef.weighted_rms > 0.0 {
-                es.weighted_rms / ef.weighted_rms
-            } else {
-                f64::INFINITY
-            },
-            resonance_hz: t.frequency_hz[k],
-            transmissibility: t.magnitude[k],
-            coherence: t.coherence[k],
-            segment_s: m as f64 / fs,
-        }))
+        seat_transmission_of(&self.channels, |name| self.signals.channel(name), self.sample_rate_hz)
     }
 
     /// The samples (m/s²) of the channel mapped to the seat's z axis, with

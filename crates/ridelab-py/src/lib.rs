@@ -473,6 +473,14 @@ fn evaluate(py: Python<'_>, request: &str, data: &[u8]) -> PyResult<String> {
         }
         None => None,
     };
+    // SEAT and the transmissibility for a `seat:z` and a `floor:z` channel, as for a file.
+    let seat_transmission = ridelab_comfort::measurement::seat_transmission_of(
+        &channels,
+        |name| call.channels.iter().position(|c| c.name == name).map(|k| &values[k * n..(k + 1) * n]),
+        fs,
+    )
+    .transpose()
+    .map_err(|e| Failure::Input(format!("seat_transmission: {}", chain(&e))))?;
     let assessment = assess(channels, hours).map_err(|e| Failure::Input(chain(&e)))?;
     let report = EvaluationReport {
         file: "<numpy>".into(),
@@ -480,7 +488,7 @@ fn evaluate(py: Python<'_>, request: &str, data: &[u8]) -> PyResult<String> {
         realisation,
         assessment,
         iso2631_5,
-        seat_transmission: None,
+        seat_transmission,
     };
     Ok(json(&report)?)
 }
