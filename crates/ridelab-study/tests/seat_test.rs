@@ -219,3 +219,17 @@ fn suspension_seat_reduces_to_the_linear_seat() {
     let suspension = seat_aw(reduced);
     assert!((suspension - linear).abs() < 1e-6 * linear, "{suspension} against {linear}");
 }
+
+/// The shipped seat study (`examples/studies/jiao2020_seat_friction.toml`)
+/// is a valid study of the suspension seat's parameters on the preset.
+#[test]
+fn the_shipped_seat_study_is_valid() {
+    use ridelab_study::design::spec::StudyFile;
+    use ridelab_study::design::Study;
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/studies/jiao2020_seat_friction.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let file = StudyFile::from_toml_str(&text, &path).unwrap();
+    let study = Study::new(file, path.to_str().unwrap()).unwrap();
+    assert_eq!(study.file.parameter.len(), 2);
+}
