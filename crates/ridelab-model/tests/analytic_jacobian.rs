@@ -171,6 +171,19 @@ fn clear_of_kinks(asm: &Assembly, y: &[f64]) -> bool {
             Element::ElastoplasticSoil(s) => !s.unilateral || (k.delta() - e[0]).abs() > 1e-5,
             Element::BekkerTyre(_) => (k.w_lower - e[0]).abs() > 1e-5,
             Element::HydroPneumatic(h) => h.surge_damping_exponent == 2.0 || e[1].abs() > 1e-3,
+            // The damper's sign switch, the stops' edges and their no-pull clamp.
+            Element::SuspensionSeat(seat) => {
+                let (d, dd) = (k.delta(), k.delta_dot());
+                let r = seat.stroke_position_m(d).unwrap_or(0.0);
+                let edges = [r - seat.compression_travel_m(), r + seat.extension_travel_m()];
+                let clamp = [
+                    seat.stop_stiffness_n_per_m * edges[0] + seat.stop_damping_n_s_per_m * dd,
+                    seat.stop_stiffness_n_per_m * -edges[1] - seat.stop_damping_n_s_per_m * dd,
+                ];
+                dd.abs() > 1e-5
+                    && edges.iter().all(|e| e.abs() > 1e-5)
+                    && clamp.iter().all(|f| f.abs() > 1e-2)
+            }
             _ => true,
         }
     })
@@ -215,6 +228,21 @@ fn configurations() -> Vec<(String, Assembly)> {
     for s in soils {
         all.push((format!("quarter car, beta 1.5 HPI on {s}"), quarter_car(mount, s)));
     }
+    // The suspension seat on the hpi cab: as shipped (its stops beyond the
+    // states drawn) and with a 30 mm stroke, whose stops the states reach.
+    let label = VehicleFile::preset_label("jiao2020");
+    for stroke in [0.1, 0.03] {
+        let mut seat = v.with_seat("suspension", &label).unwrap();
+        for c in &mut seat.connections {
+            if let Element::SuspensionSeat(s) = &mut c.element {
+                s.stroke_m = stroke;
+            }
+        }
+        all.push((
+            format!("preset hpi, suspension seat, stroke {stroke} m"),
+            Assembly::new(&seat, Some("hpi"), &label).unwrap(),
+        ));
+    }
     all
 }
 
@@ -230,7 +258,8 @@ proptest! {
     /// Analytic Jacobian = central differences to 1e-6 of each row's scale,
     /// at random states, for the preset with every mount kind (Kelvin-Voigt,
     /// torsional Kelvin-Voigt, HPI and PI, HI, elastoplastic soil, Bekker
-    /// tyres: every element kind) and quarter cars with a unilateral soil
+    /// tyres), the preset with its suspension seat (in and out of its end
+    /// stops) and quarter cars with a unilateral soil
     /// (in and out of contact) and a beta = 1.5 surge loss.
     #[test]
     fn analytic_jacobian_equals_finite_differences_at_random_states(
@@ -264,6 +293,7 @@ fn the_property_test_covers_every_element_kind() {
             "hydraulic_mount",
             "hydro_pneumatic",
             "kelvin_voigt",
+            "suspension_seat",
             "torsional_kelvin_voigt"
         ]
     );
