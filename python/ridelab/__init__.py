@@ -174,8 +174,10 @@ def simulate(
             ``accuracy_check`` (``"auto"``, ``"always"``, ``"off"``),
             ``max_memory_mb`` (MB), ``exposure_hours`` (h, 8: the daily
             exposure of the ``operator`` judgements), ``soil_contact``
-            (``"bilateral"`` or ``"unilateral"``: drum lift-off). See
-            :data:`RUN_OPTIONS`.
+            (``"bilateral"`` or ``"unilateral"``: drum lift-off),
+            ``initial_velocity_perturbation`` (m/s, 0: added to every
+            velocity at the start; a tiny value makes a member of an
+            ensemble of a chaotic regime). See :data:`RUN_OPTIONS`.
 
     Returns:
         The run's summary: ``responses`` (per response ``rms``,

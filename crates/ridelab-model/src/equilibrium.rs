@@ -12,6 +12,15 @@
 //! for damping. Should the analytic Jacobian have a non-finite entry (a
 //! parameter overflow), the central-difference Jacobian
 //! ([`crate::linearise::jacobian`]) is used for that iteration instead.
+//!
+//! A drum on unilateral soil can make an iterate lift the drum off and,
+//! with it, pitch a tyre off its ground, where the Jacobian is singular
+//! (measured: 4 of 40 terrain seeds of the preset, `tri`, with
+//! `--soil-contact unilateral`). If Newton's method fails so, it is started
+//! again from the equilibrium of the same vehicle with every
+//! elastoplastic soil bilateral, which is the solution itself wherever the
+//! soil carries load at rest (the usual case), and is otherwise a start on
+//! the loaded branch. The first failure is reported if this fails too.
 
 use crate::assembly::{Assembly, Inputs};
 use crate::error::RunError;
@@ -34,8 +43,38 @@ pub struct Equilibrium {
 /// speed is ignored: the terrain is frozen at t = 0; loads are off).
 pub fn static_equilibrium(asm: &Assembly, inputs: &Inputs) -> Result<Equilibrium, RunError> {
     let inp = Inputs { speed_m_per_s: 0.0, loads_on: false, ..*inputs };
+    let first = match newton(asm, asm.initial_guess(&inp), &inp) {
+        Ok(e) => return Ok(e),
+        Err(e) => e,
+    };
+    let Some(bilateral) = with_bilateral_soil(asm) else { return Err(first) };
+    let start = match newton(&bilateral, bilateral.initial_guess(&inp), &inp) {
+        Ok(e) => e,
+        Err(_) => return Err(first),
+    };
+    newton(asm, start.state, &inp)
+        .map(|e| Equilibrium { iterations: e.iterations + start.iterations, ..e })
+        .or(Err(first))
+}
+
+/// `asm` with every unilateral elastoplastic soil made bilateral; None if
+/// it has none.
+fn with_bilateral_soil(asm: &Assembly) -> Option<Assembly> {
+    let mut b = asm.clone();
+    let mut changed = false;
+    for c in &mut b.connections {
+        if let crate::elements::Element::ElastoplasticSoil(s) = &mut c.element {
+            changed |= s.unilateral;
+            s.unilateral = false;
+        }
+    }
+    changed.then_some(b)
+}
+
+/// Damped Newton from `y` (the module docs).
+fn newton(asm: &Assembly, mut y: Vec<f64>, inp: &Inputs) -> Result<Equilibrium, RunError> {
     let n = asm.n_state();
-    let mut y = asm.initial_guess(&inp);
+    let inp = *inp;
     let mut f = vec![0.0; n];
     let max_iter = 100;
     for it in 1..=max_iter {

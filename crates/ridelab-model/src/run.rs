@@ -45,6 +45,12 @@ pub struct RunConfig {
     /// Largest excursion of a rotational DOF from its equilibrium, rad
     /// (default 1 rad, where the small-angle kinematics no longer hold).
     pub max_excursion_rad: f64,
+    /// Added to every DOF's velocity at the start, m/s or rad/s (default
+    /// 0: the run starts at rest in its static equilibrium). A tiny value
+    /// probes how much the run's statistics depend on its initial state:
+    /// the accuracy check's twin run (`ridelab_study::accuracy`), and
+    /// ensembles of a chaotic regime.
+    pub initial_velocity_perturbation: f64,
 }
 
 impl Default for RunConfig {
@@ -57,6 +63,7 @@ impl Default for RunConfig {
             record_dofs: None,
             max_excursion_m: 10.0,
             max_excursion_rad: 1.0,
+            initial_velocity_perturbation: 0.0,
         }
     }
 }
@@ -297,6 +304,12 @@ fn check_config(c: &RunConfig) -> Result<(), RunError> {
     if !(c.max_excursion_rad.is_finite() && c.max_excursion_rad > 0.0) {
         return p("max_excursion_rad", format!("must be finite and > 0 rad, got {}", c.max_excursion_rad));
     }
+    if !(c.initial_velocity_perturbation.is_finite() && c.initial_velocity_perturbation.abs() <= 1.0) {
+        return p(
+            "initial_velocity_perturbation",
+            format!("must be finite and within +-1 m/s (rad/s), got {}", c.initial_velocity_perturbation),
+        );
+    }
     Ok(())
 }
 
@@ -348,6 +361,9 @@ pub fn simulate_into(
         .collect();
     let sys = AssemblyOde { asm, inputs };
     let mut y = equilibrium.state.clone();
+    for v in &mut y[n..2 * n] {
+        *v += config.initial_velocity_perturbation;
+    }
     let mut dy = vec![0.0; asm.n_state()];
     // The last sampled state, to name the element most involved if the run fails.
     let mut last_good = (0.0, equilibrium.state.clone());

@@ -102,3 +102,35 @@ fn preset_exports_and_reads_back_identically() {
     let back = VehicleFile::from_toml_str(&text, std::path::Path::new("exported.toml")).unwrap();
     assert_eq!(v, back);
 }
+
+/// With the drum on unilateral soil, Newton's method from the usual start
+/// lifted the drum off in an iterate and pitched a rear tyre off the
+/// ground on 4 of 40 terrain seeds (6, 9, 24 and 39; the run stopped as
+/// "singular, no support for `rear tyre left.u`"). The equilibrium is now
+/// found through the bilateral soil's (equilibrium.rs module docs): for
+/// every one of those seeds it exists, the drum rests on its soil, and it
+/// equals the bilateral soil's equilibrium, since the soil is loaded at rest.
+#[test]
+fn unilateral_soil_has_an_equilibrium_on_every_seed_that_failed() {
+    let mut unilateral = by_name("jiao2020").unwrap();
+    for c in &mut unilateral.connections {
+        if let ridelab_model::elements::Element::ElastoplasticSoil(s) = &mut c.element {
+            s.unilateral = true;
+        }
+    }
+    let label = VehicleFile::preset_label("jiao2020");
+    let asm = Assembly::new(&unilateral, Some("tri"), &label).unwrap();
+    let bilateral = assembly("tri");
+    for seed in [6, 9, 24, 39] {
+        let mut spec = unilateral.default_terrain();
+        spec.seed = seed;
+        let (lo, hi) = asm.terrain_range_m(0.83, 1.0).unwrap();
+        let profile = ridelab_terrain::generate(&spec, lo, hi).unwrap();
+        let inputs = Inputs { terrain: Some(&profile), speed_m_per_s: 0.0, loads_on: false };
+        let eq = static_equilibrium(&asm, &inputs).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        assert!(eq.residual < 1e-6, "seed {seed}: residual {}", eq.residual);
+        let reference = static_equilibrium(&bilateral, &inputs).unwrap();
+        let worst = eq.state.iter().zip(&reference.state).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-9, "seed {seed}: {worst} from the bilateral soil's equilibrium");
+    }
+}

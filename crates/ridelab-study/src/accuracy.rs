@@ -19,12 +19,26 @@
 //! the warning must catch. A difference above [`STATISTICS_TARGET`] is a
 //! warning that names the estimate.
 //!
+//! The twin: the same run at the same tolerance, started with every
+//! velocity [`TWIN_PERTURBATION`] away. A run whose statistics converge
+//! with the tolerance leaves so small a perturbation where it was (twin
+//! differences of 1e-6 or less, measured); a chaotic one (the drum rocking
+//! or jumping aperiodically) amplifies it to its own spread, and then no
+//! tolerance makes one run's statistics reproducible: each is a sample.
+//! The twin also sees what the companion cannot: where the tolerance does
+//! not set the steps (they are set by the largest step and the contact
+//! refinement), the companion takes the same steps and differs by exactly
+//! 0 even in a chaotic run. [`AccuracyVerdict`] names the case: sensitive
+//! above [`SENSITIVE_TWIN_DIFFERENCE`], else limited by the tolerance
+//! where the companion differs by more than the target, else within it.
+//! `docs/accuracy.md`, "Chaotic regimes", has the measurements.
+//!
 //! When it runs ([`AccuracyCheck`]): `auto` (the default) runs the
-//! companion when the run's unilateral contacts changed state more than
+//! companion and the twin when the run's unilateral contacts changed state more than
 //! [`AUTO_SWITCH_RATE_HZ`] times per second of run (counted by the
 //! integrator between its accepted steps,
 //! [`SolverStats::contact_switches`]) or some step was accepted above its
-//! tolerance; `always` on every run (about twice the cost); `off` never.
+//! tolerance; `always` on every run (about three times the cost); `off` never.
 //! The rate threshold is a measured heuristic, not a bound: on the
 //! catalogue the sensitive runs switch 60-70 times per second and the
 //! others at most 7 (the preset's tyres, at 6.8 per second, are accurate
@@ -55,6 +69,37 @@ pub const COMPANION_TOLERANCE_FACTOR: f64 = 4.0;
 /// `auto` checks runs whose unilateral contacts change state more often
 /// than this, per second of run, Hz.
 pub const AUTO_SWITCH_RATE_HZ: f64 = 10.0;
+
+/// The twin run's start: every velocity of the main run's start plus
+/// this, m/s or rad/s ([`RunConfig::initial_velocity_perturbation`]).
+/// Small enough to leave a run that does not amplify it unchanged to the
+/// digits reported (a damped response of order 1e-9); any chaotic regime
+/// amplifies it to the size of its own spread within a few seconds.
+pub const TWIN_PERTURBATION: f64 = 1e-9;
+
+/// A twin difference above this names the run sensitive to its initial
+/// state rather than limited by its tolerance: an amplification of the
+/// perturbation by 1e5 or more. Measured (`docs/accuracy.md`, "Chaotic
+/// regimes"): runs that converge with the tolerance gave twin differences
+/// of 1e-6 or less, chaotic ones 1e-2 or more.
+pub const SENSITIVE_TWIN_DIFFERENCE: f64 = 1e-4;
+
+/// What the check concludes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AccuracyVerdict {
+    /// The companion agrees within the target.
+    WithinTarget,
+    /// The companion differs by more than the target and the twin does
+    /// not: the tolerance limits the statistics; tightening it helps.
+    ToleranceLimited,
+    /// The twin, at the same tolerance from a start perturbed by
+    /// [`TWIN_PERTURBATION`], differs about as much as the companion: the
+    /// regime is sensitive to its initial state (chaotic), every tolerance
+    /// gives one sample of a spread, and tightening it does not converge
+    /// the statistics of one run.
+    InitialStateSensitive,
+}
 
 /// When the companion run is made.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -102,27 +147,60 @@ pub struct AccuracyEstimate {
     pub worst: Option<String>,
     /// The target the estimate is held to ([`STATISTICS_TARGET`]).
     pub target: f64,
-    /// Wall time of the companion run, s (not reproducible), if it ran.
+    /// Wall time of the companion run and of the twin if it ran, s (not reproducible).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub companion_wall_time_s: Option<f64>,
     /// The companion's failure, if it failed (the run's results stand).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub companion_error: Option<String>,
+    /// The twin's difference, dimensionless, if it ran (only where the
+    /// companion's is above the target): the largest relative difference
+    /// of a response's r.m.s. or weighted r.m.s. from the run at the same
+    /// tolerance started [`TWIN_PERTURBATION`] away.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub twin_difference: Option<f64>,
+    /// Where the twin's difference is largest (`response.statistic`).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub twin_worst: Option<String>,
+    /// The twin's failure, if it failed.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub twin_error: Option<String>,
+    /// What the check concludes, if the companion ran.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub verdict: Option<AccuracyVerdict>,
 }
 
 impl AccuracyEstimate {
-    /// The warning to show, if the estimate exceeds the target or the
-    /// companion failed.
+    /// The warning to show, if the estimate or the twin's difference
+    /// exceeds the target, or the companion or the twin failed.
     pub fn warning(&self) -> Option<String> {
         if let Some(e) = &self.companion_error {
             return Some(format!(
                 "the accuracy check's companion run failed ({e}); the statistics are not checked"
             ));
         }
+        if let Some(e) = &self.twin_error {
+            return Some(format!(
+                "the accuracy check's twin run (started {TWIN_PERTURBATION:e} m/s away) failed ({e}); the run may be sensitive to its initial state"
+            ));
+        }
         let (err, worst) = (self.estimated_error?, self.worst.as_deref().unwrap_or("?"));
+        if let (Some(AccuracyVerdict::InitialStateSensitive), Some(twin)) =
+            (self.verdict, self.twin_difference)
+        {
+            if twin <= self.target && err <= self.target {
+                return None;
+            }
+            return Some(format!(
+                "the statistics are one sample of a regime sensitive to its initial state: a twin run started {TWIN_PERTURBATION:e} m/s away differs by {:.2} % ({}), a run at {COMPANION_TOLERANCE_FACTOR}x the tolerance by {:.2} % ({worst}); a tighter tolerance does not make one run's statistics converge. Read each as a sample with a spread of that order: lengthen the run, or run an ensemble over `initial_velocity_perturbation` (docs/accuracy.md, \"Chaotic regimes\")",
+                100.0 * twin,
+                self.twin_worst.as_deref().unwrap_or("?"),
+                100.0 * err,
+            ));
+        }
         (err > self.target).then(|| {
             format!(
-                "the statistics may be off by about {:.2} % (estimated: {worst} differs by that much from a run at {COMPANION_TOLERANCE_FACTOR}x the tolerance; target {:.1} %). This run is sensitive ({:.0} contact switches per second): tighten --rtol/--atol (e.g. 1e-7/1e-10) until the estimate is below the target",
+                "the statistics may be off by about {:.2} % (estimated: {worst} differs by that much from a run at {COMPANION_TOLERANCE_FACTOR}x the tolerance; target {:.1} %). This run amplifies local errors ({:.0} contact switches per second) and a twin from a perturbed start agrees with it, so the tolerance is what limits it: tighten --rtol/--atol (e.g. 1e-7/1e-10) until the estimate is below the target",
                 100.0 * err,
                 100.0 * self.target,
                 self.contact_switch_rate_hz
@@ -234,6 +312,10 @@ pub fn check(
         target: STATISTICS_TARGET,
         companion_wall_time_s: None,
         companion_error: None,
+        twin_difference: None,
+        twin_worst: None,
+        twin_error: None,
+        verdict: None,
     };
     let companion = companion_integrator(&run.config.integrator);
     // One decision: whether to run the companion, and why.
@@ -270,7 +352,47 @@ pub fn check(
         }
         Err(e) => est.companion_error = Some(e),
     }
+    twin_check(run, main, &mut est);
     est
+}
+
+/// The twin run (same tolerance, start perturbed by [`TWIN_PERTURBATION`])
+/// and the verdict: sensitive where the twin differs by more than
+/// [`SENSITIVE_TWIN_DIFFERENCE`], else tolerance-limited where the
+/// companion differs by more than the target, else within it.
+fn twin_check(run: &CheckedRun<'_>, main: &BTreeMap<String, ResponseReport>, est: &mut AccuracyEstimate) {
+    let config = RunConfig {
+        initial_velocity_perturbation: run.config.initial_velocity_perturbation + TWIN_PERTURBATION,
+        ..run.config.clone()
+    };
+    let wall = std::time::Instant::now();
+    match companion_statistics(run, &config) {
+        Ok((reports, _)) => {
+            if let Some((d, worst)) = statistics_difference(main, &reports) {
+                est.twin_difference = Some(d);
+                est.twin_worst = Some(worst);
+            }
+        }
+        Err(e) => est.twin_error = Some(e),
+    }
+    if let Some(w) = &mut est.companion_wall_time_s {
+        *w += wall.elapsed().as_secs_f64();
+    }
+    est.verdict = verdict(est.twin_difference, est.estimated_error, est.target);
+}
+
+/// The verdict from the twin's and the companion's differences
+/// (dimensionless) and the target: sensitive where the twin differs by
+/// more than [`SENSITIVE_TWIN_DIFFERENCE`], else tolerance-limited where
+/// the companion differs by more than `target`, else within it; None
+/// where neither difference is known.
+pub fn verdict(twin: Option<f64>, companion: Option<f64>, target: f64) -> Option<AccuracyVerdict> {
+    match (twin, companion) {
+        (Some(t), _) if t > SENSITIVE_TWIN_DIFFERENCE => Some(AccuracyVerdict::InitialStateSensitive),
+        (_, Some(e)) if e > target => Some(AccuracyVerdict::ToleranceLimited),
+        (_, Some(_)) => Some(AccuracyVerdict::WithinTarget),
+        _ => None,
+    }
 }
 
 /// The companion run's statistics and counters.
@@ -398,11 +520,29 @@ mod tests {
             assert!(e.checked, "{}", e.reason);
             assert_eq!(e.companion_rtol, Some(4e-2));
             assert!(e.estimated_error.unwrap() < STATISTICS_TARGET, "{e:?}");
+            // The twin ran and the damped car forgot its start.
+            assert!(e.twin_difference.unwrap() <= 1e-6, "{e:?}");
+            assert_eq!(e.verdict, Some(AccuracyVerdict::WithinTarget));
             assert!(e.warning().is_none());
         }
         assert_eq!(busy.estimated_error, always.estimated_error);
         let off = check(AccuracyCheck::Off, &run, &at(30), &main);
         assert!(!off.checked && off.estimated_error.is_none());
+    }
+
+    #[test]
+    fn the_verdict_puts_sensitivity_before_the_tolerance() {
+        use AccuracyVerdict::*;
+        let t = STATISTICS_TARGET;
+        // A twin above 1e-4 is sensitivity, whatever the companion says
+        // (it can be exactly 0 where the tolerance does not set the steps).
+        assert_eq!(verdict(Some(2e-2), Some(0.0), t), Some(InitialStateSensitive));
+        assert_eq!(verdict(Some(2e-4), Some(0.07), t), Some(InitialStateSensitive));
+        // A twin at the perturbation's own size leaves the tolerance to blame.
+        assert_eq!(verdict(Some(5e-8), Some(0.02), t), Some(ToleranceLimited));
+        assert_eq!(verdict(Some(5e-8), Some(0.004), t), Some(WithinTarget));
+        assert_eq!(verdict(None, Some(0.02), t), Some(ToleranceLimited));
+        assert_eq!(verdict(None, None, t), None);
     }
 
     #[test]
@@ -420,12 +560,32 @@ mod tests {
             target: STATISTICS_TARGET,
             companion_wall_time_s: None,
             companion_error: None,
+            twin_difference: None,
+            twin_worst: None,
+            twin_error: None,
+            verdict: Some(AccuracyVerdict::ToleranceLimited),
         };
         let w = e.warning().unwrap();
         assert!(w.contains("about 8.20 %") && w.contains("seat_heave.weighted_rms"), "{w}");
         let fine = AccuracyEstimate { estimated_error: Some(0.004), ..e.clone() };
         assert!(fine.warning().is_none());
-        let failed = AccuracyEstimate { companion_error: Some("diverged".into()), ..e };
+        let failed = AccuracyEstimate { companion_error: Some("diverged".into()), ..e.clone() };
         assert!(failed.warning().unwrap().contains("diverged"));
+        // A sensitive run says so, with the twin's difference, and does not
+        // advise a tighter tolerance.
+        let chaotic = AccuracyEstimate {
+            twin_difference: Some(0.069),
+            twin_worst: Some("seat_heave.rms".into()),
+            verdict: Some(AccuracyVerdict::InitialStateSensitive),
+            ..e.clone()
+        };
+        let w = chaotic.warning().unwrap();
+        assert!(w.contains("sensitive to its initial state") && w.contains("6.90 %"), "{w}");
+        assert!(!w.contains("tighten"), "{w}");
+        // Sensitive below the target on both counts: nothing to warn of.
+        let mild = AccuracyEstimate { twin_difference: Some(0.001), estimated_error: Some(0.002), ..chaotic };
+        assert!(mild.warning().is_none());
+        let twin_failed = AccuracyEstimate { twin_error: Some("diverged at 3 s".into()), ..e };
+        assert!(twin_failed.warning().unwrap().contains("twin run"));
     }
 }

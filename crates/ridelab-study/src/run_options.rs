@@ -42,6 +42,7 @@ pub const RUN_OPTIONS: &[(&str, &str)] = &[
     ("max_memory_mb", "max_terrain_memory_mb"),
     ("exposure_hours", "exposure_hours"),
     ("soil_contact", "soil_contact"),
+    ("initial_velocity_perturbation", "initial_velocity_perturbation_m_per_s"),
 ];
 
 /// The option that sets a scenario field, if one does.

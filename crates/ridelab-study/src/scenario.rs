@@ -29,6 +29,7 @@
 //! | `accuracy_check` | `auto`, `always` or `off` ([`crate::accuracy`]) | `auto` |
 //! | `max_terrain_memory_mb` | largest memory a generated terrain may take, MB (10^6 bytes) | 2000 |
 //! | `exposure_hours` | the operator's daily exposure the judgements assume, h ([`crate::operator`]) | 8 |
+//! | `initial_velocity_perturbation_m_per_s` | added to every DOF's velocity at the start, m/s or rad/s: the members of an ensemble of a chaotic regime ([`RunConfig::initial_velocity_perturbation`]); within +-1 | 0 |
 
 use crate::accuracy::AccuracyCheck;
 use ridelab_model::solver::exprk::{ExpRkOptions, Scheme};
@@ -88,6 +89,10 @@ pub struct Scenario {
     /// (`bilateral`, the paper's) or lets it lift off (`unilateral`); None:
     /// each element's own `unilateral` key.
     pub soil_contact: Option<SoilContact>,
+    /// Added to every DOF's velocity at the start, m/s or rad/s (default
+    /// 0, at rest in the static equilibrium): an ensemble of a chaotic
+    /// regime varies it by a tiny amount ([`crate::accuracy`]).
+    pub initial_velocity_perturbation_m_per_s: f64,
 }
 
 /// How a drum's soil carries load.
@@ -117,6 +122,7 @@ impl Default for Scenario {
             max_terrain_memory_mb: 2000.0,
             exposure_hours: 8.0,
             soil_contact: None,
+            initial_velocity_perturbation_m_per_s: 0.0,
         }
     }
 }
@@ -515,6 +521,13 @@ impl Scenario {
         if !(hours.is_finite() && hours > 0.0 && hours <= 24.0) {
             return Err(f("exposure_hours", format!("must be in (0, 24] h, got {hours}")));
         }
+        let dv = self.initial_velocity_perturbation_m_per_s;
+        if !(dv.is_finite() && dv.abs() <= 1.0) {
+            return Err(f(
+                "initial_velocity_perturbation_m_per_s",
+                format!("must be a finite number of m/s (rad/s) within +-1, got {dv}"),
+            ));
+        }
         Ok(())
     }
 
@@ -645,6 +658,7 @@ impl Scenario {
             speed_m_per_s: self.speed_m_per_s,
             sample_rate_hz: self.sample_rate_hz,
             integrator: self.solver.integrator(),
+            initial_velocity_perturbation: self.initial_velocity_perturbation_m_per_s,
             ..Default::default()
         }
     }

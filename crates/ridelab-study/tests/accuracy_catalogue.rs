@@ -14,14 +14,15 @@
 //! the target must also follow the reference's trajectory: the largest
 //! sample-by-sample difference of every response within 1 % of its r.m.s.
 //! The lift-off cases are sensitive (docs/accuracy.md): they must be
-//! checked (`auto` runs their companion) and `tri` must warn. The
+//! checked (`auto` runs their companion and twin), and `tri` must warn and
+//! be named limited by its tolerance (over 10 s; over 60 s it is chaotic). The
 //! measured table is in docs/accuracy.md.
 
 use ridelab_model::elements::Element;
 use ridelab_model::presets::by_name;
 use ridelab_model::solver::Integrator;
 use ridelab_model::{Assembly, RunConfig, VehicleFile};
-use ridelab_study::accuracy::STATISTICS_TARGET;
+use ridelab_study::accuracy::{AccuracyVerdict, STATISTICS_TARGET};
 use ridelab_study::compare::{run_vehicle, CompareSpec, MountRun};
 use std::path::{Path, PathBuf};
 
@@ -133,17 +134,19 @@ fn check_case(name: &str) {
     let fast = run(&c, Integrator::default());
     let (stats, samples) = errors(&fast, &reference);
     let a = &fast.accuracy;
-    eprintln!("| case | statistics error | sample error / rms | estimate | warning | switches/s | steps | reference steps |");
+    eprintln!("| case | statistics error | sample error / rms | estimate | twin | warning | switches/s | steps | reference steps |");
     eprintln!(
-        "| {} | {stats:.1e} | {samples:.1e} | {} | {} | {:.1} | {} | {} |",
+        "| {} | {stats:.1e} | {samples:.1e} | {} | {} | {} | {:.1} | {} | {} |",
         c.name,
         a.estimated_error.map_or("-".into(), |e| format!("{e:.1e}")),
+        a.twin_difference.map_or("-".into(), |e| format!("{e:.1e}")),
         if fast.warnings.is_empty() { "no" } else { "yes" },
         a.contact_switch_rate_hz,
         fast.solver.steps,
         reference.solver.steps
     );
-    let warned = a.estimated_error.is_some_and(|e| e > STATISTICS_TARGET) && !fast.warnings.is_empty();
+    let above = |d: Option<f64>| d.is_some_and(|e| e > STATISTICS_TARGET);
+    let warned = (above(a.estimated_error) || above(a.twin_difference)) && !fast.warnings.is_empty();
     assert!(
         stats <= STATISTICS_TARGET || warned,
         "{}: statistics {stats:.2e} off without a warning (estimate {:?}, warnings {:?})",
@@ -156,6 +159,12 @@ fn check_case(name: &str) {
     assert!(!has_contact || a.contact_switches > 0, "{}: no contact switches", c.name);
     if c.must_warn {
         assert!(warned, "{}: a sensitive case must warn (estimate {:?})", c.name, a.estimated_error);
+        // And say why. Over these 10 s a twin started 1e-9 m/s away stays
+        // within 1e-4 (the drum's rocking amplifies a perturbation about
+        // e-fold in 3 s), so a tighter tolerance does converge the
+        // statistics, as the reference shows: the tolerance is the limit.
+        // Over 60 s it is not (docs/accuracy.md, "Chaotic regimes").
+        assert_eq!(a.verdict, Some(AccuracyVerdict::ToleranceLimited), "{}: {a:?}", c.name);
     } else if !warned {
         assert!(samples <= 0.01, "{}: samples {samples:.2e} of the r.m.s. from the reference", c.name);
     }

@@ -92,6 +92,13 @@ pub struct RunArgs {
     /// 2002/44/EC A(8) of the seat are judged for it.
     #[arg(long, value_name = "H", default_value_t = 8.0, allow_negative_numbers = true)]
     pub exposure_hours: f64,
+    /// Added to every DOF's velocity at the start, m/s (rad/s for a
+    /// rotation), within +-1. A run starts at rest in its static
+    /// equilibrium; a tiny value (1e-9) makes a member of an ensemble of a
+    /// chaotic regime, whose statistics depend on the initial state (a
+    /// study over it: docs/accuracy.md, "Chaotic regimes").
+    #[arg(long, value_name = "M_PER_S", default_value_t = 0.0, allow_negative_numbers = true)]
+    pub initial_velocity_perturbation: f64,
 }
 
 /// The `--soil-contact` choices ([`SoilContact`]).
@@ -119,7 +126,7 @@ pub enum SchemeChoice {
 pub enum AccuracyCheckChoice {
     /// Where the run switches contacts often or missed its tolerance.
     Auto,
-    /// On every run (about twice the cost).
+    /// On every run (about three times the cost: a companion and a twin run).
     Always,
     /// Never.
     Off,
@@ -185,6 +192,7 @@ impl RunArgs {
             },
             max_terrain_memory_mb: self.max_memory_mb,
             exposure_hours: self.exposure_hours,
+            initial_velocity_perturbation_m_per_s: self.initial_velocity_perturbation,
             soil_contact: self.soil_contact.map(|c| match c {
                 SoilContactChoice::Bilateral => SoilContact::Bilateral,
                 SoilContactChoice::Unilateral => SoilContact::Unilateral,

@@ -44,6 +44,7 @@ pub fn flag_of(field: &str) -> &str {
         "max_terrain_memory_mb" => "--max-memory-mb",
         "accuracy_check" => "--accuracy-check",
         "exposure_hours" => "--exposure-hours",
+        "initial_velocity_perturbation_m_per_s" => "--initial-velocity-perturbation",
         other => other,
     }
 }

@@ -1,0 +1,90 @@
+//! The accuracy check's twin run (`ridelab_study::accuracy`) on the
+//! drum-and-frame reference problem (`examples/vehicles/drum_frame.toml`,
+//! flat ground), in regimes built for each answer:
+//! - a double jump (periodic): the twin, started 1e-9 m/s away, ends where
+//!   the run does, and the check passes;
+//! - chaos: the twin differs by percents, the verdict is
+//!   `initial_state_sensitive` and the warning says so, without advising a
+//!   tighter tolerance;
+//! - chaos where the tolerance does not set the steps: the companion at 4x
+//!   the tolerance takes the same steps and differs by exactly 0, and only
+//!   the twin sees the sensitivity.
+//!
+//! The twin's start is [`RunConfig::initial_velocity_perturbation`],
+//! which is also a run option (`initial_velocity_perturbation_m_per_s`);
+//! its bad values are refused with the field named.
+
+use ridelab_study::accuracy::{AccuracyCheck, AccuracyVerdict, SENSITIVE_TWIN_DIFFERENCE};
+use ridelab_study::compaction::DrumMode;
+use ridelab_study::param_path::Edit;
+use ridelab_study::run_report::RunReport;
+use ridelab_study::scenario::{Excitation, Scenario, TerrainRequest, VehicleSource};
+use ridelab_study::simulate::simulate;
+use std::path::PathBuf;
+
+/// The drum and frame on flat soil of stiffness `k` (both `k_sp` and
+/// `k_se`), N/m, with eccentric moment `me`, kg m: 10 s, statistics
+/// after 5 s, the accuracy check on.
+fn frame(k: f64, me: f64, perturbation: f64) -> RunReport {
+    let file = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/vehicles/drum_frame.toml");
+    let s = Scenario {
+        vehicle: VehicleSource::File(file),
+        duration_s: 10.0,
+        settle_s: 5.0,
+        excitation: Excitation { eccentric_moment_kg_m: Some(me), frequency_hz: None },
+        terrain: TerrainRequest { roughness: Some("flat".into()), ..Default::default() },
+        accuracy_check: AccuracyCheck::Always,
+        initial_velocity_perturbation_m_per_s: perturbation,
+        ..Default::default()
+    };
+    let edit: Edit = format!("connection.soil.element.*_stiffness_n_per_m={k}").parse().unwrap();
+    simulate(&s.with_edits(&[edit]).unwrap()).unwrap()
+}
+
+#[test]
+fn a_periodic_double_jump_forgets_its_start() {
+    let r = frame(120e6, 6.0, 0.0);
+    assert_eq!(r.compaction.as_ref().unwrap().mode, DrumMode::DoubleJump);
+    let a = &r.solver.accuracy;
+    assert!(a.checked && a.contact_switch_rate_hz > 10.0, "{a:?}");
+    assert!(a.twin_difference.unwrap() <= 1e-6, "{a:?}");
+    assert_eq!(a.verdict, Some(AccuracyVerdict::WithinTarget));
+    assert!(r.solver.warnings.is_empty(), "{:?}", r.solver.warnings);
+}
+
+#[test]
+fn a_chaotic_drum_is_named_sensitive_and_not_sent_to_a_tighter_tolerance() {
+    let r = frame(180e6, 8.0, 0.0);
+    assert_eq!(r.compaction.as_ref().unwrap().mode, DrumMode::Chaotic);
+    let a = &r.solver.accuracy;
+    assert!(a.twin_difference.unwrap() > 1e-2, "{a:?}");
+    assert_eq!(a.verdict, Some(AccuracyVerdict::InitialStateSensitive));
+    let w = r.solver.warnings.iter().find(|w| w.contains("sensitive to its initial state"));
+    let w = w.unwrap_or_else(|| panic!("{:?}", r.solver.warnings));
+    assert!(!w.contains("tighten"), "{w}");
+    // The twin is the run started 1e-9 m/s away: the same scenario with
+    // that perturbation gives its statistics, and they differ as reported.
+    let twin = frame(180e6, 8.0, 1e-9);
+    let (a0, a1) = (r.responses["drum_heave"].summary.rms, twin.responses["drum_heave"].summary.rms);
+    assert!((a0 - a1).abs() / a0.max(a1) <= a.twin_difference.unwrap() + 1e-15);
+    assert!((a0 - a1).abs() / a0.max(a1) > SENSITIVE_TWIN_DIFFERENCE);
+}
+
+#[test]
+fn only_the_twin_sees_chaos_where_the_tolerance_does_not_set_the_steps() {
+    let r = frame(120e6, 10.0, 0.0);
+    assert_eq!(r.compaction.as_ref().unwrap().mode, DrumMode::Chaotic);
+    let a = &r.solver.accuracy;
+    assert_eq!(a.estimated_error, Some(0.0), "the companion takes the run's steps: {a:?}");
+    assert!(a.twin_difference.unwrap() > 1e-2, "{a:?}");
+    assert_eq!(a.verdict, Some(AccuracyVerdict::InitialStateSensitive));
+}
+
+#[test]
+fn a_perturbation_out_of_range_names_the_field() {
+    for bad in [f64::NAN, 2.0, -1.5] {
+        let s = Scenario { initial_velocity_perturbation_m_per_s: bad, ..Default::default() };
+        let e = s.prepare().unwrap_err().to_string();
+        assert!(e.contains("initial_velocity_perturbation_m_per_s") && e.contains("within +-1"), "{e}");
+    }
+}
