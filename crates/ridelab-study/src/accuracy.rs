@@ -192,7 +192,7 @@ impl AccuracyEstimate {
                 return None;
             }
             return Some(format!(
-                "the statistics are one sample of a regime sensitive to its initial state: a twin run started {TWIN_PERTURBATION:e} m/s away differs by {:.2} % ({}), a run at {COMPANION_TOLERANCE_FACTOR}x the tolerance by {:.2} % ({worst}); a tighter tolerance does not make one run's statistics converge. Read each as a sample with a spread of that order: lengthen the run, or run an ensemble over `initial_velocity_perturbation` (docs/accuracy.md, \"Chaotic regimes\")",
+                "the statistics are one sample of a regime sensitive to its initial state: a twin run started {TWIN_PERTURBATION:e} m/s away differs by {:.2} % ({}), a run at {COMPANION_TOLERANCE_FACTOR}x the tolerance by {:.2} % ({worst}); a tighter tolerance does not make one run's statistics converge. Read each as a sample with a spread of that order: lengthen the run, or take the mean of an ensemble (`compare --seeds N` over terrain realisations, or a study over `initial_velocity_perturbation`; docs/accuracy.md, \"Chaotic regimes\")",
                 100.0 * twin,
                 self.twin_worst.as_deref().unwrap_or("?"),
                 100.0 * err,
