@@ -2,7 +2,9 @@
 //! 21): a double-jump run of `examples/vehicles/drum_frame.toml` (not the
 //! preset) written with `--out`, its drum acceleration column read back by
 //! `compaction`, which must give the run's own CMV and RMV; the fundamental
-//! found in the file; `--soil-contact` on the preset.
+//! found in the file; `--soil-contact` on the preset; the drum's contact,
+//! mode and k_B from the file's drum and frame accelerations and the
+//! eccentric's angle, against the run's own.
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -99,4 +101,105 @@ fn soil_contact_lets_the_preset_drum_lift_off() {
     // The unilateral soil cannot pull, so its drum acceleration carries a 2f
     // harmonic the bilateral (linear) soil barely has.
     assert!(num(&unilateral["compaction"]["cmv"]) > 10.0 * num(&bilateral["compaction"]["cmv"]));
+}
+
+/// `drum_frame.toml` at soil stiffness `k` (N/m) and eccentric moment `me`
+/// (kg m), 10 s, written with `--out` to `dir`, with the eccentric's angle
+/// (the simulation's `30 Hz * 2 pi t`, wrapped as an encoder gives it)
+/// added as the column `theta_rad` of `with_angle.csv`. Returns the run's
+/// `compaction` and the file's path.
+fn drum_frame_file(dir: &Path, k: f64, me: f64) -> (Value, PathBuf) {
+    let out = dir.display().to_string();
+    let run = json(&[
+        "simulate",
+        "--vehicle",
+        &repo("examples/vehicles/drum_frame.toml"),
+        "--set",
+        &format!("connection.soil.element.*_stiffness_n_per_m={k}"),
+        "--eccentric-moment",
+        &format!("{me}"),
+        "--duration",
+        "10",
+        "--settle",
+        "5",
+        "--accuracy-check",
+        "off",
+        "--out",
+        &out,
+        "--json",
+    ]);
+    let text = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+    let mut lines = text.lines();
+    let mut csv = format!("{},theta_rad\n", lines.next().unwrap());
+    for line in lines {
+        let t: f64 = line.split(',').next().unwrap().parse().unwrap();
+        let theta = (2.0 * std::f64::consts::PI * 30.0 * t).rem_euclid(2.0 * std::f64::consts::PI);
+        csv.push_str(&format!("{line},{theta:e}\n"));
+    }
+    let file = dir.join("with_angle.csv");
+    std::fs::write(&file, csv).unwrap();
+    (run["compaction"].clone(), file)
+}
+
+fn file_drum(file: &Path, me: f64, frame: bool) -> Value {
+    let file = file.display().to_string();
+    let me = format!("{me}");
+    let mut args = vec![
+        "compaction",
+        &file,
+        "--channel",
+        "z_d_ddot_m_per_s2",
+        "--stats-start",
+        "5",
+        "--frequency",
+        "30",
+        "--eccentric-angle",
+        "theta_rad",
+        "--drum-mass",
+        "3000",
+        "--eccentric-moment",
+        &me,
+        "--static-load",
+        "78480",
+    ];
+    if frame {
+        args.extend(["--frame-channel", "z_f_ddot_m_per_s2", "--frame-mass", "5000"]);
+    }
+    args.push("--json");
+    json(&args)["drum"].clone()
+}
+
+#[test]
+fn a_measured_drum_gives_the_runs_contact_mode_and_soil_stiffness() {
+    let dir: PathBuf = std::env::temp_dir().join(format!("ridelab-drum-contact-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    // In contact: Ammann's k_B from the file equals the run's (the same
+    // formula on the same fundamental and phase, now from the angle channel).
+    let (sim, file) = drum_frame_file(&dir.join("contact"), 50e6, 3.0);
+    let drum = file_drum(&file, 3.0, true);
+    assert_eq!((sim["mode"].as_str(), drum["mode"].as_str()), (Some("contact"), Some("contact")));
+    let (a, b) = (num(&drum["soil_stiffness_n_per_m"]), num(&sim["soil_stiffness_n_per_m"]));
+    assert!((a / b - 1.0).abs() < 1e-6, "k_B {a} vs {b}");
+    assert_eq!(num(&drum["contact_fraction"]), 1.0);
+    // Partial uplift and double jump: with the frame channel the soil force
+    // is the run's own (0 in flight to round-off), so the contact fraction
+    // differs only by the samples below the 1 % threshold.
+    for (k, me, mode) in [(100e6, 3.0, "partial_uplift"), (100e6, 5.0, "double_jump")] {
+        let (sim, file) = drum_frame_file(&dir.join(mode), k, me);
+        let drum = file_drum(&file, me, true);
+        assert_eq!((sim["mode"].as_str(), drum["mode"].as_str()), (Some(mode), Some(mode)));
+        assert_eq!(sim["period"], drum["period"]);
+        let (a, b) = (num(&drum["contact_fraction"]), num(&sim["contact_fraction"]));
+        assert!((a - b).abs() < 0.01, "{mode}: contact fraction {a} vs {b}");
+        assert!(num(&drum["min_contact_force_n"]).abs() < 1e-3, "{mode}: {}", drum["min_contact_force_n"]);
+        assert_eq!(drum["soil_stiffness_n_per_m"], Value::Null);
+        // Without the frame channel the mode still holds, but once the
+        // drum jumps the frame's inertia is no longer small.
+        let rough = file_drum(&file, me, false);
+        assert_eq!(rough["mode"].as_str(), Some(mode));
+        if mode == "double_jump" {
+            assert!(num(&rough["contact_fraction"]) > b + 0.05, "{}", rough["contact_fraction"]);
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -281,6 +281,58 @@ pub fn compaction_values(x: &[f64], fs: f64, f_hz: Option<f64>) -> Result<Compac
     })
 }
 
+/// The drum's operating mode. The rules that name it are stated where it
+/// is decided: `ridelab_study::compaction` for a simulated run,
+/// [`crate::drum_contact`] for a measured one. Declared
+/// in the order of the regimes; `mode as u8` is a study point's `mode_index`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DrumMode {
+    /// The soil carries load throughout.
+    Contact,
+    /// The drum leaves the soil once a cycle, periodically.
+    PartialUplift,
+    /// Period doubling: the drum jumps every other cycle.
+    DoubleJump,
+    /// The drum's halves lift off in turn.
+    Rocking,
+    /// No periodic structure of period 1 or 2.
+    Chaotic,
+}
+
+impl DrumMode {
+    /// Every mode, in the order of the regimes (`mode as u8` is its index).
+    pub const ALL: [DrumMode; 5] = [
+        DrumMode::Contact,
+        DrumMode::PartialUplift,
+        DrumMode::DoubleJump,
+        DrumMode::Rocking,
+        DrumMode::Chaotic,
+    ];
+
+    /// The mode's key in JSON (`contact`, `partial_uplift`, ...).
+    pub fn key(self) -> &'static str {
+        match self {
+            DrumMode::Contact => "contact",
+            DrumMode::PartialUplift => "partial_uplift",
+            DrumMode::DoubleJump => "double_jump",
+            DrumMode::Rocking => "rocking",
+            DrumMode::Chaotic => "chaotic",
+        }
+    }
+
+    /// The mode in words.
+    pub fn words(self) -> &'static str {
+        match self {
+            DrumMode::Contact => "in contact",
+            DrumMode::PartialUplift => "partial uplift",
+            DrumMode::DoubleJump => "double jump",
+            DrumMode::Rocking => "rocking",
+            DrumMode::Chaotic => "chaotic",
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

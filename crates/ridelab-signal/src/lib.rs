@@ -18,9 +18,11 @@
 #![deny(missing_docs)]
 
 pub mod compaction;
+pub mod drum_contact;
 mod error;
 pub mod iso7096;
 mod peaks;
+pub mod poincare;
 mod third_octave;
 pub mod transfer;
 mod welch;

@@ -43,62 +43,13 @@ use ridelab_model::run::SampleSink;
 use ridelab_model::vehicle::LoadLaw;
 use ridelab_model::{Assembly, RunError};
 use ridelab_signal::compaction::{compaction_values, CompactionValues};
+use ridelab_signal::poincare::{catmull_rom, period_test, std_dev, without_slow_part, PeriodTest};
 use ridelab_terrain::Profile;
 use serde::{Deserialize, Serialize};
 
-/// The drum's operating mode (see the module docs for the rule). Declared
-/// in the order of the regimes; `mode as u8` is a study point's `mode_index`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum DrumMode {
-    /// The soil carries load throughout.
-    Contact,
-    /// The drum leaves the soil once a cycle, periodically.
-    PartialUplift,
-    /// Period doubling: the drum jumps every other cycle.
-    DoubleJump,
-    /// The drum's halves lift off in turn.
-    Rocking,
-    /// No periodic structure of period 1 or 2.
-    Chaotic,
-}
+pub use ridelab_signal::compaction::DrumMode;
 
-impl DrumMode {
-    /// Every mode, in the order of the regimes (`mode as u8` is its index).
-    pub const ALL: [DrumMode; 5] = [
-        DrumMode::Contact,
-        DrumMode::PartialUplift,
-        DrumMode::DoubleJump,
-        DrumMode::Rocking,
-        DrumMode::Chaotic,
-    ];
-
-    /// The mode's key in JSON (`contact`, `partial_uplift`, ...).
-    pub fn key(self) -> &'static str {
-        match self {
-            DrumMode::Contact => "contact",
-            DrumMode::PartialUplift => "partial_uplift",
-            DrumMode::DoubleJump => "double_jump",
-            DrumMode::Rocking => "rocking",
-            DrumMode::Chaotic => "chaotic",
-        }
-    }
-
-    /// The mode in words.
-    pub fn words(self) -> &'static str {
-        match self {
-            DrumMode::Contact => "in contact",
-            DrumMode::PartialUplift => "partial uplift",
-            DrumMode::DoubleJump => "double jump",
-            DrumMode::Rocking => "rocking",
-            DrumMode::Chaotic => "chaotic",
-        }
-    }
-}
-
-/// Bound of the period tests, a fraction of the fast compression's standard
-/// deviation `S`.
-pub const PERIOD_BOUND: f64 = 0.05;
+pub use ridelab_signal::poincare::PERIOD_BOUND;
 
 /// What `compaction` in `simulate --json` reports.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -250,14 +201,7 @@ impl<'a> CompactionMeter<'a> {
         let (amplitude_harmonics, _) =
             ridelab_signal::compaction::harmonics(&self.compression, fs, self.frequency_hz).ok()?;
         let amplitude = amplitude_harmonics.iter().find(|h| h.order == 1.0).map_or(0.0, |h| h.amplitude);
-        let spread = std_dev(&fast);
-        let change = |p: usize| median(points.windows(p + 1).map(|w| (w[p] - w[0]).abs()).collect());
-        let (m1, m2, m4) = (change(1), change(2), change(4));
-        let rel = |m: f64| if spread > 0.0 { m / spread } else { 0.0 };
-        let period = [(1, m1), (2, m2), (4, m4)]
-            .into_iter()
-            .find(|(_, m)| *m <= PERIOD_BOUND * spread)
-            .map(|(p, _)| p);
+        let PeriodTest { period, change } = period_test(&points, std_dev(&fast));
         let some_unloaded = self.unloaded.iter().filter(|u| **u != 0).count();
         let one_unloaded = self.unloaded.iter().filter(|u| u.count_ones() == 1).count();
         let mode = if some_unloaded == 0 {
@@ -290,55 +234,13 @@ impl<'a> CompactionMeter<'a> {
             mode,
             contact_loss_cycles: loss_cycles,
             cycles: points.len(),
-            poincare_change: [rel(m1), rel(m2), rel(m4)],
+            poincare_change: change,
             period,
             compression_amplitude_m: amplitude,
             drum_acceleration: values,
             rule: MODE_RULE.into(),
         })
     }
-}
-
-/// Catmull-Rom interpolation of `y` at fractional index `x` (1 ≤ x < len − 2).
-fn catmull_rom(y: &[f64], x: f64) -> f64 {
-    let i = (x.floor() as usize).clamp(1, y.len().saturating_sub(3));
-    let u = x - i as f64;
-    let (p0, p1, p2, p3) = (y[i - 1], y[i], y[i + 1], y[i + 2]);
-    0.5 * (2.0 * p1
-        + (p2 - p0) * u
-        + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * u * u
-        + (3.0 * p1 - p0 - 3.0 * p2 + p3) * u * u * u)
-}
-
-/// `y` less its centred moving average over `window` samples.
-fn without_slow_part(y: &[f64], window: usize) -> Vec<f64> {
-    let w = window.max(1);
-    let mut prefix = vec![0.0; y.len() + 1];
-    for (i, v) in y.iter().enumerate() {
-        prefix[i + 1] = prefix[i] + v;
-    }
-    (0..y.len())
-        .map(|i| {
-            let lo = i.saturating_sub(w / 2);
-            let hi = (lo + w).min(y.len());
-            let lo = hi.saturating_sub(w);
-            y[i] - (prefix[hi] - prefix[lo]) / (hi - lo) as f64
-        })
-        .collect()
-}
-
-fn std_dev(v: &[f64]) -> f64 {
-    let n = v.len().max(1) as f64;
-    let mean = v.iter().sum::<f64>() / n;
-    (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt()
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return 0.0;
-    }
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
 }
 
 impl SampleSink for CompactionMeter<'_> {

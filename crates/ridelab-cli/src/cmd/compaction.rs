@@ -1,10 +1,13 @@
 //! `ridelab compaction FILE`: the compaction meter values (CMV, RMV, the
 //! harmonics) of a drum's measured vertical acceleration
-//! ([`ridelab_signal::compaction`]; docs/compaction.md).
+//! ([`ridelab_signal::compaction`]) and, with the eccentric's angle and the
+//! drum's masses, its contact, mode and `k_B`
+//! ([`ridelab_signal::drum_contact`]; docs/compaction.md).
 
 use super::read_args::ReadArgs;
 use ridelab_comfort::csv_input::read_csv;
 use ridelab_signal::compaction::{compaction_values, CompactionValues};
+use ridelab_signal::drum_contact::{drum_contact, DrumChannels, DrumContact, DrumParameters};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -23,6 +26,29 @@ pub struct Args {
     /// The analysis starts at this time, s (a start-up before it is left out).
     #[arg(long, default_value_t = 0.0, value_name = "S", allow_negative_numbers = true)]
     stats_start: f64,
+    /// The column of the eccentric's angle, rad, increasing with the
+    /// rotation, its force up when the angle is pi/2 (F = m_e e w^2 sin angle;
+    /// wrapped angles are unwrapped). With it the drum's contact, mode and
+    /// k_B are reported; needs --drum-mass, --eccentric-moment, --static-load.
+    #[arg(long, value_name = "NAME", requires_all = ["drum_mass", "eccentric_moment", "static_load"])]
+    eccentric_angle: Option<String>,
+    /// The drum's mass m_d, kg (the mass the acceleration is measured on).
+    #[arg(long, value_name = "KG", allow_negative_numbers = true, requires = "eccentric_angle")]
+    drum_mass: Option<f64>,
+    /// The eccentric moment m_e e, kg m.
+    #[arg(long, value_name = "KG_M", allow_negative_numbers = true, requires = "eccentric_angle")]
+    eccentric_moment: Option<f64>,
+    /// The static load the soil carries, N: the drum's and the frame's weight (m_d + m_f) g.
+    #[arg(long, value_name = "N", allow_negative_numbers = true, requires = "eccentric_angle")]
+    static_load: Option<f64>,
+    /// The column of the frame's vertical acceleration above the drum
+    /// (m/s^2, up): its inertia enters the contact force, which matters
+    /// once the drum jumps. Needs --frame-mass.
+    #[arg(long, value_name = "NAME", requires_all = ["eccentric_angle", "frame_mass"])]
+    frame_channel: Option<String>,
+    /// The frame's mass m_f on the drum, kg (with --frame-channel).
+    #[arg(long, value_name = "KG", allow_negative_numbers = true, requires = "frame_channel")]
+    frame_mass: Option<f64>,
     /// Print the result as JSON on stdout.
     #[arg(long)]
     json: bool,
@@ -45,6 +71,12 @@ struct CompactionFileReport {
     /// CMV, RMV and the harmonics (m/s^2).
     #[serde(flatten)]
     values: CompactionValues,
+    /// The column of the eccentric's angle, if given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    eccentric_angle_channel: Option<String>,
+    /// Contact, mode and k_B, with the eccentric's angle.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    drum: Option<DrumContact>,
 }
 
 /// Checks the options before the file is read.
@@ -57,7 +89,20 @@ pub fn prepare(args: &Args) -> anyhow::Result<ridelab_comfort::csv_input::ReadOp
     if !(args.stats_start.is_finite() && args.stats_start >= 0.0) {
         crate::usage!("option --stats-start: must be a time >= 0 s, got {}", args.stats_start);
     }
-    args.read.options(vec![args.channel.clone()])
+    for (flag, v, unit) in [
+        ("--drum-mass", args.drum_mass, "kg"),
+        ("--eccentric-moment", args.eccentric_moment, "kg m"),
+        ("--static-load", args.static_load, "N"),
+        ("--frame-mass", args.frame_mass, "kg"),
+    ] {
+        if let Some(v) = v.filter(|v| !(v.is_finite() && *v > 0.0)) {
+            crate::usage!("option {flag}: must be a positive number of {unit}, got {v}");
+        }
+    }
+    let mut channels = vec![args.channel.clone()];
+    channels.extend(args.eccentric_angle.clone());
+    channels.extend(args.frame_channel.clone());
+    args.read.options(channels)
 }
 
 /// Runs `ridelab compaction`.
@@ -78,12 +123,39 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let values = compaction_values(&x[k0..], fs, args.frequency).map_err(|e| {
         super::UsageError(format!("{}: channel `{}`: {e}", args.file.display(), args.channel))
     })?;
+    let drum = match &args.eccentric_angle {
+        None => None,
+        Some(name) => {
+            let angle = signals.channel(name).expect("the reader refuses a missing channel");
+            let p = DrumParameters {
+                drum_mass_kg: args.drum_mass.expect("clap requires it"),
+                eccentric_moment_kg_m: args.eccentric_moment.expect("clap requires it"),
+                static_load_n: args.static_load.expect("clap requires it"),
+                frame_mass_kg: args.frame_mass,
+            };
+            let frame = args.frame_channel.as_ref().map(|f| signals.channel(f).expect("read"));
+            let channels = DrumChannels {
+                drum_acceleration: &x[k0..],
+                eccentric_angle_rad: &angle[k0..],
+                frame_acceleration: frame.map(|f| &f[k0..]),
+            };
+            Some(drum_contact(&channels, fs, values.fundamental_hz, &p).map_err(|e| {
+                super::UsageError(format!(
+                    "{}: channels `{}`, `{name}`: {e}",
+                    args.file.display(),
+                    args.channel
+                ))
+            })?)
+        }
+    };
     let report = CompactionFileReport {
         file: args.file.display().to_string(),
         channel: args.channel.clone(),
         sample_rate_hz: signals.sample_rate_hz,
         stats_start_s: args.stats_start,
         values,
+        eccentric_angle_channel: args.eccentric_angle.clone(),
+        drum,
     };
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
@@ -102,6 +174,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     println!("  CMV {:.3} (300 A_2f/A_f), RMV {:.4} (A_f/2 / A_f)", v.cmv, v.rmv);
     for h in &v.harmonics {
         println!("  {:>4} f  {:>9.3} Hz  amplitude {:.5} m/s^2", h.order, h.frequency_hz, h.amplitude);
+    }
+    if let Some(d) = &report.drum {
+        let k_b = d
+            .soil_stiffness_n_per_m
+            .map_or("not defined out of contact".into(), |k| format!("{:.4e} N/m", k));
+        println!(
+            "  drum: {} ({} of {} cycles lose contact, contact {:.1} % of the time, least contact force {:.0} N); k_B {k_b}; displacement {:.3} mm, lag {:.3} rad",
+            d.mode.words(),
+            d.contact_loss_cycles,
+            d.cycles,
+            100.0 * d.contact_fraction,
+            d.min_contact_force_n,
+            1e3 * d.displacement_amplitude_m,
+            d.phase_lag_rad
+        );
     }
     Ok(())
 }
