@@ -44,6 +44,7 @@ __all__ = [
     "terrain",
     "evaluate",
     "seat_test",
+    "compaction",
     "study",
     "to_dataframe",
 ]
@@ -454,6 +455,72 @@ def evaluate(
         raise TypeError(f"iso2631_5: expected a bool or a dict of the working life, got {iso2631_5!r}")
     data = b"".join(c[3].tobytes() for c in chans)
     return json.loads(_ridelab.evaluate(_dumps(req), data))
+
+
+def compaction(
+    acceleration: Any,
+    sample_rate_hz: float,
+    *,
+    frequency_hz: Optional[float] = None,
+    eccentric_angle: Any = None,
+    drum_mass_kg: Optional[float] = None,
+    eccentric_moment_kg_m: Optional[float] = None,
+    static_load_n: Optional[float] = None,
+    frame_acceleration: Any = None,
+    frame_mass_kg: Optional[float] = None,
+) -> Dict[str, Any]:
+    """Compaction meter values of a drum's vertical acceleration and, with
+    the eccentric's angle, its contact, mode and k_B: ``ridelab compaction
+    --json`` (docs/compaction.md).
+
+    Args:
+        acceleration: the drum's vertical acceleration, m/s^2, up (1-D).
+        sample_rate_hz: the sample rate, Hz.
+        frequency_hz: the excitation frequency, Hz (default: found between
+            20 and 60 Hz).
+        eccentric_angle: the eccentric's angle, rad, increasing with the
+            rotation, its force up at pi/2 (``F = m_e e w^2 sin angle``);
+            with it give ``drum_mass_kg``, ``eccentric_moment_kg_m`` and
+            ``static_load_n`` (N, the drum's and the frame's weight).
+        frame_acceleration: the frame's vertical acceleration above the
+            drum, m/s^2, up, with ``frame_mass_kg``: its inertia enters the
+            soil force once the drum jumps.
+
+    Returns:
+        ``cmv``, ``rmv``, ``a_f``, ``a_2f``, ``a_half_f``, ``harmonics``,
+        ``fundamental_hz``, ... and, with the angle, ``drum``
+        (``contact_fraction``, ``mode``, ``period``,
+        ``soil_stiffness_n_per_m``, ``min_contact_force_n``, ...).
+    """
+    rows = [np.ascontiguousarray(acceleration, dtype="<f8")]
+    drum = None
+    if eccentric_angle is not None:
+        params = {"drum_mass_kg": drum_mass_kg, "eccentric_moment_kg_m": eccentric_moment_kg_m, "static_load_n": static_load_n}
+        missing = [k for k, v in params.items() if v is None]
+        if missing:
+            raise ValueError(f"compaction: eccentric_angle needs {', '.join(missing)}")
+        rows.append(np.ascontiguousarray(eccentric_angle, dtype="<f8"))
+        drum = {k: float(v) for k, v in params.items()}
+        if frame_acceleration is not None:
+            if frame_mass_kg is None:
+                raise ValueError("compaction: frame_acceleration needs frame_mass_kg")
+            rows.append(np.ascontiguousarray(frame_acceleration, dtype="<f8"))
+            drum["frame_mass_kg"] = float(frame_mass_kg)
+    elif frame_acceleration is not None or any(v is not None for v in (drum_mass_kg, eccentric_moment_kg_m, static_load_n, frame_mass_kg)):
+        raise ValueError("compaction: the drum's parameters and frame_acceleration need eccentric_angle")
+    n = rows[0].shape[0]
+    for r in rows:
+        if r.ndim != 1 or r.shape[0] != n:
+            raise ValueError(f"compaction: every channel must be 1-D with {n} samples, got shape {r.shape}")
+    req: Dict[str, Any] = {
+        "samples": n,
+        "sample_rate_hz": sample_rate_hz,
+        "frequency_hz": frequency_hz,
+        "eccentric_angle": drum is not None,
+        "frame": len(rows) == 3,
+        "drum": drum,
+    }
+    return json.loads(_ridelab.compaction(_dumps(req), b"".join(r.tobytes() for r in rows)))
 
 
 def _study_points(portable: str, indices: List[int]) -> List[str]:

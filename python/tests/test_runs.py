@@ -293,3 +293,47 @@ def test_evaluate_seat_transmission_on_numpy_equals_the_cli(cli_json, tmp_path):
     assert py["seat_transmission"] is not None
     assert py["seat_transmission"] == cli["seat_transmission"]
     assert py["seat_transmission"]["seat_factor"] == py["channels"]["seat"]["weighted_rms"] / py["channels"]["floor"]["weighted_rms"]
+
+
+DRUM_FRAME = str(CAB_CHASSIS.parent / "drum_frame.toml")
+
+
+def test_compaction_on_numpy_equals_the_cli_and_the_run(cli_json, tmp_path):
+    # A double jump of the drum-and-frame problem (not the preset), recorded,
+    # its drum and frame accelerations and the eccentric's angle (the run's
+    # 30 Hz * 2 pi t, wrapped) evaluated by the package, by the CLI on the
+    # same samples in a file, and against the run's own compaction report.
+    run = ridelab.simulate(
+        vehicle=DRUM_FRAME, duration=10, settle=5, eccentric_moment=5.0, record=True, accuracy_check="off",
+        set={"connection.soil.element.*_stiffness_n_per_m": 100e6},
+    )
+    rec = run["record"]
+    window = rec["time_s"] >= 5.0 - 1e-12
+    t = rec["time_s"][window]
+    a, af = rec["z_d_ddot_m_per_s2"][window], rec["z_f_ddot_m_per_s2"][window]
+    theta = np.mod(2 * np.pi * 30.0 * t, 2 * np.pi)
+    drum = dict(drum_mass_kg=3000.0, eccentric_moment_kg_m=5.0, static_load_n=8000 * 9.81)
+    py = ridelab.compaction(a, 512.0, frequency_hz=30.0, eccentric_angle=theta, frame_acceleration=af,
+                            frame_mass_kg=5000.0, **drum)
+    path = tmp_path / "drum.csv"
+    with open(path, "w") as f:
+        f.write("a,theta,af\n")
+        for k in range(t.size):
+            f.write(f"{float(a[k])!r},{float(theta[k])!r},{float(af[k])!r}\n")
+    cli = cli_json(
+        "compaction", path, "--channel", "a", "--sample-rate", "512", "--frequency", "30",
+        "--eccentric-angle", "theta", "--drum-mass", "3000", "--eccentric-moment", "5", "--static-load", str(8000 * 9.81),
+        "--frame-channel", "af", "--frame-mass", "5000",
+    )
+    for key in ("cmv", "rmv", "a_f", "drum"):
+        assert py[key] == cli[key], key
+    sim = run["compaction"]
+    assert py["drum"]["mode"] == sim["mode"] == "double_jump"
+    assert abs(py["drum"]["contact_fraction"] - sim["contact_fraction"]) < 0.01
+    assert math.isclose(py["cmv"], sim["cmv"], rel_tol=1e-9)
+    # Without the angle: the meter values only.
+    assert "drum" not in ridelab.compaction(a, 512.0, frequency_hz=30.0)
+    with pytest.raises(ValueError, match="drum_mass_kg"):
+        ridelab.compaction(a, 512.0, eccentric_angle=theta)
+    with pytest.raises(ValueError, match="eccentric_angle"):
+        ridelab.compaction(a, 512.0, drum_mass_kg=3000.0)

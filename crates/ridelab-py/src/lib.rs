@@ -527,6 +527,76 @@ fn seat_test(py: Python<'_>, request: &str) -> PyResult<String> {
     Ok(json(&report)?)
 }
 
+/// What `compaction` takes besides the samples.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CompactionCall {
+    /// Samples per channel.
+    samples: usize,
+    /// Their sample rate, Hz.
+    sample_rate_hz: f64,
+    /// The excitation frequency, Hz (None: found between 20 and 60 Hz).
+    #[serde(default)]
+    frequency_hz: Option<f64>,
+    /// Whether the rows hold the eccentric's angle (rad) after the drum's
+    /// acceleration, and then the frame's acceleration.
+    #[serde(default)]
+    eccentric_angle: bool,
+    /// Whether a frame acceleration row follows the angle.
+    #[serde(default)]
+    frame: bool,
+    /// The drum's masses and load, with the angle.
+    #[serde(default)]
+    drum: Option<ridelab_signal::drum_contact::DrumParameters>,
+}
+
+/// Compaction meter values of a drum's acceleration and, with the
+/// eccentric's angle, its contact, mode and k_B (`ridelab compaction
+/// --json`); `data` holds the rows: acceleration, angle, frame acceleration.
+#[pyfunction]
+fn compaction(py: Python<'_>, request: &str, data: &[u8]) -> PyResult<String> {
+    use ridelab_signal::compaction::compaction_values;
+    use ridelab_signal::drum_contact::{drum_contact, DrumChannels};
+    let call: CompactionCall = parse(request, "compaction")?;
+    let rows = 1 + usize::from(call.eccentric_angle) + usize::from(call.frame);
+    let n = call.samples;
+    if data.len() != 8 * n * rows {
+        return Err(
+            Failure::Input(format!("signal: {} bytes for {rows} rows of {n} samples", data.len())).into()
+        );
+    }
+    if call.eccentric_angle != call.drum.is_some() {
+        return Err(Failure::Input(
+            "drum: the eccentric's angle and the drum's parameters go together".into(),
+        )
+        .into());
+    }
+    let v: Vec<f64> =
+        data.chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().expect("8 bytes"))).collect();
+    let fs = call.sample_rate_hz;
+    let bad = |what: &str, e: ridelab_signal::SignalError| Failure::Input(format!("{what}: {e}"));
+    let report = py.detach(|| -> Result<serde_json::Value, Failure> {
+        let a = &v[..n];
+        let values = compaction_values(a, fs, call.frequency_hz).map_err(|e| bad("acceleration", e))?;
+        let mut out = serde_json::json!({ "sample_rate_hz": fs });
+        let map = out.as_object_mut().expect("an object");
+        if let serde_json::Value::Object(m) = serde_json::to_value(&values).expect("serialises") {
+            map.extend(m);
+        }
+        if let Some(p) = &call.drum {
+            let channels = DrumChannels {
+                drum_acceleration: a,
+                eccentric_angle_rad: &v[n..2 * n],
+                frame_acceleration: call.frame.then(|| &v[2 * n..3 * n]),
+            };
+            let d = drum_contact(&channels, fs, values.fundamental_hz, p).map_err(|e| bad("drum", e))?;
+            map.insert("drum".into(), serde_json::to_value(d).expect("serialises"));
+        }
+        Ok(out)
+    })?;
+    Ok(json(&report)?)
+}
+
 /// The extension module.
 #[pymodule]
 fn _ridelab(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -541,6 +611,7 @@ fn _ridelab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(terrain, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(seat_test, m)?)?;
+    m.add_function(wrap_pyfunction!(compaction, m)?)?;
     study::register(m)?;
     Ok(())
 }
