@@ -516,8 +516,6 @@ def compaction(
         "samples": n,
         "sample_rate_hz": sample_rate_hz,
         "frequency_hz": frequency_hz,
-        "eccentric_angle": drum is not None,
-        "frame": len(rows) == 3,
         "drum": drum,
     }
     return json.loads(_ridelab.compaction(_dumps(req), b"".join(r.tobytes() for r in rows)))

@@ -538,14 +538,9 @@ struct CompactionCall {
     /// The excitation frequency, Hz (None: found between 20 and 60 Hz).
     #[serde(default)]
     frequency_hz: Option<f64>,
-    /// Whether the rows hold the eccentric's angle (rad) after the drum's
-    /// acceleration, and then the frame's acceleration.
-    #[serde(default)]
-    eccentric_angle: bool,
-    /// Whether a frame acceleration row follows the angle.
-    #[serde(default)]
-    frame: bool,
-    /// The drum's masses and load, with the angle.
+    /// The drum's masses and load. With them the rows after the drum's
+    /// acceleration hold the eccentric's angle (rad) and, with a frame
+    /// mass, the frame's acceleration.
     #[serde(default)]
     drum: Option<ridelab_signal::drum_contact::DrumParameters>,
 }
@@ -558,18 +553,13 @@ fn compaction(py: Python<'_>, request: &str, data: &[u8]) -> PyResult<String> {
     use ridelab_signal::compaction::compaction_values;
     use ridelab_signal::drum_contact::{drum_contact, DrumChannels};
     let call: CompactionCall = parse(request, "compaction")?;
-    let rows = 1 + usize::from(call.eccentric_angle) + usize::from(call.frame);
+    let frame = call.drum.is_some_and(|d| d.frame_mass_kg.is_some());
+    let rows = 1 + usize::from(call.drum.is_some()) + usize::from(frame);
     let n = call.samples;
     if data.len() != 8 * n * rows {
         return Err(
             Failure::Input(format!("signal: {} bytes for {rows} rows of {n} samples", data.len())).into()
         );
-    }
-    if call.eccentric_angle != call.drum.is_some() {
-        return Err(Failure::Input(
-            "drum: the eccentric's angle and the drum's parameters go together".into(),
-        )
-        .into());
     }
     let v: Vec<f64> =
         data.chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().expect("8 bytes"))).collect();
@@ -587,7 +577,7 @@ fn compaction(py: Python<'_>, request: &str, data: &[u8]) -> PyResult<String> {
             let channels = DrumChannels {
                 drum_acceleration: a,
                 eccentric_angle_rad: &v[n..2 * n],
-                frame_acceleration: call.frame.then(|| &v[2 * n..3 * n]),
+                frame_acceleration: frame.then(|| &v[2 * n..3 * n]),
             };
             let d = drum_contact(&channels, fs, values.fundamental_hz, p).map_err(|e| bad("drum", e))?;
             map.insert("drum".into(), serde_json::to_value(d).expect("serialises"));
