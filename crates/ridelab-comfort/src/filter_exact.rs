@@ -15,6 +15,9 @@
 //! impulse response slightly acausal: a pulse is preceded by ringing that is 10⁻⁵ of the
 //! response's peak 2 s ahead of it at 512 Hz (Wk; measured in `tests/sine_response.rs`).
 
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
 use realfft::num_complex::Complex64;
 use realfft::RealFftPlanner;
 
@@ -48,9 +51,9 @@ pub struct ExactWeightingStream {
     tail: usize,
     m: usize,
     block: usize,
-    kernel: Vec<Complex64>,
-    fwd: std::sync::Arc<dyn realfft::RealToComplex<f64>>,
-    inv: std::sync::Arc<dyn realfft::ComplexToReal<f64>>,
+    /// The sampled response and the FFT plans: shared by every stream of
+    /// the same weighting and sample rate ([`Realisation::of`]).
+    realisation: Arc<Realisation>,
     buf: Vec<f64>,
     spec: Vec<Complex64>,
     out_buf: Vec<f64>,
@@ -74,13 +77,14 @@ impl std::fmt::Debug for ExactWeightingStream {
 
 impl ExactWeightingStream {
     /// A filter at rest for samples at `sample_rate_hz` (Hz).
+    ///
+    /// The sampled response and the FFT plans are made once per weighting
+    /// and sample rate in a process and shared (a design study's runs all
+    /// use the same ones); the outputs are those of a fresh realisation,
+    /// bit for bit.
     pub fn new(sample_rate_hz: f64, weighting: Weighting) -> Result<Self, ComfortError> {
         weighting.check_sample_rate(sample_rate_hz)?;
-        let stages = weighting.stages();
-        let gain = weighting.parameters().k;
-        Ok(Self::with_response(sample_rate_hz, weighting.slowest_decay_per_s(), |f| {
-            stages.iter().fold(Complex64::new(gain, 0.0), |acc, st| acc * st.response(f))
-        }))
+        Ok(Self::from_realisation(Realisation::of(sample_rate_hz, weighting)))
     }
 
     /// The same realisation of any stable analog response `response(f)` (`f`
@@ -93,35 +97,23 @@ impl ExactWeightingStream {
         slowest_decay_per_s: f64,
         response: impl Fn(f64) -> Complex64,
     ) -> Self {
-        let tail = ((sample_rate_hz * (1e9f64).ln() / slowest_decay_per_s).ceil() as usize).max(1);
-        let m = (2 * tail).max(4096).next_power_of_two();
+        Self::from_realisation(Arc::new(Realisation::new(sample_rate_hz, slowest_decay_per_s, response)))
+    }
+
+    /// A stream at rest on a realisation.
+    fn from_realisation(r: Arc<Realisation>) -> Self {
+        let (tail, m) = (r.tail, r.m);
         let block = m - tail;
-        let df = sample_rate_hz / m as f64;
-        let kernel: Vec<Complex64> = (0..=m / 2)
-            .map(|k| {
-                let w = response(k as f64 * df);
-                if k == 0 || k == m / 2 {
-                    Complex64::new(w.norm(), 0.0)
-                } else {
-                    w
-                }
-            })
-            .collect();
-        let mut planner = RealFftPlanner::<f64>::new();
-        let fwd = planner.plan_fft_forward(m);
-        let inv = planner.plan_fft_inverse(m);
         Self {
             tail,
             m,
             block,
-            kernel,
-            buf: fwd.make_input_vec(),
-            spec: fwd.make_output_vec(),
-            out_buf: inv.make_output_vec(),
-            scratch_f: fwd.make_scratch_vec(),
-            scratch_i: inv.make_scratch_vec(),
-            fwd,
-            inv,
+            buf: r.fwd.make_input_vec(),
+            spec: r.fwd.make_output_vec(),
+            out_buf: r.inv.make_output_vec(),
+            scratch_f: r.fwd.make_scratch_vec(),
+            scratch_i: r.inv.make_scratch_vec(),
+            realisation: r,
             history: vec![0.0; tail],
             current: Vec::with_capacity(block),
         }
@@ -152,13 +144,14 @@ impl ExactWeightingStream {
         self.buf.iter_mut().for_each(|v| *v = 0.0);
         self.buf[..tail].copy_from_slice(&self.history);
         self.buf[tail..tail + count].copy_from_slice(&self.current);
-        self.fwd.process_with_scratch(&mut self.buf, &mut self.spec, &mut self.scratch_f).map_err(fft_err)?;
-        for (c, k) in self.spec.iter_mut().zip(&self.kernel) {
+        let r = &*self.realisation;
+        r.fwd.process_with_scratch(&mut self.buf, &mut self.spec, &mut self.scratch_f).map_err(fft_err)?;
+        for (c, k) in self.spec.iter_mut().zip(&r.kernel) {
             *c *= *k;
         }
         self.spec[0].im = 0.0;
         self.spec[m / 2].im = 0.0;
-        self.inv
+        r.inv
             .process_with_scratch(&mut self.spec, &mut self.out_buf, &mut self.scratch_i)
             .map_err(fft_err)?;
         let scale = 1.0 / m as f64;
@@ -172,5 +165,97 @@ impl ExactWeightingStream {
         }
         self.current.clear();
         Ok(())
+    }
+}
+
+/// What a stream of one weighting at one sample rate needs besides its
+/// buffers: the history length `L`, the FFT length `M`, the analog response
+/// sampled on the `M`-point grid, and the FFT plans (module docs).
+struct Realisation {
+    tail: usize,
+    m: usize,
+    kernel: Vec<Complex64>,
+    fwd: Arc<dyn realfft::RealToComplex<f64>>,
+    inv: Arc<dyn realfft::ComplexToReal<f64>>,
+}
+
+/// Realisations already made in this process, by (sample rate's bits, weighting).
+type RealisationCache = Mutex<HashMap<(u64, Weighting), Arc<Realisation>>>;
+
+static REALISATIONS: std::sync::OnceLock<RealisationCache> = std::sync::OnceLock::new();
+
+impl Realisation {
+    /// The module's method for `response(f)` whose slowest pole decays at
+    /// `slowest_decay_per_s` (1/s).
+    fn new(sample_rate_hz: f64, slowest_decay_per_s: f64, response: impl Fn(f64) -> Complex64) -> Self {
+        let tail = ((sample_rate_hz * (1e9f64).ln() / slowest_decay_per_s).ceil() as usize).max(1);
+        let m = (2 * tail).max(4096).next_power_of_two();
+        let df = sample_rate_hz / m as f64;
+        let kernel: Vec<Complex64> = (0..=m / 2)
+            .map(|k| {
+                let w = response(k as f64 * df);
+                if k == 0 || k == m / 2 {
+                    Complex64::new(w.norm(), 0.0)
+                } else {
+                    w
+                }
+            })
+            .collect();
+        let mut planner = RealFftPlanner::<f64>::new();
+        let fwd = planner.plan_fft_forward(m);
+        let inv = planner.plan_fft_inverse(m);
+        Self { tail, m, kernel, fwd, inv }
+    }
+
+    /// The realisation of `weighting` at `sample_rate_hz` (a checked rate),
+    /// made at the first call with these two and shared after.
+    fn of(sample_rate_hz: f64, weighting: Weighting) -> Arc<Self> {
+        let cache = REALISATIONS.get_or_init(Default::default);
+        let key = (sample_rate_hz.to_bits(), weighting);
+        if let Some(r) = cache.lock().unwrap_or_else(|p| p.into_inner()).get(&key) {
+            return Arc::clone(r);
+        }
+        // Made outside the lock: two threads may both make one, and the
+        // second insert keeps an identical copy.
+        let stages = weighting.stages();
+        let gain = weighting.parameters().k;
+        let r = Arc::new(Self::new(sample_rate_hz, weighting.slowest_decay_per_s(), |f| {
+            stages.iter().fold(Complex64::new(gain, 0.0), |acc, st| acc * st.response(f))
+        }));
+        cache.lock().unwrap_or_else(|p| p.into_inner()).entry(key).or_insert_with(|| Arc::clone(&r));
+        r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A stream on the shared realisation (the second `new` of a weighting
+    /// and rate) gives the outputs of one made afresh from the analog
+    /// response, bit for bit, and both streams share one realisation.
+    #[test]
+    fn shared_realisation_equals_a_fresh_one() {
+        let fs = 512.0;
+        let x: Vec<f64> = (0..20_000).map(|k| (0.37 * k as f64).sin() + 0.1 * (k % 7) as f64).collect();
+        for w in [Weighting::Wk, Weighting::We, Weighting::Wf] {
+            let stages = w.stages();
+            let gain = w.parameters().k;
+            let mut fresh = ExactWeightingStream::with_response(fs, w.slowest_decay_per_s(), |f| {
+                stages.iter().fold(Complex64::new(gain, 0.0), |acc, st| acc * st.response(f))
+            });
+            let first = ExactWeightingStream::new(fs, w).unwrap();
+            let mut shared = ExactWeightingStream::new(fs, w).unwrap();
+            assert!(Arc::ptr_eq(&first.realisation, &shared.realisation), "{w:?}: one realisation");
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            for &v in &x {
+                fresh.push(v, &mut a).unwrap();
+                shared.push(v, &mut b).unwrap();
+            }
+            fresh.finish(&mut a).unwrap();
+            shared.finish(&mut b).unwrap();
+            assert_eq!(a.len(), x.len());
+            assert!(a.iter().zip(&b).all(|(p, q)| p.to_bits() == q.to_bits()), "{w:?}: same bits");
+        }
     }
 }

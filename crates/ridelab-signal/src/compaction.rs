@@ -108,25 +108,24 @@ fn fit(x: &[f64], fs: f64, f_hz: f64, orders: &[f64], n: usize) -> (Vec<Harmonic
             out[2 + 2 * i] = c;
         }
     };
-    let mut g = Mat::<f64>::zeros(m, m);
-    let mut rhs = Mat::<f64>::zeros(m, 1);
+    // The normal equations' upper triangle, row-major in plain slices (each
+    // element summed over the samples in their order).
+    let mut gu = vec![0.0; m * m];
+    let mut bu = vec![0.0; m];
     let mut phi = vec![0.0; m];
     let mut xx = 0.0;
     for (k, &xk) in x.iter().enumerate().take(n) {
         xx += xk * xk;
         basis(k, &mut phi);
-        for r in 0..m {
-            rhs[(r, 0)] += phi[r] * xk;
-            for c in r..m {
-                g[(r, c)] += phi[r] * phi[c];
+        for (r, &pr) in phi.iter().enumerate() {
+            bu[r] += pr * xk;
+            for (g, &pc) in gu[r * m + r..(r + 1) * m].iter_mut().zip(&phi[r..]) {
+                *g += pr * pc;
             }
         }
     }
-    for r in 0..m {
-        for c in 0..r {
-            g[(r, c)] = g[(c, r)];
-        }
-    }
+    let g = Mat::<f64>::from_fn(m, m, |r, c| gu[r.min(c) * m + r.max(c)]);
+    let mut rhs = Mat::<f64>::from_fn(m, 1, |r, _| bu[r]);
     let b = rhs.clone();
     g.partial_piv_lu().solve_in_place(&mut rhs);
     // For the least-squares solution c of G c = b: |x - Φc|² = xᵀx − bᵀc.
