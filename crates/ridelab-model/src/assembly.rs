@@ -389,6 +389,20 @@ impl Assembly {
         }
     }
 
+    /// The linear piece of the terrain under the lower end of connection
+    /// `ci` at time `t` (s) ([`Profile::piece`]; 0 on flat ground), `None`
+    /// when that end is a body. Where it is the same at two times, the
+    /// terrain input ([`Assembly::ground_input`]) is linear in time between
+    /// them and its rate constant.
+    pub fn ground_piece(&self, ci: usize, t: f64, inp: &Inputs) -> Option<usize> {
+        match self.connections[ci].lower {
+            End::Terrain { x_m, .. } => {
+                Some(inp.terrain.map_or(0, |p| p.piece(self.track_start_m + x_m + inp.speed_m_per_s * t)))
+            }
+            End::Body(_) => None,
+        }
+    }
+
     /// Displacements and velocities of both ends of connection `c`.
     #[inline(always)]
     pub(crate) fn kinematics(

@@ -145,6 +145,38 @@ impl Profile {
     pub fn elevation_and_slope(&self, track: Track, x: f64) -> (f64, f64) {
         let z = self.track_m(track);
         let n = self.x_m.len();
+        let i = self.segment(x);
+        let (x0, x1) = (self.x_m[i], self.x_m[i + 1]);
+        let slope = (z[i + 1] - z[i]) / (x1 - x0);
+        let xc = x.clamp(self.x_m[0], self.x_m[n - 1]);
+        (z[i] + slope * (xc - x0), if x == xc { slope } else { 0.0 })
+    }
+
+    /// The linear piece of the profile that holds `x` (m), the same for
+    /// both tracks: 0 before the first sample, `i + 1` on the segment from
+    /// sample `i` to `i + 1` (a sample belongs to the segment on its
+    /// right, the last sample to the last segment), the number of samples
+    /// beyond the last. Between two distances of the same piece,
+    /// [`Profile::elevation_and_slope`] is linear in the distance (its
+    /// elevation) and constant (its slope); where the pieces differ, a
+    /// profile sample (a kink) may lie between them.
+    #[inline]
+    pub fn piece(&self, x: f64) -> usize {
+        let n = self.x_m.len();
+        if x < self.x_m[0] {
+            0
+        } else if x > self.x_m[n - 1] {
+            n
+        } else {
+            self.segment(x) + 1
+        }
+    }
+
+    /// The segment `i` (samples `i` and `i + 1`) that
+    /// [`Profile::elevation_and_slope`] interpolates on at `x`.
+    #[inline]
+    fn segment(&self, x: f64) -> usize {
+        let n = self.x_m.len();
         let mut i = match self.uniform_dx_m {
             // A guess only (the loops below fix the segment), so a multiply
             // by 1/dx serves as well as the division.
@@ -166,10 +198,7 @@ impl Profile {
         while i + 2 < n && x >= self.x_m[i + 1] {
             i += 1;
         }
-        let (x0, x1) = (self.x_m[i], self.x_m[i + 1]);
-        let slope = (z[i + 1] - z[i]) / (x1 - x0);
-        let xc = x.clamp(self.x_m[0], self.x_m[n - 1]);
-        (z[i] + slope * (xc - x0), if x == xc { slope } else { 0.0 })
+        i
     }
 
     /// Reads a profile CSV (`x_m,left_m,right_m`) from a file.
@@ -297,6 +326,32 @@ mod tests {
         assert!(g.uniform_spacing_m().is_none());
         let (z, s) = g.elevation_and_slope(Track::Left, 0.6);
         assert!((z - 1.5).abs() < 1e-15 && (s - 1.0).abs() < 1e-15);
+    }
+
+    /// Pieces: one per segment, a sample on the segment to its right, the
+    /// ends' constant extensions their own; within a piece the slope is
+    /// constant and the elevation linear (checked at the midpoint).
+    #[test]
+    fn pieces_are_the_linear_segments() {
+        for p in [
+            Profile::uniform(1.0, 0.5, vec![0.0, 1.0, 3.0, 2.0], vec![0.0; 4]).unwrap(),
+            Profile::new(vec![1.0, 1.1, 2.1, 2.5], vec![0.0, 1.0, 3.0, 2.0], vec![0.0; 4]).unwrap(),
+        ] {
+            let x = p.x_m().to_vec();
+            assert_eq!(p.piece(x[0] - 0.01), 0);
+            for i in 0..3 {
+                assert_eq!(p.piece(x[i]), i + 1, "sample {i} on the segment to its right");
+                assert_eq!(p.piece(0.5 * (x[i] + x[i + 1])), i + 1);
+                assert_eq!(p.piece(x[i + 1] - 1e-9), i + 1);
+                let (a, b) = (x[i] + 0.1 * (x[i + 1] - x[i]), x[i] + 0.9 * (x[i + 1] - x[i]));
+                let ((za, sa), (zb, sb)) =
+                    (p.elevation_and_slope(Track::Left, a), p.elevation_and_slope(Track::Left, b));
+                let (zm, sm) = p.elevation_and_slope(Track::Left, 0.5 * (a + b));
+                assert!(sa == sb && sa == sm && (zm - 0.5 * (za + zb)).abs() < 1e-12, "segment {i}");
+            }
+            assert_eq!(p.piece(x[3]), 3, "the last sample ends the last segment");
+            assert_eq!(p.piece(x[3] + 0.01), 4);
+        }
     }
 
     #[test]

@@ -128,6 +128,50 @@ pub trait SemilinearSystem {
     fn state_name(&self, i: usize) -> String {
         format!("z[{i}]")
     }
+    /// The forcing's second difference at the fixed state `z`,
+    /// `D = N_b(t, z) - 2 N_b(t + h/2, z) + N_b(t + h, z)`, into `out`
+    /// (`state_len` values, exact zeros outside
+    /// [`SemilinearSystem::nonlinear_support`]), given `n_t = N_b(t, z)`;
+    /// `scratch` is two work arrays of `state_len`. Returns false where `D`
+    /// is exactly zero (`out` then holds zeros). The time part of the error
+    /// estimate (see [`error_norm`]). Default: two more evaluations of `N`;
+    /// a system that knows which parts of `N` depend on time may evaluate
+    /// only those (the rest cancels exactly).
+    fn time_second_difference(
+        &self,
+        branch: usize,
+        t: f64,
+        h: f64,
+        z: &[f64],
+        n_t: &[f64],
+        out: &mut [f64],
+        scratch: &mut [Vec<f64>; 2],
+    ) -> bool {
+        frozen_second_difference(self, branch, t, h, z, n_t, out, scratch);
+        true
+    }
+}
+
+/// [`SemilinearSystem::time_second_difference`] by two more evaluations of
+/// `N` at the fixed state.
+#[allow(clippy::too_many_arguments)]
+pub fn frozen_second_difference<S: SemilinearSystem + ?Sized>(
+    sys: &S,
+    branch: usize,
+    t: f64,
+    h: f64,
+    z: &[f64],
+    n_t: &[f64],
+    out: &mut [f64],
+    scratch: &mut [Vec<f64>; 2],
+) {
+    for (k, c) in [0.5, 1.0].into_iter().enumerate() {
+        sys.nonlinear(branch, t + c * h, z, &mut scratch[k]);
+    }
+    let [half, end] = scratch;
+    for (((d, a), mid), e) in out.iter_mut().zip(n_t).zip(half.iter()).zip(end.iter()) {
+        *d = a - 2.0 * mid + e;
+    }
 }
 
 /// The exponential Runge-Kutta scheme.
@@ -478,9 +522,12 @@ struct Work {
     half_stage: Vec<f64>,
     /// The embedded error estimate.
     err: Vec<f64>,
-    /// `N` at the step's start state `z_n` at `t + h/2` and `t + h` (the
-    /// forcing's second difference in time).
+    /// Work arrays of [`SemilinearSystem::time_second_difference`].
     n_frozen: [Vec<f64>; 2],
+    /// The forcing's second difference at the step's start state, and
+    /// whether it is non-zero ([`SemilinearSystem::time_second_difference`]).
+    time_diff: Vec<f64>,
+    time_diff_nonzero: bool,
 }
 
 impl Work {
@@ -495,6 +542,8 @@ impl Work {
             half_stage: vec![0.0; n],
             err: vec![0.0; n],
             n_frozen: [vec![0.0; n], vec![0.0; n]],
+            time_diff: vec![0.0; n],
+            time_diff_nonzero: false,
         }
     }
 }
@@ -556,9 +605,8 @@ fn step<S: SemilinearSystem>(
     let end = sys.nonlinear(b, t + h, &w.znew, &mut w.nend);
     let err = match tol {
         Some(tol) => {
-            for (k, c) in [0.5, 1.0].into_iter().enumerate() {
-                sys.nonlinear(b, t + c * h, z, &mut w.n_frozen[k]);
-            }
+            w.time_diff_nonzero =
+                sys.time_second_difference(b, t, h, z, &w.nl[0], &mut w.time_diff, &mut w.n_frozen);
             error_norm(sys, tab, z, tol, w)
         }
         None => 0.0,
@@ -585,8 +633,11 @@ fn step<S: SemilinearSystem>(
 ///   the drift from the linearisation) and vanishes where `N` depends on
 ///   time only.
 /// - The time part `M D`, `D = N(t, z_n) - 2 N(t + h/2, z_n) + N(t + h, z_n)`
-///   (two more evaluations of `N` at the frozen start state, so the
-///   `A z` part cancels exactly): the forcing's second difference. The
+///   at the frozen start state, so that the `A z` part cancels exactly
+///   ([`SemilinearSystem::time_second_difference`]: by default two more
+///   evaluations of `N`; the assembly evaluates only its ground-driven
+///   terms, and none where they cancel exactly): the forcing's second
+///   difference. The
 ///   scheme's quadrature of `N` in time is exact for polynomials of degree
 ///   2 and so blind to its own error there; `D` is zero on a terrain that
 ///   is linear over the step and `s h min(theta, 1 - theta)` across a kink
@@ -604,15 +655,12 @@ fn error_norm<S: SemilinearSystem>(sys: &S, tab: &Tableau, z: &[f64], tol: &Tole
     }
     w.err.iter_mut().for_each(|v| *v = 0.0);
     m.mul_add(diff, &mut w.err);
-    let [half, end] = &w.n_frozen;
-    for (((d, a), mid), e) in
-        diff.iter_mut().zip(&w.nl[0][r.clone()]).zip(&half[r.clone()]).zip(&end[r.clone()])
-    {
-        *d = a - 2.0 * mid + e;
-    }
     // The time part in `w.stage` (free once the step is done).
     w.stage.iter_mut().for_each(|v| *v = 0.0);
-    m.mul_add(diff, &mut w.stage);
+    if w.time_diff_nonzero {
+        diff.copy_from_slice(&w.time_diff[r]);
+        m.mul_add(diff, &mut w.stage);
+    }
     let rows = sys.error_rows();
     let len = rows.len().max(1) as f64;
     let mut sum = 0.0;

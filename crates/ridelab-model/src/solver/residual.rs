@@ -126,6 +126,66 @@ impl Residual {
         &self.ground_connections
     }
 
+    /// Writes the second difference in time at a fixed state,
+    /// `D = N(t, y) - 2 N(t + h/2, y) + N(t + h, y)`, rows `n..n_state`,
+    /// into `out` and returns whether any of it was computed (false: `out`
+    /// is exactly zero). At a fixed state only the terms with a ground end
+    /// depend on time, so the others (and `C_0`, and the linear parts,
+    /// which leave the terrain input out) cancel exactly and are not
+    /// evaluated; of the ground terms, one whose law is linear
+    /// ([`crate::elements::Element::is_linear`]) on a terrain input linear
+    /// over the step (the same [`Assembly::ground_piece`] at `t` and
+    /// `t + h`) cancels exactly too. Equal to the difference of three
+    /// [`Residual::eval`]s up to rounding. `later` is the terrain input
+    /// under [`Residual::ground_connections`] at `t + h/2` and at `t + h`
+    /// (as for [`Residual::eval`]). Does not allocate.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn time_second_difference(
+        &self,
+        asm: &Assembly,
+        t: f64,
+        h: f64,
+        y: &[f64],
+        inputs: &Inputs,
+        later: (&[(f64, f64)], &[(f64, f64)]),
+        out: &mut [f64],
+    ) -> bool {
+        let n = asm.n_dof();
+        let (q, rest) = y.split_at(n);
+        let (qd, ev) = rest.split_at(n);
+        out.iter_mut().for_each(|v| *v = 0.0);
+        let (acc, dev) = out.split_at_mut(n);
+        let mut any = false;
+        for term in &self.terms {
+            let Some(g) = term.ground else { continue };
+            let c = &asm.connections[term.ci];
+            if c.element.is_linear()
+                && asm.ground_piece(term.ci, t, inputs) == asm.ground_piece(term.ci, t + h, inputs)
+            {
+                continue;
+            }
+            any = true;
+            let nst = c.element.n_states();
+            let o = c.state_offset;
+            let e = &ev[o..o + nst];
+            let (mut df, mut drates) = (0.0, [0.0; 2]);
+            let now = asm.ground_input(term.ci, t, inputs).expect("a ground end");
+            for (w, ground) in [(1.0, now), (-2.0, later.0[g]), (1.0, later.1[g])] {
+                let k = Assembly::kinematics_with_lower(c, q, qd, ground);
+                let mut rates = [0.0; 2];
+                df += w * c.element.force(&k, e, &mut rates[..nst]);
+                for (d, r) in drates.iter_mut().zip(&rates[..nst]) {
+                    *d += w * r;
+                }
+            }
+            term.to_rates.0.scatter(df, acc);
+            for (s, d) in drates[..nst].iter().enumerate() {
+                dev[o + s] += d;
+            }
+        }
+        any
+    }
+
     /// Writes `N(t, y)`, rows `n..n_state`, into `out` and returns the
     /// contact signature; `ground[g]` is the terrain elevation and its rate
     /// under [`Residual::ground_connections`]`[g]` at `t`

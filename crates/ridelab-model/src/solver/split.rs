@@ -107,6 +107,17 @@ impl GroundMemo {
         };
         &self.slots[k].1
     }
+
+    /// The values at `ta` and at `tb`, each looked up now unless held
+    /// (the second without evicting the first).
+    fn pair(&mut self, asm: &Assembly, ta: f64, tb: f64, inputs: &Inputs) -> (&[(f64, f64)], &[(f64, f64)]) {
+        self.at(asm, ta, inputs);
+        let ka = self.slots.iter().position(|s| s.0 == ta.to_bits()).expect("just filled");
+        self.next = 1 - ka;
+        self.at(asm, tb, inputs);
+        let kb = self.slots.iter().position(|s| s.0 == tb.to_bits()).expect("just filled");
+        (&self.slots[ka].1, &self.slots[kb].1)
+    }
 }
 
 impl<'a> SplitAssembly<'a> {
@@ -296,6 +307,40 @@ impl SemilinearSystem for SplitAssembly<'_> {
         self.nonlinear_dense(branch, t, z, out)
     }
 
+    fn time_second_difference(
+        &self,
+        branch: usize,
+        t: f64,
+        h: f64,
+        z: &[f64],
+        n_t: &[f64],
+        out: &mut [f64],
+        scratch: &mut [Vec<f64>; 2],
+    ) -> bool {
+        if !self.ground_dampers.is_empty() {
+            // N holds G(t) and G'(t) there: the whole N at three times.
+            super::exprk::frozen_second_difference(self, branch, t, h, z, n_t, out, scratch);
+            return true;
+        }
+        // Only the ground-driven terms of N depend on time at a fixed state
+        // (the loads are in the linear part).
+        let (ns, n) = (self.asm.n_state(), self.asm.n_dof());
+        let (dy, rest) = out.split_at_mut(ns);
+        rest.iter_mut().for_each(|v| *v = 0.0);
+        dy[..n].iter_mut().for_each(|v| *v = 0.0);
+        let mut memo = self.ground.borrow_mut();
+        // The stages were at t + h/2 and t + h: both held.
+        let later = memo.pair(self.asm, t + 0.5 * h, t + h, &self.inputs);
+        self.residuals[branch].time_second_difference(
+            self.asm,
+            t,
+            h,
+            &z[..ns],
+            &self.inputs,
+            later,
+            &mut dy[n..],
+        )
+    }
     fn derivative_rows(&self) -> std::ops::Range<usize> {
         self.asm.n_dof()..self.asm.n_state()
     }
