@@ -137,6 +137,7 @@ pub trait SemilinearSystem {
     /// estimate (see [`error_norm`]). Default: two more evaluations of `N`;
     /// a system that knows which parts of `N` depend on time may evaluate
     /// only those (the rest cancels exactly).
+    #[allow(clippy::too_many_arguments)]
     fn time_second_difference(
         &self,
         branch: usize,

@@ -23,6 +23,10 @@
 use crate::assembly::{Assembly, End, Inputs, Row};
 use crate::elements::{ElementJacobian, Kinematics, Linearisations};
 
+/// The terrain input (elevation m, rate m/s) under each of
+/// [`Residual::ground_connections`] at one time.
+pub(crate) type GroundValues<'a> = &'a [(f64, f64)];
+
 /// One connection's reference values and linearisation.
 struct Term {
     /// Connection index in [`Assembly::connections`].
@@ -147,7 +151,7 @@ impl Residual {
         h: f64,
         y: &[f64],
         inputs: &Inputs,
-        later: (&[(f64, f64)], &[(f64, f64)]),
+        later: (GroundValues, GroundValues),
         out: &mut [f64],
     ) -> bool {
         let n = asm.n_dof();

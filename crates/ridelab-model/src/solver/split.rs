@@ -38,7 +38,7 @@
 //! non-zero in the position rows too (`N_q = G(t)`).
 use super::dense::Dense;
 use super::exprk::SemilinearSystem;
-use super::residual::Residual;
+use super::residual::{GroundValues, Residual};
 use crate::assembly::{Assembly, End, Inputs};
 use crate::elements::{Linearisation, Linearisations};
 use faer::Mat;
@@ -110,7 +110,13 @@ impl GroundMemo {
 
     /// The values at `ta` and at `tb`, each looked up now unless held
     /// (the second without evicting the first).
-    fn pair(&mut self, asm: &Assembly, ta: f64, tb: f64, inputs: &Inputs) -> (&[(f64, f64)], &[(f64, f64)]) {
+    fn pair(
+        &mut self,
+        asm: &Assembly,
+        ta: f64,
+        tb: f64,
+        inputs: &Inputs,
+    ) -> (GroundValues<'_>, GroundValues<'_>) {
         self.at(asm, ta, inputs);
         let ka = self.slots.iter().position(|s| s.0 == ta.to_bits()).expect("just filled");
         self.next = 1 - ka;
