@@ -3,7 +3,10 @@ two (one thread each), in alternated rounds, and the local run; checks that
 every result is the same.
 
 The study: a Latin-hypercube sweep of six HPI mount parameters of the
-preset with 5 s runs (the sweep of `crates/ridelab-study/benches/study.rs`).
+preset (the sweep of `crates/ridelab-study/benches/study.rs`) with 60 s
+runs by default, the roller's usual run; with 5 s runs the whole study is
+about 2 s of work and Dask's fixed cost per study (about 0.3 s here) is a
+visible part of it.
 
     python benches/python/dask_scaling.py [ROUNDS] [DURATION_S] [BATCH_SIZE]
 """
@@ -28,7 +31,7 @@ PARAMS = [
 
 STUDY = {
     "study": {"kind": "sweep", "preset": "jiao2020", "mount": "hpi", "sampling": "lhs", "samples": 200, "seed": 17},
-    "run": {"duration_s": 5.0, "settle_s": 1.0, "terrain": {"scale": 0.14266}},
+    "run": {"duration_s": 60.0, "settle_s": 1.0, "terrain": {"scale": 0.14266}},
     "parameter": [
         {"path": f'mounts.variants.hpi.elements."cab mount * {p}', "range": [lo, hi], "scale": "log"}
         for p, lo, hi in PARAMS
