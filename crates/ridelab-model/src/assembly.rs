@@ -371,12 +371,18 @@ impl Assembly {
             End::Terrain { track, x_m } => match inp.terrain {
                 None => (0.0, 0.0),
                 Some(p) => {
-                    let x = self.track_start_m + x_m + inp.speed_m_per_s * t;
-                    let (z, slope) = p.elevation_and_slope(track, x);
+                    let (z, slope) = p.elevation_and_slope(track, self.track_distance_m(x_m, t, inp));
                     (z, slope * inp.speed_m_per_s)
                 }
             },
         }
+    }
+
+    /// The distance along the profile, m, at time `t` (s) of a ground end
+    /// `x_m` (m) ahead of the reference point.
+    #[inline(always)]
+    fn track_distance_m(&self, x_m: f64, t: f64, inp: &Inputs) -> f64 {
+        self.track_start_m + x_m + inp.speed_m_per_s * t
     }
 
     /// The terrain elevation (m) and its rate (m/s) under the lower end of
@@ -397,7 +403,7 @@ impl Assembly {
     pub fn ground_piece(&self, ci: usize, t: f64, inp: &Inputs) -> Option<usize> {
         match self.connections[ci].lower {
             End::Terrain { x_m, .. } => {
-                Some(inp.terrain.map_or(0, |p| p.piece(self.track_start_m + x_m + inp.speed_m_per_s * t)))
+                Some(inp.terrain.map_or(0, |p| p.piece(self.track_distance_m(x_m, t, inp))))
             }
             End::Body(_) => None,
         }

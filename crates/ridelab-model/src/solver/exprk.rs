@@ -525,10 +525,9 @@ struct Work {
     err: Vec<f64>,
     /// Work arrays of [`SemilinearSystem::time_second_difference`].
     n_frozen: [Vec<f64>; 2],
-    /// The forcing's second difference at the step's start state, and
-    /// whether it is non-zero ([`SemilinearSystem::time_second_difference`]).
+    /// The forcing's second difference at the step's start state
+    /// ([`SemilinearSystem::time_second_difference`]).
     time_diff: Vec<f64>,
-    time_diff_nonzero: bool,
 }
 
 impl Work {
@@ -544,7 +543,6 @@ impl Work {
             err: vec![0.0; n],
             n_frozen: [vec![0.0; n], vec![0.0; n]],
             time_diff: vec![0.0; n],
-            time_diff_nonzero: false,
         }
     }
 }
@@ -606,9 +604,9 @@ fn step<S: SemilinearSystem>(
     let end = sys.nonlinear(b, t + h, &w.znew, &mut w.nend);
     let err = match tol {
         Some(tol) => {
-            w.time_diff_nonzero =
+            let time_part =
                 sys.time_second_difference(b, t, h, z, &w.nl[0], &mut w.time_diff, &mut w.n_frozen);
-            error_norm(sys, tab, z, tol, w)
+            error_norm(sys, tab, z, tol, time_part, w)
         }
         None => 0.0,
     };
@@ -646,7 +644,17 @@ fn step<S: SemilinearSystem>(
 ///   quadrature's error is at most `h |D| / 6` (Simpson's rule on a kinked
 ///   line; `M D` is that bound in the non-stiff limit). For a smooth
 ///   forcing it is `O(h^3)`, conservative.
-fn error_norm<S: SemilinearSystem>(sys: &S, tab: &Tableau, z: &[f64], tol: &Tolerance, w: &mut Work) -> f64 {
+///
+/// `time_part`: whether `w.time_diff` holds a non-zero `D` (false: the time
+/// part is zero and its product is skipped).
+fn error_norm<S: SemilinearSystem>(
+    sys: &S,
+    tab: &Tableau,
+    z: &[f64],
+    tol: &Tolerance,
+    time_part: bool,
+    w: &mut Work,
+) -> f64 {
     let (matrix, c1) = tab.error_term;
     let r = tab.support.clone();
     let m = &tab.mats[matrix];
@@ -658,7 +666,7 @@ fn error_norm<S: SemilinearSystem>(sys: &S, tab: &Tableau, z: &[f64], tol: &Tole
     m.mul_add(diff, &mut w.err);
     // The time part in `w.stage` (free once the step is done).
     w.stage.iter_mut().for_each(|v| *v = 0.0);
-    if w.time_diff_nonzero {
+    if time_part {
         diff.copy_from_slice(&w.time_diff[r]);
         m.mul_add(diff, &mut w.stage);
     }

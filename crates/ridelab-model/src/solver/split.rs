@@ -91,8 +91,14 @@ impl GroundMemo {
 
     /// The values at `t`, looked up now unless held.
     fn at(&mut self, asm: &Assembly, t: f64, inputs: &Inputs) -> &[(f64, f64)] {
+        let k = self.slot(asm, t, inputs);
+        &self.slots[k].1
+    }
+
+    /// The slot holding the values at `t`, filled now unless it is held.
+    fn slot(&mut self, asm: &Assembly, t: f64, inputs: &Inputs) -> usize {
         let bits = t.to_bits();
-        let k = match self.slots.iter().position(|s| s.0 == bits) {
+        match self.slots.iter().position(|s| s.0 == bits) {
             Some(k) => k,
             None => {
                 let k = self.next;
@@ -104,8 +110,7 @@ impl GroundMemo {
                 }
                 k
             }
-        };
-        &self.slots[k].1
+        }
     }
 
     /// The values at `ta` and at `tb`, each looked up now unless held
@@ -117,11 +122,9 @@ impl GroundMemo {
         tb: f64,
         inputs: &Inputs,
     ) -> (GroundValues<'_>, GroundValues<'_>) {
-        self.at(asm, ta, inputs);
-        let ka = self.slots.iter().position(|s| s.0 == ta.to_bits()).expect("just filled");
+        let ka = self.slot(asm, ta, inputs);
         self.next = 1 - ka;
-        self.at(asm, tb, inputs);
-        let kb = self.slots.iter().position(|s| s.0 == tb.to_bits()).expect("just filled");
+        let kb = self.slot(asm, tb, inputs);
         (&self.slots[ka].1, &self.slots[kb].1)
     }
 }
