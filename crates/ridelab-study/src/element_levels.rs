@@ -145,10 +145,57 @@ impl StopSums {
 #[derive(Debug, Clone, Copy, Default)]
 struct Sums {
     rate2: f64,
-    delta: f64,
-    delta2: f64,
+    delta: Moments,
     open: usize,
     stops: Option<StopSums>,
+}
+
+/// Running mean and spread of a sequence by sums shifted by its first
+/// value `K`, `sum (x_k - K)` and `sum (x_k - K)^2` (T. F. Chan, G. H.
+/// Golub, R. J. LeVeque, "Algorithms for computing the sample variance:
+/// analysis and recommendations", The American Statistician 37 (1983)
+/// 242-247, the shifted data algorithm): the spread of a compression stays
+/// accurate where its mean, a spring's static compression, is many times
+/// larger, where `E[x^2] - E[x]^2` would cancel; no division per value.
+#[derive(Debug, Clone, Copy, Default)]
+struct Moments {
+    count: usize,
+    /// The shift `K`, the first value.
+    shift: f64,
+    /// `sum (x_k - K)`.
+    sum: f64,
+    /// `sum (x_k - K)^2`.
+    sum2: f64,
+}
+
+impl Moments {
+    fn add(&mut self, x: f64) {
+        if self.count == 0 {
+            self.shift = x;
+        }
+        self.count += 1;
+        let d = x - self.shift;
+        self.sum += d;
+        self.sum2 += d * d;
+    }
+
+    /// The mean (0 for no values).
+    fn mean(&self) -> f64 {
+        if self.count == 0 {
+            return 0.0;
+        }
+        self.shift + self.sum / self.count as f64
+    }
+
+    /// The population standard deviation (0 for no values).
+    fn std(&self) -> f64 {
+        if self.count == 0 {
+            return 0.0;
+        }
+        let n = self.count as f64;
+        let m = self.sum / n;
+        (self.sum2 / n - m * m).max(0.0).sqrt()
+    }
 }
 
 /// Online accumulator of every translational connection's level over the
@@ -211,8 +258,7 @@ impl<'a> ElementLevels<'a> {
                 stops.add(seat, delta, rate);
             }
             s.rate2 += rate * rate;
-            s.delta += delta;
-            s.delta2 += delta * delta;
+            s.delta.add(delta);
             if delta <= 0.0 {
                 s.open += 1;
             }
@@ -231,8 +277,7 @@ impl<'a> ElementLevels<'a> {
             .map(|(ci, s)| {
                 let (ci, s) = (*ci, s);
                 let c = &self.asm.connections[ci];
-                let mean = s.delta / m;
-                let std = (s.delta2 / m - mean * mean).max(0.0).sqrt();
+                let (mean, std) = (s.delta.mean(), s.delta.std());
                 let uni = c.element.is_unilateral_contact();
                 ElementLevel {
                     connection: c.name.clone(),
@@ -369,4 +414,26 @@ pub fn linearisations_at(
         lins.push(Linearisation::Gaussian { velocity_rms_m_per_s: sigma, contact_probability: p });
     }
     Ok(Linearisations::PerConnection(lins))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Moments;
+
+    /// A small oscillation about a large mean (a stiff spring's static
+    /// compression): the shifted sums' spread equals the analytic `a / sqrt(2)` of
+    /// a sine over whole periods, where `E[x^2] - E[x]^2` loses about 1e-3
+    /// of it to cancellation on this sequence.
+    #[test]
+    fn spread_of_a_small_oscillation_about_a_large_mean() {
+        let (mean, a) = (0.05, 1e-7);
+        let mut m = Moments::default();
+        for k in 0..6400 {
+            m.add(mean + a * (2.0 * std::f64::consts::PI * k as f64 / 64.0).sin());
+        }
+        let want = a / 2f64.sqrt();
+        assert!((m.std() / want - 1.0).abs() < 1e-9, "std {} against {want}", m.std());
+        assert!((m.mean() / mean - 1.0).abs() < 1e-14, "mean {}", m.mean());
+        assert_eq!((Moments::default().mean(), Moments::default().std()), (0.0, 0.0));
+    }
 }
