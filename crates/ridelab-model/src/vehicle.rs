@@ -530,22 +530,37 @@ impl VehicleFile {
             }
         }
         let mut conn_names = HashSet::new();
-        let mount_kinds = self.mount_kinds();
-        let mut all_sets = vec![(None, self.connections.clone())];
-        for k in mount_kinds.iter().skip(1) {
-            all_sets.push((Some(format!("mounts.variants.{k}")), self.connections_for(Some(k), path)?));
+        // The element sets to check, each a (label, elements replacing the
+        // base connections', whether only the connections it names belong
+        // to it): the base connections, every mount variant's (the default
+        // again where `order` lists it), every seat variant's. Borrowed:
+        // nothing is copied, and a label is formatted only for an error.
+        type ElementSet<'v> = (Option<String>, Option<&'v BTreeMap<String, Element>>, bool);
+        let mut sets: Vec<ElementSet> = vec![(None, None, false)];
+        if let Some(m) = &self.mounts {
+            for k in m.kinds().iter().skip(1) {
+                let elements = if *k == m.default {
+                    None
+                } else {
+                    match m.variants.get(k) {
+                        Some(var) => Some(&var.elements),
+                        // A kind in `order` that is not a variant: the error a
+                        // run with that kind gives.
+                        None => {
+                            return Err(VehicleError::UnknownMount {
+                                path: path.to_path_buf(),
+                                requested: k.clone(),
+                                available: listed(&m.kinds(), "(no mount variants)"),
+                            })
+                        }
+                    }
+                };
+                sets.push((Some(format!("mounts.variants.{k}")), elements, false));
+            }
         }
         if let Some(seats) = &self.seats {
             for (k, var) in &seats.variants {
-                let names: HashSet<&str> = var.elements.keys().map(String::as_str).collect();
-                let mut conns = self.connections.clone();
-                for c in &mut conns {
-                    if let Some(e) = var.elements.get(&c.name) {
-                        c.element = e.clone();
-                    }
-                }
-                conns.retain(|c| names.contains(c.name.as_str()));
-                all_sets.push((Some(format!("seats.variants.{k}")), conns));
+                sets.push((Some(format!("seats.variants.{k}")), Some(&var.elements), true));
             }
         }
         for (i, c) in self.connections.iter().enumerate() {
@@ -556,26 +571,31 @@ impl VehicleFile {
                 ));
             }
         }
-        for (variant, conns) in &all_sets {
-            for (i, c) in conns.iter().enumerate() {
-                let at = match variant {
+        for (variant, elements, only_named) in &sets {
+            let named = self.connections.iter().filter_map(|c| match elements.and_then(|e| e.get(&c.name)) {
+                Some(e) => Some((c, e)),
+                None => (!only_named).then_some((c, &c.element)),
+            });
+            for (i, (c, element)) in named.enumerate() {
+                let at = || match variant {
                     None => format!("connection[{i}] `{}`", c.name),
                     Some(v) => format!("{v}.elements.\"{}\"", c.name),
                 };
-                c.element.validate().map_err(|r| bad(format!("{at}.element"), r))?;
-                let torsional = c.element.motion() == crate::elements::Motion::Torsional;
+                element.validate().map_err(|r| bad(format!("{}.element", at()), r))?;
+                let torsional = element.motion() == crate::elements::Motion::Torsional;
                 for (end_name, end) in [("upper", &c.upper), ("lower", &c.lower)] {
-                    check_end(end, torsional, &body_names).map_err(|r| bad(format!("{at}.{end_name}"), r))?;
+                    check_end(end, torsional, &body_names)
+                        .map_err(|r| bad(format!("{}.{end_name}", at()), r))?;
                 }
                 if c.upper.track.is_some() {
                     return Err(bad(
-                        format!("{at}.upper"),
+                        format!("{}.upper", at()),
                         "the upper end must be a body; put the terrain at the lower end".into(),
                     ));
                 }
-                if matches!(c.element, Element::BekkerTyre(_)) && c.lower.track.is_none() {
+                if matches!(element, Element::BekkerTyre(_)) && c.lower.track.is_none() {
                     return Err(bad(
-                        format!("{at}.lower"),
+                        format!("{}.lower", at()),
                         "a bekker_tyre connection must end on the terrain (`track`)".into(),
                     ));
                 }

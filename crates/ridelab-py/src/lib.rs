@@ -517,7 +517,7 @@ fn seat_test(py: Python<'_>, request: &str) -> PyResult<String> {
     req.vehicle = if call.vehicle.set.is_empty() {
         call.vehicle.source()?
     } else {
-        ridelab_study::scenario::VehicleSource::Inline(Box::new(call.vehicle.load()?.0))
+        ridelab_study::scenario::VehicleSource::Inline(std::sync::Arc::new(call.vehicle.load()?.0))
     };
     let report = py.detach(|| ridelab_study::seat_test::seat_test(&req)).map_err(|e| match e {
         SeatTestError::Scenario(s) => scenario_failure(s),

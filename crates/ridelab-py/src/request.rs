@@ -69,7 +69,7 @@ impl VehicleCall {
                     let path = e.path().to_string();
                     Failure::Input(format!("vehicle (dict): {path}: {}", e.into_inner()))
                 })?;
-                Ok(VehicleSource::Inline(Box::new(v)))
+                Ok(VehicleSource::Inline(std::sync::Arc::new(v)))
             }
             (None, Some(other)) => Err(Failure::Input(format!(
                 "vehicle: expected a file path (str) or a vehicle (dict), got {}",

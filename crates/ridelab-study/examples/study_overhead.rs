@@ -6,8 +6,9 @@
 //! point is timed twice, interleaved: (a) whole, as a study runs it
 //! (`Study::evaluate` and `serde_json::to_string` of the point), and (b)
 //! the run alone (`simulate::run_on` on the same scenario prepared in
-//! advance, on the same cached terrain), in alternating order. Prints the
-//! median of a/b - 1 and where the overhead goes.
+//! advance, on the same terrain, generated once before the points as the
+//! study's cache holds it), in alternating order. Prints the median of
+//! a/b - 1 and where the overhead goes.
 //!
 //! cargo run --release -p ridelab-study --example study_overhead -- [POINTS]
 
@@ -29,14 +30,14 @@ fn main() {
     let design = study.design();
     let mut ratios = Vec::new();
     let (mut whole_s, mut run_s) = (0.0, 0.0);
+    // Every point drives on the same ground (only a mount value changes):
+    // the terrain once for the runs alone, and the study's cache warmed
+    // with the first point.
+    let terrain = study.base.prepare().unwrap().profile(0, 1.0).unwrap();
+    study.evaluate(0, &design[0]);
     for (i, values) in design.iter().enumerate() {
         let edit = Edit { path: path.parse().unwrap(), value: values[0].clone() };
-        let prepared = study.base.with_edits(&[edit]).unwrap().prepare().unwrap();
-        let terrain = prepared.profile(0, 1.0).unwrap();
-        // Warm the study's terrain cache with the first point.
-        if i == 0 {
-            study.evaluate(0, values);
-        }
+        let prepared = study.base.prepare_with_edits(&[edit]).unwrap();
         let whole = || {
             let t = Instant::now();
             let p = study.evaluate(i, values);
@@ -61,7 +62,10 @@ fn main() {
         whole_s += a;
         run_s += b;
     }
-    // Where the overhead goes: the edits, the preparation (vehicle check, assembly, terrain spec).
+    // Where the overhead goes: the edits and the edited vehicle's check
+    // (`with_edits`), and the preparation with them (`prepare_with_edits`:
+    // the edits, one check, the overrides, the assembly, the terrain spec),
+    // as a study's point makes it.
     let edit = Edit { path: path.parse().unwrap(), value: design[0][0].clone() };
     let n = 200;
     let t = Instant::now();
@@ -69,14 +73,13 @@ fn main() {
         std::hint::black_box(study.base.with_edits(std::slice::from_ref(&edit)).unwrap());
     }
     let edits_s = t.elapsed().as_secs_f64() / n as f64;
-    let edited = study.base.with_edits(std::slice::from_ref(&edit)).unwrap();
     let t = Instant::now();
     for _ in 0..n {
-        std::hint::black_box(edited.prepare().unwrap());
+        std::hint::black_box(study.base.prepare_with_edits(std::slice::from_ref(&edit)).unwrap());
     }
     let prepare_s = t.elapsed().as_secs_f64() / n as f64;
     println!(
-        "edits {:.3} ms, preparation {:.3} ms per point; a run alone {:.3} ms",
+        "edits {:.3} ms, edits with the preparation {:.3} ms per point; a run alone {:.3} ms",
         1e3 * edits_s,
         1e3 * prepare_s,
         1e3 * run_s / points as f64

@@ -44,6 +44,7 @@ use ridelab_terrain::spec_parse::{parse_coherence, parse_roughness};
 use ridelab_terrain::{Band, Coherence, Profile, TerrainError, TerrainSpec};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
+use std::sync::Arc;
 
 /// Estimated peak memory of generating a terrain profile, bytes per sample
 /// position (both tracks): `docs/performance.md` measured 54-62 bytes (10 km
@@ -135,8 +136,9 @@ pub enum VehicleSource {
     Preset(String),
     /// A vehicle file (TOML), by path.
     File(PathBuf),
-    /// A vehicle given in full (the vehicle-file structure).
-    Inline(Box<VehicleFile>),
+    /// A vehicle given in full (the vehicle-file structure), shared: a copy
+    /// of the request shares it.
+    Inline(Arc<VehicleFile>),
 }
 
 impl Default for VehicleSource {
@@ -534,25 +536,58 @@ impl Scenario {
     /// The vehicle, with the excitation overrides applied, and the label
     /// that names it in errors (the file, or `<preset NAME>`).
     pub fn load_vehicle(&self) -> Result<(VehicleFile, PathBuf), ScenarioError> {
-        let (mut v, label) = self.load_vehicle_unmodified()?;
+        let (v, label) = self.load_vehicle_unmodified()?;
         if let VehicleSource::Inline(_) = &self.vehicle {
             v.validate(&label)?;
         }
+        let v = self.apply_overrides(v, &label)?;
+        Ok((v, label))
+    }
+
+    /// The request's seat, excitation and soil-contact overrides applied to
+    /// the vehicle `v` (named `label` in errors).
+    fn apply_overrides(
+        &self,
+        mut v: VehicleFile,
+        label: &std::path::Path,
+    ) -> Result<VehicleFile, ScenarioError> {
         if let Some(seat) = &self.seat {
-            v = v.with_seat(seat, &label)?;
+            v = v.with_seat(seat, label)?;
         }
         self.apply_excitation(&mut v)?;
         self.apply_soil_contact(&mut v)?;
-        Ok((v, label))
+        Ok(v)
     }
 
     /// This request with `edits` applied ([`crate::param_path`]): `run.`
     /// paths edit the request, the others the vehicle (which becomes an
     /// inline vehicle, validated like a file read from disk).
     pub fn with_edits(&self, edits: &[crate::param_path::Edit]) -> Result<Scenario, ScenarioError> {
+        Ok(self.edited(edits)?.0)
+    }
+
+    /// [`Scenario::with_edits`] and then [`Scenario::prepare`], the same
+    /// result (a test holds them equal) with the edited vehicle validated
+    /// once and not copied again: a design study's point.
+    pub fn prepare_with_edits(&self, edits: &[crate::param_path::Edit]) -> Result<Prepared, ScenarioError> {
+        let (scenario, edited) = self.edited(edits)?;
+        let Some(vehicle) = edited else { return scenario.prepare() };
+        scenario.check_run()?;
+        let label = scenario.inline_label(&vehicle);
+        let vehicle = scenario.apply_overrides(vehicle, &label)?;
+        scenario.prepare_loaded(vehicle, label)
+    }
+
+    /// The request with `edits` applied, and the edited vehicle (validated;
+    /// the same as the request's inline vehicle) where a vehicle path was
+    /// edited.
+    fn edited(
+        &self,
+        edits: &[crate::param_path::Edit],
+    ) -> Result<(Scenario, Option<VehicleFile>), ScenarioError> {
         use crate::param_path::set;
         if edits.is_empty() {
-            return Ok(self.clone());
+            return Ok((self.clone(), None));
         }
         let shown = |list: &[&crate::param_path::Edit]| {
             list.iter().map(|e| format!("{}={}", e.path, e.value)).collect::<Vec<_>>().join(", ")
@@ -570,23 +605,41 @@ impl Scenario {
                 reason,
             })?;
         }
-        if !vehicle.is_empty() {
-            let (v, label) = out.load_vehicle_unmodified()?;
-            let mut doc = serde_json::to_value(&v).expect("a vehicle serialises");
-            for e in &vehicle {
-                set(&mut doc, &e.path, &e.value)?;
-            }
-            let what = label.display().to_string();
-            let edited: VehicleFile = from_value(doc).map_err(|reason| ScenarioError::Edited {
-                what: what.clone(),
-                edits: shown(&vehicle),
-                reason,
-            })?;
-            let described = PathBuf::from(format!("{what} with {}", shown(&vehicle)));
-            edited.validate(&described)?;
-            out.vehicle = VehicleSource::Inline(Box::new(edited));
+        if vehicle.is_empty() {
+            return Ok((out, None));
         }
-        Ok(out)
+        let (mut doc, label) = out.vehicle_document()?;
+        for e in &vehicle {
+            set(&mut doc, &e.path, &e.value)?;
+        }
+        let what = label.display().to_string();
+        let edited: VehicleFile = from_value(doc).map_err(|reason| ScenarioError::Edited {
+            what: what.clone(),
+            edits: shown(&vehicle),
+            reason,
+        })?;
+        let described = PathBuf::from(format!("{what} with {}", shown(&vehicle)));
+        edited.validate(&described)?;
+        out.vehicle = VehicleSource::Inline(Arc::new(edited.clone()));
+        Ok((out, Some(edited)))
+    }
+
+    /// The vehicle as its source gives it, as a JSON document (an inline
+    /// vehicle is not copied first), and its label.
+    fn vehicle_document(&self) -> Result<(serde_json::Value, PathBuf), ScenarioError> {
+        let doc = |v: &VehicleFile| serde_json::to_value(v).expect("a vehicle serialises");
+        Ok(match &self.vehicle {
+            VehicleSource::Inline(v) => (doc(v), self.inline_label(v)),
+            _ => {
+                let (v, label) = self.load_vehicle_unmodified()?;
+                (doc(&v), label)
+            }
+        })
+    }
+
+    /// The label of an inline vehicle in errors.
+    fn inline_label(&self, v: &VehicleFile) -> PathBuf {
+        PathBuf::from(format!("<inline vehicle {}>", v.vehicle.name))
     }
 
     /// The vehicle as its source gives it (no excitation overrides, an inline
@@ -599,9 +652,7 @@ impl Scenario {
                 (v, VehicleFile::preset_label(name))
             }
             VehicleSource::File(path) => (VehicleFile::from_path(path)?, path.clone()),
-            VehicleSource::Inline(v) => {
-                ((**v).clone(), PathBuf::from(format!("<inline vehicle {}>", v.vehicle.name)))
-            }
+            VehicleSource::Inline(v) => ((**v).clone(), self.inline_label(v)),
         })
     }
 

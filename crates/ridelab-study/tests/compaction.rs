@@ -193,14 +193,14 @@ dof = "z_d"
 kind = "flat"
 "#;
     let v = ridelab_model::VehicleFile::from_toml_str(toml, std::path::Path::new("<rocking>")).unwrap();
-    let r = run(VehicleSource::Inline(Box::new(v)), 2.0, &[]);
+    let r = run(VehicleSource::Inline(std::sync::Arc::new(v)), 2.0, &[]);
     assert_eq!(r.mode, DrumMode::Rocking, "{r:?}");
     assert!(r.contact_fraction < 1.0);
     // In phase, the same eccentrics lift the whole drum: not rocking.
     let mut v = ridelab_model::VehicleFile::from_toml_str(toml, std::path::Path::new("<rocking>")).unwrap();
     let ridelab_model::vehicle::LoadLaw::RotatingEccentric(e) = &mut v.loads[1].law;
     e.phase_rad = 0.0;
-    let r = run(VehicleSource::Inline(Box::new(v)), 2.0, &[]);
+    let r = run(VehicleSource::Inline(std::sync::Arc::new(v)), 2.0, &[]);
     assert_ne!(r.mode, DrumMode::Rocking, "{r:?}");
 }
 

@@ -191,6 +191,8 @@ fn the_documented_scenario_is_valid() {
 /// `--set`-style edits on a vehicle that is not the preset: a named
 /// connection's value, every variant element under `*`, and a run option;
 /// the edited scenario runs and differs from the unedited one only by them.
+/// `prepare_with_edits` (a study's point: one validation, no copies) gives
+/// the same preparation and the same errors as `with_edits` then `prepare`.
 #[test]
 fn edits_reach_the_vehicle_and_the_run() {
     use ridelab_study::param_path::Edit;
@@ -220,9 +222,18 @@ fn edits_reach_the_vehicle_and_the_run() {
     // The summary records the edited request, inline vehicle included, and it runs again.
     let r = simulate(&edited).unwrap();
     assert_eq!(r.scenario, edited);
-    // Bad edits name the path or the field.
+    let (fused, two) = (base.prepare_with_edits(&edits).unwrap(), edited.prepare().unwrap());
+    assert_eq!(
+        (&fused.scenario, &fused.vehicle, &fused.label, &fused.terrain),
+        (&two.scenario, &two.vehicle, &two.label, &two.terrain)
+    );
+    assert_eq!(format!("{:?}", fused.assembly), format!("{:?}", two.assembly));
+    // Bad edits name the path or the field, the same by either route.
     let bad = |s: &str| {
-        base.with_edits(&[s.parse().unwrap()]).and_then(|s| s.prepare().map(|_| ())).unwrap_err().to_string()
+        let edits = [s.parse().unwrap()];
+        let two = base.with_edits(&edits).and_then(|s| s.prepare().map(|_| ())).unwrap_err().to_string();
+        assert_eq!(base.prepare_with_edits(&edits).map(|_| ()).unwrap_err().to_string(), two);
+        two
     };
     assert!(bad("connection.seat_suspenson.element.stiffness_n_per_m=1").contains("nearest: seat_suspension"));
     assert!(bad("run.seed=3").contains("no key `seed` at `run`"));

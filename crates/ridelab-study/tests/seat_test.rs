@@ -133,7 +133,7 @@ fn preset_with(seat: impl Fn(&mut SuspensionSeat)) -> VehicleSource {
     let c = v.connections.iter_mut().find(|c| c.name == "seat suspension").unwrap();
     let Element::SuspensionSeat(s) = &mut c.element else { panic!("the suspension variant") };
     seat(s);
-    VehicleSource::Inline(Box::new(v))
+    VehicleSource::Inline(std::sync::Arc::new(v))
 }
 
 fn class_seat_factor(vehicle: VehicleSource, class: &str, solver: SolverRequest) -> (f64, usize) {

@@ -74,7 +74,7 @@ impl Args {
             // The edits apply to the vehicle before the seat is taken out of it.
             let (v, _) = self.vehicle.load()?;
             return Ok(SeatTestRequest {
-                vehicle: ridelab_study::scenario::VehicleSource::Inline(Box::new(v)),
+                vehicle: ridelab_study::scenario::VehicleSource::Inline(std::sync::Arc::new(v)),
                 ..self.request_on(self.vehicle.source())
             });
         }

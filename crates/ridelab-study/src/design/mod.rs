@@ -138,14 +138,10 @@ pub fn evaluate_with(
     let edits: Vec<Edit> =
         parameters.iter().map(|(p, v)| Edit { path: p.clone(), value: v.clone() }).collect();
     let mut point = Point::pending(index, parameters, "ok");
-    let run = base
-        .with_edits(&edits)
-        .and_then(|s| s.prepare())
-        .map_err(crate::simulate::SimulateError::from)
-        .and_then(|p| {
-            let terrain = cache.profile(&p)?;
-            crate::simulate::run_on(&p, terrain.as_deref(), None)
-        });
+    let run = base.prepare_with_edits(&edits).map_err(crate::simulate::SimulateError::from).and_then(|p| {
+        let terrain = cache.profile(&p)?;
+        crate::simulate::run_on(&p, terrain.as_deref(), None)
+    });
     match run {
         Ok(r) => {
             for (name, resp) in &r.responses {
@@ -267,11 +263,11 @@ impl Study {
         let mut base = file.base_scenario();
         // The vehicle read once: every point edits the same inline copy.
         let (vehicle, _) = base.load_vehicle_unmodified().map_err(scenario_err)?;
-        base.vehicle = VehicleSource::Inline(Box::new(vehicle.clone()));
+        base.vehicle = VehicleSource::Inline(Arc::new(vehicle.clone()));
         let study = Self { file, label: label.into(), base, paths, terrain: Arc::default() };
         for (i, (p, v)) in study.paths.iter().zip(study.trial_values()).enumerate() {
             let edit = Edit { path: p.clone(), value: v };
-            study.base.with_edits(&[edit]).and_then(|s| s.prepare().map(|_| ())).map_err(|e| {
+            study.base.prepare_with_edits(&[edit]).map(|_| ()).map_err(|e| {
                 StudyError::Spec(SpecError {
                     file: label.into(),
                     key: format!("parameter[{i}].path"),
