@@ -599,7 +599,7 @@ impl Scenario {
             for e in &run {
                 set(&mut doc, &e.path.tail(), &e.value).map_err(|err| err.under("run"))?;
             }
-            out = from_value(doc).map_err(|reason| ScenarioError::Edited {
+            out = from_value(&doc).map_err(|reason| ScenarioError::Edited {
                 what: "the run request".into(),
                 edits: shown(&run),
                 reason,
@@ -613,7 +613,7 @@ impl Scenario {
             set(&mut doc, &e.path, &e.value)?;
         }
         let what = label.display().to_string();
-        let edited: VehicleFile = from_value(doc).map_err(|reason| ScenarioError::Edited {
+        let edited: VehicleFile = from_value(&doc).map_err(|reason| ScenarioError::Edited {
             what: what.clone(),
             edits: shown(&vehicle),
             reason,
@@ -889,8 +889,14 @@ pub struct LoadReport {
     pub amplitude_n: f64,
 }
 
-/// Deserialises an edited document; an error names the field.
-fn from_value<T: serde::de::DeserializeOwned>(doc: serde_json::Value) -> Result<T, String> {
+/// `doc` as a `T`; an error names the key where it lies. Read plainly
+/// first: tracking the path costs about four times the read itself (the
+/// preset's vehicle, on every point of a study), so it is done only to
+/// word an error.
+fn from_value<T: serde::de::DeserializeOwned>(doc: &serde_json::Value) -> Result<T, String> {
+    if let Ok(v) = T::deserialize(doc) {
+        return Ok(v);
+    }
     serde_path_to_error::deserialize(doc).map_err(|e| {
         let path = e.path().to_string();
         if path == "." {
