@@ -8,15 +8,16 @@
 //!   vehicle's validation, the assembly, the run, the point's metrics and its
 //!   JSON line) against the run alone (`simulate::run_on` on the same
 //!   scenario prepared in advance, on the same terrain); the per-point
-//!   overhead is the ratio minus one. `edits` and `prepare` time the
-//!   deterministic parts on their own.
+//!   overhead is the ratio minus one. `edits` (`with_edits`) and
+//!   `edits_and_prepare` (`prepare_with_edits`, as a point makes it) time
+//!   the deterministic parts on their own.
 //!
 //! Both share the study's terrain cache, as a study does: the terrain is
 //! generated once before the timing.
 //!
 //! `cargo bench -p ridelab-study --bench study`
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use ridelab_study::design::spec::StudyFile;
 use ridelab_study::design::{run, RunOptions, Study};
 use ridelab_study::param_path::Edit;
@@ -73,8 +74,7 @@ fn point_overhead(c: &mut Criterion) {
     let s = study("kind = \"sweep\"", &format!("[[parameter]]\npath = '{path}'\nvalues = [20000.0]\n"));
     let values = s.design()[0].clone();
     let edit = Edit { path: path.parse().unwrap(), value: values[0].clone() };
-    let edited = s.base.with_edits(std::slice::from_ref(&edit)).unwrap();
-    let prepared = edited.prepare().unwrap();
+    let prepared = s.base.prepare_with_edits(std::slice::from_ref(&edit)).unwrap();
     let terrain = prepared.profile(0, 1.0).unwrap();
     assert!(s.evaluate(0, &values).ok());
     let mut g = c.benchmark_group("study_point_10s");
@@ -85,15 +85,22 @@ fn point_overhead(c: &mut Criterion) {
             std::hint::black_box(serde_json::to_string(&p).unwrap())
         })
     });
+    // Each run on a fresh copy of the prepared scenario (made outside the
+    // timing), as each point of a study has its own: the same one run again
+    // and again would be warmer in the caches than any point.
     g.bench_function("run_alone", |b| {
-        b.iter(|| {
-            std::hint::black_box(ridelab_study::simulate::run_on(&prepared, terrain.as_ref(), None).unwrap())
-        })
+        b.iter_batched(
+            || prepared.clone(),
+            |p| std::hint::black_box(ridelab_study::simulate::run_on(&p, terrain.as_ref(), None).unwrap()),
+            BatchSize::SmallInput,
+        )
     });
     g.bench_function("edits", |b| {
         b.iter(|| std::hint::black_box(s.base.with_edits(std::slice::from_ref(&edit)).unwrap()))
     });
-    g.bench_function("prepare", |b| b.iter(|| std::hint::black_box(edited.prepare().unwrap())));
+    g.bench_function("edits_and_prepare", |b| {
+        b.iter(|| std::hint::black_box(s.base.prepare_with_edits(std::slice::from_ref(&edit)).unwrap()))
+    });
     g.finish();
 }
 

@@ -81,6 +81,7 @@ pub mod simulate;
 pub mod spectral;
 pub mod stream;
 pub mod timeseries;
+mod vehicle_edit;
 
 pub use response::{EvaluationError, EvaluationSettings, ResponseReport, ResponseSummary, StudyError};
 pub use stream::evaluate_responses;

@@ -608,33 +608,25 @@ impl Scenario {
         if vehicle.is_empty() {
             return Ok((out, None));
         }
-        let (mut doc, label) = out.vehicle_document()?;
-        for e in &vehicle {
-            set(&mut doc, &e.path, &e.value)?;
-        }
+        let loaded;
+        let (v, label) = match &out.vehicle {
+            VehicleSource::Inline(v) => (&**v, self.inline_label(v)),
+            _ => {
+                loaded = out.load_vehicle_unmodified()?;
+                (&loaded.0, loaded.1.clone())
+            }
+        };
         let what = label.display().to_string();
-        let edited: VehicleFile = from_value(&doc).map_err(|reason| ScenarioError::Edited {
-            what: what.clone(),
-            edits: shown(&vehicle),
-            reason,
+        let edited = crate::vehicle_edit::edited_vehicle(v, &vehicle).map_err(|failure| match failure {
+            crate::vehicle_edit::EditFailure::Path(e) => ScenarioError::from(e),
+            crate::vehicle_edit::EditFailure::Read(reason) => {
+                ScenarioError::Edited { what: what.clone(), edits: shown(&vehicle), reason }
+            }
         })?;
         let described = PathBuf::from(format!("{what} with {}", shown(&vehicle)));
         edited.validate(&described)?;
         out.vehicle = VehicleSource::Inline(Arc::new(edited.clone()));
         Ok((out, Some(edited)))
-    }
-
-    /// The vehicle as its source gives it, as a JSON document (an inline
-    /// vehicle is not copied first), and its label.
-    fn vehicle_document(&self) -> Result<(serde_json::Value, PathBuf), ScenarioError> {
-        let doc = |v: &VehicleFile| serde_json::to_value(v).expect("a vehicle serialises");
-        Ok(match &self.vehicle {
-            VehicleSource::Inline(v) => (doc(v), self.inline_label(v)),
-            _ => {
-                let (v, label) = self.load_vehicle_unmodified()?;
-                (doc(&v), label)
-            }
-        })
     }
 
     /// The label of an inline vehicle in errors.
@@ -893,7 +885,7 @@ pub struct LoadReport {
 /// first: tracking the path costs about four times the read itself (the
 /// preset's vehicle, on every point of a study), so it is done only to
 /// word an error.
-fn from_value<T: serde::de::DeserializeOwned>(doc: &serde_json::Value) -> Result<T, String> {
+pub(crate) fn from_value<T: serde::de::DeserializeOwned>(doc: &serde_json::Value) -> Result<T, String> {
     if let Ok(v) = T::deserialize(doc) {
         return Ok(v);
     }
