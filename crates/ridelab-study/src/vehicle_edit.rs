@@ -6,9 +6,9 @@
 //! ...) go through JSON; the others are copied as they are. That gives the
 //! same vehicle as the whole document would (a section's own value does
 //! not depend on the others; test `sections_give_the_whole_documents_result`)
-//! for a fraction of the work: a study edits a point's vehicle at every
-//! point, and on the preset its two `mounts` parameters cost a third of the
-//! whole document's round trip. Where a section cannot be taken alone (a
+//! for a fraction of the work: a study edits a vehicle at every point,
+//! and on the preset the `mounts` section's round trip is about a quarter
+//! of the whole document's (8.5 against 36 us). Where a section cannot be taken alone (a
 //! first key that is a pattern, a section the file leaves out) or an edit
 //! or the read-back fails, the whole document is edited instead, so that
 //! every error reads as before.
