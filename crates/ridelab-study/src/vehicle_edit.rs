@@ -110,6 +110,7 @@ fn read_section(out: &mut VehicleFile, key: &str, doc: &Value) -> Option<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::param_path::ParamPath;
 
     fn edits(list: &[&str]) -> Vec<Edit> {
         list.iter().map(|s| s.parse().expect("an edit")).collect()
@@ -196,5 +197,60 @@ mod tests {
         let refs: Vec<&Edit> = e.iter().collect();
         assert!(by_sections(vehicle("cab_chassis"), &refs).is_none());
         assert_eq!(edited_vehicle(vehicle("cab_chassis"), &refs).unwrap().vehicle.gravity_m_per_s2, 9.8);
+    }
+
+    /// Every leaf of the document (a number, a flag or a text), changed on
+    /// its own, by sections and by the whole document: the same vehicle, or
+    /// both refuse it (an integer given a fraction, a text a name must not
+    /// be), on the preset and on `cab_chassis`.
+    #[test]
+    fn every_leaf_edited_alone_gives_the_whole_documents_result() {
+        fn leaves(v: &Value, at: &mut Vec<Segment>, out: &mut Vec<(ParamPath, Value)>) {
+            let mut go = |key: String, child: &Value, out: &mut Vec<(ParamPath, Value)>| {
+                at.push(Segment::Key(key));
+                leaves(child, at, out);
+                at.pop();
+            };
+            match v {
+                Value::Object(m) => m.iter().for_each(|(k, c)| go(k.clone(), c, out)),
+                Value::Array(a) => a.iter().enumerate().for_each(|(i, c)| {
+                    let name =
+                        c.get("name").and_then(Value::as_str).map_or_else(|| i.to_string(), str::to_string);
+                    go(name, c, out)
+                }),
+                Value::Null => {}
+                Value::Bool(b) => out.push((ParamPath { segments: at.clone() }, Value::Bool(!b))),
+                Value::String(t) => {
+                    out.push((ParamPath { segments: at.clone() }, Value::String(format!("{t}_x"))))
+                }
+                Value::Number(n) => {
+                    let changed = match (n.as_u64(), n.as_f64()) {
+                        (Some(u), _) => Value::from(u + 1),
+                        (None, Some(x)) if x != 0.0 => Value::from(x * 1.01),
+                        _ => Value::from(0.5),
+                    };
+                    out.push((ParamPath { segments: at.clone() }, changed));
+                }
+            }
+        }
+        for (name, v) in vehicles().into_iter().filter(|(n, _)| *n != "quarter_car_liftoff") {
+            let mut list = Vec::new();
+            leaves(&serde_json::to_value(&v).unwrap(), &mut Vec::new(), &mut list);
+            assert!(list.len() > 100, "{name}: {} leaves", list.len());
+            let mut agreed = 0;
+            for (path, value) in list {
+                let edit = Edit { path, value };
+                let shown = format!("{name}: {}={}", edit.path, edit.value);
+                let by = by_sections(&v, &[&edit]);
+                match whole_document(&v, &[&edit]) {
+                    Ok(whole) => {
+                        assert_eq!(by.as_ref(), Some(&whole), "{shown}");
+                        agreed += 1;
+                    }
+                    Err(_) => assert!(by.is_none(), "{shown}: the whole document refuses it"),
+                }
+            }
+            assert!(agreed > 100, "{name}: {agreed} edits read back");
+        }
     }
 }
