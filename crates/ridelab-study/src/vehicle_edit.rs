@@ -201,8 +201,9 @@ mod tests {
 
     /// Every leaf of the document (a number, a flag or a text), changed on
     /// its own, by sections and by the whole document: the same vehicle, or
-    /// both refuse it (an integer given a fraction, a text a name must not
-    /// be), on the preset and on `cab_chassis`.
+    /// both refuse it (a text that must be one of a set of words, as an
+    /// element's `kind`, a track or a quantity), on the preset and on
+    /// `cab_chassis`.
     #[test]
     fn every_leaf_edited_alone_gives_the_whole_documents_result() {
         fn leaves(v: &Value, at: &mut Vec<Segment>, out: &mut Vec<(ParamPath, Value)>) {
