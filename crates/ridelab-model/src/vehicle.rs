@@ -440,6 +440,15 @@ impl VehicleFile {
         Ok(v)
     }
 
+    /// The error for a mount kind `kind` the vehicle (file `path`) has not.
+    fn unknown_mount(&self, kind: &str, path: &Path) -> VehicleError {
+        VehicleError::UnknownMount {
+            path: path.to_path_buf(),
+            requested: kind.to_string(),
+            available: listed(&self.mount_kinds(), "(no mount variants)"),
+        }
+    }
+
     /// The connections with the elements of mount kind `mount` (None: the default).
     pub fn connections_for(
         &self,
@@ -448,11 +457,7 @@ impl VehicleFile {
     ) -> Result<Vec<ConnectionDef>, VehicleError> {
         let mut conns = self.connections.clone();
         let Some(kind) = mount else { return Ok(conns) };
-        let unknown = || VehicleError::UnknownMount {
-            path: path.to_path_buf(),
-            requested: kind.to_string(),
-            available: listed(&self.mount_kinds(), "(no mount variants)"),
-        };
+        let unknown = || self.unknown_mount(kind, path);
         let m = self.mounts.as_ref().ok_or_else(unknown)?;
         if kind == m.default {
             return Ok(conns);
@@ -546,13 +551,7 @@ impl VehicleFile {
                         Some(var) => Some(&var.elements),
                         // A kind in `order` that is not a variant: the error a
                         // run with that kind gives.
-                        None => {
-                            return Err(VehicleError::UnknownMount {
-                                path: path.to_path_buf(),
-                                requested: k.clone(),
-                                available: listed(&m.kinds(), "(no mount variants)"),
-                            })
-                        }
+                        None => return Err(self.unknown_mount(k, path)),
                     }
                 };
                 sets.push((Some(format!("mounts.variants.{k}")), elements, false));

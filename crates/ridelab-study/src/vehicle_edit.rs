@@ -8,10 +8,10 @@
 //! not depend on the others; test `sections_give_the_whole_documents_result`)
 //! for a fraction of the work: a study edits a vehicle at every point,
 //! and on the preset the `mounts` section's round trip is about a quarter
-//! of the whole document's (8.5 against 36 us). Where a section cannot be taken alone (a
-//! first key that is a pattern, a section the file leaves out) or an edit
-//! or the read-back fails, the whole document is edited instead, so that
-//! every error reads as before.
+//! of the whole document's (8.5 against 36 us). Where a section cannot be
+//! taken alone (a first key that is a pattern, a section the file leaves
+//! out) or an edit or the read-back fails, the whole document is edited
+//! instead, so that every error reads as before.
 
 use crate::param_path::{set, Edit, PathError, Segment};
 use ridelab_model::VehicleFile;
