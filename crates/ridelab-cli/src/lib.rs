@@ -51,6 +51,10 @@ pub enum Command {
     Preset(cmd::preset::Args),
     /// Generate a two-track terrain profile (CSV) and optionally check its PSD.
     Terrain(cmd::terrain::Args),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
+    Completions(cmd::completions::Args),
+    /// Print the manual page (roff), or write one per subcommand with --out DIR.
+    Man(cmd::man::Args),
 }
 
 /// Runs a parsed command. Map an error to the process exit code with
@@ -68,5 +72,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Modes(a) => cmd::modes::run(a),
         Command::Preset(a) => cmd::preset::run(a),
         Command::Terrain(a) => cmd::terrain::run(a),
+        Command::Completions(a) => cmd::completions::run(a),
+        Command::Man(a) => cmd::man::run(a),
     }
 }

@@ -7,12 +7,14 @@
 
 pub mod compaction;
 pub mod compare;
+pub mod completions;
 pub mod evaluate;
 pub mod exposure;
 pub mod frf;
 pub mod linearisation_args;
 pub mod linearise_at;
 pub mod long_run;
+pub mod man;
 pub mod modes;
 pub mod preset;
 pub mod read_args;

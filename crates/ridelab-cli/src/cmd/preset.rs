@@ -12,7 +12,11 @@ pub struct Args {
 #[derive(clap::Subcommand)]
 enum Action {
     /// List the built-in vehicles.
-    List,
+    List {
+        /// Print the list as JSON (name, description, mount kinds, seat variants).
+        #[arg(long)]
+        json: bool,
+    },
     /// Print a built-in vehicle as a TOML file that `--vehicle FILE` reads back.
     Export {
         /// Preset name.
@@ -23,10 +27,23 @@ enum Action {
 /// Runs `ridelab preset`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     match args.action {
-        Action::List => {
+        Action::List { json } => {
+            let mut list = Vec::new();
             for n in presets::NAMES {
                 let v = presets::by_name(n)?;
-                println!("{n}\t{}\tmounts: {}", v.vehicle.description, v.mount_kinds().join(", "));
+                if json {
+                    list.push(serde_json::json!({
+                        "name": n,
+                        "description": v.vehicle.description,
+                        "mounts": v.mount_kinds(),
+                        "seats": v.seat_kinds(),
+                    }));
+                } else {
+                    println!("{n}\t{}\tmounts: {}", v.vehicle.description, v.mount_kinds().join(", "));
+                }
+            }
+            if json {
+                println!("{}", serde_json::to_string_pretty(&list)?);
             }
         }
         Action::Export { name } => {

@@ -29,8 +29,8 @@ pub struct Args {
     /// The study file (TOML; docs/studies.md).
     #[arg(value_name = "FILE.toml", conflicts_with = "builtin")]
     file: Option<PathBuf>,
-    /// A built-in study instead of a file (jiao2020-hpi-damping).
-    #[arg(long, value_name = "NAME")]
+    // A built-in study instead of a file; the help lists them all.
+    #[arg(long, value_name = "NAME", help = "A built-in study instead of a file", long_help = builtin_help())]
     builtin: Option<String>,
     /// With --builtin: print its study file instead of running it.
     #[arg(long, requires = "builtin")]
@@ -69,6 +69,17 @@ enum MergeCommand {
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
+}
+
+/// `--builtin`'s long help: every built-in study with its summary.
+fn builtin_help() -> String {
+    let mut help =
+        String::from("A built-in study instead of a file (`--builtin NAME --export` prints its file):");
+    for name in ridelab_study::design::builtin::names() {
+        let summary = ridelab_study::design::builtin::summary(name).unwrap_or_default();
+        help.push_str(&format!("\n  {name}: {summary}"));
+    }
+    help
 }
 
 fn parse_shard(s: &str) -> Result<(usize, usize), String> {

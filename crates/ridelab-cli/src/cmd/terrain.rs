@@ -115,6 +115,9 @@ pub struct Args {
     /// Print the estimated PSD against the target, the r.m.s. and the ISO 8608 class.
     #[arg(long)]
     pub check: bool,
+    /// Print what was written (and the check, with --check) as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
     /// Terrain options.
     #[command(flatten)]
     pub terrain: TerrainOptions,
@@ -150,24 +153,103 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let (a, b) = profile.range_m();
     eprintln!("wrote {} samples, x = {a} .. {b} m, to {}", profile.x_m().len(), args.out.display());
-    if args.check {
-        // A CSV profile is checked against the default spectrum at its scale.
-        let scaled_default = TerrainSpec { scale: opts.roughness_scale.unwrap_or(1.0), ..default };
-        let spec = opts.spec(&default)?.unwrap_or(scaled_default);
-        match spec.psd() {
-            Some(mut psd) if spec.scale > 0.0 => {
-                // Elevations times `scale`: the PSD times `scale^2`.
-                psd.gd_n0_m3 *= spec.scale * spec.scale;
-                if opts.terrain_csv.is_some() {
-                    println!("(checked against the default terrain spectrum)");
-                }
-                let report = check::check_profile(&profile, &psd).context("--check")?;
-                print!("{report}");
-            }
-            _ => println!("flat terrain: nothing to check"),
-        }
+    let checked = if args.check { Some(check_against_spectrum(&opts, &default, &profile)?) } else { None };
+    if args.json {
+        let doc = serde_json::json!({
+            "out": args.out.display().to_string(),
+            "samples": profile.x_m().len(),
+            "x_first_m": a,
+            "x_last_m": b,
+            "spacing_m": profile.uniform_spacing_m(),
+            "check": checked.as_ref().map(Checked::to_json),
+        });
+        println!("{}", serde_json::to_string_pretty(&doc)?);
+    } else if let Some(c) = &checked {
+        print!("{c}");
     }
     Ok(())
+}
+
+/// The outcome of `--check`: against which spectrum, and the report.
+enum Checked {
+    /// A flat terrain: nothing to check.
+    Flat,
+    /// The report; `default_spectrum` when a CSV profile was checked against
+    /// the default terrain's spectrum at its scale.
+    Report { report: Box<check::CheckReport>, default_spectrum: bool },
+}
+
+impl std::fmt::Display for Checked {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Checked::Flat => writeln!(f, "flat terrain: nothing to check"),
+            Checked::Report { report, default_spectrum } => {
+                if *default_spectrum {
+                    writeln!(f, "(checked against the default terrain spectrum)")?;
+                }
+                write!(f, "{report}")
+            }
+        }
+    }
+}
+
+impl Checked {
+    /// The check as JSON, units in the keys.
+    fn to_json(&self) -> serde_json::Value {
+        let Checked::Report { report: r, default_spectrum } = self else {
+            return serde_json::json!({ "flat": true });
+        };
+        let bands = |b: &[check::BandCheck]| -> Vec<serde_json::Value> {
+            b.iter()
+                .map(|b| {
+                    serde_json::json!({
+                        "n_lo_cycles_per_m": b.n_lo, "n_hi_cycles_per_m": b.n_hi, "bins": b.bins,
+                        "estimate_m3": b.estimate_m3, "target_m3": b.target_m3,
+                        "ratio": b.ratio(), "ratio_rel_sd": b.rel_sd,
+                    })
+                })
+                .collect()
+        };
+        let fit =
+            |f: Option<(f64, f64)>| f.map(|(gd, w)| serde_json::json!({ "gd_n0_m3": gd, "waviness": w }));
+        serde_json::json!({
+            "flat": false,
+            "against_default_spectrum": default_spectrum,
+            "target": {
+                "gd_n0_m3": r.target.gd_n0_m3, "waviness": r.target.waviness,
+                "n_min_cycles_per_m": r.target.band.n_min, "n_max_cycles_per_m": r.target.band.n_max,
+            },
+            "welch_segments": r.segments,
+            "segment_m": r.segment_m,
+            "length_m": r.length_m,
+            "rms_m": { "left": r.rms_m[0], "right": r.rms_m[1] },
+            "target_rms_m": r.target_rms_m,
+            "rms_rel_sd": r.rms_rel_sd,
+            "fit": { "left": fit(r.fit[0]), "right": fit(r.fit[1]) },
+            "bands": { "left": bands(&r.bands[0]), "right": bands(&r.bands[1]) },
+            "coherency": r.coherency,
+        })
+    }
+}
+
+/// `--check`: the profile against its spectrum (a CSV profile against the
+/// default spectrum at its scale).
+fn check_against_spectrum(
+    opts: &TerrainOptions,
+    default: &TerrainSpec,
+    profile: &Profile,
+) -> anyhow::Result<Checked> {
+    let scaled_default = TerrainSpec { scale: opts.roughness_scale.unwrap_or(1.0), ..*default };
+    let spec = opts.spec(default)?.unwrap_or(scaled_default);
+    match spec.psd() {
+        Some(mut psd) if spec.scale > 0.0 => {
+            // Elevations times `scale`: the PSD times `scale^2`.
+            psd.gd_n0_m3 *= spec.scale * spec.scale;
+            let report = check::check_profile(profile, &psd).context("--check")?;
+            Ok(Checked::Report { report: Box::new(report), default_spectrum: opts.terrain_csv.is_some() })
+        }
+        _ => Ok(Checked::Flat),
+    }
 }
 
 #[cfg(test)]
@@ -191,8 +273,15 @@ mod tests {
         };
         // Written unscaled, scaled when read (and the reverse: written scaled, read at scale 1).
         let unscaled = TerrainOptions { roughness_scale: None, ..opts.clone() };
-        run(Args { length: 200.0, spacing: None, out: out.clone(), check: false, terrain: unscaled })
-            .unwrap();
+        run(Args {
+            length: 200.0,
+            spacing: None,
+            out: out.clone(),
+            check: false,
+            json: false,
+            terrain: unscaled,
+        })
+        .unwrap();
         let default = TerrainSpec::jiao2020();
         let need = 2.86 + 0.83 * 100.0;
         let in_run = opts.build_profile(&default, 0.0, need).unwrap();

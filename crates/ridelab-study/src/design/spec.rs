@@ -100,6 +100,8 @@ pub enum StudyKind {
     /// Sobol indices of one objective over the parameters' ranges.
     Sensitivity,
     /// The best design within the ranges under the constraints (COBYLA).
+    /// The US spelling `optimize` is read too.
+    #[serde(alias = "optimize")]
     Optimise,
     /// The parameters whose run meets the objectives' targets best in the
     /// least-squares sense (Levenberg-Marquardt), with their uncertainty.
@@ -210,10 +212,12 @@ pub struct Objective {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Goal {
-    /// Smaller is better.
+    /// Smaller is better (`minimize` is read too).
     #[default]
+    #[serde(alias = "minimize")]
     Minimise,
-    /// Larger is better.
+    /// Larger is better (`maximize` is read too).
+    #[serde(alias = "maximize")]
     Maximise,
 }
 
@@ -463,5 +467,29 @@ impl StudyFile {
             return bad("study.samples".into(), "must be at least 1".into());
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The US spellings `optimize`, `minimize` and `maximize` read as the
+    /// British ones: the same study file, field for field.
+    #[test]
+    fn us_spellings_read_as_the_british_ones() {
+        let text = |kind: &str, goal: &str| {
+            format!(
+                "[study]\nkind = \"{kind}\"\nvehicle = \"preset:jiao2020\"\n\
+                 [[parameter]]\npath = \"run.speed_m_per_s\"\nrange = [0.5, 1.5]\n\
+                 [[objective]]\nresponse = \"seat_heave\"\nmetric = \"weighted_rms\"\ngoal = \"{goal}\"\n"
+            )
+        };
+        let read = |t: String| StudyFile::from_toml_str(&t, Path::new("s.toml")).unwrap();
+        for (gb, us) in [("minimise", "minimize"), ("maximise", "maximize")] {
+            let british = read(text("optimise", gb));
+            assert_eq!(british.study.kind, StudyKind::Optimise);
+            assert_eq!(read(text("optimize", us)), british);
+        }
     }
 }
