@@ -33,9 +33,9 @@
 //! contacts open often the method is not a good approximation even so: on
 //! the preset at roughness scale 1 (rear tyres unloaded 10-25 % of the
 //! time) the cab pitch is 16 % low with closed contacts and 18 % low with
-//! the contacts linearised statistically (`docs/status.md`); at the
-//! calibrated scale 0.143 it agrees with long runs within their
-//! statistical error.
+//! the contacts linearised statistically (`docs/accuracy.md`, "The
+//! spectral method against the time domain"); at the calibrated scale
+//! 0.143 it agrees with long runs within their statistical error.
 
 use ridelab_model::elements::Linearisations;
 use ridelab_model::frf::{default_outputs, frf_with, log_frequencies, FrfError, InputKind};

@@ -187,7 +187,7 @@ fn preset_bands(scale: f64, duration: f64, settle: f64, seed: u64) -> Bands {
 /// - the weighted r.m.s. (the three responses) within 4 standard
 ///   deviations of the time-domain estimate, `sd = sqrt(integral
 ///   (|W|^2 S)^2 df / T)/(2*a_w)` (the line contributes no error); about
-///   6-9 % of a_w for this record (a weak check alone; `docs/status.md` has
+///   6-9 % of a_w for this record (a weak check alone; `docs/accuracy.md` has
 ///   the 8-seed comparison within one standard error);
 /// - the other bands above 8.3 Hz, where the linear model has no input,
 ///   must hold less than 1e-5 of the response's variance in the time domain
@@ -243,7 +243,7 @@ fn preset_psd_agrees_band_by_band_at_the_calibrated_scale() {
 /// Bekker tyre carries no load and each drum-soil half would pull (its
 /// bilateral force negative); the spectral method is evaluated with the
 /// tangent and with the contacts linearised statistically at the run's
-/// levels. Prints a table; results are recorded in `docs/status.md`.
+/// levels. Prints a table; results are recorded in `docs/accuracy.md`.
 #[test]
 #[ignore = "investigation (prints a table): cargo test --release -p ridelab-study --test spectral_vs_time -- --ignored"]
 fn scale_1_contact_loss_and_statistical_contacts() {
