@@ -47,8 +47,8 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 /// Estimated peak memory of generating a terrain profile, bytes per sample
-/// position (both tracks): `docs/performance.md` measured 54-62 bytes (10 km
-/// at 5 mm: 108 MB independent tracks, 124 MB isotropic).
+/// position (both tracks): `docs/performance.md` measured 43-52 bytes (10 km
+/// at 5 mm: 86.5 MB independent tracks, 103.3 MB isotropic).
 pub const TERRAIN_BYTES_PER_SAMPLE: f64 = 64.0;
 
 /// Most halvings of a step (`solver.refine_levels`, `solver.error_levels`):

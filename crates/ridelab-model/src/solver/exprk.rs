@@ -243,7 +243,7 @@ impl Default for ExpRkOptions {
 pub const DEFAULT_REFINE_LEVELS: u32 = 2;
 
 /// Default [`ExpRkOptions::error_levels`]: 12 halvings. On the preset with
-/// lift-off (`docs/performance.md`, issue 15) the contact steps need
+/// lift-off (`docs/accuracy.md`) the contact steps need
 /// 10-12 levels at tight tolerances; a level's weights are computed at its
 /// first use by a branch.
 pub const DEFAULT_ERROR_LEVELS: u32 = 12;
