@@ -3,7 +3,10 @@
 //! -p ridelab-cli -- compare`, and the tour) is run, in order, by the
 //! binary under test, from a scratch directory that holds a copy of
 //! `examples/` (the inputs the README uses). Each must succeed without a
-//! panic; `> FILE` redirects its output as a shell would. The `cargo` build,
+//! panic; `> FILE` redirects its output as a shell would. A block of output
+//! the README shows, marked `<!-- output of: CMD -->` before its fence, must
+//! appear line by line, consecutively, in the stdout of the README's command
+//! `CMD` (`...` in a shown line stands for text left out). The `cargo` build,
 //! test and bench commands and the Python peers are not `ridelab` commands
 //! and are run by CI itself or documented as benchmarks.
 
@@ -45,6 +48,51 @@ fn commands(readme: &str) -> Vec<String> {
     out
 }
 
+/// The output blocks the README shows: `(command, lines)` for each fence
+/// that follows a `<!-- output of: CMD -->` line.
+fn shown_outputs(readme: &str) -> Vec<(String, Vec<String>)> {
+    let mut out = Vec::new();
+    let mut lines = readme.lines();
+    while let Some(line) = lines.next() {
+        let Some(cmd) = line.trim().strip_prefix("<!-- output of:").and_then(|r| r.strip_suffix("-->"))
+        else {
+            continue;
+        };
+        assert_eq!(lines.next().map(str::trim), Some("```"), "a fence must follow `{line}`");
+        let block =
+            lines.by_ref().take_while(|l| l.trim() != "```").map(|l| l.trim_end().to_string()).collect();
+        out.push((cmd.trim().to_string(), block));
+    }
+    out
+}
+
+/// Whether an output line is the README's `shown` line, where each `...`
+/// stands for any text.
+fn line_matches(shown: &str, actual: &str) -> bool {
+    let parts: Vec<&str> = shown.split("...").collect();
+    let (first, last) = (parts[0], parts[parts.len() - 1]);
+    if parts.len() == 1 {
+        return shown == actual;
+    }
+    let Some(mut rest) = actual.strip_prefix(first) else { return false };
+    for middle in &parts[1..parts.len() - 1] {
+        match rest.find(middle) {
+            Some(i) => rest = &rest[i + middle.len()..],
+            None => return false,
+        }
+    }
+    rest.len() >= last.len() && rest.ends_with(last)
+}
+
+/// Whether `shown` appears as consecutive lines of `output`.
+fn block_appears(shown: &[String], output: &str) -> bool {
+    let actual: Vec<&str> = output.lines().map(str::trim_end).collect();
+    (0..actual.len()).any(|start| {
+        shown.len() <= actual.len() - start
+            && shown.iter().zip(&actual[start..]).all(|(s, a)| line_matches(s, a))
+    })
+}
+
 fn copy_dir(from: &Path, to: &Path) {
     std::fs::create_dir_all(to).unwrap();
     for e in std::fs::read_dir(from).unwrap() {
@@ -78,6 +126,7 @@ fn every_ridelab_command_of_the_readme_runs() {
     let _ = std::fs::remove_dir_all(&dir);
     copy_dir(&repo().join("examples"), &dir.join("examples"));
     let mut failures = Vec::new();
+    let mut stdout_of = std::collections::HashMap::new();
     for cmd in &cmds {
         let words: Vec<&str> = cmd.split_whitespace().collect();
         let (args, redirect) = match words.iter().position(|w| *w == ">") {
@@ -94,6 +143,19 @@ fn every_ridelab_command_of_the_readme_runs() {
         if let Some(file) = redirect {
             std::fs::write(dir.join(file), &out.stdout).unwrap();
         }
+        stdout_of.entry(cmd.clone()).or_insert_with(|| String::from_utf8_lossy(&out.stdout).into_owned());
+    }
+    let shown = shown_outputs(&readme);
+    assert!(!shown.is_empty(), "the README shows no marked output (the extraction works)");
+    for (cmd, block) in &shown {
+        match stdout_of.get(cmd) {
+            None => failures.push(format!("`<!-- output of: {cmd} -->`: no README command is `{cmd}`")),
+            Some(output) if !block_appears(block, output) => failures.push(format!(
+                "the README's output of `ridelab {cmd}` is not what it prints:\n--- README\n{}\n--- ridelab {cmd}\n{output}",
+                block.join("\n")
+            )),
+            Some(_) => {}
+        }
     }
     let _ = std::fs::remove_dir_all(&dir);
     assert!(
@@ -103,6 +165,24 @@ fn every_ridelab_command_of_the_readme_runs() {
         cmds.len(),
         failures.join("\n")
     );
+}
+
+/// A shown block matches consecutive output lines, `...` standing for any
+/// text within a line; a changed number or a missing line does not match.
+#[test]
+fn shown_output_matches_line_by_line_with_elisions() {
+    let text = "x\n<!-- output of: compare -->\n```\nTable (a, ...)\n  tri  0.65\n```\n";
+    let shown = shown_outputs(text);
+    assert_eq!(
+        shown,
+        [("compare".to_string(), vec!["Table (a, ...)".to_string(), "  tri  0.65".to_string()])]
+    );
+    let block = &shown[0].1;
+    assert!(block_appears(block, "head\nTable (a, b, c)\n  tri  0.65\ntail"));
+    assert!(!block_appears(block, "Table (a, b, c)\n  tri  0.66"));
+    assert!(!block_appears(block, "Table (a, b, c)\nother\n  tri  0.65"));
+    assert!(!block_appears(block, "Table (b, c)\n  tri  0.65"));
+    assert!(line_matches("a ... b ... c", "a x b y c") && !line_matches("a ... b ... c", "a x c"));
 }
 
 #[test]
