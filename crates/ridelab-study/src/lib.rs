@@ -25,63 +25,50 @@
 //! # Ok::<(), ridelab_study::simulate::SimulateError>(())
 //! ```
 //!
-//! - [`response`]: one run's named responses, their statistics over the
-//!   statistics window (unweighted r.m.s.) and ISO 2631-1 evaluation.
-//! - [`accuracy`]: a global error estimate of a run's statistics (companion run).
-//! - [`compare`]: mount kinds on the same vehicle and terrain, in parallel,
-//!   with reductions against the baseline and the gap to the values the
-//!   vehicle file publishes (`[published]`), if any.
-//! - [`compare_run`]: the whole `compare` job, request in, typed document out
-//!   (calibration, seeds, the spread).
-//! - [`design`]: design studies (sweeps, Sobol sensitivity, COBYLA
-//!   optimisation) over parameter paths, resumable and shardable.
-//! - [`calibrate`]: the roughness scale that makes the baseline hit a measured value.
-//! - [`scenario`]: a run request as data (vehicle, mount, terrain,
-//!   excitation, solver), its checks, and its lowering to the engine.
-//! - [`operator`]: the simulated operator's comfort class, health zone and
-//!   A(8) at a stated daily exposure.
-//! - [`param_path`]: any value of a vehicle file or a run request by its
-//!   keys (`connection."seat suspension".element.stiffness_n_per_m`), set
-//!   to a new value (`--set`, a study's parameters).
-//! - [`simulate`]: one run of a scenario, start to typed summary.
-//! - [`exposure_day`]: a working day of measured and simulated operations
-//!   (a day file) and its daily exposure.
-//! - [`run_options`]: run options by the command line's long names
-//!   (`duration`, `roughness_scale`), for other front ends.
-//! - [`run_report`]: the typed summary of one run (`simulate --json`).
-//! - [`timeseries`]: a run's time series as CSV, streamed.
-//! - [`seeds`]: mean and spread over terrain realisations.
-//! - [`element_levels`]: each force element's response level in a run
-//!   (for statistical linearisation).
-//! - [`linear_report`]: typed modes and FRF results of the linearised vehicle.
-//! - [`spectral`]: the spectral method (response PSDs without integration).
+//! One folder per workflow; each module's doc says what it holds:
+//!
+//! - [`run`]: one run (`simulate`): the request [`scenario::Scenario`] and
+//!   its edits ([`param_path`], [`run_options`]), [`simulate()`](simulate::simulate),
+//!   online statistics ([`stream`], [`response`], [`element_levels`]), the
+//!   time series ([`timeseries`]) and the summary ([`run_report`]).
+//! - [`compare`]: mount variants on the same vehicle and terrain (`compare`):
+//!   the whole job [`compare_run`], [`calibrate`], [`seeds`], the figures and
+//!   report [`compare_report`].
+//! - [`design`]: design studies (`study`): sweeps, Sobol sensitivity, COBYLA
+//!   optimisation, fits; resumable and shardable.
+//! - [`seat`]: the virtual seat test (`seat-test`, [`seat_test`]).
+//! - [`compaction`]: the drum as compaction engineers see it (the
+//!   `compaction` block of a run).
+//! - [`exposure`]: the working day (`exposure`, [`exposure_day`]) and the
+//!   simulated operator's judgement ([`operator`]).
+//! - [`accuracy`]: the global error estimate of a run's statistics.
+//! - [`linear`]: modes, FRFs and the spectral method ([`linear_report`],
+//!   [`spectral`]).
+//!
+//! The modules inside the folders are re-exported at the crate root
+//! (`ridelab_study::scenario`, `ridelab_study::compare_run`, ...), the paths
+//! the library has always had.
 #![deny(missing_docs)]
 // `!(x > 0.0)` is used on purpose: it rejects NaN along with non-positive values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod accuracy;
-pub mod calibrate;
 pub mod compaction;
 pub mod compare;
-pub mod compare_report;
-pub mod compare_run;
 pub mod design;
-pub mod element_levels;
-pub mod exposure_day;
-pub mod linear_report;
-pub mod operator;
-pub mod param_path;
-pub mod response;
-pub mod run_options;
-pub mod run_report;
-pub mod scenario;
-pub mod seat_test;
-pub mod seeds;
-pub mod simulate;
-pub mod spectral;
-pub mod stream;
-pub mod timeseries;
-mod vehicle_edit;
+pub mod exposure;
+pub mod linear;
+pub mod run;
+pub mod seat;
+
+pub use compare::{calibrate, compare_report, compare_run, seeds};
+pub use exposure::{exposure_day, operator};
+pub use linear::{linear_report, spectral};
+pub(crate) use run::vehicle_edit;
+pub use run::{
+    element_levels, param_path, response, run_options, run_report, scenario, simulate, stream, timeseries,
+};
+pub use seat::seat_test;
 
 pub use response::{EvaluationError, EvaluationSettings, ResponseReport, ResponseSummary, StudyError};
 pub use stream::evaluate_responses;

@@ -10,6 +10,18 @@
 //! incomplete; so is a mount whose run was interrupted through
 //! [`CompareSpec::cancel`] (Ctrl-C). Statistics are computed online
 //! ([`crate::stream`]), so memory does not grow with the duration.
+//!
+//! The workflow `ridelab compare`: this module runs the variants
+//! ([`run_mounts`], [`compare()`]); [`compare_run`] is the whole job, request
+//! to typed report (calibration, seeds, spread); [`calibrate`] finds the
+//! roughness scale that meets a published value; [`seeds`] gives mean and
+//! spread over terrain realisations; [`compare_report`] renders the tables,
+//! figures and `report.html`.
+
+pub mod calibrate;
+pub mod compare_report;
+pub mod compare_run;
+pub mod seeds;
 
 use crate::accuracy::{AccuracyCheck, AccuracyEstimate, CheckedRun};
 use crate::response::{EvaluationError, EvaluationSettings, ResponseReport};

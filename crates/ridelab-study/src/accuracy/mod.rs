@@ -419,7 +419,7 @@ mod tests {
     use ridelab_model::VehicleFile;
     use std::path::Path;
 
-    const LIFTOFF: &str = include_str!("../../../examples/vehicles/quarter_car_liftoff.toml");
+    const LIFTOFF: &str = include_str!("../../../../examples/vehicles/quarter_car_liftoff.toml");
 
     fn quarter_car() -> (VehicleFile, Assembly) {
         let v = VehicleFile::from_toml_str(LIFTOFF, Path::new("quarter_car_liftoff.toml")).unwrap();
