@@ -124,10 +124,14 @@ pub struct Dialect {
 /// A signal table read from a file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CsvSignals {
+    /// The file read (as given; errors name it).
+    pub file: PathBuf,
     /// Sample rate, Hz.
     pub sample_rate_hz: f64,
     /// Channel names (the header's names without their units), in file order.
     pub names: Vec<String>,
+    /// Each channel's header cell as written (`az [m/s^2]`), in file order.
+    pub headers: Vec<String>,
     /// One vector of samples per channel, converted to m/s^2 (rad/s^2).
     pub channels: Vec<Vec<f64>>,
     /// Each channel's unit as the file or the options gave it (`m/s^2` where none was given).
@@ -136,13 +140,96 @@ pub struct CsvSignals {
     pub columns: Vec<String>,
     /// How the file was read.
     pub dialect: Dialect,
+    /// Each name of [`ReadOptions::channels`] with the index of the channel it resolved to.
+    asked: Vec<(String, usize)>,
 }
 
 impl CsvSignals {
-    /// Samples of the channel called `name`.
+    /// Samples of the channel called `name`: a name the file was read for
+    /// ([`ReadOptions::channels`]), or a channel's header text or name
+    /// without its unit, as [`ReadOptions::channels`] resolves them. None if
+    /// no channel read has that name, or more than one.
     pub fn channel(&self, name: &str) -> Option<&[f64]> {
-        self.names.iter().position(|n| n == name).map(|i| self.channels[i].as_slice())
+        let i = match self.asked.iter().find(|(n, _)| n == name) {
+            Some(&(_, i)) => i,
+            None => {
+                let columns: Vec<Column<'_>> = (0..self.names.len())
+                    .map(|i| Column {
+                        header: &self.headers[i],
+                        name: &self.names[i],
+                        unit: Some(&self.units[i]),
+                    })
+                    .collect();
+                match find_column(name, &columns) {
+                    Lookup::Found(i) => i,
+                    Lookup::Unknown | Lookup::Ambiguous(_) => return None,
+                }
+            }
+        };
+        Some(self.channels[i].as_slice())
     }
+
+    /// Samples of the channel called `name` ([`CsvSignals::channel`]), or
+    /// the error naming the file, the name and the channels read.
+    pub fn require(&self, name: &str) -> Result<&[f64], CsvError> {
+        self.channel(name).ok_or_else(|| CsvError::NoSuchChannel {
+            option: "--channel",
+            file: self.file.clone(),
+            column: name.to_string(),
+            columns: self.headers.join(", "),
+        })
+    }
+}
+
+/// A column of a header as [`find_column`] sees it.
+struct Column<'a> {
+    /// The header cell as written (`az [m/s^2]`).
+    header: &'a str,
+    /// Its name without the unit (`az`).
+    name: &'a str,
+    /// Its unit from the header or the units row (`m/s^2`), if any.
+    unit: Option<&'a str>,
+}
+
+/// What a name given for a column matched.
+enum Lookup {
+    /// One column, by index.
+    Found(usize),
+    /// None.
+    Unknown,
+    /// Several (indices), at the first rule that matched any.
+    Ambiguous(Vec<usize>),
+}
+
+/// A unit as compared between a name given and a header: no spaces, lower
+/// case, `²` as `^2`.
+fn unit_key(unit: &str) -> String {
+    unit.chars().filter(|c| !c.is_whitespace()).collect::<String>().to_lowercase().replace('²', "^2")
+}
+
+/// The column that `name` denotes, by the first of these rules that
+/// matches any column: the header cell as written (`az [m/s^2]`); the name
+/// without its unit (`az`); the name with its unit (`az[m/s^2]` or
+/// `az (m/s^2)` for a header `az [m/s^2]`, or a header `az` over a units
+/// row `m/s^2`). More than one column at that rule is ambiguous; a cell
+/// without a name is never matched.
+fn find_column(name: &str, columns: &[Column<'_>]) -> Lookup {
+    let name = name.trim();
+    let (bare, unit) = split_unit(name);
+    let unit = unit.map(|u| unit_key(&u));
+    let rules: [&dyn Fn(&Column<'_>) -> bool; 3] = [&|c| c.header == name, &|c| c.name == name, &|c| {
+        unit.is_some() && c.name == bare && c.unit.map(unit_key) == unit
+    }];
+    for rule in rules {
+        let hits: Vec<usize> =
+            (0..columns.len()).filter(|&i| !columns[i].header.is_empty() && rule(&columns[i])).collect();
+        match hits.len() {
+            0 => continue,
+            1 => return Lookup::Found(hits[0]),
+            _ => return Lookup::Ambiguous(hits),
+        }
+    }
+    Lookup::Unknown
 }
 
 /// Why a file could not be read. Rows are 1-based file lines.
@@ -274,13 +361,31 @@ pub enum CsvError {
     #[error("option --sample-rate: must be positive and finite, got {0} Hz")]
     BadSampleRate(f64),
     /// A channel asked for is not a column of the file.
-    #[error("option --channel: column `{column}` is not in {file} (columns: {columns})")]
+    #[error("option {option}: column `{column}` is not in {file} (columns: {columns})")]
     NoSuchChannel {
+        /// The option that named it (`--channel`, `--unit`).
+        option: &'static str,
         /// File.
         file: PathBuf,
         /// The channel asked for.
         column: String,
-        /// The file's columns (time excluded).
+        /// The file's columns as written in its header (time excluded).
+        columns: String,
+    },
+    /// A channel asked for names more than one column of the file.
+    #[error("option {option}: column `{column}` is ambiguous in {file}: it matches columns {matches}; {advice} (columns: {columns})")]
+    AmbiguousChannel {
+        /// The option that named it (`--channel`, `--unit`, `--time-column`).
+        option: &'static str,
+        /// File.
+        file: PathBuf,
+        /// The channel asked for.
+        column: String,
+        /// The columns it matches, by number (1-based) and header text.
+        matches: String,
+        /// How to name one of them.
+        advice: &'static str,
+        /// The file's columns as written in its header.
         columns: String,
     },
     /// The header has no channel besides time.
@@ -431,18 +536,60 @@ pub fn parse_csv(text: &str, path: &Path, opts: &ReadOptions) -> Result<CsvSigna
                 .filter(|u| !u.is_empty())
         })
     };
+    // Names given for columns resolve by `find_column` over every named column.
+    let unit_texts: Vec<Option<String>> = (0..header.len()).map(unit_of).collect();
+    let columns: Vec<Column<'_>> = (0..header.len())
+        .map(|c| Column { header: &header[c], name: &parsed[c].0, unit: unit_texts[c].as_deref() })
+        .collect();
+    let resolve =
+        |option: &'static str, name: &str, listed: &dyn Fn(usize) -> bool| -> Result<usize, CsvError> {
+            let listed_text = || {
+                (0..header.len())
+                    .filter(|&c| listed(c) && !header[c].is_empty())
+                    .map(|c| header[c].clone())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            match find_column(name, &columns) {
+                Lookup::Found(c) => Ok(c),
+                Lookup::Unknown if option == "--time-column" => Err(CsvError::NoSuchColumn {
+                    file: file.clone(),
+                    column: name.to_string(),
+                    columns: columns_text.clone(),
+                }),
+                Lookup::Unknown => Err(CsvError::NoSuchChannel {
+                    option,
+                    file: file.clone(),
+                    column: name.to_string(),
+                    columns: listed_text(),
+                }),
+                Lookup::Ambiguous(hits) => {
+                    let same_text = hits.iter().all(|&c| header[c] == header[hits[0]]);
+                    let list: Vec<String> =
+                        hits.iter().map(|&c| format!("{} `{}`", c + 1, header[c])).collect();
+                    let matches = match list.split_last() {
+                        Some((last, rest)) if !rest.is_empty() => format!("{} and {last}", rest.join(", ")),
+                        _ => list.join(""),
+                    };
+                    Err(CsvError::AmbiguousChannel {
+                        option,
+                        file: file.clone(),
+                        column: name.to_string(),
+                        matches,
+                        advice: if same_text {
+                            "the header repeats this name: rename one of the columns in the file"
+                        } else {
+                            "give the whole header text"
+                        },
+                        columns: columns_text.clone(),
+                    })
+                }
+            }
+        };
     // The time column.
     let found_time = parsed.iter().position(|(n, u)| is_time_name(n, u.as_deref()));
     let time_col = match &opts.time {
-        TimeBase::Column(name) => {
-            Some(header.iter().zip(&parsed).position(|(h, (n, _))| h == name || n == name).ok_or_else(
-                || CsvError::NoSuchColumn {
-                    file: file.clone(),
-                    column: name.clone(),
-                    columns: columns_text.clone(),
-                },
-            )?)
-        }
+        TimeBase::Column(name) => Some(resolve("--time-column", name, &|_| true)?),
         TimeBase::SampleRate(_) if opts.ignore_time_column => None,
         _ => found_time,
     };
@@ -468,27 +615,24 @@ pub fn parse_csv(text: &str, path: &Path, opts: &ReadOptions) -> Result<CsvSigna
     if (0..header.len()).all(|c| skip_col(c) || header[c].is_empty()) {
         return Err(CsvError::NoChannels { file });
     }
+    let mut asked_cols: Vec<(String, usize)> = Vec::new();
     match &opts.channels {
         Some(list) => {
             for name in list {
-                let Some(c) = parsed
-                    .iter()
-                    .position(|(n, _)| n == name)
-                    .or_else(|| header.iter().position(|h| h == name))
-                else {
-                    let columns = (0..header.len())
-                        .filter(|&c| !skip_col(c) && !header[c].is_empty())
-                        .map(|c| parsed[c].0.clone())
-                        .collect::<Vec<_>>()
-                        .join(", ");
-                    return Err(CsvError::NoSuchChannel { file, column: name.clone(), columns });
-                };
+                let c = resolve("--channel", name, &|c| !skip_col(c))?;
+                asked_cols.push((name.clone(), c));
                 if !wanted.contains(&c) {
                     wanted.push(c);
                 }
             }
         }
         None => wanted = (0..header.len()).filter(|&c| !skip_col(c) && !header[c].is_empty()).collect(),
+    }
+    // Units stated by name, by column.
+    let mut stated_units: BTreeMap<usize, String> = BTreeMap::new();
+    for (name, unit) in &opts.units {
+        let c = resolve("--unit", name, &|c| !skip_col(c))?;
+        stated_units.insert(c, unit.clone());
     }
     wanted.sort_unstable();
     if wanted.is_empty() {
@@ -498,7 +642,7 @@ pub fn parse_csv(text: &str, path: &Path, opts: &ReadOptions) -> Result<CsvSigna
     let mut units = Vec::new();
     for &c in &wanted {
         let name = &parsed[c].0;
-        let unit = opts.units.get(name).cloned().or_else(|| unit_of(c)).or_else(|| suffix_unit(name));
+        let unit = stated_units.get(&c).cloned().or_else(|| unit_of(c)).or_else(|| suffix_unit(name));
         let factor = match &unit {
             None => 1.0,
             Some(u) => accel_unit_factor(u).ok_or_else(|| CsvError::Unit {
@@ -585,6 +729,11 @@ pub fn parse_csv(text: &str, path: &Path, opts: &ReadOptions) -> Result<CsvSigna
         (_, None) => return Err(CsvError::NoTimeBase { file, columns: columns_text }),
     };
     let names = wanted.iter().map(|&c| parsed[c].0.clone()).collect();
+    let headers = wanted.iter().map(|&c| header[c].clone()).collect();
+    let asked = asked_cols
+        .into_iter()
+        .map(|(n, c)| (n, wanted.iter().position(|&w| w == c).expect("every column asked for is read")))
+        .collect();
     let dialect = Dialect {
         delimiter: det.delimiter as char,
         decimal: det.decimal,
@@ -594,7 +743,7 @@ pub fn parse_csv(text: &str, path: &Path, opts: &ReadOptions) -> Result<CsvSigna
         time_column,
     };
     let columns = parsed.into_iter().map(|(n, _)| n).filter(|n| !n.is_empty()).collect();
-    Ok(CsvSignals { sample_rate_hz, names, channels, units, columns, dialect })
+    Ok(CsvSignals { file, sample_rate_hz, names, headers, channels, units, columns, dialect, asked })
 }
 
 /// The sample rate of a time column: strictly increasing, uniform within 1 %.

@@ -62,7 +62,7 @@ pub fn evaluate_file(
     let signals = read_csv(path, &read)?;
     let mut channels = Vec::new();
     for m in maps {
-        let samples = signals.channel(&m.name).expect("the reader refuses a missing channel");
+        let samples = signals.require(&m.name)?;
         let eval =
             evaluate_channel(samples, signals.sample_rate_hz, m.weighting, opts).map_err(|source| {
                 MeasurementError::Channel { file: path.to_path_buf(), name: m.name.clone(), source }

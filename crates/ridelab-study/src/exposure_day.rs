@@ -167,7 +167,7 @@ impl DayOperation {
         }
         let mut maps = Vec::new();
         for (k, spec) in self.channels.iter().enumerate() {
-            let Some((name, place)) = spec.split_once('=') else {
+            let Some((name, place)) = spec.rsplit_once('=') else {
                 return Err(err(
                     &format!("channels[{k}]"),
                     format!("`{spec}` is not NAME=LOCATION:AXIS"),

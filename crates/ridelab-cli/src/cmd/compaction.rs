@@ -109,7 +109,7 @@ pub fn prepare(args: &Args) -> anyhow::Result<ridelab_comfort::csv_input::ReadOp
 pub fn run(args: Args) -> anyhow::Result<()> {
     let read = prepare(&args)?;
     let signals = read_csv(&args.file, &read)?;
-    let x = signals.channel(&args.channel).expect("the reader refuses a missing channel");
+    let x = signals.require(&args.channel)?;
     let fs = signals.sample_rate_hz;
     let k0 = ridelab_comfort::first_sample_at(args.stats_start, fs);
     if k0 >= x.len() {
@@ -126,14 +126,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let drum = match &args.eccentric_angle {
         None => None,
         Some(name) => {
-            let angle = signals.channel(name).expect("the reader refuses a missing channel");
+            let angle = signals.require(name)?;
             let p = DrumParameters {
                 drum_mass_kg: args.drum_mass.expect("clap requires it"),
                 eccentric_moment_kg_m: args.eccentric_moment.expect("clap requires it"),
                 static_load_n: args.static_load.expect("clap requires it"),
                 frame_mass_kg: args.frame_mass,
             };
-            let frame = args.frame_channel.as_ref().map(|f| signals.channel(f).expect("read"));
+            let frame = args.frame_channel.as_ref().map(|f| signals.require(f)).transpose()?;
             let channels = DrumChannels {
                 drum_acceleration: &x[k0..],
                 eccentric_angle_rad: &angle[k0..],

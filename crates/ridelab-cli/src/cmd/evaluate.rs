@@ -188,7 +188,7 @@ impl MeasurementArgs {
         };
         let mut overrides: BTreeMap<String, Weighting> = BTreeMap::new();
         for spec in &args.weightings {
-            let Some((name, w)) = spec.split_once('=') else {
+            let Some((name, w)) = spec.rsplit_once('=') else {
                 crate::usage!("option --weighting: `{spec}` is not NAME=W (e.g. az=Wb)");
             };
             let w: Weighting = w.parse().with_context(|| format!("option --weighting `{spec}`"))?;
@@ -199,7 +199,7 @@ impl MeasurementArgs {
         }
         let mut places = Vec::new();
         for spec in &args.channels {
-            let Some((name, place)) = spec.split_once('=') else {
+            let Some((name, place)) = spec.rsplit_once('=') else {
                 crate::usage!("option --channel: `{spec}` is not NAME=LOCATION:AXIS (e.g. az=seat:z)");
             };
             let place: ChannelPlace = place.parse().with_context(|| format!("option --channel `{spec}`"))?;

@@ -109,10 +109,14 @@ fn operations(args: &Args) -> anyhow::Result<(Vec<Operation>, ShockConditions)> 
         // The files of a day may hold different channels: a mapped column a
         // file lacks is skipped there (one that no file has is an error below).
         let mut maps = plan.maps.clone();
+        let mut read = plan.read.clone();
         let m = loop {
-            match evaluate_file(&file, &plan.read, &maps, &plan.options) {
-                Err(MeasurementError::Read(CsvError::NoSuchChannel { column, .. })) if maps.len() > 1 => {
+            match evaluate_file(&file, &read, &maps, &plan.options) {
+                Err(MeasurementError::Read(CsvError::NoSuchChannel { option: "--channel", column, .. }))
+                    if maps.len() > 1 && maps.iter().any(|m| m.name == column) =>
+                {
                     maps.retain(|m| m.name != column);
+                    read.units.remove(&column);
                 }
                 other => break other?,
             }

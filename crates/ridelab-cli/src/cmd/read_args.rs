@@ -70,7 +70,7 @@ impl ReadArgs {
         }
         let mut units = BTreeMap::new();
         for spec in &self.units {
-            let Some((name, unit)) = spec.split_once('=') else {
+            let Some((name, unit)) = spec.rsplit_once('=') else {
                 crate::usage!("option --unit: `{spec}` is not NAME=UNIT (e.g. az=g)");
             };
             if ridelab_comfort::csv_input::accel_unit_factor(unit).is_none() {
