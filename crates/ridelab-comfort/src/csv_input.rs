@@ -300,7 +300,7 @@ pub enum CsvError {
         known: &'static str,
     },
     /// Time does not increase strictly.
-    #[error("{file}: row {row}, column `{column}`: time {time} s does not increase (previous {previous} s)")]
+    #[error("{file}: row {row}, column `{column}`: time {} s does not increase (previous {} s)", to_ns(*.time), to_ns(*.previous))]
     NonMonotonicTime {
         /// File.
         file: PathBuf,
@@ -313,8 +313,8 @@ pub enum CsvError {
         /// Previous time, s.
         previous: f64,
     },
-    /// A time step differs from the mean step by more than 1 %.
-    #[error("{file}: row {row}, column `{column}`: time step {step} s differs from the mean step {mean} s by more than 1 % (irregular sampling)")]
+    /// A time step differs from the typical (median) step by more than 1 %.
+    #[error("{file}: row {row}, column `{column}`: time step {} s (from the row before) differs from the typical step {} s by more than 1 % (a gap or irregular sampling)", to_ns(*.step), to_ns(*.typical))]
     IrregularTime {
         /// File.
         file: PathBuf,
@@ -324,8 +324,8 @@ pub enum CsvError {
         column: String,
         /// Step ending at this row, s.
         step: f64,
-        /// Mean step, s.
-        mean: f64,
+        /// The median step, s.
+        typical: f64,
     },
     /// The stated sample rate contradicts the time column.
     #[error("{file}: --sample-rate {stated} Hz contradicts the time column `{column}`, which says {found:.6} Hz; drop --sample-rate, or add --ignore-time-column to use {stated} Hz")]
@@ -394,6 +394,12 @@ pub enum CsvError {
         /// File.
         file: PathBuf,
     },
+}
+
+/// A time, s, rounded to 1 ns for messages (a step is a difference of two
+/// decimal times: 0.05 - 0.02 is 0.030000000000000002 in binary).
+fn to_ns(t: f64) -> f64 {
+    (t * 1e9).round() / 1e9
 }
 
 /// Largest measured-signal file read, bytes (1 GB: e.g. 8 h of 3 axes and
@@ -657,7 +663,7 @@ pub fn parse_csv(text: &str, path: &Path, opts: &ReadOptions) -> Result<CsvSigna
     }
     // The data, from the first data row on.
     let data_start = candidates[det.first_idx].1;
-    let first_row = candidates[det.first_idx].0;
+    let line_starts: Vec<usize> = offsets.iter().map(|&(_, start, _)| start).collect();
     let mut rdr = csv::ReaderBuilder::new()
         .has_headers(false)
         .flexible(true)
@@ -671,7 +677,11 @@ pub fn parse_csv(text: &str, path: &Path, opts: &ReadOptions) -> Result<CsvSigna
     for rec in rdr.records() {
         let rec = rec
             .map_err(|e| CsvError::Io { file: file.clone(), cause: std::io::Error::other(e.to_string()) })?;
-        let row = first_row + rec.position().map_or(0, |p| p.line()) - 1;
+        let row = record_line(
+            text.as_bytes(),
+            data_start + rec.position().map_or(0, |p| p.byte() as usize),
+            &line_starts,
+        );
         if rec.iter().all(|c| c.is_empty()) {
             continue; // blank line
         }
@@ -746,6 +756,28 @@ pub fn parse_csv(text: &str, path: &Path, opts: &ReadOptions) -> Result<CsvSigna
     Ok(CsvSignals { file, sample_rate_hz, names, headers, channels, units, columns, dialect, asked })
 }
 
+/// The 1-based line of `text` on which the record read from byte `at` on
+/// starts. The `csv` crate's own line count is where it began reading,
+/// which is before the blank and comment lines it skips, and on the line
+/// before after a CRLF; so the line is found from the bytes: past line
+/// breaks and whole `#` comment lines, then by the lines' start offsets.
+fn record_line(text: &[u8], mut at: usize, line_starts: &[usize]) -> u64 {
+    loop {
+        while at < text.len() && matches!(text[at], b'\r' | b'\n') {
+            at += 1;
+        }
+        let line_start = at == 0 || text[at - 1] == b'\n';
+        if at < text.len() && text[at] == b'#' && line_start {
+            while at < text.len() && text[at] != b'\n' {
+                at += 1;
+            }
+            continue;
+        }
+        break;
+    }
+    line_starts.partition_point(|&s| s <= at) as u64
+}
+
 /// The sample rate of a time column: strictly increasing, uniform within 1 %.
 fn rate_of(times: &[(u64, f64)], file: &Path, column: &str) -> Result<f64, CsvError> {
     let file = file.to_path_buf();
@@ -761,15 +793,20 @@ fn rate_of(times: &[(u64, f64)], file: &Path, column: &str) -> Result<f64, CsvEr
             });
         }
     }
-    let n = times.len();
-    let mean = (times[n - 1].1 - times[0].1) / (n - 1) as f64;
+    // Steps are judged against the median step, which a gap or a few
+    // irregular steps do not move (the mean would, and flag the regular
+    // steps instead of the gap).
+    let mut steps: Vec<f64> = times.windows(2).map(|w| w[1].1 - w[0].1).collect();
+    let mid = steps.len() / 2;
+    let typical = *steps.select_nth_unstable_by(mid, f64::total_cmp).1;
     for w in times.windows(2) {
         let step = w[1].1 - w[0].1;
-        if (step - mean).abs() > 0.01 * mean {
-            return Err(CsvError::IrregularTime { file, row: w[1].0, column, step, mean });
+        if (step - typical).abs() > 0.01 * typical {
+            return Err(CsvError::IrregularTime { file, row: w[1].0, column, step, typical });
         }
     }
-    Ok(1.0 / mean)
+    let n = times.len();
+    Ok((n - 1) as f64 / (times[n - 1].1 - times[0].1))
 }
 
 /// The result of detection with one delimiter (indices into the candidate lines).
@@ -1022,6 +1059,30 @@ mod tests {
         // Read whole, the file's empty cell is an error that names it.
         let e = read(text, &ReadOptions::default()).unwrap_err().to_string();
         assert!(e.contains("row 2, column `notes`: `` is not a finite number"), "{e}");
+    }
+
+    /// A gap in a time column is reported at the row after it, against the
+    /// typical step: the mean of a record with a gap is off, and judging
+    /// by it flagged the regular step at row 3 instead.
+    #[test]
+    fn a_time_gap_is_reported_at_its_row() {
+        let text = "t,az\n0,0.1\n0.01,0.2\n0.02,0.1\n0.05,0.0\n0.06,0.1\n";
+        let e = read(text, &ReadOptions::default()).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "m.csv: row 5, column `t`: time step 0.03 s (from the row before) differs from the typical step 0.01 s by more than 1 % (a gap or irregular sampling)"
+        );
+        // A comment line and a blank line above the gap count as rows of the file.
+        let text = "# logger\nt,az\n0,0.1\n\n0.01,0.2\n# pause\n0.02,0.1\n0.05,0.0\n0.06,0.1\n";
+        let e = read(text, &ReadOptions::default()).unwrap_err();
+        assert!(matches!(e, CsvError::IrregularTime { row: 8, .. }), "{e}");
+        // CRLF line ends: a bad cell at its own row.
+        let e = read("t,az\r\n0,1\r\n0.01,2\r\n0.02,x\r\n", &ReadOptions::default()).unwrap_err();
+        assert!(matches!(e, CsvError::NotNumeric { row: 4, .. }), "{e}");
+        // Time going back: the row where it does.
+        let text = "t,az\n0,0.1\n0.01,0.2\n\n0.005,0.1\n";
+        let e = read(text, &ReadOptions::default()).unwrap_err();
+        assert!(matches!(e, CsvError::NonMonotonicTime { row: 5, .. }), "{e}");
     }
 
     #[test]
