@@ -96,6 +96,15 @@ pub enum PathError {
         /// Its keys.
         keys: Vec<String>,
     },
+    /// The new value is, or holds, a float that is not finite (`nan`,
+    /// `inf`): JSON, the form edits are applied in, has no such number.
+    #[error("parameter path `{path}`: `{value}` is not a finite number (NaN and infinities are refused)")]
+    NotFinite {
+        /// The path.
+        path: String,
+        /// The value as given.
+        value: String,
+    },
     /// The new value's type differs from the old one's.
     #[error("parameter path `{path}`: `{at}` holds {expected}, got {got}")]
     Type {
@@ -126,6 +135,7 @@ impl PathError {
             Self::Type { path, at, expected, got } => {
                 Self::Type { path: full(path), at: place(at), expected, got }
             }
+            Self::NotFinite { path, value } => Self::NotFinite { path: full(path), value },
         }
     }
 }
@@ -334,10 +344,27 @@ pub fn set(root: &mut Value, path: &ParamPath, new: &Value) -> Result<usize, Pat
 /// Parses a value as given on a command line or in a study file: a TOML
 /// value (`12000`, `1.5e-3`, `true`, `"text"`, `[1, 2]`), else the text as
 /// a string (`iso8608:C`).
+/// A float that is not finite (`nan`, `inf`) becomes JSON `null`: [`Edit`]
+/// refuses such a value, [`parse_toml`] tells.
 pub fn parse_value(text: &str) -> Value {
-    match toml::from_str::<toml::Table>(&format!("v = {text}")) {
-        Ok(mut t) => serde_json::to_value(t.remove("v")).unwrap_or(Value::String(text.to_string())),
-        Err(_) => Value::String(text.trim().to_string()),
+    match parse_toml(text) {
+        Some(v) => serde_json::to_value(v).unwrap_or(Value::String(text.to_string())),
+        None => Value::String(text.trim().to_string()),
+    }
+}
+
+/// `text` as a TOML value, if it is one.
+fn parse_toml(text: &str) -> Option<toml::Value> {
+    toml::from_str::<toml::Table>(&format!("v = {text}")).ok()?.remove("v")
+}
+
+/// True when `v` is or holds a float that is not finite.
+fn holds_non_finite(v: &toml::Value) -> bool {
+    match v {
+        toml::Value::Float(f) => !f.is_finite(),
+        toml::Value::Array(a) => a.iter().any(holds_non_finite),
+        toml::Value::Table(t) => t.values().any(holds_non_finite),
+        _ => false,
     }
 }
 
@@ -365,7 +392,12 @@ impl std::str::FromStr for Edit {
         let Some((i, _)) = split else {
             return Err(PathError::Syntax { path: s.into(), reason: "expected PATH=VALUE".into() });
         };
-        Ok(Self { path: s[..i].parse()?, value: parse_value(&s[i + 1..]) })
+        let (path, text) = (&s[..i], &s[i + 1..]);
+        let path: ParamPath = path.parse()?;
+        if parse_toml(text).is_some_and(|v| holds_non_finite(&v)) {
+            return Err(PathError::NotFinite { path: path.to_string(), value: text.trim().to_string() });
+        }
+        Ok(Self { path, value: parse_value(text) })
     }
 }
 
@@ -386,6 +418,23 @@ mod tests {
             }}}},
             "run": {"speed_m_per_s": 0.83}
         })
+    }
+
+    /// `--set x=nan` said "holds a number, got nothing" (TOML's NaN
+    /// became JSON null); a value that is or holds a non-finite float is
+    /// refused as such, whatever the path.
+    #[test]
+    fn a_non_finite_value_is_refused_as_not_a_finite_number() {
+        for v in ["nan", "+nan", "-nan", "inf", "-inf", "+inf", "[1.0, nan]", "{ a = inf }"] {
+            let e = format!("run.speed_m_per_s={v}").parse::<Edit>().unwrap_err();
+            assert_eq!(
+                e.to_string(),
+                format!("parameter path `run.speed_m_per_s`: `{v}` is not a finite number (NaN and infinities are refused)")
+            );
+        }
+        // Text that merely contains the letters is a string as before.
+        assert_eq!("a.b=nano".parse::<Edit>().unwrap().value, serde_json::json!("nano"));
+        assert_eq!("a.b=1e308".parse::<Edit>().unwrap().value, serde_json::json!(1e308));
     }
 
     #[test]
