@@ -430,8 +430,9 @@ def evaluate(
         iso2631_5: also evaluate the ``seat:z`` channel for repeated shocks
             to ISO 2631-5:2018 (``evaluate --iso2631-5``): ``True`` for Annex
             C's default working life, or a dict with any of
-            ``start_age_years`` (20), ``exposure_years`` (20) and
-            ``days_per_year`` (120). Adds the key ``iso2631_5``.
+            ``start_age_years`` (20), ``exposure_years`` (20),
+            ``days_per_year`` (120) and ``static_stress_mpa`` (S_stat, 0.25
+            MPa). Adds the key ``iso2631_5``.
 
     Returns:
         The document of ``evaluate --json`` (``file`` is ``"<numpy>"``).

@@ -241,7 +241,12 @@ def test_evaluate_iso2631_5_equals_the_cli(cli_json, tmp_path):
     for key in ("sd_mpa", "r_factor", "probability"):
         for sex in ("male", "female"):
             assert py["iso2631_5"][key][sex] == pytest.approx(cli["iso2631_5"][key][sex], rel=1e-9)
-    assert py["iso2631_5"]["working_life"] == {"start_age_years": 30.0, "exposure_years": 20, "days_per_year": 200.0}
+    assert py["iso2631_5"]["working_life"] == {
+        "start_age_years": 30.0,
+        "exposure_years": 20,
+        "days_per_year": 200.0,
+        "static_stress_mpa": 0.25,
+    }
     assert "iso2631_5" not in ridelab.evaluate(az, fs, name="az")
     with pytest.raises(ValueError, match="iso2631_5: needs a channel at place `seat:z`"):
         ridelab.evaluate(az, fs, place="floor:z", iso2631_5=True)

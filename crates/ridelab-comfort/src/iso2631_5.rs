@@ -26,7 +26,14 @@
 //!   ultimate strength of the vertebra in year `i` of exposure for a person
 //!   who starts at age `b`; `R = [Σ_{i=1}^{n} (S_d N^{1/6} / (S_ui − S_stat))⁶]^{1/6}`
 //!   over `n` years of `N` exposure days each; `P = 1 − exp(−(R/α)^β)`.
-//!   Constants per sex in [`SpineConstants`]; `S_stat` is [`STATIC_STRESS_MPA`].
+//!   Constants per sex in [`SpineConstants`]; `S_stat` is
+//!   [`WorkingLife::static_stress_mpa`], by default [`STATIC_STRESS_MPA`].
+//!
+//! # A representative record
+//! `D_zd` takes the record's shocks for the day's. [`assess_shocks`] warns
+//! (and sets `representative: false`) where the record is shorter than
+//! [`MIN_RECORD_S`] or holds fewer than [`MIN_EFFECTIVE_SHOCKS`] effective
+//! shocks; the result is still reported beside the warning.
 //!
 //! # What is and is not checked
 //! The golden test is Annex C's worked example (5 peaks of 40 m/s², b = 20,
@@ -87,10 +94,40 @@ pub const OUT_OF_BAND_LIMIT: f64 = 0.05;
 /// rule as the weightings' (`Weighting::min_sample_rate_hz`).
 pub const MIN_SAMPLE_RATE_HZ: f64 = 2.56 * 80.0;
 
-/// Static compressive stress of the lumbar spine from gravity in Annex C's
-/// `R`, MPa. 0.25 MPa is the value with which the worked example gives
-/// R = 1.22 (0 gives 1.16); the notes do not state it.
+/// Default static compressive stress of the lumbar spine from gravity,
+/// `S_stat` in Annex C's `R`, MPa ([`WorkingLife::static_stress_mpa`]).
+/// 0.25 MPa is the constant `c` ("static stress due to the gravitational
+/// force") of ISO 2631-5:2004 Annex B, as the project recalls it: the 2018
+/// text is not at hand. Annex C's worked example is consistent with it
+/// (R = 1.22; 0 MPa gives 1.16), but that example cannot confirm it, having
+/// been checked with this value.
 pub const STATIC_STRESS_MPA: f64 = 0.25;
+
+/// Shortest record ISO 2631-5 is reported as representative for, s: the
+/// bound ISO 2631-1 evaluation puts on the same seat z record
+/// ([`crate::assessment::MIN_PERIODS_OF_LOWEST_BAND`] periods of Wk's
+/// 0.4 Hz band limit, 50 s), since ISO 2631-5 is the additional method
+/// ISO 2631-1 (6.3.3) points to for that record.
+pub const MIN_RECORD_S: f64 = 50.0;
+
+/// Fewest effective shocks ([`effective_shocks`]) a record must hold for
+/// its daily dose to be representative (ridelab's bound). `D_zd` scales the
+/// record's dose by `(t_d/t_m)^(1/6)`, i.e. it takes the record's rate of
+/// shocks for the day's: with 10 counted, the 90 % Poisson interval of the
+/// rate (0.54 to 1.70 times the count) moves `D_zd` by at most about 10 %
+/// (0.90 to 1.09); with 1 shock, by 0.61 to 1.30, and `P` far more.
+pub const MIN_EFFECTIVE_SHOCKS: f64 = 10.0;
+
+/// The effective number of shocks of response peaks `A_i`: `Σ A_i⁶ / max A_i⁶`,
+/// the number of peaks of the largest size with the same dose (a steady sine
+/// over k cycles: k; one shock above small vibration: about 1). 0 without peaks.
+pub fn effective_shocks(peaks: &[f64]) -> f64 {
+    let largest = peaks.iter().copied().fold(0.0, f64::max);
+    if largest <= 0.0 {
+        return 0.0;
+    }
+    peaks.iter().map(|a| (a / largest).powi(6)).sum()
+}
 
 /// Formula 3's constant of the acceleration dose, dimensionless.
 pub const DOSE_CONSTANT: f64 = 1.07;
@@ -241,8 +278,8 @@ impl Sex {
     }
 }
 
-/// The exposed person's working life (Annex C's `b`, `n`, `N`); keys left
-/// out of a file take their defaults.
+/// The exposed person's working life and spine (Annex C's `b`, `n`, `N`
+/// and `S_stat`); keys left out of a file take their defaults.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct WorkingLife {
@@ -252,13 +289,21 @@ pub struct WorkingLife {
     pub exposure_years: u32,
     /// Exposure days per year `N`. Default 120.
     pub days_per_year: f64,
+    /// Static compressive stress of the lumbar spine from gravity `S_stat`,
+    /// MPa. Default [`STATIC_STRESS_MPA`] (0.25 MPa; its source there).
+    pub static_stress_mpa: f64,
 }
 
 impl Default for WorkingLife {
     /// Annex C's worked example: from age 20, for 20 years, 120 days a year
     /// (a seasonal machine such as a compactor; set them for the operator).
     fn default() -> Self {
-        Self { start_age_years: 20.0, exposure_years: 20, days_per_year: 120.0 }
+        Self {
+            start_age_years: 20.0,
+            exposure_years: 20,
+            days_per_year: 120.0,
+            static_stress_mpa: STATIC_STRESS_MPA,
+        }
     }
 }
 
@@ -272,15 +317,17 @@ impl WorkingLife {
         if self.exposure_years == 0 {
             return Err(bad("exposure_years", "must be at least 1".into()));
         }
+        check("static_stress_mpa", self.static_stress_mpa, 0.0)?;
         for sex in Sex::BOTH {
             let c = sex.constants();
             let last_age = self.start_age_years + f64::from(self.exposure_years);
-            if c.strength_intercept_mpa - c.strength_loss_mpa_per_year * last_age <= STATIC_STRESS_MPA {
+            if c.strength_intercept_mpa - c.strength_loss_mpa_per_year * last_age <= self.static_stress_mpa {
                 return Err(bad(
                     "exposure_years",
                     format!(
-                        "at age {last_age} the {} ultimate strength of Annex C falls to the static stress {STATIC_STRESS_MPA} MPa",
-                        sex.name()
+                        "at age {last_age} the {} ultimate strength of Annex C falls to the static stress {} MPa",
+                        sex.name(),
+                        self.static_stress_mpa
                     ),
                 ));
             }
@@ -305,7 +352,7 @@ pub fn r_factor(sd_mpa: f64, life: &WorkingLife, sex: Sex) -> Result<f64, Comfor
         .map(|i| {
             let strength = c.strength_intercept_mpa
                 - c.strength_loss_mpa_per_year * (life.start_age_years + f64::from(i));
-            (yearly / (strength - STATIC_STRESS_MPA)).powi(6)
+            (yearly / (strength - life.static_stress_mpa)).powi(6)
         })
         .sum();
     Ok(sum.powf(1.0 / 6.0))
@@ -372,6 +419,12 @@ pub struct ShockAssessment {
     pub exposure_hours: f64,
     /// Number of response peaks.
     pub peaks: usize,
+    /// The effective number of shocks of the peaks ([`effective_shocks`]).
+    pub effective_shocks: f64,
+    /// The record is long enough ([`MIN_RECORD_S`]) and holds enough
+    /// shocks ([`MIN_EFFECTIVE_SHOCKS`]) for its daily dose to stand for
+    /// the day; if not, a warning says which.
+    pub representative: bool,
     /// The largest response peak, m/s².
     pub largest_peak_m_per_s2: f64,
     /// Acceleration dose `D_z` over the measurement (Formula 3), m/s².
@@ -415,6 +468,18 @@ pub fn assess_shocks(
     let AnnexC { sd_mpa: sd, r_factor: r, probability: p } = annex_c(dzd, &life)?;
     let scope = scope_of(a_z, sample_rate_hz)?;
     let mut warnings = Vec::new();
+    let shocks = effective_shocks(&peaks);
+    if measured_s < MIN_RECORD_S {
+        warnings.push(format!(
+            "ISO 2631-5: the record is {measured_s:.3} s long, shorter than the {MIN_RECORD_S} s a representative record needs: its daily dose scales it by (t_d/t_m)^(1/6) = {:.2}; measure longer",
+            (opts.exposure_hours * 3600.0 / measured_s).powf(1.0 / 6.0)
+        ));
+    }
+    if shocks < MIN_EFFECTIVE_SHOCKS {
+        warnings.push(format!(
+            "ISO 2631-5: the record holds {shocks:.1} effective shocks (sum of A_i^6 over the largest peak's A^6), fewer than the {MIN_EFFECTIVE_SHOCKS} a representative record needs: its rate of shocks, taken for the day's, is uncertain by more than 10 % in D_zd; measure longer"
+        ));
+    }
     if scope.peak_input_m_per_s2 > SCOPE_PEAK_M_PER_S2 {
         warnings.push(format!(
             "ISO 2631-5: the seat's peak acceleration {:.1} m/s^2 exceeds the standard's scope of 14 g ({:.1} m/s^2)",
@@ -435,6 +500,8 @@ pub fn assess_shocks(
         measured_s,
         exposure_hours: opts.exposure_hours,
         peaks: peaks.len(),
+        effective_shocks: shocks,
+        representative: measured_s >= MIN_RECORD_S && shocks >= MIN_EFFECTIVE_SHOCKS,
         largest_peak_m_per_s2: peaks.iter().copied().fold(0.0, f64::max),
         dz_m_per_s2: dz,
         dzd_m_per_s2: dzd,
@@ -442,7 +509,7 @@ pub fn assess_shocks(
         r_factor: r,
         probability: p,
         working_life: life,
-        static_stress_mpa: STATIC_STRESS_MPA,
+        static_stress_mpa: life.static_stress_mpa,
         scope,
         warnings,
     })

@@ -58,6 +58,10 @@ pub struct ShockArgs {
     /// ISO 2631-5 Annex C: exposure days per year [default: 120, Annex C's example].
     #[arg(long, value_name = "N", requires = "iso2631_5", allow_negative_numbers = true)]
     days_per_year: Option<f64>,
+    /// ISO 2631-5 Annex C: static compressive stress of the lumbar spine from
+    /// gravity S_stat, MPa [default: 0.25, ISO 2631-5:2004 Annex B's constant].
+    #[arg(long, value_name = "MPA", requires = "iso2631_5", allow_negative_numbers = true)]
+    static_stress: Option<f64>,
 }
 
 impl ShockArgs {
@@ -71,6 +75,7 @@ impl ShockArgs {
             start_age_years: self.start_age.unwrap_or(d.start_age_years),
             exposure_years: self.exposure_years.unwrap_or(d.exposure_years),
             days_per_year: self.days_per_year.unwrap_or(d.days_per_year),
+            static_stress_mpa: self.static_stress.unwrap_or(d.static_stress_mpa),
         };
         let b = working_life.start_age_years;
         if !(b.is_finite() && b >= 0.0) {
@@ -83,11 +88,20 @@ impl ShockArgs {
         if !(n.is_finite() && n > 0.0 && n <= 366.0) {
             crate::usage!("option --days-per-year: must be more than 0 and at most 366, got {n}");
         }
+        let s = working_life.static_stress_mpa;
+        if !(s.is_finite() && s >= 0.0) {
+            crate::usage!("option --static-stress: must be a number of MPa >= 0, got {s}");
+        }
         // What is left to fail is the age Annex C's strength line reaches.
         if let Err(ComfortError::BadOption { reason, .. }) =
             ridelab_comfort::iso2631_5::r_factor(0.0, &working_life, Sex::Male)
         {
-            crate::usage!("options --start-age and --exposure-years: {reason}");
+            let flags = if self.static_stress.is_some() {
+                "options --start-age, --exposure-years and --static-stress"
+            } else {
+                "options --start-age and --exposure-years"
+            };
+            crate::usage!("{flags}: {reason}");
         }
         Ok(Some(working_life))
     }
@@ -403,10 +417,11 @@ fn a8_by_measured_axis(a: &ridelab_comfort::assessment::Assessment, d: &Directiv
 /// Annex C's outcome in words, for `evaluate` and `exposure`.
 pub fn annex_c_text(life: &WorkingLife, c: &AnnexC) -> String {
     format!(
-        "ISO 2631-5 Annex C (from age {} for {} years, {} days a year): S_d {:.3} MPa male, {:.3} MPa female; R {:.3} male, {:.3} female; probability of an adverse health effect {:.3} male, {:.3} female",
+        "ISO 2631-5 Annex C (from age {} for {} years, {} days a year, S_stat {} MPa): S_d {:.3} MPa male, {:.3} MPa female; R {:.3} male, {:.3} female; probability of an adverse health effect {:.3} male, {:.3} female",
         life.start_age_years,
         life.exposure_years,
         life.days_per_year,
+        life.static_stress_mpa,
         c.sd_mpa.male,
         c.sd_mpa.female,
         c.r_factor.male,
@@ -420,8 +435,15 @@ fn render_shocks(r: &mut String, s: &ShockAssessment) -> anyhow::Result<()> {
     use std::fmt::Write as _;
     writeln!(
         r,
-        "  ISO 2631-5 (seat z, {} h a day): D_z {:.2} m/s^2 over {:.1} s ({} response peaks, largest {:.2} m/s^2); daily dose D_zd {:.2} m/s^2",
-        s.exposure_hours, s.dz_m_per_s2, s.measured_s, s.peaks, s.largest_peak_m_per_s2, s.dzd_m_per_s2
+        "  ISO 2631-5 (seat z, {} h a day): D_z {:.2} m/s^2 over {:.1} s ({} response peaks, largest {:.2} m/s^2, {:.1} effective shocks); daily dose D_zd {:.2} m/s^2{}",
+        s.exposure_hours,
+        s.dz_m_per_s2,
+        s.measured_s,
+        s.peaks,
+        s.largest_peak_m_per_s2,
+        s.effective_shocks,
+        s.dzd_m_per_s2,
+        if s.representative { "" } else { " (record not representative: see the warning)" }
     )?;
     let c = AnnexC { sd_mpa: s.sd_mpa, r_factor: s.r_factor, probability: s.probability };
     let scope = if s.scope.within { "" } else { " (outside the standard's scope)" };

@@ -112,9 +112,9 @@ fn operations(args: &Args) -> anyhow::Result<(Vec<Operation>, ShockConditions)> 
         let mut read = plan.read.clone();
         let m = loop {
             match evaluate_file(&file, &read, &maps, &plan.options) {
-                Err(MeasurementError::Read(CsvError::NoSuchChannel { option: "--channel", column, .. }))
-                    if maps.len() > 1 && maps.iter().any(|m| m.name == column) =>
-                {
+                Err(MeasurementError::Read(CsvError::NoSuchChannel {
+                    option: "--channel", column, ..
+                })) if maps.len() > 1 && maps.iter().any(|m| m.name == column) => {
                     maps.retain(|m| m.name != column);
                     read.units.remove(&column);
                 }
