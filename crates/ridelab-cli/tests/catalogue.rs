@@ -183,6 +183,15 @@ const CASES: &[Case] = &[
     Case { name: "preset_unknown_subcommand", args: &["preset", "show"], code: 2, line: "unrecognized subcommand 'show'" },
     Case { name: "no_subcommand", args: &[], code: 2, line: "Ride vibration of construction machinery, and whole-body vibration to ISO 2631-1" },
     Case { name: "unknown_subcommand", args: &["run"], code: 2, line: "unrecognized subcommand 'run'" },
+    // File readers (issue 31): columns named with or without their unit, rows of errors, --set values.
+    Case { name: "evaluate_channel_ambiguous", args: &["evaluate", "signal_units.csv", "--channel", "az=seat:z"], code: 2, line: "option --channel: column `az` is ambiguous in signal_units.csv: it matches columns 2 `az [g]` and 3 `az [m/s^2]`; give the whole header text (columns: t [s], az [g], az [m/s^2])" },
+    Case { name: "evaluate_channel_unit_not_in_file", args: &["evaluate", "signal_units.csv", "--channel", "az [mm/s^2]=seat:z"], code: 2, line: "option --channel: column `az [mm/s^2]` is not in signal_units.csv (columns: az [g], az [m/s^2])" },
+    Case { name: "exposure_channel_ambiguous", args: &["exposure", "--operation", "a=signal_units.csv:2", "--channel", "az=seat:z"], code: 2, line: "option --channel: column `az` is ambiguous in signal_units.csv: it matches columns 2 `az [g]` and 3 `az [m/s^2]`; give the whole header text (columns: t [s], az [g], az [m/s^2])" },
+    Case { name: "compaction_channel_ambiguous", args: &["compaction", "signal_units.csv", "--channel", "az"], code: 2, line: "option --channel: column `az` is ambiguous in signal_units.csv: it matches columns 2 `az [g]` and 3 `az [m/s^2]`; give the whole header text (columns: t [s], az [g], az [m/s^2])" },
+    Case { name: "signal_time_gap_after_comment_crlf", args: &["evaluate", "signal_gap_crlf.csv", "--channel", "az=seat:z"], code: 2, line: "signal_gap_crlf.csv: row 7, column `t`: time step 0.03 s (from the row before) differs from the typical step 0.01 s by more than 1 % (a gap or irregular sampling)" },
+    Case { name: "evaluate_static_stress_negative", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--iso2631-5", "--static-stress", "-1"], code: 2, line: "option --static-stress: must be a number of MPa >= 0, got -1" },
+    Case { name: "evaluate_static_stress_at_strength", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--iso2631-5", "--static-stress", "5"], code: 2, line: "options --start-age, --exposure-years and --static-stress: at age 40 the male ultimate strength of Annex C falls to the static stress 5 MPa" },
+    Case { name: "set_value_nan", args: &["simulate", "--vehicle", "car.toml", "--set", "connection.suspension.element.stiffness_n_per_m=nan", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "invalid value 'connection.suspension.element.stiffness_n_per_m=nan' for '--set <PATH=VALUE>': parameter path `connection.suspension.element.stiffness_n_per_m`: `nan` is not a finite number (NaN and infinities are refused)" },
 ];
 
 /// The data folder copied to a fresh scratch directory, removed on drop.
