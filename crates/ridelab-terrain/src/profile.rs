@@ -232,7 +232,7 @@ impl Profile {
             .has_headers(true)
             .flexible(true)
             .trim(csv::Trim::All)
-            .from_reader(reader);
+            .from_reader(LineBreaks { inner: reader, read: 0, breaks: Vec::new(), newlines: 0 });
         let header = rdr.headers().map_err(|e| err(format!("cannot read header: {e}")))?.clone();
         let expected = ["x_m", "left_m", "right_m"];
         if header.iter().all(str::is_empty) {
@@ -247,9 +247,14 @@ impl Profile {
             )));
         }
         let (mut x, mut l, mut r) = (Vec::new(), Vec::new(), Vec::new());
-        for (k, rec) in rdr.records().enumerate() {
-            let line = k + 2;
-            let rec = rec.map_err(|e| err(format!("line {line}: {e}")))?;
+        let mut rec = csv::StringRecord::new();
+        loop {
+            let start = rdr.position().byte();
+            let more = rdr.read_record(&mut rec);
+            let line = rdr.get_mut().line_at(rec.position().map_or(start, |p| p.byte()));
+            if !more.map_err(|e| err(format!("line {line}: {e}")))? {
+                break;
+            }
             if rec.len() != 3 {
                 return Err(err(format!("line {line}: expected 3 columns, found {}", rec.len())));
             }
@@ -313,9 +318,69 @@ fn uniform_spacing(x: &[f64]) -> Option<f64> {
     x.windows(2).all(|w| ((w[1] - w[0]) - dx).abs() <= tol.max(1e-12 * w[1].abs())).then_some(dx)
 }
 
+/// A reader that keeps the offsets of the line breaks (`\r`, `\n`) it
+/// passes on, so that a record's line is known: the `csv` crate counts a
+/// record from where it began reading, before the blank lines it skips
+/// (and on the line before after a CRLF).
+struct LineBreaks<R> {
+    inner: R,
+    /// Bytes passed on so far.
+    read: u64,
+    /// Offsets of the `\r` and `\n` bytes not yet passed by a record, each
+    /// with the number of `\n` up to and including it.
+    breaks: Vec<(u64, u64)>,
+    /// The number of `\n` before the breaks kept.
+    newlines: u64,
+}
+
+impl<R: Read> Read for LineBreaks<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        let mut count = self.breaks.last().map_or(self.newlines, |&(_, c)| c);
+        for (i, &b) in buf[..n].iter().enumerate() {
+            if b == b'\n' || b == b'\r' {
+                count += u64::from(b == b'\n');
+                self.breaks.push((self.read + i as u64, count));
+            }
+        }
+        self.read += n as u64;
+        Ok(n)
+    }
+}
+
+impl<R> LineBreaks<R> {
+    /// The 1-based line of the first byte at or after `at` that is not a
+    /// line break; the breaks before `at` are dropped (records come in order).
+    fn line_at(&mut self, at: u64) -> u64 {
+        let mut k = self.breaks.partition_point(|&(o, _)| o < at);
+        let mut at = at;
+        while k < self.breaks.len() && self.breaks[k].0 == at {
+            at += 1;
+            k += 1;
+        }
+        let before = if k > 0 { self.breaks[k - 1].1 } else { self.newlines };
+        self.newlines = before;
+        self.breaks.drain(..k);
+        1 + before
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Errors name the file's own line: the count was the record's index
+    /// plus 2, which a blank line (skipped by the CSV reader) shifted.
+    #[test]
+    fn csv_errors_name_the_line_past_blank_lines_and_crlf() {
+        let read = |t: &str| Profile::read_csv(t.as_bytes(), Path::new("t.csv")).unwrap_err().to_string();
+        let e = read("x_m,left_m,right_m\n0,0,0\n\n1,0,abc\n");
+        assert_eq!(e, "t.csv: line 4, column `right_m`: `abc` is not a number");
+        let e = read("x_m,left_m,right_m\r\n0,0,0\r\n\r\n\r\n1,0\r\n");
+        assert!(e.ends_with("line 5: expected 3 columns, found 2"), "{e}");
+        let e = read("x_m,left_m,right_m\n0,0,0\n1,0,0\n\n0.5,0,0");
+        assert!(e.ends_with("line 5, column `x_m`: x must increase strictly, but 0.5 follows 1"), "{e}");
+    }
 
     #[test]
     fn interpolates_linearly_on_uniform_and_irregular_grids() {
