@@ -373,7 +373,7 @@ pub enum CsvError {
         columns: String,
     },
     /// A channel asked for names more than one column of the file.
-    #[error("option {option}: column `{column}` is ambiguous in {file}: it matches columns {matches}; {advice} (columns: {columns})")]
+    #[error("option {option}: column `{column}` is ambiguous in {file}: it matches columns {matches} (columns: {columns})")]
     AmbiguousChannel {
         /// The option that named it (`--channel`, `--unit`, `--time-column`).
         option: &'static str,
@@ -381,10 +381,9 @@ pub enum CsvError {
         file: PathBuf,
         /// The channel asked for.
         column: String,
-        /// The columns it matches, by number (1-based) and header text.
+        /// The columns it matches, by number (1-based) and header text,
+        /// and how to name one of them.
         matches: String,
-        /// How to name one of them.
-        advice: &'static str,
         /// The file's columns as written in its header.
         columns: String,
     },
@@ -581,12 +580,14 @@ pub fn parse_csv(text: &str, path: &Path, opts: &ReadOptions) -> Result<CsvSigna
                         option,
                         file: file.clone(),
                         column: name.to_string(),
-                        matches,
-                        advice: if same_text {
-                            "the header repeats this name: rename one of the columns in the file"
-                        } else {
-                            "give the whole header text"
-                        },
+                        matches: format!(
+                            "{matches}; {}",
+                            if same_text {
+                                "the header repeats this name: rename one of the columns in the file"
+                            } else {
+                                "give the whole header text"
+                            }
+                        ),
                         columns: columns_text.clone(),
                     })
                 }

@@ -132,7 +132,7 @@ fn a_steady_sine_has_the_dose_of_its_response_amplitude() {
     // Each record is at least the 50 s a representative one needs.
     let fs = 512.0;
     for f in [1.0, 4.0, 8.0] {
-        let (a, cycles) = (5.0, (60.0 * f as f64).max(200.0) as usize);
+        let (a, cycles) = (5.0, (60.0_f64 * f).max(200.0) as usize);
         let n = (cycles as f64 * fs / f).round() as usize;
         let x: Vec<f64> = (0..n).map(|k| a * (2.0 * PI * f * k as f64 / fs).sin()).collect();
         let opts = ShockOptions { exposure_hours: 2.0, ..Default::default() };
