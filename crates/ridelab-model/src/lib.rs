@@ -42,7 +42,7 @@ pub mod presets;
 pub mod published;
 pub mod run;
 pub mod solver;
-#[doc(hidden)]
+#[cfg(any(test, feature = "test-support"))]
 pub mod test_support;
 pub mod vehicle;
 

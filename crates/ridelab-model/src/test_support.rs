@@ -1,5 +1,7 @@
-//! Small vehicles and helpers for the tests of this and the other ridelab crates (not
-//! part of the API; hidden from the docs).
+//! Small vehicles and helpers for the tests of this and the other ridelab
+//! crates, compiled only for tests and with the `test-support` feature (the
+//! crates' dev-dependencies turn it on); not part of the library a release
+//! build ships.
 //!
 //! [`QuarterCar`] is the two-mass quarter car the tests build their oracles
 //! on: a sprung body (`sprung`, heave DOF `z_s`) on a Kelvin-Voigt

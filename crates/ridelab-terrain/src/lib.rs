@@ -21,7 +21,6 @@
 
 pub mod check;
 pub mod coherence;
-pub mod enveloping;
 pub mod error;
 pub mod profile;
 pub mod spec;
