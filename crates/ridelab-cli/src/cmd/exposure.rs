@@ -97,7 +97,12 @@ fn operations(args: &Args) -> anyhow::Result<(Vec<Operation>, ShockConditions)> 
             .map_err(|e| super::UsageError(format!("--day {}: cannot read: {e}", path.display())))?;
         let day = DayFile::from_toml_str(&text, path).map_err(lift_day)?;
         let base = path.parent().unwrap_or(Path::new("."));
-        return Ok((day.operations(&path.display().to_string(), base).map_err(lift_day)?, Vec::new()));
+        // Progress on stderr, only on a terminal: simulated operations take a while.
+        let bar = super::long_run::progress_bar(day.operation.len() as u64, 0, "operations");
+        let ops =
+            day.operations_with_progress(&path.display().to_string(), base, |k| bar.set_position(k as u64));
+        bar.finish_and_clear();
+        return Ok((ops.map_err(lift_day)?, Vec::new()));
     }
     let plan = args.measurement.plan()?;
     let working_life = args.shocks.working_life()?;

@@ -121,6 +121,17 @@ impl DayFile {
     /// The day's operations, each measured file evaluated and each run
     /// made; relative paths are relative to `base_dir`.
     pub fn operations(&self, label: &str, base_dir: &Path) -> Result<Vec<Operation>, DayError> {
+        self.operations_with_progress(label, base_dir, |_| {})
+    }
+
+    /// [`DayFile::operations`], calling `done(k)` after the `k`-th
+    /// operation (1-based) is evaluated, for a progress display.
+    pub fn operations_with_progress(
+        &self,
+        label: &str,
+        base_dir: &Path,
+        mut done: impl FnMut(usize),
+    ) -> Result<Vec<Operation>, DayError> {
         if self.operation.is_empty() {
             return Err(DayError {
                 file: label.into(),
@@ -129,7 +140,12 @@ impl DayFile {
                 input: true,
             });
         }
-        self.operation.iter().enumerate().map(|(i, o)| o.evaluate(label, i, base_dir)).collect()
+        let mut out = Vec::with_capacity(self.operation.len());
+        for (i, o) in self.operation.iter().enumerate() {
+            out.push(o.evaluate(label, i, base_dir)?);
+            done(i + 1);
+        }
+        Ok(out)
     }
 }
 
