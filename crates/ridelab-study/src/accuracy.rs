@@ -47,9 +47,12 @@
 
 use crate::response::{EvaluationSettings, ResponseReport};
 use crate::stream::StreamingEvaluation;
+use ridelab_model::assembly::Inputs;
+use ridelab_model::compression::Compressions;
+use ridelab_model::elements::{Element, EndStop, SuspensionSeat};
 use ridelab_model::solver::{Dopri5Options, Integrator, SolverStats, Stepping, Tolerance};
 use ridelab_model::vehicle::ResponseDef;
-use ridelab_model::{Assembly, RunConfig};
+use ridelab_model::{Assembly, RunConfig, RunError, SampleSink};
 use ridelab_terrain::Profile;
 use std::collections::BTreeMap;
 use std::sync::atomic::AtomicBool;
@@ -84,21 +87,64 @@ pub const TWIN_PERTURBATION: f64 = 1e-9;
 /// of 1e-6 or less, chaotic ones 1e-2 or more.
 pub const SENSITIVE_TWIN_DIFFERENCE: f64 = 1e-4;
 
+/// The companion-vs-tight-pair factor: where the twin differs by more
+/// than [`SENSITIVE_TWIN_DIFFERENCE`], the run and its twin are made again
+/// at the tolerance (rtol and atol) divided by this, to tell a divergence
+/// of the initial state from the tolerance's error (a twin at a loose
+/// tolerance can take other step decisions than the run, and then differs
+/// by about the run's own error). Measured (`docs/accuracy.md`,
+/// "Accuracy verdicts"): on the preset with lift-off over 20 s the twin's
+/// 4.2e-4 at the default tolerance falls to 5.2e-6 at 100x tighter; on the
+/// chaotic cases it stays within a factor 7 of its value.
+pub const TIGHT_TOLERANCE_FACTOR: f64 = 100.0;
+
+/// The tightest tolerance the check's tight pair runs at: rtol 1e-10,
+/// atol 1e-13 (the catalogue's reference; a run at or below it is not
+/// tightened further).
+pub const TIGHTEST_TOLERANCE: Tolerance = Tolerance { rtol: 1e-10, atol: 1e-13 };
+
+/// A twin difference persists as the tolerance tightens when the tight
+/// pair's is above [`SENSITIVE_TWIN_DIFFERENCE`] and at least the run's
+/// twin difference divided by this (a chaotic regime's twin differences
+/// are samples of its spread: within a factor 7 of each other on the
+/// measured cases; an error of the tolerance shrinks with it).
+pub const TWIN_SHRINK_FACTOR: f64 = 100.0;
+
 /// What the check concludes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum AccuracyVerdict {
-    /// The companion agrees within the target.
+    /// A companion measured a difference within the target, and the twin
+    /// does not show a divergence that persists as the tolerance tightens.
     WithinTarget,
-    /// The companion differs by more than the target and the twin does
-    /// not: the tolerance limits the statistics; tightening it helps.
+    /// A measured difference (the companion's, or the run's against a run
+    /// at a [`TIGHT_TOLERANCE_FACTOR`] times tighter tolerance) exceeds the
+    /// target and the twin's divergence, if any, shrinks with the
+    /// tolerance: the tolerance limits the statistics; tightening it helps.
     ToleranceLimited,
-    /// The twin, at the same tolerance from a start perturbed by
-    /// [`TWIN_PERTURBATION`], differs about as much as the companion: the
-    /// regime is sensitive to its initial state (chaotic), every tolerance
-    /// gives one sample of a spread, and tightening it does not converge
-    /// the statistics of one run.
+    /// The twin, from a start perturbed by [`TWIN_PERTURBATION`], differs
+    /// by more than [`SENSITIVE_TWIN_DIFFERENCE`] at the run's tolerance
+    /// and still at a [`TIGHT_TOLERANCE_FACTOR`] times tighter one (not
+    /// shrunk by [`TWIN_SHRINK_FACTOR`] or more): the regime is sensitive
+    /// to its initial state (chaotic), every tolerance gives one sample of
+    /// a spread, and tightening it does not converge one run's statistics.
     InitialStateSensitive,
+    /// No companion measured anything: each took exactly the run's steps
+    /// (a difference of exactly 0), or failed. The reason says which. The
+    /// statistics are not checked.
+    NotMeasured,
+}
+
+impl AccuracyVerdict {
+    /// The verdict's name in files (`within_target`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            AccuracyVerdict::WithinTarget => "within_target",
+            AccuracyVerdict::ToleranceLimited => "tolerance_limited",
+            AccuracyVerdict::InitialStateSensitive => "initial_state_sensitive",
+            AccuracyVerdict::NotMeasured => "not_measured",
+        }
+    }
 }
 
 /// When the companion run is made.
@@ -126,7 +172,12 @@ pub struct AccuracyEstimate {
     /// State changes of the unilateral contacts over the whole run
     /// ([`SolverStats::contact_switches`]).
     pub contact_switches: u64,
-    /// `contact_switches` per second of run, Hz.
+    /// State changes of the suspension seats' end stops over the run's
+    /// samples ([`EndStopSwitches`]; 0 without a suspension seat).
+    #[serde(skip_serializing_if = "is_zero", default)]
+    pub end_stop_switches: u64,
+    /// `contact_switches + end_stop_switches` per second of run, Hz (what
+    /// `auto` compares with [`AUTO_SWITCH_RATE_HZ`]).
     pub contact_switch_rate_hz: f64,
     /// The companion's tolerance, if it ran.
     #[serde(skip_serializing_if = "Option::is_none", default)]
@@ -137,9 +188,26 @@ pub struct AccuracyEstimate {
     /// The companion's steps, if it ran.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub companion_steps: Option<u64>,
-    /// The estimate: the largest relative difference of a response's
-    /// r.m.s. or weighted r.m.s. between the run and its companion,
-    /// dimensionless.
+    /// The companion's difference from the run, dimensionless: the largest
+    /// relative difference of a response's r.m.s. or weighted r.m.s.
+    /// Exactly 0 where it took the run's steps (it then measured nothing).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub companion_difference: Option<f64>,
+    /// The step companion's largest step, s: made where the companion took
+    /// the run's steps (the tolerance did not set them), at the run's
+    /// tolerance with half the run's largest step.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub step_companion_max_step_s: Option<f64>,
+    /// The step companion's steps, if it ran.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub step_companion_steps: Option<u64>,
+    /// The step companion's difference from the run, dimensionless.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub step_companion_difference: Option<f64>,
+    /// The estimate, dimensionless: the largest difference measured of the
+    /// companion's (or, where it took the run's steps, the step
+    /// companion's) and, where the tight pair ran, the tight run's. None
+    /// where nothing was measured.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub estimated_error: Option<f64>,
     /// Where it is largest: `response.statistic` (`rms` or `weighted_rms`).
@@ -147,16 +215,15 @@ pub struct AccuracyEstimate {
     pub worst: Option<String>,
     /// The target the estimate is held to ([`STATISTICS_TARGET`]).
     pub target: f64,
-    /// Wall time of the companion run and of the twin if it ran, s (not reproducible).
+    /// Wall time of the check's extra runs (companions, twins), s (not reproducible).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub companion_wall_time_s: Option<f64>,
     /// The companion's failure, if it failed (the run's results stand).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub companion_error: Option<String>,
-    /// The twin's difference, dimensionless, if it ran (only where the
-    /// companion's is above the target): the largest relative difference
-    /// of a response's r.m.s. or weighted r.m.s. from the run at the same
-    /// tolerance started [`TWIN_PERTURBATION`] away.
+    /// The twin's difference, dimensionless, if it ran: the largest
+    /// relative difference of a response's r.m.s. or weighted r.m.s. from
+    /// the run at the same tolerance started [`TWIN_PERTURBATION`] away.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub twin_difference: Option<f64>,
     /// Where the twin's difference is largest (`response.statistic`).
@@ -165,47 +232,181 @@ pub struct AccuracyEstimate {
     /// The twin's failure, if it failed.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub twin_error: Option<String>,
-    /// What the check concludes, if the companion ran.
+    /// The tight pair's relative tolerance: made where the twin differs by
+    /// more than [`SENSITIVE_TWIN_DIFFERENCE`], at the run's tolerance
+    /// divided by [`TIGHT_TOLERANCE_FACTOR`] (not below [`TIGHTEST_TOLERANCE`]).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub tight_rtol: Option<f64>,
+    /// The tight pair's absolute tolerance (state units).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub tight_atol: Option<f64>,
+    /// The run's difference from the tight run, dimensionless.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub tight_difference: Option<f64>,
+    /// The tight twin's difference from the tight run, dimensionless.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub tight_twin_difference: Option<f64>,
+    /// The tight pair's failure, if one of its runs failed.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub tight_error: Option<String>,
+    /// What the check concludes, if it ran.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub verdict: Option<AccuracyVerdict>,
+    /// The measurements the verdict follows from, in words.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub verdict_reason: Option<String>,
+}
+
+fn is_zero(n: &u64) -> bool {
+    *n == 0
 }
 
 impl AccuracyEstimate {
+    /// An estimate of a run not (yet) checked: its switch counts over
+    /// `duration_s` (s) and the reason.
+    pub fn unchecked(contact_switches: u64, end_stop_switches: u64, duration_s: f64, reason: String) -> Self {
+        AccuracyEstimate {
+            checked: false,
+            reason,
+            contact_switches,
+            end_stop_switches,
+            contact_switch_rate_hz: (contact_switches + end_stop_switches) as f64 / duration_s,
+            companion_rtol: None,
+            companion_atol: None,
+            companion_steps: None,
+            companion_difference: None,
+            step_companion_max_step_s: None,
+            step_companion_steps: None,
+            step_companion_difference: None,
+            estimated_error: None,
+            worst: None,
+            target: STATISTICS_TARGET,
+            companion_wall_time_s: None,
+            companion_error: None,
+            twin_difference: None,
+            twin_worst: None,
+            twin_error: None,
+            tight_rtol: None,
+            tight_atol: None,
+            tight_difference: None,
+            tight_twin_difference: None,
+            tight_error: None,
+            verdict: None,
+            verdict_reason: None,
+        }
+    }
+
+    /// True when the check ran and its verdict is not `within_target`:
+    /// the estimate misses the target, nothing was measured, or the run is
+    /// sensitive to its initial state (what a study marks).
+    pub fn flagged(&self) -> bool {
+        self.checked && self.verdict != Some(AccuracyVerdict::WithinTarget)
+    }
+
     /// The warning to show, if the estimate or the twin's difference
-    /// exceeds the target, or the companion or the twin failed.
+    /// exceeds the target, nothing was measured, or a run of the check failed.
     pub fn warning(&self) -> Option<String> {
-        if let Some(e) = &self.companion_error {
-            return Some(format!(
-                "the accuracy check's companion run failed ({e}); the statistics are not checked"
-            ));
+        if !self.checked {
+            return None;
         }
         if let Some(e) = &self.twin_error {
             return Some(format!(
                 "the accuracy check's twin run (started {TWIN_PERTURBATION:e} m/s away) failed ({e}); the run may be sensitive to its initial state"
             ));
         }
-        let (err, worst) = (self.estimated_error?, self.worst.as_deref().unwrap_or("?"));
-        if let (Some(AccuracyVerdict::InitialStateSensitive), Some(twin)) =
-            (self.verdict, self.twin_difference)
-        {
-            if twin <= self.target && err <= self.target {
-                return None;
+        let why = self.verdict_reason.as_deref().unwrap_or("?");
+        let err = self.estimated_error.unwrap_or(0.0);
+        let worst = self.worst.as_deref().unwrap_or("?");
+        match self.verdict? {
+            AccuracyVerdict::NotMeasured => Some(format!(
+                "the accuracy check measured nothing: {why}; the statistics are not checked"
+            )),
+            AccuracyVerdict::InitialStateSensitive => {
+                let twin = self.twin_difference.unwrap_or(0.0).max(self.tight_twin_difference.unwrap_or(0.0));
+                if twin <= self.target && err <= self.target {
+                    return None;
+                }
+                Some(format!(
+                    "the statistics are one sample of a regime sensitive to its initial state: {why}; a tighter tolerance does not make one run's statistics converge. Read each as a sample with a spread of that order: lengthen the run, or take the mean of an ensemble (`compare --seeds N` over terrain realisations, or a study over `initial_velocity_perturbation`; docs/accuracy.md, \"Chaotic regimes\")"
+                ))
             }
-            return Some(format!(
-                "the statistics are one sample of a regime sensitive to its initial state: a twin run started {TWIN_PERTURBATION:e} m/s away differs by {:.2} % ({}), a run at {COMPANION_TOLERANCE_FACTOR}x the tolerance by {:.2} % ({worst}); a tighter tolerance does not make one run's statistics converge. Read each as a sample with a spread of that order: lengthen the run, or take the mean of an ensemble (`compare --seeds N` over terrain realisations, or a study over `initial_velocity_perturbation`; docs/accuracy.md, \"Chaotic regimes\")",
-                100.0 * twin,
-                self.twin_worst.as_deref().unwrap_or("?"),
-                100.0 * err,
-            ));
-        }
-        (err > self.target).then(|| {
-            format!(
-                "the statistics may be off by about {:.2} % (estimated: {worst} differs by that much from a run at {COMPANION_TOLERANCE_FACTOR}x the tolerance; target {:.1} %). This run amplifies local errors ({:.0} contact switches per second) and a twin from a perturbed start agrees with it, so the tolerance is what limits it: tighten --rtol/--atol (e.g. 1e-7/1e-10) until the estimate is below the target",
+            AccuracyVerdict::ToleranceLimited => Some(format!(
+                "the statistics may be off by about {:.2} % ({worst}; target {:.1} %): {why}. The tolerance is what limits them ({:.0} contact switches per second): tighten --rtol/--atol (e.g. 1e-7/1e-10) until the estimate is below the target",
                 100.0 * err,
                 100.0 * self.target,
                 self.contact_switch_rate_hz
-            )
+            )),
+            AccuracyVerdict::WithinTarget => None,
+        }
+    }
+}
+
+/// Counts the state changes of every suspension seat's end stops (none,
+/// the bump stop, the top stop: each change is one switch) over a run's
+/// samples, for `auto`'s trigger: a seat hitting its stops amplifies local
+/// errors as a unilateral contact does, but its stops are part of one
+/// force law and not a contact of the integrator's
+/// ([`SolverStats::contact_switches`] does not see them). Sampled, so a
+/// stop contact shorter than a sample interval can be missed.
+pub struct EndStopSwitches<'a> {
+    asm: &'a Assembly,
+    seats: Vec<&'a SuspensionSeat>,
+    compressions: Compressions,
+    inputs: Inputs<'a>,
+    state: Vec<Option<EndStop>>,
+    delta: Vec<f64>,
+    rate: Vec<f64>,
+    switches: u64,
+}
+
+impl<'a> EndStopSwitches<'a> {
+    /// A counter for `asm`'s suspension seats; None when it has none (the
+    /// run then needs no sink).
+    pub fn new(asm: &'a Assembly) -> Option<Self> {
+        let (indices, seats): (Vec<usize>, Vec<&SuspensionSeat>) = asm
+            .connections
+            .iter()
+            .enumerate()
+            .filter_map(|(i, c)| match &c.element {
+                Element::SuspensionSeat(s) => Some((i, s)),
+                _ => None,
+            })
+            .unzip();
+        if seats.is_empty() {
+            return None;
+        }
+        let n = seats.len();
+        Some(Self {
+            asm,
+            compressions: Compressions::new(asm, &indices),
+            // A seat sits between bodies: no terrain input.
+            inputs: Inputs { terrain: None, speed_m_per_s: 0.0, loads_on: true },
+            seats,
+            state: vec![None; n],
+            delta: vec![0.0; n],
+            rate: vec![0.0; n],
+            switches: 0,
         })
+    }
+
+    /// The switches counted so far.
+    pub fn switches(&self) -> u64 {
+        self.switches
+    }
+}
+
+impl SampleSink for EndStopSwitches<'_> {
+    fn push(&mut self, t_s: f64, y: &[f64], _dy: &[f64]) -> Result<(), RunError> {
+        self.compressions.eval(self.asm, t_s, y, &self.inputs, &mut self.delta, &mut self.rate);
+        for (k, seat) in self.seats.iter().enumerate() {
+            let now = seat.stop(self.delta[k], self.rate[k]).map(|s| s.0);
+            if now != self.state[k] {
+                // From one stop to the other is two switches (left, made).
+                self.switches += if now.is_some() && self.state[k].is_some() { 2 } else { 1 };
+                self.state[k] = now;
+            }
+        }
+        Ok(())
     }
 }
 
@@ -289,34 +490,29 @@ pub struct CheckedRun<'a> {
 
 /// Decides whether to check, runs the companion if so and compares its
 /// statistics with the run's (`main`, with the run's solver counters
-/// `stats`). Never fails: a companion that fails is recorded in the
-/// estimate, and the run's results stand.
+/// `stats` and the end-stop switches counted over its samples,
+/// [`EndStopSwitches`]). Never fails: a companion that fails is recorded
+/// in the estimate, and the run's results stand.
+///
+/// The runs it makes: the companion at [`COMPANION_TOLERANCE_FACTOR`]
+/// times the tolerance; where that takes exactly the run's steps (a
+/// difference of exactly 0: the tolerance did not set them), the step
+/// companion, at the run's tolerance with half its largest step; the twin
+/// ([`TWIN_PERTURBATION`]); and where the twin differs by more than
+/// [`SENSITIVE_TWIN_DIFFERENCE`], the tight pair (the run and its twin at
+/// the tolerance divided by [`TIGHT_TOLERANCE_FACTOR`]). [`verdict`] then
+/// reads the differences.
 pub fn check(
     mode: AccuracyCheck,
     run: &CheckedRun<'_>,
     stats: &SolverStats,
+    end_stop_switches: u64,
     main: &BTreeMap<String, ResponseReport>,
 ) -> AccuracyEstimate {
-    let contact_switches = stats.contact_switches;
-    let rate = contact_switches as f64 / run.config.duration_s;
-    let mut est = AccuracyEstimate {
-        checked: false,
-        reason: String::new(),
-        contact_switches,
-        contact_switch_rate_hz: rate,
-        companion_rtol: None,
-        companion_atol: None,
-        companion_steps: None,
-        estimated_error: None,
-        worst: None,
-        target: STATISTICS_TARGET,
-        companion_wall_time_s: None,
-        companion_error: None,
-        twin_difference: None,
-        twin_worst: None,
-        twin_error: None,
-        verdict: None,
-    };
+    let mut est =
+        AccuracyEstimate::unchecked(stats.contact_switches, end_stop_switches, run.config.duration_s, String::new());
+    let rate = est.contact_switch_rate_hz;
+    let what = if end_stop_switches > 0 { "contact and end-stop switches" } else { "contact switches" };
     let companion = companion_integrator(&run.config.integrator);
     // One decision: whether to run the companion, and why.
     let (needed, reason) = match (mode, &companion) {
@@ -327,10 +523,10 @@ pub fn check(
             (true, format!("auto: {} steps accepted above the tolerance", stats.unmet_steps))
         }
         (AccuracyCheck::Auto, _) if rate > AUTO_SWITCH_RATE_HZ => (true, format!(
-            "auto: {rate:.1} contact switches per second (> {AUTO_SWITCH_RATE_HZ}), where runs can amplify local errors"
+            "auto: {rate:.1} {what} per second (> {AUTO_SWITCH_RATE_HZ}), where runs can amplify local errors"
         )),
         (AccuracyCheck::Auto, _) => (false, format!(
-            "auto: not needed ({rate:.1} contact switches per second <= {AUTO_SWITCH_RATE_HZ}, every step within tolerance); --accuracy-check always to check anyway"
+            "auto: not needed ({rate:.1} {what} per second <= {AUTO_SWITCH_RATE_HZ}, every step within tolerance); --accuracy-check always to check anyway"
         )),
     };
     est.reason = reason;
@@ -338,35 +534,51 @@ pub fn check(
     est.checked = true;
     est.companion_rtol = Some(tol.rtol);
     est.companion_atol = Some(tol.atol);
-    let config = RunConfig { integrator, ..run.config.clone() };
     let wall = std::time::Instant::now();
-    let result = companion_statistics(run, &config);
-    est.companion_wall_time_s = Some(wall.elapsed().as_secs_f64());
-    match result {
+    // The estimate: the companion's difference, or where it took the run's
+    // steps, the step companion's.
+    let mut measured: Option<(f64, String)> = None;
+    let config = RunConfig { integrator, ..run.config.clone() };
+    match companion_statistics(run, &config) {
         Ok((reports, cstats)) => {
             est.companion_steps = Some(cstats.steps);
             if let Some((d, worst)) = statistics_difference(main, &reports) {
-                est.estimated_error = Some(d);
-                est.worst = Some(worst);
+                est.companion_difference = Some(d);
+                if d != 0.0 {
+                    measured = Some((d, worst));
+                }
             }
         }
         Err(e) => est.companion_error = Some(e),
     }
-    twin_check(run, main, &mut est);
-    est
-}
-
-/// The twin run (same tolerance, start perturbed by [`TWIN_PERTURBATION`])
-/// and the verdict: sensitive where the twin differs by more than
-/// [`SENSITIVE_TWIN_DIFFERENCE`], else tolerance-limited where the
-/// companion differs by more than the target, else within it.
-fn twin_check(run: &CheckedRun<'_>, main: &BTreeMap<String, ResponseReport>, est: &mut AccuracyEstimate) {
-    let config = RunConfig {
-        initial_velocity_perturbation: run.config.initial_velocity_perturbation + TWIN_PERTURBATION,
-        ..run.config.clone()
+    if est.companion_difference == Some(0.0) {
+        if let Some(integrator) = halved_step(&run.config.integrator) {
+            est.step_companion_max_step_s = max_step(&integrator);
+            let config = RunConfig { integrator, ..run.config.clone() };
+            match companion_statistics(run, &config) {
+                Ok((reports, cstats)) => {
+                    est.step_companion_steps = Some(cstats.steps);
+                    if let Some((d, worst)) = statistics_difference(main, &reports) {
+                        est.step_companion_difference = Some(d);
+                        if d != 0.0 {
+                            measured = Some((d, worst));
+                        }
+                    }
+                }
+                Err(e) => est.companion_error = Some(format!("the step companion: {e}")),
+            }
+        }
+    }
+    if let Some((d, w)) = &measured {
+        est.estimated_error = Some(*d);
+        est.worst = Some(w.clone());
+    }
+    // The twin at the run's tolerance.
+    let twin_config = |config: &RunConfig| RunConfig {
+        initial_velocity_perturbation: config.initial_velocity_perturbation + TWIN_PERTURBATION,
+        ..config.clone()
     };
-    let wall = std::time::Instant::now();
-    match companion_statistics(run, &config) {
+    match companion_statistics(run, &twin_config(run.config)) {
         Ok((reports, _)) => {
             if let Some((d, worst)) = statistics_difference(main, &reports) {
                 est.twin_difference = Some(d);
@@ -375,23 +587,173 @@ fn twin_check(run: &CheckedRun<'_>, main: &BTreeMap<String, ResponseReport>, est
         }
         Err(e) => est.twin_error = Some(e),
     }
-    if let Some(w) = &mut est.companion_wall_time_s {
-        *w += wall.elapsed().as_secs_f64();
+    // The tight pair, where the twin differs: is it the initial state or
+    // the tolerance?
+    if est.twin_difference.is_some_and(|d| d > SENSITIVE_TWIN_DIFFERENCE) {
+        if let Some((integrator, t)) = tightened(&run.config.integrator) {
+            est.tight_rtol = Some(t.rtol);
+            est.tight_atol = Some(t.atol);
+            let tight = RunConfig { integrator, ..run.config.clone() };
+            let pair = companion_statistics(run, &tight)
+                .and_then(|(a, _)| Ok((a, companion_statistics(run, &twin_config(&tight))?.0)));
+            match pair {
+                Ok((a, b)) => {
+                    if let Some((d, worst)) = statistics_difference(main, &a) {
+                        est.tight_difference = Some(d);
+                        if measured.as_ref().is_none_or(|(m, _)| d > *m) {
+                            est.estimated_error = Some(d);
+                            est.worst = Some(worst);
+                        }
+                    }
+                    est.tight_twin_difference = statistics_difference(&a, &b).map(|(d, _)| d);
+                }
+                Err(e) => est.tight_error = Some(e),
+            }
+        }
     }
-    est.verdict = verdict(est.twin_difference, est.estimated_error, est.target);
+    est.companion_wall_time_s = Some(wall.elapsed().as_secs_f64());
+    let (v, why) = verdict(&est);
+    est.verdict = Some(v);
+    est.verdict_reason = Some(why);
+    est
 }
 
-/// The verdict from the twin's and the companion's differences
-/// (dimensionless) and the target: sensitive where the twin differs by
-/// more than [`SENSITIVE_TWIN_DIFFERENCE`], else tolerance-limited where
-/// the companion differs by more than `target`, else within it; None
-/// where neither difference is known.
-pub fn verdict(twin: Option<f64>, companion: Option<f64>, target: f64) -> Option<AccuracyVerdict> {
-    match (twin, companion) {
-        (Some(t), _) if t > SENSITIVE_TWIN_DIFFERENCE => Some(AccuracyVerdict::InitialStateSensitive),
-        (_, Some(e)) if e > target => Some(AccuracyVerdict::ToleranceLimited),
-        (_, Some(_)) => Some(AccuracyVerdict::WithinTarget),
+/// The verdict and the measurements it follows from, in words, from the
+/// differences recorded in `est` (dimensionless), in this order:
+/// - `initial_state_sensitive` where the twin differs by more than
+///   [`SENSITIVE_TWIN_DIFFERENCE`] and the tight pair's twin still does,
+///   not shrunk by [`TWIN_SHRINK_FACTOR`] or more (or where the run is
+///   already at [`TIGHTEST_TOLERANCE`], so there is no tighter pair);
+/// - `not_measured` where no companion measured a difference (each took
+///   exactly the run's steps, or failed) and no tight run did;
+/// - `tolerance_limited` where the estimate exceeds the target;
+/// - `within_target` otherwise.
+pub fn verdict(est: &AccuracyEstimate) -> (AccuracyVerdict, String) {
+    let sci = |d: f64| format!("{d:.2e}");
+    let twin = est.twin_difference;
+    let tol = match (est.companion_rtol, est.companion_atol) {
+        (Some(r), Some(a)) => format!("rtol {}, atol {}", sci(r / COMPANION_TOLERANCE_FACTOR), sci(a / COMPANION_TOLERANCE_FACTOR)),
+        _ => "the run's tolerance".into(),
+    };
+    if let Some(t) = twin.filter(|&t| t > SENSITIVE_TWIN_DIFFERENCE) {
+        let twin_at = format!("a twin started {TWIN_PERTURBATION:e} m/s away differs by {} at {tol}", sci(t));
+        match (est.tight_twin_difference, est.tight_rtol) {
+            (Some(tt), Some(r)) if tt > SENSITIVE_TWIN_DIFFERENCE && tt * TWIN_SHRINK_FACTOR >= t => {
+                return (
+                    AccuracyVerdict::InitialStateSensitive,
+                    format!(
+                        "{twin_at} and by {} at a {TIGHT_TOLERANCE_FACTOR}x tighter tolerance (rtol {}): the divergence does not shrink with the tolerance",
+                        sci(tt),
+                        sci(r)
+                    ),
+                )
+            }
+            (None, None) if est.tight_error.is_none() => {
+                return (
+                    AccuracyVerdict::InitialStateSensitive,
+                    format!("{twin_at}, the tightest tolerance checked (rtol {}): there is no tighter one to compare with", sci(TIGHTEST_TOLERANCE.rtol)),
+                )
+            }
+            _ => {}
+        }
+    }
+    let tight = match (est.tight_difference, est.tight_twin_difference, est.tight_rtol) {
+        (Some(d), Some(tt), Some(r)) => format!(
+            "; the twin's {} at the run's tolerance is the tolerance's error, not the initial state's: at a {TIGHT_TOLERANCE_FACTOR}x tighter tolerance (rtol {}) the twin differs by {} and the run differs from that tighter run by {}",
+            sci(twin.unwrap_or(0.0)),
+            sci(r),
+            sci(tt),
+            sci(d)
+        ),
+        _ => String::new(),
+    };
+    let failed = est.tight_error.as_ref().map_or(String::new(), |e| format!("; the tighter pair failed ({e})"));
+    let Some(e) = est.estimated_error else {
+        let why = match (&est.companion_error, est.companion_difference, est.step_companion_difference) {
+            (Some(err), _, _) => format!("the companion run failed ({err})"),
+            (None, Some(_), Some(_)) => format!(
+                "the companion at {COMPANION_TOLERANCE_FACTOR}x the tolerance and the step companion (largest step halved) both took exactly the run's steps (differences of exactly 0)"
+            ),
+            (None, Some(_), None) => format!(
+                "the companion at {COMPANION_TOLERANCE_FACTOR}x the tolerance took exactly the run's {} steps (a difference of exactly 0: the tolerance does not set them), and the largest step cannot be halved",
+                est.companion_steps.unwrap_or(0)
+            ),
+            _ => "no companion difference".into(),
+        };
+        return (AccuracyVerdict::NotMeasured, format!("{why}{failed}"));
+    };
+    let by = if est.tight_difference == Some(e) {
+        format!("the run differs by {} from a run at a {TIGHT_TOLERANCE_FACTOR}x tighter tolerance", sci(e))
+    } else if est.step_companion_difference == Some(e) {
+        format!(
+            "the companion at {COMPANION_TOLERANCE_FACTOR}x the tolerance took exactly the run's steps; a step companion with half the largest step ({} s) differs by {}",
+            est.step_companion_max_step_s.map_or("?".into(), sci),
+            sci(e)
+        )
+    } else {
+        format!("a companion at {COMPANION_TOLERANCE_FACTOR}x the tolerance differs by {}", sci(e))
+    };
+    let twin_note = match twin {
+        Some(t) if tight.is_empty() => format!("; a twin started {TWIN_PERTURBATION:e} m/s away differs by {}", sci(t)),
+        _ => String::new(),
+    };
+    if e > est.target {
+        (AccuracyVerdict::ToleranceLimited, format!("{by} (target {}){tight}{twin_note}{failed}", sci(est.target)))
+    } else {
+        (AccuracyVerdict::WithinTarget, format!("{by}, within the target {}{tight}{twin_note}{failed}", sci(est.target)))
+    }
+}
+
+/// `integrator` with its largest step halved (the step companion); None
+/// where it has no finite largest step or no tolerance.
+fn halved_step(integrator: &Integrator) -> Option<Integrator> {
+    match *integrator {
+        Integrator::Dopri5(o) if o.max_step_s.is_finite() && matches!(o.stepping, Stepping::Adaptive { .. }) => {
+            Some(Integrator::Dopri5(Dopri5Options { max_step_s: 0.5 * o.max_step_s, ..o }))
+        }
+        Integrator::Exponential(o) if o.tolerance.is_some() => {
+            Some(Integrator::Exponential(ridelab_model::solver::exprk::ExpRkOptions {
+                max_step_s: 0.5 * o.max_step_s,
+                ..o
+            }))
+        }
         _ => None,
+    }
+}
+
+/// The largest step of `integrator`, s.
+fn max_step(integrator: &Integrator) -> Option<f64> {
+    match integrator {
+        Integrator::Dopri5(o) => Some(o.max_step_s),
+        Integrator::Exponential(o) => Some(o.max_step_s),
+    }
+}
+
+/// `integrator` with its tolerance divided by [`TIGHT_TOLERANCE_FACTOR`],
+/// not below [`TIGHTEST_TOLERANCE`], with the tolerance used; None where it
+/// has no tolerance or is at the tightest already.
+pub fn tightened(integrator: &Integrator) -> Option<(Integrator, Tolerance)> {
+    let tight = |t: Tolerance| {
+        let u = Tolerance {
+            rtol: (t.rtol / TIGHT_TOLERANCE_FACTOR).max(TIGHTEST_TOLERANCE.rtol),
+            atol: (t.atol / TIGHT_TOLERANCE_FACTOR).max(TIGHTEST_TOLERANCE.atol),
+        };
+        (u.rtol < t.rtol || u.atol < t.atol).then_some(u)
+    };
+    match *integrator {
+        Integrator::Dopri5(o) => match o.stepping {
+            Stepping::Adaptive { rtol, atol } => tight(Tolerance { rtol, atol }).map(|t| {
+                let d = Dopri5Options { stepping: Stepping::Adaptive { rtol: t.rtol, atol: t.atol }, ..o };
+                (Integrator::Dopri5(d), t)
+            }),
+            Stepping::Fixed(_) => None,
+        },
+        Integrator::Exponential(o) => o.tolerance.and_then(tight).map(|t| {
+            (
+                Integrator::Exponential(ridelab_model::solver::exprk::ExpRkOptions { tolerance: Some(t), ..o }),
+                t,
+            )
+        }),
     }
 }
 
@@ -509,83 +871,191 @@ mod tests {
         let (main, _, _) = sink.finish().unwrap();
         // Below the auto threshold: explained, not run.
         let at = |switches| SolverStats { contact_switches: switches, ..out.stats };
-        let auto = check(AccuracyCheck::Auto, &run, &at(3), &main);
+        let auto = check(AccuracyCheck::Auto, &run, &at(3), 0, &main);
         assert!(!auto.checked && auto.reason.starts_with("auto: not needed"), "{}", auto.reason);
         assert_eq!(auto.contact_switch_rate_hz, 1.5);
-        assert!(auto.warning().is_none());
+        assert!(auto.warning().is_none() && !auto.flagged());
         // Above it: run, as with `always`; this quarter car is accurate.
-        let busy = check(AccuracyCheck::Auto, &run, &at(30), &main);
-        let always = check(AccuracyCheck::Always, &run, &at(3), &main);
+        let busy = check(AccuracyCheck::Auto, &run, &at(30), 0, &main);
+        let always = check(AccuracyCheck::Always, &run, &at(3), 0, &main);
         for e in [&busy, &always] {
             assert!(e.checked, "{}", e.reason);
             assert_eq!(e.companion_rtol, Some(4e-2));
             assert!(e.estimated_error.unwrap() < STATISTICS_TARGET, "{e:?}");
-            // The twin ran and the damped car forgot its start.
+            // The twin ran and the damped car forgot its start: no tight pair.
             assert!(e.twin_difference.unwrap() <= 1e-6, "{e:?}");
+            assert!(e.tight_rtol.is_none(), "{e:?}");
             assert_eq!(e.verdict, Some(AccuracyVerdict::WithinTarget));
-            assert!(e.warning().is_none());
+            assert!(e.verdict_reason.as_deref().unwrap().contains("within the target"), "{e:?}");
+            assert!(e.warning().is_none() && !e.flagged());
         }
         assert_eq!(busy.estimated_error, always.estimated_error);
-        let off = check(AccuracyCheck::Off, &run, &at(30), &main);
+        let off = check(AccuracyCheck::Off, &run, &at(30), 0, &main);
         assert!(!off.checked && off.estimated_error.is_none());
     }
 
+    /// A suspension seat's end stops are unilateral too: their switches
+    /// count for `auto` as the integrator's contact switches do.
     #[test]
-    fn the_verdict_puts_sensitivity_before_the_tolerance() {
-        use AccuracyVerdict::*;
-        let t = STATISTICS_TARGET;
-        // A twin above 1e-4 is sensitivity, whatever the companion says
-        // (it can be exactly 0 where the tolerance does not set the steps).
-        assert_eq!(verdict(Some(2e-2), Some(0.0), t), Some(InitialStateSensitive));
-        assert_eq!(verdict(Some(2e-4), Some(0.07), t), Some(InitialStateSensitive));
-        // A twin at the perturbation's own size leaves the tolerance to blame.
-        assert_eq!(verdict(Some(5e-8), Some(0.02), t), Some(ToleranceLimited));
-        assert_eq!(verdict(Some(5e-8), Some(0.004), t), Some(WithinTarget));
-        assert_eq!(verdict(None, Some(0.02), t), Some(ToleranceLimited));
-        assert_eq!(verdict(None, None, t), None);
+    fn end_stop_switches_count_for_auto() {
+        let (v, asm) = quarter_car();
+        let config = RunConfig { duration_s: 2.0, speed_m_per_s: 15.0, ..Default::default() };
+        let (lo, hi) = asm.terrain_range_m(15.0, 2.0).unwrap();
+        let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
+        let settings = EvaluationSettings::default();
+        let run = CheckedRun {
+            asm: &asm,
+            responses: &v.responses,
+            profile: Some(&profile),
+            config: &config,
+            settle_s: 0.5,
+            evaluation: &settings,
+            cancel: None,
+        };
+        let mut sink = StreamingEvaluation::new(&asm, &v.responses, &config, 0.5, &settings, None).unwrap();
+        let out = ridelab_model::simulate_into(&asm, Some(&profile), &config, &mut sink).unwrap();
+        let (main, _, _) = sink.finish().unwrap();
+        let stats = SolverStats { contact_switches: 3, ..out.stats };
+        let e = check(AccuracyCheck::Auto, &run, &stats, 30, &main);
+        assert!(e.checked, "{}", e.reason);
+        assert_eq!((e.contact_switches, e.end_stop_switches), (3, 30));
+        assert_eq!(e.contact_switch_rate_hz, 16.5);
+        assert!(e.reason.contains("contact and end-stop switches"), "{}", e.reason);
     }
 
-    #[test]
-    fn an_estimate_above_the_target_warns_with_its_value() {
-        let e = AccuracyEstimate {
+    fn estimate() -> AccuracyEstimate {
+        AccuracyEstimate {
             checked: true,
-            reason: String::new(),
-            contact_switches: 600,
-            contact_switch_rate_hz: 30.0,
             companion_rtol: Some(4e-2),
             companion_atol: Some(4e-5),
             companion_steps: Some(1),
+            ..AccuracyEstimate::unchecked(600, 0, 20.0, String::new())
+        }
+    }
+
+    #[test]
+    fn the_verdict_follows_from_what_was_measured() {
+        use AccuracyVerdict::*;
+        let with = |f: &dyn Fn(&mut AccuracyEstimate)| {
+            let mut e = estimate();
+            f(&mut e);
+            verdict(&e)
+        };
+        // The companion measured: within or above the target.
+        let (v, why) = with(&|e| {
+            e.companion_difference = Some(0.004);
+            e.estimated_error = Some(0.004);
+            e.twin_difference = Some(5e-8);
+        });
+        assert_eq!(v, WithinTarget, "{why}");
+        let (v, _) = with(&|e| {
+            e.companion_difference = Some(0.02);
+            e.estimated_error = Some(0.02);
+            e.twin_difference = Some(5e-8);
+        });
+        assert_eq!(v, ToleranceLimited);
+        // The companion took the run's steps and nothing else measured.
+        let (v, why) = with(&|e| {
+            e.companion_difference = Some(0.0);
+            e.twin_difference = Some(5e-8);
+        });
+        assert_eq!(v, NotMeasured);
+        assert!(why.contains("exactly the run's 1 steps"), "{why}");
+        let (v, why) = with(&|e| e.companion_error = Some("diverged".into()));
+        assert_eq!((v, why.contains("diverged")), (NotMeasured, true), "{why}");
+        // A twin above 1e-4 whose divergence persists at a tighter
+        // tolerance is sensitivity, whatever the companion says.
+        let sensitive = |e: &mut AccuracyEstimate| {
+            e.companion_difference = Some(0.0);
+            e.twin_difference = Some(2e-2);
+            e.tight_rtol = Some(1e-4);
+            e.tight_atol = Some(1e-7);
+            e.tight_difference = Some(0.03);
+            e.estimated_error = Some(0.03);
+            e.tight_twin_difference = Some(1e-2);
+        };
+        assert_eq!(with(&sensitive).0, InitialStateSensitive);
+        // One that shrinks with the tolerance is the tolerance's error.
+        let (v, why) = with(&|e| {
+            sensitive(e);
+            e.twin_difference = Some(4.2e-4);
+            e.tight_twin_difference = Some(5.2e-6);
+        });
+        assert_eq!(v, ToleranceLimited, "{why}");
+        assert!(why.contains("is the tolerance's error"), "{why}");
+        // Above 1e-4 at both but shrunk by more than 100x: the tolerance's.
+        let (v, _) = with(&|e| {
+            sensitive(e);
+            e.twin_difference = Some(0.3);
+            e.tight_twin_difference = Some(2e-3);
+        });
+        assert_eq!(v, ToleranceLimited);
+        // A twin above 1e-4 without its tight pair (it failed) is not
+        // called sensitive.
+        let (v, why) = with(&|e| {
+            e.companion_difference = Some(0.02);
+            e.estimated_error = Some(0.02);
+            e.twin_difference = Some(2e-2);
+            e.tight_rtol = Some(1e-4);
+            e.tight_error = Some("diverged".into());
+        });
+        assert_eq!(v, ToleranceLimited, "{why}");
+        assert!(why.contains("the tighter pair failed"), "{why}");
+    }
+
+    #[test]
+    fn each_verdict_warns_with_what_it_measured() {
+        let e = AccuracyEstimate {
+            companion_difference: Some(0.082),
             estimated_error: Some(0.082),
             worst: Some("seat_heave.weighted_rms".into()),
-            target: STATISTICS_TARGET,
-            companion_wall_time_s: None,
-            companion_error: None,
-            twin_difference: None,
-            twin_worst: None,
-            twin_error: None,
-            verdict: Some(AccuracyVerdict::ToleranceLimited),
+            twin_difference: Some(5e-8),
+            ..estimate()
         };
-        let w = e.warning().unwrap();
-        assert!(w.contains("about 8.20 %") && w.contains("seat_heave.weighted_rms"), "{w}");
-        let fine = AccuracyEstimate { estimated_error: Some(0.004), ..e.clone() };
-        assert!(fine.warning().is_none());
-        let failed = AccuracyEstimate { companion_error: Some("diverged".into()), ..e.clone() };
-        assert!(failed.warning().unwrap().contains("diverged"));
-        // A sensitive run says so, with the twin's difference, and does not
-        // advise a tighter tolerance.
-        let chaotic = AccuracyEstimate {
+        let with_verdict = |e: AccuracyEstimate| {
+            let (v, why) = verdict(&e);
+            AccuracyEstimate { verdict: Some(v), verdict_reason: Some(why), ..e }
+        };
+        let limited = with_verdict(e.clone());
+        assert!(limited.flagged());
+        let w = limited.warning().unwrap();
+        assert!(w.contains("about 8.20 %") && w.contains("seat_heave.weighted_rms") && w.contains("tighten"), "{w}");
+        let fine = with_verdict(AccuracyEstimate { estimated_error: Some(0.004), companion_difference: Some(0.004), ..e.clone() });
+        assert!(fine.warning().is_none() && !fine.flagged());
+        let nothing = with_verdict(AccuracyEstimate {
+            estimated_error: None,
+            worst: None,
+            companion_difference: Some(0.0),
+            ..e.clone()
+        });
+        assert_eq!(nothing.verdict, Some(AccuracyVerdict::NotMeasured));
+        let w = nothing.warning().unwrap();
+        assert!(w.contains("measured nothing") && w.contains("not checked"), "{w}");
+        assert!(nothing.flagged());
+        // A sensitive run says so, with the twins' differences, and does
+        // not advise a tighter tolerance.
+        let chaotic = with_verdict(AccuracyEstimate {
             twin_difference: Some(0.069),
             twin_worst: Some("seat_heave.rms".into()),
-            verdict: Some(AccuracyVerdict::InitialStateSensitive),
+            tight_rtol: Some(1e-4),
+            tight_atol: Some(1e-7),
+            tight_difference: Some(0.05),
+            tight_twin_difference: Some(0.049),
             ..e.clone()
-        };
+        });
+        assert_eq!(chaotic.verdict, Some(AccuracyVerdict::InitialStateSensitive));
         let w = chaotic.warning().unwrap();
-        assert!(w.contains("sensitive to its initial state") && w.contains("6.90 %"), "{w}");
+        assert!(w.contains("sensitive to its initial state") && w.contains("6.90e-2") && w.contains("4.90e-2"), "{w}");
         assert!(!w.contains("tighten"), "{w}");
         // Sensitive below the target on both counts: nothing to warn of.
-        let mild = AccuracyEstimate { twin_difference: Some(0.001), estimated_error: Some(0.002), ..chaotic };
+        let mild = AccuracyEstimate {
+            twin_difference: Some(0.001),
+            tight_twin_difference: Some(0.001),
+            estimated_error: Some(0.002),
+            ..chaotic
+        };
         assert!(mild.warning().is_none());
-        let twin_failed = AccuracyEstimate { twin_error: Some("diverged at 3 s".into()), ..e };
+        let twin_failed = AccuracyEstimate { twin_error: Some("diverged at 3 s".into()), ..limited };
         assert!(twin_failed.warning().unwrap().contains("twin run"));
     }
 }

@@ -130,8 +130,13 @@ pub fn run_vehicle(
     if let Some(flag) = &spec.cancel {
         sink = sink.with_cancel(flag.clone());
     }
+    // Only a vehicle with a suspension seat gets the end-stop counter.
+    let mut end_stops = crate::accuracy::EndStopSwitches::new(&asm);
     let wall = std::time::Instant::now();
-    let run = ridelab_model::simulate_into(&asm, profile, cfg, &mut sink);
+    let run = match end_stops.as_mut() {
+        None => ridelab_model::simulate_into(&asm, profile, cfg, &mut sink),
+        Some(c) => ridelab_model::simulate_into(&asm, profile, cfg, &mut crate::stream::Tee(&mut sink, c)),
+    };
     let wall_time_s = wall.elapsed().as_secs_f64();
     let out = match run {
         Ok(out) => out,
@@ -154,7 +159,8 @@ pub fn run_vehicle(
         evaluation: &spec.evaluation,
         cancel: spec.cancel.clone(),
     };
-    let accuracy = crate::accuracy::check(spec.accuracy_check, &checked, &out.stats, &responses);
+    let stop_switches = end_stops.as_ref().map_or(0, crate::accuracy::EndStopSwitches::switches);
+    let accuracy = crate::accuracy::check(spec.accuracy_check, &checked, &out.stats, stop_switches, &responses);
     let mut warnings = out.warnings;
     warnings.extend(accuracy.warning());
     Ok(MountRun {

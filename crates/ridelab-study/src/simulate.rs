@@ -64,14 +64,21 @@ pub fn run_on(
         s.settle_s,
         s.sample_rate_hz,
     );
+    // Only a vehicle with a suspension seat gets the end-stop counter.
+    let mut end_stops = accuracy::EndStopSwitches::new(asm);
     let wall = std::time::Instant::now();
     let out = {
         let mut both = Tee(&mut stats, &mut levels);
         let mut none = NoSink;
-        let compaction: &mut dyn SampleSink = match meter.as_mut() {
+        let mut compaction: &mut dyn SampleSink = match meter.as_mut() {
             Some(m) => m,
             None => &mut none,
         };
+        let mut with_stops;
+        if let Some(c) = end_stops.as_mut() {
+            with_stops = Tee(compaction, c);
+            compaction = &mut with_stops;
+        }
         let mut three = Tee(&mut both, compaction);
         let r = match extra {
             None => ridelab_model::simulate_into(asm, terrain, &config, &mut three),
@@ -94,7 +101,8 @@ pub fn run_on(
         evaluation: &settings,
         cancel: None,
     };
-    let accuracy = accuracy::check(s.accuracy_check, &checked, &out.stats, &responses_report);
+    let stop_switches = end_stops.as_ref().map_or(0, accuracy::EndStopSwitches::switches);
+    let accuracy = accuracy::check(s.accuracy_check, &checked, &out.stats, stop_switches, &responses_report);
     let mut warnings = out.warnings.clone();
     warnings.extend(accuracy.warning());
     let elements = levels.finish()?.into_iter().map(|l| (l.connection.clone(), l)).collect();
