@@ -209,3 +209,49 @@ fn pitch_plane_car() {
 fn linear_chain_of_60_masses() {
     check_case("chain of 60 masses");
 }
+
+/// The preset with drum lift-off (`--soil-contact unilateral`) under `tri`
+/// over 20 s: its twin, started 1e-9 m/s away, differs by more than 1e-4
+/// at the default tolerance because it takes other step decisions, but
+/// the statistics converge as the tolerance tightens (10 % off at the
+/// default, 1.3e-4 at rtol 1e-7, docs/accuracy.md). The tight pair shows
+/// it: at 100x tighter the twin agrees within 1e-4. So the verdict is
+/// `tolerance_limited`, and the warning advises a tighter tolerance.
+#[test]
+fn preset_with_drum_lift_off_tri_over_20_s_is_limited_by_its_tolerance_not_sensitive() {
+    use ridelab_study::scenario::{Scenario, SoilContact};
+    let s = Scenario {
+        mount: Some("tri".into()),
+        duration_s: 20.0,
+        soil_contact: Some(SoilContact::Unilateral),
+        ..Default::default()
+    };
+    let r = ridelab_study::simulate::simulate(&s).unwrap();
+    let a = &r.solver.accuracy;
+    assert!(a.checked, "{a:?}");
+    assert!(a.twin_difference.unwrap() > ridelab_study::accuracy::SENSITIVE_TWIN_DIFFERENCE, "{a:?}");
+    assert!(a.tight_twin_difference.unwrap() <= ridelab_study::accuracy::SENSITIVE_TWIN_DIFFERENCE, "{a:?}");
+    assert_eq!(a.verdict, Some(AccuracyVerdict::ToleranceLimited), "{a:?}");
+    let w = r.solver.warnings.iter().find(|w| w.contains("tighten"));
+    assert!(w.is_some_and(|w| !w.contains("sensitive to its initial state")), "{:?}", r.solver.warnings);
+}
+
+/// The preset with its suspension seat (`--seat suspension`) over 20 s:
+/// the tyres switch 3.7 times per second, below `auto`'s 10, but the seat
+/// hits its end stops (unilateral too, inside its force law) often enough
+/// to bring the rate above it. `auto` counts them and checks the run.
+#[test]
+fn a_suspension_seat_on_its_end_stops_counts_for_auto() {
+    use ridelab_study::accuracy::AUTO_SWITCH_RATE_HZ;
+    use ridelab_study::scenario::Scenario;
+    let s = Scenario { seat: Some("suspension".into()), duration_s: 20.0, ..Default::default() };
+    let r = ridelab_study::simulate::simulate(&s).unwrap();
+    let a = &r.solver.accuracy;
+    assert!((a.contact_switches as f64 / 20.0) < AUTO_SWITCH_RATE_HZ, "{a:?}");
+    assert!(a.end_stop_switches > 0, "{a:?}");
+    let stops = &r.elements.values().find_map(|l| l.end_stops.clone()).expect("a suspension seat");
+    assert!(stops.end_stop_contacts > 0, "the statistics window sees stop contacts too: {stops:?}");
+    assert_eq!(a.contact_switch_rate_hz, (a.contact_switches + a.end_stop_switches) as f64 / 20.0);
+    assert!(a.contact_switch_rate_hz > AUTO_SWITCH_RATE_HZ && a.checked, "{a:?}");
+    assert!(a.reason.contains("end-stop"), "{}", a.reason);
+}

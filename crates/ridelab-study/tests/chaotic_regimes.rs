@@ -7,14 +7,21 @@
 //!   `initial_state_sensitive` and the warning says so, without advising a
 //!   tighter tolerance;
 //! - chaos where the tolerance does not set the steps: the companion at 4x
-//!   the tolerance takes the same steps and differs by exactly 0, and only
-//!   the twin sees the sensitivity.
+//!   the tolerance takes the same steps and differs by exactly 0, the step
+//!   companion (half the largest step) measures instead, and the twin
+//!   sees the sensitivity;
+//! - a double jump whose companion takes the run's steps: the step
+//!   companion measures, so the verdict `within_target` follows from a
+//!   measured difference and not from the companion's exact 0.
+//!
+//! In both chaotic cases the twin's divergence persists in the tight pair
+//! (the run and its twin at a 100x tighter tolerance).
 //!
 //! The twin's start is [`RunConfig::initial_velocity_perturbation`],
 //! which is also a run option (`initial_velocity_perturbation_m_per_s`);
 //! its bad values are refused with the field named.
 
-use ridelab_study::accuracy::{AccuracyCheck, AccuracyVerdict, SENSITIVE_TWIN_DIFFERENCE};
+use ridelab_study::accuracy::{AccuracyCheck, AccuracyVerdict, SENSITIVE_TWIN_DIFFERENCE, STATISTICS_TARGET};
 use ridelab_study::compaction::DrumMode;
 use ridelab_study::param_path::Edit;
 use ridelab_study::run_report::RunReport;
@@ -48,8 +55,28 @@ fn a_periodic_double_jump_forgets_its_start() {
     let a = &r.solver.accuracy;
     assert!(a.checked && a.contact_switch_rate_hz > 10.0, "{a:?}");
     assert!(a.twin_difference.unwrap() <= 1e-6, "{a:?}");
+    assert!(a.tight_rtol.is_none(), "no tight pair for a twin that agrees: {a:?}");
     assert_eq!(a.verdict, Some(AccuracyVerdict::WithinTarget));
     assert!(r.solver.warnings.is_empty(), "{:?}", r.solver.warnings);
+}
+
+/// The double jump's steps are set by the largest step and the contact
+/// refinement: the companion at 4x the tolerance takes exactly the run's
+/// steps and measures nothing (a difference of exactly 0). The verdict
+/// must then come from a companion that can measure: the step companion
+/// at half the largest step, whose difference is not 0.
+#[test]
+fn a_companion_that_takes_the_runs_steps_is_replaced_by_one_with_half_the_step() {
+    let r = frame(120e6, 6.0, 0.0);
+    let a = &r.solver.accuracy;
+    assert_eq!(a.companion_difference, Some(0.0), "the companion takes the run's steps: {a:?}");
+    assert_eq!(a.companion_steps, Some(r.solver.stats.steps), "{a:?}");
+    assert_eq!(a.step_companion_max_step_s, Some(0.5 / 256.0), "{a:?}");
+    let d = a.step_companion_difference.unwrap();
+    assert!(d > 0.0 && d < STATISTICS_TARGET, "{a:?}");
+    assert_eq!(a.estimated_error, Some(d), "the estimate is the step companion's: {a:?}");
+    assert_eq!(a.verdict, Some(AccuracyVerdict::WithinTarget));
+    assert!(a.verdict_reason.as_deref().unwrap().contains("step companion"), "{a:?}");
 }
 
 #[test]
@@ -58,6 +85,7 @@ fn a_chaotic_drum_is_named_sensitive_and_not_sent_to_a_tighter_tolerance() {
     assert_eq!(r.compaction.as_ref().unwrap().mode, DrumMode::Chaotic);
     let a = &r.solver.accuracy;
     assert!(a.twin_difference.unwrap() > 1e-2, "{a:?}");
+    assert!(a.tight_twin_difference.unwrap() > 1e-2, "persists at 100x tighter: {a:?}");
     assert_eq!(a.verdict, Some(AccuracyVerdict::InitialStateSensitive));
     let w = r.solver.warnings.iter().find(|w| w.contains("sensitive to its initial state"));
     let w = w.unwrap_or_else(|| panic!("{:?}", r.solver.warnings));
@@ -75,8 +103,10 @@ fn only_the_twin_sees_chaos_where_the_tolerance_does_not_set_the_steps() {
     let r = frame(120e6, 10.0, 0.0);
     assert_eq!(r.compaction.as_ref().unwrap().mode, DrumMode::Chaotic);
     let a = &r.solver.accuracy;
-    assert_eq!(a.estimated_error, Some(0.0), "the companion takes the run's steps: {a:?}");
+    assert_eq!(a.companion_difference, Some(0.0), "the companion takes the run's steps: {a:?}");
+    assert!(a.step_companion_difference.unwrap() > 0.0, "the step companion measures: {a:?}");
     assert!(a.twin_difference.unwrap() > 1e-2, "{a:?}");
+    assert!(a.tight_twin_difference.unwrap() > 1e-2, "persists at 100x tighter: {a:?}");
     assert_eq!(a.verdict, Some(AccuracyVerdict::InitialStateSensitive));
 }
 
