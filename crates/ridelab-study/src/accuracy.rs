@@ -509,8 +509,12 @@ pub fn check(
     end_stop_switches: u64,
     main: &BTreeMap<String, ResponseReport>,
 ) -> AccuracyEstimate {
-    let mut est =
-        AccuracyEstimate::unchecked(stats.contact_switches, end_stop_switches, run.config.duration_s, String::new());
+    let mut est = AccuracyEstimate::unchecked(
+        stats.contact_switches,
+        end_stop_switches,
+        run.config.duration_s,
+        String::new(),
+    );
     let rate = est.contact_switch_rate_hz;
     let what = if end_stop_switches > 0 { "contact and end-stop switches" } else { "contact switches" };
     let companion = companion_integrator(&run.config.integrator);
@@ -632,7 +636,11 @@ pub fn verdict(est: &AccuracyEstimate) -> (AccuracyVerdict, String) {
     let sci = |d: f64| format!("{d:.2e}");
     let twin = est.twin_difference;
     let tol = match (est.companion_rtol, est.companion_atol) {
-        (Some(r), Some(a)) => format!("rtol {}, atol {}", sci(r / COMPANION_TOLERANCE_FACTOR), sci(a / COMPANION_TOLERANCE_FACTOR)),
+        (Some(r), Some(a)) => format!(
+            "rtol {}, atol {}",
+            sci(r / COMPANION_TOLERANCE_FACTOR),
+            sci(a / COMPANION_TOLERANCE_FACTOR)
+        ),
         _ => "the run's tolerance".into(),
     };
     if let Some(t) = twin.filter(|&t| t > SENSITIVE_TWIN_DIFFERENCE) {
@@ -667,7 +675,8 @@ pub fn verdict(est: &AccuracyEstimate) -> (AccuracyVerdict, String) {
         ),
         _ => String::new(),
     };
-    let failed = est.tight_error.as_ref().map_or(String::new(), |e| format!("; the tighter pair failed ({e})"));
+    let failed =
+        est.tight_error.as_ref().map_or(String::new(), |e| format!("; the tighter pair failed ({e})"));
     let Some(e) = est.estimated_error else {
         let why = match (&est.companion_error, est.companion_difference, est.step_companion_difference) {
             (Some(err), _, _) => format!("the companion run failed ({err})"),
@@ -694,13 +703,21 @@ pub fn verdict(est: &AccuracyEstimate) -> (AccuracyVerdict, String) {
         format!("a companion at {COMPANION_TOLERANCE_FACTOR}x the tolerance differs by {}", sci(e))
     };
     let twin_note = match twin {
-        Some(t) if tight.is_empty() => format!("; a twin started {TWIN_PERTURBATION:e} m/s away differs by {}", sci(t)),
+        Some(t) if tight.is_empty() => {
+            format!("; a twin started {TWIN_PERTURBATION:e} m/s away differs by {}", sci(t))
+        }
         _ => String::new(),
     };
     if e > est.target {
-        (AccuracyVerdict::ToleranceLimited, format!("{by} (target {}){tight}{twin_note}{failed}", sci(est.target)))
+        (
+            AccuracyVerdict::ToleranceLimited,
+            format!("{by} (target {}){tight}{twin_note}{failed}", sci(est.target)),
+        )
     } else {
-        (AccuracyVerdict::WithinTarget, format!("{by}, within the target {}{tight}{twin_note}{failed}", sci(est.target)))
+        (
+            AccuracyVerdict::WithinTarget,
+            format!("{by}, within the target {}{tight}{twin_note}{failed}", sci(est.target)),
+        )
     }
 }
 
@@ -708,7 +725,9 @@ pub fn verdict(est: &AccuracyEstimate) -> (AccuracyVerdict, String) {
 /// where it has no finite largest step or no tolerance.
 fn halved_step(integrator: &Integrator) -> Option<Integrator> {
     match *integrator {
-        Integrator::Dopri5(o) if o.max_step_s.is_finite() && matches!(o.stepping, Stepping::Adaptive { .. }) => {
+        Integrator::Dopri5(o)
+            if o.max_step_s.is_finite() && matches!(o.stepping, Stepping::Adaptive { .. }) =>
+        {
             Some(Integrator::Dopri5(Dopri5Options { max_step_s: 0.5 * o.max_step_s, ..o }))
         }
         Integrator::Exponential(o) if o.tolerance.is_some() => {
@@ -750,7 +769,10 @@ pub fn tightened(integrator: &Integrator) -> Option<(Integrator, Tolerance)> {
         },
         Integrator::Exponential(o) => o.tolerance.and_then(tight).map(|t| {
             (
-                Integrator::Exponential(ridelab_model::solver::exprk::ExpRkOptions { tolerance: Some(t), ..o }),
+                Integrator::Exponential(ridelab_model::solver::exprk::ExpRkOptions {
+                    tolerance: Some(t),
+                    ..o
+                }),
                 t,
             )
         }),
@@ -1019,8 +1041,15 @@ mod tests {
         let limited = with_verdict(e.clone());
         assert!(limited.flagged());
         let w = limited.warning().unwrap();
-        assert!(w.contains("about 8.20 %") && w.contains("seat_heave.weighted_rms") && w.contains("tighten"), "{w}");
-        let fine = with_verdict(AccuracyEstimate { estimated_error: Some(0.004), companion_difference: Some(0.004), ..e.clone() });
+        assert!(
+            w.contains("about 8.20 %") && w.contains("seat_heave.weighted_rms") && w.contains("tighten"),
+            "{w}"
+        );
+        let fine = with_verdict(AccuracyEstimate {
+            estimated_error: Some(0.004),
+            companion_difference: Some(0.004),
+            ..e.clone()
+        });
         assert!(fine.warning().is_none() && !fine.flagged());
         let nothing = with_verdict(AccuracyEstimate {
             estimated_error: None,
@@ -1045,7 +1074,10 @@ mod tests {
         });
         assert_eq!(chaotic.verdict, Some(AccuracyVerdict::InitialStateSensitive));
         let w = chaotic.warning().unwrap();
-        assert!(w.contains("sensitive to its initial state") && w.contains("6.90e-2") && w.contains("4.90e-2"), "{w}");
+        assert!(
+            w.contains("sensitive to its initial state") && w.contains("6.90e-2") && w.contains("4.90e-2"),
+            "{w}"
+        );
         assert!(!w.contains("tighten"), "{w}");
         // Sensitive below the target on both counts: nothing to warn of.
         let mild = AccuracyEstimate {

@@ -160,7 +160,8 @@ pub fn run_vehicle(
         cancel: spec.cancel.clone(),
     };
     let stop_switches = end_stops.as_ref().map_or(0, crate::accuracy::EndStopSwitches::switches);
-    let accuracy = crate::accuracy::check(spec.accuracy_check, &checked, &out.stats, stop_switches, &responses);
+    let accuracy =
+        crate::accuracy::check(spec.accuracy_check, &checked, &out.stats, stop_switches, &responses);
     let mut warnings = out.warnings;
     warnings.extend(accuracy.warning());
     Ok(MountRun {

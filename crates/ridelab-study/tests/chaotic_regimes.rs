@@ -118,3 +118,60 @@ fn a_perturbation_out_of_range_names_the_field() {
         assert!(e.contains("initial_velocity_perturbation_m_per_s") && e.contains("within +-1"), "{e}");
     }
 }
+
+/// A study's point runs the same check as a single run (`auto`, the
+/// scenario's default) and carries its verdict; the study's report counts
+/// and names the flagged points. Here a double jump (within its target)
+/// and chaos (sensitive to its initial state) on the same drum and soil.
+/// A point written before the verdicts were recorded still reads.
+#[test]
+fn a_study_point_carries_its_accuracy_verdict_and_the_report_counts_the_flagged() {
+    use ridelab_study::design::spec::StudyFile;
+    use ridelab_study::design::{run as run_study, Point, RunOptions, Study};
+    let file = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/vehicles/drum_frame.toml");
+    let text = format!(
+        r#"[study]
+kind = "sweep"
+vehicle = "{}"
+[run]
+duration_s = 10.0
+settle_s = 5.0
+[run.terrain]
+roughness = "flat"
+[[parameter]]
+path = "connection.soil.element.*_stiffness_n_per_m"
+values = [120e6]
+[[parameter]]
+path = "run.excitation.eccentric_moment_kg_m"
+values = [6.0, 10.0]
+[[objective]]
+response = "drum_heave"
+metric = "rms"
+"#,
+        file.display()
+    );
+    let study =
+        Study::new(StudyFile::from_toml_str(&text, std::path::Path::new("s.toml")).unwrap(), "s.toml")
+            .unwrap();
+    let rep = run_study(&study, &RunOptions::default()).unwrap();
+    let verdict = |i: usize| rep.points[i].accuracy["run"].verdict;
+    assert_eq!(verdict(0), Some(AccuracyVerdict::WithinTarget));
+    assert_eq!(verdict(1), Some(AccuracyVerdict::InitialStateSensitive));
+    // The same verdict as a single run of the point.
+    assert_eq!(
+        rep.points[1].accuracy["run"].twin_difference,
+        frame(120e6, 10.0, 0.0).solver.accuracy.twin_difference
+    );
+    let w = rep.accuracy_warning.as_deref().unwrap();
+    assert!(w.contains("flags 1 of 2 points (1 initial_state_sensitive): point 1;"), "{w}");
+    let dir = std::env::temp_dir().join(format!("ridelab-accuracy-study-{}", std::process::id()));
+    ridelab_study::design::report::write_report(&rep, None, &dir).unwrap();
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(html.contains("the accuracy check flags 1 of 2 points"), "report.html");
+    let _ = std::fs::remove_dir_all(&dir);
+    // A journal line of before: no `accuracy` key.
+    let mut old = serde_json::to_value(&rep.points[1]).unwrap();
+    old.as_object_mut().unwrap().remove("accuracy");
+    let p: Point = serde_json::from_value(old).unwrap();
+    assert!(p.accuracy.is_empty() && p.accuracy_flags().is_empty());
+}

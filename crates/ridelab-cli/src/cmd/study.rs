@@ -264,6 +264,9 @@ fn finish(study: &Study, report: &StudyReport, json: bool, out: Option<&Path>) -
     } else {
         print_human(report);
     }
+    if let Some(w) = &report.accuracy_warning {
+        eprintln!("warning: {w}");
+    }
     Ok(())
 }
 
@@ -293,6 +296,10 @@ fn print_human(r: &StudyReport) {
             row.extend(quantities.iter().map(|q| p.value(q).map_or("-".into(), |v| format!("{v:.5}"))));
             if !p.ok() {
                 row.push(format!("FAILED: {}", p.status));
+            }
+            let flags: Vec<&str> = p.accuracy_flags().iter().map(|v| v.name()).collect();
+            if !flags.is_empty() {
+                row.push(format!("ACCURACY: {}", flags.join(", ")));
             }
             println!("  {}", row.join("  "));
         }

@@ -55,8 +55,54 @@ pub struct Point {
     /// The drum's operating mode (`contact`, `partial_uplift`, ...), if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub drum_mode: Option<String>,
+    /// The accuracy check of the point's run, where it ran (the scenario's
+    /// `accuracy_check`, `auto` by default, as for a single run): keyed
+    /// `run`, or in a comparison study by mount. Absent in points written
+    /// before it was recorded.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub accuracy: BTreeMap<String, PointAccuracy>,
     /// `ok`, or the error that stopped the run.
     pub status: String,
+}
+
+/// What the accuracy check of one run of a point found (its
+/// [`crate::accuracy::AccuracyEstimate`] without the timing, so that a
+/// point stays bit-identical whatever the thread count).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PointAccuracy {
+    /// The verdict.
+    pub verdict: Option<crate::accuracy::AccuracyVerdict>,
+    /// The estimate, dimensionless (None: nothing measured).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub estimated_error: Option<f64>,
+    /// The twin's difference, dimensionless.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub twin_difference: Option<f64>,
+    /// The tight pair's twin difference, dimensionless, where it ran.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tight_twin_difference: Option<f64>,
+    /// The run's accuracy warning, if it gave one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub warning: Option<String>,
+}
+
+impl PointAccuracy {
+    /// The check's findings of a run, if the check ran.
+    pub fn of(e: &crate::accuracy::AccuracyEstimate) -> Option<Self> {
+        e.checked.then(|| PointAccuracy {
+            verdict: e.verdict,
+            estimated_error: e.estimated_error,
+            twin_difference: e.twin_difference,
+            tight_twin_difference: e.tight_twin_difference,
+            warning: e.warning(),
+        })
+    }
+
+    /// True unless the verdict is `within_target`: the estimate misses the
+    /// target, nothing was measured, or the run is sensitive to its initial state.
+    pub fn flagged(&self) -> bool {
+        self.verdict != Some(crate::accuracy::AccuracyVerdict::WithinTarget)
+    }
 }
 
 impl Point {
@@ -69,6 +115,7 @@ impl Point {
             elements: BTreeMap::new(),
             compaction: BTreeMap::new(),
             drum_mode: None,
+            accuracy: BTreeMap::new(),
             status: status.into(),
         }
     }
@@ -87,6 +134,17 @@ impl Point {
     /// True when the run finished.
     pub fn ok(&self) -> bool {
         self.status == "ok"
+    }
+
+    /// The verdicts of the point's flagged accuracy checks
+    /// ([`PointAccuracy::flagged`]), worst first: empty where every check
+    /// that ran is within its target.
+    pub fn accuracy_flags(&self) -> Vec<crate::accuracy::AccuracyVerdict> {
+        let mut v: Vec<_> =
+            self.accuracy.values().filter(|a| a.flagged()).filter_map(|a| a.verdict).collect();
+        v.sort_by_key(|v| std::cmp::Reverse(*v as u8));
+        v.dedup();
+        v
     }
 }
 
@@ -157,6 +215,7 @@ pub fn evaluate_with(
                 point.drum_mode =
                     serde_json::to_value(c.mode).ok().and_then(|v| v.as_str().map(str::to_string));
             }
+            point.accuracy.extend(PointAccuracy::of(&r.solver.accuracy).map(|a| ("run".to_string(), a)));
         }
         Err(e) => point.status = e.to_string(),
     }
@@ -199,6 +258,7 @@ pub fn evaluate_compare(
                     let v = serde_json::to_value(resp).expect("a report serialises");
                     point.responses.insert(format!("{m}.{name}"), scalars(&v));
                 }
+                point.accuracy.extend(PointAccuracy::of(&run.accuracy).map(|a| (m.clone(), a)));
             }
             for (m, per) in &c.reductions {
                 for (name, red) in per {
@@ -558,6 +618,10 @@ pub struct StudyReport {
     /// Why `indices` or `best` is missing, if it is.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub note: Option<String>,
+    /// How many points the accuracy check flags and which
+    /// ([`accuracy_warning`]), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub accuracy_warning: Option<String>,
     /// Optimise: the outcome of the optimiser.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub optimiser: Option<String>,
@@ -658,6 +722,7 @@ pub fn summarise(
     if best.is_none() && f.study.kind == StudyKind::Optimise {
         note = Some("no feasible point".into());
     }
+    let accuracy_warning = accuracy_warning(&points);
     StudyReport {
         kind: f.study.kind,
         points,
@@ -666,10 +731,41 @@ pub fn summarise(
         best,
         indices,
         note,
+        accuracy_warning,
         optimiser,
         fit: None,
         study: f.clone(),
     }
+}
+
+/// The warning over a study's points whose accuracy check is flagged
+/// ([`Point::accuracy_flags`]: the estimate misses the target, nothing was
+/// measured, or the run is sensitive to its initial state), counting them
+/// by verdict and naming them; None where no point is flagged.
+pub fn accuracy_warning(points: &[Point]) -> Option<String> {
+    use crate::accuracy::AccuracyVerdict;
+    let flagged: Vec<(usize, Vec<AccuracyVerdict>)> =
+        points.iter().map(|p| (p.index, p.accuracy_flags())).filter(|(_, f)| !f.is_empty()).collect();
+    if flagged.is_empty() {
+        return None;
+    }
+    let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
+    for (_, f) in &flagged {
+        for v in f {
+            *counts.entry(v.name()).or_default() += 1;
+        }
+    }
+    let by: Vec<String> = counts.iter().map(|(k, n)| format!("{n} {k}")).collect();
+    let shown: Vec<String> = flagged.iter().take(20).map(|(i, _)| i.to_string()).collect();
+    let more = if flagged.len() > 20 { format!(" and {} more", flagged.len() - 20) } else { String::new() };
+    Some(format!(
+        "the accuracy check flags {} of {} points ({}): point{} {}{more}; their values may be off by more than the target, unchecked, or one sample of a spread (each point's `accuracy`; docs/accuracy.md)",
+        flagged.len(),
+        points.len(),
+        by.join(", "),
+        if flagged.len() == 1 { "" } else { "s" },
+        shown.join(", ")
+    ))
 }
 
 /// Runs a study: the design's points not yet `done` (of this shard), in

@@ -309,6 +309,7 @@ fn tables(r: &StudyReport, baseline: Option<&Point>) -> Vec<Table> {
     header.extend((1..=f.parameter.len()).map(|i| format!("parameter {i}")));
     header.extend(quantities.iter().map(Quantity::key));
     header.push("status".into());
+    header.push("accuracy".into());
     let rows = r
         .points
         .iter()
@@ -320,6 +321,9 @@ fn tables(r: &StudyReport, baseline: Option<&Point>) -> Vec<Table> {
             );
             row.extend(quantities.iter().map(|q| p.value(q).map_or("-".into(), |v| format!("{v:.5}"))));
             row.push(p.status.clone());
+            // The flagged accuracy verdicts (docs/accuracy.md), if any.
+            let flags: Vec<&str> = p.accuracy_flags().iter().map(|v| v.name()).collect();
+            row.push(if flags.is_empty() { "-".into() } else { flags.join(", ") });
             row
         })
         .collect();
@@ -422,6 +426,9 @@ pub fn write_report(r: &StudyReport, baseline: Option<&Point>, dir: &Path) -> Re
     }
     if let Some(o) = &r.optimiser {
         paragraphs.push(format!("Optimiser: {o}."));
+    }
+    if let Some(w) = &r.accuracy_warning {
+        paragraphs.push(format!("Warning: {w}."));
     }
     let report = HtmlReport {
         title: format!("ridelab study: {:?}", r.kind),
