@@ -407,3 +407,41 @@ fn the_operator_is_judged_for_the_stated_exposure() {
     let e = Scenario { exposure_hours: 30.0, ..short(None) }.prepare().unwrap_err().to_string();
     assert!(e.starts_with("exposure_hours: must be in (0, 24] h"), "{e}");
 }
+
+/// A fit stopped before its first step (cancelled) says so, and does not
+/// report that it converged or ran out of its budget.
+#[test]
+fn a_cancelled_fit_says_cancelled_not_converged() {
+    use ridelab_study::design::spec::StudyFile;
+    use ridelab_study::design::{run, RunOptions, Study};
+    let VehicleSource::File(v) = cab_chassis() else { unreachable!() };
+    let text = format!(
+        r#"[study]
+kind = "fit"
+vehicle = "{}"
+mount = "soft"
+max_runs = 40
+[run]
+duration_s = 3.0
+settle_s = 1.0
+sample_rate_hz = 256.0
+speed_m_per_s = 3.0
+[[parameter]]
+path = "connection.seat_suspension.element.stiffness_n_per_m"
+range = [6000.0, 30000.0]
+initial = 20000.0
+[[objective]]
+response = "seat_heave"
+metric = "rms"
+target = 0.5
+"#,
+        v.display()
+    );
+    let study =
+        Study::new(StudyFile::from_toml_str(&text, std::path::Path::new("fit.toml")).unwrap(), "fit.toml")
+            .unwrap();
+    let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(true));
+    let rep = run(&study, &RunOptions { cancel: Some(cancel), ..Default::default() }).unwrap();
+    let fit = rep.fit.as_ref().unwrap();
+    assert_eq!(fit.stopped, "cancelled after 1 run", "{fit:?}");
+}

@@ -148,7 +148,9 @@ pub fn fit(study: &Study, opts: &RunOptions<'_>) -> StudyReport {
         let jtj = j.transpose() * &j;
         let g = j.transpose() * Mat::from_fn(r.len(), 1, |i, _| r[i]);
         jac = Some((u.clone(), j.clone()));
-        let mut improved = false;
+        // Why the trial steps ended without improving: the damped step
+        // stopped moving (converged), or the budget or a cancel cut them off.
+        let (mut improved, mut stalled) = (false, false);
         while ev.points.len() < max_runs && !ev.cancelled() {
             let a = Mat::from_fn(d, d, |i, k| {
                 jtj[(i, k)] + if i == k { lambda * jtj[(i, i)].max(1e-12) } else { 0.0 }
@@ -158,6 +160,7 @@ pub fn fit(study: &Study, opts: &RunOptions<'_>) -> StudyReport {
             let trial: Vec<f64> = (0..d).map(|i| (u[i] + step[(i, 0)]).clamp(0.0, 1.0)).collect();
             let moved = trial.iter().zip(&u).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
             if moved < 1e-6 {
+                stalled = true;
                 break;
             }
             let p = ev.run(std::slice::from_ref(&trial));
@@ -177,12 +180,18 @@ pub fn fit(study: &Study, opts: &RunOptions<'_>) -> StudyReport {
             }
         }
         if !improved {
-            stopped = "converged (no step reduces the residual)".into();
+            if stalled {
+                stopped = "converged (no step reduces the residual)".into();
+            }
             break;
         }
         if stopped.starts_with("converged") {
             break;
         }
+    }
+    if ev.cancelled() && !stopped.starts_with("converged") {
+        let n = ev.points.len();
+        stopped = format!("cancelled after {n} run{}", if n == 1 { "" } else { "s" });
     }
     // The Jacobian at the best point, for the uncertainty (d more runs, past the budget if need be).
     if jac.as_ref().is_none_or(|(at, _)| *at != u) && !ev.cancelled() {

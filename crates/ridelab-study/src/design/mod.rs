@@ -913,15 +913,36 @@ fn optimise(study: &Study, opts: &RunOptions<'_>) -> Result<StudyReport, StudyEr
         cobyla::RhoBeg::All(0.2),
         Some(stop),
     );
-    let optimiser = match outcome {
-        Ok((status, _, _)) => format!("COBYLA: {status:?}"),
-        Err((status, _, _)) => format!("COBYLA failed: {status:?}"),
-    };
+    let cancelled = opts.cancel.as_ref().is_some_and(|c| c.load(Ordering::SeqCst));
+    let optimiser = optimiser_outcome(outcome.map(|o| o.0).map_err(|e| e.0), max_runs, cancelled);
     drop(cons_refs);
     drop(cons);
     let points = std::mem::take(&mut *points.lock().expect("points"));
     let planned = points.len();
     Ok(summarise(study, points, planned, Some(optimiser)))
+}
+
+/// What COBYLA's outcome means, in words that say whether it converged:
+/// its status name first (`COBYLA: XtolReached`, ...), then what it
+/// means; reaching the run budget (`max_runs`) or a cancel is not
+/// convergence.
+fn optimiser_outcome(
+    outcome: Result<cobyla::SuccessStatus, cobyla::FailStatus>,
+    max_runs: usize,
+    cancelled: bool,
+) -> String {
+    use cobyla::SuccessStatus as S;
+    match outcome {
+        _ if cancelled => "COBYLA: cancelled (Ctrl-C); not converged".into(),
+        Ok(s @ S::MaxEvalReached) => {
+            format!("COBYLA: {s:?}: stopped at the run budget (max_runs = {max_runs}), not converged")
+        }
+        Ok(s @ S::MaxTimeReached) => format!("COBYLA: {s:?}: stopped at its time limit, not converged"),
+        Ok(s @ (S::XtolReached | S::FtolReached | S::Success | S::StopValReached)) => {
+            format!("COBYLA: {s:?}: converged")
+        }
+        Err(status) => format!("COBYLA failed: {status:?}"),
+    }
 }
 
 /// Merges the points of shards of one study; refuses a missing or a
@@ -953,6 +974,17 @@ pub fn merge(study: &Study, shards: Vec<Vec<Point>>) -> Result<StudyReport, Stud
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_optimiser_says_converged_only_when_it_did() {
+        use cobyla::{FailStatus, SuccessStatus};
+        let budget = optimiser_outcome(Ok(SuccessStatus::MaxEvalReached), 60, false);
+        assert!(budget.contains("max_runs = 60") && budget.contains("not converged"), "{budget}");
+        assert!(optimiser_outcome(Ok(SuccessStatus::XtolReached), 60, false).ends_with(": converged"));
+        let stopped = optimiser_outcome(Ok(SuccessStatus::XtolReached), 60, true);
+        assert!(stopped.contains("cancelled") && stopped.contains("not converged"), "{stopped}");
+        assert!(optimiser_outcome(Err(FailStatus::RoundoffLimited), 60, false).starts_with("COBYLA failed"));
+    }
 
     #[test]
     fn a_latin_hypercube_hits_every_stratum_once() {
