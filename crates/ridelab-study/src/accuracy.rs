@@ -19,26 +19,38 @@
 //! the warning must catch. A difference above [`STATISTICS_TARGET`] is a
 //! warning that names the estimate.
 //!
+//! Where the companion takes exactly the run's steps (the tolerance does
+//! not set them: every step at the largest step or refined at a contact
+//! switch), it differs by exactly 0 and measures nothing. The step
+//! companion then measures instead: the run's tolerance with half its
+//! largest step, which changes the steps that the largest step sets.
+//!
 //! The twin: the same run at the same tolerance, started with every
 //! velocity [`TWIN_PERTURBATION`] away. A run whose statistics converge
-//! with the tolerance leaves so small a perturbation where it was (twin
-//! differences of 1e-6 or less, measured); a chaotic one (the drum rocking
-//! or jumping aperiodically) amplifies it to its own spread, and then no
-//! tolerance makes one run's statistics reproducible: each is a sample.
-//! The twin also sees what the companion cannot: where the tolerance does
-//! not set the steps (they are set by the largest step and the contact
-//! refinement), the companion takes the same steps and differs by exactly
-//! 0 even in a chaotic run. [`AccuracyVerdict`] names the case: sensitive
-//! above [`SENSITIVE_TWIN_DIFFERENCE`], else limited by the tolerance
-//! where the companion differs by more than the target, else within it.
-//! `docs/accuracy.md`, "Chaotic regimes", has the measurements.
+//! with the tolerance leaves so small a perturbation where it was; a
+//! chaotic one (the drum rocking or jumping aperiodically) amplifies it to
+//! its own spread, and then no tolerance makes one run's statistics
+//! reproducible: each is a sample. But at a loose tolerance a twin can
+//! also take other step decisions than the run and then differs by about
+//! the run's own error: so where the twin differs by more than
+//! [`SENSITIVE_TWIN_DIFFERENCE`], the tight pair (the run and its twin at
+//! a [`TIGHT_TOLERANCE_FACTOR`] times tighter tolerance) tells the two
+//! apart. [`verdict`] names the case from the differences measured:
+//! sensitive where the twin's divergence persists in the tight pair, not
+//! measured where no companion measured anything, else limited by the
+//! tolerance where the estimate exceeds the target, else within it.
+//! `docs/accuracy.md`, "Chaotic regimes" and "Accuracy verdicts", has the
+//! measurements.
 //!
 //! When it runs ([`AccuracyCheck`]): `auto` (the default) runs the
-//! companion and the twin when the run's unilateral contacts changed state more than
-//! [`AUTO_SWITCH_RATE_HZ`] times per second of run (counted by the
-//! integrator between its accepted steps,
-//! [`SolverStats::contact_switches`]) or some step was accepted above its
-//! tolerance; `always` on every run (about three times the cost); `off` never.
+//! companion and the twin when the run's unilateral contacts and its
+//! suspension seats' end stops changed state more than
+//! [`AUTO_SWITCH_RATE_HZ`] times per second of run (the contacts counted
+//! by the integrator between its accepted steps,
+//! [`SolverStats::contact_switches`]; the end stops over the run's samples,
+//! [`EndStopSwitches`]) or some step was accepted above its tolerance;
+//! `always` on every run (about three times the cost, more where the step
+//! companion or the tight pair runs); `off` never.
 //! The rate threshold is a measured heuristic, not a bound: on the
 //! catalogue the sensitive runs switch 60-70 times per second and the
 //! others at most 7 (the preset's tyres, at 6.8 per second, are accurate
