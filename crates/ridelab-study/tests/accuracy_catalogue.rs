@@ -249,7 +249,7 @@ fn a_suspension_seat_on_its_end_stops_counts_for_auto() {
     let a = &r.solver.accuracy;
     assert!((a.contact_switches as f64 / 20.0) < AUTO_SWITCH_RATE_HZ, "{a:?}");
     assert!(a.end_stop_switches > 0, "{a:?}");
-    let stops = &r.elements.values().find_map(|l| l.end_stops.clone()).expect("a suspension seat");
+    let stops = r.elements.values().find_map(|l| l.end_stops).expect("a suspension seat");
     assert!(stops.end_stop_contacts > 0, "the statistics window sees stop contacts too: {stops:?}");
     assert_eq!(a.contact_switch_rate_hz, (a.contact_switches + a.end_stop_switches) as f64 / 20.0);
     assert!(a.contact_switch_rate_hz > AUTO_SWITCH_RATE_HZ && a.checked, "{a:?}");

@@ -163,7 +163,7 @@ metric = "rms"
         frame(120e6, 10.0, 0.0).solver.accuracy.twin_difference
     );
     let w = rep.accuracy_warning.as_deref().unwrap();
-    assert!(w.contains("flags 1 of 2 points (1 initial_state_sensitive): point 1;"), "{w}");
+    assert!(w.contains("flags 1 of 2 points (initial_state_sensitive in 1): point 1;"), "{w}");
     let dir = std::env::temp_dir().join(format!("ridelab-accuracy-study-{}", std::process::id()));
     ridelab_study::design::report::write_report(&rep, None, &dir).unwrap();
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();

@@ -755,7 +755,7 @@ pub fn accuracy_warning(points: &[Point]) -> Option<String> {
             *counts.entry(v.name()).or_default() += 1;
         }
     }
-    let by: Vec<String> = counts.iter().map(|(k, n)| format!("{n} {k}")).collect();
+    let by: Vec<String> = counts.iter().map(|(k, n)| format!("{k} in {n}")).collect();
     let shown: Vec<String> = flagged.iter().take(20).map(|(i, _)| i.to_string()).collect();
     let more = if flagged.len() > 20 { format!(" and {} more", flagged.len() - 20) } else { String::new() };
     Some(format!(
