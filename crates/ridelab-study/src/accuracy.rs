@@ -687,8 +687,11 @@ pub fn verdict(est: &AccuracyEstimate) -> (AccuracyVerdict, String) {
         ),
         _ => String::new(),
     };
-    let failed =
+    let mut failed =
         est.tight_error.as_ref().map_or(String::new(), |e| format!("; the tighter pair failed ({e})"));
+    if let (Some(e), Some(_)) = (&est.companion_error, est.estimated_error) {
+        failed.push_str(&format!("; the companion run failed ({e})"));
+    }
     let Some(e) = est.estimated_error else {
         let why = match (&est.companion_error, est.companion_difference, est.step_companion_difference) {
             (Some(err), _, _) => format!("the companion run failed ({err})"),
