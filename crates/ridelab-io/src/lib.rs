@@ -6,7 +6,13 @@
 //! or is interrupted while writing leaves no partial file behind. The
 //! temporary sibling comes from the `tempfile` crate (unique name in the
 //! same directory, removed if it is not persisted).
+//!
+//! [`journal`]: the one kind of file ridelab appends to instead (a study's
+//! `points.jsonl`): whole lines, each in one write and synced, and a torn
+//! last line cut off on resume.
 #![deny(missing_docs)]
+
+pub mod journal;
 
 use std::io::{self, Write};
 use std::path::Path;

@@ -4,17 +4,20 @@
 //! its shards as one study.
 //!
 //! `--out DIR` gets `study.toml` (the study as read, its vehicle path made
-//! absolute), `points.jsonl` (one JSON object per finished point, appended
-//! and flushed as each finishes, in the order they finish; pandas reads it
-//! with `read_json(path, lines=True)`, polars with `read_ndjson`) and, at
-//! the end, `study.json` (what `--json` prints), `report.html` and its
-//! figures. `--resume` continues a study in its `--out` folder without
-//! running a point twice.
+//! absolute), `points.jsonl` (one JSON object per finished point, each
+//! appended as one line in a single write and synced as it finishes, in the
+//! order they finish; pandas reads it with `read_json(path, lines=True)`,
+//! polars with `read_ndjson`; [`design::journal`]) and, at the end,
+//! `study.json` (what `--json` prints), `report.html` and its figures.
+//! `--resume` continues a study in its `--out` folder without running a
+//! point twice: a torn last line (a kill during a write) is cut off the
+//! file and its point runs again; any other line that is not one of the
+//! study's points is an error naming the file and the line.
 
 use anyhow::Context;
+use ridelab_study::design::journal::{self, PointJournal, RecordedPoints};
 use ridelab_study::design::spec::StudyFile;
-use ridelab_study::design::{self, Point, RunOptions, Study, StudyReport};
-use std::io::Write;
+use ridelab_study::design::{self, Point, RunOptions, Study, StudyError, StudyReport};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 use std::sync::Mutex;
@@ -100,24 +103,22 @@ fn usage(e: impl std::fmt::Display) -> anyhow::Error {
     anyhow::Error::new(super::UsageError(e.to_string()))
 }
 
-/// The points of `DIR/points.jsonl` (a torn last line, from a kill, is dropped).
-fn read_points(dir: &Path) -> anyhow::Result<Vec<Point>> {
-    let path = dir.join("points.jsonl");
-    let text = match std::fs::read_to_string(&path) {
-        Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
-        Err(e) => crate::usage!("{}: cannot read: {e}", path.display()),
-    };
-    let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
-    let mut points = Vec::new();
-    for (i, line) in lines.iter().enumerate() {
-        match serde_json::from_str::<Point>(line) {
-            Ok(p) => points.push(p),
-            Err(_) if i + 1 == lines.len() && !text.ends_with('\n') => {}
-            Err(e) => crate::usage!("{}: line {}: not a point: {e}", path.display(), i + 1),
-        }
+/// The points of `DIR/points.jsonl`, checked against `study` (bad input:
+/// exit code 2); a torn last line is reported (`what` it means here) and
+/// left out.
+fn read_points(study: &Study, dir: &Path, what: &str) -> anyhow::Result<RecordedPoints> {
+    let path = dir.join(journal::FILE);
+    let recorded = journal::read(&path).map_err(usage)?;
+    journal::check(study, &path, &recorded).map_err(usage)?;
+    if let Some(t) = recorded.torn {
+        eprintln!(
+            "note: {}: line {} is cut short ({} bytes: a write interrupted by a kill or a crash); {what}",
+            path.display(),
+            t.line,
+            t.bytes
+        );
     }
-    Ok(points)
+    Ok(recorded)
 }
 
 /// The study recorded in an --out folder.
@@ -162,14 +163,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("--threads")?;
     }
     let mut done = Vec::new();
+    let mut resumed = None;
     if let Some(dir) = &args.out {
-        let points = dir.join("points.jsonl");
+        let points = dir.join(journal::FILE);
         if args.resume {
             let recorded = recorded_study(dir)?;
             if recorded.file != study.file {
                 crate::usage!("--resume: {} holds another study than {}", dir.display(), file.display());
             }
-            done = read_points(dir)?;
+            resumed = Some(read_points(&study, dir, "cut off, its point runs again")?);
         } else if points.exists() {
             crate::usage!(
                 "--out {}: already holds a study's points; --resume to continue it, or choose another folder",
@@ -183,17 +185,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         ridelab_io::write_atomic::<anyhow::Error>(&path, |w| Ok(w.write_all(toml_text.as_bytes())?))
             .with_context(|| format!("writing {}", path.display()))?;
     }
-    let writer = match &args.out {
-        Some(dir) => {
-            let path = dir.join("points.jsonl");
-            let f = std::fs::OpenOptions::new()
-                .create(true)
-                .append(true)
-                .open(&path)
-                .with_context(|| format!("opening {}", path.display()))?;
-            Some(Mutex::new((f, path)))
+    // The journal: on resume its torn tail is cut off (and the cut synced)
+    // before the first new point is appended.
+    let writer = match (&args.out, resumed) {
+        (Some(dir), Some(recorded)) => {
+            let j = PointJournal::resume(&dir.join(journal::FILE), &recorded)?;
+            done = recorded.into_points();
+            Some(Mutex::new(j))
         }
-        None => None,
+        (Some(dir), None) => Some(Mutex::new(PointJournal::create(&dir.join(journal::FILE))?)),
+        (None, _) => None,
     };
     let failed_write: Mutex<Option<String>> = Mutex::new(None);
     let cancel = super::long_run::ctrl_c_flag()?;
@@ -203,17 +204,27 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let on_point = |p: &Point| {
         bar.inc(1);
         if let Some(w) = &writer {
-            let mut g = w.lock().expect("the points file");
-            let line = serde_json::to_string(p).expect("a point serialises");
-            if let Err(e) = writeln!(g.0, "{line}").and_then(|()| g.0.flush()) {
-                *failed_write.lock().expect("flag") = Some(format!("writing {}: {e}", g.1.display()));
-                cancel.store(true, Ordering::SeqCst);
+            let mut j = w.lock().expect("the points file");
+            let mut failed = failed_write.lock().expect("flag");
+            // After a failed write nothing more is appended: the journal
+            // keeps whole points only.
+            if failed.is_none() {
+                if let Err(e) = j.append(p) {
+                    *failed = Some(e.to_string());
+                    cancel.store(true, Ordering::SeqCst);
+                }
             }
         }
     };
     let opts =
         RunOptions { done, shard: args.shard, on_point: Some(&on_point), cancel: Some(cancel.clone()) };
-    let report = design::run(&study, &opts).map_err(usage)?;
+    let report = design::run(&study, &opts).map_err(|e| match (&e, &args.out) {
+        // A resumed optimisation or fit that does not replay its journal.
+        (StudyError::Replayed { .. }, Some(dir)) => {
+            usage(format!("{}: {e}", dir.join(journal::FILE).display()))
+        }
+        _ => usage(e),
+    })?;
     bar.finish_and_clear();
     if let Some(e) = failed_write.lock().expect("flag").take() {
         anyhow::bail!("{e}; the points written so far are kept (--resume continues)");
@@ -233,11 +244,26 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 fn merge(dirs: &[PathBuf], json: bool, out: Option<&Path>) -> anyhow::Result<()> {
     let study = recorded_study(&dirs[0])?;
     let mut shards = Vec::new();
+    // Each point's journal and line, to name both when a point is in two shards.
+    let mut seen: std::collections::BTreeMap<usize, (PathBuf, usize)> = Default::default();
     for d in dirs {
         if recorded_study(d)?.file != study.file {
             crate::usage!("merge: {} holds another study than {}", d.display(), dirs[0].display());
         }
-        shards.push(read_points(d)?);
+        let recorded =
+            read_points(&study, d, "left out (`study --resume` in that folder runs its point again)")?;
+        let path = d.join(journal::FILE);
+        for (line, p) in &recorded.points {
+            if let Some((first, first_line)) = seen.insert(p.index, (path.clone(), *line)) {
+                crate::usage!(
+                    "merge: {}: line {line}: point {} is also in {} (line {first_line}): a point is in two shards",
+                    path.display(),
+                    p.index,
+                    first.display()
+                );
+            }
+        }
+        shards.push(recorded.into_points());
     }
     let report = design::merge(&study, shards).map_err(usage)?;
     finish(&study, &report, json, out)

@@ -11,7 +11,7 @@
 //! fit is exact and the spread is not estimable), converted from the unit
 //! cube to each parameter's unit.
 
-use super::{summarise, Point, RunOptions, Study, StudyReport};
+use super::{summarise, Point, RunOptions, Study, StudyError, StudyReport};
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 use rayon::prelude::*;
@@ -19,6 +19,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::sync::atomic::Ordering;
+use std::sync::Mutex;
 
 /// Forward-difference step of the Jacobian, in the unit cube.
 pub const FD_STEP: f64 = 1e-3;
@@ -54,6 +55,9 @@ struct Evaluator<'a> {
     study: &'a Study,
     opts: &'a RunOptions<'a>,
     points: Vec<Point>,
+    /// Set when a resumed point is not the one asked for at its index;
+    /// nothing runs after that.
+    replay_error: Mutex<Option<StudyError>>,
 }
 
 impl Evaluator<'_> {
@@ -68,11 +72,14 @@ impl Evaluator<'_> {
                 let values: Vec<Value> =
                     u.iter().zip(&f.parameter).map(|(u, p)| Value::from(p.at(*u))).collect();
                 let index = base + k;
-                let expected: BTreeMap<String, Value> =
-                    self.study.paths.iter().map(|p| p.to_string()).zip(values.iter().cloned()).collect();
-                if let Some(p) = self.opts.done.iter().find(|p| p.index == index && p.parameters == expected)
-                {
-                    return p.clone();
+                if let Some(p) = self.opts.done.iter().find(|p| p.index == index) {
+                    if p.parameters == self.study.parameters_of(&values) {
+                        return p.clone();
+                    }
+                    self.replay_error.lock().expect("replay").get_or_insert(StudyError::Replayed { index });
+                }
+                if self.replay_error.lock().expect("replay").is_some() {
+                    return Point::pending(index, &[], "cancelled");
                 }
                 let p = self.study.evaluate(index, &values);
                 if let Some(cb) = self.opts.on_point {
@@ -87,6 +94,7 @@ impl Evaluator<'_> {
 
     fn cancelled(&self) -> bool {
         self.opts.cancel.as_ref().is_some_and(|c| c.load(Ordering::SeqCst))
+            || self.replay_error.lock().expect("replay").is_some()
     }
 }
 
@@ -124,16 +132,26 @@ fn jacobian(ev: &mut Evaluator<'_>, u: &[f64], r0: &[f64]) -> Option<Mat<f64>> {
     Some(Mat::from_fn(r0.len(), d, |i, k| (cols[k][i] - r0[i]) / steps[k]))
 }
 
-/// Runs a fit.
-pub fn fit(study: &Study, opts: &RunOptions<'_>) -> StudyReport {
+/// Runs a fit; refuses resumed points that are not the ones it asks for
+/// ([`StudyError::Replayed`]).
+pub fn fit(study: &Study, opts: &RunOptions<'_>) -> Result<StudyReport, StudyError> {
+    let mut ev = Evaluator { study, opts, points: Vec::new(), replay_error: Mutex::new(None) };
+    let report = fit_with(&mut ev);
+    match ev.replay_error.into_inner().expect("replay") {
+        Some(e) => Err(e),
+        None => Ok(report),
+    }
+}
+
+fn fit_with(ev: &mut Evaluator<'_>) -> StudyReport {
+    let study = ev.study;
     let f = &study.file;
     let d = f.parameter.len();
     let max_runs = f.study.max_runs.unwrap_or(60);
-    let mut ev = Evaluator { study, opts, points: Vec::new() };
     let mut u: Vec<f64> = f.parameter.iter().map(|p| p.initial.map_or(0.5, |x| p.unit_of(x))).collect();
     let first = ev.run(std::slice::from_ref(&u));
     let Some(mut r) = residuals(study, &first[0]) else {
-        let mut rep = summarise(study, ev.points, 1, None);
+        let mut rep = summarise(study, std::mem::take(&mut ev.points), 1, None);
         rep.note = Some("the starting point's run failed; nothing to fit from".into());
         return rep;
     };
@@ -141,7 +159,7 @@ pub fn fit(study: &Study, opts: &RunOptions<'_>) -> StudyReport {
     let mut stopped = format!("the run budget (max_runs = {max_runs})");
     let mut jac: Option<(Vec<f64>, Mat<f64>)> = None;
     while ev.points.len() + d < max_runs && !ev.cancelled() {
-        let Some(j) = jacobian(&mut ev, &u, &r) else {
+        let Some(j) = jacobian(ev, &u, &r) else {
             stopped = "a run of the Jacobian failed".into();
             break;
         };
@@ -186,7 +204,7 @@ pub fn fit(study: &Study, opts: &RunOptions<'_>) -> StudyReport {
     }
     // The Jacobian at the best point, for the uncertainty (d more runs, past the budget if need be).
     if jac.as_ref().is_none_or(|(at, _)| *at != u) && !ev.cancelled() {
-        if let Some(j) = jacobian(&mut ev, &u, &r) {
+        if let Some(j) = jacobian(ev, &u, &r) {
             jac = Some((u.clone(), j));
         }
     }
@@ -242,7 +260,7 @@ pub fn fit(study: &Study, opts: &RunOptions<'_>) -> StudyReport {
         objective: sum_sq(&r),
         constraints: BTreeMap::new(),
     };
-    let mut rep = summarise(study, ev.points, n, None);
+    let mut rep = summarise(study, std::mem::take(&mut ev.points), n, None);
     rep.best = Some(best_point);
     rep.fit = Some(report);
     rep

@@ -16,10 +16,13 @@
 //! - [`sobol_indices`]: Saltelli's design and the Saltelli/Jansen estimators.
 //! - [`builtin`]: the studies shipped with ridelab.
 //! - [`fit`]: least-squares fitting to targets (Levenberg-Marquardt).
+//! - [`journal`]: `points.jsonl`, the points as they finish, read back to
+//!   resume or merge.
 //! - [`report`]: the study's `report.html` and figures.
 
 pub mod builtin;
 pub mod fit;
+pub mod journal;
 pub mod report;
 pub mod sobol_indices;
 pub mod spec;
@@ -233,6 +236,16 @@ pub enum StudyError {
     /// Resumed or merged points do not belong to this study.
     #[error("{0}")]
     Points(String),
+    /// A resumed optimisation or fit asked for another point than the one
+    /// recorded at this index (the recorded points are another study's,
+    /// or another ridelab version's).
+    #[error(
+        "recorded point {index} has other parameters than this study's point {index}: another study's points"
+    )]
+    Replayed {
+        /// The point's index.
+        index: usize,
+    },
 }
 
 /// A checked study: its file, base scenario (vehicle loaded once, inline)
@@ -426,6 +439,11 @@ impl Study {
         self.evaluate(0, &[])
     }
 
+    /// A point's parameters as it records them: path -> value.
+    pub fn parameters_of(&self, values: &[Value]) -> BTreeMap<String, Value> {
+        self.paths.iter().map(|p| p.to_string()).zip(values.iter().cloned()).collect()
+    }
+
     /// Runs the point at `index` with `values`.
     pub fn evaluate(&self, index: usize, values: &[Value]) -> Point {
         let params: Vec<(ParamPath, Value)> =
@@ -460,7 +478,8 @@ pub const COMPACTION_METRICS: &[&str] = &[
     "mode_index",
 ];
 
-/// A compaction report as a point's scalar metrics ([`COMPACTION_METRICS`]).
+/// A compaction report as a point's scalar metrics ([`COMPACTION_METRICS`]);
+/// a value that is not finite is left out.
 pub fn compaction_metrics(c: &crate::compaction::CompactionReport) -> BTreeMap<String, f64> {
     let mode_index = f64::from(c.mode as u8);
     let mut m: BTreeMap<String, f64> = [
@@ -480,6 +499,10 @@ pub fn compaction_metrics(c: &crate::compaction::CompactionReport) -> BTreeMap<S
     if let Some(k) = c.soil_stiffness_n_per_m {
         m.insert("soil_stiffness_n_per_m".into(), k);
     }
+    // JSON has no NaN or infinity (serde_json writes `null`, which no longer
+    // reads back as a number): a value that is not finite is left out, as
+    // `scalars` leaves it out of the responses, so the point reads back.
+    m.retain(|_, v| v.is_finite());
     m
 }
 
@@ -690,7 +713,7 @@ pub fn run(study: &Study, opts: &RunOptions<'_>) -> Result<StudyReport, StudyErr
                 "--shard: a fit's runs depend on each other; it cannot be cut into shards".into(),
             ));
         }
-        return Ok(fit::fit(study, opts));
+        return fit::fit(study, opts);
     }
     let design = study.design();
     let planned = design.len();
@@ -729,9 +752,7 @@ pub fn check_point(study: &Study, design: &[Vec<Value>], p: &Point) -> Result<()
             design.len()
         )));
     };
-    let expected: BTreeMap<String, Value> =
-        study.paths.iter().map(|p| p.to_string()).zip(values.iter().cloned()).collect();
-    if expected != p.parameters {
+    if study.parameters_of(values) != p.parameters {
         return Err(StudyError::Points(format!(
             "point {} has other parameters than this study's point {}: another study's points",
             p.index, p.index
@@ -759,6 +780,7 @@ fn optimise(study: &Study, opts: &RunOptions<'_>) -> Result<StudyReport, StudyEr
     let points: Mutex<Vec<Point>> = Mutex::new(Vec::new());
     let memo: Mutex<Vec<(Vec<f64>, Evaluated)>> = Mutex::new(Vec::new());
     let done = &opts.done;
+    let replay_error: Mutex<Option<StudyError>> = Mutex::new(None);
     let max_runs = f.study.max_runs.unwrap_or(60);
     let eval = |u: &[f64]| -> Evaluated {
         if let Some((_, r)) = memo.lock().expect("memo").iter().find(|(x, _)| x.as_slice() == u) {
@@ -767,11 +789,15 @@ fn optimise(study: &Study, opts: &RunOptions<'_>) -> Result<StudyReport, StudyEr
         let values: Vec<Value> =
             u.iter().zip(&f.parameter).map(|(u, p)| Value::from(p.at(u.clamp(0.0, 1.0)))).collect();
         let index = points.lock().expect("points").len();
+        let stopped = replay_error.lock().expect("replay").is_some()
+            || opts.cancel.as_ref().is_some_and(|c| c.load(Ordering::SeqCst));
         let p = match done.iter().find(|p| p.index == index) {
-            Some(p) => p.clone(),
-            None if opts.cancel.as_ref().is_some_and(|c| c.load(Ordering::SeqCst)) => {
+            Some(p) if p.parameters == study.parameters_of(&values) => p.clone(),
+            Some(_) => {
+                replay_error.lock().expect("replay").get_or_insert(StudyError::Replayed { index });
                 Point::pending(index, &[], "cancelled")
             }
+            None if stopped => Point::pending(index, &[], "cancelled"),
             None => {
                 let p = study.evaluate(index, &values);
                 if let Some(cb) = opts.on_point {
@@ -823,6 +849,9 @@ fn optimise(study: &Study, opts: &RunOptions<'_>) -> Result<StudyReport, StudyEr
     };
     drop(cons_refs);
     drop(cons);
+    if let Some(e) = replay_error.lock().expect("replay").take() {
+        return Err(e);
+    }
     let points = std::mem::take(&mut *points.lock().expect("points"));
     let planned = points.len();
     Ok(summarise(study, points, planned, Some(optimiser)))
