@@ -183,6 +183,11 @@ const CASES: &[Case] = &[
     Case { name: "preset_unknown_subcommand", args: &["preset", "show"], code: 2, line: "unrecognized subcommand 'show'" },
     Case { name: "no_subcommand", args: &[], code: 2, line: "Ride vibration of construction machinery, and whole-body vibration to ISO 2631-1" },
     Case { name: "unknown_subcommand", args: &["run"], code: 2, line: "unrecognized subcommand 'run'" },
+    // Journals (study points)
+    Case { name: "journal_line_not_a_point", args: &["study", "journal_bad_line/study.toml", "--out", "journal_bad_line", "--resume"], code: 2, line: "journal_bad_line/points.jsonl: line 2, column 77: not a point: expected `,` or `}` (a whole line, not a torn write; remove it and --resume runs its point again)" },
+    Case { name: "journal_point_twice", args: &["study", "journal_twice/study.toml", "--out", "journal_twice", "--resume"], code: 2, line: "journal_twice/points.jsonl: line 3: point 0 again (first on line 1); remove both lines and --resume runs it again" },
+    Case { name: "journal_other_study", args: &["study", "journal_other_study/study.toml", "--out", "journal_other_study", "--resume"], code: 2, line: "journal_other_study/points.jsonl: line 1: point 0 has other parameters than this study's point 0: another study's points" },
+    Case { name: "journal_merge_point_in_two_shards", args: &["study", "merge", "journal_shard", "journal_shard"], code: 2, line: "merge: journal_shard/points.jsonl: line 1: point 0 is also in journal_shard/points.jsonl (line 1): a point is in two shards" },
 ];
 
 /// The data folder copied to a fresh scratch directory, removed on drop.
@@ -194,11 +199,23 @@ impl Scratch {
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).expect("create scratch dir");
         let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bad-input");
-        for e in std::fs::read_dir(&data).expect("tests/data/bad-input") {
-            let e = e.expect("dir entry");
-            std::fs::copy(e.path(), dir.join(e.file_name())).expect("copy fixture");
-        }
+        copy_dir(&data, &dir);
         Scratch(dir)
+    }
+}
+
+/// Copies the files of `from` into `to`, and its folders (a study's --out
+/// folder) with theirs.
+fn copy_dir(from: &Path, to: &Path) {
+    for e in std::fs::read_dir(from).expect("tests/data/bad-input") {
+        let e = e.expect("dir entry");
+        let target = to.join(e.file_name());
+        if e.file_type().expect("file type").is_dir() {
+            std::fs::create_dir_all(&target).expect("create fixture folder");
+            copy_dir(&e.path(), &target);
+        } else {
+            std::fs::copy(e.path(), target).expect("copy fixture");
+        }
     }
 }
 
