@@ -168,3 +168,33 @@ fn a_study_killed_with_sigkill_resumes_to_the_uninterrupted_points() {
     assert_eq!(resumed["points"], whole["points"]);
     assert_eq!(points(&killed), points(&full));
 }
+
+/// A point's text may hold any character (a failed point's error, a
+/// connection's name); a kill can cut the last line inside one. That is a
+/// torn line like any other: cut off, its point run again, the other lines
+/// read (the journal is not refused as "not UTF-8").
+#[test]
+fn a_line_torn_inside_a_character_is_cut_off_like_any_other() {
+    let s = Scratch::new("utf8");
+    let f = s.path("sweep.toml");
+    std::fs::write(&f, sweep()).unwrap();
+    let f = f.display().to_string();
+    let full = s.path("full");
+    let whole = json(&ridelab(&["study", &f, "--json", "--out", &full.display().to_string()]));
+    let text = std::fs::read_to_string(full.join("points.jsonl")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    // The second line as a failed point whose error reads "über", cut after
+    // the first byte of the "ü".
+    let failed = lines[1].replace(r#""status":"ok""#, r#""status":"failed: über""#);
+    let cut = failed.find('ü').unwrap() + 1;
+    let d = s.path("cut");
+    std::fs::create_dir_all(&d).unwrap();
+    std::fs::copy(full.join("study.toml"), d.join("study.toml")).unwrap();
+    let mut bytes = format!("{}\n", lines[0]).into_bytes();
+    bytes.extend_from_slice(&failed.as_bytes()[..cut]);
+    std::fs::write(d.join("points.jsonl"), &bytes).unwrap();
+    let d = d.display().to_string();
+    let resumed = json(&ridelab(&["study", &f, "--json", "--out", &d, "--resume"]));
+    assert_eq!(resumed["points"], whole["points"]);
+    assert_eq!(points(Path::new(&d)), points(&full));
+}
