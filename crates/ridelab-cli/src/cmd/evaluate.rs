@@ -429,8 +429,16 @@ fn render_shocks(r: &mut String, s: &ShockAssessment) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Writes the PSD CSV atomically (`ridelab_io::write_atomic`: a killed or
+/// failed write leaves the old file, or none).
 fn write_psd(path: &PathBuf, channels: &[(String, ChannelPlace, ChannelEvaluation)]) -> anyhow::Result<()> {
-    let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
+    ridelab_io::write_atomic(path, |f| write_psd_csv(f, channels))
+}
+
+fn write_psd_csv(
+    f: &mut dyn Write,
+    channels: &[(String, ChannelPlace, ChannelEvaluation)],
+) -> anyhow::Result<()> {
     let mut header = vec!["frequency [Hz]".to_string()];
     for (name, place, _) in channels {
         let unit = if place.axis.is_rotational() { "(rad/s^2)^2/Hz" } else { "(m/s^2)^2/Hz" };
@@ -443,7 +451,6 @@ fn write_psd(path: &PathBuf, channels: &[(String, ChannelPlace, ChannelEvaluatio
         row.extend(channels.iter().map(|c| format!("{:e}", c.2.psd.density[k])));
         writeln!(f, "{}", row.join(","))?;
     }
-    f.flush()?;
     Ok(())
 }
 
