@@ -115,7 +115,12 @@ fn study_summarise(portable: &str, points: Vec<String>) -> PyResult<String> {
     let study = study_of(portable)?;
     let points: Vec<Point> = points
         .iter()
-        .map(|p| serde_json::from_str(p).map_err(|e| Failure::Input(format!("not a point: {e}"))))
+        .enumerate()
+        .map(|(k, p)| {
+            serde_json::from_str(p).map_err(|e| {
+                Failure::Input(format!("points[{k}] (of {} sent): not a point: {e}", points.len()))
+            })
+        })
         .collect::<Result<_, _>>()?;
     let report = design::merge(&study, vec![points]).map_err(study_failure)?;
     Ok(serde_json::to_string(&report).map_err(|e| Failure::Run(e.to_string()))?)

@@ -213,3 +213,16 @@ metric = "weighted_rms"
     let e = design::run(&b, &RunOptions { done: whole.points.clone(), ..Default::default() }).unwrap_err();
     assert!(matches!(e, StudyError::Replayed { index: 0 }), "{e}");
 }
+
+/// `merge` (also the Python package's summary of gathered points) names the
+/// point it finds twice, and whether in one shard or in two.
+#[test]
+fn merge_names_a_point_found_twice() {
+    let study = sweep("[8000.0]");
+    let points = design::run(&study, &RunOptions::default()).unwrap().points;
+    let e = design::merge(&study, vec![points.clone(), points.clone()]).unwrap_err();
+    assert_eq!(e.to_string(), "point 0 is in two shards (shards 1 and 2)");
+    let twice = vec![points[1].clone(), points[0].clone(), points[1].clone()];
+    let e = design::merge(&study, vec![twice]).unwrap_err();
+    assert_eq!(e.to_string(), "point 1 is twice in shard 1");
+}

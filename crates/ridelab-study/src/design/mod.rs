@@ -861,15 +861,17 @@ fn optimise(study: &Study, opts: &RunOptions<'_>) -> Result<StudyReport, StudyEr
 /// duplicated point.
 pub fn merge(study: &Study, shards: Vec<Vec<Point>>) -> Result<StudyReport, StudyError> {
     let design = study.design();
-    let mut all: BTreeMap<usize, Point> = BTreeMap::new();
+    let mut all: BTreeMap<usize, (usize, Point)> = BTreeMap::new();
     for (s, points) in shards.into_iter().enumerate() {
         for p in points {
             check_point(study, &design, &p)?;
-            if all.insert(p.index, p).is_some() {
-                return Err(StudyError::Points(format!(
-                    "a point is in two shards (found again in shard {})",
-                    s + 1
-                )));
+            let index = p.index;
+            if let Some((first, _)) = all.insert(index, (s + 1, p)) {
+                return Err(StudyError::Points(if first == s + 1 {
+                    format!("point {index} is twice in shard {first}")
+                } else {
+                    format!("point {index} is in two shards (shards {first} and {})", s + 1)
+                }));
             }
         }
     }
@@ -880,7 +882,7 @@ pub fn merge(study: &Study, shards: Vec<Vec<Point>>) -> Result<StudyReport, Stud
             design.len()
         )));
     }
-    Ok(summarise(study, all.into_values().collect(), design.len(), None))
+    Ok(summarise(study, all.into_values().map(|(_, p)| p).collect(), design.len(), None))
 }
 
 #[cfg(test)]
