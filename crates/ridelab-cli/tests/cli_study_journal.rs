@@ -198,3 +198,34 @@ fn a_line_torn_inside_a_character_is_cut_off_like_any_other() {
     assert_eq!(resumed["points"], whole["points"]);
     assert_eq!(points(Path::new(&d)), points(&full));
 }
+
+/// A write that fails (here the file-size limit with SIGXFSZ ignored, so
+/// that the write returns an error, as on a full disk) stops the study with
+/// exit code 1 and a message naming the journal; the partial line is cut
+/// back off and nothing more is appended, so the journal holds whole points
+/// only, and `--resume` (without the limit) completes the study.
+#[test]
+fn a_failed_write_leaves_whole_points_only_and_resume_completes_the_study() {
+    let s = Scratch::new("efbig");
+    let f = s.path("sweep.toml");
+    std::fs::write(&f, sweep()).unwrap();
+    let f = f.display().to_string();
+    let full = s.path("full");
+    let whole = json(&ridelab(&["study", &f, "--json", "--out", &full.display().to_string()]));
+    let d = s.path("limited").display().to_string();
+    let o = Command::new("sh")
+        .args(["-c", r#"trap '' XFSZ; ulimit -f 8; exec "$0" "$@""#])
+        .arg(env!("CARGO_BIN_EXE_ridelab"))
+        .args(["study", &f, "--out", &d])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("points.jsonl: cannot write: File too large"), "{stderr}");
+    assert!(stderr.contains("the points written so far are kept (--resume continues)"), "{stderr}");
+    let kept = points(Path::new(&d));
+    assert!(!kept.is_empty() && kept.len() < 6, "{} whole points kept", kept.len());
+    let resumed = json(&ridelab(&["study", &f, "--json", "--out", &d, "--resume"]));
+    assert_eq!(resumed["points"], whole["points"]);
+    assert_eq!(points(Path::new(&d)), points(&full));
+}

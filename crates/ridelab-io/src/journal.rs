@@ -87,13 +87,15 @@ impl Journal {
     pub fn resume(path: &Path, recorded: &Recorded) -> io::Result<Self> {
         let file = OpenOptions::new().create(true).append(true).open(path)?;
         let len = file.metadata()?.len();
+        let read_len = recorded.whole_len + recorded.torn.map_or(0, |t| t.bytes);
+        if len != read_len {
+            // Only the torn tail that was read is cut, never a record
+            // another process appended since.
+            return Err(io::Error::other(format!(
+                "{len} bytes long, {read_len} when it was read: another process is writing it"
+            )));
+        }
         if len != recorded.whole_len {
-            if len < recorded.whole_len {
-                return Err(io::Error::other(format!(
-                    "shorter ({len} bytes) than when it was read ({} bytes): another process changed it",
-                    recorded.whole_len
-                )));
-            }
             file.set_len(recorded.whole_len)?;
             file.sync_all()?;
         }
@@ -192,6 +194,19 @@ mod tests {
             }
             assert_eq!(std::fs::read(&p).unwrap(), whole, "cut at {cut}");
         }
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn a_journal_that_grew_since_it_was_read_is_not_cut() {
+        let d = scratch("grew");
+        let p = d.join("j.jsonl");
+        std::fs::write(&p, "a\nb").unwrap();
+        let r = read(&p).unwrap();
+        std::fs::write(&p, "a\nb\nc\n").unwrap();
+        let e = Journal::resume(&p, &r).unwrap_err();
+        assert_eq!(e.to_string(), "6 bytes long, 3 when it was read: another process is writing it");
+        assert_eq!(std::fs::read(&p).unwrap(), b"a\nb\nc\n");
         let _ = std::fs::remove_dir_all(&d);
     }
 
