@@ -3,9 +3,13 @@
 //! writes whole (those go through [`crate::write_atomic`]).
 //!
 //! A record is one line, appended with a single `write` of the record and
-//! its newline and synced to disk before the next one. A process killed
-//! while appending can therefore leave only an unterminated last fragment:
-//! a *torn tail*. [`read`] reports it and keeps it out of the records;
+//! its newline: a process killed while appending can therefore leave only
+//! an unterminated last fragment, a *torn tail* (the operating system keeps
+//! what was written; a kill loses nothing already appended). The data are
+//! also synced to disk at most [`SYNC_INTERVAL`] apart and when the journal
+//! is closed, so that a power cut loses at most that much (the lost records
+//! are run again on resume) without a sync per record (a few ms each, as
+//! much as a short point's run). [`read`] reports it and keeps it out of the records;
 //! [`Journal::resume`] cuts the file back to the end of its last whole
 //! record (`ftruncate` and `fsync`) before anything more is appended. The
 //! cut removes only bytes after the last newline, so a second crash during
@@ -18,6 +22,10 @@
 use std::fs::{File, OpenOptions};
 use std::io::{self, Write};
 use std::path::Path;
+use std::time::{Duration, Instant};
+
+/// The longest time between two syncs of a journal's data to disk.
+pub const SYNC_INTERVAL: Duration = Duration::from_secs(1);
 
 /// What a journal file holds.
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
@@ -78,6 +86,10 @@ pub struct Journal {
     file: File,
     /// The file's length after the last whole record, bytes.
     len: u64,
+    /// When the data were last synced to disk.
+    synced: Instant,
+    /// True when records were appended since.
+    dirty: bool,
 }
 
 impl Journal {
@@ -99,21 +111,22 @@ impl Journal {
             file.set_len(recorded.whole_len)?;
             file.sync_all()?;
         }
-        Ok(Self { file, len: recorded.whole_len })
+        Ok(Self { file, len: recorded.whole_len, synced: Instant::now(), dirty: false })
     }
 
     /// Creates a new, empty journal at `path`; refuses (`AlreadyExists`)
     /// when there is a file there already.
     pub fn create(path: &Path) -> io::Result<Self> {
         let file = OpenOptions::new().create_new(true).append(true).open(path)?;
-        Ok(Self { file, len: 0 })
+        Ok(Self { file, len: 0, synced: Instant::now(), dirty: false })
     }
 
     /// Appends `record` (one line, no newline in it) and its newline in a
-    /// single write, then syncs the data to disk. On a failure the file is
-    /// cut back to its length before the call (best effort: a fragment it
-    /// cannot remove is a torn tail, removed on resume), so a later record
-    /// never lands on a partial one.
+    /// single write; syncs the data to disk if the last sync is
+    /// [`SYNC_INTERVAL`] ago. On a failure the file is cut back to its
+    /// length before the call (best effort: a fragment it cannot remove is
+    /// a torn tail, removed on resume), so a later record never lands on a
+    /// partial one.
     pub fn append(&mut self, record: &[u8]) -> io::Result<()> {
         if record.contains(&b'\n') {
             return Err(io::Error::new(io::ErrorKind::InvalidInput, "a journal record holds a newline"));
@@ -121,9 +134,14 @@ impl Journal {
         let mut line = Vec::with_capacity(record.len() + 1);
         line.extend_from_slice(record);
         line.push(b'\n');
-        match self.file.write_all(&line).and_then(|()| self.file.sync_data()) {
+        let due = self.synced.elapsed() >= SYNC_INTERVAL;
+        match self.file.write_all(&line).and_then(|()| if due { self.file.sync_data() } else { Ok(()) }) {
             Ok(()) => {
                 self.len += line.len() as u64;
+                if due {
+                    self.synced = Instant::now();
+                }
+                self.dirty = !due;
                 Ok(())
             }
             Err(e) => {
@@ -131,6 +149,26 @@ impl Journal {
                 Err(e)
             }
         }
+    }
+}
+
+impl Journal {
+    /// Syncs the records appended since the last sync to disk.
+    pub fn sync(&mut self) -> io::Result<()> {
+        if self.dirty {
+            self.file.sync_data()?;
+            self.synced = Instant::now();
+            self.dirty = false;
+        }
+        Ok(())
+    }
+}
+
+impl Drop for Journal {
+    /// Syncs what is left to sync (an error here has no one to go to; call
+    /// [`Journal::sync`] to see it).
+    fn drop(&mut self) {
+        let _ = self.sync();
     }
 }
 

@@ -8,7 +8,7 @@
 //! same directory, removed if it is not persisted).
 //!
 //! [`journal`]: the one kind of file ridelab appends to instead (a study's
-//! `points.jsonl`): whole lines, each in one write and synced, and a torn
+//! `points.jsonl`): whole lines, each in one write, and a torn
 //! last line cut off on resume.
 #![deny(missing_docs)]
 

@@ -431,7 +431,10 @@ fn render_shocks(r: &mut String, s: &ShockAssessment) -> anyhow::Result<()> {
 
 /// Writes the PSD CSV atomically (`ridelab_io::write_atomic`: a killed or
 /// failed write leaves the old file, or none).
-fn write_psd(path: &std::path::Path, channels: &[(String, ChannelPlace, ChannelEvaluation)]) -> anyhow::Result<()> {
+fn write_psd(
+    path: &std::path::Path,
+    channels: &[(String, ChannelPlace, ChannelEvaluation)],
+) -> anyhow::Result<()> {
     ridelab_io::write_atomic(path, |f| write_psd_csv(f, channels))
 }
 

@@ -5,8 +5,8 @@
 //!
 //! `--out DIR` gets `study.toml` (the study as read, its vehicle path made
 //! absolute), `points.jsonl` (one JSON object per finished point, each
-//! appended as one line in a single write and synced as it finishes, in the
-//! order they finish; pandas reads it with `read_json(path, lines=True)`,
+//! appended as one line in a single write as it finishes, in the order they
+//! finish, synced to disk at most a second apart and at the end; pandas reads it with `read_json(path, lines=True)`,
 //! polars with `read_ndjson`; [`design::journal`]) and, at the end,
 //! `study.json` (what `--json` prints), `report.html` and its figures.
 //! `--resume` continues a study in its `--out` folder without running a
@@ -226,6 +226,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         _ => usage(e),
     })?;
     bar.finish_and_clear();
+    if let Some(w) = writer {
+        let mut j = w.into_inner().expect("the points file");
+        let mut failed = failed_write.lock().expect("flag");
+        if let (None, Err(e)) = (&*failed, j.sync()) {
+            *failed = Some(e.to_string());
+        }
+    }
     if let Some(e) = failed_write.lock().expect("flag").take() {
         anyhow::bail!("{e}; the points written so far are kept (--resume continues)");
     }

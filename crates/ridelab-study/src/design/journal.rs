@@ -1,6 +1,7 @@
 //! A study's journal, `points.jsonl` in its `--out` folder: one [`Point`]
 //! per line, appended as each point finishes ([`ridelab_io::journal`]: one
-//! write per line, synced), read back to resume or merge a study.
+//! write per line, synced to disk at most a second apart), read back to
+//! resume or merge a study.
 //!
 //! Reading it back: a whole line that is not a point, or a point recorded
 //! twice, is an error naming the file and the line (nothing is dropped in
@@ -173,10 +174,17 @@ impl PointJournal {
         Ok(Self { path: path.into(), journal })
     }
 
-    /// Appends one point as one line (a single write, synced).
+    /// Appends one point as one line (a single write).
     pub fn append(&mut self, p: &Point) -> Result<(), JournalError> {
         let line = serde_json::to_vec(p).expect("a point serialises");
         self.journal.append(&line).map_err(|source| JournalError::Write { path: self.path.clone(), source })
+    }
+
+    /// Syncs the points appended since the last sync to disk (appending
+    /// syncs at most [`ridelab_io::journal::SYNC_INTERVAL`] apart; closing
+    /// the journal syncs too, without a word on an error).
+    pub fn sync(&mut self) -> Result<(), JournalError> {
+        self.journal.sync().map_err(|source| JournalError::Write { path: self.path.clone(), source })
     }
 
     /// The journal's path.
