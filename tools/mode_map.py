@@ -14,9 +14,30 @@ import sys
 LETTER = {"contact": "C", "partial_uplift": "U", "double_jump": "D", "rocking": "R", "chaotic": "X"}
 
 
+def read_points(path):
+    """The points of a study's journal, as `ridelab study --resume` reads
+    it: a whole line that is not JSON is an error naming the line; an
+    unterminated last line (a study killed, or still running, while it
+    wrote it) is left out with a note."""
+    with open(path, "rb") as f:
+        data = f.read()
+    lines = data.split(b"\n")
+    torn = lines.pop()  # after the last newline: empty, or a torn line
+    if torn.strip():
+        print(f"note: {path}: line {len(lines) + 1} is cut short (a write interrupted); left out", file=sys.stderr)
+    points = []
+    for n, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            points.append(json.loads(line))
+        except ValueError as e:
+            sys.exit(f"{path}: line {n}: not a point: {e}")
+    return points
+
+
 def main(path):
-    with open(path) as f:
-        points = [json.loads(line) for line in f if line.strip()]
+    points = read_points(path)
     if not points:
         sys.exit(f"{path}: no points")
     names = list(points[0]["parameters"])
