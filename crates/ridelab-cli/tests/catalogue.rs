@@ -187,6 +187,7 @@ const CASES: &[Case] = &[
     Case { name: "journal_line_not_a_point", args: &["study", "journal_bad_line/study.toml", "--out", "journal_bad_line", "--resume"], code: 2, line: "journal_bad_line/points.jsonl: line 3, column 77: not a point: expected `,` or `}` (a whole line, not a torn write; remove it and --resume runs its point again)" },
     Case { name: "journal_point_twice", args: &["study", "journal_twice/study.toml", "--out", "journal_twice", "--resume"], code: 2, line: "journal_twice/points.jsonl: line 3: point 0 again (first on line 1); remove both lines and --resume runs it again" },
     Case { name: "journal_other_study", args: &["study", "journal_other_study/study.toml", "--out", "journal_other_study", "--resume"], code: 2, line: "journal_other_study/points.jsonl: line 1: point 0 has other parameters than this study's point 0: another study's points" },
+    Case { name: "journal_optimise_other_study", args: &["study", "journal_optimise_other/study.toml", "--out", "journal_optimise_other", "--resume"], code: 2, line: "journal_optimise_other/points.jsonl: recorded point 0 has other parameters than this study's point 0: another study's points" },
     Case { name: "journal_merge_point_in_two_shards", args: &["study", "merge", "journal_shard", "journal_shard"], code: 2, line: "merge: journal_shard/points.jsonl: line 1: point 0 is also in journal_shard/points.jsonl (line 1): a point is in two shards" },
 ];
 

@@ -121,6 +121,18 @@ fn resume_after_a_kill_cuts_the_torn_line_and_gives_the_uninterrupted_points() {
     for cut in cuts {
         let d = cut_copy(&s, &full, "cut", cut);
         let torn = !bytes[..cut].is_empty() && bytes[cut - 1] != b'\n';
+        // `merge` only reads: it notes the torn line, leaves it out, refuses
+        // the missing points and leaves the file as it was.
+        let o = ridelab(&["study", "merge", &d]);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "cut at {cut}: {stderr}");
+        assert!(stderr.contains("points missing"), "cut at {cut}: {stderr}");
+        assert_eq!(
+            stderr.contains("is cut short") && stderr.contains("left out"),
+            torn,
+            "cut at {cut}: {stderr}"
+        );
+        assert_eq!(std::fs::read(Path::new(&d).join("points.jsonl")).unwrap(), bytes[..cut], "cut at {cut}");
         let o = ridelab(&["study", &f, "--json", "--out", &d, "--resume"]);
         let first = json(&o);
         assert_eq!(first["points"], whole["points"], "cut at {cut}: first resume");

@@ -48,7 +48,8 @@ pub struct Args {
     /// Worker threads (default: all cores). Points do not depend on it.
     #[arg(long, value_name = "N")]
     threads: Option<usize>,
-    /// Continue the study in --out DIR: its finished points are kept, not run again.
+    /// Continue the study in --out DIR: its finished points are kept, not run again (a torn
+    /// last line of points.jsonl, from a kill, is cut off and its point run again).
     #[arg(long, requires = "out")]
     resume: bool,
     /// Run the K-th of N slices of the points (1-based; points i with i mod N = K-1),
