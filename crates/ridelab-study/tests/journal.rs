@@ -226,3 +226,51 @@ fn merge_names_a_point_found_twice() {
     let e = design::merge(&study, vec![twice]).unwrap_err();
     assert_eq!(e.to_string(), "point 1 is twice in shard 1");
 }
+
+/// A fit resumed from its own journal replays every recorded point without
+/// running one and gives the same report; a fit that starts elsewhere
+/// refuses that journal instead of running its points again under the
+/// recorded indices (which recorded a point twice).
+#[test]
+fn a_resumed_fit_replays_its_own_journal_and_refuses_another() {
+    let text = |initial: f64| {
+        format!(
+            r#"[study]
+kind = "fit"
+vehicle = "{}"
+mount = "soft"
+max_runs = 4
+[run]
+duration_s = 3.0
+settle_s = 1.0
+sample_rate_hz = 256.0
+speed_m_per_s = 3.0
+[[parameter]]
+path = "connection.seat_suspension.element.stiffness_n_per_m"
+range = [6000.0, 30000.0]
+initial = {initial}
+[[objective]]
+response = "seat_heave"
+metric = "weighted_rms"
+target = 0.5
+"#,
+            vehicle().display()
+        )
+    };
+    let study =
+        |t: String| Study::new(StudyFile::from_toml_str(&t, Path::new("f.toml")).unwrap(), "f.toml").unwrap();
+    let a = study(text(20000.0));
+    let whole = design::run(&a, &RunOptions::default()).unwrap();
+    assert!(whole.points.len() >= 2, "{} points", whole.points.len());
+    let ran = std::sync::atomic::AtomicUsize::new(0);
+    let cb = |_: &Point| {
+        ran.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+    };
+    let opts = RunOptions { done: whole.points.clone(), on_point: Some(&cb), ..Default::default() };
+    let resumed = design::run(&a, &opts).unwrap();
+    assert_eq!(ran.into_inner(), 0, "no point run again");
+    assert_eq!(serde_json::to_value(&resumed).unwrap(), serde_json::to_value(&whole).unwrap());
+    let b = study(text(10000.0));
+    let e = design::run(&b, &RunOptions { done: whole.points.clone(), ..Default::default() }).unwrap_err();
+    assert!(matches!(e, StudyError::Replayed { index: 0 }), "{e}");
+}
