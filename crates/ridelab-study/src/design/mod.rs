@@ -899,4 +899,27 @@ mod tests {
         }
         assert_eq!(x, latin_hypercube(50, 3, 9), "seeded");
     }
+
+    /// A compaction value that is not finite (JSON writes it as `null`)
+    /// is left out of the point, so that the point's journal line reads
+    /// back as a point.
+    #[test]
+    fn a_point_with_a_value_that_is_not_finite_reads_back() {
+        let mut c: crate::compaction::CompactionReport = serde_json::from_value(serde_json::json!({
+            "cmv": 0.0, "rmv": 0.0, "contact_fraction": 1.0, "contact_fraction_by_element": {},
+            "mode": "contact", "contact_loss_cycles": 0, "cycles": 10, "poincare_change": [0.0, 0.0, 0.0],
+            "period": null, "compression_amplitude_m": 0.0, "soil_stiffness_n_per_m": null,
+            "drum_mass_kg": 1000.0, "rule": "",
+            "drum_acceleration": {"fundamental_hz": 30.0, "fundamental_found": false, "cmv": 0.0,
+                "rmv": 0.0, "a_f": 0.0, "a_2f": 0.0, "a_half_f": 0.0, "harmonics": [], "periods": 0},
+        }))
+        .unwrap();
+        (c.cmv, c.rmv) = (f64::NAN, f64::INFINITY);
+        let mut p = Point::pending(0, &[], "ok");
+        p.compaction = compaction_metrics(&c);
+        assert!(!p.compaction.contains_key("cmv") && !p.compaction.contains_key("rmv"));
+        assert_eq!(p.compaction["cycles"], 10.0);
+        let line = serde_json::to_string(&p).unwrap();
+        assert_eq!(serde_json::from_str::<Point>(&line).unwrap(), p);
+    }
 }
