@@ -6,8 +6,9 @@
 //! `--out DIR` gets `study.toml` (the study as read, its vehicle path made
 //! absolute), `points.jsonl` (one JSON object per finished point, each
 //! appended as one line in a single write as it finishes, in the order they
-//! finish, synced to disk at most a second apart and at the end; pandas reads it with `read_json(path, lines=True)`,
-//! polars with `read_ndjson`; [`design::journal`]) and, at the end,
+//! finish, synced to disk at most a second apart and at the end; pandas
+//! reads it with `read_json(path, lines=True)`, polars with `read_ndjson`;
+//! [`design::journal`]) and, at the end,
 //! `study.json` (what `--json` prints), `report.html` and its figures.
 //! `--resume` continues a study in its `--out` folder without running a
 //! point twice: a torn last line (a kill during a write) is cut off the
