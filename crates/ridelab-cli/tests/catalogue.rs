@@ -192,6 +192,13 @@ const CASES: &[Case] = &[
     Case { name: "evaluate_static_stress_negative", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--iso2631-5", "--static-stress", "-1"], code: 2, line: "option --static-stress: must be a number of MPa >= 0, got -1" },
     Case { name: "evaluate_static_stress_at_strength", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--iso2631-5", "--static-stress", "5"], code: 2, line: "options --start-age, --exposure-years and --static-stress: at age 40 the male ultimate strength of Annex C falls to the static stress 5 MPa" },
     Case { name: "set_value_nan", args: &["simulate", "--vehicle", "car.toml", "--set", "connection.suspension.element.stiffness_n_per_m=nan", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "invalid value 'connection.suspension.element.stiffness_n_per_m=nan' for '--set <PATH=VALUE>': parameter path `connection.suspension.element.stiffness_n_per_m`: `nan` is not a finite number (NaN and infinities are refused)" },
+
+    // Journals (study points)
+    Case { name: "journal_line_not_a_point", args: &["study", "journal_bad_line/study.toml", "--out", "journal_bad_line", "--resume"], code: 2, line: "journal_bad_line/points.jsonl: line 3, column 77: not a point: expected `,` or `}` (a whole line, not a torn write; remove it and --resume runs its point again)" },
+    Case { name: "journal_point_twice", args: &["study", "journal_twice/study.toml", "--out", "journal_twice", "--resume"], code: 2, line: "journal_twice/points.jsonl: line 3: point 0 again (first on line 1); remove both lines and --resume runs it again" },
+    Case { name: "journal_other_study", args: &["study", "journal_other_study/study.toml", "--out", "journal_other_study", "--resume"], code: 2, line: "journal_other_study/points.jsonl: line 1: point 0 has other parameters than this study's point 0: another study's points" },
+    Case { name: "journal_optimise_other_study", args: &["study", "journal_optimise_other/study.toml", "--out", "journal_optimise_other", "--resume"], code: 2, line: "journal_optimise_other/points.jsonl: recorded point 0 has other parameters than this study's point 0: another study's points" },
+    Case { name: "journal_merge_point_in_two_shards", args: &["study", "merge", "journal_shard", "journal_shard"], code: 2, line: "merge: journal_shard/points.jsonl: line 1: point 0 is also in journal_shard/points.jsonl (line 1): a point is in two shards" },
 ];
 
 /// The data folder copied to a fresh scratch directory, removed on drop.
@@ -203,11 +210,23 @@ impl Scratch {
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).expect("create scratch dir");
         let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bad-input");
-        for e in std::fs::read_dir(&data).expect("tests/data/bad-input") {
-            let e = e.expect("dir entry");
-            std::fs::copy(e.path(), dir.join(e.file_name())).expect("copy fixture");
-        }
+        copy_dir(&data, &dir);
         Scratch(dir)
+    }
+}
+
+/// Copies the files of `from` into `to`, and its folders (a study's --out
+/// folder) with theirs.
+fn copy_dir(from: &Path, to: &Path) {
+    for e in std::fs::read_dir(from).expect("tests/data/bad-input") {
+        let e = e.expect("dir entry");
+        let target = to.join(e.file_name());
+        if e.file_type().expect("file type").is_dir() {
+            std::fs::create_dir_all(&target).expect("create fixture folder");
+            copy_dir(&e.path(), &target);
+        } else {
+            std::fs::copy(e.path(), target).expect("copy fixture");
+        }
     }
 }
 

@@ -16,10 +16,13 @@
 //! - [`sobol_indices`]: Saltelli's design and the Saltelli/Jansen estimators.
 //! - [`builtin`]: the studies shipped with ridelab.
 //! - [`fit`]: least-squares fitting to targets (Levenberg-Marquardt).
+//! - [`journal`]: `points.jsonl`, the points as they finish, read back to
+//!   resume or merge.
 //! - [`report`]: the study's `report.html` and figures.
 
 pub mod builtin;
 pub mod fit;
+pub mod journal;
 pub mod report;
 pub mod sobol_indices;
 pub mod spec;
@@ -293,6 +296,16 @@ pub enum StudyError {
     /// Resumed or merged points do not belong to this study.
     #[error("{0}")]
     Points(String),
+    /// A resumed optimisation or fit asked for another point than the one
+    /// recorded at this index (the recorded points are another study's,
+    /// or another ridelab version's).
+    #[error(
+        "recorded point {index} has other parameters than this study's point {index}: another study's points"
+    )]
+    Replayed {
+        /// The point's index.
+        index: usize,
+    },
 }
 
 /// A checked study: its file, base scenario (vehicle loaded once, inline)
@@ -486,6 +499,11 @@ impl Study {
         self.evaluate(0, &[])
     }
 
+    /// A point's parameters as it records them: path -> value.
+    pub fn parameters_of(&self, values: &[Value]) -> BTreeMap<String, Value> {
+        self.paths.iter().map(|p| p.to_string()).zip(values.iter().cloned()).collect()
+    }
+
     /// Runs the point at `index` with `values`.
     pub fn evaluate(&self, index: usize, values: &[Value]) -> Point {
         let params: Vec<(ParamPath, Value)> =
@@ -520,7 +538,8 @@ pub const COMPACTION_METRICS: &[&str] = &[
     "mode_index",
 ];
 
-/// A compaction report as a point's scalar metrics ([`COMPACTION_METRICS`]).
+/// A compaction report as a point's scalar metrics ([`COMPACTION_METRICS`]);
+/// a value that is not finite is left out.
 pub fn compaction_metrics(c: &crate::compaction::CompactionReport) -> BTreeMap<String, f64> {
     let mode_index = f64::from(c.mode as u8);
     let mut m: BTreeMap<String, f64> = [
@@ -540,6 +559,10 @@ pub fn compaction_metrics(c: &crate::compaction::CompactionReport) -> BTreeMap<S
     if let Some(k) = c.soil_stiffness_n_per_m {
         m.insert("soil_stiffness_n_per_m".into(), k);
     }
+    // JSON has no NaN or infinity (serde_json writes `null`, which no longer
+    // reads back as a number): a value that is not finite is left out, as
+    // `scalars` leaves it out of the responses, so the point reads back.
+    m.retain(|_, v| v.is_finite());
     m
 }
 
@@ -786,7 +809,7 @@ pub fn run(study: &Study, opts: &RunOptions<'_>) -> Result<StudyReport, StudyErr
                 "--shard: a fit's runs depend on each other; it cannot be cut into shards".into(),
             ));
         }
-        return Ok(fit::fit(study, opts));
+        return fit::fit(study, opts);
     }
     let design = study.design();
     let planned = design.len();
@@ -825,9 +848,7 @@ pub fn check_point(study: &Study, design: &[Vec<Value>], p: &Point) -> Result<()
             design.len()
         )));
     };
-    let expected: BTreeMap<String, Value> =
-        study.paths.iter().map(|p| p.to_string()).zip(values.iter().cloned()).collect();
-    if expected != p.parameters {
+    if study.parameters_of(values) != p.parameters {
         return Err(StudyError::Points(format!(
             "point {} has other parameters than this study's point {}: another study's points",
             p.index, p.index
@@ -855,6 +876,7 @@ fn optimise(study: &Study, opts: &RunOptions<'_>) -> Result<StudyReport, StudyEr
     let points: Mutex<Vec<Point>> = Mutex::new(Vec::new());
     let memo: Mutex<Vec<(Vec<f64>, Evaluated)>> = Mutex::new(Vec::new());
     let done = &opts.done;
+    let replay_error: Mutex<Option<StudyError>> = Mutex::new(None);
     let max_runs = f.study.max_runs.unwrap_or(60);
     let eval = |u: &[f64]| -> Evaluated {
         if let Some((_, r)) = memo.lock().expect("memo").iter().find(|(x, _)| x.as_slice() == u) {
@@ -863,11 +885,15 @@ fn optimise(study: &Study, opts: &RunOptions<'_>) -> Result<StudyReport, StudyEr
         let values: Vec<Value> =
             u.iter().zip(&f.parameter).map(|(u, p)| Value::from(p.at(u.clamp(0.0, 1.0)))).collect();
         let index = points.lock().expect("points").len();
+        let stopped = replay_error.lock().expect("replay").is_some()
+            || opts.cancel.as_ref().is_some_and(|c| c.load(Ordering::SeqCst));
         let p = match done.iter().find(|p| p.index == index) {
-            Some(p) => p.clone(),
-            None if opts.cancel.as_ref().is_some_and(|c| c.load(Ordering::SeqCst)) => {
+            Some(p) if p.parameters == study.parameters_of(&values) => p.clone(),
+            Some(_) => {
+                replay_error.lock().expect("replay").get_or_insert(StudyError::Replayed { index });
                 Point::pending(index, &[], "cancelled")
             }
+            None if stopped => Point::pending(index, &[], "cancelled"),
             None => {
                 let p = study.evaluate(index, &values);
                 if let Some(cb) = opts.on_point {
@@ -917,6 +943,9 @@ fn optimise(study: &Study, opts: &RunOptions<'_>) -> Result<StudyReport, StudyEr
     let optimiser = optimiser_outcome(outcome.map(|o| o.0).map_err(|e| e.0), max_runs, cancelled);
     drop(cons_refs);
     drop(cons);
+    if let Some(e) = replay_error.lock().expect("replay").take() {
+        return Err(e);
+    }
     let points = std::mem::take(&mut *points.lock().expect("points"));
     let planned = points.len();
     Ok(summarise(study, points, planned, Some(optimiser)))
@@ -949,15 +978,17 @@ fn optimiser_outcome(
 /// duplicated point.
 pub fn merge(study: &Study, shards: Vec<Vec<Point>>) -> Result<StudyReport, StudyError> {
     let design = study.design();
-    let mut all: BTreeMap<usize, Point> = BTreeMap::new();
+    let mut all: BTreeMap<usize, (usize, Point)> = BTreeMap::new();
     for (s, points) in shards.into_iter().enumerate() {
         for p in points {
             check_point(study, &design, &p)?;
-            if all.insert(p.index, p).is_some() {
-                return Err(StudyError::Points(format!(
-                    "a point is in two shards (found again in shard {})",
-                    s + 1
-                )));
+            let index = p.index;
+            if let Some((first, _)) = all.insert(index, (s + 1, p)) {
+                return Err(StudyError::Points(if first == s + 1 {
+                    format!("point {index} is twice in shard {first}")
+                } else {
+                    format!("point {index} is in two shards (shards {first} and {})", s + 1)
+                }));
             }
         }
     }
@@ -968,7 +999,7 @@ pub fn merge(study: &Study, shards: Vec<Vec<Point>>) -> Result<StudyReport, Stud
             design.len()
         )));
     }
-    Ok(summarise(study, all.into_values().collect(), design.len(), None))
+    Ok(summarise(study, all.into_values().map(|(_, p)| p).collect(), design.len(), None))
 }
 
 #[cfg(test)]
@@ -995,5 +1026,28 @@ mod tests {
             assert_eq!(strata, (0..50).collect::<Vec<_>>());
         }
         assert_eq!(x, latin_hypercube(50, 3, 9), "seeded");
+    }
+
+    /// A compaction value that is not finite (JSON writes it as `null`)
+    /// is left out of the point, so that the point's journal line reads
+    /// back as a point.
+    #[test]
+    fn a_point_with_a_value_that_is_not_finite_reads_back() {
+        let mut c: crate::compaction::CompactionReport = serde_json::from_value(serde_json::json!({
+            "cmv": 0.0, "rmv": 0.0, "contact_fraction": 1.0, "contact_fraction_by_element": {},
+            "mode": "contact", "contact_loss_cycles": 0, "cycles": 10, "poincare_change": [0.0, 0.0, 0.0],
+            "period": null, "compression_amplitude_m": 0.0, "soil_stiffness_n_per_m": null,
+            "drum_mass_kg": 1000.0, "rule": "",
+            "drum_acceleration": {"fundamental_hz": 30.0, "fundamental_found": false, "cmv": 0.0,
+                "rmv": 0.0, "a_f": 0.0, "a_2f": 0.0, "a_half_f": 0.0, "harmonics": [], "periods": 0},
+        }))
+        .unwrap();
+        (c.cmv, c.rmv) = (f64::NAN, f64::INFINITY);
+        let mut p = Point::pending(0, &[], "ok");
+        p.compaction = compaction_metrics(&c);
+        assert!(!p.compaction.contains_key("cmv") && !p.compaction.contains_key("rmv"));
+        assert_eq!(p.compaction["cycles"], 10.0);
+        let line = serde_json::to_string(&p).unwrap();
+        assert_eq!(serde_json::from_str::<Point>(&line).unwrap(), p);
     }
 }
