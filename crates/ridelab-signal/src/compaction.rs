@@ -84,20 +84,48 @@ fn check(x: &[f64], fs: f64) -> Result<(), SignalError> {
     Ok(())
 }
 
-/// Joint least-squares fit of a constant and the components at `h·f` for
-/// each order `h` of `orders`, over the first `n` samples: the amplitudes
-/// and phases, in the order given, and the mean square of the residual.
-fn fit(x: &[f64], fs: f64, f_hz: f64, orders: &[f64], n: usize) -> (Vec<Harmonic>, f64) {
-    let m = 1 + 2 * orders.len();
-    // Each order's (sin, cos) at sample k by rotating the previous sample's
-    // (one complex product per order and sample instead of a `sin_cos`),
-    // taken afresh every RESYNC samples so that rounding cannot accumulate.
-    const RESYNC: usize = 256;
-    let omega: Vec<f64> = orders.iter().map(|h| 2.0 * PI * h * f_hz / fs).collect();
-    let step: Vec<(f64, f64)> = omega.iter().map(|w| w.sin_cos()).collect();
-    let basis = |k: usize, out: &mut [f64]| {
+/// Resynchronisation interval of the rotated basis, samples: each order's
+/// `(sin, cos)` at sample k is the previous sample's rotated (one complex
+/// product per order and sample instead of a `sin_cos`), taken afresh every
+/// `RESYNC` samples so that rounding cannot accumulate.
+const RESYNC: usize = 256;
+
+/// The normal equations of the joint least-squares fit of a constant and the
+/// components at `h·f` (one per order `h`), summed sample by sample in the
+/// samples' order: the same sums, bit for bit, whether the record is held
+/// whole or streamed.
+#[derive(Debug, Clone)]
+struct NormalSums {
+    /// `2π h f / fs` per order, rad per sample.
+    omega: Vec<f64>,
+    /// `(sin, cos)` of each `omega`.
+    step: Vec<(f64, f64)>,
+    /// The upper triangle of `ΦᵀΦ`, row-major (`m × m`, `m = 1 + 2 orders`).
+    gu: Vec<f64>,
+    /// `Φᵀx`.
+    bu: Vec<f64>,
+    /// `xᵀx`.
+    xx: f64,
+    /// The basis at the last sample.
+    phi: Vec<f64>,
+    /// Samples summed.
+    n: usize,
+}
+
+impl NormalSums {
+    fn new(fs: f64, f_hz: f64, orders: &[f64]) -> Self {
+        let m = 1 + 2 * orders.len();
+        let omega: Vec<f64> = orders.iter().map(|h| 2.0 * PI * h * f_hz / fs).collect();
+        let step = omega.iter().map(|w| w.sin_cos()).collect();
+        Self { omega, step, gu: vec![0.0; m * m], bu: vec![0.0; m], xx: 0.0, phi: vec![0.0; m], n: 0 }
+    }
+
+    fn push(&mut self, xk: f64) {
+        let (k, m) = (self.n, self.phi.len());
+        self.xx += xk * xk;
+        let out = &mut self.phi;
         out[0] = 1.0;
-        for (i, (&w, &(ds, dc))) in omega.iter().zip(&step).enumerate() {
+        for (i, (&w, &(ds, dc))) in self.omega.iter().zip(&self.step).enumerate() {
             let (s, c) = if k % RESYNC == 0 {
                 (w * k as f64).sin_cos()
             } else {
@@ -107,40 +135,147 @@ fn fit(x: &[f64], fs: f64, f_hz: f64, orders: &[f64], n: usize) -> (Vec<Harmonic
             out[1 + 2 * i] = s;
             out[2 + 2 * i] = c;
         }
-    };
-    // The normal equations' upper triangle, row-major in plain slices (each
-    // element summed over the samples in their order).
-    let mut gu = vec![0.0; m * m];
-    let mut bu = vec![0.0; m];
-    let mut phi = vec![0.0; m];
-    let mut xx = 0.0;
-    for (k, &xk) in x.iter().enumerate().take(n) {
-        xx += xk * xk;
-        basis(k, &mut phi);
-        for (r, &pr) in phi.iter().enumerate() {
-            bu[r] += pr * xk;
-            for (g, &pc) in gu[r * m + r..(r + 1) * m].iter_mut().zip(&phi[r..]) {
+        for (r, &pr) in self.phi.iter().enumerate() {
+            self.bu[r] += pr * xk;
+            for (g, &pc) in self.gu[r * m + r..(r + 1) * m].iter_mut().zip(&self.phi[r..]) {
                 *g += pr * pc;
             }
         }
+        self.n += 1;
     }
-    let g = Mat::<f64>::from_fn(m, m, |r, c| gu[r.min(c) * m + r.max(c)]);
-    let mut rhs = Mat::<f64>::from_fn(m, 1, |r, _| bu[r]);
-    let b = rhs.clone();
-    g.partial_piv_lu().solve_in_place(&mut rhs);
-    // For the least-squares solution c of G c = b: |x - Φc|² = xᵀx − bᵀc.
-    let explained: f64 = (0..m).map(|r| b[(r, 0)] * rhs[(r, 0)]).sum();
-    let residual = (xx - explained).max(0.0) / n.max(1) as f64;
-    let parts = orders
-        .iter()
-        .enumerate()
-        .map(|(i, &h)| {
-            let (a, b) = (rhs[(1 + 2 * i, 0)], rhs[(2 + 2 * i, 0)]);
-            // a sin + b cos = A sin(θ + φ), A = hypot(a, b), φ = atan2(b, a).
-            Harmonic { order: h, frequency_hz: h * f_hz, amplitude: a.hypot(b), phase_rad: b.atan2(a) }
-        })
-        .collect();
-    (parts, residual)
+
+    /// The amplitudes and phases, in the order of `orders`, and the mean
+    /// square of the residual.
+    fn solve(&self, f_hz: f64, orders: &[f64]) -> (Vec<Harmonic>, f64) {
+        let m = self.phi.len();
+        let gu = &self.gu;
+        let g = Mat::<f64>::from_fn(m, m, |r, c| gu[r.min(c) * m + r.max(c)]);
+        let mut rhs = Mat::<f64>::from_fn(m, 1, |r, _| self.bu[r]);
+        let b = rhs.clone();
+        g.partial_piv_lu().solve_in_place(&mut rhs);
+        // For the least-squares solution c of G c = b: |x - Φc|² = xᵀx − bᵀc.
+        let explained: f64 = (0..m).map(|r| b[(r, 0)] * rhs[(r, 0)]).sum();
+        let residual = (self.xx - explained).max(0.0) / self.n.max(1) as f64;
+        let parts = orders
+            .iter()
+            .enumerate()
+            .map(|(i, &h)| {
+                let (a, b) = (rhs[(1 + 2 * i, 0)], rhs[(2 + 2 * i, 0)]);
+                // a sin + b cos = A sin(θ + φ), A = hypot(a, b), φ = atan2(b, a).
+                Harmonic { order: h, frequency_hz: h * f_hz, amplitude: a.hypot(b), phase_rad: b.atan2(a) }
+            })
+            .collect();
+        (parts, residual)
+    }
+}
+
+/// Joint least-squares fit of a constant and the components at `h·f` for
+/// each order `h` of `orders`, over the first `n` samples: the amplitudes
+/// and phases, in the order given, and the mean square of the residual.
+fn fit(x: &[f64], fs: f64, f_hz: f64, orders: &[f64], n: usize) -> (Vec<Harmonic>, f64) {
+    let mut sums = NormalSums::new(fs, f_hz, orders);
+    for &xk in x.iter().take(n) {
+        sums.push(xk);
+    }
+    sums.solve(f_hz, orders)
+}
+
+/// [`harmonics`] of a record streamed sample by sample, in memory
+/// independent of its length: the normal equations are summed as the
+/// samples come, and kept as they stood at the last few whole sub-harmonic
+/// periods, so that [`HarmonicStream::finish`] fits exactly the samples
+/// [`harmonics`] fits on the whole record (the same numbers, bit for bit).
+#[derive(Debug, Clone)]
+pub struct HarmonicStream {
+    fs: f64,
+    f_hz: f64,
+    sums: NormalSums,
+    /// The sums as they stood at the last whole periods of `f/2` (oldest first).
+    at_periods: std::collections::VecDeque<NormalSums>,
+    /// The next whole number of periods to keep the sums at.
+    next_periods: usize,
+    /// The first non-finite sample, if any: its index and value.
+    non_finite: Option<(usize, f64)>,
+}
+
+impl HarmonicStream {
+    /// An empty record at `fs` (Hz) to be fitted at the excitation frequency
+    /// `f_hz` (Hz). Bad values are reported by [`HarmonicStream::finish`],
+    /// as [`harmonics`] reports them.
+    pub fn new(fs: f64, f_hz: f64) -> Self {
+        Self {
+            fs,
+            f_hz,
+            sums: NormalSums::new(fs, f_hz, &HARMONIC_ORDERS),
+            at_periods: std::collections::VecDeque::with_capacity(3),
+            next_periods: 1,
+            non_finite: None,
+        }
+    }
+
+    /// Samples taken so far.
+    pub fn len(&self) -> usize {
+        self.sums.n
+    }
+
+    /// Whether no sample has been taken.
+    pub fn is_empty(&self) -> bool {
+        self.sums.n == 0
+    }
+
+    /// Takes the next sample.
+    pub fn push(&mut self, x: f64) {
+        if !x.is_finite() {
+            self.non_finite.get_or_insert((self.sums.n, x));
+        }
+        self.sums.push(x);
+        let periods_end = |p: usize| ((p as f64) * self.fs / (0.5 * self.f_hz)).round();
+        // Only while the options are valid (else `finish` refuses them).
+        while self.fs.is_finite() && self.fs > 0.0 && self.f_hz.is_finite() && self.f_hz > 0.0 {
+            let end = periods_end(self.next_periods);
+            if end > self.sums.n as f64 {
+                break;
+            }
+            if end == self.sums.n as f64 {
+                if self.at_periods.len() == 3 {
+                    self.at_periods.pop_front();
+                }
+                self.at_periods.push_back(self.sums.clone());
+            }
+            self.next_periods += 1;
+        }
+    }
+
+    /// The components and the sub-harmonic periods fitted, as
+    /// [`harmonics`] gives them for the samples taken (and its errors).
+    pub fn finish(&self) -> Result<(Vec<Harmonic>, usize), SignalError> {
+        let len = self.sums.n;
+        if !(self.fs.is_finite() && self.fs > 0.0) {
+            return Err(SignalError::BadSampleRate(self.fs));
+        }
+        if let Some((index, value)) = self.non_finite {
+            return Err(SignalError::NonFinite { index, value });
+        }
+        check_options(self.fs, self.f_hz)?;
+        let (n, periods) = check_length(len, self.fs, self.f_hz)?;
+        let sums = if n == len {
+            &self.sums
+        } else {
+            self.at_periods
+                .iter()
+                .rev()
+                .find(|s| s.n == n)
+                .expect("the sums at the record's whole periods are kept")
+        };
+        Ok((sums.solve(self.f_hz, &HARMONIC_ORDERS).0, periods))
+    }
+
+    /// CMV, RMV and the harmonics of the samples taken, as
+    /// [`compaction_values`] gives them with the frequency given.
+    pub fn values(&self) -> Result<CompactionValues, SignalError> {
+        let (harmonics, periods) = self.finish()?;
+        Ok(values_of(self.f_hz, false, harmonics, periods))
+    }
 }
 
 /// Samples in the largest whole number of periods `1/f_lowest` of the
@@ -155,6 +290,17 @@ fn whole_periods(len: usize, fs: f64, f_lowest_hz: f64) -> (usize, usize) {
 /// `3f` below the Nyquist frequency).
 pub fn harmonics(x: &[f64], fs: f64, f_hz: f64) -> Result<(Vec<Harmonic>, usize), SignalError> {
     check(x, fs)?;
+    check_options(fs, f_hz)?;
+    let (n, periods) = check_length(x.len(), fs, f_hz)?;
+    Ok((fit(x, fs, f_hz, &HARMONIC_ORDERS, n).0, periods))
+}
+
+/// Refuses a sample rate or an excitation frequency [`harmonics`] cannot
+/// fit: `fs` and `f_hz` positive, `3f` below the Nyquist frequency.
+fn check_options(fs: f64, f_hz: f64) -> Result<(), SignalError> {
+    if !(fs.is_finite() && fs > 0.0) {
+        return Err(SignalError::BadSampleRate(fs));
+    }
     if !(f_hz.is_finite() && f_hz > 0.0) {
         return Err(SignalError::BadOption {
             option: "frequency",
@@ -172,18 +318,23 @@ pub fn harmonics(x: &[f64], fs: f64, f_hz: f64) -> Result<(Vec<Harmonic>, usize)
             ),
         });
     }
-    let (n, periods) = whole_periods(x.len(), fs, 0.5 * f_hz);
+    Ok(())
+}
+
+/// The samples and whole sub-harmonic periods [`harmonics`] fits of a
+/// record of `len` samples, or its refusal of fewer than 4 periods.
+fn check_length(len: usize, fs: f64, f_hz: f64) -> Result<(usize, usize), SignalError> {
+    let (n, periods) = whole_periods(len, fs, 0.5 * f_hz);
     if periods < 4 {
         return Err(SignalError::BadOption {
             option: "samples",
             reason: format!(
-                "{} samples at {fs} Hz hold {periods} periods of f/2 = {} Hz; at least 4 are needed",
-                x.len(),
+                "{len} samples at {fs} Hz hold {periods} periods of f/2 = {} Hz; at least 4 are needed",
                 0.5 * f_hz
             ),
         });
     }
-    Ok((fit(x, fs, f_hz, &HARMONIC_ORDERS, n).0, periods))
+    Ok((n, periods))
 }
 
 /// The excitation frequency of the record, Hz, between `band_hz.0` and
@@ -264,10 +415,15 @@ pub fn compaction_values(x: &[f64], fs: f64, f_hz: Option<f64>) -> Result<Compac
         None => (find_fundamental(x, fs, FUNDAMENTAL_SEARCH_HZ)?, true),
     };
     let (harmonics, periods) = harmonics(x, fs, f)?;
+    Ok(values_of(f, found, harmonics, periods))
+}
+
+/// CMV and RMV from the fitted components at fundamental `f` (Hz).
+fn values_of(f: f64, found: bool, harmonics: Vec<Harmonic>, periods: usize) -> CompactionValues {
     let amp = |h: f64| harmonics.iter().find(|c| c.order == h).map_or(0.0, |c| c.amplitude);
     let (a_f, a_2f, a_half_f) = (amp(1.0), amp(2.0), amp(0.5));
     let ratio = |a: f64| if a_f > 0.0 { a / a_f } else { 0.0 };
-    Ok(CompactionValues {
+    CompactionValues {
         fundamental_hz: f,
         fundamental_found: found,
         cmv: CMV_CONSTANT * ratio(a_2f),
@@ -277,7 +433,7 @@ pub fn compaction_values(x: &[f64], fs: f64, f_hz: Option<f64>) -> Result<Compac
         a_half_f,
         harmonics,
         periods,
-    })
+    }
 }
 
 /// The drum's operating mode. The rules that name it are stated where it
@@ -382,5 +538,40 @@ mod tests {
             harmonics(&[0.0, f64::NAN], 512.0, 30.0),
             Err(SignalError::NonFinite { index: 1, .. })
         ));
+    }
+}
+
+#[cfg(test)]
+mod streaming_tests {
+    use super::*;
+
+    /// `HarmonicStream` fits what `harmonics` fits on the record held whole,
+    /// bit for bit, at every length around the whole sub-harmonic periods,
+    /// and refuses what it refuses with the same error.
+    #[test]
+    fn the_streamed_fit_is_the_whole_one() {
+        let (fs, f) = (512.0, 31.7);
+        let x: Vec<f64> = (0..4000)
+            .map(|k| {
+                let t = k as f64 / fs;
+                0.3 + 40.0 * (2.0 * PI * f * t).sin() + 8.0 * (PI * f * t + 2.0).sin() + (k as f64).sqrt()
+            })
+            .collect();
+        let mut stream = HarmonicStream::new(fs, f);
+        for (k, &v) in x.iter().enumerate() {
+            stream.push(v);
+            let whole = harmonics(&x[..=k], fs, f);
+            match (stream.finish(), whole) {
+                (Ok(a), Ok(b)) => assert_eq!(a, b, "{} samples", k + 1),
+                (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+                (a, b) => panic!("{} samples: {a:?} vs {b:?}", k + 1),
+            }
+        }
+        let mut high = HarmonicStream::new(fs, 120.0);
+        x.iter().for_each(|v| high.push(*v));
+        assert_eq!(high.finish().unwrap_err().to_string(), harmonics(&x, fs, 120.0).unwrap_err().to_string());
+        let mut bad = HarmonicStream::new(fs, f);
+        x.iter().chain(&[f64::NAN]).for_each(|v| bad.push(*v));
+        assert!(matches!(bad.finish(), Err(SignalError::NonFinite { index: 4000, .. })));
     }
 }

@@ -42,10 +42,14 @@ use ridelab_model::assembly::Inputs;
 use ridelab_model::run::SampleSink;
 use ridelab_model::vehicle::LoadLaw;
 use ridelab_model::{Assembly, RunError};
-use ridelab_signal::compaction::{compaction_values, CompactionValues};
-use ridelab_signal::poincare::{catmull_rom, period_test, std_dev, without_slow_part, PeriodTest};
+use ridelab_signal::compaction::{CompactionValues, HarmonicStream};
+use ridelab_signal::poincare::{
+    catmull_rom4, period_of_changes, FastPart, MedianSketch, PeriodTest, RunningSpread,
+};
 use ridelab_terrain::Profile;
 use serde::{Deserialize, Serialize};
+use std::collections::VecDeque;
+use std::f64::consts::PI;
 
 pub use ridelab_signal::compaction::DrumMode;
 
@@ -97,7 +101,16 @@ pub struct CompactionReport {
 /// The rule of [`DrumMode`], in words, for the report.
 pub const MODE_RULE: &str = "contact if every soil element carries load (force > 0) at every sample; rocking if, of the samples with some element unloaded, more than half have exactly one unloaded; else by the period of the Poincare points (the soil compression less its moving average over two excitation periods, at the eccentric's phase): partial_uplift for period 1, double_jump for period 2 (the median change over 1 or 2 cycles at most 5 % of the fast compression's standard deviation), chaotic otherwise";
 
-/// Online collector of a run's drum signals (a [`SampleSink`]).
+/// Online collector of a run's drum signals (a [`SampleSink`]), in memory
+/// independent of the run's length: the harmonic fits by their normal
+/// equations summed as the samples come ([`HarmonicStream`]), the fast
+/// compression by a moving window ([`FastPart`]) and its spread online, the
+/// Poincaré points' changes into bounded medians ([`MedianSketch`]), the
+/// contact counted per element and per cycle. Its report is the one the
+/// same samples held whole would give: the same numbers, except `S` (and so
+/// `poincare_change`) up to rounding (a running variance), and the medians
+/// within [`ridelab_signal::poincare::MEDIAN_RELATIVE_ACCURACY`] beyond
+/// [`ridelab_signal::poincare::MEDIAN_EXACT_VALUES`] cycles.
 pub struct CompactionMeter<'a> {
     asm: &'a Assembly,
     inputs: Inputs<'a>,
@@ -110,12 +123,107 @@ pub struct CompactionMeter<'a> {
     eccentric_moment_kg_m: f64,
     drum_mass_kg: f64,
     sample_rate_hz: f64,
-    acceleration: Vec<f64>,
-    compression: Vec<f64>,
-    /// Per sample: bit i set when soil element i is unloaded.
-    unloaded: Vec<u64>,
+    /// The drum's vertical acceleration's harmonics.
+    acceleration: HarmonicStream,
+    /// The mean soil compression's harmonics.
+    compression: HarmonicStream,
+    /// The compression less its slow part.
+    fast: FastPart,
+    /// The Poincaré section and the contact per cycle.
+    section: Section,
+    /// Samples taken.
+    samples: usize,
+    /// Per soil element: samples with it unloaded.
+    unloaded_samples: Vec<u64>,
+    /// Samples with some element unloaded, and with exactly one.
+    some_unloaded: u64,
+    one_unloaded: u64,
+    /// The last sample with some element unloaded.
+    last_unloaded: Option<usize>,
     scratch: Vec<f64>,
     first_t_s: Option<f64>,
+}
+
+/// One excitation cycle from a whole turn of the eccentric to the next.
+#[derive(Debug, Clone, Copy)]
+struct Cycle {
+    /// Its first sample (floor) and the sample after its last (ceil), from
+    /// the window's first sample.
+    k_start: f64,
+    k_end: f64,
+    /// The turn's fractional sample index.
+    x: f64,
+    /// The fast compression at the turn (Catmull-Rom), once known.
+    point: Option<f64>,
+    /// Whether some soil element is unloaded at one of its samples, once known.
+    loss: Option<bool>,
+}
+
+/// The Poincaré section as it is built: the cycles not yet counted, the
+/// last fast samples and points, and the medians of the points' changes.
+#[derive(Debug, Clone, Default)]
+struct Section {
+    /// The next turn (a whole number of turns of `ω t + φ`).
+    next_turn: f64,
+    pending: VecDeque<Cycle>,
+    /// The last four fast samples, by index.
+    fast_tail: VecDeque<(usize, f64)>,
+    /// The fast compression's spread `S`.
+    spread: RunningSpread,
+    /// The last four points counted.
+    last_points: VecDeque<f64>,
+    /// `|p_{j+P} - p_j|` for P = 1, 2, 4.
+    changes: [MedianSketch; 3],
+    /// Cycles counted, and those with contact lost.
+    cycles: usize,
+    loss_cycles: usize,
+}
+
+impl Section {
+    /// Takes the fast sample `i`: the spread, and the point of any cycle
+    /// whose four samples it completes.
+    fn take_fast(&mut self, i: usize, v: f64) {
+        self.spread.push(v);
+        if self.fast_tail.len() == 4 {
+            self.fast_tail.pop_front();
+        }
+        self.fast_tail.push_back((i, v));
+        if self.fast_tail.len() < 4 {
+            return;
+        }
+        for c in self.pending.iter_mut().filter(|c| c.point.is_none()) {
+            // As `catmull_rom` (its clamp at the end cannot bind on a cycle counted).
+            let at = (c.x.floor() as usize).max(1);
+            if at + 2 == i {
+                let p = [self.fast_tail[0].1, self.fast_tail[1].1, self.fast_tail[2].1, self.fast_tail[3].1];
+                c.point = Some(catmull_rom4(p, c.x - at as f64));
+            }
+        }
+    }
+
+    /// Counts the first pending cycles that are complete while the window
+    /// holds `n` samples or more (`n` exactly when `last`): the point and the
+    /// contact known, and two samples beyond the cycle's end.
+    fn count(&mut self, n: usize) {
+        while let Some(c) = self.pending.front() {
+            let (Some(p), Some(loss)) = (c.point, c.loss) else { break };
+            if c.k_end as usize + 2 >= n {
+                break;
+            }
+            self.pending.pop_front();
+            for (sketch, lag) in self.changes.iter_mut().zip([1, 2, 4]) {
+                if self.last_points.len() >= lag {
+                    sketch.push((p - self.last_points[self.last_points.len() - lag]).abs());
+                }
+            }
+            if self.last_points.len() == 4 {
+                self.last_points.pop_front();
+            }
+            self.last_points.push_back(p);
+            self.cycles += 1;
+            self.loss_cycles += usize::from(loss);
+        }
+    }
 }
 
 impl<'a> CompactionMeter<'a> {
@@ -146,64 +254,65 @@ impl<'a> CompactionMeter<'a> {
         // soil connection's upper point.
         let dof = asm.connections[soil[0]].upper.terms().find(|(_, c)| *c == 1.0).map(|(j, _)| j)?;
         let drum_mass_kg = 1.0 / asm.inverse_mass()[dof];
+        let (fs, f) = (sample_rate_hz, e.frequency_hz);
         Some(Self {
             asm,
             inputs: Inputs { terrain, speed_m_per_s, loads_on: true },
             settle_s,
+            unloaded_samples: vec![0; soil.len()],
             soil,
-            frequency_hz: e.frequency_hz,
+            frequency_hz: f,
             phase_rad: e.phase_rad,
             eccentric_moment_kg_m: e.eccentric_moment_kg_m,
             drum_mass_kg,
             sample_rate_hz,
-            acceleration: Vec::new(),
-            compression: Vec::new(),
-            unloaded: Vec::new(),
+            acceleration: HarmonicStream::new(fs, f),
+            compression: HarmonicStream::new(fs, f),
+            fast: FastPart::new((2.0 * fs / f).round() as usize),
+            section: Section::default(),
+            samples: 0,
+            some_unloaded: 0,
+            one_unloaded: 0,
+            last_unloaded: None,
             scratch: vec![0.0; asm.n_internal().max(1)],
             first_t_s: None,
         })
     }
 
+    /// Opens every cycle that starts by sample `n` (and the first).
+    fn open_cycles(&mut self, t0: f64) {
+        let (fs, w) = (self.sample_rate_hz, 2.0 * PI * self.frequency_hz);
+        let s = &mut self.section;
+        while s.pending.back().is_none_or(|c| c.k_start <= self.samples as f64) {
+            let j = s.next_turn;
+            let t = (2.0 * PI * j - self.phase_rad) / w;
+            let next = (2.0 * PI * (j + 1.0) - self.phase_rad) / w;
+            let (k_start, k_end) = (((t - t0) * fs).floor(), ((next - t0) * fs).ceil());
+            s.pending.push_back(Cycle { k_start, k_end, x: (t - t0) * fs, point: None, loss: None });
+            s.next_turn += 1.0;
+        }
+    }
+
     /// The report over the samples seen (None if too short for the harmonics).
     pub fn finish(&self) -> Option<CompactionReport> {
-        let fs = self.sample_rate_hz;
-        let values = compaction_values(&self.acceleration, fs, Some(self.frequency_hz)).ok()?;
-        let n = self.unloaded.len();
+        let values = self.acceleration.values().ok()?;
+        let n = self.samples;
         let names = |i: usize| self.asm.connections[self.soil[i]].name.clone();
         let by_element: std::collections::BTreeMap<String, f64> = (0..self.soil.len())
-            .map(|i| {
-                (names(i), self.unloaded.iter().filter(|u| *u & (1 << i) == 0).count() as f64 / n as f64)
-            })
+            .map(|i| (names(i), (n as u64 - self.unloaded_samples[i]) as f64 / n as f64))
             .collect();
         let contact_fraction = by_element.values().sum::<f64>() / by_element.len() as f64;
-        // The Poincaré section of the fast compression.
-        let fast = without_slow_part(&self.compression, (2.0 * fs / self.frequency_hz).round() as usize);
+        // The Poincaré section of the fast compression: its last samples.
+        let (mut fast, mut section) = (self.fast.clone(), self.section.clone());
+        fast.finish(|i, v| section.take_fast(i, v));
+        section.count(n);
         let t0 = self.first_t_s?;
-        let w = 2.0 * std::f64::consts::PI * self.frequency_hz;
-        let first_turn = ((w * t0 + self.phase_rad) / (2.0 * std::f64::consts::PI)).ceil();
-        let mut points = Vec::new();
-        let mut loss_cycles = 0;
-        let mut j = first_turn;
-        loop {
-            let t = (2.0 * std::f64::consts::PI * j - self.phase_rad) / w;
-            let next = (2.0 * std::f64::consts::PI * (j + 1.0) - self.phase_rad) / w;
-            let (k_start, k_end) = (((t - t0) * fs).floor(), ((next - t0) * fs).ceil());
-            if k_end as usize + 2 >= n {
-                break;
-            }
-            let x = (t - t0) * fs;
-            points.push(catmull_rom(&fast, x));
-            if self.unloaded[k_start.max(0.0) as usize..k_end as usize].iter().any(|u| *u != 0) {
-                loss_cycles += 1;
-            }
-            j += 1.0;
-        }
-        let (amplitude_harmonics, _) =
-            ridelab_signal::compaction::harmonics(&self.compression, fs, self.frequency_hz).ok()?;
+        let w = 2.0 * PI * self.frequency_hz;
+        let (amplitude_harmonics, _) = self.compression.finish().ok()?;
         let amplitude = amplitude_harmonics.iter().find(|h| h.order == 1.0).map_or(0.0, |h| h.amplitude);
-        let PeriodTest { period, change } = period_test(&points, std_dev(&fast));
-        let some_unloaded = self.unloaded.iter().filter(|u| **u != 0).count();
-        let one_unloaded = self.unloaded.iter().filter(|u| u.count_ones() == 1).count();
+        let medians = [0, 1, 2].map(|i| section.changes[i].median());
+        let PeriodTest { period, change } = period_of_changes(medians, section.spread.std_dev());
+        let (some_unloaded, one_unloaded) = (self.some_unloaded, self.one_unloaded);
         let mode = if some_unloaded == 0 {
             DrumMode::Contact
         } else if self.soil.len() >= 2 && 2 * one_unloaded > some_unloaded {
@@ -221,7 +330,7 @@ impl<'a> CompactionMeter<'a> {
         let soil_stiffness = (mode == DrumMode::Contact).then(|| {
             let h = values.harmonics.iter().find(|h| h.order == 1.0).expect("the fundamental is fitted");
             let x = h.amplitude / (w * w);
-            let lag = w * t0 + self.phase_rad - (h.phase_rad + std::f64::consts::PI);
+            let lag = w * t0 + self.phase_rad - (h.phase_rad + PI);
             w * w * (self.drum_mass_kg + self.eccentric_moment_kg_m * lag.cos() / x)
         });
         Some(CompactionReport {
@@ -232,8 +341,8 @@ impl<'a> CompactionMeter<'a> {
             contact_fraction,
             contact_fraction_by_element: by_element,
             mode,
-            contact_loss_cycles: loss_cycles,
-            cycles: points.len(),
+            contact_loss_cycles: section.loss_cycles,
+            cycles: section.cycles,
             poincare_change: change,
             period,
             compression_amplitude_m: amplitude,
@@ -241,14 +350,10 @@ impl<'a> CompactionMeter<'a> {
             rule: MODE_RULE.into(),
         })
     }
-}
 
-impl SampleSink for CompactionMeter<'_> {
-    fn push(&mut self, t_s: f64, y: &[f64], dy: &[f64]) -> Result<(), RunError> {
-        if t_s < self.settle_s - 1e-9 {
-            return Ok(());
-        }
-        self.first_t_s.get_or_insert(t_s);
+    /// The drum's vertical acceleration (m/s²), the mean soil compression
+    /// (m) and the unloaded elements (bit i: element i) at one sample.
+    fn sample(&mut self, t_s: f64, y: &[f64], dy: &[f64]) -> (f64, f64, u64) {
         let n = self.asm.n_dof();
         let (mut acc, mut delta, mut unloaded) = (0.0, 0.0, 0u64);
         for (i, &ci) in self.soil.iter().enumerate() {
@@ -264,9 +369,44 @@ impl SampleSink for CompactionMeter<'_> {
             delta += k.delta();
         }
         let m = self.soil.len() as f64;
-        self.acceleration.push(acc / m);
-        self.compression.push(delta / m);
-        self.unloaded.push(unloaded);
+        (acc / m, delta / m, unloaded)
+    }
+}
+
+impl SampleSink for CompactionMeter<'_> {
+    fn push(&mut self, t_s: f64, y: &[f64], dy: &[f64]) -> Result<(), RunError> {
+        if t_s < self.settle_s - 1e-9 {
+            return Ok(());
+        }
+        let t0 = *self.first_t_s.get_or_insert(t_s);
+        if self.samples == 0 {
+            let w = 2.0 * PI * self.frequency_hz;
+            self.section.next_turn = ((w * t0 + self.phase_rad) / (2.0 * PI)).ceil();
+        }
+        let (acc, delta, unloaded) = self.sample(t_s, y, dy);
+        let k = self.samples;
+        self.acceleration.push(acc);
+        self.compression.push(delta);
+        if unloaded != 0 {
+            self.some_unloaded += 1;
+            self.one_unloaded += u64::from(unloaded.count_ones() == 1);
+            self.last_unloaded = Some(k);
+            for (i, u) in self.unloaded_samples.iter_mut().enumerate() {
+                *u += (unloaded >> i) & 1;
+            }
+        }
+        self.samples += 1;
+        self.open_cycles(t0);
+        // The contact of every cycle whose samples are all in.
+        let last = self.last_unloaded;
+        for c in
+            self.section.pending.iter_mut().filter(|c| c.loss.is_none() && c.k_end <= self.samples as f64)
+        {
+            c.loss = Some(last.is_some_and(|u| u as f64 >= c.k_start.max(0.0)));
+        }
+        let section = &mut self.section;
+        self.fast.push(delta, |i, v| section.take_fast(i, v));
+        section.count(self.samples);
         Ok(())
     }
 }
@@ -281,6 +421,113 @@ mod mode_key_tests {
         for (i, m) in DrumMode::ALL.iter().enumerate() {
             assert_eq!(serde_json::to_value(m).unwrap(), m.key());
             assert_eq!(*m as usize, i);
+        }
+    }
+}
+
+#[cfg(test)]
+mod streaming_tests {
+    use super::*;
+    use crate::scenario::{Scenario, SoilContact};
+    use ridelab_signal::compaction::{compaction_values, harmonics};
+    use ridelab_signal::poincare::{catmull_rom, period_test, std_dev, without_slow_part};
+
+    /// A meter that also keeps every sample's drum signals, for the oracle.
+    struct Kept<'a> {
+        meter: CompactionMeter<'a>,
+        acceleration: Vec<f64>,
+        compression: Vec<f64>,
+        unloaded: Vec<u64>,
+    }
+
+    impl SampleSink for Kept<'_> {
+        fn push(&mut self, t_s: f64, y: &[f64], dy: &[f64]) -> Result<(), RunError> {
+            if t_s >= self.meter.settle_s - 1e-9 {
+                let (a, d, u) = self.meter.sample(t_s, y, dy);
+                self.acceleration.push(a);
+                self.compression.push(d);
+                self.unloaded.push(u);
+            }
+            self.meter.push(t_s, y, dy)
+        }
+    }
+
+    /// The report from every sample held whole (the meter as it was before
+    /// it streamed): the oracle of the streaming one.
+    fn whole(k: &Kept) -> CompactionReport {
+        let m = &k.meter;
+        let fs = m.sample_rate_hz;
+        let values = compaction_values(&k.acceleration, fs, Some(m.frequency_hz)).unwrap();
+        let n = k.unloaded.len();
+        let by_element = (0..m.soil.len())
+            .map(|i| {
+                let loaded = k.unloaded.iter().filter(|u| *u & (1 << i) == 0).count();
+                (m.asm.connections[m.soil[i]].name.clone(), loaded as f64 / n as f64)
+            })
+            .collect::<std::collections::BTreeMap<_, _>>();
+        let contact_fraction = by_element.values().sum::<f64>() / by_element.len() as f64;
+        let fast = without_slow_part(&k.compression, (2.0 * fs / m.frequency_hz).round() as usize);
+        let t0 = m.first_t_s.unwrap();
+        let w = 2.0 * PI * m.frequency_hz;
+        let mut j = ((w * t0 + m.phase_rad) / (2.0 * PI)).ceil();
+        let (mut points, mut loss_cycles) = (Vec::new(), 0);
+        loop {
+            let t = (2.0 * PI * j - m.phase_rad) / w;
+            let next = (2.0 * PI * (j + 1.0) - m.phase_rad) / w;
+            let (k_start, k_end) = (((t - t0) * fs).floor(), ((next - t0) * fs).ceil());
+            if k_end as usize + 2 >= n {
+                break;
+            }
+            points.push(catmull_rom(&fast, (t - t0) * fs));
+            if k.unloaded[k_start.max(0.0) as usize..k_end as usize].iter().any(|u| *u != 0) {
+                loss_cycles += 1;
+            }
+            j += 1.0;
+        }
+        let (h, _) = harmonics(&k.compression, fs, m.frequency_hz).unwrap();
+        let PeriodTest { period, change } = period_test(&points, std_dev(&fast));
+        let mut report = m.finish().unwrap();
+        report.cmv = values.cmv;
+        report.rmv = values.rmv;
+        report.drum_acceleration = values;
+        report.contact_fraction = contact_fraction;
+        report.contact_fraction_by_element = by_element;
+        report.contact_loss_cycles = loss_cycles;
+        report.cycles = points.len();
+        report.poincare_change = change;
+        report.period = period;
+        report.compression_amplitude_m = h.iter().find(|h| h.order == 1.0).unwrap().amplitude;
+        report
+    }
+
+    /// The streaming meter gives the report of the samples held whole: every
+    /// number the same, bit for bit, but the Poincaré changes relative to `S`
+    /// (a running variance), within 1e-12; on the preset in contact
+    /// (bilateral) and losing it (unilateral), whose drum is chaotic.
+    #[test]
+    fn the_streamed_report_is_the_one_of_the_samples_held_whole() {
+        for contact in [SoilContact::Bilateral, SoilContact::Unilateral] {
+            let s = Scenario { duration_s: 25.0, soil_contact: Some(contact), ..Default::default() };
+            let p = s.prepare().unwrap();
+            let terrain = p.profile(0, 1.0).unwrap();
+            let meter = CompactionMeter::new(
+                &p.assembly,
+                &p.vehicle.loads,
+                terrain.as_ref(),
+                s.speed_m_per_s,
+                s.settle_s,
+                s.sample_rate_hz,
+            )
+            .unwrap();
+            let mut kept = Kept { meter, acceleration: vec![], compression: vec![], unloaded: vec![] };
+            ridelab_model::simulate_into(&p.assembly, terrain.as_ref(), &s.run_config(), &mut kept).unwrap();
+            let (streamed, oracle) = (kept.meter.finish().unwrap(), whole(&kept));
+            assert!(streamed.cycles > 500, "{}", streamed.cycles);
+            for (a, b) in streamed.poincare_change.iter().zip(&oracle.poincare_change) {
+                assert!((a - b).abs() <= 1e-12 * b.abs(), "{contact:?}: {a} vs {b}");
+            }
+            let same = CompactionReport { poincare_change: oracle.poincare_change, ..streamed.clone() };
+            assert_eq!(same, oracle, "{contact:?}");
         }
     }
 }
