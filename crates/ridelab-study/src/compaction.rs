@@ -42,7 +42,7 @@ use ridelab_model::assembly::Inputs;
 use ridelab_model::run::SampleSink;
 use ridelab_model::vehicle::LoadLaw;
 use ridelab_model::{Assembly, RunError};
-use ridelab_signal::compaction::{CompactionValues, HarmonicStream};
+use ridelab_signal::compaction::{CompactionValues, HarmonicStream, HARMONIC_ORDERS};
 use ridelab_signal::poincare::{
     catmull_rom4, period_of_changes, FastPart, MedianSketch, PeriodTest, RunningSpread,
 };
@@ -100,6 +100,42 @@ pub struct CompactionReport {
 
 /// The rule of [`DrumMode`], in words, for the report.
 pub const MODE_RULE: &str = "contact if every soil element carries load (force > 0) at every sample; rocking if, of the samples with some element unloaded, more than half have exactly one unloaded; else by the period of the Poincare points (the soil compression less its moving average over two excitation periods, at the eccentric's phase): partial_uplift for period 1, double_jump for period 2 (the median change over 1 or 2 cycles at most 5 % of the fast compression's standard deviation), chaotic otherwise";
+
+/// Whole sub-harmonic periods `2/f` the harmonic fit needs
+/// ([`ridelab_signal::compaction::harmonics`]).
+pub const MIN_SUBHARMONIC_PERIODS: usize = 4;
+
+/// Why a run with a drum on soil and an eccentric has no compaction report
+/// (a warning of the run instead).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NoCompactionReport {
+    /// The highest harmonic fitted, `3 f`, is not below the Nyquist frequency.
+    #[error("compaction: no report: the drum's harmonics reach 3 f = {top_hz} Hz (the eccentric at {frequency_hz} Hz), not below the Nyquist frequency {} Hz of the {sample_rate_hz} Hz samples; sample at more than {} Hz or lower the eccentric's frequency", sample_rate_hz / 2.0, 2.0 * top_hz)]
+    AboveNyquist {
+        /// The eccentric's frequency `f`, Hz.
+        frequency_hz: f64,
+        /// `3 f`, Hz.
+        top_hz: f64,
+        /// The run's sample rate, Hz.
+        sample_rate_hz: f64,
+    },
+    /// The statistics window holds fewer than [`MIN_SUBHARMONIC_PERIODS`]
+    /// periods of `f/2`.
+    #[error("compaction: no report: the statistics window of {window_s} s holds {periods} periods of f/2 = {half_hz} Hz; the harmonic fit needs at least 4 ({needed_s} s): lengthen the run or start the statistics earlier")]
+    TooShort {
+        /// The window's length (samples from the settle time on), s.
+        window_s: f64,
+        /// Its whole periods of `f/2`.
+        periods: usize,
+        /// `f/2`, Hz.
+        half_hz: f64,
+        /// The shortest window with 4 periods, s.
+        needed_s: f64,
+    },
+    /// The fit refused the drum's signals (e.g. a value not finite).
+    #[error("compaction: no report: {0}")]
+    Signal(String),
+}
 
 /// Online collector of a run's drum signals (a [`SampleSink`]), in memory
 /// independent of the run's length: the harmonic fits by their normal
@@ -293,10 +329,26 @@ impl<'a> CompactionMeter<'a> {
         }
     }
 
-    /// The report over the samples seen (None if too short for the harmonics).
-    pub fn finish(&self) -> Option<CompactionReport> {
-        let values = self.acceleration.values().ok()?;
+    /// The report over the samples seen, or why there is none (the drum's
+    /// harmonics above the Nyquist frequency, a window too short for them).
+    pub fn finish(&self) -> Result<CompactionReport, NoCompactionReport> {
         let n = self.samples;
+        let (fs, f) = (self.sample_rate_hz, self.frequency_hz);
+        let top_hz = HARMONIC_ORDERS[HARMONIC_ORDERS.len() - 1] * f;
+        if top_hz >= fs / 2.0 {
+            return Err(NoCompactionReport::AboveNyquist { frequency_hz: f, top_hz, sample_rate_hz: fs });
+        }
+        let periods = (n as f64 * 0.5 * f / fs).floor() as usize;
+        if periods < MIN_SUBHARMONIC_PERIODS {
+            return Err(NoCompactionReport::TooShort {
+                window_s: n as f64 / fs,
+                periods,
+                half_hz: 0.5 * f,
+                needed_s: MIN_SUBHARMONIC_PERIODS as f64 / (0.5 * f),
+            });
+        }
+        let signal = |e: ridelab_signal::SignalError| NoCompactionReport::Signal(e.to_string());
+        let values = self.acceleration.values().map_err(signal)?;
         let names = |i: usize| self.asm.connections[self.soil[i]].name.clone();
         let by_element: std::collections::BTreeMap<String, f64> = (0..self.soil.len())
             .map(|i| (names(i), (n as u64 - self.unloaded_samples[i]) as f64 / n as f64))
@@ -306,9 +358,9 @@ impl<'a> CompactionMeter<'a> {
         let (mut fast, mut section) = (self.fast.clone(), self.section.clone());
         fast.finish(|i, v| section.take_fast(i, v));
         section.count(n);
-        let t0 = self.first_t_s?;
+        let t0 = self.first_t_s.unwrap_or(self.settle_s);
         let w = 2.0 * PI * self.frequency_hz;
-        let (amplitude_harmonics, _) = self.compression.finish().ok()?;
+        let (amplitude_harmonics, _) = self.compression.finish().map_err(signal)?;
         let amplitude = amplitude_harmonics.iter().find(|h| h.order == 1.0).map_or(0.0, |h| h.amplitude);
         let medians = [0, 1, 2].map(|i| section.changes[i].median());
         let PeriodTest { period, change } = period_of_changes(medians, section.spread.std_dev());
@@ -333,7 +385,7 @@ impl<'a> CompactionMeter<'a> {
             let lag = w * t0 + self.phase_rad - (h.phase_rad + PI);
             w * w * (self.drum_mass_kg + self.eccentric_moment_kg_m * lag.cos() / x)
         });
-        Some(CompactionReport {
+        Ok(CompactionReport {
             soil_stiffness_n_per_m: soil_stiffness,
             drum_mass_kg: self.drum_mass_kg,
             cmv: values.cmv,

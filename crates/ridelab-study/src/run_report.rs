@@ -67,7 +67,9 @@ pub struct RunReport {
     pub operator: Option<crate::operator::OperatorJudgement>,
     /// The drum as compaction engineers see it: CMV, RMV, the share of time
     /// the soil carries load and the operating mode ([`crate::compaction`];
-    /// None: no soil connection or no eccentric).
+    /// None: no soil connection or no eccentric, or, with a warning in
+    /// `solver.warnings` that says why ([`crate::compaction::NoCompactionReport`]),
+    /// harmonics above the Nyquist frequency or a window too short for them).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub compaction: Option<crate::compaction::CompactionReport>,
 }

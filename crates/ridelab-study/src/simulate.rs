@@ -97,6 +97,15 @@ pub fn run_on(
     let accuracy = accuracy::check(s.accuracy_check, &checked, &out.stats, &responses_report);
     let mut warnings = out.warnings.clone();
     warnings.extend(accuracy.warning());
+    // A drum on soil with an eccentric has a compaction report, or a warning why not.
+    let compaction = match meter.as_ref().map(CompactionMeter::finish) {
+        Some(Ok(report)) => Some(report),
+        Some(Err(why)) => {
+            warnings.push(why.to_string());
+            None
+        }
+        None => None,
+    };
     let elements = levels.finish()?.into_iter().map(|l| (l.connection.clone(), l)).collect();
     let n = asm.n_dof();
     let equilibrium = (0..n).map(|i| (asm.dof_names[i].clone(), out.equilibrium.state[i])).collect();
@@ -110,7 +119,7 @@ pub fn run_on(
     let operator =
         crate::operator::judge(responses, &responses_report, s.exposure_hours, s.duration_s - s.settle_s);
     Ok(RunReport {
-        compaction: meter.as_ref().and_then(CompactionMeter::finish),
+        compaction,
         operator,
         ridelab_version: env!("CARGO_PKG_VERSION").into(),
         vehicle: asm.name.clone(),

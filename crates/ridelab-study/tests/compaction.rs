@@ -347,3 +347,33 @@ values = ["bilateral", "unilateral"]
         assert!((seat("unilateral", mount) / seat("bilateral", mount) - 1.0).abs() > 1e-3, "{mount}");
     }
 }
+
+/// A drum whose harmonics lie above the Nyquist frequency (120 Hz at 512 Hz
+/// samples: 3 f = 360 Hz) or a window shorter than 4 periods of f/2 (0.2 s
+/// at 35 Hz) has no compaction report, and the run's warnings say why.
+#[test]
+fn a_missing_compaction_report_is_explained() {
+    let high = Scenario {
+        duration_s: 6.0,
+        excitation: Excitation { frequency_hz: Some(120.0), eccentric_moment_kg_m: None },
+        ..Default::default()
+    };
+    let r = simulate(&high).unwrap();
+    assert!(r.compaction.is_none());
+    let w: Vec<&String> =
+        r.solver.warnings.iter().filter(|w| w.starts_with("compaction: no report")).collect();
+    assert_eq!(
+        w,
+        ["compaction: no report: the drum's harmonics reach 3 f = 360 Hz (the eccentric at 120 Hz), not below the Nyquist frequency 256 Hz of the 512 Hz samples; sample at more than 720 Hz or lower the eccentric's frequency"]
+    );
+    let short = Scenario { duration_s: 5.2, settle_s: 5.0, ..Default::default() };
+    let r = simulate(&short).unwrap();
+    assert!(r.compaction.is_none());
+    let w: Vec<&String> =
+        r.solver.warnings.iter().filter(|w| w.starts_with("compaction: no report")).collect();
+    assert_eq!(w.len(), 1, "{:?}", r.solver.warnings);
+    assert!(w[0].contains("holds 3 periods of f/2 = 17.5 Hz; the harmonic fit needs at least 4"), "{}", w[0]);
+    // At 4 periods or more the report is there.
+    let enough = Scenario { duration_s: 5.25, settle_s: 5.0, ..Default::default() };
+    assert!(simulate(&enough).unwrap().compaction.is_some());
+}
