@@ -183,6 +183,8 @@ const CASES: &[Case] = &[
     Case { name: "preset_unknown_subcommand", args: &["preset", "show"], code: 2, line: "unrecognized subcommand 'show'" },
     Case { name: "no_subcommand", args: &[], code: 2, line: "Ride vibration of construction machinery, and whole-body vibration to ISO 2631-1" },
     Case { name: "unknown_subcommand", args: &["run"], code: 2, line: "unrecognized subcommand 'run'" },
+    // Memory (docs/bad-input.md, "Memory")
+    Case { name: "memory_run_buffers", args: &["simulate", "--max-memory-mb", "3", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "the run needs about 3.2 MB (terrain 0.0 MB while it is generated, the drum's compaction meter 3.2 MB); the limit is --max-memory-mb 3 MB. Raise --max-memory-mb" },
 ];
 
 /// The data folder copied to a fresh scratch directory, removed on drop.

@@ -44,7 +44,8 @@ use ridelab_model::vehicle::LoadLaw;
 use ridelab_model::{Assembly, RunError};
 use ridelab_signal::compaction::{CompactionValues, HarmonicStream, HARMONIC_ORDERS};
 use ridelab_signal::poincare::{
-    catmull_rom4, period_of_changes, FastPart, MedianSketch, PeriodTest, RunningSpread,
+    catmull_rom4, period_of_changes, FastPart, MedianSketch, PeriodTest, RunningSpread, MEDIAN_EXACT_VALUES,
+    MEDIAN_MAX_BUCKETS,
 };
 use ridelab_terrain::Profile;
 use serde::{Deserialize, Serialize};
@@ -121,7 +122,7 @@ pub enum NoCompactionReport {
     },
     /// The statistics window holds fewer than [`MIN_SUBHARMONIC_PERIODS`]
     /// periods of `f/2`.
-    #[error("compaction: no report: the statistics window of {window_s} s holds {periods} periods of f/2 = {half_hz} Hz; the harmonic fit needs at least 4 ({needed_s} s): lengthen the run or start the statistics earlier")]
+    #[error("compaction: no report: the statistics window of {window_s:.3} s holds {periods} periods of f/2 = {half_hz} Hz; the harmonic fit needs at least 4 ({needed_s:.3} s): lengthen the run or start the statistics earlier")]
     TooShort {
         /// The window's length (samples from the settle time on), s.
         window_s: f64,
@@ -313,6 +314,18 @@ impl<'a> CompactionMeter<'a> {
             scratch: vec![0.0; asm.n_internal().max(1)],
             first_t_s: None,
         })
+    }
+
+    /// The most this meter keeps, bytes, whatever the run's length: the
+    /// three medians' values held exactly, or their buckets, and the moving
+    /// window of the fast compression (each with `Vec` growth's doubling).
+    pub fn max_bytes(&self) -> f64 {
+        let window = (2.0 * self.sample_rate_hz / self.frequency_hz).round().max(1.0);
+        // A bucket: its key and count in a B-tree node, with the node's share.
+        const BUCKET_BYTES: f64 = 48.0;
+        let medians =
+            3.0 * (2.0 * 8.0 * MEDIAN_EXACT_VALUES as f64).max(BUCKET_BYTES * MEDIAN_MAX_BUCKETS as f64);
+        medians + 2.0 * 16.0 * window + 4096.0
     }
 
     /// Opens every cycle that starts by sample `n` (and the first).

@@ -27,7 +27,7 @@
 //! | `terrain.*` | overrides of the vehicle's default terrain ([`TerrainRequest`]) | none |
 //! | `solver.*` | integrator and tolerances ([`SolverRequest`]) | exponential, its defaults |
 //! | `accuracy_check` | `auto`, `always` or `off` ([`crate::accuracy`]) | `auto` |
-//! | `max_terrain_memory_mb` | largest memory a generated terrain may take, MB (10^6 bytes) | 2000 |
+//! | `max_terrain_memory_mb` | largest memory a run may keep, MB (10^6 bytes): the generated terrain and the analyses' buffers that depend on the run ([`Prepared::memory_estimate`]) | 2000 |
 //! | `exposure_hours` | the operator's daily exposure the judgements assume, h ([`crate::operator`]) | 8 |
 //! | `initial_velocity_perturbation_m_per_s` | added to every DOF's velocity at the start, m/s or rad/s: the members of an ensemble of a chaotic regime ([`RunConfig::initial_velocity_perturbation`]); within +-1 | 0 |
 
@@ -81,7 +81,8 @@ pub struct Scenario {
     pub solver: SolverRequest,
     /// When a global error estimate of the statistics is made ([`crate::accuracy`]).
     pub accuracy_check: AccuracyCheck,
-    /// Largest memory a generated terrain may take, MB (10^6 bytes).
+    /// Largest memory a run may keep, MB (10^6 bytes): the generated
+    /// terrain and the analyses' buffers ([`Prepared::memory_estimate`]).
     pub max_terrain_memory_mb: f64,
     /// The operator's daily exposure the comfort, health and 2002/44/EC
     /// judgements of the run assume, h ([`crate::operator`]).
@@ -459,6 +460,19 @@ pub enum ScenarioError {
         /// The field and the reason.
         reason: String,
     },
+    /// The run's terrain and analysis buffers together would need more
+    /// memory than allowed ([`Prepared::memory_estimate`]).
+    #[error("the run needs about {needed_mb:.1} MB (terrain {terrain_mb:.1} MB while it is generated, the drum's compaction meter {compaction_mb:.1} MB); the limit is max_terrain_memory_mb = {limit_mb} MB. Raise the limit")]
+    RunMemory {
+        /// Everything counted, MB.
+        needed_mb: f64,
+        /// The terrain's part, MB.
+        terrain_mb: f64,
+        /// The compaction meter's part, MB.
+        compaction_mb: f64,
+        /// The limit, MB.
+        limit_mb: f64,
+    },
     /// The generated terrain would need more memory than allowed.
     #[error("terrain: {length_km:.3} km at {spacing_m} m spacing is {samples:.0} samples per track and needs about {needed_mb:.0} MB while it is generated (64 bytes per sample); the limit is max_terrain_memory_mb = {limit_mb} MB. Shorten the run or lower the speed, coarsen the terrain spacing, or raise the limit")]
     TerrainMemory {
@@ -722,8 +736,41 @@ impl Scenario {
         let assembly = Assembly::new(&vehicle, self.mount.as_deref(), &label)?;
         let terrain = self.terrain.spec(&vehicle.default_terrain())?;
         let prepared = Prepared { scenario: self.clone(), vehicle, label, assembly, terrain };
-        prepared.check_terrain_memory()?;
+        prepared.check_memory()?;
         Ok(prepared)
+    }
+}
+
+/// A generated terrain's size ([`RunMemory`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TerrainMemory {
+    /// Length of track generated, m.
+    pub length_m: f64,
+    /// Sample spacing, m.
+    pub spacing_m: f64,
+    /// Samples per track.
+    pub samples: f64,
+}
+
+/// What a run keeps in memory, estimated before it starts
+/// ([`Prepared::memory_estimate`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunMemory {
+    /// The generated terrain (None: flat, or a profile file).
+    pub terrain: Option<TerrainMemory>,
+    /// The drum's compaction meter at most, bytes (0 without one).
+    pub compaction_bytes: f64,
+}
+
+impl RunMemory {
+    /// The terrain's peak while it is generated, bytes.
+    pub fn terrain_bytes(&self) -> f64 {
+        self.terrain.map_or(0.0, |t| t.samples * TERRAIN_BYTES_PER_SAMPLE)
+    }
+
+    /// Everything counted, bytes.
+    pub fn total_bytes(&self) -> f64 {
+        self.terrain_bytes() + self.compaction_bytes
     }
 }
 
@@ -748,22 +795,58 @@ impl Prepared {
         self.assembly.terrain_range_m(self.scenario.speed_m_per_s, self.scenario.duration_s)
     }
 
-    /// Refuses a generated terrain over the memory limit. A profile file is
-    /// read as given; a flat terrain takes no memory.
-    pub fn check_terrain_memory(&self) -> Result<(), ScenarioError> {
-        let (Some(spec), Some((lo, hi))) = (self.terrain, self.terrain_range_m()) else { return Ok(()) };
-        if spec.psd().is_none() {
-            return Ok(());
-        }
-        let samples = (hi - lo) / spec.spacing_m + 2.0;
-        let needed = samples * TERRAIN_BYTES_PER_SAMPLE;
+    /// What the run will keep in memory, estimated before it starts: the
+    /// generated terrain ([`TERRAIN_BYTES_PER_SAMPLE`] per sample position
+    /// while it is generated; none for a flat terrain or a profile file, read
+    /// as given) and the bound of the drum's compaction meter
+    /// ([`crate::compaction::CompactionMeter::max_bytes`]; for a vehicle with soil and an
+    /// eccentric). The other analyses keep buffers independent of the run's
+    /// length (a Welch segment and a filter block per response), not counted.
+    pub fn memory_estimate(&self) -> RunMemory {
+        let terrain = match (self.terrain, self.terrain_range_m()) {
+            (Some(spec), Some((lo, hi))) if spec.psd().is_some() => {
+                let samples = (hi - lo) / spec.spacing_m + 2.0;
+                Some(TerrainMemory { length_m: hi - lo, spacing_m: spec.spacing_m, samples })
+            }
+            _ => None,
+        };
+        let s = &self.scenario;
+        let compaction_bytes = crate::compaction::CompactionMeter::new(
+            &self.assembly,
+            &self.vehicle.loads,
+            None,
+            s.speed_m_per_s,
+            s.settle_s,
+            s.sample_rate_hz,
+        )
+        .map_or(0.0, |m| m.max_bytes());
+        RunMemory { terrain, compaction_bytes }
+    }
+
+    /// Refuses a run whose memory estimate ([`Prepared::memory_estimate`])
+    /// exceeds `max_terrain_memory_mb`: the terrain alone
+    /// ([`ScenarioError::TerrainMemory`]), or with the analyses' buffers
+    /// ([`ScenarioError::RunMemory`]).
+    pub fn check_memory(&self) -> Result<(), ScenarioError> {
         let limit_mb = self.scenario.max_terrain_memory_mb;
-        if needed > limit_mb * 1e6 {
-            return Err(ScenarioError::TerrainMemory {
-                length_km: (hi - lo) / 1e3,
-                spacing_m: spec.spacing_m,
-                samples,
-                needed_mb: needed / 1e6,
+        let m = self.memory_estimate();
+        if let Some(t) = m.terrain {
+            let needed = t.samples * TERRAIN_BYTES_PER_SAMPLE;
+            if needed > limit_mb * 1e6 {
+                return Err(ScenarioError::TerrainMemory {
+                    length_km: t.length_m / 1e3,
+                    spacing_m: t.spacing_m,
+                    samples: t.samples,
+                    needed_mb: needed / 1e6,
+                    limit_mb,
+                });
+            }
+        }
+        if m.total_bytes() > limit_mb * 1e6 {
+            return Err(ScenarioError::RunMemory {
+                needed_mb: m.total_bytes() / 1e6,
+                terrain_mb: m.terrain_bytes() / 1e6,
+                compaction_mb: m.compaction_bytes / 1e6,
                 limit_mb,
             });
         }

@@ -377,3 +377,32 @@ fn a_missing_compaction_report_is_explained() {
     let enough = Scenario { duration_s: 5.25, settle_s: 5.0, ..Default::default() };
     assert!(simulate(&enough).unwrap().compaction.is_some());
 }
+
+/// `max_terrain_memory_mb` (`--max-memory-mb`) bounds what a run keeps, not
+/// only the terrain: the compaction meter's bound is counted, is the same
+/// for 1 min and 8 h (it does not grow with the run), and a limit below the
+/// total is refused up front, the parts named.
+#[test]
+fn the_memory_limit_counts_the_compaction_meter() {
+    use ridelab_study::scenario::ScenarioError;
+    let minute = Scenario::default().prepare().unwrap().memory_estimate();
+    let day = Scenario { duration_s: 28_800.0, ..Default::default() }.prepare().unwrap().memory_estimate();
+    assert!(minute.compaction_bytes > 1e6 && minute.compaction_bytes < 4e6, "{}", minute.compaction_bytes);
+    assert_eq!(minute.compaction_bytes, day.compaction_bytes);
+    assert!(day.terrain_bytes() > 400.0 * minute.terrain_bytes());
+    let tight = Scenario { max_terrain_memory_mb: 3.0, ..Default::default() };
+    match tight.prepare() {
+        Err(e @ ScenarioError::RunMemory { .. }) => assert!(
+            e.to_string().starts_with("the run needs about 3.5 MB (terrain 0.3 MB while it is generated, the drum's compaction meter 3.2 MB); the limit is max_terrain_memory_mb = 3 MB"),
+            "{e}"
+        ),
+        other => panic!("{other:?}"),
+    }
+    // Without an eccentric there is no meter, and nothing of it counted.
+    let still = Scenario {
+        excitation: Excitation { eccentric_moment_kg_m: Some(0.0), frequency_hz: None },
+        max_terrain_memory_mb: 3.0,
+        ..Default::default()
+    };
+    assert_eq!(still.prepare().unwrap().memory_estimate().compaction_bytes, 0.0);
+}
