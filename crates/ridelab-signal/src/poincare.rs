@@ -224,7 +224,7 @@ impl MedianSketch {
     }
 
     fn bucket(&mut self, v: f64) {
-        if !(v > f64::MIN_POSITIVE) {
+        if v.is_nan() || v <= f64::MIN_POSITIVE {
             self.zeros += 1;
             return;
         }
