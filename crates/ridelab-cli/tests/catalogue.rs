@@ -199,6 +199,9 @@ const CASES: &[Case] = &[
     Case { name: "journal_other_study", args: &["study", "journal_other_study/study.toml", "--out", "journal_other_study", "--resume"], code: 2, line: "journal_other_study/points.jsonl: line 1: point 0 has other parameters than this study's point 0: another study's points" },
     Case { name: "journal_optimise_other_study", args: &["study", "journal_optimise_other/study.toml", "--out", "journal_optimise_other", "--resume"], code: 2, line: "journal_optimise_other/points.jsonl: recorded point 0 has other parameters than this study's point 0: another study's points" },
     Case { name: "journal_merge_point_in_two_shards", args: &["study", "merge", "journal_shard", "journal_shard"], code: 2, line: "merge: journal_shard/points.jsonl: line 1: point 0 is also in journal_shard/points.jsonl (line 1): a point is in two shards" },
+
+    // Memory (docs/bad-input.md, "Memory")
+    Case { name: "memory_run_buffers", args: &["simulate", "--max-memory-mb", "3", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "the run needs about 3.2 MB (terrain 0.0 MB while it is generated, the drum's compaction meter 3.2 MB); the limit is --max-memory-mb 3 MB. Raise --max-memory-mb" },
 ];
 
 /// The data folder copied to a fresh scratch directory, removed on drop.

@@ -347,3 +347,62 @@ values = ["bilateral", "unilateral"]
         assert!((seat("unilateral", mount) / seat("bilateral", mount) - 1.0).abs() > 1e-3, "{mount}");
     }
 }
+
+/// A drum whose harmonics lie above the Nyquist frequency (120 Hz at 512 Hz
+/// samples: 3 f = 360 Hz) or a window shorter than 4 periods of f/2 (0.2 s
+/// at 35 Hz) has no compaction report, and the run's warnings say why.
+#[test]
+fn a_missing_compaction_report_is_explained() {
+    let high = Scenario {
+        duration_s: 6.0,
+        excitation: Excitation { frequency_hz: Some(120.0), eccentric_moment_kg_m: None },
+        ..Default::default()
+    };
+    let r = simulate(&high).unwrap();
+    assert!(r.compaction.is_none());
+    let w: Vec<&String> =
+        r.solver.warnings.iter().filter(|w| w.starts_with("compaction: no report")).collect();
+    assert_eq!(
+        w,
+        ["compaction: no report: the drum's harmonics reach 3 f = 360 Hz (the eccentric at 120 Hz), not below the Nyquist frequency 256 Hz of the 512 Hz samples; sample at more than 720 Hz or lower the eccentric's frequency"]
+    );
+    let short = Scenario { duration_s: 5.2, settle_s: 5.0, ..Default::default() };
+    let r = simulate(&short).unwrap();
+    assert!(r.compaction.is_none());
+    let w: Vec<&String> =
+        r.solver.warnings.iter().filter(|w| w.starts_with("compaction: no report")).collect();
+    assert_eq!(w.len(), 1, "{:?}", r.solver.warnings);
+    assert!(w[0].contains("holds 3 periods of f/2 = 17.5 Hz; the harmonic fit needs at least 4"), "{}", w[0]);
+    // At 4 periods or more the report is there.
+    let enough = Scenario { duration_s: 5.25, settle_s: 5.0, ..Default::default() };
+    assert!(simulate(&enough).unwrap().compaction.is_some());
+}
+
+/// `max_terrain_memory_mb` (`--max-memory-mb`) bounds what a run keeps, not
+/// only the terrain: the compaction meter's bound is counted, is the same
+/// for 1 min and 8 h (it does not grow with the run), and a limit below the
+/// total is refused up front, the parts named.
+#[test]
+fn the_memory_limit_counts_the_compaction_meter() {
+    use ridelab_study::scenario::ScenarioError;
+    let minute = Scenario::default().prepare().unwrap().memory_estimate();
+    let day = Scenario { duration_s: 28_800.0, ..Default::default() }.prepare().unwrap().memory_estimate();
+    assert!(minute.compaction_bytes > 1e6 && minute.compaction_bytes < 4e6, "{}", minute.compaction_bytes);
+    assert_eq!(minute.compaction_bytes, day.compaction_bytes);
+    assert!(day.terrain_bytes() > 400.0 * minute.terrain_bytes());
+    let tight = Scenario { max_terrain_memory_mb: 3.0, ..Default::default() };
+    match tight.prepare() {
+        Err(e @ ScenarioError::RunMemory { .. }) => assert!(
+            e.to_string().starts_with("the run needs about 3.5 MB (terrain 0.3 MB while it is generated, the drum's compaction meter 3.2 MB); the limit is max_terrain_memory_mb = 3 MB"),
+            "{e}"
+        ),
+        other => panic!("{other:?}"),
+    }
+    // Without an eccentric there is no meter, and nothing of it counted.
+    let still = Scenario {
+        excitation: Excitation { eccentric_moment_kg_m: Some(0.0), frequency_hz: None },
+        max_terrain_memory_mb: 3.0,
+        ..Default::default()
+    };
+    assert_eq!(still.prepare().unwrap().memory_estimate().compaction_bytes, 0.0);
+}
