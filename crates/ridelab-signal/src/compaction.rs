@@ -280,34 +280,84 @@ pub fn compaction_values(x: &[f64], fs: f64, f_hz: Option<f64>) -> Result<Compac
     })
 }
 
-/// The drum's operating mode. The rules that name it are stated where it
-/// is decided: `ridelab_study::compaction` for a simulated run,
-/// [`crate::drum_contact`] for a measured one. Declared
-/// in the order of the regimes; `mode as u8` is a study point's `mode_index`.
+/// The drum's operating mode, named by [`DrumMode::named`] (the one rule,
+/// for a simulated run, `ridelab_study::compaction`, and a measured one,
+/// [`crate::drum_contact`]; each states what it observes). Declared in the
+/// order the modes were introduced, so that `mode as u8`, a study point's
+/// `mode_index`, stays the same: contact 0, partial uplift 1, double jump 2,
+/// rocking 3, chaotic 4, periodic 5.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DrumMode {
-    /// The soil carries load throughout.
+    /// The drum never leaves the soil. A soil that cannot let go of the drum
+    /// (bilateral) is always in this mode: where a real soil would let the
+    /// drum lift off, it pulls (goes into tension) instead.
     Contact,
-    /// The drum leaves the soil once a cycle, periodically.
+    /// The drum leaves the soil once a cycle, periodically (period 1).
     PartialUplift,
-    /// Period doubling: the drum jumps every other cycle.
+    /// Period doubling: the drum jumps every other cycle (period 2).
     DoubleJump,
     /// The drum's halves lift off in turn.
     Rocking,
-    /// No periodic structure of period 1 or 2.
+    /// The drum leaves the soil with no period of 1 to
+    /// [`crate::poincare::MAX_PERIOD`] cycles.
     Chaotic,
+    /// The drum leaves the soil on a periodic orbit of 3 to
+    /// [`crate::poincare::MAX_PERIOD`] cycles (the period is reported
+    /// beside the mode; period 4 is the second doubling).
+    Periodic,
+}
+
+/// What a drum's mode is named from ([`DrumMode::named`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DrumObservation {
+    /// The soil law can let go of the drum: a unilateral soil, or a
+    /// measured (real) soil. A bilateral soil cannot, and no lift-off mode
+    /// is named for it.
+    pub soil_can_lift: bool,
+    /// At some sample the drum was off the soil (some soil element that can
+    /// lift carried no load).
+    pub lift_seen: bool,
+    /// Of the samples with some soil element off, more than half have
+    /// exactly one off: two or more elements that can lift, lifting in
+    /// turn (never seen in one channel).
+    pub halves_in_turn: bool,
+    /// The period of the Poincaré section, excitation cycles
+    /// ([`crate::poincare::period_test`]).
+    pub period: Option<u32>,
 }
 
 impl DrumMode {
-    /// Every mode, in the order of the regimes (`mode as u8` is its index).
-    pub const ALL: [DrumMode; 5] = [
+    /// Every mode, in declared order (`mode as u8` is its index).
+    pub const ALL: [DrumMode; 6] = [
         DrumMode::Contact,
         DrumMode::PartialUplift,
         DrumMode::DoubleJump,
         DrumMode::Rocking,
         DrumMode::Chaotic,
+        DrumMode::Periodic,
     ];
+
+    /// The naming rule of [`DrumMode::named`], in words (part of each
+    /// report's `rule`).
+    pub const RULE: &'static str = "contact if the drum never leaves the soil (always on a bilateral soil, which pulls where a real soil would let go); rocking if, of the samples with some element off the soil, more than half have exactly one off; else by the period P of the Poincare points (the smallest P of 1 to 8 whose median change over P cycles is at most 5 % of the fast part's standard deviation): partial_uplift for P = 1, double_jump for P = 2, periodic for P = 3 to 8, chaotic for none";
+
+    /// The mode of a drum observed as `o` (the rules of [`Self::RULE`], in
+    /// this order).
+    pub fn named(o: &DrumObservation) -> DrumMode {
+        if !o.soil_can_lift || !o.lift_seen {
+            DrumMode::Contact
+        } else if o.halves_in_turn {
+            DrumMode::Rocking
+        } else {
+            match o.period {
+                Some(1) => DrumMode::PartialUplift,
+                Some(2) => DrumMode::DoubleJump,
+                Some(_) => DrumMode::Periodic,
+                None => DrumMode::Chaotic,
+            }
+        }
+    }
 
     /// The mode's key in JSON (`contact`, `partial_uplift`, ...).
     pub fn key(self) -> &'static str {
@@ -317,6 +367,7 @@ impl DrumMode {
             DrumMode::DoubleJump => "double_jump",
             DrumMode::Rocking => "rocking",
             DrumMode::Chaotic => "chaotic",
+            DrumMode::Periodic => "periodic",
         }
     }
 
@@ -328,13 +379,104 @@ impl DrumMode {
             DrumMode::DoubleJump => "double jump",
             DrumMode::Rocking => "rocking",
             DrumMode::Chaotic => "chaotic",
+            DrumMode::Periodic => "periodic",
         }
+    }
+}
+
+/// Ammann's soil stiffness and the quantities it is computed from
+/// ([`ammann_soil_stiffness`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AmmannStiffness {
+    /// The drum's displacement amplitude at f, `X = A_f / ω²`, m.
+    pub displacement_amplitude_m: f64,
+    /// The displacement's phase lag λ behind the eccentric force, rad, in (−π, π].
+    pub phase_lag_rad: f64,
+    /// `k_B = ω² (m_d + m_e e cos λ / X)`, N/m; None unless the drum is in
+    /// contact (the formula assumes it) and `X > 0`.
+    pub soil_stiffness_n_per_m: Option<f64>,
+}
+
+/// Ammann's `k_B = ω² (m_d + m_e e cos λ / X)` of a drum of mass
+/// `drum_mass_kg` (kg) under an eccentric of moment `eccentric_moment_kg_m`
+/// (kg m) at `frequency_hz` (Hz), from the fundamental `acceleration` of the
+/// drum's vertical acceleration (m/s², up; fitted by [`harmonics`]) and the
+/// eccentric force's phase `force_phase_rad` (rad, against
+/// `sin(2π f t)` with `t` from the same first sample). The displacement is
+/// `−a/ω²`, so its phase is the acceleration's plus π. The one
+/// implementation of `k_B`, for simulated and measured drums; `in_contact`
+/// is the mode's verdict ([`DrumMode::Contact`]).
+pub fn ammann_soil_stiffness(
+    frequency_hz: f64,
+    drum_mass_kg: f64,
+    eccentric_moment_kg_m: f64,
+    acceleration: &Harmonic,
+    force_phase_rad: f64,
+    in_contact: bool,
+) -> AmmannStiffness {
+    let w = 2.0 * PI * frequency_hz;
+    let x = acceleration.amplitude / (w * w);
+    let lag = wrap_angle(force_phase_rad - (acceleration.phase_rad + PI));
+    let k_b = (in_contact && x > 0.0).then(|| w * w * (drum_mass_kg + eccentric_moment_kg_m * lag.cos() / x));
+    AmmannStiffness { displacement_amplitude_m: x, phase_lag_rad: lag, soil_stiffness_n_per_m: k_b }
+}
+
+/// `x` wrapped to (−π, π].
+fn wrap_angle(x: f64) -> f64 {
+    let y = (x + PI).rem_euclid(2.0 * PI) - PI;
+    if y <= -PI {
+        y + 2.0 * PI
+    } else {
+        y
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The one mode rule: a soil that cannot lift is in contact whatever
+    /// else is seen; halves in turn rock; else the period names the mode
+    /// (1, 2, 3 to 8, none).
+    #[test]
+    fn the_mode_follows_what_the_soil_can_do_then_the_period() {
+        let o = |can, seen, turn, period| {
+            DrumMode::named(&DrumObservation {
+                soil_can_lift: can,
+                lift_seen: seen,
+                halves_in_turn: turn,
+                period,
+            })
+        };
+        // A bilateral soil is never lifted: no lift-off mode, whatever the orbit.
+        for period in [None, Some(1), Some(2), Some(4)] {
+            assert_eq!(o(false, true, true, period), DrumMode::Contact);
+        }
+        assert_eq!(o(true, false, false, None), DrumMode::Contact);
+        assert_eq!(o(true, true, true, Some(1)), DrumMode::Rocking);
+        assert_eq!(o(true, true, false, Some(1)), DrumMode::PartialUplift);
+        assert_eq!(o(true, true, false, Some(2)), DrumMode::DoubleJump);
+        assert_eq!(o(true, true, false, Some(3)), DrumMode::Periodic);
+        assert_eq!(o(true, true, false, Some(4)), DrumMode::Periodic);
+        assert_eq!(o(true, true, false, None), DrumMode::Chaotic);
+    }
+
+    /// A drum of mass m on a spring k without damping, driven by
+    /// `F0 sin ωt` below resonance: `x = X sin ωt` in phase, X = F0/(k − mω²),
+    /// so a = −ω² X sin ωt (amplitude ω² X, phase π) and k_B = k exactly.
+    #[test]
+    fn ammann_gives_the_spring_of_an_undamped_drum() {
+        // Below resonance: k > m w^2 = 106.6 MN/m.
+        let (k, m, me, f) = (200e6, 3000.0, 3.0, 30.0);
+        let w = 2.0 * PI * f;
+        let x = me * w * w / (k - m * w * w);
+        let a = Harmonic { order: 1.0, frequency_hz: f, amplitude: w * w * x, phase_rad: PI };
+        let r = ammann_soil_stiffness(f, m, me, &a, 0.0, true);
+        assert!((r.soil_stiffness_n_per_m.unwrap() / k - 1.0).abs() < 1e-12);
+        assert!(r.phase_lag_rad.abs() < 1e-12 && (r.displacement_amplitude_m / x - 1.0).abs() < 1e-12);
+        // Out of contact it is not reported.
+        assert_eq!(ammann_soil_stiffness(f, m, me, &a, 0.0, false).soil_stiffness_n_per_m, None);
+    }
 
     fn signal(fs: f64, seconds: f64, f: f64, parts: &[(f64, f64, f64)]) -> Vec<f64> {
         (0..(seconds * fs) as usize)

@@ -31,12 +31,15 @@
 //! noise. `contact_fraction` is the share of samples with load, and a cycle
 //! with any sample without load is a contact-loss cycle.
 //!
-//! # The mode (ridelab's rule for one acceleration channel)
-//! The rules are applied in this order:
-//! 1. `contact`: `F_s > 0` at every sample.
+//! # The mode (ridelab's rule, [`DrumMode::named`], on one acceleration channel)
+//! A real soil cannot pull, so it can let the drum lift off. The drum is
+//! off the soil where `F_s` is at most the threshold, and the rule is
+//! applied in this order:
+//! 1. `contact`: `F_s` above the threshold at every sample.
 //! 2. Otherwise by the period of the Poincaré section of the acceleration's
 //!    fast part at `θ = 0 (mod 2π)` ([`crate::poincare`]): `partial_uplift`
-//!    for period 1, `double_jump` for period 2, `chaotic` otherwise.
+//!    for period 1, `double_jump` for period 2, `periodic` for 3 to 8,
+//!    `chaotic` for none.
 //!
 //! Rocking, where two halves lift off in turn, cannot be seen in one
 //! channel and is not named. The simulated drum's rule
@@ -46,13 +49,14 @@
 //! `crates/ridelab-study/tests/compaction.rs`.
 //!
 //! # `k_B` (after Ammann; in contact only)
-//! `k_B = ω² (m_d + m_e e cos λ / X)`. X is the displacement amplitude at f,
+//! `k_B = ω² (m_d + m_e e cos λ / X)` ([`crate::compaction::ammann_soil_stiffness`],
+//! shared with the simulated drum). X is the displacement amplitude at f,
 //! `A_f/ω²` from the fitted acceleration fundamental. λ is the phase lag of
 //! the displacement behind the eccentric force, from the fundamentals of `a`
 //! and of `sin θ` fitted over the same samples ([`crate::compaction::harmonics`]).
 //! For a drum on a Kelvin-Voigt soil of stiffness k it is k exactly.
 
-use crate::compaction::{harmonics, DrumMode};
+use crate::compaction::{ammann_soil_stiffness, harmonics, DrumMode, DrumObservation};
 use crate::poincare::{catmull_rom, period_test, std_dev, without_slow_part};
 use crate::SignalError;
 use serde::{Deserialize, Serialize};
@@ -92,7 +96,7 @@ pub struct DrumContact {
     pub cycles: usize,
     /// The operating mode.
     pub mode: DrumMode,
-    /// The Poincaré section's period in cycles (1, 2 or 4), or None.
+    /// The Poincaré section's period in cycles (1 to 8), or None.
     pub period: Option<u32>,
     /// `m_1/S`, `m_2/S`, `m_4/S` of the section, dimensionless.
     pub poincare_change: [f64; 3],
@@ -106,8 +110,14 @@ pub struct DrumContact {
     pub rule: String,
 }
 
-/// The rules of [`drum_contact`], in words (reported with the result).
-pub const MEASURED_MODE_RULE: &str = "contact force F_s = W + m_d a + m_f a_f - m_e e w^2 sin(theta) (Anderegg and Kaufmann 2004; a_f = 0 without a frame channel); contact if F_s > 1 % of m_e e w^2 at every sample; else by the period of the Poincare points (the acceleration less its moving average over two excitation periods, at theta = 0 mod 2 pi): partial_uplift for period 1, double_jump for period 2 (the median change over 1 or 2 cycles at most 5 % of the fast part's standard deviation), chaotic otherwise; rocking is not seen in one channel; k_B = w^2 (m_d + m_e e cos(lag) / X) in contact only (Ammann)";
+/// What [`drum_contact`] observes, in words (reported with the result, before [`DrumMode::RULE`]).
+pub const MEASURED_OBSERVATIONS: &str = "contact force F_s = W + m_d a + m_f a_f - m_e e w^2 sin(theta) (Anderegg and Kaufmann 2004; a_f = 0 without a frame channel); the drum is off the soil where F_s <= 1 % of m_e e w^2 (a real soil cannot pull); the Poincare points are the acceleration less its moving average over two excitation periods, at theta = 0 mod 2 pi; rocking is not seen in one channel; k_B = w^2 (m_d + m_e e cos(lag) / X) in contact only (Ammann)";
+
+/// The rules of [`drum_contact`], in words (reported with the result):
+/// [`MEASURED_OBSERVATIONS`], then [`DrumMode::RULE`].
+pub fn measured_mode_rule() -> String {
+    format!("{MEASURED_OBSERVATIONS}; mode: {}", DrumMode::RULE)
+}
 
 /// The channels of [`drum_contact`], sampled together.
 #[derive(Debug, Clone, Copy)]
@@ -164,8 +174,6 @@ pub fn drum_contact(
     };
     let (fa, ff) = (first(&ha), first(&hf));
     let w = 2.0 * PI * f_hz;
-    let x = fa.amplitude / (w * w);
-    let lag = wrap(ff.phase_rad - (fa.phase_rad + PI));
     let force = p.eccentric_moment_kg_m * w * w;
     let contact_force = soil_force(a, &theta, frame, f_hz, p);
     let bound = CONTACT_THRESHOLD * force;
@@ -188,17 +196,20 @@ pub fn drum_contact(
         })
         .count();
     let test = period_test(&points, std_dev(&fast));
-    let mode = if loaded == a.len() {
-        DrumMode::Contact
-    } else {
-        match test.period {
-            Some(1) => DrumMode::PartialUplift,
-            Some(2) => DrumMode::DoubleJump,
-            _ => DrumMode::Chaotic,
-        }
-    };
-    let k_b = (mode == DrumMode::Contact && x > 0.0)
-        .then(|| w * w * (p.drum_mass_kg + p.eccentric_moment_kg_m * lag.cos() / x));
+    let mode = DrumMode::named(&DrumObservation {
+        soil_can_lift: true,
+        lift_seen: loaded < a.len(),
+        halves_in_turn: false,
+        period: test.period,
+    });
+    let ammann = ammann_soil_stiffness(
+        f_hz,
+        p.drum_mass_kg,
+        p.eccentric_moment_kg_m,
+        &fa,
+        ff.phase_rad,
+        mode == DrumMode::Contact,
+    );
     Ok(DrumContact {
         parameters: *p,
         contact_fraction: loaded as f64 / a.len() as f64,
@@ -208,10 +219,10 @@ pub fn drum_contact(
         mode,
         period: test.period,
         poincare_change: test.change,
-        displacement_amplitude_m: x,
-        phase_lag_rad: lag,
-        soil_stiffness_n_per_m: k_b,
-        rule: MEASURED_MODE_RULE.into(),
+        displacement_amplitude_m: ammann.displacement_amplitude_m,
+        phase_lag_rad: ammann.phase_lag_rad,
+        soil_stiffness_n_per_m: ammann.soil_stiffness_n_per_m,
+        rule: measured_mode_rule(),
     })
 }
 
@@ -269,16 +280,6 @@ fn unwrap(theta: &[f64]) -> Vec<f64> {
         out.push(t + offset);
     }
     out
-}
-
-/// `x` wrapped to (−π, π].
-fn wrap(x: f64) -> f64 {
-    let y = (x + PI).rem_euclid(2.0 * PI) - PI;
-    if y <= -PI {
-        y + 2.0 * PI
-    } else {
-        y
-    }
 }
 
 /// The fractional sample indices where the unwrapped angle passes a whole

@@ -6,20 +6,28 @@
 //! over two excitation periods, which removes the ride motion and keeps the
 //! harmonics of f/2) read at one phase of the excitation in every cycle,
 //! interpolated between samples by Catmull-Rom. Its period P is the
-//! smallest of 1, 2 and 4 for which the median change over P cycles,
-//! `m_P = median |p_{j+P} - p_j|`, is at most [`PERIOD_BOUND`] times the
-//! fast part's standard deviation `S`.
+//! smallest of 1 to [`MAX_PERIOD`] for which the median change over P
+//! cycles, `m_P = median |p_{j+P} - p_j|`, is at most [`PERIOD_BOUND`]
+//! times the fast part's standard deviation `S`. A section with none of
+//! these periods has no period (`None`: chaotic, or periodic over more than
+//! [`MAX_PERIOD`] cycles).
 
 /// Bound of the period tests, a fraction of the fast part's standard
 /// deviation `S` (ridelab's choice; reports state it).
 pub const PERIOD_BOUND: f64 = 0.05;
 
+/// The longest period the test looks for, excitation cycles (ridelab's
+/// choice: a period-8 orbit is the third doubling; a record of `n` cycles
+/// has `n - P` changes over P cycles to take the median of).
+pub const MAX_PERIOD: u32 = 8;
+
 /// The period of a Poincaré section.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PeriodTest {
-    /// 1, 2 or 4 cycles, or None.
+    /// The smallest period, 1 to [`MAX_PERIOD`] cycles, or None.
     pub period: Option<u32>,
-    /// `m_1/S`, `m_2/S`, `m_4/S`, dimensionless (0 where `S` is 0).
+    /// `m_1/S`, `m_2/S`, `m_4/S` (the period-doubling cascade's first
+    /// three), dimensionless (0 where `S` is 0).
     pub change: [f64; 3],
 }
 
@@ -27,11 +35,11 @@ pub struct PeriodTest {
 /// standard deviation `spread` (module docs).
 pub fn period_test(points: &[f64], spread: f64) -> PeriodTest {
     let m = |p: usize| median(points.windows(p + 1).map(|w| (w[p] - w[0]).abs()).collect());
-    let (m1, m2, m4) = (m(1), m(2), m(4));
     let rel = |m: f64| if spread > 0.0 { m / spread } else { 0.0 };
+    // A period needs at least one change over it to be seen.
     let period =
-        [(1, m1), (2, m2), (4, m4)].into_iter().find(|(_, m)| *m <= PERIOD_BOUND * spread).map(|(p, _)| p);
-    PeriodTest { period, change: [rel(m1), rel(m2), rel(m4)] }
+        (1..=MAX_PERIOD).filter(|p| (*p as usize) < points.len()).find(|p| m(*p as usize) <= PERIOD_BOUND * spread);
+    PeriodTest { period, change: [rel(m(1)), rel(m(2)), rel(m(4))] }
 }
 
 /// `y` interpolated at the fractional sample index `x` by the Catmull-Rom
@@ -98,6 +106,11 @@ mod tests {
             "{:?}",
             t.change
         );
+        // Periods that are not powers of two are found too.
+        let three: Vec<f64> = (0..40).map(|j| [1.0, -0.5, 0.2][j % 3]).collect();
+        assert_eq!(period_test(&three, 1.0).period, Some(3));
+        let eight: Vec<f64> = (0..80).map(|j| (j % 8) as f64 * 0.3).collect();
+        assert_eq!(period_test(&eight, 1.0).period, Some(MAX_PERIOD));
         // An irrational rotation has no period.
         let none: Vec<f64> = (0..200).map(|j| (j as f64 * 2.0f64.sqrt()).sin()).collect();
         assert_eq!(period_test(&none, std_dev(&none)).period, None);

@@ -10,10 +10,16 @@
 //!   upper points' accelerations over the soil connections, which is the drum
 //!   centre for two symmetric halves. It gives CMV and RMV
 //!   ([`ridelab_signal::compaction`]) at the eccentric's frequency.
-//! - **Each soil element's force.** The soil carries load while the force is
-//!   above 0 N. `contact_fraction` is the share of samples with load, averaged
-//!   over the soil elements. A bilateral soil that pulls counts as not
-//!   carrying load.
+//! - **Each soil element's force.** What it means depends on what the soil
+//!   law can do (`unilateral` in `elastoplastic_soil`):
+//!   - a unilateral element can let go of the drum: it is off the soil
+//!     (lifted) where its force is at most 0 N;
+//!   - a bilateral element cannot: where its force is below 0 N it pulls
+//!     the drum down (tension), and it is never lifted.
+//!
+//!   `contact_fraction` is the share of samples in contact and
+//!   `tension_fraction` the share in tension, each averaged over the soil
+//!   elements.
 //! - **The soil compression at the excitation phase.** This is a Poincaré
 //!   section. The mean compression over the soil elements is taken without
 //!   its slow part, its moving average over two excitation periods (which
@@ -22,18 +28,21 @@
 //!   `ω t + φ` is a whole number of turns.
 //!
 //! # The operating mode (ridelab's rule, after Adam and Kopf; Anderegg and Kaufmann 2004)
-//! Let `m_P` be the median of `|p_{j+P} - p_j|` over the Poincaré points `p_j`,
-//! and `S` the standard deviation of that fast compression over the window.
-//! The rules are applied in this order:
-//! 1. `contact`: every soil element carries load at every sample.
-//! 2. `rocking`: of the samples where some element is unloaded, more than half
-//!    have exactly one element unloaded (the halves lift off in turn). This
-//!    needs two or more soil elements.
+//! The one rule, [`DrumMode::named`] (shared with a measured drum). Let `m_P`
+//! be the median of `|p_{j+P} - p_j|` over the Poincaré points `p_j`, and `S`
+//! the standard deviation of that fast compression over the window. The
+//! rules are applied in this order:
+//! 1. `contact`: no unilateral soil element is ever lifted. A bilateral soil
+//!    is always in contact; no lift-off mode is named for it.
+//! 2. `rocking`: of the samples where some element is lifted, more than half
+//!    have exactly one lifted (the halves lift off in turn). This needs two
+//!    or more unilateral soil elements.
 //! 3. `partial_uplift`: period 1, `m_1 ≤ 5 % S`.
 //! 4. `double_jump`: period 2, `m_2 ≤ 5 % S` (with `m_1` above it): the odd
 //!    and even cycles differ, which puts a line at f/2.
-//! 5. `chaotic`: otherwise. `period` then reports 4 if `m_4 ≤ 5 % S` (the
-//!    next doubling), else None.
+//! 5. `periodic`: the smallest period P of 3 to 8 with `m_P ≤ 5 % S`
+//!    (period 4 is the next doubling).
+//! 6. `chaotic`: none of these periods.
 //!
 //! The bound of 5 % is ridelab's, and the report states it. The rules are
 //! checked on cases built to be in each regime (`tests/compaction.rs`).
@@ -42,7 +51,7 @@ use ridelab_model::assembly::Inputs;
 use ridelab_model::run::SampleSink;
 use ridelab_model::vehicle::LoadLaw;
 use ridelab_model::{Assembly, RunError};
-use ridelab_signal::compaction::{compaction_values, CompactionValues};
+use ridelab_signal::compaction::{ammann_soil_stiffness, compaction_values, CompactionValues, DrumObservation};
 use ridelab_signal::poincare::{catmull_rom, period_test, std_dev, without_slow_part, PeriodTest};
 use ridelab_terrain::Profile;
 use serde::{Deserialize, Serialize};
@@ -58,23 +67,38 @@ pub struct CompactionReport {
     pub cmv: f64,
     /// RMV `A_{f/2} / A_f`, dimensionless.
     pub rmv: f64,
-    /// Share of the statistics window with the soil carrying load, averaged
-    /// over the soil elements, 0..1.
+    /// Some soil element can let go of the drum (`unilateral`). False for a
+    /// bilateral soil, which pulls instead and is never named as lifting off.
+    #[serde(default = "can_lift_default")]
+    pub soil_can_lift: bool,
+    /// Share of the statistics window with the soil in contact, averaged
+    /// over the soil elements, 0..1: a unilateral element while its force
+    /// is above 0 N, a bilateral one always.
     pub contact_fraction: f64,
     /// Each soil element's share, by connection name.
     pub contact_fraction_by_element: std::collections::BTreeMap<String, f64>,
+    /// Share of the statistics window with the soil in tension (pulling the
+    /// drum down, force at most 0 N), averaged over the soil elements, 0..1.
+    /// Only a bilateral element can be; a real soil cannot pull.
+    #[serde(default)]
+    pub tension_fraction: f64,
     /// The operating mode.
     pub mode: DrumMode,
-    /// Excitation cycles in the window with some soil element unloaded at some sample.
+    /// Excitation cycles in the window with some unilateral soil element
+    /// lifted at some sample (0 for a bilateral soil).
     pub contact_loss_cycles: usize,
+    /// Excitation cycles in the window with some bilateral soil element in
+    /// tension at some sample.
+    #[serde(default)]
+    pub tension_cycles: usize,
     /// Excitation cycles in the window (Poincaré points).
     pub cycles: usize,
     /// `m_1 / S`, `m_2 / S` and `m_4 / S`: the median change of the Poincaré
     /// points over one, two and four cycles, relative to the fast
     /// compression's standard deviation `S`.
     pub poincare_change: [f64; 3],
-    /// The period of the Poincaré points in excitation cycles (1, 2 or 4;
-    /// None: none of them).
+    /// The period of the Poincaré points in excitation cycles (the smallest
+    /// of 1 to 8; None: none of them).
     pub period: Option<u32>,
     /// The compression's amplitude at the excitation frequency `A`, m.
     pub compression_amplitude_m: f64,
@@ -94,8 +118,17 @@ pub struct CompactionReport {
     pub rule: String,
 }
 
-/// The rule of [`DrumMode`], in words, for the report.
-pub const MODE_RULE: &str = "contact if every soil element carries load (force > 0) at every sample; rocking if, of the samples with some element unloaded, more than half have exactly one unloaded; else by the period of the Poincare points (the soil compression less its moving average over two excitation periods, at the eccentric's phase): partial_uplift for period 1, double_jump for period 2 (the median change over 1 or 2 cycles at most 5 % of the fast compression's standard deviation), chaotic otherwise";
+fn can_lift_default() -> bool {
+    true
+}
+
+/// What the meter observes, in words (the report's `rule` is this, then [`DrumMode::RULE`]).
+pub const OBSERVATIONS: &str = "a unilateral soil element is off the soil (lifted) where its force is at most 0; a bilateral one cannot lift and is in tension there; the Poincare points are the soil compression less its moving average over two excitation periods, at the eccentric's phase";
+
+/// The rule of [`DrumMode`] for a simulated drum, in words, for the report.
+pub fn mode_rule() -> String {
+    format!("{OBSERVATIONS}; mode: {}", DrumMode::RULE)
+}
 
 /// Online collector of a run's drum signals (a [`SampleSink`]).
 pub struct CompactionMeter<'a> {
@@ -104,6 +137,8 @@ pub struct CompactionMeter<'a> {
     settle_s: f64,
     /// The soil connections' indices.
     soil: Vec<usize>,
+    /// Bit i set when soil element i is unilateral (can lift).
+    lift_mask: u64,
     /// Excitation frequency (Hz) and phase (rad).
     frequency_hz: f64,
     phase_rad: f64,
@@ -112,7 +147,8 @@ pub struct CompactionMeter<'a> {
     sample_rate_hz: f64,
     acceleration: Vec<f64>,
     compression: Vec<f64>,
-    /// Per sample: bit i set when soil element i is unloaded.
+    /// Per sample: bit i set when soil element i pushes no load (force at
+    /// most 0: lifted if unilateral, in tension if bilateral).
     unloaded: Vec<u64>,
     scratch: Vec<f64>,
     first_t_s: Option<f64>,
@@ -146,7 +182,13 @@ impl<'a> CompactionMeter<'a> {
         // soil connection's upper point.
         let dof = asm.connections[soil[0]].upper.terms().find(|(_, c)| *c == 1.0).map(|(j, _)| j)?;
         let drum_mass_kg = 1.0 / asm.inverse_mass()[dof];
+        let lift_mask = soil
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| asm.connections[**c].element.is_unilateral_contact())
+            .fold(0u64, |m, (i, _)| m | 1 << i);
         Some(Self {
+            lift_mask,
             asm,
             inputs: Inputs { terrain, speed_m_per_s, loads_on: true },
             settle_s,
@@ -170,19 +212,24 @@ impl<'a> CompactionMeter<'a> {
         let values = compaction_values(&self.acceleration, fs, Some(self.frequency_hz)).ok()?;
         let n = self.unloaded.len();
         let names = |i: usize| self.asm.connections[self.soil[i]].name.clone();
+        let (lift, tension) = (self.lift_mask, !self.lift_mask);
+        let share = |i: usize| self.unloaded.iter().filter(|u| *u & (1 << i) != 0).count() as f64 / n as f64;
         let by_element: std::collections::BTreeMap<String, f64> = (0..self.soil.len())
-            .map(|i| {
-                (names(i), self.unloaded.iter().filter(|u| *u & (1 << i) == 0).count() as f64 / n as f64)
-            })
+            .map(|i| (names(i), if lift & (1 << i) != 0 { 1.0 - share(i) } else { 1.0 }))
             .collect();
         let contact_fraction = by_element.values().sum::<f64>() / by_element.len() as f64;
+        let tension_fraction = (0..self.soil.len())
+            .filter(|i| tension & (1 << i) != 0)
+            .map(share)
+            .sum::<f64>()
+            / self.soil.len() as f64;
         // The Poincaré section of the fast compression.
         let fast = without_slow_part(&self.compression, (2.0 * fs / self.frequency_hz).round() as usize);
         let t0 = self.first_t_s?;
         let w = 2.0 * std::f64::consts::PI * self.frequency_hz;
         let first_turn = ((w * t0 + self.phase_rad) / (2.0 * std::f64::consts::PI)).ceil();
         let mut points = Vec::new();
-        let mut loss_cycles = 0;
+        let (mut loss_cycles, mut tension_cycles) = (0, 0);
         let mut j = first_turn;
         loop {
             let t = (2.0 * std::f64::consts::PI * j - self.phase_rad) / w;
@@ -193,39 +240,39 @@ impl<'a> CompactionMeter<'a> {
             }
             let x = (t - t0) * fs;
             points.push(catmull_rom(&fast, x));
-            if self.unloaded[k_start.max(0.0) as usize..k_end as usize].iter().any(|u| *u != 0) {
-                loss_cycles += 1;
-            }
+            let cycle = &self.unloaded[k_start.max(0.0) as usize..k_end as usize];
+            loss_cycles += usize::from(cycle.iter().any(|u| *u & lift != 0));
+            tension_cycles += usize::from(cycle.iter().any(|u| *u & tension != 0));
             j += 1.0;
         }
         let (amplitude_harmonics, _) =
             ridelab_signal::compaction::harmonics(&self.compression, fs, self.frequency_hz).ok()?;
         let amplitude = amplitude_harmonics.iter().find(|h| h.order == 1.0).map_or(0.0, |h| h.amplitude);
         let PeriodTest { period, change } = period_test(&points, std_dev(&fast));
-        let some_unloaded = self.unloaded.iter().filter(|u| **u != 0).count();
-        let one_unloaded = self.unloaded.iter().filter(|u| u.count_ones() == 1).count();
-        let mode = if some_unloaded == 0 {
-            DrumMode::Contact
-        } else if self.soil.len() >= 2 && 2 * one_unloaded > some_unloaded {
-            DrumMode::Rocking
-        } else {
-            match period {
-                Some(1) => DrumMode::PartialUplift,
-                Some(2) => DrumMode::DoubleJump,
-                _ => DrumMode::Chaotic,
-            }
-        };
-        // Ammann's k_B from the fundamental of the acceleration, fitted with
-        // t from the window's first sample t0: a = A sin(ω (t - t0) + φ_a), so
-        // the displacement -a/ω² has phase φ_a + π, the force ω t0 + φ.
-        let soil_stiffness = (mode == DrumMode::Contact).then(|| {
-            let h = values.harmonics.iter().find(|h| h.order == 1.0).expect("the fundamental is fitted");
-            let x = h.amplitude / (w * w);
-            let lag = w * t0 + self.phase_rad - (h.phase_rad + std::f64::consts::PI);
-            w * w * (self.drum_mass_kg + self.eccentric_moment_kg_m * lag.cos() / x)
+        let some_lifted = self.unloaded.iter().filter(|u| **u & lift != 0).count();
+        let one_lifted = self.unloaded.iter().filter(|u| (**u & lift).count_ones() == 1).count();
+        let mode = DrumMode::named(&DrumObservation {
+            soil_can_lift: lift != 0,
+            lift_seen: some_lifted > 0,
+            halves_in_turn: lift.count_ones() >= 2 && 2 * one_lifted > some_lifted,
+            period,
         });
+        // Ammann's k_B from the fundamental of the acceleration, fitted with
+        // t from the window's first sample t0: the force's phase is ω t0 + φ.
+        let h = values.harmonics.iter().find(|h| h.order == 1.0).expect("the fundamental is fitted");
+        let ammann = ammann_soil_stiffness(
+            self.frequency_hz,
+            self.drum_mass_kg,
+            self.eccentric_moment_kg_m,
+            h,
+            w * t0 + self.phase_rad,
+            mode == DrumMode::Contact,
+        );
         Some(CompactionReport {
-            soil_stiffness_n_per_m: soil_stiffness,
+            soil_stiffness_n_per_m: ammann.soil_stiffness_n_per_m,
+            soil_can_lift: lift != 0,
+            tension_fraction,
+            tension_cycles,
             drum_mass_kg: self.drum_mass_kg,
             cmv: values.cmv,
             rmv: values.rmv,
@@ -238,7 +285,7 @@ impl<'a> CompactionMeter<'a> {
             period,
             compression_amplitude_m: amplitude,
             drum_acceleration: values,
-            rule: MODE_RULE.into(),
+            rule: mode_rule(),
         })
     }
 }

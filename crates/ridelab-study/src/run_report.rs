@@ -10,7 +10,8 @@
 //! `equilibrium_newton_iterations`, `responses` (name ->
 //! [`ResponseReport`]), `elements` (connection name -> [`ElementLevel`]),
 //! `elements_note`, `solver` ([`SolverReport`]), `scenario` (the request,
-//! [`crate::scenario::Scenario`]).
+//! [`crate::scenario::Scenario`]), `warnings` (about the input and the
+//! verdicts; the accuracy's are in `solver.warnings`).
 
 use crate::accuracy::AccuracyEstimate;
 use crate::element_levels::ElementLevel;
@@ -70,6 +71,12 @@ pub struct RunReport {
     /// None: no soil connection or no eccentric).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub compaction: Option<crate::compaction::CompactionReport>,
+    /// Warnings about the run's input and what its verdicts can mean:
+    /// parameters outside their plausible ranges, a bilateral soil in
+    /// tension (also printed on stderr; the accuracy's are in
+    /// `solver.warnings`).
+    #[serde(default)]
+    pub warnings: Vec<String>,
 }
 
 /// The `config` block: the settings the run used.

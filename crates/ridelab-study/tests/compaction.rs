@@ -69,6 +69,43 @@ fn contact_loss_starts_at_the_linear_threshold() {
     assert_eq!(above.period, Some(1));
 }
 
+/// A bilateral soil cannot let go of the drum, so it is never named as
+/// lifting off: above the contact-loss threshold it is in tension for the
+/// share of each cycle linear theory gives. drum_sdof.toml made bilateral,
+/// at twice the threshold moment: the soil force `W + S sin(ωt + ψ)` with
+/// `S = |K| |X| = 2 W` is below 0 for `1/2 - asin(W/S)/π = 1/3` of the time.
+#[test]
+fn a_bilateral_soil_is_in_tension_not_lifted() {
+    let (m, ksp, kse, c, f, g) = (4000.0, 20e6, 20e6, 2e5, 30.0, 9.80665);
+    let w = 2.0 * std::f64::consts::PI * f;
+    let (nr, ni) = (ksp * kse, ksp * w * c);
+    let (dr, di) = (ksp + kse, w * c);
+    let d2 = dr * dr + di * di;
+    let (kr, ki) = ((nr * dr + ni * di) / d2, (ni * dr - nr * di) / d2);
+    // S = |K| F0 / |K - m w^2| = 2 m g.
+    let moment = 2.0 * m * g * (kr - m * w * w).hypot(ki) / kr.hypot(ki) / (w * w);
+    let s = Scenario {
+        vehicle: VehicleSource::File(vehicle("drum_sdof.toml")),
+        soil_contact: Some(SoilContact::Bilateral),
+        duration_s: 10.0,
+        settle_s: 5.0,
+        excitation: Excitation { eccentric_moment_kg_m: Some(moment), frequency_hz: None },
+        terrain: TerrainRequest { roughness: Some("flat".into()), ..Default::default() },
+        ..Default::default()
+    };
+    let r = simulate(&s).unwrap().compaction.unwrap();
+    assert!(!r.soil_can_lift);
+    assert_eq!(r.mode, DrumMode::Contact, "no lift-off mode for a soil that cannot lift");
+    assert_eq!((r.contact_fraction, r.contact_loss_cycles), (1.0, 0));
+    let expected = 0.5 - (0.5f64).asin() / std::f64::consts::PI;
+    assert!((r.tension_fraction - expected).abs() < 0.01, "{} vs {expected}", r.tension_fraction);
+    assert_eq!(r.tension_cycles, r.cycles);
+    // The same drum on a unilateral soil lifts off instead, with no tension.
+    let u = simulate(&Scenario { soil_contact: Some(SoilContact::Unilateral), ..s }).unwrap();
+    let u = u.compaction.unwrap();
+    assert!(u.soil_can_lift && u.mode != DrumMode::Contact && u.tension_fraction == 0.0, "{u:?}");
+}
+
 #[test]
 fn cases_built_for_each_regime_are_named_so() {
     let contact = frame(50e6, 3.0);
@@ -108,9 +145,9 @@ fn cases_built_for_each_regime_are_named_so() {
         double.poincare_change
     );
 
-    // The next doubling, then chaos.
+    // The next doubling, a periodic orbit of four cycles (not chaos), then chaos.
     let four = frame(100e6, 8.0);
-    assert_eq!((four.mode, four.period), (DrumMode::Chaotic, Some(4)));
+    assert_eq!((four.mode, four.period), (DrumMode::Periodic, Some(4)));
     let chaos = frame(200e6, 8.0);
     assert_eq!((chaos.mode, chaos.period), (DrumMode::Chaotic, None));
     assert!(chaos.poincare_change.iter().all(|m| *m > 0.3), "{:?}", chaos.poincare_change);

@@ -135,7 +135,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         })
         .with_context(|| format!("writing {}", path.display()))?;
     }
-    for w in &report.solver.warnings {
+    for w in report.warnings.iter().chain(&report.solver.warnings) {
         eprintln!("warning: {w}");
     }
     if args.json {
@@ -229,8 +229,10 @@ fn print_human(s: &serde_json::Value) {
         sv["rhs_evaluations"],
         sv["wall_time_s"].as_f64().unwrap_or(0.0)
     );
-    if let Some(w) = sv["warnings"].as_array().filter(|w| !w.is_empty()) {
-        println!("  warnings: {} (on stderr)", w.len());
+    let count = |v: &serde_json::Value| v.as_array().map_or(0, Vec::len);
+    let warnings = count(&s["warnings"]) + count(&sv["warnings"]);
+    if warnings > 0 {
+        println!("  warnings: {warnings} (on stderr)");
     }
     if let Ok(j) = serde_json::from_value::<ridelab_study::operator::OperatorJudgement>(s["operator"].clone())
     {
@@ -239,13 +241,27 @@ fn print_human(s: &serde_json::Value) {
     if let Ok(c) =
         serde_json::from_value::<ridelab_study::compaction::CompactionReport>(s["compaction"].clone())
     {
+        // What the soil law can do names what is reported: lift-off for a
+        // soil that can let go, tension for one that cannot.
+        let contact = if c.soil_can_lift {
+            format!(
+                "the soil carries load {:.1} % of the time (contact lost in {} of {} cycles)",
+                100.0 * c.contact_fraction,
+                c.contact_loss_cycles,
+                c.cycles
+            )
+        } else {
+            format!(
+                "bilateral soil (it pulls where a real soil would let go), in tension {:.1} % of the time (in {} of {} cycles)",
+                100.0 * c.tension_fraction,
+                c.tension_cycles,
+                c.cycles
+            )
+        };
         println!(
-            "  drum: {}{}, the soil carries load {:.1} % of the time (contact lost in {} of {} cycles); CMV {:.2}, RMV {:.3}{}",
+            "  drum: {}{}, {contact}; CMV {:.2}, RMV {:.3}{}",
             c.mode.words(),
             c.period.map_or(String::new(), |p| format!(" (period {p})")),
-            100.0 * c.contact_fraction,
-            c.contact_loss_cycles,
-            c.cycles,
             c.cmv,
             c.rmv,
             c.soil_stiffness_n_per_m.map_or(String::new(), |k| format!(", soil stiffness k_B {:.1} MN/m", k / 1e6))

@@ -445,15 +445,18 @@ pub const RESPONSE_METRICS: &[&str] =
 pub const COMPACTION: &str = "compaction";
 
 /// The metrics of `response = "compaction"`: CMV, RMV (dimensionless), the
-/// share of time the soil carries load, contact-loss and all cycles, the
-/// Poincaré period (cycles; absent when none), Ammann's k_B (N/m; in contact
-/// only) and `mode_index`, the [`crate::compaction::DrumMode`] as 0 contact,
-/// 1 partial_uplift, 2 double_jump, 3 rocking, 4 chaotic (for a mode map).
+/// share of time the soil is in contact and in tension (a bilateral soil),
+/// contact-loss, tension and all cycles, the Poincaré period (cycles; absent
+/// when none), Ammann's k_B (N/m; in contact only) and `mode_index`, the
+/// [`crate::compaction::DrumMode`] as 0 contact, 1 partial_uplift,
+/// 2 double_jump, 3 rocking, 4 chaotic, 5 periodic (for a mode map).
 pub const COMPACTION_METRICS: &[&str] = &[
     "cmv",
     "rmv",
     "contact_fraction",
+    "tension_fraction",
     "contact_loss_cycles",
+    "tension_cycles",
     "cycles",
     "period",
     "soil_stiffness_n_per_m",
@@ -467,7 +470,9 @@ pub fn compaction_metrics(c: &crate::compaction::CompactionReport) -> BTreeMap<S
         ("cmv", c.cmv),
         ("rmv", c.rmv),
         ("contact_fraction", c.contact_fraction),
+        ("tension_fraction", c.tension_fraction),
         ("contact_loss_cycles", c.contact_loss_cycles as f64),
+        ("tension_cycles", c.tension_cycles as f64),
         ("cycles", c.cycles as f64),
         ("mode_index", mode_index),
     ]
