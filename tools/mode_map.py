@@ -4,14 +4,16 @@
 Reads the points.jsonl of a `ridelab study` sweep whose points hold
 `drum_mode` (examples/studies/drum_mode_map.toml) and prints one row per
 value of the second parameter, one column per value of the first:
-C contact, U partial uplift, D double jump, R rocking, X chaotic, ? failed.
+C contact, U partial uplift, D double jump, P periodic (3 to 8 cycles),
+R rocking, X chaotic, ? failed.
 
     python3 tools/mode_map.py mode_map/points.jsonl
 """
 import json
 import sys
 
-LETTER = {"contact": "C", "partial_uplift": "U", "double_jump": "D", "rocking": "R", "chaotic": "X"}
+LETTER = {"contact": "C", "partial_uplift": "U", "double_jump": "D", "rocking": "R", "chaotic": "X",
+          "periodic": "P"}
 
 
 def main(path):
@@ -27,7 +29,7 @@ def main(path):
     cell = {(p["parameters"][names[0]], p["parameters"][names[1]]): p for p in points}
     print(f"columns: {names[0]} from {xs[0]:g} to {xs[-1]:g} ({len(xs)} values)")
     print(f"rows:    {names[1]} from {ys[-1]:g} (top) to {ys[0]:g} ({len(ys)} values)")
-    print("C contact, U partial uplift, D double jump, R rocking, X chaotic")
+    print("C contact, U partial uplift, D double jump, P periodic, R rocking, X chaotic")
     for y in reversed(ys):
         row = ""
         for x in xs:

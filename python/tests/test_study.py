@@ -138,4 +138,5 @@ def test_a_drum_sweep_reads_its_modes_into_pandas():
     assert modes[(50e6, 3.0)] == "contact"
     assert modes[(100e6, 5.0)] == "double_jump"
     assert (df["compaction.mode_index"] == df["drum_mode"].map(
-        {"contact": 0, "partial_uplift": 1, "double_jump": 2, "rocking": 3, "chaotic": 4})).all()
+        {"contact": 0, "partial_uplift": 1, "double_jump": 2, "rocking": 3, "chaotic": 4,
+         "periodic": 5})).all()

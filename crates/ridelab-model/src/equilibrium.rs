@@ -21,6 +21,17 @@
 //! elastoplastic soil bilateral, which is the solution itself wherever the
 //! soil carries load at rest (the usual case), and is otherwise a start on
 //! the loaded branch. The first failure is reported if this fails too.
+//!
+//! Where a Newton step is not finite or moves a state by more than 1e6 (in
+//! its unit), the Jacobian is singular: the vehicle has a direction without
+//! support. That direction is named from the null space of the static
+//! stiffness `K` (n x n, the one [`check_static_stability`] assembles) at
+//! the failing iterate, not from where the step's round-off landed: every
+//! DOF whose share of the null space, `sum_k v_ki^2` over the orthonormal
+//! null vectors `v_k` (basis-independent), is at least a quarter of the
+//! largest share, with its body. Where `K` has no null space (the
+//! singularity is in an element's internal states), the state with the
+//! largest component of the Jacobian's last right singular vector is named.
 
 use crate::assembly::{Assembly, Inputs};
 use crate::error::RunError;
@@ -85,7 +96,7 @@ fn newton(asm: &Assembly, mut y: Vec<f64>, inp: &Inputs) -> Result<Equilibrium, 
         let lu = jac.partial_piv_lu();
         asm.rhs(0.0, &y, &mut f, &inp);
         let step = newton_step(&lu, &f);
-        check_step(asm, &step)?;
+        check_step(asm, &step, &y, &inp)?;
         let norm0 = norm(&step);
         if norm0 <= 1e-13 * (1.0 + norm(&y)) {
             for (yi, s) in y.iter_mut().zip(&step) {
@@ -127,18 +138,76 @@ fn newton_step(lu: &faer::linalg::solvers::PartialPivLu<f64>, f: &[f64]) -> Vec<
     (0..f.len()).map(|i| b[(i, 0)]).collect()
 }
 
-fn check_step(asm: &Assembly, step: &[f64]) -> Result<(), RunError> {
-    let (imax, vmax) = step.iter().enumerate().fold((0, 0.0f64), |(bi, bv), (i, v)| {
-        if !v.is_finite() || v.abs() > bv {
-            (i, if v.is_finite() { v.abs() } else { f64::INFINITY })
-        } else {
-            (bi, bv)
-        }
-    });
-    if !vmax.is_finite() || vmax > 1e6 {
-        return Err(RunError::Singular { state: asm.state_name(imax) });
+/// Refuses a step that is not finite or too long (a singular Jacobian at
+/// `y`), naming the unsupported direction (module docs).
+fn check_step(asm: &Assembly, step: &[f64], y: &[f64], inp: &Inputs) -> Result<(), RunError> {
+    if step.iter().all(|v| v.is_finite() && v.abs() <= 1e6) {
+        return Ok(());
     }
-    Ok(())
+    Err(RunError::Singular { unsupported: unsupported(asm, y, inp) })
+}
+
+/// The DOFs without support at `y`, with their bodies, from the null space
+/// of the static stiffness; else the state the Jacobian's null direction
+/// moves most (module docs).
+fn unsupported(asm: &Assembly, y: &[f64], inp: &Inputs) -> String {
+    let n = asm.n_dof();
+    let (ks, rows) = static_stiffness(asm, y, inp);
+    let k = Mat::from_fn(n, n, |i, j| ks.iter().zip(&rows).map(|(k, g)| k * g[i] * g[j]).sum::<f64>());
+    let finite = (0..n).all(|i| (0..n).all(|j| k[(i, j)].is_finite()));
+    if let (true, Ok(eig)) = (finite && n > 0, k.self_adjoint_eigen(faer::Side::Lower)) {
+        let s = eig.S().column_vector();
+        let largest = (0..n).map(|i| s[i].abs()).fold(0.0f64, f64::max);
+        let null: Vec<usize> = (0..n).filter(|&k| s[k].abs() <= 1e-10 * largest).collect();
+        if !null.is_empty() {
+            let u = eig.U();
+            let share: Vec<f64> = (0..n).map(|i| null.iter().map(|&k| u[(i, k)].powi(2)).sum()).collect();
+            let most = share.iter().copied().fold(0.0f64, f64::max);
+            // In the vehicle's DOF order.
+            return (0..n)
+                .filter(|&i| share[i] >= 0.25 * most)
+                .map(|i| format!("`{}` of body `{}`", asm.dof_names[i], asm.dof_body[i]))
+                .collect::<Vec<_>>()
+                .join(", ");
+        }
+    }
+    // The singular direction is not a displacement alone: the full Jacobian's.
+    let mut jac = analytic_jacobian(asm, 0.0, y, inp);
+    if !all_finite(&jac) {
+        jac = jacobian(asm, 0.0, y, inp);
+    }
+    let state = match (all_finite(&jac), jac.svd()) {
+        (true, Ok(svd)) => {
+            let v = svd.V();
+            let last = v.ncols() - 1;
+            (0..v.nrows()).max_by(|&a, &b| v[(a, last)].abs().total_cmp(&v[(b, last)].abs())).unwrap_or(0)
+        }
+        _ => 0,
+    };
+    format!("`{}`", asm.state_name(state))
+}
+
+/// Each connection's quasi-static stiffness `k_c` at `y` (internal states at
+/// rest) and its row `g_c = upper - lower` over the DOFs.
+fn static_stiffness(asm: &Assembly, y: &[f64], inp: &Inputs) -> (Vec<f64>, Vec<Vec<f64>>) {
+    let n = asm.n_dof();
+    let mut ks = Vec::with_capacity(asm.connections.len());
+    let mut rows: Vec<Vec<f64>> = Vec::with_capacity(asm.connections.len());
+    for (ci, c) in asm.connections.iter().enumerate() {
+        let ej = asm.connection_jacobian(ci, 0.0, y, inp);
+        ks.push(ej.static_stiffness(c.element.n_states()));
+        let mut g = vec![0.0; n];
+        for (j, cj) in c.upper.terms() {
+            g[j] += cj;
+        }
+        if let crate::assembly::End::Body(r) = &c.lower {
+            for (j, cj) in r.terms() {
+                g[j] -= cj;
+            }
+        }
+        rows.push(g);
+    }
+    (ks, rows)
 }
 
 fn norm(v: &[f64]) -> f64 {
@@ -180,29 +249,21 @@ pub fn check_static_stability(asm: &Assembly, eq: &Equilibrium, inputs: &Inputs)
     if n == 0 {
         return Ok(());
     }
-    let mut ks = Vec::with_capacity(asm.connections.len());
-    let mut rows: Vec<Vec<f64>> = Vec::with_capacity(asm.connections.len());
-    for (ci, c) in asm.connections.iter().enumerate() {
-        let ej = asm.connection_jacobian(ci, 0.0, &eq.state, &inp);
-        ks.push(ej.static_stiffness(c.element.n_states()));
-        let mut g = vec![0.0; n];
-        for (j, cj) in c.upper.terms() {
-            g[j] += cj;
-        }
-        if let crate::assembly::End::Body(r) = &c.lower {
-            for (j, cj) in r.terms() {
-                g[j] -= cj;
-            }
-        }
-        rows.push(g);
-    }
+    let (ks, rows) = static_stiffness(asm, &eq.state, &inp);
     let inv_sqrt_m: Vec<f64> = asm.mass.iter().map(|m| 1.0 / m.sqrt()).collect();
     let a = Mat::from_fn(n, n, |i, j| {
         let k: f64 = ks.iter().zip(&rows).map(|(k, g)| k * g[i] * g[j]).sum();
         k * inv_sqrt_m[i] * inv_sqrt_m[j]
     });
     if (0..n).any(|i| (0..n).any(|j| !a[(i, j)].is_finite())) {
-        return Err(RunError::Singular { state: asm.state_name(0) });
+        let connections: Vec<String> = asm
+            .connections
+            .iter()
+            .zip(&ks)
+            .filter(|(_, k)| !k.is_finite())
+            .map(|(c, _)| format!("`{}`", c.name))
+            .collect();
+        return Err(RunError::NonFiniteStiffness { connections: connections.join(", ") });
     }
     let Ok(eig) = a.self_adjoint_eigen(faer::Side::Lower) else {
         return Ok(());

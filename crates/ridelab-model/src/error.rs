@@ -69,10 +69,19 @@ pub enum RunError {
         state: String,
     },
     /// The static Jacobian is singular: some DOF is not supported.
-    #[error("static equilibrium impossible: the stiffness is singular (no support for `{state}`)")]
+    #[error("static equilibrium impossible: the stiffness is singular (no support for {unsupported})")]
     Singular {
-        /// A state involved in the singular direction.
-        state: String,
+        /// The DOFs of the static stiffness's null space, each with its body
+        /// (`` `z_s` of body `seat` ``), or the state the Jacobian's null
+        /// direction moves most (`crate::equilibrium` module docs).
+        unsupported: String,
+    },
+    /// A connection's static stiffness at equilibrium is not finite (a
+    /// parameter overflow).
+    #[error("static stiffness not finite at equilibrium in {connections}; check their parameters")]
+    NonFiniteStiffness {
+        /// The connections, quoted and comma-separated.
+        connections: String,
     },
     /// The static equilibrium exists but is unstable: the static stiffness
     /// (internal states at rest) has a negative direction.

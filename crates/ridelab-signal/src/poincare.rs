@@ -37,8 +37,9 @@ pub fn period_test(points: &[f64], spread: f64) -> PeriodTest {
     let m = |p: usize| median(points.windows(p + 1).map(|w| (w[p] - w[0]).abs()).collect());
     let rel = |m: f64| if spread > 0.0 { m / spread } else { 0.0 };
     // A period needs at least one change over it to be seen.
-    let period =
-        (1..=MAX_PERIOD).filter(|p| (*p as usize) < points.len()).find(|p| m(*p as usize) <= PERIOD_BOUND * spread);
+    let period = (1..=MAX_PERIOD)
+        .filter(|p| (*p as usize) < points.len())
+        .find(|p| m(*p as usize) <= PERIOD_BOUND * spread);
     PeriodTest { period, change: [rel(m(1)), rel(m(2)), rel(m(4))] }
 }
 

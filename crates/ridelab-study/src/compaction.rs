@@ -51,7 +51,9 @@ use ridelab_model::assembly::Inputs;
 use ridelab_model::run::SampleSink;
 use ridelab_model::vehicle::LoadLaw;
 use ridelab_model::{Assembly, RunError};
-use ridelab_signal::compaction::{ammann_soil_stiffness, compaction_values, CompactionValues, DrumObservation};
+use ridelab_signal::compaction::{
+    ammann_soil_stiffness, compaction_values, CompactionValues, DrumObservation,
+};
 use ridelab_signal::poincare::{catmull_rom, period_test, std_dev, without_slow_part, PeriodTest};
 use ridelab_terrain::Profile;
 use serde::{Deserialize, Serialize};
@@ -218,11 +220,9 @@ impl<'a> CompactionMeter<'a> {
             .map(|i| (names(i), if lift & (1 << i) != 0 { 1.0 - share(i) } else { 1.0 }))
             .collect();
         let contact_fraction = by_element.values().sum::<f64>() / by_element.len() as f64;
-        let tension_fraction = (0..self.soil.len())
-            .filter(|i| tension & (1 << i) != 0)
-            .map(share)
-            .sum::<f64>()
-            / self.soil.len() as f64;
+        let tension_fraction =
+            (0..self.soil.len()).filter(|i| tension & (1 << i) != 0).map(share).sum::<f64>()
+                / self.soil.len() as f64;
         // The Poincaré section of the fast compression.
         let fast = without_slow_part(&self.compression, (2.0 * fs / self.frequency_hz).round() as usize);
         let t0 = self.first_t_s?;

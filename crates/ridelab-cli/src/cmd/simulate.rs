@@ -264,7 +264,8 @@ fn print_human(s: &serde_json::Value) {
             c.period.map_or(String::new(), |p| format!(" (period {p})")),
             c.cmv,
             c.rmv,
-            c.soil_stiffness_n_per_m.map_or(String::new(), |k| format!(", soil stiffness k_B {:.1} MN/m", k / 1e6))
+            c.soil_stiffness_n_per_m
+                .map_or(String::new(), |k| format!(", soil stiffness k_B {:.1} MN/m", k / 1e6))
         );
     }
 }
