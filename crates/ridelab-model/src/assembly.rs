@@ -323,6 +323,23 @@ impl Assembly {
         self.state_names.len()
     }
 
+    /// A warning for each parameter of the elements and loads this
+    /// assembly runs (its mount and seat variants applied) outside its
+    /// plausible range ([`crate::plausible`]), naming the connection or
+    /// load, the field, the value, the range and why.
+    pub fn implausible(&self) -> Vec<String> {
+        let mut out: Vec<String> = self
+            .connections
+            .iter()
+            .flat_map(|c| c.element.implausible(&format!("connection `{}`", c.name)))
+            .collect();
+        for l in &self.loads {
+            let place = format!("load `{}`", l.name);
+            out.extend(crate::plausible::outside(RotatingEccentric::PLAUSIBLE, &l.eccentric, &place));
+        }
+        out
+    }
+
     /// Length of the state vector, 2n + m.
     pub fn n_state(&self) -> usize {
         2 * self.n_dof() + self.n_internal()

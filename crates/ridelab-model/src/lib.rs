@@ -38,6 +38,7 @@ pub mod frf;
 pub mod linearise;
 pub mod loads;
 pub mod modal;
+pub mod plausible;
 pub mod presets;
 pub mod published;
 pub mod run;

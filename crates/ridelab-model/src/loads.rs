@@ -1,5 +1,7 @@
 //! Time-dependent loads on bodies.
 
+use crate::plausible::Plausible;
+
 /// A drum's rotating eccentric (paper Eq. 16, docs/model-jiao2020.md section 4.6): the
 /// vertical projection of the centrifugal force,
 /// `F_e(t) = m_e*e*omega^2*sin(omega*t + phase)`, omega = 2*pi*f, upward on
@@ -14,6 +16,30 @@ pub struct RotatingEccentric {
     /// Phase at t = 0, rad (default 0).
     #[serde(default)]
     pub phase_rad: f64,
+}
+
+/// The plausible range of each parameter ([`crate::plausible`]: outside
+/// it a run warns, naming the field, its value, the range and why).
+impl RotatingEccentric {
+    /// The ranges, one per physical parameter.
+    pub const PLAUSIBLE: &'static [Plausible<RotatingEccentric>] = &[
+        Plausible {
+            field: "eccentric_moment_kg_m",
+            unit: "kg m",
+            min: 0.0,
+            max: 100.0,
+            why: "a vibratory roller's eccentric moment, about 0.5 to 10 kg m",
+            value: |p| Some(p.eccentric_moment_kg_m),
+        },
+        Plausible {
+            field: "frequency_hz",
+            unit: "Hz",
+            min: 0.0,
+            max: 100.0,
+            why: "a vibratory drum's frequency, about 25 to 70 Hz",
+            value: |p| Some(p.frequency_hz),
+        },
+    ];
 }
 
 impl RotatingEccentric {

@@ -32,6 +32,7 @@
 //! | `initial_velocity_perturbation_m_per_s` | added to every DOF's velocity at the start, m/s or rad/s: the members of an ensemble of a chaotic regime ([`RunConfig::initial_velocity_perturbation`]); within +-1 | 0 |
 
 use crate::accuracy::AccuracyCheck;
+use ridelab_model::plausible::Plausible;
 use ridelab_model::solver::exprk::{ExpRkOptions, Scheme};
 use ridelab_model::solver::{
     Dopri5Options, Integrator, Stepping, Tolerance, DEFAULT_DOPRI5_TOLERANCE, DEFAULT_EXPONENTIAL_STEP_S,
@@ -94,6 +95,71 @@ pub struct Scenario {
     /// 0, at rest in the static equilibrium): an ensemble of a chaotic
     /// regime varies it by a tiny amount ([`crate::accuracy`]).
     pub initial_velocity_perturbation_m_per_s: f64,
+}
+
+/// The plausible range of each physical run option
+/// ([`ridelab_model::plausible`]: outside it a run warns, naming the field,
+/// its value, the range and why). The drum's frequency and eccentric moment
+/// (`excitation`) are checked on the loads they set
+/// ([`ridelab_model::loads::RotatingEccentric::PLAUSIBLE`]).
+impl Scenario {
+    /// The ranges, one per physical run option.
+    pub const PLAUSIBLE: &'static [Plausible<Scenario>] = &[
+        Plausible {
+            field: "speed_m_per_s",
+            unit: "m/s",
+            min: 0.0,
+            max: 70.0,
+            why: "a roller works at 0.5 to 3 m/s, a road vehicle drives below 70 m/s or 250 km/h",
+            value: |s| Some(s.speed_m_per_s),
+        },
+        Plausible {
+            field: "sample_rate_hz",
+            unit: "Hz",
+            min: 160.0,
+            max: 1e5,
+            why: "at least twice the top of ISO 2631-1's band (80 Hz); above 1e5 Hz is a unit slip",
+            value: |s| Some(s.sample_rate_hz),
+        },
+        Plausible {
+            field: "duration_s",
+            unit: "s",
+            min: 0.0,
+            max: 86400.0,
+            why: "a working day or less",
+            value: |s| Some(s.duration_s),
+        },
+        Plausible {
+            field: "terrain.scale",
+            unit: "",
+            min: 0.0,
+            max: 10.0,
+            why: "a multiple of the vehicle's own roughness",
+            value: |s| s.terrain.scale,
+        },
+        Plausible {
+            field: "terrain.track_width_m",
+            unit: "m",
+            min: 0.3,
+            max: 5.0,
+            why: "a vehicle's track width",
+            value: |s| s.terrain.track_width_m,
+        },
+        Plausible {
+            field: "terrain.spacing_m",
+            unit: "m",
+            min: 1e-4,
+            max: 1.0,
+            why: "a terrain's sample spacing, finer than a tyre's contact patch",
+            value: |s| s.terrain.spacing_m,
+        },
+    ];
+
+    /// A warning for each run option outside its plausible range
+    /// ([`Self::PLAUSIBLE`]).
+    pub fn implausible(&self) -> Vec<String> {
+        ridelab_model::plausible::outside(Self::PLAUSIBLE, self, "run")
+    }
 }
 
 /// How a drum's soil carries load.
@@ -721,7 +787,9 @@ impl Scenario {
     pub fn prepare_loaded(&self, vehicle: VehicleFile, label: PathBuf) -> Result<Prepared, ScenarioError> {
         let assembly = Assembly::new(&vehicle, self.mount.as_deref(), &label)?;
         let terrain = self.terrain.spec(&vehicle.default_terrain())?;
-        let prepared = Prepared { scenario: self.clone(), vehicle, label, assembly, terrain };
+        let mut warnings = self.implausible();
+        warnings.extend(assembly.implausible());
+        let prepared = Prepared { scenario: self.clone(), vehicle, label, assembly, terrain, warnings };
         prepared.check_terrain_memory()?;
         Ok(prepared)
     }
@@ -740,6 +808,10 @@ pub struct Prepared {
     pub assembly: Assembly,
     /// The generated terrain's specification (None: a profile file).
     pub terrain: Option<TerrainSpec>,
+    /// Warnings about the request: run options and the assembled vehicle's
+    /// parameters outside their plausible ranges ([`Scenario::implausible`],
+    /// [`Assembly::implausible`]).
+    pub warnings: Vec<String>,
 }
 
 impl Prepared {

@@ -111,7 +111,7 @@ pub fn run_on(
         crate::operator::judge(responses, &responses_report, s.exposure_hours, s.duration_s - s.settle_s);
     Ok(RunReport {
         compaction: meter.as_ref().and_then(CompactionMeter::finish),
-        warnings: Vec::new(),
+        warnings: prepared.warnings.clone(),
         operator,
         ridelab_version: env!("CARGO_PKG_VERSION").into(),
         vehicle: asm.name.clone(),

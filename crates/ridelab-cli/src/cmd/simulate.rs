@@ -135,7 +135,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         })
         .with_context(|| format!("writing {}", path.display()))?;
     }
-    for w in report.warnings.iter().chain(&report.solver.warnings) {
+    for w in &report.warnings {
+        eprintln!("warning: {}", super::scenario_flags::with_flags(w));
+    }
+    for w in &report.solver.warnings {
         eprintln!("warning: {w}");
     }
     if args.json {

@@ -14,6 +14,7 @@
 //! The contact is unilateral through `F_soil = 0` for `s <= 0`.
 
 use super::Kinematics;
+use crate::plausible::Plausible;
 
 /// Internal-state names and units.
 pub const STATE_NAMES: &[(&str, &str)] = &[("u", "m")];
@@ -36,6 +37,70 @@ pub struct BekkerTyre {
     pub contact_width_m: f64,
     /// Contact patch area A_t, m^2 (> 0).
     pub contact_area_m2: f64,
+}
+
+/// The plausible range of each parameter ([`crate::plausible`]: outside
+/// it a run warns, naming the field, its value, the range and why).
+impl BekkerTyre {
+    /// The ranges, one per physical parameter.
+    pub const PLAUSIBLE: &'static [Plausible<BekkerTyre>] = &[
+        Plausible {
+            field: "tyre_stiffness_n_per_m",
+            unit: "N/m",
+            min: 1e4,
+            max: 1e8,
+            why: "a small tyre's radial stiffness up to a large earth-mover's",
+            value: |p| Some(p.tyre_stiffness_n_per_m),
+        },
+        Plausible {
+            field: "tyre_damping_n_s_per_m",
+            unit: "N s/m",
+            min: 1.0,
+            max: 1e6,
+            why: "a tyre's radial damping",
+            value: |p| Some(p.tyre_damping_n_s_per_m),
+        },
+        Plausible {
+            field: "sinkage_exponent",
+            unit: "",
+            min: 0.1,
+            max: 2.0,
+            why: "Bekker's n of soils and snow, about 0.2 to 1.6 in Wong's tables",
+            value: |p| Some(p.sinkage_exponent),
+        },
+        Plausible {
+            field: "cohesive_modulus",
+            unit: "N/m^(n+1)",
+            min: 0.0,
+            max: 1e6,
+            why: "Bekker's k_c of soils and snow, up to about 1e5 in Wong's tables",
+            value: |p| Some(p.cohesive_modulus),
+        },
+        Plausible {
+            field: "frictional_modulus",
+            unit: "N/m^(n+2)",
+            min: 0.0,
+            max: 1e8,
+            why: "Bekker's k_phi of soils and snow, up to about 1e7 in Wong's tables",
+            value: |p| Some(p.frictional_modulus),
+        },
+        Plausible {
+            field: "contact_width_m",
+            unit: "m",
+            min: 0.05,
+            max: 3.0,
+            why: "a tyre's contact patch width, a narrow tyre's to a wide earth-mover's",
+            value: |p| Some(p.contact_width_m),
+        },
+        Plausible {
+            field: "contact_area_m2",
+            unit: "m^2",
+            min: 1e-3,
+            max: 5.0,
+            why: "a tyre's contact patch area",
+            value: |p| Some(p.contact_area_m2),
+        },
+    ];
 }
 
 impl BekkerTyre {
@@ -125,6 +190,7 @@ impl BekkerTyre {
 
 impl super::ForceLaw for BekkerTyre {
     const KIND: &'static str = "bekker_tyre";
+    const RANGES: &'static [Plausible<Self>] = BekkerTyre::PLAUSIBLE;
     const STATE_NAMES: &'static [(&'static str, &'static str)] = STATE_NAMES;
     fn motion(&self) -> super::Motion {
         super::Motion::Translational

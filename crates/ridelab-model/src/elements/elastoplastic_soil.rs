@@ -14,6 +14,7 @@
 //! Kelvin-Voigt element relaxes while the drum is off the ground.
 
 use super::Kinematics;
+use crate::plausible::Plausible;
 
 /// Internal-state names and units.
 pub const STATE_NAMES: &[(&str, &str)] = &[("s_kv", "m")];
@@ -31,6 +32,38 @@ pub struct ElastoplasticSoil {
     /// Contact that cannot pull (drum lift-off), default false (bilateral, as in the paper).
     #[serde(default)]
     pub unilateral: bool,
+}
+
+/// The plausible range of each parameter ([`crate::plausible`]: outside
+/// it a run warns, naming the field, its value, the range and why).
+impl ElastoplasticSoil {
+    /// The ranges, one per physical parameter.
+    pub const PLAUSIBLE: &'static [Plausible<ElastoplasticSoil>] = &[
+        Plausible {
+            field: "plastic_stiffness_n_per_m",
+            unit: "N/m",
+            min: 1e4,
+            max: 1e10,
+            why: "loose soil under a light wheel up to rock under a drum",
+            value: |p| Some(p.plastic_stiffness_n_per_m),
+        },
+        Plausible {
+            field: "elastic_stiffness_n_per_m",
+            unit: "N/m",
+            min: 0.0,
+            max: 1e10,
+            why: "0 (no elastic part) up to rock",
+            value: |p| Some(p.elastic_stiffness_n_per_m),
+        },
+        Plausible {
+            field: "elastic_damping_n_s_per_m",
+            unit: "N s/m",
+            min: 10.0,
+            max: 1e8,
+            why: "a soil's damping under a wheel or a drum",
+            value: |p| Some(p.elastic_damping_n_s_per_m),
+        },
+    ];
 }
 
 impl ElastoplasticSoil {
@@ -102,6 +135,7 @@ impl ElastoplasticSoil {
 
 impl super::ForceLaw for ElastoplasticSoil {
     const KIND: &'static str = "elastoplastic_soil";
+    const RANGES: &'static [Plausible<Self>] = ElastoplasticSoil::PLAUSIBLE;
     const STATE_NAMES: &'static [(&'static str, &'static str)] = STATE_NAMES;
     fn motion(&self) -> super::Motion {
         super::Motion::Translational

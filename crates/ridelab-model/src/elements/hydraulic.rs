@@ -5,6 +5,7 @@
 //! the orifice term; the docs/model-jiao2020.md section 4.3 for the HI mount).
 
 use super::Kinematics;
+use crate::plausible::Plausible;
 
 /// Hydraulic mount parameters.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -16,6 +17,38 @@ pub struct HydraulicMount {
     pub damping_n_s_per_m: f64,
     /// Quadratic orifice damping c_h, N s^2/m^2 (>= 0).
     pub orifice_damping_n_s2_per_m2: f64,
+}
+
+/// The plausible range of each parameter ([`crate::plausible`]: outside
+/// it a run warns, naming the field, its value, the range and why).
+impl HydraulicMount {
+    /// The ranges, one per physical parameter.
+    pub const PLAUSIBLE: &'static [Plausible<HydraulicMount>] = &[
+        Plausible {
+            field: "stiffness_n_per_m",
+            unit: "N/m",
+            min: 0.0,
+            max: 1e9,
+            why: "a rubber mount's spring",
+            value: |p| Some(p.stiffness_n_per_m),
+        },
+        Plausible {
+            field: "damping_n_s_per_m",
+            unit: "N s/m",
+            min: 0.0,
+            max: 1e7,
+            why: "a mount's linear damping",
+            value: |p| Some(p.damping_n_s_per_m),
+        },
+        Plausible {
+            field: "orifice_damping_n_s2_per_m2",
+            unit: "N s^2/m^2",
+            min: 0.0,
+            max: 1e7,
+            why: "a mount's hydraulic orifice",
+            value: |p| Some(p.orifice_damping_n_s2_per_m2),
+        },
+    ];
 }
 
 impl HydraulicMount {
@@ -53,6 +86,7 @@ impl HydraulicMount {
 
 impl super::ForceLaw for HydraulicMount {
     const KIND: &'static str = "hydraulic_mount";
+    const RANGES: &'static [Plausible<Self>] = HydraulicMount::PLAUSIBLE;
     const STATE_NAMES: &'static [(&'static str, &'static str)] = &[];
     fn motion(&self) -> super::Motion {
         super::Motion::Translational

@@ -15,6 +15,7 @@
 //! (an area-ratio effective inertia), so at rest `v = delta`.
 
 use super::Kinematics;
+use crate::plausible::Plausible;
 
 /// Internal-state names and units.
 pub const STATE_NAMES: &[(&str, &str)] = &[("v", "m"), ("v_dot", "m/s")];
@@ -41,6 +42,62 @@ pub struct HydroPneumatic {
     pub surge_damping_exponent: f64,
     /// Hydraulic orifice damping c_h, N s^2/m^2 (>= 0; 0 gives the pneumatic mount PI).
     pub orifice_damping_n_s2_per_m2: f64,
+}
+
+/// The plausible range of each parameter ([`crate::plausible`]: outside
+/// it a run warns, naming the field, its value, the range and why).
+impl HydroPneumatic {
+    /// The ranges, one per physical parameter.
+    pub const PLAUSIBLE: &'static [Plausible<HydroPneumatic>] = &[
+        Plausible {
+            field: "surge_mass_kg",
+            unit: "kg",
+            min: 0.01,
+            max: 1e3,
+            why: "the effective air mass in a surge pipe, tens of kg in the preset",
+            value: |p| Some(p.surge_mass_kg),
+        },
+        Plausible {
+            field: "static_stiffness_n_per_m",
+            unit: "N/m",
+            min: 0.0,
+            max: 1e8,
+            why: "a cab mount's gas spring",
+            value: |p| Some(p.static_stiffness_n_per_m),
+        },
+        Plausible {
+            field: "viscous_stiffness_n_per_m",
+            unit: "N/m",
+            min: 1e2,
+            max: 1e9,
+            why: "a cab mount's gas column",
+            value: |p| Some(p.viscous_stiffness_n_per_m),
+        },
+        Plausible {
+            field: "surge_damping",
+            unit: "N (s/m)^beta",
+            min: 0.0,
+            max: 1e7,
+            why: "a surge pipe's loss coefficient",
+            value: |p| Some(p.surge_damping),
+        },
+        Plausible {
+            field: "surge_damping_exponent",
+            unit: "",
+            min: 1.0,
+            max: 3.0,
+            why: "1 for a laminar loss, 2 for a turbulent one",
+            value: |p| Some(p.surge_damping_exponent),
+        },
+        Plausible {
+            field: "orifice_damping_n_s2_per_m2",
+            unit: "N s^2/m^2",
+            min: 0.0,
+            max: 1e7,
+            why: "a cab mount's hydraulic orifice",
+            value: |p| Some(p.orifice_damping_n_s2_per_m2),
+        },
+    ];
 }
 
 impl HydroPneumatic {
@@ -120,6 +177,7 @@ impl HydroPneumatic {
 
 impl super::ForceLaw for HydroPneumatic {
     const KIND: &'static str = "hydro_pneumatic";
+    const RANGES: &'static [Plausible<Self>] = HydroPneumatic::PLAUSIBLE;
     const STATE_NAMES: &'static [(&'static str, &'static str)] = STATE_NAMES;
     fn motion(&self) -> super::Motion {
         super::Motion::Translational

@@ -4,6 +4,7 @@
 //! suspension, drum rubber mounts and the articulation joint bushing).
 
 use super::Kinematics;
+use crate::plausible::Plausible;
 
 /// Translational Kelvin-Voigt parameters.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -13,6 +14,30 @@ pub struct KelvinVoigt {
     pub stiffness_n_per_m: f64,
     /// Viscous damping c, N s/m (>= 0).
     pub damping_n_s_per_m: f64,
+}
+
+/// The plausible range of each parameter ([`crate::plausible`]: outside
+/// it a run warns, naming the field, its value, the range and why).
+impl KelvinVoigt {
+    /// The ranges, one per physical parameter.
+    pub const PLAUSIBLE: &'static [Plausible<KelvinVoigt>] = &[
+        Plausible {
+            field: "stiffness_n_per_m",
+            unit: "N/m",
+            min: 0.0,
+            max: 1e10,
+            why: "0 is a damper alone; a stiff steel joint or soil is below 1e10 N/m",
+            value: |p| Some(p.stiffness_n_per_m),
+        },
+        Plausible {
+            field: "damping_n_s_per_m",
+            unit: "N s/m",
+            min: 0.0,
+            max: 1e7,
+            why: "0 up to a stiff soil's or joint's damping",
+            value: |p| Some(p.damping_n_s_per_m),
+        },
+    ];
 }
 
 impl KelvinVoigt {
@@ -40,6 +65,30 @@ pub struct TorsionalKelvinVoigt {
     pub damping_n_m_s_per_rad: f64,
 }
 
+/// The plausible range of each parameter ([`crate::plausible`]: outside
+/// it a run warns, naming the field, its value, the range and why).
+impl TorsionalKelvinVoigt {
+    /// The ranges, one per physical parameter.
+    pub const PLAUSIBLE: &'static [Plausible<TorsionalKelvinVoigt>] = &[
+        Plausible {
+            field: "stiffness_n_m_per_rad",
+            unit: "N m/rad",
+            min: 0.0,
+            max: 1e10,
+            why: "0 up to a steel articulation joint in roll",
+            value: |p| Some(p.stiffness_n_m_per_rad),
+        },
+        Plausible {
+            field: "damping_n_m_s_per_rad",
+            unit: "N m s/rad",
+            min: 0.0,
+            max: 1e8,
+            why: "0 up to a joint's roll damping",
+            value: |p| Some(p.damping_n_m_s_per_rad),
+        },
+    ];
+}
+
 impl TorsionalKelvinVoigt {
     /// The moment law, N m.
     #[inline]
@@ -56,6 +105,7 @@ impl TorsionalKelvinVoigt {
 
 impl super::ForceLaw for KelvinVoigt {
     const KIND: &'static str = "kelvin_voigt";
+    const RANGES: &'static [Plausible<Self>] = KelvinVoigt::PLAUSIBLE;
     const STATE_NAMES: &'static [(&'static str, &'static str)] = &[];
     fn motion(&self) -> super::Motion {
         super::Motion::Translational
@@ -95,6 +145,7 @@ impl super::ForceLaw for KelvinVoigt {
 
 impl super::ForceLaw for TorsionalKelvinVoigt {
     const KIND: &'static str = "torsional_kelvin_voigt";
+    const RANGES: &'static [Plausible<Self>] = TorsionalKelvinVoigt::PLAUSIBLE;
     const STATE_NAMES: &'static [(&'static str, &'static str)] = &[];
     fn motion(&self) -> super::Motion {
         super::Motion::Torsional

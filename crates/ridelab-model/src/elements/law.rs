@@ -17,11 +17,14 @@ pub struct LevelDependence {
 }
 
 /// A force law between the two points (or rotations) of a connection.
-pub trait ForceLaw {
+pub trait ForceLaw: Sized + 'static {
     /// The `kind` of the law in vehicle files.
     const KIND: &'static str;
     /// Names and units of the internal states, in state order (empty: none).
     const STATE_NAMES: &'static [(&'static str, &'static str)];
+    /// The plausible range of each physical parameter (the law's
+    /// `PLAUSIBLE`, stated beside its parameters struct; [`crate::plausible`]).
+    const RANGES: &'static [crate::plausible::Plausible<Self>];
 
     /// Translational (a vertical force) or torsional (a moment).
     fn motion(&self) -> Motion;

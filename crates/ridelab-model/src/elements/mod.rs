@@ -285,6 +285,12 @@ macro_rules! dispatch {
     };
 }
 
+/// Warnings for a law's parameters outside their plausible ranges
+/// ([`ForceLaw::RANGES`]), each starting with `place`.
+fn implausible_of<L: ForceLaw>(e: &L, place: &str) -> Vec<String> {
+    crate::plausible::outside(L::RANGES, e, place)
+}
+
 /// The kind name of a law's parameters (its [`ForceLaw::KIND`]).
 fn kind_of<L: ForceLaw>(_: &L) -> &'static str {
     L::KIND
@@ -324,6 +330,12 @@ impl Element {
     /// Checks the parameters; the message names the offending key.
     pub fn validate(&self) -> Result<(), String> {
         dispatch!(self, e => ForceLaw::validate(e))
+    }
+
+    /// A warning for each parameter outside its plausible range (the law's
+    /// `PLAUSIBLE`), each starting with `place`; empty when all are plausible.
+    pub fn implausible(&self, place: &str) -> Vec<String> {
+        dispatch!(self, e => implausible_of(e, place))
     }
 
     /// Force (positive in compression) and internal-state derivatives.

@@ -37,6 +37,7 @@
 //! coefficients, and the open stop (no stop stiffness) at the stop's edge.
 
 use super::{ElementJacobian, Kinematics, Linearisation};
+use crate::plausible::Plausible;
 
 /// Suspension-seat parameters (`kind = "suspension_seat"`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -82,6 +83,78 @@ pub struct SuspensionSeat {
     /// without weight adjustment). Until it is known the stops are open.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ride_compression_m: Option<f64>,
+}
+
+/// The plausible range of each parameter ([`crate::plausible`]: outside
+/// it a run warns, naming the field, its value, the range and why).
+impl SuspensionSeat {
+    /// The ranges, one per physical parameter.
+    pub const PLAUSIBLE: &'static [Plausible<SuspensionSeat>] = &[
+        Plausible {
+            field: "stiffness_n_per_m",
+            unit: "N/m",
+            min: 0.0,
+            max: 1e6,
+            why: "a seat suspension's spring, about 5e3 to 5e4 N/m",
+            value: |p| p.stiffness_n_per_m,
+        },
+        Plausible {
+            field: "compression_damping_n_s_per_m",
+            unit: "N s/m",
+            min: 0.0,
+            max: 1e5,
+            why: "a seat damper in compression",
+            value: |p| Some(p.compression_damping_n_s_per_m),
+        },
+        Plausible {
+            field: "rebound_damping_n_s_per_m",
+            unit: "N s/m",
+            min: 0.0,
+            max: 1e5,
+            why: "a seat damper in rebound",
+            value: |p| Some(p.rebound_damping_n_s_per_m),
+        },
+        Plausible {
+            field: "friction_n",
+            unit: "N",
+            min: 0.0,
+            max: 2000.0,
+            why: "a seat's Coulomb friction, tens to a few hundred N",
+            value: |p| Some(p.friction_n),
+        },
+        Plausible {
+            field: "friction_smoothing_m_per_s",
+            unit: "m/s",
+            min: 1e-5,
+            max: 1.0,
+            why: "a smoothing velocity well below the seat's velocities",
+            value: |p| p.friction_smoothing_m_per_s,
+        },
+        Plausible {
+            field: "stroke_m",
+            unit: "m",
+            min: 0.01,
+            max: 0.5,
+            why: "a seat suspension's stroke, about 0.05 to 0.15 m",
+            value: |p| Some(p.stroke_m),
+        },
+        Plausible {
+            field: "stop_stiffness_n_per_m",
+            unit: "N/m",
+            min: 1e3,
+            max: 1e9,
+            why: "a rubber end stop",
+            value: |p| Some(p.stop_stiffness_n_per_m),
+        },
+        Plausible {
+            field: "stop_damping_n_s_per_m",
+            unit: "N s/m",
+            min: 0.0,
+            max: 1e6,
+            why: "a rubber end stop's damping",
+            value: |p| Some(p.stop_damping_n_s_per_m),
+        },
+    ];
 }
 
 /// Which end stop.
@@ -271,6 +344,7 @@ fn validate_table(t: &[[f64; 2]]) -> Result<(), String> {
 
 impl super::ForceLaw for SuspensionSeat {
     const KIND: &'static str = "suspension_seat";
+    const RANGES: &'static [Plausible<Self>] = SuspensionSeat::PLAUSIBLE;
     const STATE_NAMES: &'static [(&'static str, &'static str)] = &[];
     fn motion(&self) -> super::Motion {
         super::Motion::Translational
