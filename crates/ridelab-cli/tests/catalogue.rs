@@ -183,6 +183,8 @@ const CASES: &[Case] = &[
     Case { name: "preset_unknown_subcommand", args: &["preset", "show"], code: 2, line: "unrecognized subcommand 'show'" },
     Case { name: "no_subcommand", args: &[], code: 2, line: "Ride vibration of construction machinery, and whole-body vibration to ISO 2631-1" },
     Case { name: "unknown_subcommand", args: &["run"], code: 2, line: "unrecognized subcommand 'run'" },
+    // Verdicts: the drum and the model (docs/bad-input.md).
+    Case { name: "seat_spring_zero_names_the_seat", args: &["simulate", "--set", "connection.\"seat suspension\".element.stiffness_n_per_m=0", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 1, line: "static equilibrium impossible: the stiffness is singular (no support for `z_s` of body `seat`)" },
 ];
 
 /// The data folder copied to a fresh scratch directory, removed on drop.

@@ -560,3 +560,38 @@ fn simulate_json_is_the_typed_run_report_and_round_trips() {
     assert!(report.elements["cab mount 1 (front left)"].velocity_rms_m_per_s > 0.0);
     assert_eq!(serde_json::to_value(&report).unwrap(), v);
 }
+
+/// An implausible run option and element parameter warn in the text run
+/// (on stderr, counted in the summary, spelled as the flag) and in
+/// `--json`'s `warnings`; the run still succeeds.
+#[test]
+fn implausible_parameters_warn_in_text_and_json() {
+    let width = "connection.\"rear tyre left\".element.contact_width_m=100";
+    let mut args = vec!["simulate", "--speed", "1000", "--set", width];
+    args.extend(SHORT);
+    let o = ridelab(&args);
+    assert!(o.status.success(), "{}", describe(&args, &o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("warning: run: --speed = 1000 m/s is outside the plausible range 0..70 m/s"),
+        "{err}"
+    );
+    assert!(
+        err.contains(
+            "warning: connection `rear tyre left`: `contact_width_m` = 100 m is outside the plausible range"
+        ),
+        "{err}"
+    );
+    assert!(String::from_utf8_lossy(&o.stdout).contains("  warnings: "), "the summary counts them");
+    args.push("--json");
+    let o = ridelab(&args);
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let w: Vec<&str> = v["warnings"].as_array().unwrap().iter().map(|w| w.as_str().unwrap()).collect();
+    assert!(w.iter().any(|w| w.contains("`speed_m_per_s` = 1000 m/s")), "{w:?}");
+    assert!(w.iter().any(|w| w.contains("`contact_width_m` = 100 m")), "{w:?}");
+    // The preset as shipped warns of nothing.
+    let mut plain = vec!["simulate", "--json"];
+    plain.extend(SHORT);
+    let v: Value = serde_json::from_slice(&ridelab(&plain).stdout).unwrap();
+    assert_eq!(v["warnings"], serde_json::json!([]));
+}
