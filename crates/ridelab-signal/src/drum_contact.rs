@@ -370,6 +370,30 @@ mod tests {
         assert!((d.min_contact_force_n - (0.5 * swing - swing)).abs() < 2e-3 * swing);
     }
 
+    /// A drum that leaves the soil every cycle on an orbit of four cycles
+    /// (a line at f/4 on top of the steady state): `periodic` with period
+    /// 4, not `chaotic`.
+    #[test]
+    fn a_period_four_orbit_with_lift_off_is_periodic() {
+        let (k, c, m, me, f, fs) = (80e6, 2e5, 3000.0, 3.0, 30.0, 2048.0);
+        let (mut a, theta) = steady_state(k, c, m, me, f, fs, 4.0);
+        let amplitude = a.iter().fold(0.0f64, |x, v| x.max(v.abs()));
+        let w = 2.0 * PI * f;
+        for (i, v) in a.iter_mut().enumerate() {
+            *v += 0.3 * amplitude * (w / 4.0 * i as f64 / fs + 0.4).sin();
+        }
+        let p = DrumParameters {
+            drum_mass_kg: m,
+            eccentric_moment_kg_m: me,
+            static_load_n: 3e4,
+            frame_mass_kg: None,
+        };
+        let d = drum_contact(&ch(&a, &theta), fs, f, &p).unwrap();
+        assert!(d.contact_fraction < 1.0, "it lifts off: {}", d.contact_fraction);
+        assert_eq!((d.mode, d.period), (DrumMode::Periodic, Some(4)), "{:?}", d.poincare_change);
+        assert_eq!(d.soil_stiffness_n_per_m, None);
+    }
+
     #[test]
     fn the_soil_force_balances_the_eccentric_and_both_inertias() {
         // A drum held still: the soil carries W less the eccentric's pull,
