@@ -89,15 +89,20 @@ fn a_run_written_out_and_read_back_gives_its_own_cmv() {
 
 #[test]
 fn soil_contact_lets_the_preset_drum_lift_off() {
-    // On its rough default ground the preset's soil is unloaded part of the
-    // time either way (a bilateral soil that pulls carries no load).
+    // On its rough default ground the preset's bilateral soil pulls the drum
+    // down part of the time: in tension, never lifted, so no lift-off mode.
+    // The unilateral soil lets it go instead and is never in tension.
     let bilateral = json(&["simulate", "--duration", "10", "--json"]);
     let unilateral = json(&["simulate", "--duration", "10", "--soil-contact", "unilateral", "--json"]);
     assert_eq!(bilateral["scenario"]["soil_contact"], Value::Null);
     assert_eq!(unilateral["scenario"]["soil_contact"], "unilateral");
-    let fb = num(&bilateral["compaction"]["contact_fraction"]);
-    let fu = num(&unilateral["compaction"]["contact_fraction"]);
-    assert!(fb < 1.0 && fu < 1.0, "{fb} {fu}");
+    let (b, u) = (&bilateral["compaction"], &unilateral["compaction"]);
+    assert_eq!((b["soil_can_lift"].as_bool(), u["soil_can_lift"].as_bool()), (Some(false), Some(true)));
+    assert_eq!((num(&b["contact_fraction"]), b["contact_loss_cycles"].as_u64()), (1.0, Some(0)));
+    assert_eq!(b["mode"], "contact");
+    assert!(num(&b["tension_fraction"]) > 0.0 && b["tension_cycles"].as_u64() > Some(0), "{b}");
+    assert!(num(&u["contact_fraction"]) < 1.0 && num(&u["tension_fraction"]) == 0.0, "{u}");
+    assert_ne!(u["mode"], "contact");
     // The unilateral soil cannot pull, so its drum acceleration carries a 2f
     // harmonic the bilateral (linear) soil barely has.
     assert!(num(&unilateral["compaction"]["cmv"]) > 10.0 * num(&bilateral["compaction"]["cmv"]));
