@@ -50,8 +50,8 @@ const CASES: &[Case] = &[
     Case { name: "variant_bad_element", args: &["simulate", "--vehicle", "variant_bad_element.toml", "--mount", "hydraulic", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: r#"variant_bad_element.toml: mounts.variants.hydraulic.elements."suspension".element: `orifice_damping_n_s2_per_m2` must be finite and >= 0, got -200"# },
     Case { name: "variant_repeats_default", args: &["simulate", "--vehicle", "variant_repeats_default.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "variant_repeats_default.toml: mounts.variants.passive: a variant may not repeat the default's name" },
     Case { name: "vehicle_unknown_mount", args: &["simulate", "--vehicle", "car.toml", "--mount", "hpi", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "car.toml: unknown mount kind `hpi`; this vehicle has: passive, hydraulic" },
-    Case { name: "vehicle_no_equilibrium_simulate", args: &["simulate", "--vehicle", "free_body.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 1, line: "static equilibrium impossible: the stiffness is singular (no support for `z_s`)" },
-    Case { name: "vehicle_no_equilibrium_modes", args: &["modes", "--vehicle", "free_body.toml"], code: 1, line: "static equilibrium: static equilibrium impossible: the stiffness is singular (no support for `z_s`)" },
+    Case { name: "vehicle_no_equilibrium_simulate", args: &["simulate", "--vehicle", "free_body.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 1, line: "static equilibrium impossible: the stiffness is singular (no support for `z_s` of body `sprung`, `z_u` of body `wheel`)" },
+    Case { name: "vehicle_no_equilibrium_modes", args: &["modes", "--vehicle", "free_body.toml"], code: 1, line: "static equilibrium: static equilibrium impossible: the stiffness is singular (no support for `z_s` of body `sprung`, `z_u` of body `wheel`)" },
     Case { name: "vehicle_no_eccentric", args: &["simulate", "--vehicle", "car.toml", "--drum-frequency", "30", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--drum-frequency/--eccentric-moment: this vehicle has no rotating eccentric load" },
     Case { name: "preset_and_vehicle", args: &["simulate", "--preset", "jiao2020", "--vehicle", "car.toml", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "the argument '--preset <PRESET>' cannot be used with '--vehicle <FILE>'" },
     Case { name: "terrain_csv_missing", args: &["simulate", "--terrain-csv", "nope.csv", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "--terrain-csv nope.csv: nope.csv: cannot read or write terrain profile: No such file or directory (os error 2)" },
@@ -202,6 +202,9 @@ const CASES: &[Case] = &[
 
     // Memory (docs/bad-input.md, "Memory")
     Case { name: "memory_run_buffers", args: &["simulate", "--max-memory-mb", "3", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "the run needs about 3.2 MB (terrain 0.0 MB while it is generated, the drum's compaction meter 3.2 MB); the limit is --max-memory-mb 3 MB. Raise --max-memory-mb" },
+
+    // Verdicts: the drum and the model (docs/bad-input.md).
+    Case { name: "seat_spring_zero_names_the_seat", args: &["simulate", "--set", "connection.\"seat suspension\".element.stiffness_n_per_m=0", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 1, line: "static equilibrium impossible: the stiffness is singular (no support for `z_s` of body `seat`)" },
 ];
 
 /// The data folder copied to a fresh scratch directory, removed on drop.

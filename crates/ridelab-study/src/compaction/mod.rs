@@ -10,10 +10,16 @@
 //!   upper points' accelerations over the soil connections, which is the drum
 //!   centre for two symmetric halves. It gives CMV and RMV
 //!   ([`ridelab_signal::compaction`]) at the eccentric's frequency.
-//! - **Each soil element's force.** The soil carries load while the force is
-//!   above 0 N. `contact_fraction` is the share of samples with load, averaged
-//!   over the soil elements. A bilateral soil that pulls counts as not
-//!   carrying load.
+//! - **Each soil element's force.** What it means depends on what the soil
+//!   law can do (`unilateral` in `elastoplastic_soil`):
+//!   - a unilateral element can let go of the drum: it is off the soil
+//!     (lifted) where its force is at most 0 N;
+//!   - a bilateral element cannot: where its force is below 0 N it pulls
+//!     the drum down (tension), and it is never lifted.
+//!
+//!   `contact_fraction` is the share of samples in contact and
+//!   `tension_fraction` the share in tension, each averaged over the soil
+//!   elements.
 //! - **The soil compression at the excitation phase.** This is a Poincaré
 //!   section. The mean compression over the soil elements is taken without
 //!   its slow part, its moving average over two excitation periods (which
@@ -22,18 +28,21 @@
 //!   `ω t + φ` is a whole number of turns.
 //!
 //! # The operating mode (ridelab's rule, after Adam and Kopf; Anderegg and Kaufmann 2004)
-//! Let `m_P` be the median of `|p_{j+P} - p_j|` over the Poincaré points `p_j`,
-//! and `S` the standard deviation of that fast compression over the window.
-//! The rules are applied in this order:
-//! 1. `contact`: every soil element carries load at every sample.
-//! 2. `rocking`: of the samples where some element is unloaded, more than half
-//!    have exactly one element unloaded (the halves lift off in turn). This
-//!    needs two or more soil elements.
+//! The one rule, [`DrumMode::named`] (shared with a measured drum). Let `m_P`
+//! be the median of `|p_{j+P} - p_j|` over the Poincaré points `p_j`, and `S`
+//! the standard deviation of that fast compression over the window. The
+//! rules are applied in this order:
+//! 1. `contact`: no unilateral soil element is ever lifted. A bilateral soil
+//!    is always in contact; no lift-off mode is named for it.
+//! 2. `rocking`: of the samples where some element is lifted, more than half
+//!    have exactly one lifted (the halves lift off in turn). This needs two
+//!    or more unilateral soil elements.
 //! 3. `partial_uplift`: period 1, `m_1 ≤ 5 % S`.
 //! 4. `double_jump`: period 2, `m_2 ≤ 5 % S` (with `m_1` above it): the odd
 //!    and even cycles differ, which puts a line at f/2.
-//! 5. `chaotic`: otherwise. `period` then reports 4 if `m_4 ≤ 5 % S` (the
-//!    next doubling), else None.
+//! 5. `periodic`: the smallest period P of 3 to 8 with `m_P ≤ 5 % S`
+//!    (period 4 is the next doubling).
+//! 6. `chaotic`: none of these periods.
 //!
 //! The bound of 5 % is ridelab's, and the report states it. The rules are
 //! checked on cases built to be in each regime (`tests/compaction.rs`).
@@ -42,9 +51,11 @@ use ridelab_model::assembly::Inputs;
 use ridelab_model::run::SampleSink;
 use ridelab_model::vehicle::LoadLaw;
 use ridelab_model::{Assembly, RunError};
-use ridelab_signal::compaction::{CompactionValues, HarmonicStream, HARMONIC_ORDERS};
+use ridelab_signal::compaction::{
+    ammann_soil_stiffness, CompactionValues, DrumObservation, HarmonicStream, HARMONIC_ORDERS,
+};
 use ridelab_signal::poincare::{
-    catmull_rom4, period_of_changes, FastPart, MedianSketch, PeriodTest, RunningSpread, MEDIAN_EXACT_VALUES,
+    catmull_rom4, period_of_changes, FastPart, MedianSketch, PeriodTest, RunningSpread, MAX_PERIOD, MEDIAN_EXACT_VALUES,
     MEDIAN_MAX_BUCKETS,
 };
 use ridelab_terrain::Profile;
@@ -63,23 +74,38 @@ pub struct CompactionReport {
     pub cmv: f64,
     /// RMV `A_{f/2} / A_f`, dimensionless.
     pub rmv: f64,
-    /// Share of the statistics window with the soil carrying load, averaged
-    /// over the soil elements, 0..1.
+    /// Some soil element can let go of the drum (`unilateral`). False for a
+    /// bilateral soil, which pulls instead and is never named as lifting off.
+    #[serde(default = "can_lift_default")]
+    pub soil_can_lift: bool,
+    /// Share of the statistics window with the soil in contact, averaged
+    /// over the soil elements, 0..1: a unilateral element while its force
+    /// is above 0 N, a bilateral one always.
     pub contact_fraction: f64,
     /// Each soil element's share, by connection name.
     pub contact_fraction_by_element: std::collections::BTreeMap<String, f64>,
+    /// Share of the statistics window with the soil in tension (pulling the
+    /// drum down, force at most 0 N), averaged over the soil elements, 0..1.
+    /// Only a bilateral element can be; a real soil cannot pull.
+    #[serde(default)]
+    pub tension_fraction: f64,
     /// The operating mode.
     pub mode: DrumMode,
-    /// Excitation cycles in the window with some soil element unloaded at some sample.
+    /// Excitation cycles in the window with some unilateral soil element
+    /// lifted at some sample (0 for a bilateral soil).
     pub contact_loss_cycles: usize,
+    /// Excitation cycles in the window with some bilateral soil element in
+    /// tension at some sample.
+    #[serde(default)]
+    pub tension_cycles: usize,
     /// Excitation cycles in the window (Poincaré points).
     pub cycles: usize,
     /// `m_1 / S`, `m_2 / S` and `m_4 / S`: the median change of the Poincaré
     /// points over one, two and four cycles, relative to the fast
     /// compression's standard deviation `S`.
     pub poincare_change: [f64; 3],
-    /// The period of the Poincaré points in excitation cycles (1, 2 or 4;
-    /// None: none of them).
+    /// The period of the Poincaré points in excitation cycles (the smallest
+    /// of 1 to 8; None: none of them).
     pub period: Option<u32>,
     /// The compression's amplitude at the excitation frequency `A`, m.
     pub compression_amplitude_m: f64,
@@ -99,8 +125,17 @@ pub struct CompactionReport {
     pub rule: String,
 }
 
-/// The rule of [`DrumMode`], in words, for the report.
-pub const MODE_RULE: &str = "contact if every soil element carries load (force > 0) at every sample; rocking if, of the samples with some element unloaded, more than half have exactly one unloaded; else by the period of the Poincare points (the soil compression less its moving average over two excitation periods, at the eccentric's phase): partial_uplift for period 1, double_jump for period 2 (the median change over 1 or 2 cycles at most 5 % of the fast compression's standard deviation), chaotic otherwise";
+fn can_lift_default() -> bool {
+    true
+}
+
+/// What the meter observes, in words (the report's `rule` is this, then [`DrumMode::RULE`]).
+pub const OBSERVATIONS: &str = "a unilateral soil element is off the soil (lifted) where its force is at most 0; a bilateral one cannot lift and is in tension there; the Poincare points are the soil compression less its moving average over two excitation periods, at the eccentric's phase";
+
+/// The rule of [`DrumMode`] for a simulated drum, in words, for the report.
+pub fn mode_rule() -> String {
+    format!("{OBSERVATIONS}; mode: {}", DrumMode::RULE)
+}
 
 /// Whole sub-harmonic periods `2/f` the harmonic fit needs
 /// ([`ridelab_signal::compaction::harmonics`]).
@@ -154,6 +189,8 @@ pub struct CompactionMeter<'a> {
     settle_s: f64,
     /// The soil connections' indices.
     soil: Vec<usize>,
+    /// Bit i set when soil element i is unilateral (can lift).
+    lift_mask: u64,
     /// Excitation frequency (Hz) and phase (rad).
     frequency_hz: f64,
     phase_rad: f64,
@@ -170,13 +207,16 @@ pub struct CompactionMeter<'a> {
     section: Section,
     /// Samples taken.
     samples: usize,
-    /// Per soil element: samples with it unloaded.
+    /// Per soil element: samples with it pushing no load (force at most 0:
+    /// lifted if unilateral, in tension if bilateral).
     unloaded_samples: Vec<u64>,
-    /// Samples with some element unloaded, and with exactly one.
-    some_unloaded: u64,
-    one_unloaded: u64,
-    /// The last sample with some element unloaded.
-    last_unloaded: Option<usize>,
+    /// Samples with some unilateral element lifted, and with exactly one.
+    some_lifted: u64,
+    one_lifted: u64,
+    /// The last sample with some unilateral element lifted, and with some
+    /// bilateral element in tension.
+    last_lifted: Option<usize>,
+    last_tension: Option<usize>,
     scratch: Vec<f64>,
     first_t_s: Option<f64>,
 }
@@ -192,8 +232,9 @@ struct Cycle {
     x: f64,
     /// The fast compression at the turn (Catmull-Rom), once known.
     point: Option<f64>,
-    /// Whether some soil element is unloaded at one of its samples, once known.
-    loss: Option<bool>,
+    /// Whether some unilateral soil element is lifted, and whether some
+    /// bilateral one is in tension, at one of its samples, once known.
+    loss: Option<(bool, bool)>,
 }
 
 /// The Poincaré section as it is built: the cycles not yet counted, the
@@ -207,13 +248,14 @@ struct Section {
     fast_tail: VecDeque<(usize, f64)>,
     /// The fast compression's spread `S`.
     spread: RunningSpread,
-    /// The last four points counted.
+    /// The last [`MAX_PERIOD`] points counted.
     last_points: VecDeque<f64>,
-    /// `|p_{j+P} - p_j|` for P = 1, 2, 4.
-    changes: [MedianSketch; 3],
-    /// Cycles counted, and those with contact lost.
+    /// `|p_{j+P} - p_j|` for P = 1 ..= [`MAX_PERIOD`].
+    changes: [MedianSketch; MAX_PERIOD as usize],
+    /// Cycles counted, those with contact lost and those with tension.
     cycles: usize,
     loss_cycles: usize,
+    tension_cycles: usize,
 }
 
 impl Section {
@@ -243,22 +285,23 @@ impl Section {
     /// contact known, and two samples beyond the cycle's end.
     fn count(&mut self, n: usize) {
         while let Some(c) = self.pending.front() {
-            let (Some(p), Some(loss)) = (c.point, c.loss) else { break };
+            let (Some(p), Some((loss, tension))) = (c.point, c.loss) else { break };
             if c.k_end as usize + 2 >= n {
                 break;
             }
             self.pending.pop_front();
-            for (sketch, lag) in self.changes.iter_mut().zip([1, 2, 4]) {
+            for (sketch, lag) in self.changes.iter_mut().zip(1..) {
                 if self.last_points.len() >= lag {
                     sketch.push((p - self.last_points[self.last_points.len() - lag]).abs());
                 }
             }
-            if self.last_points.len() == 4 {
+            if self.last_points.len() == MAX_PERIOD as usize {
                 self.last_points.pop_front();
             }
             self.last_points.push_back(p);
             self.cycles += 1;
             self.loss_cycles += usize::from(loss);
+            self.tension_cycles += usize::from(tension);
         }
     }
 }
@@ -291,8 +334,14 @@ impl<'a> CompactionMeter<'a> {
         // soil connection's upper point.
         let dof = asm.connections[soil[0]].upper.terms().find(|(_, c)| *c == 1.0).map(|(j, _)| j)?;
         let drum_mass_kg = 1.0 / asm.inverse_mass()[dof];
+        let lift_mask = soil
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| asm.connections[**c].element.is_unilateral_contact())
+            .fold(0u64, |m, (i, _)| m | 1 << i);
         let (fs, f) = (sample_rate_hz, e.frequency_hz);
         Some(Self {
+            lift_mask,
             asm,
             inputs: Inputs { terrain, speed_m_per_s, loads_on: true },
             settle_s,
@@ -308,23 +357,24 @@ impl<'a> CompactionMeter<'a> {
             fast: FastPart::new((2.0 * fs / f).round() as usize),
             section: Section::default(),
             samples: 0,
-            some_unloaded: 0,
-            one_unloaded: 0,
-            last_unloaded: None,
+            some_lifted: 0,
+            one_lifted: 0,
+            last_lifted: None,
+            last_tension: None,
             scratch: vec![0.0; asm.n_internal().max(1)],
             first_t_s: None,
         })
     }
 
     /// The most this meter keeps, bytes, whatever the run's length: the
-    /// three medians' values held exactly, or their buckets, and the moving
+    /// [`MAX_PERIOD`] medians' values held exactly, or their buckets, and the moving
     /// window of the fast compression (each with `Vec` growth's doubling).
     pub fn max_bytes(&self) -> f64 {
         let window = (2.0 * self.sample_rate_hz / self.frequency_hz).round().max(1.0);
         // A bucket: its key and count in a B-tree node, with the node's share.
         const BUCKET_BYTES: f64 = 48.0;
-        let medians =
-            3.0 * (2.0 * 8.0 * MEDIAN_EXACT_VALUES as f64).max(BUCKET_BYTES * MEDIAN_MAX_BUCKETS as f64);
+        let medians = f64::from(MAX_PERIOD)
+            * (2.0 * 8.0 * MEDIAN_EXACT_VALUES as f64).max(BUCKET_BYTES * MEDIAN_MAX_BUCKETS as f64);
         medians + 2.0 * 16.0 * window + 4096.0
     }
 
@@ -363,10 +413,15 @@ impl<'a> CompactionMeter<'a> {
         let signal = |e: ridelab_signal::SignalError| NoCompactionReport::Signal(e.to_string());
         let values = self.acceleration.values().map_err(signal)?;
         let names = |i: usize| self.asm.connections[self.soil[i]].name.clone();
+        let (lift, tension) = (self.lift_mask, !self.lift_mask);
+        let share = |i: usize| self.unloaded_samples[i] as f64 / n as f64;
         let by_element: std::collections::BTreeMap<String, f64> = (0..self.soil.len())
-            .map(|i| (names(i), (n as u64 - self.unloaded_samples[i]) as f64 / n as f64))
+            .map(|i| (names(i), if lift & (1 << i) != 0 { 1.0 - share(i) } else { 1.0 }))
             .collect();
         let contact_fraction = by_element.values().sum::<f64>() / by_element.len() as f64;
+        let tension_fraction =
+            (0..self.soil.len()).filter(|i| tension & (1 << i) != 0).map(share).sum::<f64>()
+                / self.soil.len() as f64;
         // The Poincaré section of the fast compression: its last samples.
         let (mut fast, mut section) = (self.fast.clone(), self.section.clone());
         fast.finish(|i, v| section.take_fast(i, v));
@@ -375,31 +430,31 @@ impl<'a> CompactionMeter<'a> {
         let w = 2.0 * PI * self.frequency_hz;
         let (amplitude_harmonics, _) = self.compression.finish().map_err(signal)?;
         let amplitude = amplitude_harmonics.iter().find(|h| h.order == 1.0).map_or(0.0, |h| h.amplitude);
-        let medians = [0, 1, 2].map(|i| section.changes[i].median());
-        let PeriodTest { period, change } = period_of_changes(medians, section.spread.std_dev());
-        let (some_unloaded, one_unloaded) = (self.some_unloaded, self.one_unloaded);
-        let mode = if some_unloaded == 0 {
-            DrumMode::Contact
-        } else if self.soil.len() >= 2 && 2 * one_unloaded > some_unloaded {
-            DrumMode::Rocking
-        } else {
-            match period {
-                Some(1) => DrumMode::PartialUplift,
-                Some(2) => DrumMode::DoubleJump,
-                _ => DrumMode::Chaotic,
-            }
-        };
-        // Ammann's k_B from the fundamental of the acceleration, fitted with
-        // t from the window's first sample t0: a = A sin(ω (t - t0) + φ_a), so
-        // the displacement -a/ω² has phase φ_a + π, the force ω t0 + φ.
-        let soil_stiffness = (mode == DrumMode::Contact).then(|| {
-            let h = values.harmonics.iter().find(|h| h.order == 1.0).expect("the fundamental is fitted");
-            let x = h.amplitude / (w * w);
-            let lag = w * t0 + self.phase_rad - (h.phase_rad + PI);
-            w * w * (self.drum_mass_kg + self.eccentric_moment_kg_m * lag.cos() / x)
+        let medians: [Option<f64>; MAX_PERIOD as usize] =
+            std::array::from_fn(|i| (section.changes[i].len() > 0).then(|| section.changes[i].median()));
+        let PeriodTest { period, change } = period_of_changes(&medians, section.spread.std_dev());
+        let mode = DrumMode::named(&DrumObservation {
+            soil_can_lift: lift != 0,
+            lift_seen: self.some_lifted > 0,
+            halves_in_turn: lift.count_ones() >= 2 && 2 * self.one_lifted > self.some_lifted,
+            period,
         });
+        // Ammann's k_B from the fundamental of the acceleration, fitted with
+        // t from the window's first sample t0: the force's phase is ω t0 + φ.
+        let h = values.harmonics.iter().find(|h| h.order == 1.0).expect("the fundamental is fitted");
+        let ammann = ammann_soil_stiffness(
+            self.frequency_hz,
+            self.drum_mass_kg,
+            self.eccentric_moment_kg_m,
+            h,
+            w * t0 + self.phase_rad,
+            mode == DrumMode::Contact,
+        );
         Ok(CompactionReport {
-            soil_stiffness_n_per_m: soil_stiffness,
+            soil_stiffness_n_per_m: ammann.soil_stiffness_n_per_m,
+            soil_can_lift: lift != 0,
+            tension_fraction,
+            tension_cycles: section.tension_cycles,
             drum_mass_kg: self.drum_mass_kg,
             cmv: values.cmv,
             rmv: values.rmv,
@@ -412,7 +467,7 @@ impl<'a> CompactionMeter<'a> {
             period,
             compression_amplitude_m: amplitude,
             drum_acceleration: values,
-            rule: MODE_RULE.into(),
+            rule: mode_rule(),
         })
     }
 
@@ -452,22 +507,27 @@ impl SampleSink for CompactionMeter<'_> {
         let k = self.samples;
         self.acceleration.push(acc);
         self.compression.push(delta);
-        if unloaded != 0 {
-            self.some_unloaded += 1;
-            self.one_unloaded += u64::from(unloaded.count_ones() == 1);
-            self.last_unloaded = Some(k);
-            for (i, u) in self.unloaded_samples.iter_mut().enumerate() {
-                *u += (unloaded >> i) & 1;
-            }
+        let lifted = unloaded & self.lift_mask;
+        if lifted != 0 {
+            self.some_lifted += 1;
+            self.one_lifted += u64::from(lifted.count_ones() == 1);
+            self.last_lifted = Some(k);
+        }
+        if unloaded & !self.lift_mask != 0 {
+            self.last_tension = Some(k);
+        }
+        for (i, u) in self.unloaded_samples.iter_mut().enumerate() {
+            *u += (unloaded >> i) & 1;
         }
         self.samples += 1;
         self.open_cycles(t0);
         // The contact of every cycle whose samples are all in.
-        let last = self.last_unloaded;
+        let (lifted, tension) = (self.last_lifted, self.last_tension);
         for c in
             self.section.pending.iter_mut().filter(|c| c.loss.is_none() && c.k_end <= self.samples as f64)
         {
-            c.loss = Some(last.is_some_and(|u| u as f64 >= c.k_start.max(0.0)));
+            let since_start = |u: Option<usize>| u.is_some_and(|u| u as f64 >= c.k_start.max(0.0));
+            c.loss = Some((since_start(lifted), since_start(tension)));
         }
         let section = &mut self.section;
         self.fast.push(delta, |i, v| section.take_fast(i, v));
@@ -524,13 +584,20 @@ mod streaming_tests {
         let fs = m.sample_rate_hz;
         let values = compaction_values(&k.acceleration, fs, Some(m.frequency_hz)).unwrap();
         let n = k.unloaded.len();
+        let (lift, tension) = (m.lift_mask, !m.lift_mask);
+        let share = |i: usize| k.unloaded.iter().filter(|u| *u & (1 << i) != 0).count() as f64 / n as f64;
         let by_element = (0..m.soil.len())
             .map(|i| {
-                let loaded = k.unloaded.iter().filter(|u| *u & (1 << i) == 0).count();
-                (m.asm.connections[m.soil[i]].name.clone(), loaded as f64 / n as f64)
+                let contact = if lift & (1 << i) != 0 { 1.0 - share(i) } else { 1.0 };
+                (m.asm.connections[m.soil[i]].name.clone(), contact)
             })
             .collect::<std::collections::BTreeMap<_, _>>();
         let contact_fraction = by_element.values().sum::<f64>() / by_element.len() as f64;
+        let tension_fraction =
+            (0..m.soil.len()).filter(|i| tension & (1 << i) != 0).map(share).sum::<f64>() / m.soil.len() as f64;
+        let some_lifted = k.unloaded.iter().filter(|u| **u & lift != 0).count();
+        let one_lifted = k.unloaded.iter().filter(|u| (**u & lift).count_ones() == 1).count();
+        let mut tension_cycles = 0;
         let fast = without_slow_part(&k.compression, (2.0 * fs / m.frequency_hz).round() as usize);
         let t0 = m.first_t_s.unwrap();
         let w = 2.0 * PI * m.frequency_hz;
@@ -544,19 +611,28 @@ mod streaming_tests {
                 break;
             }
             points.push(catmull_rom(&fast, (t - t0) * fs));
-            if k.unloaded[k_start.max(0.0) as usize..k_end as usize].iter().any(|u| *u != 0) {
-                loss_cycles += 1;
-            }
+            let cycle = &k.unloaded[k_start.max(0.0) as usize..k_end as usize];
+            loss_cycles += usize::from(cycle.iter().any(|u| *u & lift != 0));
+            tension_cycles += usize::from(cycle.iter().any(|u| *u & tension != 0));
             j += 1.0;
         }
         let (h, _) = harmonics(&k.compression, fs, m.frequency_hz).unwrap();
         let PeriodTest { period, change } = period_test(&points, std_dev(&fast));
         let mut report = m.finish().unwrap();
+        assert_eq!(report.soil_can_lift, lift != 0);
         report.cmv = values.cmv;
         report.rmv = values.rmv;
         report.drum_acceleration = values;
         report.contact_fraction = contact_fraction;
         report.contact_fraction_by_element = by_element;
+        report.tension_fraction = tension_fraction;
+        report.tension_cycles = tension_cycles;
+        report.mode = DrumMode::named(&DrumObservation {
+            soil_can_lift: lift != 0,
+            lift_seen: some_lifted > 0,
+            halves_in_turn: lift.count_ones() >= 2 && 2 * one_lifted > some_lifted,
+            period,
+        });
         report.contact_loss_cycles = loss_cycles;
         report.cycles = points.len();
         report.poincare_change = change;
