@@ -1,12 +1,18 @@
 //! The whole ISO 2631-1 / 2002/44/EC assessment of a set of evaluated
 //! channels ([`assess`] -> [`Assessment`], `Serialize` and `Deserialize`):
-//! what `ridelab evaluate` reports, for any front end.
+//! what `ridelab evaluate` reports, for any front end, and what the
+//! simulated operator is judged by (`ridelab_study::operator`).
 //!
-//! - Comfort (ISO 2631-1 8.2): the vibration total value over every
-//!   channel with its comfort k factor, and the comfort class.
+//! - Comfort (ISO 2631-1 8.2): a total value per posture, over the channels
+//!   of that posture only, each with its comfort k factor: the seated
+//!   person's over the seat surface, backrest and feet; the standing
+//!   person's over the floor. The seat's base (`seat_base`, SEAT's input)
+//!   enters neither.
 //! - Health (ISO 2631-1 7.2, Annex B): the seat's translational channels
 //!   with their health k factors; the highest `k*a_w` against the caution
-//!   zone for the daily exposure.
+//!   zone for the daily exposure and, where the basic method is not
+//!   sufficient (crest factor above 9, or a ratio of 6.3.3 exceeded), the
+//!   daily VDV against 8.5 to 17 m/s^1.75: the more severe governs.
 //! - 2002/44/EC: A(8) from the seat's x, y, z with the directive's factors,
 //!   and the daily VDV, against the action and limit values.
 //!
@@ -14,10 +20,11 @@
 //! without one they are None.
 
 use crate::judgement::{
-    comfort_judgement, directive_judgement, health_judgement, ComfortJudgement, DirectiveJudgement,
-    HealthJudgement, MeasuredVdv,
+    check_exposure_hours, comfort_judgement, daily_vdv, directive_judgement, health_judgement_with_vdv,
+    ComfortJudgement, DirectiveJudgement, HealthJudgement, MeasuredVdv,
 };
-use crate::total_value::{vibration_total_value, Axis, ChannelPlace, Location, Purpose};
+use crate::metrics::{MTVV_RATIO_LIMIT, VDV_RATIO_LIMIT};
+use crate::total_value::{vibration_total_value, Axis, ChannelPlace, Location, Posture, Purpose};
 use crate::{ChannelEvaluation, ComfortError, Weighting};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -32,15 +39,20 @@ pub struct AssessedChannel {
     pub location: Location,
     /// Its axis.
     pub axis: Axis,
-    /// Its comfort k factor (ISO 2631-1 8.2.2), dimensionless.
-    pub k_comfort: f64,
+    /// Its comfort k factor (ISO 2631-1 8.2.2), dimensionless (None: the
+    /// seat's base, in no person's total).
+    pub k_comfort: Option<f64>,
 }
 
 /// The vibration total values, m/s² (ISO 2631-1 eq. 10).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TotalValues {
-    /// Over every channel with its comfort k factor.
-    pub comfort: f64,
+    /// The seated person's: seat, backrest and feet channels with their
+    /// comfort k factors (None: no such channel judged).
+    pub comfort: Option<f64>,
+    /// The standing person's: the floor channels (None: no floor channel judged).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub standing: Option<f64>,
     /// Over the seat's x, y, z with their health k factors (None: no seat channel).
     pub health: Option<f64>,
 }
@@ -54,15 +66,23 @@ pub struct Assessment {
     pub channels: BTreeMap<String, AssessedChannel>,
     /// The total values.
     pub total_value: TotalValues,
-    /// Comfort class of the comfort total value.
-    pub comfort: ComfortJudgement,
+    /// Comfort class of the seated person's total value (None: no seat,
+    /// backrest or feet channel judged).
+    pub comfort: Option<ComfortJudgement>,
+    /// Comfort class of the standing person's total value (None: no floor
+    /// channel judged).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub standing_comfort: Option<ComfortJudgement>,
     /// Health caution zone (None: no seat translational channel).
     pub health: Option<HealthJudgement>,
     /// 2002/44/EC A(8) and VDV (None: no seat translational channel).
     pub directive: Option<DirectiveJudgement>,
     /// What limits the result: channels whose record is too short
-    /// ([`short_record_warning`]) or whose crest factor is above 9
-    /// ([`crest_factor_warning`]).
+    /// ([`short_record_warning`]), whose statistics include the filter's
+    /// start-up ([`start_up_warning`]), whose MTVV has no full integration
+    /// time ([`short_mtvv_warning`]), whose crest factor is above 9
+    /// ([`crest_factor_warning`]) or whose ratios of 6.3.3 are exceeded
+    /// ([`ratio_warning`]).
     #[serde(default)]
     pub warnings: Vec<String>,
 }
@@ -88,23 +108,71 @@ pub fn short_record_warning(name: &str, e: &ChannelEvaluation) -> Option<String>
     })
 }
 
+/// A warning where a channel's statistics window starts within its
+/// weighting filter's start-up ([`crate::start_up_s`]; the filter starts
+/// from rest at the record's first sample).
+pub fn start_up_warning(name: &str, e: &ChannelEvaluation) -> Option<String> {
+    e.start_up_in_window.then(|| {
+        format!(
+            "channel `{name}`: the statistics start at {} s, within {}'s start-up ({:.1} s from the record's first sample, where the filter starts from rest): the crest factor, MTVV and VDV may read high; start the statistics at {:.1} s or later",
+            e.stats_start_s, e.weighting, e.start_up_s, e.start_up_s
+        )
+    })
+}
+
+/// A warning where a channel's statistics window is shorter than the MTVV's
+/// integration time: its MTVV is the window's r.m.s. ([`crate::metrics::Metrics::mtvv_linear`]).
+pub fn short_mtvv_warning(name: &str, e: &ChannelEvaluation) -> Option<String> {
+    (e.mtvv_integration_s < e.integration_time_s).then(|| {
+        format!(
+            "channel `{name}`: the statistics window ({:.3} s) is shorter than the MTVV's integration time ({} s): its MTVV is the window's r.m.s.",
+            e.duration_s, e.integration_time_s
+        )
+    })
+}
+
+/// A warning where a judged channel's ratio of ISO 2631-1 6.3.3 is exceeded
+/// (`MTVV/a_w > 1.5`, eq. (9), or `VDV/(a_w T^1/4) > 1.75`, eq. (10)).
+pub fn ratio_warning(name: &str, e: &ChannelEvaluation) -> Option<String> {
+    let mut parts = Vec::new();
+    if e.mtvv_ratio_exceeded {
+        parts.push(format!("MTVV/a_w {:.2} is above {MTVV_RATIO_LIMIT}", e.mtvv_ratio));
+    }
+    if e.vdv_ratio_exceeded {
+        parts.push(format!("VDV/(a_w T^1/4) {:.2} is above {VDV_RATIO_LIMIT}", e.vdv_ratio));
+    }
+    (!parts.is_empty() && e.weighting.judged_by_iso2631_1()).then(|| {
+        format!(
+            "channel `{name}`: {} (ISO 2631-1 6.3.3): the basic r.m.s. method may underestimate the effect",
+            parts.join(" and ")
+        )
+    })
+}
+
 /// Assesses evaluated channels, named, for a daily exposure of
-/// `exposure_hours` h. Where two channels share a seat axis, the first
-/// counts for health and the directive.
+/// `exposure_hours` h (in (0, 24], [`check_exposure_hours`]). Where two
+/// channels share a seat axis, the first counts for health and the
+/// directive.
 pub fn assess(
     channels: Vec<(String, ChannelPlace, ChannelEvaluation)>,
     exposure_hours: f64,
 ) -> Result<Assessment, ComfortError> {
+    check_exposure_hours(exposure_hours)
+        .map_err(|reason| ComfortError::BadOption { option: "exposure_hours", reason })?;
     // A Wf-weighted channel is for motion sickness only (its MSDV), a Wm one
     // for buildings, a band-limited one (`band`) for unweighted values: none
-    // enters the comfort total, health or the directive.
+    // enters the comfort totals, health or the directive.
     let judged = Weighting::judged_by_iso2631_1;
-    let mut comfort_terms = Vec::new();
-    for (_, place, e) in channels.iter().filter(|c| judged(c.2.weighting)) {
-        comfort_terms.push((place.k_factor(Purpose::Comfort)?, e.weighted_rms));
-    }
-    let comfort_total = vibration_total_value(&comfort_terms);
-    let comfort = comfort_judgement(comfort_total)?;
+    let total_of = |posture: Posture| -> Result<Option<f64>, ComfortError> {
+        let mut terms = Vec::new();
+        for (_, place, e) in channels.iter().filter(|c| judged(c.2.weighting)) {
+            if place.location.posture() == Some(posture) {
+                terms.push((place.k_factor(Purpose::Comfort)?, e.weighted_rms));
+            }
+        }
+        Ok((!terms.is_empty()).then(|| vibration_total_value(&terms)))
+    };
+    let (seated_total, standing_total) = (total_of(Posture::Seated)?, total_of(Posture::Standing)?);
     let seat = |axis: Axis| {
         channels
             .iter()
@@ -123,9 +191,11 @@ pub fn assess(
         let highest = health_terms.iter().map(|(k, a)| k * a).fold(0.0, f64::max);
         let duration_s = seat_xyz.iter().flatten().map(|e| e.duration_s).next().unwrap_or(0.0);
         let vdv = MeasuredVdv { xyz: seat_xyz.map(|e| e.map_or(0.0, |e| e.vdv)), duration_s };
+        let sufficient = seat_xyz.iter().flatten().all(|e| e.basic_method_sufficient);
+        let daily = (duration_s > 0.0).then(|| daily_vdv(vdv.xyz, duration_s, exposure_hours));
         (
             Some(vibration_total_value(&health_terms)),
-            Some(health_judgement(highest, exposure_hours)?),
+            Some(health_judgement_with_vdv(highest, exposure_hours, daily, sufficient)?),
             Some(directive_judgement(a_w, exposure_hours, Some(vdv))?),
         )
     } else {
@@ -133,10 +203,19 @@ pub fn assess(
     };
     let mut warnings: Vec<String> =
         channels.iter().filter_map(|(name, _, e)| short_record_warning(name, e)).collect();
+    warnings.extend(channels.iter().filter_map(|(name, _, e)| start_up_warning(name, e)));
+    warnings.extend(channels.iter().filter_map(|(name, _, e)| short_mtvv_warning(name, e)));
     warnings.extend(channels.iter().filter_map(|(name, place, e)| crest_factor_warning(name, place, e)));
+    warnings.extend(channels.iter().filter_map(|(name, _, e)| ratio_warning(name, e)));
+    if let Some(h) = health.as_ref().filter(|h| !h.basic_method_sufficient) {
+        warnings.push(format!("health: {}", h.verdict()));
+    }
     let mut out = BTreeMap::new();
     for (name, place, evaluation) in channels {
-        let k_comfort = place.k_factor(Purpose::Comfort)?;
+        let k_comfort = match place.location.posture() {
+            Some(_) => Some(place.k_factor(Purpose::Comfort)?),
+            None => None,
+        };
         out.insert(
             name,
             AssessedChannel { evaluation, location: place.location, axis: place.axis, k_comfort },
@@ -145,8 +224,9 @@ pub fn assess(
     Ok(Assessment {
         exposure_hours,
         channels: out,
-        total_value: TotalValues { comfort: comfort_total, health: health_total },
-        comfort,
+        total_value: TotalValues { comfort: seated_total, standing: standing_total, health: health_total },
+        comfort: seated_total.map(comfort_judgement).transpose()?,
+        standing_comfort: standing_total.map(comfort_judgement).transpose()?,
         health,
         directive,
         warnings,
@@ -206,7 +286,8 @@ mod tests {
     #[test]
     fn msdv_is_wf_weighted_whatever_the_channel_weighting() {
         let (fs, x) = (256.0, signal(256.0));
-        let opts = EvaluationOptions::default();
+        // One window for both (past Wf's start-up, the longer of the two).
+        let opts = EvaluationOptions { stats_start_s: 20.0, ..Default::default() };
         let wk = evaluate_channel(&x, fs, Weighting::Wk, &opts).unwrap();
         let wf = evaluate_channel(&x, fs, Weighting::Wf, &opts).unwrap();
         assert_eq!(wk.msdv, wf.msdv);
@@ -223,7 +304,8 @@ mod tests {
         let wf = evaluate_channel(&x, fs, Weighting::Wf, &opts).unwrap();
         let a = assess(vec![("az".into(), seat_z, wf.clone())], 8.0).unwrap();
         assert!(a.health.is_none() && a.directive.is_none());
-        assert_eq!(a.total_value.comfort, 0.0);
+        assert_eq!(a.total_value.comfort, None);
+        assert!(a.comfort.is_none());
         assert_eq!(a.channels["az"].evaluation.msdv, wf.msdv);
         // With the Wk channel beside it, health and A(8) are the Wk channel's.
         let wk = evaluate_channel(&x, fs, Weighting::Wk, &opts).unwrap();

@@ -30,8 +30,8 @@ pub enum ComfortError {
     /// A weighting name that is none of Wk, Wd, Wf, Wc, We, Wj, Wb, Wm, band.
     #[error("unknown weighting `{0}` (expected one of Wk, Wd, Wf, Wc, We, Wj, Wb, Wm, band)")]
     UnknownWeighting(String),
-    /// A location name that is none of seat, backrest, feet, floor.
-    #[error("unknown location `{0}` (expected one of seat, backrest, feet, floor)")]
+    /// A location name that is none of seat, backrest, feet, floor, seat_base.
+    #[error("unknown location `{0}` (expected one of seat, backrest, feet, floor, seat_base)")]
     UnknownLocation(String),
     /// An axis name that is none of x, y, z, rx, ry, rz.
     #[error("unknown axis `{0}` (expected one of x, y, z, rx, ry, rz)")]

@@ -39,6 +39,29 @@ pub struct Operation {
     pub vdv_m_per_s1_75: [f64; 3],
     /// Duration of the measurement the VDVs are over, s.
     pub measured_s: f64,
+    /// Seat crest factor for x, y, z (dimensionless; 0 for an axis not measured).
+    #[serde(default)]
+    pub crest_factor: [f64; 3],
+    /// Whether ISO 2631-1's basic (r.m.s.) method suffices for the seat's
+    /// channels: crest factor at most 9 (6.2.1), neither ratio of 6.3.3
+    /// exceeded. Where it does not for some operation, the day's VDV governs.
+    #[serde(default = "yes")]
+    pub basic_method_sufficient: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// The quantity a day's verdict is given by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ExposureBasis {
+    /// A(8), the r.m.s. basis (the basic method suffices for every operation).
+    A8,
+    /// The daily VDV: ISO 2631-1's basic method is not sufficient for some
+    /// operation (crest factor above 9 or a ratio of 6.3.3 exceeded).
+    Vdv,
 }
 
 /// Per-axis values, m/s^2 or m/s^1.75 as the key says.
@@ -111,6 +134,13 @@ pub struct DailyExposure {
     /// The values judged against, for the reader: A(8) action and limit
     /// (m/s^2), VDV action and limit (m/s^1.75).
     pub values: ExposureValues,
+    /// The quantity the day's verdict is by: the daily VDV where the basic
+    /// method is not sufficient for some operation, else A(8).
+    pub governed_by: ExposureBasis,
+    /// What limits the result: operations whose crest factor is above 9 or
+    /// whose ratios of ISO 2631-1 6.3.3 are exceeded.
+    #[serde(default)]
+    pub warnings: Vec<String>,
     /// ISO 2631-5's daily dose over the operations, when asked for (set by
     /// the caller from [`crate::iso2631_5::daily_shock_dose`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -137,8 +167,8 @@ pub fn daily_exposure(ops: &[Operation]) -> Result<DailyExposure, ComfortError> 
         return bad("operations", "a working day needs at least one operation".into());
     }
     for o in ops {
-        if !(o.hours.is_finite() && o.hours > 0.0 && o.hours <= 24.0) {
-            return bad("hours", format!("operation `{}`: {} h is not in (0, 24]", o.name, o.hours));
+        if let Err(reason) = crate::judgement::check_exposure_hours(o.hours) {
+            return bad("hours", format!("operation `{}`: {reason}", o.name));
         }
         if o.a_w_m_per_s2.iter().chain(&o.vdv_m_per_s1_75).any(|v| !(v.is_finite() && *v >= 0.0)) {
             return bad("a_w", format!("operation `{}`: a_w and VDV must be finite and >= 0", o.name));
@@ -151,7 +181,7 @@ pub fn daily_exposure(ops: &[Operation]) -> Result<DailyExposure, ComfortError> 
         }
     }
     let hours: f64 = ops.iter().map(|o| o.hours).sum();
-    if hours > 24.0 + 1e-9 {
+    if hours > crate::judgement::MAX_EXPOSURE_HOURS + 1e-9 {
         return bad("hours", format!("the operations add up to {hours} h, more than a day"));
     }
     let partial = |o: &Operation, j: usize| K_XYZ[j] * o.a_w_m_per_s2[j] * (o.hours / 8.0).sqrt();
@@ -208,6 +238,31 @@ pub fn daily_exposure(ops: &[Operation]) -> Result<DailyExposure, ComfortError> 
             vdv_action_m_per_s1_75: VDV_ACTION,
             vdv_limit_m_per_s1_75: VDV_LIMIT,
         },
+        governed_by: if ops.iter().all(|o| o.basic_method_sufficient) {
+            ExposureBasis::A8
+        } else {
+            ExposureBasis::Vdv
+        },
+        warnings: ops
+            .iter()
+            .filter(|o| !o.basic_method_sufficient)
+            .map(|o| {
+                let (axis, crest) = argmax(o.crest_factor);
+                let why = if crest > crate::metrics::CREST_FACTOR_LIMIT {
+                    format!(
+                        "the seat's crest factor {crest:.2} (axis {}) is above {}",
+                        ["x", "y", "z"][axis],
+                        crate::metrics::CREST_FACTOR_LIMIT
+                    )
+                } else {
+                    "a ratio of ISO 2631-1 6.3.3 (MTVV/a_w > 1.5 or VDV/(a_w T^1/4) > 1.75) is exceeded".into()
+                };
+                format!(
+                    "operation `{}`: {why}: the basic r.m.s. method (A(8)) may underestimate the effect; the day is judged by its daily VDV",
+                    o.name
+                )
+            })
+            .collect(),
         iso2631_5: None,
     })
 }
@@ -217,7 +272,15 @@ mod tests {
     use super::*;
 
     fn op(name: &str, hours: f64, a: [f64; 3]) -> Operation {
-        Operation { name: name.into(), hours, a_w_m_per_s2: a, vdv_m_per_s1_75: [0.0; 3], measured_s: 600.0 }
+        Operation {
+            name: name.into(),
+            hours,
+            a_w_m_per_s2: a,
+            vdv_m_per_s1_75: [0.0; 3],
+            measured_s: 600.0,
+            crest_factor: [0.0; 3],
+            basic_method_sufficient: true,
+        }
     }
 
     /// A worked case (arithmetic by hand): compacting 5 h at a_wz 0.6,

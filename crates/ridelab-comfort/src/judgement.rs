@@ -72,6 +72,15 @@ impl HealthZone {
             HealthZone::Above => "above the caution zone (health risks likely)",
         }
     }
+
+    /// The zone in a few words (`below the caution zone`).
+    pub fn short_words(self) -> &'static str {
+        match self {
+            HealthZone::Below => "below the caution zone",
+            HealthZone::Caution => "in the caution zone",
+            HealthZone::Above => "above the caution zone",
+        }
+    }
 }
 
 /// A 2002/44/EC verdict in words from whether the action and the limit
@@ -101,8 +110,9 @@ pub fn comfort_judgement(total_value: f64) -> Result<ComfortJudgement, ComfortEr
     Ok(ComfortJudgement { total_value, class, overlapping })
 }
 
-/// Position relative to the health guidance caution zone.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+/// Position relative to the health guidance caution zone, in increasing
+/// order of risk.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum HealthZone {
     /// Below the zone: health effects not clearly documented.
@@ -118,7 +128,33 @@ pub const HEALTH_LOWER_8H: f64 = 0.45;
 /// Upper bound of the zone at 8 h, m/s².
 pub const HEALTH_UPPER_8H: f64 = 0.9;
 
-/// A health guidance judgement (ISO 2631-1 Annex B, eq. (B.1)).
+/// Lower bound of the zone as a daily VDV, m/s^1.75 (ISO 2631-1 B.3.1, eq. (B.2)).
+pub const HEALTH_VDV_LOWER: f64 = 8.5;
+/// Upper bound of the zone as a daily VDV, m/s^1.75.
+pub const HEALTH_VDV_UPPER: f64 = 17.0;
+
+/// The method of ISO 2631-1 that gives a health verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HealthMethod {
+    /// The basic method: the weighted r.m.s. a_w against the zone of eq. (B.1).
+    Rms,
+    /// The additional method (6.3.3): the daily VDV against the zone of eq. (B.2).
+    Vdv,
+}
+
+impl HealthMethod {
+    /// The method in words (`r.m.s.`, `VDV`).
+    pub fn words(self) -> &'static str {
+        match self {
+            HealthMethod::Rms => "r.m.s.",
+            HealthMethod::Vdv => "VDV",
+        }
+    }
+}
+
+/// A health guidance judgement (ISO 2631-1 Annex B): the basic method
+/// (eq. (B.1)) and, with a daily VDV, the additional one (eq. (B.2)).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct HealthJudgement {
     /// Weighted acceleration judged (highest `k · a_w` of the seat axes), m/s².
@@ -129,26 +165,126 @@ pub struct HealthJudgement {
     pub lower_bound: f64,
     /// Upper zone bound at this exposure, `0.9 · sqrt(8 h / T)`, m/s².
     pub upper_bound: f64,
-    /// Where the value lies (bounds belong to the zone).
+    /// The verdict: where the exposure lies (bounds belong to the zone), by
+    /// the method `governed_by` names.
     pub zone: HealthZone,
+    /// Where `weighted_acceleration` lies by the basic (r.m.s.) method.
+    pub rms_zone: HealthZone,
+    /// Daily VDV judged (highest `k · VDV` of the seat axes scaled to the
+    /// daily exposure by the 4th root), m/s^1.75 (None: no VDV given).
+    pub daily_vdv: Option<f64>,
+    /// Where `daily_vdv` lies against 8.5 to 17 m/s^1.75 (bounds belong to
+    /// the zone; None without a VDV).
+    pub vdv_zone: Option<HealthZone>,
+    /// Whether the basic method suffices for the seat channels judged: crest
+    /// factor at most 9 (6.2.1), MTVV/a_w at most 1.5 and VDV/(a_w T^1/4) at
+    /// most 1.75 (6.3.3).
+    pub basic_method_sufficient: bool,
+    /// The method that gives `zone`: the r.m.s. where the basic method
+    /// suffices; otherwise the more severe of the two zones (the VDV on a
+    /// tie, as the method 6.3.3 asks for).
+    pub governed_by: HealthMethod,
     /// Whether `T` lies outside the 10 min to 24 h range of Figure B.1 (extrapolated).
     pub extrapolated: bool,
+}
+
+impl HealthJudgement {
+    /// The verdict in words, naming the method where the additional one was
+    /// needed: `above the caution zone (health risks likely) by the VDV
+    /// (daily VDV 25.1 m/s^1.75 against 8.5 to 17 m/s^1.75; the basic r.m.s.
+    /// method is not sufficient, ISO 2631-1 6.3.3; by the r.m.s. below the
+    /// caution zone)`.
+    pub fn verdict(&self) -> String {
+        match (self.basic_method_sufficient, self.daily_vdv, self.vdv_zone) {
+            (false, Some(v), Some(vz)) => {
+                let (other, other_zone) = match self.governed_by {
+                    HealthMethod::Vdv => (HealthMethod::Rms, self.rms_zone),
+                    HealthMethod::Rms => (HealthMethod::Vdv, vz),
+                };
+                format!(
+                    "{} by the {} (daily VDV {v:.2} m/s^1.75 against {HEALTH_VDV_LOWER} to {HEALTH_VDV_UPPER} m/s^1.75; the basic r.m.s. method is not sufficient, ISO 2631-1 6.3.3; by the {} {})",
+                    self.zone.words(),
+                    self.governed_by.words(),
+                    other.words(),
+                    other_zone.short_words()
+                )
+            }
+            (false, _, _) => format!(
+                "{} by the r.m.s. (the basic method is not sufficient, ISO 2631-1 6.3.3, and no VDV was given)",
+                self.zone.words()
+            ),
+            _ => self.zone.words().to_string(),
+        }
+    }
+}
+
+/// The largest allowed daily exposure, h: a day.
+pub const MAX_EXPOSURE_HOURS: f64 = 24.0;
+
+/// The one rule for a daily exposure time `hours` (h): in (0, 24]. The
+/// reason on failure (`must be in (0, 24] h, got 30`), for each front end to
+/// name its own option.
+pub fn check_exposure_hours(hours: f64) -> Result<(), String> {
+    if hours.is_finite() && hours > 0.0 && hours <= MAX_EXPOSURE_HOURS {
+        Ok(())
+    } else {
+        Err(format!("must be in (0, {MAX_EXPOSURE_HOURS}] h, got {hours}"))
+    }
+}
+
+fn exposure_hours_ok(hours: f64) -> Result<(), ComfortError> {
+    check_exposure_hours(hours).map_err(|reason| ComfortError::BadOption { option: "exposure_hours", reason })
+}
+
+fn zone_of(value: f64, lower: f64, upper: f64) -> HealthZone {
+    if value < lower {
+        HealthZone::Below
+    } else if value <= upper {
+        HealthZone::Caution
+    } else {
+        HealthZone::Above
+    }
+}
+
+/// The daily VDV of seat VDVs `xyz` (m/s^1.75, 0 for an axis not measured)
+/// measured over `duration_s` s, for `exposure_hours` h a day: the highest of
+/// `1.4 VDV_x, 1.4 VDV_y, VDV_z` times `(T / T_meas)^{1/4}`, m/s^1.75.
+pub fn daily_vdv(xyz: [f64; 3], duration_s: f64, exposure_hours: f64) -> f64 {
+    let (_, v) = argmax([1.4 * xyz[0], 1.4 * xyz[1], xyz[2]]);
+    v * (exposure_hours * 3600.0 / duration_s).powf(0.25)
 }
 
 /// Health guidance caution zone for weighted acceleration `a_w` (m/s²) and daily exposure
 /// `exposure_hours` (h), by eq. (B.1) (`a_w1 T1^{1/2} = a_w2 T2^{1/2}`) anchored at
 /// 0.45 m/s² and 0.9 m/s² for 8 h.
+/// The basic method alone (no VDV; [`health_judgement_with_vdv`]).
 pub fn health_judgement(a_w: f64, exposure_hours: f64) -> Result<HealthJudgement, ComfortError> {
+    health_judgement_with_vdv(a_w, exposure_hours, None, true)
+}
+
+/// Health guidance by both methods of Annex B: `a_w` (m/s²) against eq.
+/// (B.1)'s zone and the daily VDV `daily_vdv` (m/s^1.75, [`daily_vdv`])
+/// against 8.5 to 17 m/s^1.75 (B.3.1). Where `basic_method_sufficient` is
+/// false (crest factor above 9 or a ratio of 6.3.3 exceeded), the verdict is
+/// the more severe of the two zones ([`HealthJudgement::governed_by`]).
+pub fn health_judgement_with_vdv(
+    a_w: f64,
+    exposure_hours: f64,
+    daily_vdv: Option<f64>,
+    basic_method_sufficient: bool,
+) -> Result<HealthJudgement, ComfortError> {
     check_non_negative("weighted_acceleration", a_w)?;
-    check_positive("exposure_hours", exposure_hours)?;
+    exposure_hours_ok(exposure_hours)?;
+    if let Some(v) = daily_vdv {
+        check_non_negative("daily_vdv", v)?;
+    }
     let scale = (8.0 / exposure_hours).sqrt();
     let (lower_bound, upper_bound) = (HEALTH_LOWER_8H * scale, HEALTH_UPPER_8H * scale);
-    let zone = if a_w < lower_bound {
-        HealthZone::Below
-    } else if a_w <= upper_bound {
-        HealthZone::Caution
-    } else {
-        HealthZone::Above
+    let rms_zone = zone_of(a_w, lower_bound, upper_bound);
+    let vdv_zone = daily_vdv.map(|v| zone_of(v, HEALTH_VDV_LOWER, HEALTH_VDV_UPPER));
+    let (zone, governed_by) = match vdv_zone {
+        Some(vz) if !basic_method_sufficient && vz >= rms_zone => (vz, HealthMethod::Vdv),
+        _ => (rms_zone, HealthMethod::Rms),
     };
     Ok(HealthJudgement {
         weighted_acceleration: a_w,
@@ -156,6 +292,11 @@ pub fn health_judgement(a_w: f64, exposure_hours: f64) -> Result<HealthJudgement
         lower_bound,
         upper_bound,
         zone,
+        rms_zone,
+        daily_vdv,
+        vdv_zone,
+        basic_method_sufficient,
+        governed_by,
         extrapolated: !(10.0 / 60.0..=24.0).contains(&exposure_hours),
     })
 }
@@ -221,7 +362,7 @@ pub fn directive_judgement(
     for (i, a) in a_w_xyz.iter().enumerate() {
         check_non_negative(["a_wx", "a_wy", "a_wz"][i], *a)?;
     }
-    check_positive("exposure_hours", exposure_hours)?;
+    exposure_hours_ok(exposure_hours)?;
     let scaled = [1.4 * a_w_xyz[0], 1.4 * a_w_xyz[1], a_w_xyz[2]];
     let (idx, top) = argmax(scaled);
     let a8 = top * (exposure_hours / 8.0).sqrt();
@@ -245,7 +386,7 @@ pub fn directive_judgement(
     if let Some(m) = vdv {
         check_positive("vdv.duration_s", m.duration_s)?;
         let (_, v) = argmax([1.4 * m.xyz[0], 1.4 * m.xyz[1], m.xyz[2]]);
-        let daily = v * (exposure_hours * 3600.0 / m.duration_s).powf(0.25);
+        let daily = daily_vdv(m.xyz, m.duration_s, exposure_hours);
         let to = |value: f64| {
             if v > 0.0 {
                 m.duration_s / 3600.0 * (value / v).powi(4)

@@ -8,7 +8,8 @@
 //! - Translational accelerations in m/s², rotational in rad/s²; VDV in m/s^1.75, MSDV in
 //!   m/s^1.5. Weighting factors are dimensionless.
 //! - r.m.s. is `sqrt(mean(a²))` with the mean **not** removed.
-//! - Both filter realisations start from rest (zero initial state) at the first sample.
+//! - Both filter realisations start from rest (zero initial state) at the first sample;
+//!   [`evaluate_channel`] starts its statistics after their start-up ([`start_up_s`]) by default.
 //! - PSDs are one-sided ((m/s²)²/Hz), see `ridelab_signal`.
 //!
 //! # Modules
@@ -37,7 +38,10 @@ pub mod total_value;
 pub mod weighting;
 
 pub use error::ComfortError;
-pub use evaluation::{evaluate_channel, first_sample_at, ChannelEvaluation, EvaluationOptions, Realisation};
+pub use evaluation::{
+    evaluate_channel, first_sample_at, start_up_s, ChannelEvaluation, EvaluationOptions, Realisation,
+    START_UP_DECAY,
+};
 pub use filter_exact::{weight_exact, ExactWeightingStream};
 pub use filter_iir::{weight_iir, Biquad, IirWeightingFilter};
 pub use metrics::MetricsAccumulator;

@@ -74,12 +74,13 @@ pub fn evaluate_file(
 
 /// The seat's vertical transmission from its floor (ISO 10326-1): what
 /// `evaluate` reports as `seat_transmission` for a file with a `seat:z` and a
-/// `floor:z` channel of the same weighting.
+/// `seat_base:z` (or `floor:z`) channel of the same weighting.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SeatTransmission {
     /// The seat channel.
     pub seat_channel: String,
-    /// The floor (platform) channel.
+    /// The seat's base (platform) channel: `seat_base:z`, or `floor:z` where
+    /// no `seat_base:z` is mapped.
     pub floor_channel: String,
     /// SEAT `= a_w(seat z) / a_w(floor z)`, both with the channels' (same)
     /// weighting (Wk by default, as ISO 10326-1 asks), dimensionless.
@@ -106,8 +107,9 @@ pub const SEAT_MIN_COHERENCE: f64 = 0.5;
 
 /// SEAT and the seat's transmissibility from evaluated channels (name,
 /// place, evaluation) whose samples (m/s², at `fs` Hz) `samples` gives by
-/// name: None unless there are a `seat:z` and a `floor:z` channel of the
-/// same weighting judged by ISO 2631-1 (Wk by default). What `evaluate`
+/// name: None unless there are a `seat:z` channel and a base channel of the
+/// same weighting judged by ISO 2631-1 (Wk by default): `seat_base:z`, or
+/// `floor:z` where no `seat_base:z` is mapped. What `evaluate`
 /// reports as `seat_transmission`, for a file or for arrays.
 pub fn seat_transmission_of<'a>(
     channels: &[(String, ChannelPlace, ChannelEvaluation)],
@@ -118,7 +120,10 @@ pub fn seat_transmission_of<'a>(
         let place = ChannelPlace { location, axis: Axis::Z };
         channels.iter().find(|(_, p, _)| *p == place)
     };
-    let ((seat, _, es), (floor, _, ef)) = (find(Location::Seat)?, find(Location::Floor)?);
+    // The seat's base: a `seat_base:z` channel, or else a `floor:z` one (the
+    // floor the seat stands on, as files before `seat_base` mapped it).
+    let ((seat, _, es), (floor, _, ef)) =
+        (find(Location::Seat)?, find(Location::SeatBase).or_else(|| find(Location::Floor))?);
     if es.weighting != ef.weighting || !es.weighting.judged_by_iso2631_1() {
         return None;
     }
@@ -149,7 +154,7 @@ pub fn seat_transmission_of<'a>(
 
 impl Measurement {
     /// SEAT and the seat's transmissibility, if the file has a `seat:z` and a
-    /// `floor:z` channel of the same weighting (over the statistics window;
+    /// `seat_base:z` (or `floor:z`) channel of the same weighting (over the statistics window;
     /// [`seat_transmission_of`]).
     pub fn seat_transmission(&self) -> Option<Result<SeatTransmission, ComfortError>> {
         seat_transmission_of(&self.channels, |name| self.signals.channel(name), self.sample_rate_hz)
@@ -171,6 +176,8 @@ impl Measurement {
         let mut a_w = [0.0; 3];
         let mut vdv = [0.0; 3];
         let mut measured_s = None;
+        let mut crest = [0.0; 3];
+        let mut sufficient = true;
         for (j, axis) in [Axis::X, Axis::Y, Axis::Z].into_iter().enumerate() {
             let seat = ChannelPlace { location: Location::Seat, axis };
             if let Some((_, _, e)) =
@@ -178,6 +185,8 @@ impl Measurement {
             {
                 a_w[j] = e.weighted_rms;
                 vdv[j] = e.vdv;
+                crest[j] = e.crest_factor;
+                sufficient &= e.basic_method_sufficient;
                 measured_s = Some(e.duration_s);
             }
         }
@@ -187,6 +196,8 @@ impl Measurement {
             a_w_m_per_s2: a_w,
             vdv_m_per_s1_75: vdv,
             measured_s: measured_s?,
+            crest_factor: crest,
+            basic_method_sufficient: sufficient,
         })
     }
 }

@@ -79,9 +79,16 @@ pub struct Metrics {
     /// Motion sickness dose value, m/s^1.5 (rad/s^1.5).
     pub msdv: f64,
     /// Maximum transient vibration value, linear integration, m/s² (rad/s²).
+    /// On a record shorter than the integration time τ there is no full
+    /// window: the running r.m.s. integrates over the record, so the MTVV is
+    /// the record's r.m.s. ([`Metrics::mtvv_integration_s`] says over how long).
     pub mtvv_linear: f64,
-    /// Maximum transient vibration value, exponential averaging, m/s² (rad/s²).
+    /// Maximum transient vibration value, exponential averaging, m/s² (rad/s²);
+    /// on a record shorter than τ, the record's r.m.s. as for `mtvv_linear`.
     pub mtvv_exponential: f64,
+    /// The time the MTVVs integrate over, `min(τ, duration)`, s: shorter than
+    /// τ only on a record shorter than τ.
+    pub mtvv_integration_s: f64,
     /// Peak `max |a_w|`, m/s² (rad/s²).
     pub peak: f64,
     /// Crest factor `peak / a_w` (dimensionless; 0 when a_w is 0).
@@ -105,6 +112,12 @@ pub struct Metrics {
 /// ISO 2631-1 6.2.1: the basic (r.m.s.) method is normally sufficient for
 /// crest factors up to this, dimensionless.
 pub const CREST_FACTOR_LIMIT: f64 = 9.0;
+/// ISO 2631-1 6.3.3 eq. (9): above this `MTVV / a_w` the basic method may
+/// underestimate, dimensionless.
+pub const MTVV_RATIO_LIMIT: f64 = 1.5;
+/// ISO 2631-1 6.3.3 eq. (10): above this `VDV / (a_w T^{1/4})` the basic
+/// method may underestimate, dimensionless.
+pub const VDV_RATIO_LIMIT: f64 = 1.75;
 
 impl Metrics {
     /// The basic (r.m.s.) method suffices: crest factor at most 9 (6.2.1) and
@@ -228,24 +241,61 @@ impl MetricsAccumulator {
         let rms = (self.s2 / n).sqrt();
         let duration_s = n / fs;
         let vdv = (self.s4 / fs).powf(0.25);
-        let mtvv_linear = (self.lin_max.max(0.0) / self.window as f64).sqrt();
-        let ratio = |num: f64, den: f64| if den > 0.0 { num / den } else { 0.0 };
-        let mtvv_ratio = ratio(mtvv_linear, rms);
-        let vdv_ratio = ratio(vdv, rms * duration_s.powf(0.25));
-        Ok(Metrics {
+        // A record shorter than one integration time has no full window: the
+        // running r.m.s. integrates over the record, its maximum is the
+        // record's r.m.s. (the linear sum over every sample, divided by their
+        // number; not by the window's, which would scale a_w down by T/τ).
+        let (mtvv_linear, mtvv_exponential, integration) = if self.k < self.window {
+            (rms, rms, duration_s)
+        } else {
+            ((self.lin_max.max(0.0) / self.window as f64).sqrt(), self.ex_max.sqrt(), self.window as f64 / fs)
+        };
+        Ok(Metrics::from_values(
             rms,
             vdv,
-            msdv: (self.s2 / fs).sqrt(),
-            mtvv_linear,
-            mtvv_exponential: self.ex_max.sqrt(),
-            peak: self.pk,
-            crest_factor: ratio(self.pk, rms),
+            (self.s2 / fs).sqrt(),
+            [mtvv_linear, mtvv_exponential],
+            integration,
+            self.pk,
+            duration_s,
+        ))
+    }
+}
+
+impl Metrics {
+    /// The metrics from their values (units as on the fields): the ratios of
+    /// ISO 2631-1 6.3, the crest factor and the flags derived in this one
+    /// place, for a record's [`MetricsAccumulator`] and for values kept
+    /// elsewhere (a simulated response's statistics). `mtvv` is
+    /// `[linear, exponential]`, over `mtvv_integration_s`.
+    pub fn from_values(
+        rms: f64,
+        vdv: f64,
+        msdv: f64,
+        mtvv: [f64; 2],
+        mtvv_integration_s: f64,
+        peak: f64,
+        duration_s: f64,
+    ) -> Metrics {
+        let ratio = |num: f64, den: f64| if den > 0.0 { num / den } else { 0.0 };
+        let mtvv_ratio = ratio(mtvv[0], rms);
+        let vdv_ratio = ratio(vdv, rms * duration_s.powf(0.25));
+        let crest_factor = ratio(peak, rms);
+        Metrics {
+            rms,
+            vdv,
+            msdv,
+            mtvv_linear: mtvv[0],
+            mtvv_exponential: mtvv[1],
+            mtvv_integration_s,
+            peak,
+            crest_factor,
             duration_s,
             mtvv_ratio,
             vdv_ratio,
-            mtvv_ratio_exceeded: mtvv_ratio > 1.5,
-            vdv_ratio_exceeded: vdv_ratio > 1.75,
-            crest_factor_exceeded: ratio(self.pk, rms) > CREST_FACTOR_LIMIT,
-        })
+            mtvv_ratio_exceeded: mtvv_ratio > MTVV_RATIO_LIMIT,
+            vdv_ratio_exceeded: vdv_ratio > VDV_RATIO_LIMIT,
+            crest_factor_exceeded: crest_factor > CREST_FACTOR_LIMIT,
+        }
     }
 }

@@ -19,8 +19,38 @@ pub enum Location {
     Backrest,
     /// Feet of a seated person.
     Feet,
-    /// Floor under a standing person.
+    /// Floor under a standing person: the standing person's total, apart
+    /// from the seated person's (ISO 2631-1 8.2). Also taken as a seat's
+    /// base by SEAT where no `seat_base` channel is mapped.
     Floor,
+    /// The base of a seat (its mounting on the floor, ISO 10326-1's
+    /// platform): the seat's input for SEAT and its transmissibility, in no
+    /// person's total (no k factor).
+    #[serde(rename = "seat_base")]
+    SeatBase,
+}
+
+/// The posture a location's vibration enters the total of (ISO 2631-1 8.2):
+/// totals combine only the locations of one posture.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Posture {
+    /// Seat surface, backrest and feet of a seated person.
+    Seated,
+    /// The floor under a standing person.
+    Standing,
+}
+
+impl Location {
+    /// The posture whose total this location enters (None: the seat's base,
+    /// which is no person's).
+    pub fn posture(self) -> Option<Posture> {
+        match self {
+            Location::Seat | Location::Backrest | Location::Feet => Some(Posture::Seated),
+            Location::Floor => Some(Posture::Standing),
+            Location::SeatBase => None,
+        }
+    }
 }
 
 /// Axis of a channel (basicentric, ISO 2631-1 Figure 1).
@@ -74,6 +104,7 @@ impl fmt::Display for Location {
             Location::Backrest => "backrest",
             Location::Feet => "feet",
             Location::Floor => "floor",
+            Location::SeatBase => "seat_base",
         })
     }
 }
@@ -108,6 +139,7 @@ impl FromStr for Location {
             "backrest" | "back" => Ok(Location::Backrest),
             "feet" => Ok(Location::Feet),
             "floor" => Ok(Location::Floor),
+            "seat_base" | "seat-base" | "base" => Ok(Location::SeatBase),
             _ => Err(ComfortError::UnknownLocation(s.to_string())),
         }
     }
@@ -147,7 +179,8 @@ impl fmt::Display for ChannelPlace {
 
 impl ChannelPlace {
     /// The weighting ISO 2631-1 Tables 1 and 2 assign: seat x, y: Wd, z: Wk, rotations: We;
-    /// backrest x: Wc, y, z: Wd; feet x, y, z: Wk; floor (standing) x, y: Wd, z: Wk.
+    /// backrest x: Wc, y, z: Wd; feet x, y, z: Wk; floor (standing) x, y: Wd, z: Wk; the
+    /// seat's base as the seat (x, y: Wd, z: Wk), so that SEAT compares like with like.
     pub fn default_weighting(self) -> Result<Weighting, ComfortError> {
         use Axis::*;
         use Location::*;
@@ -160,6 +193,8 @@ impl ChannelPlace {
             (Feet, X | Y | Z) => Ok(Weighting::Wk),
             (Floor, X | Y) => Ok(Weighting::Wd),
             (Floor, Z) => Ok(Weighting::Wk),
+            (SeatBase, X | Y) => Ok(Weighting::Wd),
+            (SeatBase, Z) => Ok(Weighting::Wk),
             _ => Err(self.no_factor("weighting")),
         }
     }
@@ -168,7 +203,7 @@ impl ChannelPlace {
     ///
     /// Health (7.2.3): seat x, y: 1.4; seat z: 1.0; nothing else. Comfort (8.2.3): seat x, y,
     /// z: 1.0, rx: 0.63, ry: 0.4, rz: 0.2; backrest x: 0.8, y: 0.5, z: 0.4; feet x, y: 0.25,
-    /// z: 0.4; floor x, y, z: 1.0.
+    /// z: 0.4; floor x, y, z: 1.0 (the standing person's total); the seat's base: none.
     pub fn k_factor(self, purpose: Purpose) -> Result<f64, ComfortError> {
         use Axis::*;
         use Location::*;

@@ -419,6 +419,8 @@ fn evaluate(py: Python<'_>, request: &str, data: &[u8]) -> PyResult<String> {
     let opts = EvaluationOptions {
         realisation,
         stats_start_s: call.stats_start.unwrap_or(0.0),
+        // As `evaluate`: without a start, the statistics start after the filter's start-up.
+        skip_start_up: call.stats_start.is_none(),
         integration_time_s: call.integration_time.unwrap_or(1.0),
         ..Default::default()
     };

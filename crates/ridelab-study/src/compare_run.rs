@@ -382,12 +382,17 @@ pub fn run(pc: &PreparedComparison, hooks: &CompareHooks<'_>) -> Result<CompareR
         // Also when a later seed was cut short: the spread covers only the seeds done.
         comparison.complete = false;
     }
-    let window_s = s.duration_s - s.settle_s;
+    let window = crate::operator::StatsWindow {
+        start_s: s.settle_s,
+        duration_s: s.duration_s - s.settle_s,
+        sample_rate_hz: s.sample_rate_hz,
+    };
+    let comfort = ridelab_comfort::EvaluationOptions::default();
     let operator = comparison
         .mounts
         .iter()
         .filter_map(|(m, run)| {
-            crate::operator::judge(&vehicle.responses, &run.responses, s.exposure_hours, window_s)
+            crate::operator::judge(&vehicle.responses, &run.responses, s.exposure_hours, &window, &comfort)
                 .map(|j| (m.clone(), j))
         })
         .collect();

@@ -141,8 +141,8 @@ impl DayOperation {
             reason,
             input,
         };
-        if !(self.hours.is_finite() && self.hours > 0.0 && self.hours <= 24.0) {
-            return Err(err("hours", format!("must be in (0, 24] h, got {}", self.hours), true));
+        if let Err(reason) = ridelab_comfort::judgement::check_exposure_hours(self.hours) {
+            return Err(err("hours", reason, true));
         }
         match (&self.file, &self.simulate) {
             (Some(_), Some(_)) | (None, None) => {
@@ -259,6 +259,8 @@ impl DayOperation {
             .map_err(|e| err("simulate", crate::error_chain(&e), false))?;
         let mut a_w = [0.0; 3];
         let mut vdv = [0.0; 3];
+        let mut crest = [0.0; 3];
+        let mut sufficient = true;
         for (j, name) in seat.iter().enumerate() {
             let Some(name) = name else { continue };
             let r = &report.responses[name];
@@ -271,6 +273,8 @@ impl DayOperation {
             };
             a_w[j] = a;
             vdv[j] = v;
+            crest[j] = r.crest_factor.unwrap_or(0.0);
+            sufficient &= r.basic_method_sufficient.unwrap_or(true);
         }
         Ok(Operation {
             name: self.name.clone(),
@@ -278,6 +282,8 @@ impl DayOperation {
             a_w_m_per_s2: a_w,
             vdv_m_per_s1_75: vdv,
             measured_s: s.duration_s - s.settle_s,
+            crest_factor: crest,
+            basic_method_sufficient: sufficient,
         })
     }
 }

@@ -8,10 +8,11 @@
 //! its a_w scaled to the exposure; the judgement says which response it is.
 
 use crate::response::ResponseReport;
-use ridelab_comfort::judgement::{
-    comfort_judgement, directive_judgement, health_judgement, ComfortJudgement, DirectiveJudgement,
-    HealthJudgement, MeasuredVdv,
-};
+use ridelab_comfort::assessment::assess;
+use ridelab_comfort::judgement::{ComfortJudgement, DirectiveJudgement, HealthJudgement};
+use ridelab_comfort::metrics::Metrics;
+use ridelab_comfort::total_value::{Axis, ChannelPlace, Location};
+use ridelab_comfort::{ChannelEvaluation, EvaluationOptions, Weighting};
 use ridelab_model::vehicle::ResponseDef;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -25,10 +26,16 @@ pub struct OperatorJudgement {
     pub exposure_hours: f64,
     /// Comfort (ISO 2631-1 Annex C) of the seat's a_w.
     pub comfort: ComfortJudgement,
-    /// Health guidance caution zone (ISO 2631-1 Annex B).
+    /// Health guidance caution zone (ISO 2631-1 Annex B), by the VDV too
+    /// where the basic method is not sufficient.
     pub health: HealthJudgement,
     /// 2002/44/EC A(8) and VDV, with the hours to the action and limit values.
     pub directive: DirectiveJudgement,
+    /// What limits the judgement, as for a measured record
+    /// ([`ridelab_comfort::assessment::Assessment::warnings`]): a short
+    /// statistics window, a crest factor above 9, a ratio of 6.3.3 exceeded.
+    #[serde(default)]
+    pub warnings: Vec<String>,
 }
 
 /// The seat's vertical response among a vehicle's: its first Wk-weighted
@@ -40,25 +47,69 @@ pub fn seat_response(defs: &[ResponseDef], reports: &BTreeMap<String, ResponseRe
         .map(|d| d.name.clone())
 }
 
-/// Judges a run's responses for `exposure_hours` h a day; `window_s` is the
-/// statistics window the VDV is over. None if the vehicle has no seat
-/// response ([`seat_response`]).
+/// The statistics window of a run, as the operator is judged over it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StatsWindow {
+    /// Its start (the settle time), s.
+    pub start_s: f64,
+    /// Its length, s.
+    pub duration_s: f64,
+    /// The run's sample rate, Hz.
+    pub sample_rate_hz: f64,
+}
+
+/// The seat response's statistics as a channel evaluation at `seat:z`, for
+/// [`assess`] (the ratios and flags derived by comfort from the values).
+fn channel(r: &ResponseReport, window: &StatsWindow, opts: &EvaluationOptions) -> Option<ChannelEvaluation> {
+    let a_w = r.weighted_rms?;
+    let (vdv, crest) = (r.vdv?, r.crest_factor.unwrap_or(0.0));
+    let mtvv = [r.mtvv?, r.mtvv_exponential?];
+    let m = Metrics::from_values(
+        a_w,
+        vdv,
+        r.msdv.unwrap_or(0.0),
+        mtvv,
+        opts.integration_time_s.min(window.duration_s),
+        crest * a_w,
+        window.duration_s,
+    );
+    // A run starts from its equilibrium (at rest), so the filter's start-up
+    // is no transient of a signal cut off: no start-up in the window.
+    Some(ChannelEvaluation::from_metrics(
+        Weighting::Wk,
+        opts,
+        window.sample_rate_hz,
+        (window.start_s, 0.0),
+        r.summary.rms,
+        r.msdv.unwrap_or(0.0),
+        &m,
+        r.peaks.clone(),
+        Default::default(),
+    ))
+}
+
+/// Judges a run's responses for `exposure_hours` h a day over the statistics
+/// window `window`, with the options the responses were evaluated with, by
+/// the assessment of a measured record ([`assess`]): the seat response at
+/// `seat:z`. None if the vehicle has no seat response ([`seat_response`]).
 pub fn judge(
     defs: &[ResponseDef],
     reports: &BTreeMap<String, ResponseReport>,
     exposure_hours: f64,
-    window_s: f64,
+    window: &StatsWindow,
+    opts: &EvaluationOptions,
 ) -> Option<OperatorJudgement> {
     let name = seat_response(defs, reports)?;
-    let r = &reports[&name];
-    let a_w = r.weighted_rms?;
-    let vdv = r.vdv.map(|v| MeasuredVdv { xyz: [0.0, 0.0, v], duration_s: window_s });
+    let e = channel(&reports[&name], window, opts)?;
+    let seat_z = ChannelPlace { location: Location::Seat, axis: Axis::Z };
+    let a = assess(vec![(name.clone(), seat_z, e)], exposure_hours).ok()?;
     Some(OperatorJudgement {
         seat_response: name,
         exposure_hours,
-        comfort: comfort_judgement(a_w).ok()?,
-        health: health_judgement(a_w, exposure_hours).ok()?,
-        directive: directive_judgement([0.0, 0.0, a_w], exposure_hours, vdv).ok()?,
+        comfort: a.comfort?,
+        health: a.health?,
+        directive: a.directive?,
+        warnings: a.warnings,
     })
 }
 
@@ -67,7 +118,7 @@ impl OperatorJudgement {
     pub fn summary(&self) -> String {
         let class = self.comfort.class.words();
         let h = &self.health;
-        let zone = h.zone.words();
+        let zone = h.verdict();
         let d = &self.directive;
         let hours = |x: f64| if x.is_finite() { format!("{x:.1} h") } else { "never".into() };
         let level = ridelab_comfort::judgement::exposure_verdict;

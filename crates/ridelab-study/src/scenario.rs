@@ -520,8 +520,8 @@ impl Scenario {
             ));
         }
         let hours = self.exposure_hours;
-        if !(hours.is_finite() && hours > 0.0 && hours <= 24.0) {
-            return Err(f("exposure_hours", format!("must be in (0, 24] h, got {hours}")));
+        if let Err(reason) = ridelab_comfort::judgement::check_exposure_hours(hours) {
+            return Err(f("exposure_hours", reason));
         }
         let dv = self.initial_velocity_perturbation_m_per_s;
         if !(dv.is_finite() && dv.abs() <= 1.0) {

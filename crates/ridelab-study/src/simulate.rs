@@ -95,8 +95,17 @@ pub fn run_on(
         cancel: None,
     };
     let accuracy = accuracy::check(s.accuracy_check, &checked, &out.stats, &responses_report);
+    let window = crate::operator::StatsWindow {
+        start_s: s.settle_s,
+        duration_s: s.duration_s - s.settle_s,
+        sample_rate_hz: s.sample_rate_hz,
+    };
+    let operator =
+        crate::operator::judge(responses, &responses_report, s.exposure_hours, &window, &settings.comfort);
     let mut warnings = out.warnings.clone();
     warnings.extend(accuracy.warning());
+    // The operator's verdict says what limits it, as a measured record's does.
+    warnings.extend(operator.iter().flat_map(|j| j.warnings.iter().map(|w| format!("operator: {w}"))));
     let elements = levels.finish()?.into_iter().map(|l| (l.connection.clone(), l)).collect();
     let n = asm.n_dof();
     let equilibrium = (0..n).map(|i| (asm.dof_names[i].clone(), out.equilibrium.state[i])).collect();
@@ -107,8 +116,6 @@ pub fn run_on(
         .map(|(j, (name, _))| (name.clone(), out.equilibrium.state[2 * n + j]))
         .collect();
     let tol = s.solver.tolerance();
-    let operator =
-        crate::operator::judge(responses, &responses_report, s.exposure_hours, s.duration_s - s.settle_s);
     Ok(RunReport {
         compaction: meter.as_ref().and_then(CompactionMeter::finish),
         operator,

@@ -273,6 +273,9 @@ fn print_tables(report: &CompareReport, pc: &PreparedComparison) {
         for kind in &c.order {
             if let Some(j) = report.operator.get(kind) {
                 println!("  {kind:<6} {}", j.summary());
+                for w in &j.warnings {
+                    eprintln!("warning: {kind}: operator: {w}");
+                }
             }
         }
     }

@@ -113,7 +113,9 @@ pub fn assess_seat_shocks(
 #[derive(clap::Args, Clone, Debug)]
 pub struct MeasurementArgs {
     /// Map a column to a location and axis, e.g. `az=seat:z`, `rx=seat:rx`, `bx=backrest:x`
-    /// (locations: seat, backrest, feet, floor; axes: x, y, z, rx, ry, rz). Repeatable.
+    /// (locations: seat, backrest, feet (the seated person's total), floor (a standing
+    /// person's, apart), seat_base (a seat's base for SEAT, in no total); axes: x, y, z,
+    /// rx, ry, rz). Repeatable.
     #[arg(long = "channel", value_name = "NAME=LOCATION:AXIS")]
     channels: Vec<String>,
     /// How the file is read.
@@ -123,9 +125,11 @@ pub struct MeasurementArgs {
     /// ISO 8041-1 also tests 0.125 s and 8 s).
     #[arg(long, default_value_t = 1.0, value_name = "S", allow_negative_numbers = true)]
     integration_time: f64,
-    /// Statistics start at this time, s.
-    #[arg(long, default_value_t = 0.0, value_name = "S", allow_negative_numbers = true)]
-    stats_start: f64,
+    /// Statistics start at this time, s [default: after the weighting filter's
+    /// start-up, 3.9 s for Wk and Wd (19.5 s for Wf), where the record is more
+    /// than twice as long; else 0].
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    stats_start: Option<f64>,
     /// Override the weighting a channel's axis implies, e.g. `az=Wb`; `Wf` (motion
     /// sickness), `Wm` (buildings, ISO 2631-2) and `band` (band-limiting only:
     /// unweighted values) are not judged for comfort, health or 2002/44/EC. Repeatable.
@@ -150,8 +154,8 @@ pub struct Plan {
 
 /// Checks `evaluate`'s options (usage errors, exit code 2) before any file is read.
 pub fn prepare(args: &Args) -> anyhow::Result<(Plan, Option<ShockOptions>)> {
-    if !(args.exposure_hours.is_finite() && args.exposure_hours > 0.0) {
-        crate::usage!("option --exposure-hours: must be positive, got {}", args.exposure_hours);
+    if let Err(reason) = ridelab_comfort::judgement::check_exposure_hours(args.exposure_hours) {
+        crate::usage!("option --exposure-hours: {reason}");
     }
     let plan = args.measurement.plan()?;
     let shocks = match args.shocks.working_life()? {
@@ -176,7 +180,7 @@ impl MeasurementArgs {
             && self.read.is_default()
             && self.weightings.is_empty()
             && self.realisation == "exact"
-            && self.stats_start == 0.0
+            && self.stats_start.is_none()
             && self.integration_time == 1.0
     }
 
@@ -237,7 +241,8 @@ impl MeasurementArgs {
         }
         let options = EvaluationOptions {
             realisation,
-            stats_start_s: args.stats_start,
+            stats_start_s: args.stats_start.unwrap_or(0.0),
+            skip_start_up: args.stats_start.is_none(),
             integration_time_s: args.integration_time,
             ..Default::default()
         };
@@ -320,14 +325,35 @@ fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String
             writeln!(r, "      peak {:.3} Hz  {:.4e} ({unit})^2/Hz", p.frequency_hz, p.density)?;
         }
     }
-    writeln!(r, "  comfort: total value {:.4} m/s^2: {}", a.total_value.comfort, a.comfort.class.words())?;
+    if let Some(c) = &a.comfort {
+        writeln!(
+            r,
+            "  comfort (seated: seat, backrest, feet): total value {:.4} m/s^2: {}",
+            c.total_value,
+            c.class.words()
+        )?;
+    }
+    if let Some(c) = &a.standing_comfort {
+        writeln!(
+            r,
+            "  comfort (standing: floor): total value {:.4} m/s^2: {}",
+            c.total_value,
+            c.class.words()
+        )?;
+    }
+    if a.comfort.is_none() && a.standing_comfort.is_none() {
+        writeln!(
+            r,
+            "  comfort: no channel judged for comfort (seat_base, Wf, Wm and band channels enter no total)"
+        )?;
+    }
     if let (Some(h), Some(d)) = (&a.health, &a.directive) {
         writeln!(
             r,
             "  health ({} h a day): {:.4} m/s^2, {} (caution zone {:.3} to {:.3} m/s^2)",
             h.exposure_hours,
             h.weighted_acceleration,
-            h.zone.words(),
+            h.verdict(),
             h.lower_bound,
             h.upper_bound
         )?;

@@ -160,6 +160,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(dir) = &args.out {
         write_out(&day, dir).with_context(|| format!("--out {}", dir.display()))?;
     }
+    for w in &day.warnings {
+        eprintln!("warning: {w}");
+    }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&day)?);
     } else {
@@ -211,6 +214,9 @@ pub fn render(d: &DailyExposure) -> String {
         v.vdv_limit_m_per_s1_75,
         hours_text(d.hours_to_vdv_limit_value)
     ));
+    if d.governed_by == ridelab_comfort::exposure::ExposureBasis::Vdv {
+        r.push_str("  verdict by the daily VDV: ISO 2631-1's basic (r.m.s.) method is not sufficient for some operation (crest factor above 9 or a ratio of 6.3.3 exceeded), so A(8) may underestimate\n");
+    }
     if let Some(s) = &d.iso2631_5 {
         r.push_str(&format!(
             "  ISO 2631-5 daily dose D_zd {:.2} m/s^2 (Formula 5 over {} operations), dominated by `{}`\n",
@@ -286,7 +292,10 @@ fn write_out(d: &DailyExposure, dir: &Path) -> anyhow::Result<()> {
                 .lines()
                 .map(str::trim)
                 .filter(|l| {
-                    l.starts_with("A(8)") || l.starts_with("daily VDV") || l.starts_with("ISO 2631-5")
+                    l.starts_with("A(8)")
+                        || l.starts_with("daily VDV")
+                        || l.starts_with("verdict by")
+                        || l.starts_with("ISO 2631-5")
                 })
                 .map(str::to_string)
                 .collect(),
