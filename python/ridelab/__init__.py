@@ -400,7 +400,7 @@ def evaluate(
     *,
     name: Optional[str] = None,
     exposure_hours: float = 8.0,
-    stats_start: float = 0.0,
+    stats_start: Optional[float] = None,
     realisation: str = "exact",
     integration_time: float = 1.0,
     iso2631_5: Union[bool, Mapping[str, float]] = False,
@@ -421,10 +421,14 @@ def evaluate(
             comfort, health or 2002/44/EC.
         place: where each channel was measured, ``LOCATION:AXIS``
             (``"seat:z"``, ``"seat:x"``, ``"backrest:x"``, ``"feet:z"``,
-            ``"seat:rx"`` ...): one, a list or a dict by channel name.
+            ``"seat:rx"``, ``"floor:z"`` (a standing person's, a total apart),
+            ``"seat_base:z"`` (a seat's base for SEAT, in no total) ...): one,
+            a list or a dict by channel name.
         exposure_hours: the daily exposure of the health guidance and
             2002/44/EC, h.
-        stats_start: statistics start at this time, s.
+        stats_start: statistics start at this time, s (default: after the
+            weighting filter's start-up, 3.9 s for Wk and Wd, where the
+            record is more than twice as long; else 0).
         realisation: ``"exact"`` (frequency-domain weighting) or ``"iir"``.
         integration_time: the running r.m.s. behind MTVV, s (ISO 2631-1: 1 s).
         iso2631_5: also evaluate the ``seat:z`` channel for repeated shocks
@@ -443,10 +447,11 @@ def evaluate(
         "samples": n,
         "sample_rate_hz": sample_rate_hz,
         "exposure_hours": exposure_hours,
-        "stats_start": stats_start,
         "realisation": realisation,
         "integration_time": integration_time,
     }
+    if stats_start is not None:
+        req["stats_start"] = stats_start
     if iso2631_5 is True:
         req["iso2631_5"] = {}
     elif isinstance(iso2631_5, Mapping):

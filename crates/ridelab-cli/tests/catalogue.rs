@@ -103,7 +103,7 @@ const CASES: &[Case] = &[
     Case { name: "evaluate_endless_file", args: &["evaluate", "/dev/zero", "--channel", "az=seat:z"], code: 2, line: "/dev/zero: not a regular file (signals are read from a CSV file on disk)" },
     Case { name: "evaluate_no_channel", args: &["evaluate", "signal.csv"], code: 2, line: "option --channel: map at least one column, e.g. --channel az=seat:z" },
     Case { name: "evaluate_channel_syntax", args: &["evaluate", "signal.csv", "--channel", "az"], code: 2, line: "option --channel: `az` is not NAME=LOCATION:AXIS (e.g. az=seat:z)" },
-    Case { name: "evaluate_channel_location", args: &["evaluate", "signal.csv", "--channel", "az=roof:z"], code: 2, line: "option --channel `az=roof:z`: unknown location `roof` (expected one of seat, backrest, feet, floor)" },
+    Case { name: "evaluate_channel_location", args: &["evaluate", "signal.csv", "--channel", "az=roof:z"], code: 2, line: "option --channel `az=roof:z`: unknown location `roof` (expected one of seat, backrest, feet, floor, seat_base)" },
     Case { name: "evaluate_channel_axis", args: &["evaluate", "signal.csv", "--channel", "az=seat:q"], code: 2, line: "option --channel `az=seat:q`: unknown axis `q` (expected one of x, y, z, rx, ry, rz)" },
     Case { name: "evaluate_channel_not_in_file", args: &["evaluate", "signal.csv", "--channel", "ay=seat:y"], code: 2, line: "option --channel: column `ay` is not in signal.csv (columns: az)" },
     Case { name: "evaluate_unknown_weighting", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--weighting", "az=Wz"], code: 2, line: "option --weighting `az=Wz`: unknown weighting `Wz` (expected one of Wk, Wd, Wf, Wc, We, Wj, Wb, Wm, band)" },
@@ -113,7 +113,7 @@ const CASES: &[Case] = &[
     Case { name: "evaluate_zero_sample_rate", args: &["evaluate", "signal_no_time.csv", "--channel", "az=seat:z", "--sample-rate", "0"], code: 2, line: "option --sample-rate: must be positive and finite, got 0 Hz" },
     Case { name: "evaluate_time_column_and_rate", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--sample-rate", "100", "--time-column", "t"], code: 2, line: "options --time-column and --sample-rate exclude each other" },
     Case { name: "evaluate_time_column_missing", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--time-column", "time"], code: 2, line: "signal.csv: time column `time` not found in the header (columns: t, az)" },
-    Case { name: "evaluate_exposure_zero", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--exposure-hours", "0"], code: 2, line: "option --exposure-hours: must be positive, got 0" },
+    Case { name: "evaluate_exposure_zero", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--exposure-hours", "0"], code: 2, line: "option --exposure-hours: must be in (0, 24] h, got 0" },
     Case { name: "evaluate_stats_start_past_end", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--stats-start", "100"], code: 2, line: "signal.csv: channel `az`: no samples to evaluate (1000 samples at 1000 Hz end before stats_start_s = 100 s)" },
     Case { name: "evaluate_stats_start_negative", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--stats-start", "-1"], code: 2, line: "signal.csv: channel `az`: option `stats_start_s`: must be finite and >= 0, got -1" },
     Case { name: "signal_empty", args: &["evaluate", "signal_empty.csv", "--channel", "az=seat:z"], code: 2, line: "signal_empty.csv: file is empty (need a header row and at least two data rows)" },
@@ -183,6 +183,9 @@ const CASES: &[Case] = &[
     Case { name: "preset_unknown_subcommand", args: &["preset", "show"], code: 2, line: "unrecognized subcommand 'show'" },
     Case { name: "no_subcommand", args: &[], code: 2, line: "Ride vibration of construction machinery, and whole-body vibration to ISO 2631-1" },
     Case { name: "unknown_subcommand", args: &["run"], code: 2, line: "unrecognized subcommand 'run'" },
+    // Verdicts (issue 31): one rule for the daily exposure, the one `simulate` has.
+    Case { name: "evaluate_exposure_too_long", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--exposure-hours", "30"], code: 2, line: "option --exposure-hours: must be in (0, 24] h, got 30" },
+    Case { name: "exposure_operation_too_long", args: &["exposure", "--operation", "a=signal.csv:30", "--channel", "az=seat:z"], code: 2, line: "option --operation `a=signal.csv:30`: must be in (0, 24] h, got 30" },
 ];
 
 /// The data folder copied to a fresh scratch directory, removed on drop.

@@ -72,3 +72,142 @@ fn an_mtvv_over_a_record_shorter_than_its_integration_time_is_the_records_rms() 
     let m = compute_metrics(&x, fs, 1.0).unwrap();
     assert!((m.mtvv_linear - 0.5).abs() < 1e-12, "{}", m.mtvv_linear);
 }
+
+use ridelab_comfort::assessment::assess;
+use ridelab_comfort::exposure::{daily_exposure, ExposureBasis};
+use ridelab_comfort::judgement::{check_exposure_hours, health_judgement, HealthMethod, HealthZone};
+use ridelab_comfort::total_value::ChannelPlace;
+
+fn place(s: &str) -> ChannelPlace {
+    s.parse().unwrap()
+}
+
+/// The seated person's comfort total combines only seat, backrest and feet
+/// (ISO 2631-1 8.2): a floor channel (a standing person's) makes its own
+/// total, and a `seat_base` channel (SEAT's input) enters none, though SEAT
+/// takes it (issue 31, item 3: a 4 Hz sine read 0.683 seat only and 0.966
+/// with a floor channel).
+#[test]
+fn a_floor_or_seat_base_channel_stays_out_of_the_seated_total() {
+    let fs = 256.0;
+    let x = sine(4.0, 1.0, 0.0, fs, 120.0);
+    let opts = EvaluationOptions::default();
+    let e = |w| evaluate_channel(&x, fs, w, &opts).unwrap();
+    let seat_only = assess(vec![("az".into(), place("seat:z"), e(Weighting::Wk))], 8.0).unwrap();
+    let a_w = seat_only.channels["az"].evaluation.weighted_rms;
+    assert_eq!(seat_only.total_value.comfort, Some(a_w));
+    assert!(seat_only.standing_comfort.is_none());
+    for base in ["floor:z", "seat_base:z"] {
+        let a = assess(
+            vec![
+                ("az".into(), place("seat:z"), e(Weighting::Wk)),
+                ("fz".into(), place(base), e(Weighting::Wk)),
+            ],
+            8.0,
+        )
+        .unwrap();
+        assert_eq!(a.total_value.comfort, Some(a_w), "{base}");
+        assert_eq!(a.comfort.as_ref().unwrap().class, seat_only.comfort.as_ref().unwrap().class, "{base}");
+        let standing = (base == "floor:z").then_some(a_w);
+        assert_eq!(a.total_value.standing, standing, "{base}");
+        assert_eq!(a.channels["fz"].k_comfort, standing.map(|_| 1.0), "{base}");
+    }
+    // Only a floor channel: the standing person's total, no seated one.
+    let a = assess(vec![("fz".into(), place("floor:z"), e(Weighting::Wk))], 8.0).unwrap();
+    assert_eq!((a.total_value.comfort, a.total_value.standing), (None, Some(a_w)));
+    assert!(a.comfort.is_none() && a.health.is_none());
+}
+
+/// Background vibration with three shocks: crest factor far above 9, a_w
+/// below the r.m.s. caution zone, the daily VDV above its 17 m/s^1.75. The
+/// health verdict is by the VDV and says so; by the r.m.s. alone it read
+/// "below the caution zone" (issue 31, item 4). The daily VDV is the
+/// channel's VDV scaled by (8 h / T)^(1/4), re-computed here.
+fn shocks(fs: f64) -> Vec<f64> {
+    (0..(120.0 * fs) as usize)
+        .map(|k| {
+            let t = k as f64 / fs;
+            let background = 0.05 * (2.0 * std::f64::consts::PI * 5.0 * t).sin();
+            let tau = t % 40.0 - 20.0;
+            let shock = if (0.0..0.05).contains(&tau) {
+                20.0 * (std::f64::consts::PI * tau / 0.05).sin()
+            } else {
+                0.0
+            };
+            background + shock
+        })
+        .collect()
+}
+
+#[test]
+fn the_health_verdict_is_by_the_vdv_where_the_crest_factor_is_above_9() {
+    let fs = 256.0;
+    let e = evaluate_channel(&shocks(fs), fs, Weighting::Wk, &EvaluationOptions::default()).unwrap();
+    assert!(e.crest_factor > 9.0, "crest {}", e.crest_factor);
+    let a = assess(vec![("az".into(), place("seat:z"), e.clone())], 8.0).unwrap();
+    let h = a.health.unwrap();
+    let daily = e.vdv * (8.0 * 3600.0 / e.duration_s).powf(0.25);
+    assert!((h.daily_vdv.unwrap() / daily - 1.0).abs() < 1e-12);
+    assert!(daily > 17.0, "daily VDV {daily}");
+    assert_eq!(h.rms_zone, HealthZone::Below, "a_w {}", e.weighted_rms);
+    assert_eq!(
+        (h.zone, h.governed_by, h.basic_method_sufficient),
+        (HealthZone::Above, HealthMethod::Vdv, false)
+    );
+    assert!(
+        h.verdict().starts_with("above the caution zone (health risks likely) by the VDV"),
+        "{}",
+        h.verdict()
+    );
+    assert!(a.warnings.iter().any(|w| w.starts_with("health: above the caution zone")), "{:?}", a.warnings);
+    // Where the basic method suffices, the r.m.s. governs even with a VDV.
+    let j = ridelab_comfort::judgement::health_judgement_with_vdv(0.2, 8.0, Some(30.0), true).unwrap();
+    assert_eq!((j.zone, j.governed_by), (HealthZone::Below, HealthMethod::Rms));
+    // The working day of the same operation says which quantity governs and why.
+    let m = ridelab_comfort::exposure::Operation {
+        name: "compacting".into(),
+        hours: 8.0,
+        a_w_m_per_s2: [0.0, 0.0, e.weighted_rms],
+        vdv_m_per_s1_75: [0.0, 0.0, e.vdv],
+        measured_s: e.duration_s,
+        crest_factor: [0.0, 0.0, e.crest_factor],
+        basic_method_sufficient: e.basic_method_sufficient,
+    };
+    let day = daily_exposure(&[m]).unwrap();
+    assert_eq!(day.governed_by, ExposureBasis::Vdv);
+    assert_eq!(day.warnings.len(), 1);
+    assert!(
+        day.warnings[0].starts_with("operation `compacting`: the seat's crest factor"),
+        "{}",
+        day.warnings[0]
+    );
+}
+
+/// One rule for the daily exposure everywhere: in (0, 24] h (issue 31:
+/// `evaluate --exposure-hours 30` was accepted while `simulate` refused it).
+#[test]
+fn a_daily_exposure_is_at_most_a_day() {
+    assert_eq!(check_exposure_hours(30.0).unwrap_err(), "must be in (0, 24] h, got 30");
+    assert!(check_exposure_hours(24.0).is_ok() && check_exposure_hours(0.0).is_err());
+    assert!(health_judgement(0.5, 30.0).unwrap_err().to_string().contains("must be in (0, 24] h"));
+    let x = sine(4.0, 1.0, 0.0, 256.0, 60.0);
+    let e = evaluate_channel(&x, 256.0, Weighting::Wk, &EvaluationOptions::default()).unwrap();
+    let err = assess(vec![("az".into(), place("seat:z"), e)], 30.0).unwrap_err().to_string();
+    assert!(err.contains("exposure_hours") && err.contains("must be in (0, 24] h, got 30"), "{err}");
+}
+
+/// An empty record is refused with a reason; a constant one (an
+/// accelerometer's 1 g) weights to nothing and is judged not uncomfortable,
+/// with no crest factor or ratio flagged.
+#[test]
+fn empty_and_constant_records() {
+    let opts = EvaluationOptions::default();
+    let err = evaluate_channel(&[], 256.0, Weighting::Wk, &opts).unwrap_err().to_string();
+    assert_eq!(err, "no samples to evaluate (the record has no samples)");
+    let g = vec![9.81; 256 * 60];
+    let e = evaluate_channel(&g, 256.0, Weighting::Wk, &opts).unwrap();
+    assert!(e.weighted_rms < 1e-3, "{}", e.weighted_rms);
+    let a = assess(vec![("az".into(), place("seat:z"), e)], 8.0).unwrap();
+    assert_eq!(a.comfort.unwrap().class, ridelab_comfort::judgement::ComfortClass::NotUncomfortable);
+    assert_eq!(a.health.unwrap().zone, HealthZone::Below);
+}

@@ -396,8 +396,8 @@ fn evaluate(py: Python<'_>, request: &str, data: &[u8]) -> PyResult<String> {
         .into());
     };
     let hours = call.exposure_hours.unwrap_or(8.0);
-    if !(hours.is_finite() && hours > 0.0) {
-        return Err(Failure::Input(format!("exposure_hours: must be positive, got {hours}")).into());
+    if let Err(reason) = ridelab_comfort::judgement::check_exposure_hours(hours) {
+        return Err(Failure::Input(format!("exposure_hours: {reason}")).into());
     }
     let fs = call.sample_rate_hz;
     if !(fs.is_finite() && fs > 0.0) {

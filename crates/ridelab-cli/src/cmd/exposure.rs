@@ -52,6 +52,9 @@ fn parse_operation(spec: &str) -> anyhow::Result<(String, PathBuf, f64)> {
     if name.trim().is_empty() || file.is_empty() {
         return Err(usage().into());
     }
+    if let Err(reason) = ridelab_comfort::judgement::check_exposure_hours(hours) {
+        return Err(super::UsageError(format!("option --operation `{spec}`: {reason}")).into());
+    }
     Ok((name.trim().to_string(), PathBuf::from(file), hours))
 }
 
