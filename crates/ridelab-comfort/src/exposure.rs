@@ -115,13 +115,13 @@ pub struct DailyExposure {
     pub hours: f64,
     /// The operations.
     pub operations: Vec<OperationExposure>,
-    /// A(8) at or above the exposure action value (0.5 m/s^2).
+    /// A(8) above the exposure action value (0.5 m/s^2; 2002/44/EC Art. 5(2): "exceeded").
     pub exceeds_action_value: bool,
-    /// A(8) at or above the exposure limit value (1.15 m/s^2).
+    /// A(8) above the exposure limit value (1.15 m/s^2; Art. 5(3): "above").
     pub exceeds_limit_value: bool,
-    /// The day's VDV at or above its action value (9.1 m/s^1.75).
+    /// The day's VDV above its action value (9.1 m/s^1.75).
     pub vdv_exceeds_action_value: bool,
-    /// The day's VDV at or above its limit value (21 m/s^1.75).
+    /// The day's VDV above its limit value (21 m/s^1.75).
     pub vdv_exceeds_limit_value: bool,
     /// Hours of this day's mix of operations until A(8) reaches the action value.
     pub hours_to_action_value: f64,
@@ -224,10 +224,10 @@ pub fn daily_exposure(ops: &[Operation]) -> Result<DailyExposure, ComfortError> 
                 partial_a8_m_per_s2: std::array::from_fn(|j| partial(o, j)).into(),
             })
             .collect(),
-        exceeds_action_value: a8 >= A8_ACTION,
-        exceeds_limit_value: a8 >= A8_LIMIT,
-        vdv_exceeds_action_value: vdv >= VDV_ACTION,
-        vdv_exceeds_limit_value: vdv >= VDV_LIMIT,
+        exceeds_action_value: a8 > A8_ACTION,
+        exceeds_limit_value: a8 > A8_LIMIT,
+        vdv_exceeds_action_value: vdv > VDV_ACTION,
+        vdv_exceeds_limit_value: vdv > VDV_LIMIT,
         hours_to_action_value: hours_to(A8_ACTION, a8, 2),
         hours_to_limit_value: hours_to(A8_LIMIT, a8, 2),
         hours_to_vdv_action_value: hours_to(VDV_ACTION, vdv, 4),

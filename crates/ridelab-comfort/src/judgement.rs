@@ -84,12 +84,12 @@ impl HealthZone {
 }
 
 /// A 2002/44/EC verdict in words from whether the action and the limit
-/// value are reached.
+/// value are exceeded (a value equal to one is not above it: Art. 5).
 pub fn exposure_verdict(exceeds_action: bool, exceeds_limit: bool) -> &'static str {
     match (exceeds_action, exceeds_limit) {
         (_, true) => "ABOVE THE LIMIT VALUE",
-        (true, false) => "above the action value, below the limit value",
-        _ => "below the action value",
+        (true, false) => "above the action value, not above the limit value",
+        _ => "not above the action value",
     }
 }
 
@@ -322,9 +322,9 @@ pub struct DirectiveJudgement {
     /// Each axis's A(8), `k a_w sqrt(T / 8 h)` with k = 1.4, 1.4, 1.0, m/s²
     /// (`a8` is the highest of them).
     pub a8_by_axis: crate::exposure::ByAxis,
-    /// `A(8) ≥ 0.5 m/s²`.
+    /// `A(8) > 0.5 m/s²` (2002/44/EC Art. 5(2): the action value "exceeded").
     pub exceeds_action_value: bool,
-    /// `A(8) ≥ 1.15 m/s²`.
+    /// `A(8) > 1.15 m/s²` (Art. 5(3): exposed "above" the limit value).
     pub exceeds_limit_value: bool,
     /// Exposure time at which A(8) reaches 0.5 m/s², h (infinite for zero vibration).
     pub hours_to_action_value: f64,
@@ -333,9 +333,9 @@ pub struct DirectiveJudgement {
     /// Daily VDV `max(1.4 VDV_x, 1.4 VDV_y, VDV_z) · (T / T_meas)^{1/4}`, m/s^1.75
     /// (`None` without VDVs).
     pub daily_vdv: Option<f64>,
-    /// Daily VDV ≥ 9.1 m/s^1.75.
+    /// Daily VDV > 9.1 m/s^1.75.
     pub vdv_exceeds_action_value: Option<bool>,
-    /// Daily VDV ≥ 21 m/s^1.75.
+    /// Daily VDV > 21 m/s^1.75.
     pub vdv_exceeds_limit_value: Option<bool>,
     /// Exposure time at which the daily VDV reaches 9.1 m/s^1.75, h.
     pub hours_to_vdv_action_value: Option<f64>,
@@ -373,8 +373,8 @@ pub fn directive_judgement(
         dominant_axis: ["x", "y", "z"][idx].to_string(),
         a8,
         a8_by_axis,
-        exceeds_action_value: a8 >= A8_ACTION,
-        exceeds_limit_value: a8 >= A8_LIMIT,
+        exceeds_action_value: a8 > A8_ACTION,
+        exceeds_limit_value: a8 > A8_LIMIT,
         hours_to_action_value: hours_to(A8_ACTION),
         hours_to_limit_value: hours_to(A8_LIMIT),
         daily_vdv: None,
@@ -395,8 +395,8 @@ pub fn directive_judgement(
             }
         };
         j.daily_vdv = Some(daily);
-        j.vdv_exceeds_action_value = Some(daily >= VDV_ACTION);
-        j.vdv_exceeds_limit_value = Some(daily >= VDV_LIMIT);
+        j.vdv_exceeds_action_value = Some(daily > VDV_ACTION);
+        j.vdv_exceeds_limit_value = Some(daily > VDV_LIMIT);
         j.hours_to_vdv_action_value = Some(to(VDV_ACTION));
         j.hours_to_vdv_limit_value = Some(to(VDV_LIMIT));
     }

@@ -211,3 +211,38 @@ fn empty_and_constant_records() {
     assert_eq!(a.comfort.unwrap().class, ridelab_comfort::judgement::ComfortClass::NotUncomfortable);
     assert_eq!(a.health.unwrap().zone, HealthZone::Below);
 }
+
+/// 2002/44/EC acts where the action value is "exceeded" (Art. 5(2)) and
+/// forbids exposure "above" the limit value (Art. 5(3)): an A(8) or daily
+/// VDV equal to a value is not above it (it read "above the action value"
+/// at exactly 0.5 m/s^2), one a hair above it is.
+#[test]
+fn a_value_equal_to_the_action_or_limit_value_is_not_above_it() {
+    use ridelab_comfort::judgement::{directive_judgement, exposure_verdict, MeasuredVdv};
+    for (a, action, limit) in
+        [(0.5, false, false), (0.5 + 1e-12, true, false), (1.15, true, false), (1.15 + 1e-12, true, true)]
+    {
+        let j = directive_judgement([0.0, 0.0, a], 8.0, None).unwrap();
+        assert_eq!((j.exceeds_action_value, j.exceeds_limit_value), (action, limit), "A(8) {a}");
+    }
+    // A daily VDV of exactly 9.1 and 21 m/s^1.75: measured over the 8 h day itself.
+    let vdv = |v: f64| MeasuredVdv { xyz: [0.0, 0.0, v], duration_s: 8.0 * 3600.0 };
+    let j = directive_judgement([0.0; 3], 8.0, Some(vdv(9.1))).unwrap();
+    assert_eq!((j.vdv_exceeds_action_value, j.vdv_exceeds_limit_value), (Some(false), Some(false)));
+    let j = directive_judgement([0.0; 3], 8.0, Some(vdv(21.0))).unwrap();
+    assert_eq!((j.vdv_exceeds_action_value, j.vdv_exceeds_limit_value), (Some(true), Some(false)));
+    assert_eq!(exposure_verdict(false, false), "not above the action value");
+    assert_eq!(exposure_verdict(true, false), "above the action value, not above the limit value");
+    let op = |a: f64| ridelab_comfort::exposure::Operation {
+        name: "x".into(),
+        hours: 8.0,
+        a_w_m_per_s2: [0.0, 0.0, a],
+        vdv_m_per_s1_75: [0.0; 3],
+        measured_s: 600.0,
+        crest_factor: [0.0; 3],
+        basic_method_sufficient: true,
+    };
+    let day = daily_exposure(&[op(0.5)]).unwrap();
+    assert!(!day.exceeds_action_value);
+    assert!(daily_exposure(&[op(1.15 + 1e-12)]).unwrap().exceeds_limit_value);
+}
