@@ -86,7 +86,9 @@ pub fn response_samples<'a>(
 #[derive(Debug, Clone, Default)]
 pub struct EvaluationSettings {
     /// ISO 2631-1 evaluation options (realisation, averaging time, Welch and peak options);
-    /// `stats_start_s` is overwritten by the settle time.
+    /// `stats_start_s` is overwritten by the settle time, and `skip_start_up`
+    /// does not apply (a run starts at rest: its start-up is no transient of
+    /// a signal cut off, and the settle time is the user's).
     pub comfort: ridelab_comfort::EvaluationOptions,
 }
 

@@ -68,6 +68,9 @@ fn against_whole_record(
     let start = window_start(&out.time_s, settle_s);
     let mut opts = settings.comfort.clone();
     opts.stats_start_s = out.time_s[start];
+    // The stream's window as given: a run starts at rest, so its start-up is
+    // no cut-off transient and is not skipped (ridelab_comfort::start_up_s).
+    opts.skip_start_up = false;
     for r in &v.responses {
         let (name, s) = (&r.name, &streamed[&r.name]);
         let all = response_samples(asm, out, r).unwrap();

@@ -350,12 +350,12 @@ fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String
     if let (Some(h), Some(d)) = (&a.health, &a.directive) {
         writeln!(
             r,
-            "  health ({} h a day): {:.4} m/s^2, {} (caution zone {:.3} to {:.3} m/s^2)",
+            "  health ({} h a day): {:.4} m/s^2 (caution zone {:.3} to {:.3} m/s^2): {}",
             h.exposure_hours,
             h.weighted_acceleration,
-            h.verdict(),
             h.lower_bound,
-            h.upper_bound
+            h.upper_bound,
+            h.verdict(),
         )?;
         let level = ridelab_comfort::judgement::exposure_verdict;
         writeln!(
@@ -380,6 +380,12 @@ fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String
                 super::hours_text(d.hours_to_vdv_action_value.unwrap_or(f64::NAN)),
                 super::hours_text(d.hours_to_vdv_limit_value.unwrap_or(f64::NAN))
             )?;
+            if !h.basic_method_sufficient {
+                writeln!(
+                    r,
+                    "  2002/44/EC: the basic r.m.s. method is not sufficient (ISO 2631-1 6.3.3), so A(8) may underestimate: judge the day by its daily VDV"
+                )?;
+            }
         }
     } else {
         writeln!(r, "  health / 2002/44/EC: no seat x, y or z channel with a health weighting (Wf channels count for motion sickness only)")?;
