@@ -84,12 +84,16 @@ fn measured_operations_follow_the_directive() {
     assert_eq!(day["dominant_axis"], axis);
     assert!((num(&day["a8_by_axis"]["z"]) / a8z - 1.0).abs() < 1e-12);
     assert!((num(&day["a8_by_axis"]["x"]) / a8x - 1.0).abs() < 1e-12);
-    let vdv =
-        |doc: &Value, hours: f64| num(&doc["channels"]["az"]["vdv"]) * (hours * 3600.0 / 60.0).powf(0.25);
+    // Each VDV scaled from its statistics window (the record after the
+    // weighting's start-up) to the operation's hours.
+    let vdv = |doc: &Value, hours: f64| {
+        let az = &doc["channels"]["az"];
+        num(&az["vdv"]) * (hours * 3600.0 / num(&az["duration_s"])).powf(0.25)
+    };
     let vz = (vdv(&c, 5.0).powi(4) + vdv(&t, 1.5).powi(4)).powf(0.25);
     assert!((num(&day["vdv_by_axis"]["z"]) / vz - 1.0).abs() < 1e-9, "{} vs {vz}", day["vdv_by_axis"]["z"]);
     assert_eq!(day["operations"].as_array().unwrap().len(), 2);
-    assert_eq!(day["exceeds_action_value"], Value::Bool(a8 >= 0.5));
+    assert_eq!(day["exceeds_action_value"], Value::Bool(a8 > 0.5));
     // Hours to the action value at this mix: A(8) grows as the square root of the day.
     assert!((num(&day["hours_to_action_value"]) - 6.5 * (0.5 / a8).powi(2)).abs() < 1e-9);
     // The text says it in words; --out writes the files.

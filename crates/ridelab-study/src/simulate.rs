@@ -104,8 +104,6 @@ pub fn run_on(
         crate::operator::judge(responses, &responses_report, s.exposure_hours, &window, &settings.comfort);
     let mut warnings = out.warnings.clone();
     warnings.extend(accuracy.warning());
-    // The operator's verdict says what limits it, as a measured record's does.
-    warnings.extend(operator.iter().flat_map(|j| j.warnings.iter().map(|w| format!("operator: {w}"))));
     let elements = levels.finish()?.into_iter().map(|l| (l.connection.clone(), l)).collect();
     let n = asm.n_dof();
     let equilibrium = (0..n).map(|i| (asm.dof_names[i].clone(), out.equilibrium.state[i])).collect();

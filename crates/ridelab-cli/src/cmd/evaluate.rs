@@ -350,11 +350,12 @@ fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String
     if let (Some(h), Some(d)) = (&a.health, &a.directive) {
         writeln!(
             r,
-            "  health ({} h a day): {:.4} m/s^2 (caution zone {:.3} to {:.3} m/s^2): {}",
+            "  health ({} h a day): {:.4} m/s^2 (caution zone {:.3} to {:.3} m/s^2{}): {}",
             h.exposure_hours,
             h.weighted_acceleration,
             h.lower_bound,
             h.upper_bound,
+            if h.extrapolated { ", extrapolated below Figure B.1's 10 min" } else { "" },
             h.verdict(),
         )?;
         let level = ridelab_comfort::judgement::exposure_verdict;

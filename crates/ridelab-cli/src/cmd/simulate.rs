@@ -138,6 +138,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for w in &report.solver.warnings {
         eprintln!("warning: {w}");
     }
+    // What limits the operator's verdict, as for a measured record.
+    for w in report.operator.iter().flat_map(|j| &j.warnings) {
+        eprintln!("warning: operator: {w}");
+    }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
     } else {
