@@ -5,7 +5,7 @@
 //! the same assessment with its warnings.
 
 use serde_json::Value;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn scratch(name: &str) -> PathBuf {
@@ -14,11 +14,11 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-fn ridelab(dir: &PathBuf, args: &[&str]) -> Output {
+fn ridelab(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_ridelab")).current_dir(dir).args(args).output().unwrap()
 }
 
-fn ok(dir: &PathBuf, args: &[&str]) -> (String, String) {
+fn ok(dir: &Path, args: &[&str]) -> (String, String) {
     let o = ridelab(dir, args);
     let (out, err) =
         (String::from_utf8_lossy(&o.stdout).to_string(), String::from_utf8_lossy(&o.stderr).to_string());
@@ -27,7 +27,7 @@ fn ok(dir: &PathBuf, args: &[&str]) -> (String, String) {
 }
 
 /// A file of columns `names` at 256 Hz over `seconds`, each from `f(t)`.
-fn write_csv(dir: &PathBuf, file: &str, names: &[&str], seconds: f64, f: impl Fn(f64) -> Vec<f64>) {
+fn write_csv(dir: &Path, file: &str, names: &[&str], seconds: f64, f: impl Fn(f64) -> Vec<f64>) {
     let mut text = format!("t,{}\n", names.join(","));
     for k in 0..(seconds * 256.0) as usize {
         let t = k as f64 / 256.0;
