@@ -189,7 +189,10 @@ def test_evaluate_refuses_two_channels_at_one_place():
 
 def test_a_short_record_is_warned_of():
     e = ridelab.evaluate(np.sin(np.arange(2048) / 10.0), 512.0)
-    assert len(e["warnings"]) == 1 and "50 s" in e["warnings"][0]
+    # 4 s: shorter than 50 s, and too short for the statistics to start after
+    # the weighting's start-up (3.9 s), which is then warned of too.
+    assert len(e["warnings"]) == 2 and "50 s" in e["warnings"][0], e["warnings"]
+    assert "within Wk's start-up" in e["warnings"][1], e["warnings"]
 
 
 def test_evaluate_refuses_non_finite_samples():
