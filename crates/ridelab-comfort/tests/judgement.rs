@@ -41,7 +41,8 @@ fn health_caution_zone() {
 fn directive_a8_and_times() {
     let j = directive_judgement([0.3, 0.2, 0.5], 8.0, None).unwrap();
     assert_eq!(j.dominant_axis, "z");
-    assert!((j.a8 - 0.5).abs() < 1e-12 && j.exceeds_action_value && !j.exceeds_limit_value);
+    // Exactly the action value is not above it (2002/44/EC Art. 5: "exceeded").
+    assert!((j.a8 - 0.5).abs() < 1e-12 && !j.exceeds_action_value && !j.exceeds_limit_value);
     assert!((j.hours_to_action_value - 8.0).abs() < 1e-9);
     assert!((j.hours_to_limit_value - 8.0 * (1.15f64 / 0.5).powi(2)).abs() < 1e-9);
     // 1.4 a_x wins over a_z: 1.4 * 0.5 = 0.7 at 8 h; at 2 h A(8) = 0.35.
