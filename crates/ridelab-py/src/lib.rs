@@ -396,8 +396,8 @@ fn evaluate(py: Python<'_>, request: &str, data: &[u8]) -> PyResult<String> {
         .into());
     };
     let hours = call.exposure_hours.unwrap_or(8.0);
-    if !(hours.is_finite() && hours > 0.0) {
-        return Err(Failure::Input(format!("exposure_hours: must be positive, got {hours}")).into());
+    if let Err(reason) = ridelab_comfort::judgement::check_exposure_hours(hours) {
+        return Err(Failure::Input(format!("exposure_hours: {reason}")).into());
     }
     let fs = call.sample_rate_hz;
     if !(fs.is_finite() && fs > 0.0) {
@@ -419,6 +419,8 @@ fn evaluate(py: Python<'_>, request: &str, data: &[u8]) -> PyResult<String> {
     let opts = EvaluationOptions {
         realisation,
         stats_start_s: call.stats_start.unwrap_or(0.0),
+        // As `evaluate`: without a start, the statistics start after the filter's start-up.
+        skip_start_up: call.stats_start.is_none(),
         integration_time_s: call.integration_time.unwrap_or(1.0),
         ..Default::default()
     };

@@ -103,6 +103,13 @@ pub fn run_on(
     };
     let stop_switches = end_stops.as_ref().map_or(0, accuracy::EndStopSwitches::switches);
     let accuracy = accuracy::check(s.accuracy_check, &checked, &out.stats, stop_switches, &responses_report);
+    let window = crate::operator::StatsWindow {
+        start_s: s.settle_s,
+        duration_s: s.duration_s - s.settle_s,
+        sample_rate_hz: s.sample_rate_hz,
+    };
+    let operator =
+        crate::operator::judge(responses, &responses_report, s.exposure_hours, &window, &settings.comfort);
     let mut warnings = out.warnings.clone();
     warnings.extend(accuracy.warning());
     // A drum on soil with an eccentric has a compaction report, or a warning why not.
@@ -124,8 +131,6 @@ pub fn run_on(
         .map(|(j, (name, _))| (name.clone(), out.equilibrium.state[2 * n + j]))
         .collect();
     let tol = s.solver.tolerance();
-    let operator =
-        crate::operator::judge(responses, &responses_report, s.exposure_hours, s.duration_s - s.settle_s);
     Ok(RunReport {
         compaction,
         warnings: prepared.warnings.clone(),
