@@ -424,13 +424,14 @@ fn the_memory_limit_counts_the_compaction_meter() {
     use ridelab_study::scenario::ScenarioError;
     let minute = Scenario::default().prepare().unwrap().memory_estimate();
     let day = Scenario { duration_s: 28_800.0, ..Default::default() }.prepare().unwrap().memory_estimate();
-    assert!(minute.compaction_bytes > 1e6 && minute.compaction_bytes < 4e6, "{}", minute.compaction_bytes);
+    // MAX_PERIOD = 8 bounded medians of about 1 MB each, and the fast part's window.
+    assert!(minute.compaction_bytes > 8e6 && minute.compaction_bytes < 9e6, "{}", minute.compaction_bytes);
     assert_eq!(minute.compaction_bytes, day.compaction_bytes);
     assert!(day.terrain_bytes() > 400.0 * minute.terrain_bytes());
     let tight = Scenario { max_terrain_memory_mb: 3.0, ..Default::default() };
     match tight.prepare() {
         Err(e @ ScenarioError::RunMemory { .. }) => assert!(
-            e.to_string().starts_with("the run needs about 3.5 MB (terrain 0.3 MB while it is generated, the drum's compaction meter 3.2 MB); the limit is max_terrain_memory_mb = 3 MB"),
+            e.to_string().starts_with("the run needs about 8.7 MB (terrain 0.3 MB while it is generated, the drum's compaction meter 8.4 MB); the limit is max_terrain_memory_mb = 3 MB"),
             "{e}"
         ),
         other => panic!("{other:?}"),
