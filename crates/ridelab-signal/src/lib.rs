@@ -1,4 +1,8 @@
-//! ridelab-signal: spectral analysis of sampled signals.
+//! ridelab-signal: spectral analysis of sampled signals. It knows no ride
+//! model (no vehicle file, body or force law); besides the general tools it
+//! holds the measurement standards of the machines ridelab models, as
+//! signal processing of a record: the compaction meter and the drum's
+//! contact from a measured drum, EN ISO 7096 seat-test inputs.
 //!
 //! # Conventions (stated once, used everywhere in this crate)
 //! - Frequencies are in hertz (Hz), never rad/s; sample rates in samples per second (Hz).
