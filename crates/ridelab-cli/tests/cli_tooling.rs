@@ -126,3 +126,43 @@ fn study_help_lists_every_builtin_study() {
         assert!(help.contains(&format!("{name}: ")), "study --help lacks `{name}`:\n{help}");
     }
 }
+
+/// A newcomer finds a command's code in one step from its name, and
+/// ARCHITECTURE.md's map matches the folders: every subcommand has its file
+/// `crates/ridelab-cli/src/cmd/<name>.rs` (`-` as `_`), and every workflow
+/// folder of `crates/ridelab-study/src/` and every file in it is named in
+/// ARCHITECTURE.md.
+#[test]
+fn every_command_has_its_file_and_the_map_names_every_workflow_file() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    for n in subcommands() {
+        let file = root.join(format!("crates/ridelab-cli/src/cmd/{}.rs", n.replace('-', "_")));
+        assert!(file.is_file(), "`ridelab {n}` has no {}", file.display());
+    }
+    let map = std::fs::read_to_string(root.join("ARCHITECTURE.md")).unwrap();
+    let src = root.join("crates/ridelab-study/src");
+    let mut folders = 0;
+    for entry in std::fs::read_dir(&src).unwrap() {
+        let path = entry.unwrap().path();
+        if !path.is_dir() {
+            continue;
+        }
+        folders += 1;
+        let folder = path.file_name().unwrap().to_string_lossy().into_owned();
+        assert!(
+            map.contains(&format!("`{folder}/`")),
+            "ARCHITECTURE.md does not name the folder `{folder}/`"
+        );
+        for file in std::fs::read_dir(&path).unwrap() {
+            let name = file.unwrap().file_name().to_string_lossy().into_owned();
+            let module = name.trim_end_matches(".rs");
+            let named = if name == "mod.rs" {
+                map.contains(&format!("study::{folder}"))
+            } else {
+                map.contains(&format!("`{name}`")) || map.contains(&format!("`{module}`"))
+            };
+            assert!(named, "ARCHITECTURE.md does not name {folder}/{name}");
+        }
+    }
+    assert!(folders >= 8, "{folders} workflow folders");
+}
