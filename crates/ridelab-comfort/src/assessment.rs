@@ -123,7 +123,11 @@ pub fn start_up_warning(name: &str, e: &ChannelEvaluation) -> Option<String> {
 /// A warning where a channel's statistics window is shorter than the MTVV's
 /// integration time: its MTVV is the window's r.m.s. ([`crate::metrics::Metrics::mtvv_linear`]).
 pub fn short_mtvv_warning(name: &str, e: &ChannelEvaluation) -> Option<String> {
-    (e.mtvv_integration_s < e.integration_time_s).then(|| {
+    // Whole samples: the window was short where it held fewer samples than
+    // one integration time (durations alone differ in their last bit).
+    let window = crate::metrics::mtvv_window_samples(e.sample_rate_hz, e.integration_time_s);
+    let held = (e.mtvv_integration_s * e.sample_rate_hz).round() as usize;
+    (held < window).then(|| {
         format!(
             "channel `{name}`: the statistics window ({:.3} s) is shorter than the MTVV's integration time ({} s): its MTVV is the window's r.m.s.",
             e.duration_s, e.integration_time_s

@@ -143,6 +143,15 @@ pub fn compute_metrics(a: &[f64], fs: f64, tau_s: f64) -> Result<Metrics, Comfor
     acc.finish()
 }
 
+/// The samples of one MTVV integration time `tau_s` (s) at `fs` (Hz):
+/// `round(τ fs)`, at least 1. A record of fewer samples has no full window
+/// ([`Metrics::mtvv_integration_s`] is then its duration); compare sample
+/// counts, not durations, which differ in their last bit where `fs` comes
+/// from a time column (`1000.0000000000001` Hz).
+pub fn mtvv_window_samples(fs: f64, tau_s: f64) -> usize {
+    ((tau_s * fs).round() as usize).max(1)
+}
+
 /// Every metric of [`compute_metrics`], accumulated one sample at a time: running sums
 /// of `a²` and `a⁴`, the peak, the exponential average and a ring buffer of one
 /// integration time for the linear running r.m.s. (memory `O(τ fs)`, independent of the
@@ -180,7 +189,7 @@ impl MetricsAccumulator {
                 reason: format!("must be > 0, got {tau_s}"),
             });
         }
-        let window = ((tau_s * fs).round() as usize).max(1);
+        let window = mtvv_window_samples(fs, tau_s);
         Ok(Self {
             fs,
             window,

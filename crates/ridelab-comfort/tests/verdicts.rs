@@ -246,3 +246,23 @@ fn a_value_equal_to_the_action_or_limit_value_is_not_above_it() {
     assert!(!day.exceeds_action_value);
     assert!(daily_exposure(&[op(1.15 + 1e-12)]).unwrap().exceeds_limit_value);
 }
+
+/// A record far longer than the MTVV's integration time is not warned of as
+/// shorter than it, where the sample rate comes from a time column and is
+/// off in its last bit (`1000.0000000000001` Hz: a 20 s record of `t`
+/// printed to 1 µs read "the statistics window (16.113 s) is shorter than
+/// the MTVV's integration time (1 s)"); a window of fewer samples than one
+/// integration time still is.
+#[test]
+fn a_long_record_is_not_warned_of_as_shorter_than_the_mtvv_integration_time() {
+    use ridelab_comfort::assessment::short_mtvv_warning;
+    for fs in [1000.0, 1000.0000000000001, 999.9999999999999, 512.0, 300.3] {
+        let x = sine(4.0, 1.0, 0.0, fs, 20.0);
+        let e = evaluate_channel(&x, fs, Weighting::Wk, &EvaluationOptions::default()).unwrap();
+        assert!(e.duration_s > 10.0 * e.integration_time_s);
+        assert_eq!(short_mtvv_warning("a", &e), None, "{fs} Hz: {}", e.mtvv_integration_s);
+        let short = EvaluationOptions { integration_time_s: 2.0 * e.duration_s, ..Default::default() };
+        let e = evaluate_channel(&x, fs, Weighting::Wk, &short).unwrap();
+        assert!(short_mtvv_warning("a", &e).is_some(), "{fs} Hz");
+    }
+}
