@@ -225,3 +225,22 @@ fn bad_study_files_name_the_file_the_key_and_the_reason() {
         assert!(!Path::new(&out).exists(), "{name}: bad input wrote {out}");
     }
 }
+
+/// A sweep whose points all break its constraint names no best point and
+/// says why, in the JSON's `note` and the text (it printed the table and
+/// nothing else, as if no constraint had been asked for).
+#[test]
+fn a_sweep_without_a_feasible_point_says_so() {
+    let s = Scratch::new("infeasible");
+    let text = format!(
+        "{}[[constraint]]\nelement = \"seat_suspension\"\nmetric = \"compression_std_m\"\nmax = 1e-9\n",
+        sweep()
+    );
+    let f = s.file("sweep.toml", &text);
+    let r = json(&ridelab(&["study", &f, "--json"]));
+    assert!(r["best"].is_null(), "{}", r["best"]);
+    let expected = "no feasible point: of 6 points, 6 outside the constraints (seat_suspension.compression_std_m: 6 above its max 0.000000001)";
+    assert_eq!(r["note"].as_str(), Some(expected));
+    let o = ridelab(&["study", &f]);
+    assert!(String::from_utf8_lossy(&o.stdout).contains(&format!("note: {expected}")));
+}

@@ -703,6 +703,52 @@ fn best_of(study: &StudyFile, points: &[Point]) -> Option<Best> {
     })
 }
 
+/// Why no point is the best of a sweep or an optimisation: how many of the
+/// points failed, missed a constrained or objective value, or lie outside a
+/// constraint (`no feasible point: of 6 points, 6 outside the constraints
+/// (seat_suspension.compression_std_m: 6 above its max 1e-5)`).
+fn no_feasible_point(study: &StudyFile, points: &[Point]) -> String {
+    if points.is_empty() {
+        return "no feasible point: no point was run".into();
+    }
+    let failed = points.iter().filter(|p| !p.ok()).count();
+    let run: Vec<&Point> = points.iter().filter(|p| p.ok()).collect();
+    let mut parts = Vec::new();
+    if failed > 0 {
+        parts.push(format!("{failed} failed"));
+    }
+    let outside = run.iter().filter(|p| !feasible(study, p)).count();
+    if outside > 0 {
+        let per: Vec<String> = study
+            .constraint
+            .iter()
+            .filter_map(|c| {
+                let key = c.quantity.key();
+                let missing = run.iter().filter(|p| p.value(&c.quantity).is_none()).count();
+                let above = c.max.map(|m| (m, run.iter().filter(|p| p.value(&c.quantity).is_some_and(|x| x > m)).count()));
+                let below = c.min.map(|m| (m, run.iter().filter(|p| p.value(&c.quantity).is_some_and(|x| x < m)).count()));
+                let mut why = Vec::new();
+                if let Some((m, n)) = above.filter(|a| a.1 > 0) {
+                    why.push(format!("{n} above its max {m}"));
+                }
+                if let Some((m, n)) = below.filter(|b| b.1 > 0) {
+                    why.push(format!("{n} below its min {m}"));
+                }
+                if missing > 0 {
+                    why.push(format!("{missing} without a value"));
+                }
+                (!why.is_empty()).then(|| format!("{key}: {}", why.join(", ")))
+            })
+            .collect();
+        parts.push(format!("{outside} outside the constraints ({})", per.join("; ")));
+    }
+    let unscored = run.iter().filter(|p| feasible(study, p)).count();
+    if unscored > 0 {
+        parts.push(format!("{unscored} without an objective value"));
+    }
+    format!("no feasible point: of {} points, {}", points.len(), parts.join(", "))
+}
+
 /// Summarises a complete or partial list of points (also for `merge`).
 pub fn summarise(
     study: &Study,
@@ -747,8 +793,9 @@ pub fn summarise(
         StudyKind::Sensitivity | StudyKind::Fit => None,
         _ => best_of(f, &points),
     };
-    if best.is_none() && f.study.kind == StudyKind::Optimise {
-        note = Some("no feasible point".into());
+    if best.is_none() && matches!(f.study.kind, StudyKind::Optimise | StudyKind::Sweep) && !f.objective.is_empty()
+    {
+        note = Some(no_feasible_point(f, &points));
     }
     let accuracy_warning = accuracy_warning(&points);
     StudyReport {
