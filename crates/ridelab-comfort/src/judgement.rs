@@ -93,6 +93,21 @@ pub fn exposure_verdict(exceeds_action: bool, exceeds_limit: bool) -> &'static s
     }
 }
 
+/// A duration given in hours `h`, in words at a precision a person reads:
+/// hours from 1 h (`2.14 h`), minutes from 1 min (`31.5 min`), seconds below
+/// (`5.0 s`); `never` where it is infinite (no vibration).
+pub fn duration_words(h: f64) -> String {
+    if !h.is_finite() {
+        "never".into()
+    } else if h >= 1.0 {
+        format!("{h:.2} h")
+    } else if h >= 1.0 / 60.0 {
+        format!("{:.1} min", h * 60.0)
+    } else {
+        format!("{:.1} s", h * 3600.0)
+    }
+}
+
 /// Judges a total value `a_v` (m/s²) on the Annex C scale.
 pub fn comfort_judgement(total_value: f64) -> Result<ComfortJudgement, ComfortError> {
     check_non_negative("total_value", total_value)?;

@@ -102,16 +102,8 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
     1
 }
 
-/// A duration given in hours, in words at a precision a person reads:
-/// hours from 1 h, minutes from 1 min, seconds below; `never` if infinite.
+/// A duration given in hours, in words at a precision a person reads
+/// ([`ridelab_comfort::judgement::duration_words`]).
 pub fn hours_text(h: f64) -> String {
-    if !h.is_finite() {
-        "never".into()
-    } else if h >= 1.0 {
-        format!("{h:.2} h")
-    } else if h >= 1.0 / 60.0 {
-        format!("{:.1} min", h * 60.0)
-    } else {
-        format!("{:.1} s", h * 3600.0)
-    }
+    ridelab_comfort::judgement::duration_words(h)
 }

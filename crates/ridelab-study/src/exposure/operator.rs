@@ -114,21 +114,23 @@ pub fn judge(
 }
 
 impl OperatorJudgement {
-    /// The judgements in words, one line (for the command line's text).
+    /// The judgements in words, one line (for the command line's text): the
+    /// comfort class, the health verdict, A(8) and the daily VDV against the
+    /// 2002/44/EC values, and, where the basic method is not sufficient,
+    /// that the day is judged by its daily VDV.
     pub fn summary(&self) -> String {
         let class = self.comfort.class.words();
         let h = &self.health;
-        let zone = h.verdict();
         let d = &self.directive;
-        let hours = |x: f64| if x.is_finite() { format!("{x:.1} h") } else { "never".into() };
+        let hours = ridelab_comfort::judgement::duration_words;
         let level = ridelab_comfort::judgement::exposure_verdict;
-        format!(
+        let mut s = format!(
             "{} for {} h a day: comfort {} (a_w {:.3} m/s^2); health {} ({:.2}-{:.2} m/s^2 at {} h); 2002/44/EC A(8) {:.3} m/s^2, {} (0.5 m/s^2 after {}, 1.15 m/s^2 after {})",
             self.seat_response,
             self.exposure_hours,
             class,
             self.comfort.total_value,
-            zone,
+            h.verdict(),
             h.lower_bound,
             h.upper_bound,
             h.exposure_hours,
@@ -136,6 +138,19 @@ impl OperatorJudgement {
             level(d.exceeds_action_value, d.exceeds_limit_value),
             hours(d.hours_to_action_value),
             hours(d.hours_to_limit_value),
-        )
+        );
+        if let (Some(v), Some(act), Some(lim)) = (d.daily_vdv, d.vdv_exceeds_action_value, d.vdv_exceeds_limit_value)
+        {
+            s += &format!(
+                ", daily VDV {v:.2} m/s^1.75, {} (9.1 m/s^1.75 after {}, 21 m/s^1.75 after {})",
+                level(act, lim),
+                hours(d.hours_to_vdv_action_value.unwrap_or(f64::INFINITY)),
+                hours(d.hours_to_vdv_limit_value.unwrap_or(f64::INFINITY)),
+            );
+            if !h.basic_method_sufficient {
+                s += "; the basic r.m.s. method is not sufficient (ISO 2631-1 6.3.3): judge the day by its daily VDV";
+            }
+        }
+        s
     }
 }
