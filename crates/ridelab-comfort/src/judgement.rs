@@ -93,6 +93,20 @@ pub fn exposure_verdict(exceeds_action: bool, exceeds_limit: bool) -> &'static s
     }
 }
 
+impl ComfortJudgement {
+    /// The verdict in words: the class, and where Annex C's bands overlap at
+    /// the value, every reaction they give (`uncomfortable (Annex C's bands
+    /// overlap here: fairly uncomfortable or uncomfortable)` at 0.9 m/s²).
+    pub fn words(&self) -> String {
+        if self.overlapping.len() > 1 {
+            let all: Vec<&str> = self.overlapping.iter().map(|c| c.words()).collect();
+            format!("{} (Annex C's bands overlap here: {})", self.class.words(), all.join(" or "))
+        } else {
+            self.class.words().to_string()
+        }
+    }
+}
+
 /// A duration given in hours `h`, in words at a precision a person reads:
 /// hours from 1 h (`2.14 h`), minutes from 1 min (`31.5 min`), seconds below
 /// (`5.0 s`); `never` where it is infinite (no vibration).

@@ -266,3 +266,30 @@ fn a_long_record_is_not_warned_of_as_shorter_than_the_mtvv_integration_time() {
         assert!(short_mtvv_warning("a", &e).is_some(), "{fs} Hz");
     }
 }
+
+/// The comfort verdict in words names every reaction of ISO 2631-1 Annex C
+/// where its bands overlap (0.5 to 0.63, 0.8 to 1, 1.25 to 1.6, 2 to 2.5
+/// m/s^2), beside the more severe class it resolves to; at a band's upper
+/// limit (exclusive) the overlap has ended. It said `uncomfortable` alone
+/// for 0.9 m/s^2, which Annex C calls fairly uncomfortable or uncomfortable.
+#[test]
+fn the_comfort_words_name_both_reactions_where_annex_c_overlaps() {
+    use ridelab_comfort::judgement::comfort_judgement;
+    let o = |a: &str, b: &str| format!("{b} (Annex C's bands overlap here: {a} or {b})");
+    let cases = [
+        (0.2, "not uncomfortable".to_string()),
+        (0.315, "a little uncomfortable".into()),
+        (0.5, o("a little uncomfortable", "fairly uncomfortable")),
+        (0.63, "fairly uncomfortable".into()),
+        (0.8, o("fairly uncomfortable", "uncomfortable")),
+        (0.9, o("fairly uncomfortable", "uncomfortable")),
+        (1.0, "uncomfortable".into()),
+        (1.25, o("uncomfortable", "very uncomfortable")),
+        (1.6, "very uncomfortable".into()),
+        (2.0, o("very uncomfortable", "extremely uncomfortable")),
+        (2.5, "extremely uncomfortable".into()),
+    ];
+    for (a, words) in cases {
+        assert_eq!(comfort_judgement(a).unwrap().words(), words, "{a} m/s^2");
+    }
+}

@@ -344,7 +344,7 @@ fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String
             r,
             "  comfort (seated: seat, backrest, feet): total value {:.4} m/s^2: {}",
             c.total_value,
-            c.class.words()
+            c.words()
         )?;
     }
     if let Some(c) = &a.standing_comfort {
@@ -352,7 +352,7 @@ fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String
             r,
             "  comfort (standing: floor): total value {:.4} m/s^2: {}",
             c.total_value,
-            c.class.words()
+            c.words()
         )?;
     }
     if a.comfort.is_none() && a.standing_comfort.is_none() {

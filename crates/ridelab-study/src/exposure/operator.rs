@@ -119,7 +119,7 @@ impl OperatorJudgement {
     /// 2002/44/EC values, and, where the basic method is not sufficient,
     /// that the day is judged by its daily VDV.
     pub fn summary(&self) -> String {
-        let class = self.comfort.class.words();
+        let class = self.comfort.words();
         let h = &self.health;
         let d = &self.directive;
         let hours = ridelab_comfort::judgement::duration_words;
