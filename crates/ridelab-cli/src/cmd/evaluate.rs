@@ -348,12 +348,7 @@ fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String
         )?;
     }
     if let Some(c) = &a.standing_comfort {
-        writeln!(
-            r,
-            "  comfort (standing: floor): total value {:.4} m/s^2: {}",
-            c.total_value,
-            c.words()
-        )?;
+        writeln!(r, "  comfort (standing: floor): total value {:.4} m/s^2: {}", c.total_value, c.words())?;
     }
     if a.comfort.is_none() && a.standing_comfort.is_none() {
         writeln!(

@@ -725,8 +725,12 @@ fn no_feasible_point(study: &StudyFile, points: &[Point]) -> String {
             .filter_map(|c| {
                 let key = c.quantity.key();
                 let missing = run.iter().filter(|p| p.value(&c.quantity).is_none()).count();
-                let above = c.max.map(|m| (m, run.iter().filter(|p| p.value(&c.quantity).is_some_and(|x| x > m)).count()));
-                let below = c.min.map(|m| (m, run.iter().filter(|p| p.value(&c.quantity).is_some_and(|x| x < m)).count()));
+                let above = c
+                    .max
+                    .map(|m| (m, run.iter().filter(|p| p.value(&c.quantity).is_some_and(|x| x > m)).count()));
+                let below = c
+                    .min
+                    .map(|m| (m, run.iter().filter(|p| p.value(&c.quantity).is_some_and(|x| x < m)).count()));
                 let mut why = Vec::new();
                 if let Some((m, n)) = above.filter(|a| a.1 > 0) {
                     why.push(format!("{n} above its max {m}"));
@@ -793,7 +797,9 @@ pub fn summarise(
         StudyKind::Sensitivity | StudyKind::Fit => None,
         _ => best_of(f, &points),
     };
-    if best.is_none() && matches!(f.study.kind, StudyKind::Optimise | StudyKind::Sweep) && !f.objective.is_empty()
+    if best.is_none()
+        && matches!(f.study.kind, StudyKind::Optimise | StudyKind::Sweep)
+        && !f.objective.is_empty()
     {
         note = Some(no_feasible_point(f, &points));
     }

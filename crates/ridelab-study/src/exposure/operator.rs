@@ -139,7 +139,8 @@ impl OperatorJudgement {
             hours(d.hours_to_action_value),
             hours(d.hours_to_limit_value),
         );
-        if let (Some(v), Some(act), Some(lim)) = (d.daily_vdv, d.vdv_exceeds_action_value, d.vdv_exceeds_limit_value)
+        if let (Some(v), Some(act), Some(lim)) =
+            (d.daily_vdv, d.vdv_exceeds_action_value, d.vdv_exceeds_limit_value)
         {
             s += &format!(
                 ", daily VDV {v:.2} m/s^1.75, {} (9.1 m/s^1.75 after {}, 21 m/s^1.75 after {})",
