@@ -246,3 +246,50 @@ fn a_value_equal_to_the_action_or_limit_value_is_not_above_it() {
     assert!(!day.exceeds_action_value);
     assert!(daily_exposure(&[op(1.15 + 1e-12)]).unwrap().exceeds_limit_value);
 }
+
+/// A record far longer than the MTVV's integration time is not warned of as
+/// shorter than it, where the sample rate comes from a time column and is
+/// off in its last bit (`1000.0000000000001` Hz: a 20 s record of `t`
+/// printed to 1 µs read "the statistics window (16.113 s) is shorter than
+/// the MTVV's integration time (1 s)"); a window of fewer samples than one
+/// integration time still is.
+#[test]
+fn a_long_record_is_not_warned_of_as_shorter_than_the_mtvv_integration_time() {
+    use ridelab_comfort::assessment::short_mtvv_warning;
+    for fs in [1000.0, 1000.0000000000001, 999.9999999999999, 512.0, 300.3] {
+        let x = sine(4.0, 1.0, 0.0, fs, 20.0);
+        let e = evaluate_channel(&x, fs, Weighting::Wk, &EvaluationOptions::default()).unwrap();
+        assert!(e.duration_s > 10.0 * e.integration_time_s);
+        assert_eq!(short_mtvv_warning("a", &e), None, "{fs} Hz: {}", e.mtvv_integration_s);
+        let short = EvaluationOptions { integration_time_s: 2.0 * e.duration_s, ..Default::default() };
+        let e = evaluate_channel(&x, fs, Weighting::Wk, &short).unwrap();
+        assert!(short_mtvv_warning("a", &e).is_some(), "{fs} Hz");
+    }
+}
+
+/// The comfort verdict in words names every reaction of ISO 2631-1 Annex C
+/// where its bands overlap (0.5 to 0.63, 0.8 to 1, 1.25 to 1.6, 2 to 2.5
+/// m/s^2), beside the more severe class it resolves to; at a band's upper
+/// limit (exclusive) the overlap has ended. It said `uncomfortable` alone
+/// for 0.9 m/s^2, which Annex C calls fairly uncomfortable or uncomfortable.
+#[test]
+fn the_comfort_words_name_both_reactions_where_annex_c_overlaps() {
+    use ridelab_comfort::judgement::comfort_judgement;
+    let o = |a: &str, b: &str| format!("{b} (Annex C's bands overlap here: {a} or {b})");
+    let cases = [
+        (0.2, "not uncomfortable".to_string()),
+        (0.315, "a little uncomfortable".into()),
+        (0.5, o("a little uncomfortable", "fairly uncomfortable")),
+        (0.63, "fairly uncomfortable".into()),
+        (0.8, o("fairly uncomfortable", "uncomfortable")),
+        (0.9, o("fairly uncomfortable", "uncomfortable")),
+        (1.0, "uncomfortable".into()),
+        (1.25, o("uncomfortable", "very uncomfortable")),
+        (1.6, "very uncomfortable".into()),
+        (2.0, o("very uncomfortable", "extremely uncomfortable")),
+        (2.5, "extremely uncomfortable".into()),
+    ];
+    for (a, words) in cases {
+        assert_eq!(comfort_judgement(a).unwrap().words(), words, "{a} m/s^2");
+    }
+}

@@ -344,16 +344,11 @@ fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String
             r,
             "  comfort (seated: seat, backrest, feet): total value {:.4} m/s^2: {}",
             c.total_value,
-            c.class.words()
+            c.words()
         )?;
     }
     if let Some(c) = &a.standing_comfort {
-        writeln!(
-            r,
-            "  comfort (standing: floor): total value {:.4} m/s^2: {}",
-            c.total_value,
-            c.class.words()
-        )?;
+        writeln!(r, "  comfort (standing: floor): total value {:.4} m/s^2: {}", c.total_value, c.words())?;
     }
     if a.comfort.is_none() && a.standing_comfort.is_none() {
         writeln!(
