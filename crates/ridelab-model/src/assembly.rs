@@ -17,7 +17,7 @@
 use crate::elements::{Element, ElementJacobian, Kinematics, Linearisation, Linearisations};
 use crate::error::VehicleError;
 use crate::loads::RotatingEccentric;
-use crate::vehicle::{EndDef, LoadLaw, Rotation, VehicleFile};
+use crate::vehicle::{BodyDef, EndDef, LoadLaw, Rotation, VehicleFile};
 use ridelab_terrain::{Profile, Track};
 use std::collections::HashMap;
 use std::path::Path;
@@ -166,6 +166,9 @@ pub struct Assembly {
     pub state_names: Vec<(String, &'static str)>,
     /// Distance along the track of the vehicle origin at t = 0, m.
     pub track_start_m: f64,
+    /// The bodies as the vehicle describes them (for their plausibility
+    /// check, [`Self::implausible`]).
+    pub bodies: Vec<BodyDef>,
 }
 
 impl Assembly {
@@ -276,6 +279,7 @@ impl Assembly {
             loads,
             state_names,
             track_start_m: v.vehicle.track_start_m,
+            bodies: v.bodies.clone(),
         };
         asm.resolve_ride_positions(path)?;
         Ok(asm)
@@ -323,16 +327,16 @@ impl Assembly {
         self.state_names.len()
     }
 
-    /// A warning for each parameter of the elements and loads this
+    /// A warning for each parameter of the bodies, elements and loads this
     /// assembly runs (its mount and seat variants applied) outside its
-    /// plausible range ([`crate::plausible`]), naming the connection or
-    /// load, the field, the value, the range and why.
+    /// plausible range ([`crate::plausible`]), naming the body, connection
+    /// or load, the field, the value, the range and why.
     pub fn implausible(&self) -> Vec<String> {
-        let mut out: Vec<String> = self
+        let mut out: Vec<String> = self.bodies.iter().flat_map(BodyDef::implausible).collect();
+        out.extend(self
             .connections
             .iter()
-            .flat_map(|c| c.element.implausible(&format!("connection `{}`", c.name)))
-            .collect();
+            .flat_map(|c| c.element.implausible(&format!("connection `{}`", c.name))));
         for l in &self.loads {
             let place = format!("load `{}`", l.name);
             out.extend(crate::plausible::outside(RotatingEccentric::PLAUSIBLE, &l.eccentric, &place));

@@ -3,7 +3,8 @@
 //! a deliberate experiment), but the run warns, naming the field, the
 //! value, the range and why. Each law states its ranges once, beside its
 //! parameters struct (`PLAUSIBLE` in each file of [`crate::elements`], in
-//! [`crate::loads`]); the run options' are in `ridelab_study::scenario`.
+//! [`crate::loads`], a body's in [`crate::vehicle::BodyDef`]; a measured
+//! drum's in `ridelab_study::compaction`); the run options' are in `ridelab_study::scenario`.
 //!
 //! The ranges are ridelab's: wide enough to hold every vehicle it ships
 //! (the preset and `examples/vehicles/`, tested) and the machines the

@@ -27,6 +27,7 @@
 
 use crate::elements::Element;
 use crate::error::VehicleError;
+use crate::plausible::Plausible;
 use ridelab_terrain::Track;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashMap, HashSet};
@@ -128,6 +129,55 @@ pub struct BodyDef {
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub source: String,
 }
+
+/// The plausible range of a body's mass and inertias
+/// ([`crate::plausible`]: outside it a run warns, naming the body, the
+/// field, its value, the range and why). An inertia is checked only where
+/// the body has the DOF it belongs to.
+impl BodyDef {
+    /// The ranges, one per field.
+    pub const PLAUSIBLE: &'static [Plausible<BodyDef>] = &[
+        Plausible {
+            field: "mass_kg",
+            unit: "kg",
+            min: BODY_MASS_RANGE_KG.0,
+            max: BODY_MASS_RANGE_KG.1,
+            why: "a body of a ride model, from a wheel or a seat of a few kg to a heavy machine's frame of tens of tonnes; outside is a unit slip (g or t for kg)",
+            value: |b| Some(b.mass_kg),
+        },
+        Plausible {
+            field: "pitch_inertia_kg_m2",
+            unit: "kg m^2",
+            min: BODY_INERTIA_RANGE_KG_M2.0,
+            max: BODY_INERTIA_RANGE_KG_M2.1,
+            why: "a pitching body's inertia about its centre of gravity, from a wheel's to a 100 t frame's of about m L^2/12 over 10 m",
+            value: |b| b.dofs.pitch.is_some().then_some(b.pitch_inertia_kg_m2),
+        },
+        Plausible {
+            field: "roll_inertia_kg_m2",
+            unit: "kg m^2",
+            min: BODY_INERTIA_RANGE_KG_M2.0,
+            max: BODY_INERTIA_RANGE_KG_M2.1,
+            why: "a rolling body's inertia about its centre of gravity, from a wheel's to a 100 t frame's",
+            value: |b| b.dofs.roll.is_some().then_some(b.roll_inertia_kg_m2),
+        },
+    ];
+
+    /// A warning for each field outside its plausible range ([`Self::PLAUSIBLE`]),
+    /// starting with `` body `NAME` ``.
+    pub fn implausible(&self) -> Vec<String> {
+        crate::plausible::outside(Self::PLAUSIBLE, self, &format!("body `{}`", self.name))
+    }
+}
+
+/// The plausible range of a body's mass, kg: 1 kg (a wheel, a seat's
+/// moving part) to 1e5 kg (above the heaviest roller's frame).
+pub const BODY_MASS_RANGE_KG: (f64, f64) = (1.0, 1e5);
+
+/// The plausible range of a body's pitch or roll inertia about its centre
+/// of gravity, kg m^2: 0.1 kg m^2 (a 1 kg wheel of 1 m) to 1e6 kg m^2 (a
+/// 100 t frame 10 m long, m L^2/12 = 8e5 kg m^2).
+pub const BODY_INERTIA_RANGE_KG_M2: (f64, f64) = (0.1, 1e6);
 
 /// DOF names of a body (`None`: the body does not have that DOF).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]

@@ -94,3 +94,30 @@ fn each_range_is_ordered_and_warns_only_outside() {
         "{w:?}"
     );
 }
+
+/// A body's mass in grams or tonnes, or an inertia 1000 times too large,
+/// warns naming the body, the field, the value and the range (bodies had
+/// no plausible ranges: a 5.2e6 kg chassis ran without a word); the
+/// inertia of a DOF the body does not have is not checked.
+#[test]
+fn a_body_mass_or_inertia_off_by_a_unit_warns_naming_the_body_and_field() {
+    let cab = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/vehicles/cab_chassis.toml");
+    let s = Scenario { vehicle: VehicleSource::File(cab), ..Default::default() };
+    let edits: Vec<Edit> = ["body.chassis.mass_kg=5.2e6", "body.cab.pitch_inertia_kg_m2=4.5e7", "body.seat.mass_kg=0.09"]
+        .iter()
+        .map(|e| e.parse().unwrap())
+        .collect();
+    let p = s.prepare_with_edits(&edits).unwrap();
+    let want = [
+        "body `seat`: `mass_kg` = 0.09 kg is outside the plausible range 1..100000 kg (",
+        "body `cab`: `pitch_inertia_kg_m2` = 45000000 kg m^2 is outside the plausible range 0.1..1000000 kg m^2 (",
+        "body `chassis`: `mass_kg` = 5200000 kg is outside the plausible range 1..100000 kg (",
+    ];
+    assert_eq!(p.warnings.len(), want.len(), "{:?}", p.warnings);
+    for w in want {
+        assert!(p.warnings.iter().any(|x| x.starts_with(w)), "{w} not in {:?}", p.warnings);
+    }
+    // The seat body has no pitch DOF: its inertia (0 by default) is not checked.
+    let quiet = s.prepare().unwrap();
+    assert!(quiet.warnings.is_empty(), "{:?}", quiet.warnings);
+}

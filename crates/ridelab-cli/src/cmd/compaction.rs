@@ -8,6 +8,7 @@ use super::read_args::ReadArgs;
 use ridelab_comfort::csv_input::read_csv;
 use ridelab_signal::compaction::{compaction_values, CompactionValues};
 use ridelab_signal::drum_contact::{drum_contact, DrumChannels, DrumContact, DrumParameters};
+use ridelab_study::compaction::MEASURED_DRUM_PLAUSIBLE;
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -77,6 +78,29 @@ struct CompactionFileReport {
     /// Contact, mode and k_B, with the eccentric's angle.
     #[serde(skip_serializing_if = "Option::is_none")]
     drum: Option<DrumContact>,
+    /// The drum's options outside their plausible ranges
+    /// ([`ridelab_study::compaction::MEASURED_DRUM_PLAUSIBLE`]), also on stderr.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    warnings: Vec<String>,
+}
+
+/// A warning for each drum option outside its plausible range, naming the
+/// option (`--drum-mass`), its value, the range and why.
+fn implausible(p: &DrumParameters) -> Vec<String> {
+    MEASURED_DRUM_PLAUSIBLE
+        .iter()
+        .filter_map(|r| {
+            let v = (r.value)(p)?;
+            let flag = match r.field {
+                "drum_mass_kg" => "--drum-mass",
+                "static_load_n" => "--static-load",
+                "frame_mass_kg" => "--frame-mass",
+                other => other,
+            };
+            (v.is_finite() && !(r.min..=r.max).contains(&v))
+                .then(|| ridelab_model::plausible::warning("option", flag, v, r))
+        })
+        .collect()
 }
 
 /// Checks the options before the file is read.
@@ -123,6 +147,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let values = compaction_values(&x[k0..], fs, args.frequency).map_err(|e| {
         super::UsageError(format!("{}: channel `{}`: {e}", args.file.display(), args.channel))
     })?;
+    let mut warnings = Vec::new();
     let drum = match &args.eccentric_angle {
         None => None,
         Some(name) => {
@@ -133,6 +158,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 static_load_n: args.static_load.expect("clap requires it"),
                 frame_mass_kg: args.frame_mass,
             };
+            warnings = implausible(&p);
             let frame = args.frame_channel.as_ref().map(|f| signals.require(f)).transpose()?;
             let channels = DrumChannels {
                 drum_acceleration: &x[k0..],
@@ -156,7 +182,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         values,
         eccentric_angle_channel: args.eccentric_angle.clone(),
         drum,
+        warnings,
     };
+    for w in &report.warnings {
+        eprintln!("warning: {w}");
+    }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
         return Ok(());

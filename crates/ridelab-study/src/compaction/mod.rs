@@ -48,6 +48,9 @@
 //! checked on cases built to be in each regime (`tests/compaction.rs`).
 
 use ridelab_model::assembly::Inputs;
+use ridelab_model::plausible::Plausible;
+use ridelab_model::vehicle::BODY_MASS_RANGE_KG;
+use ridelab_signal::drum_contact::DrumParameters;
 use ridelab_model::run::SampleSink;
 use ridelab_model::vehicle::LoadLaw;
 use ridelab_model::{Assembly, RunError};
@@ -535,6 +538,38 @@ impl SampleSink for CompactionMeter<'_> {
         Ok(())
     }
 }
+
+/// The plausible ranges of a measured drum's masses and load
+/// ([`ridelab_signal::drum_contact::DrumParameters`], the options of
+/// `ridelab compaction`; [`ridelab_model::plausible`]): outside them the
+/// analysis still runs, and warns. The masses share a body's range
+/// ([`ridelab_model::vehicle::BODY_MASS_RANGE_KG`]).
+pub const MEASURED_DRUM_PLAUSIBLE: &[Plausible<DrumParameters>] = &[
+    Plausible {
+        field: "drum_mass_kg",
+        unit: "kg",
+        min: BODY_MASS_RANGE_KG.0,
+        max: BODY_MASS_RANGE_KG.1,
+        why: "a roller drum's mass, about 300 kg (walk-behind) to 15 t; outside is a unit slip (g or t for kg)",
+        value: |p| Some(p.drum_mass_kg),
+    },
+    Plausible {
+        field: "static_load_n",
+        unit: "N",
+        min: 1e3,
+        max: 2e6,
+        why: "the weight a drum puts on the soil, (m_d + m_f) g, about 3 kN to 300 kN; outside is a unit slip (kN for N, or a mass in kg)",
+        value: |p| Some(p.static_load_n),
+    },
+    Plausible {
+        field: "frame_mass_kg",
+        unit: "kg",
+        min: BODY_MASS_RANGE_KG.0,
+        max: BODY_MASS_RANGE_KG.1,
+        why: "the frame's mass on a drum, a body's",
+        value: |p| p.frame_mass_kg,
+    },
+];
 
 #[cfg(test)]
 mod mode_key_tests {
