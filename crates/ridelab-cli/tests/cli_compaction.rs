@@ -208,3 +208,58 @@ fn a_measured_drum_gives_the_runs_contact_mode_and_soil_stiffness() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A drum mass in tonnes typed as kg and a static load in kN typed as N
+/// warn on stderr and in the JSON, naming the option, its value and the
+/// range; the analysis still runs (the options had no plausible ranges).
+#[test]
+fn a_drum_mass_or_static_load_off_by_a_unit_warns_naming_the_option() {
+    let dir = std::env::temp_dir().join(format!("ridelab-drum-plausible-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let fs = 1024.0;
+    let mut csv = String::from("t_s,az,theta_rad\n");
+    for k in 0..(4.0 * fs) as usize {
+        let t = k as f64 / fs;
+        let phase = 2.0 * std::f64::consts::PI * 30.0 * t;
+        csv.push_str(&format!("{t:e},{:e},{:e}\n", 20.0 * phase.sin(), phase));
+    }
+    let file = dir.join("drum.csv");
+    std::fs::write(&file, csv).unwrap();
+    let file = file.display().to_string();
+    let mut args = vec![
+        "compaction",
+        &file,
+        "--channel",
+        "az",
+        "--frequency",
+        "30",
+        "--eccentric-angle",
+        "theta_rad",
+        "--drum-mass",
+        "3000000",
+        "--eccentric-moment",
+        "3",
+        "--static-load",
+        "78.48",
+    ];
+    let o = ridelab(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    for want in [
+        "warning: option: `--drum-mass` = 3000000 kg is outside the plausible range 1..100000 kg (",
+        "warning: option: `--static-load` = 78.48 N is outside the plausible range 1000..2000000 N (",
+    ] {
+        assert!(stderr.contains(want), "{want} not in {stderr}");
+    }
+    args.push("--json");
+    let doc = json(&args);
+    let w = doc["warnings"].as_array().unwrap();
+    assert_eq!(w.len(), 2, "{w:?}");
+    assert!(w[0].as_str().unwrap().contains("`--drum-mass`"), "{w:?}");
+    // Plausible values: no warning.
+    args[9] = "3000";
+    args[13] = "78480";
+    let o = ridelab(&args[..args.len() - 1]);
+    assert!(o.status.success() && !String::from_utf8_lossy(&o.stderr).contains("warning"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
