@@ -362,3 +362,29 @@ fn bad_input_is_a_usage_error_naming_the_option() {
         assert_eq!(cwd.entries(), Vec::<String>::new(), "bad input wrote files: {what}");
     }
 }
+
+/// `compare` carries the plausibility warnings `simulate` gives (they
+/// reached only `simulate`): the run options' once, a variant's own
+/// parameter prefixed with its variant, on stderr and in `--json`'s
+/// `warnings`; a plausible comparison has none.
+#[test]
+fn compare_warns_of_implausible_parameters_once_and_per_variant() {
+    let cab = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/vehicles/cab_chassis.toml");
+    let cab = cab.display().to_string();
+    let orifice = "mounts.variants.hydraulic.elements.mount_fl.orifice_damping_n_s2_per_m2=2e7";
+    let args = ["--vehicle", &cab, "--speed", "1000", "--set", orifice, "--accuracy-check", "off"];
+    let out = compare(&args);
+    assert!(out.status.success(), "{}", describe(&args, &out));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let speed = "warning: run: `speed_m_per_s` = 1000 m/s is outside the plausible range 0..70 m/s (";
+    let variant = "warning: mount `hydraulic`: connection `mount_fl`: `orifice_damping_n_s2_per_m2` = 20000000 N s^2/m^2 is outside the plausible range 0..10000000 N s^2/m^2 (";
+    assert_eq!(stderr.matches(speed).count(), 1, "{stderr}");
+    assert_eq!(stderr.matches(variant).count(), 1, "{stderr}");
+    let doc = compare_json(&args);
+    let w: Vec<&str> = doc["warnings"].as_array().unwrap().iter().map(|w| w.as_str().unwrap()).collect();
+    assert_eq!(w.len(), 2, "{w:?}");
+    assert!(w[0].starts_with(&speed["warning: ".len()..]), "{w:?}");
+    assert!(w[1].starts_with(&variant["warning: ".len()..]), "{w:?}");
+    let quiet = compare_json(&["--vehicle", &cab, "--accuracy-check", "off"]);
+    assert!(quiet.get("warnings").is_none(), "{}", quiet["warnings"]);
+}

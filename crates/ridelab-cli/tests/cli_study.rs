@@ -225,3 +225,49 @@ fn bad_study_files_name_the_file_the_key_and_the_reason() {
         assert!(!Path::new(&out).exists(), "{name}: bad input wrote {out}");
     }
 }
+
+/// A study's points carry the plausibility warnings of their runs (they
+/// reached only `simulate`): each point's `warnings`, and one line for the
+/// study on stderr and in `plausibility_warning` naming the field and the
+/// points, however many points warn.
+#[test]
+fn a_study_reaching_an_implausible_value_warns_once_naming_the_field_and_points() {
+    let s = Scratch::new("plausible");
+    let study = format!(
+        r#"[study]
+kind = "sweep"
+vehicle = "{}"
+[run]
+duration_s = 2.0
+settle_s = 1.0
+sample_rate_hz = 256.0
+accuracy_check = "off"
+[[parameter]]
+path = "run.speed_m_per_s"
+values = [3.0, 500.0, 1000.0]
+[[objective]]
+response = "seat_heave"
+metric = "weighted_rms"
+"#,
+        vehicle()
+    );
+    let file = s.file("study.toml", &study);
+    let o = ridelab(&["study", &file, "--json"]);
+    let doc = json(&o);
+    let points = doc["points"].as_array().unwrap();
+    assert!(points[0].get("warnings").is_none(), "{}", points[0]);
+    for p in &points[1..] {
+        let w = p["warnings"].as_array().unwrap();
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(w[0].as_str().unwrap().starts_with("run: `speed_m_per_s` = "), "{w:?}");
+    }
+    let want = "2 of 3 points have parameters outside their plausible ranges: run: `speed_m_per_s` in points 1, 2; the runs went on with them";
+    assert!(
+        doc["plausibility_warning"].as_str().unwrap().starts_with(want),
+        "{}",
+        doc["plausibility_warning"]
+    );
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(stderr.matches("warning: ").count(), 1, "{stderr}");
+    assert!(stderr.contains(&format!("warning: {want}")), "{stderr}");
+}

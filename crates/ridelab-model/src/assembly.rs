@@ -333,10 +333,9 @@ impl Assembly {
     /// or load, the field, the value, the range and why.
     pub fn implausible(&self) -> Vec<String> {
         let mut out: Vec<String> = self.bodies.iter().flat_map(BodyDef::implausible).collect();
-        out.extend(self
-            .connections
-            .iter()
-            .flat_map(|c| c.element.implausible(&format!("connection `{}`", c.name))));
+        out.extend(
+            self.connections.iter().flat_map(|c| c.element.implausible(&format!("connection `{}`", c.name))),
+        );
         for l in &self.loads {
             let place = format!("load `{}`", l.name);
             out.extend(crate::plausible::outside(RotatingEccentric::PLAUSIBLE, &l.eccentric, &place));

@@ -103,10 +103,11 @@ fn each_range_is_ordered_and_warns_only_outside() {
 fn a_body_mass_or_inertia_off_by_a_unit_warns_naming_the_body_and_field() {
     let cab = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/vehicles/cab_chassis.toml");
     let s = Scenario { vehicle: VehicleSource::File(cab), ..Default::default() };
-    let edits: Vec<Edit> = ["body.chassis.mass_kg=5.2e6", "body.cab.pitch_inertia_kg_m2=4.5e7", "body.seat.mass_kg=0.09"]
-        .iter()
-        .map(|e| e.parse().unwrap())
-        .collect();
+    let edits: Vec<Edit> =
+        ["body.chassis.mass_kg=5.2e6", "body.cab.pitch_inertia_kg_m2=4.5e7", "body.seat.mass_kg=0.09"]
+            .iter()
+            .map(|e| e.parse().unwrap())
+            .collect();
     let p = s.prepare_with_edits(&edits).unwrap();
     let want = [
         "body `seat`: `mass_kg` = 0.09 kg is outside the plausible range 1..100000 kg (",

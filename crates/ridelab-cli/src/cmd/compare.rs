@@ -109,6 +109,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         CompareHooks { on_done: Some(&on_done), cancel: Some(cancel), cancel_cause: Some("Ctrl-C (SIGINT)") };
     let report = compare_run::run(&pc, &hooks).map_err(lift_compare)?;
     bar.finish_and_clear();
+    for w in &report.warnings {
+        eprintln!("warning: {w}");
+    }
     for (k, c) in report.per_seed.iter().enumerate() {
         for (m, r) in &c.mounts {
             for w in &r.warnings {

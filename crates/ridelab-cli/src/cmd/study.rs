@@ -310,7 +310,7 @@ fn finish(study: &Study, report: &StudyReport, json: bool, out: Option<&Path>) -
     } else {
         print_human(report);
     }
-    if let Some(w) = &report.accuracy_warning {
+    for w in report.plausibility_warning.iter().chain(&report.accuracy_warning) {
         eprintln!("warning: {w}");
     }
     Ok(())

@@ -17,6 +17,7 @@ use crate::calibrate::{calibrate_scale, Calibration, CalibrationError, Calibrati
 use crate::compare::{compare, run_mount, run_mounts, CompareSpec, Comparison};
 use crate::scenario::{LoadReport, Prepared, Scenario, ScenarioError, TerrainReport};
 use crate::seeds::ResponseSpread;
+use ridelab_model::Assembly;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -167,6 +168,10 @@ pub struct CompareReport {
     /// Set when it was interrupted: the seeds that finished completely.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seeds_completed: Option<usize>,
+    /// Parameters outside their plausible ranges, the run options' and each
+    /// variant's ([`plausibility_warnings`]); the runs went on with them.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
     /// The request that made it.
     pub request: CompareRequest,
     /// Each variant's simulated operator judged (comfort, health, 2002/44/EC
@@ -222,6 +227,42 @@ pub struct PreparedComparison {
     pub baseline: String,
     /// The calibration to make.
     pub calibration: Option<CalibrationPlan>,
+    /// Parameters outside their plausible ranges ([`plausibility_warnings`]).
+    pub warnings: Vec<String>,
+}
+
+/// The warnings of a comparison's parameters outside their plausible
+/// ranges ([`ridelab_model::plausible`]): the run options' once
+/// ([`Scenario::implausible`]), then each variant's bodies, elements and
+/// loads ([`Assembly::implausible`]), a warning that holds for every
+/// variant once and one that holds for some prefixed with them
+/// (`` mounts `tri`, `pi`: ``), in the variants' order.
+pub fn plausibility_warnings(
+    scenario: &Scenario,
+    vehicle: &ridelab_model::VehicleFile,
+    label: &std::path::Path,
+    mounts: &[String],
+) -> Result<Vec<String>, ScenarioError> {
+    let mut warnings = scenario.implausible();
+    let mut by_warning: Vec<(String, Vec<&str>)> = Vec::new();
+    for m in mounts {
+        for w in Assembly::new(vehicle, Some(m), label)?.implausible() {
+            match by_warning.iter_mut().find(|(x, _)| *x == w) {
+                Some((_, ms)) => ms.push(m),
+                None => by_warning.push((w, vec![m])),
+            }
+        }
+    }
+    for (w, ms) in by_warning {
+        if ms.len() == mounts.len() {
+            warnings.push(w);
+        } else {
+            let names: Vec<String> = ms.iter().map(|m| format!("`{m}`")).collect();
+            let s = if ms.len() == 1 { "" } else { "s" };
+            warnings.push(format!("mount{s} {}: {w}", names.join(", ")));
+        }
+    }
+    Ok(warnings)
 }
 
 /// Checks a request: its scenario, the variants and baseline against the
@@ -263,6 +304,7 @@ pub fn prepare(request: &CompareRequest) -> Result<PreparedComparison, CompareRu
     }
     let scenario = Scenario { mount: Some(baseline.clone()), ..request.scenario.clone() };
     let prepared = scenario.prepare_loaded(vehicle.clone(), label)?;
+    let warnings = plausibility_warnings(&prepared.scenario, &vehicle, &prepared.label, &mounts)?;
     let calibration = match &request.calibration {
         CalibrationRequest::Off => None,
         CalibrationRequest::Target(t) => {
@@ -283,7 +325,7 @@ pub fn prepare(request: &CompareRequest) -> Result<PreparedComparison, CompareRu
         }
         CalibrationRequest::Published => None,
     };
-    Ok(PreparedComparison { request: request.clone(), prepared, mounts, baseline, calibration })
+    Ok(PreparedComparison { request: request.clone(), prepared, mounts, baseline, calibration, warnings })
 }
 
 /// Called as each variant of each seed finishes: `(variant, ok)`.
@@ -416,6 +458,7 @@ pub fn run(pc: &PreparedComparison, hooks: &CompareHooks<'_>) -> Result<CompareR
         wall_time_s: wall.elapsed().as_secs_f64(),
         interrupted_by: interrupted.then(|| hooks.cancel_cause.unwrap_or("cancelled").to_string()),
         seeds_completed: interrupted.then(|| per_seed.iter().filter(|c| c.complete).count()),
+        warnings: pc.warnings.clone(),
         request: request.clone(),
         per_seed,
         plan: pc.calibration.clone(),

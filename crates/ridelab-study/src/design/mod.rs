@@ -64,6 +64,12 @@ pub struct Point {
     /// before it was recorded.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub accuracy: BTreeMap<String, PointAccuracy>,
+    /// The point's parameters outside their plausible ranges
+    /// ([`crate::scenario::Prepared::warnings`], in a comparison study
+    /// [`crate::compare_run::plausibility_warnings`]); the run went on with
+    /// them. The study counts them ([`plausibility_warning`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
     /// `ok`, or the error that stopped the run.
     pub status: String,
 }
@@ -119,6 +125,7 @@ impl Point {
             compaction: BTreeMap::new(),
             drum_mode: None,
             accuracy: BTreeMap::new(),
+            warnings: Vec::new(),
             status: status.into(),
         }
     }
@@ -200,6 +207,7 @@ pub fn evaluate_with(
         parameters.iter().map(|(p, v)| Edit { path: p.clone(), value: v.clone() }).collect();
     let mut point = Point::pending(index, parameters, "ok");
     let run = base.prepare_with_edits(&edits).map_err(crate::simulate::SimulateError::from).and_then(|p| {
+        point.warnings = p.warnings.clone();
         let terrain = cache.profile(&p)?;
         crate::simulate::run_on(&p, terrain.as_deref(), None)
     });
@@ -251,6 +259,7 @@ pub fn evaluate_compare(
             keep_series: false,
         };
         let pc = compare_run::prepare(&request).map_err(|e| e.to_string())?;
+        point.warnings = pc.warnings.clone();
         compare_run::run(&pc, &CompareHooks::default()).map_err(|e| e.to_string())
     });
     match run {
@@ -650,6 +659,10 @@ pub struct StudyReport {
     /// ([`accuracy_warning`]), if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub accuracy_warning: Option<String>,
+    /// How many points have parameters outside their plausible ranges,
+    /// which and which fields ([`plausibility_warning`]), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plausibility_warning: Option<String>,
     /// Optimise: the outcome of the optimiser.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub optimiser: Option<String>,
@@ -751,6 +764,7 @@ pub fn summarise(
         note = Some("no feasible point".into());
     }
     let accuracy_warning = accuracy_warning(&points);
+    let plausibility_warning = plausibility_warning(&points);
     StudyReport {
         kind: f.study.kind,
         points,
@@ -760,6 +774,7 @@ pub fn summarise(
         indices,
         note,
         accuracy_warning,
+        plausibility_warning,
         optimiser,
         fit: None,
         study: f.clone(),
@@ -793,6 +808,44 @@ pub fn accuracy_warning(points: &[Point]) -> Option<String> {
         by.join(", "),
         if flagged.len() == 1 { "" } else { "s" },
         shown.join(", ")
+    ))
+}
+
+/// The warning over a study's points with parameters outside their
+/// plausible ranges ([`Point::warnings`]): how many points, and for each
+/// field (`` run: `speed_m_per_s` ``, `` body `cab`: `mass_kg` ``) the
+/// points it is outside in (the first 20); None where every point is
+/// plausible. One line for the study, however many points warn.
+pub fn plausibility_warning(points: &[Point]) -> Option<String> {
+    let mut fields: Vec<(String, Vec<usize>)> = Vec::new();
+    let mut warned = 0;
+    for p in points.iter().filter(|p| !p.warnings.is_empty()) {
+        warned += 1;
+        for w in &p.warnings {
+            // `PLACE: `FIELD` = VALUE ...` ([`ridelab_model::plausible::warning`]).
+            let key = w.find("` = ").map_or(w.as_str(), |i| &w[..=i]).to_string();
+            match fields.iter_mut().find(|(k, _)| *k == key) {
+                Some((_, idx)) if idx.last() != Some(&p.index) => idx.push(p.index),
+                Some(_) => {}
+                None => fields.push((key, vec![p.index])),
+            }
+        }
+    }
+    if warned == 0 {
+        return None;
+    }
+    let per_field: Vec<String> = fields
+        .iter()
+        .map(|(k, idx)| {
+            let shown: Vec<String> = idx.iter().take(20).map(usize::to_string).collect();
+            let more = if idx.len() > 20 { format!(" and {} more", idx.len() - 20) } else { String::new() };
+            format!("{k} in point{} {}{more}", if idx.len() == 1 { "" } else { "s" }, shown.join(", "))
+        })
+        .collect();
+    Some(format!(
+        "{warned} of {} points have parameters outside their plausible ranges: {}; the runs went on with them (each point's `warnings`)",
+        points.len(),
+        per_field.join("; ")
     ))
 }
 

@@ -427,7 +427,7 @@ pub fn write_report(r: &StudyReport, baseline: Option<&Point>, dir: &Path) -> Re
     if let Some(o) = &r.optimiser {
         paragraphs.push(format!("Optimiser: {o}."));
     }
-    if let Some(w) = &r.accuracy_warning {
+    for w in r.plausibility_warning.iter().chain(&r.accuracy_warning) {
         paragraphs.push(format!("Warning: {w}."));
     }
     let report = HtmlReport {
