@@ -157,6 +157,22 @@ pub fn start_up_s(weighting: Weighting) -> f64 {
     START_UP_DECAY.ln() / weighting.slowest_decay_per_s()
 }
 
+/// The start of the statistics window, s, of a record `record_s` long
+/// whose filter starts from rest at its first sample and settles in
+/// `start_up_s`: `stats_start_s`, or with `skip_start_up` the later of it
+/// and `start_up_s` where the record is more than twice that long (a
+/// shorter record keeps `stats_start_s`). The one rule of ISO 2631-1's
+/// statistics ([`evaluate_channel`], the weighting's [`start_up_s`]) and
+/// ISO 2631-5's ([`crate::iso2631_5::assess_shocks`], the spine filter's
+/// [`crate::iso2631_5::spine_start_up_s`]).
+pub fn statistics_start_s(stats_start_s: f64, skip_start_up: bool, start_up_s: f64, record_s: f64) -> f64 {
+    if skip_start_up && record_s > 2.0 * start_up_s {
+        stats_start_s.max(start_up_s)
+    } else {
+        stats_start_s
+    }
+}
+
 /// Weights the whole record (filters from rest at its first sample), then
 /// takes every statistic over samples with `t_k = k/fs ≥` the statistics
 /// start (both ends included): `stats_start_s`, or with
@@ -193,11 +209,7 @@ pub fn evaluate_channel(
     }
     let start_up = start_up_s(weighting);
     let record_s = samples.len() as f64 / sample_rate_hz;
-    let stats_start_s = if opts.skip_start_up && record_s > 2.0 * start_up {
-        opts.stats_start_s.max(start_up)
-    } else {
-        opts.stats_start_s
-    };
+    let stats_start_s = statistics_start_s(opts.stats_start_s, opts.skip_start_up, start_up, record_s);
     let k0 = first_sample_at(stats_start_s, sample_rate_hz);
     let weighted = match opts.realisation {
         Realisation::Exact => weight_exact(samples, sample_rate_hz, weighting)?,

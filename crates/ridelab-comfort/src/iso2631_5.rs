@@ -11,7 +11,13 @@
 //!   function passes 0 Hz with gain 1, so an offset would count as a shock).
 //! - The spine response `a_lz` is the seat's vertical acceleration through
 //!   [`spine_transfer`], realised exactly in the frequency domain
-//!   ([`ExactWeightingStream::with_response`]), from rest.
+//!   ([`ExactWeightingStream::with_response`]), from rest at the record's
+//!   first sample. Like ISO 2631-1's statistics, the peaks are taken after
+//!   the filter's start-up ([`spine_start_up_s`], 1.06 s) by default, so
+//!   that a record that starts mid-train (in a shock, or in the ringing of
+//!   one) does not count the filter's response to being switched on
+//!   ([`ShockOptions::skip_start_up`], the rule
+//!   [`crate::statistics_start_s`]).
 //! - Response peaks are the maxima of the positive runs of `a_lz` between zero
 //!   crossings; the runs cut by the record's start and end count too.
 //!
@@ -159,6 +165,14 @@ fn check_samples(a_z: &[f64], sample_rate_hz: f64) -> Result<(), ComfortError> {
 fn remove_mean(a_z: &[f64]) -> Vec<f64> {
     let mean = a_z.iter().sum::<f64>() / a_z.len() as f64;
     a_z.iter().map(|a| a - mean).collect()
+}
+
+/// The spine filter's start-up time, s: `ln(START_UP_DECAY) / σ_min`
+/// with σ_min its slowest pole decay (`ζ ω` of the 31 rad/s pole,
+/// 6.51/s): 1.06 s, after which the response to the record's start from
+/// rest has decayed 1000-fold ([`crate::evaluation::START_UP_DECAY`]).
+pub fn spine_start_up_s() -> f64 {
+    crate::evaluation::START_UP_DECAY.ln() / slowest_decay_per_s()
 }
 
 /// The spine response `a_lz` (m/s²) of the seat's vertical acceleration
@@ -387,11 +401,30 @@ pub struct ShockOptions {
     pub exposure_hours: f64,
     /// The working life of Annex C.
     pub working_life: WorkingLife,
+    /// The peaks are taken from samples with `t_k = k / fs ≥` this, s
+    /// (the filter still runs from the record's first sample). Default 0.
+    #[serde(default)]
+    pub stats_start_s: f64,
+    /// Start the peaks no earlier than the spine filter's start-up
+    /// [`spine_start_up_s`] (where the record is more than twice as long;
+    /// the rule of [`crate::statistics_start_s`]). Default true; false
+    /// takes `stats_start_s` as given.
+    #[serde(default = "yes")]
+    pub skip_start_up: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 impl Default for ShockOptions {
     fn default() -> Self {
-        Self { exposure_hours: 8.0, working_life: WorkingLife::default() }
+        Self {
+            exposure_hours: 8.0,
+            working_life: WorkingLife::default(),
+            stats_start_s: 0.0,
+            skip_start_up: true,
+        }
     }
 }
 
@@ -413,8 +446,14 @@ pub struct Scope {
 pub struct ShockAssessment {
     /// Sample rate, Hz.
     pub sample_rate_hz: f64,
-    /// Measured duration `t_m`, s.
+    /// Measured duration `t_m`, s: the statistics window's, from
+    /// `stats_start_s` to the record's end.
     pub measured_s: f64,
+    /// Start of the statistics window, s from the record's first sample
+    /// ([`ShockOptions::stats_start_s`], or after the spine filter's
+    /// start-up [`spine_start_up_s`]).
+    #[serde(default)]
+    pub stats_start_s: f64,
     /// Daily exposure `t_d`, h.
     pub exposure_hours: f64,
     /// Number of response peaks.
@@ -449,7 +488,10 @@ pub struct ShockAssessment {
 }
 
 /// Assesses the seat's vertical acceleration `a_z` (m/s², at
-/// `sample_rate_hz`) for repeated shocks.
+/// `sample_rate_hz`) for repeated shocks: the spine response of the whole
+/// record (from rest at its first sample, mean removed), its peaks from
+/// the statistics start on ([`ShockOptions::stats_start_s`],
+/// [`ShockOptions::skip_start_up`]), and the doses of that window.
 pub fn assess_shocks(
     a_z: &[f64],
     sample_rate_hz: f64,
@@ -458,15 +500,26 @@ pub fn assess_shocks(
     check_samples(a_z, sample_rate_hz)?;
     check("exposure_hours", opts.exposure_hours, f64::MIN_POSITIVE)?;
     opts.working_life.check()?;
-    let measured_s = a_z.len() as f64 / sample_rate_hz;
+    check("stats_start_s", opts.stats_start_s, 0.0)?;
+    let record_s = a_z.len() as f64 / sample_rate_hz;
+    let stats_start_s =
+        crate::statistics_start_s(opts.stats_start_s, opts.skip_start_up, spine_start_up_s(), record_s);
+    let k0 = crate::first_sample_at(stats_start_s, sample_rate_hz);
+    if k0 >= a_z.len() {
+        return Err(ComfortError::NoSamples(format!(
+            "ISO 2631-5: {} samples at {sample_rate_hz} Hz end before the statistics start at {stats_start_s} s",
+            a_z.len()
+        )));
+    }
+    let measured_s = (a_z.len() - k0) as f64 / sample_rate_hz;
     let a_lz = spine_response(a_z, sample_rate_hz)?;
-    let peaks = response_peaks(&a_lz);
+    let peaks = response_peaks(&a_lz[k0..]);
     let dz = acceleration_dose(&peaks);
     let dzd =
         daily_dose(&[DoseCondition { dz_m_per_s2: dz, measured_s, daily_s: opts.exposure_hours * 3600.0 }])?;
     let life = opts.working_life;
     let AnnexC { sd_mpa: sd, r_factor: r, probability: p } = annex_c(dzd, &life)?;
-    let scope = scope_of(a_z, sample_rate_hz)?;
+    let scope = scope_of(&a_z[k0..], sample_rate_hz)?;
     let mut warnings = Vec::new();
     let shocks = effective_shocks(&peaks);
     if measured_s < MIN_RECORD_S {
@@ -498,6 +551,7 @@ pub fn assess_shocks(
     Ok(ShockAssessment {
         sample_rate_hz,
         measured_s,
+        stats_start_s,
         exposure_hours: opts.exposure_hours,
         peaks: peaks.len(),
         effective_shocks: shocks,

@@ -39,8 +39,8 @@ pub mod weighting;
 
 pub use error::ComfortError;
 pub use evaluation::{
-    evaluate_channel, first_sample_at, start_up_s, ChannelEvaluation, EvaluationOptions, Realisation,
-    START_UP_DECAY,
+    evaluate_channel, first_sample_at, start_up_s, statistics_start_s, ChannelEvaluation, EvaluationOptions,
+    Realisation, START_UP_DECAY,
 };
 pub use filter_exact::{weight_exact, ExactWeightingStream};
 pub use filter_iir::{weight_iir, Biquad, IirWeightingFilter};

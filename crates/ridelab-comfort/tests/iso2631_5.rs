@@ -4,7 +4,8 @@
 
 use ridelab_comfort::iso2631_5::{
     acceleration_dose, assess_shocks, compressive_dose_mpa, daily_dose, effective_shocks, probability,
-    r_factor, response_peaks, spine_response, spine_transfer, DoseCondition, Sex, ShockOptions, WorkingLife,
+    r_factor, response_peaks, spine_response, spine_start_up_s, spine_transfer, DoseCondition, Sex,
+    ShockOptions, WorkingLife,
 };
 use ridelab_comfort::ComfortError;
 use std::f64::consts::PI;
@@ -135,7 +136,8 @@ fn a_steady_sine_has_the_dose_of_its_response_amplitude() {
         let (a, cycles) = (5.0, (60.0_f64 * f).max(200.0) as usize);
         let n = (cycles as f64 * fs / f).round() as usize;
         let x: Vec<f64> = (0..n).map(|k| a * (2.0 * PI * f * k as f64 / fs).sin()).collect();
-        let opts = ShockOptions { exposure_hours: 2.0, ..Default::default() };
+        // Over the whole record (the start-up kept), the closed form's.
+        let opts = ShockOptions { exposure_hours: 2.0, skip_start_up: false, ..Default::default() };
         let s = assess_shocks(&x, fs, &opts).unwrap();
         assert_eq!(s.peaks, cycles, "{f} Hz");
         let want = 1.07 * a * formula_1(f).0 * (cycles as f64).powf(1.0 / 6.0);
@@ -221,7 +223,7 @@ fn bad_input_is_refused_with_the_reason() {
 #[test]
 fn a_short_record_with_one_shock_is_flagged_as_not_representative() {
     let fs = 512.0;
-    let shock = |t: f64| if t < 0.05 { 40.0 * (PI * t / 0.05).sin() } else { 0.0 };
+    let shock = |t: f64| if (0.0..0.05).contains(&t) { 40.0 * (PI * t / 0.05).sin() } else { 0.0 };
     let x: Vec<f64> = (0..(0.5 * fs) as usize).map(|k| shock(k as f64 / fs - 0.1)).collect();
     let s = assess_shocks(&x, fs, &ShockOptions::default()).unwrap();
     assert!(!s.representative);
@@ -232,12 +234,13 @@ fn a_short_record_with_one_shock_is_flagged_as_not_representative() {
         "{:?}",
         s.warnings
     );
-    let x: Vec<f64> = (0..(600.0 * fs) as usize).map(|k| shock((k as f64 / fs) % 10.0 - 0.1)).collect();
+    // (Each shock 2 s into its 10 s, after the spine filter's 1.06 s start-up.)
+    let x: Vec<f64> = (0..(600.0 * fs) as usize).map(|k| shock((k as f64 / fs) % 10.0 - 2.0)).collect();
     let s = assess_shocks(&x, fs, &ShockOptions::default()).unwrap();
     assert!(s.representative && s.warnings.is_empty(), "{} {:?}", s.effective_shocks, s.warnings);
     // Each shock's response rings (the 4.9 Hz pole, damping 0.21): its
     // later positive half-cycles add to the count, the same for each shock.
-    let one: Vec<f64> = (0..(10.0 * fs) as usize).map(|k| shock(k as f64 / fs - 0.1)).collect();
+    let one: Vec<f64> = (0..(10.0 * fs) as usize).map(|k| shock(k as f64 / fs - 2.0)).collect();
     let each = assess_shocks(&one, fs, &ShockOptions::default()).unwrap().effective_shocks;
     assert!((1.0..1.5).contains(&each), "{each}");
     // (Not exactly: each record's own mean is removed first.)
@@ -377,10 +380,49 @@ fn the_spine_filter_matches_an_independent_integration_on_a_random_shock_train()
         peaks.push(run);
     }
     let dz_want = 1.07 * peaks.iter().map(|a| a.powi(6)).sum::<f64>().powf(1.0 / 6.0);
-    let s = assess_shocks(&x, fs, &ShockOptions::default()).unwrap();
+    // Over the whole record, as the oracle's (the start-up kept).
+    let whole = ShockOptions { skip_start_up: false, ..Default::default() };
+    let s = assess_shocks(&x, fs, &whole).unwrap();
     eprintln!("D_z {} vs {dz_want}; {} peaks vs {}", s.dz_m_per_s2, s.peaks, peaks.len());
     assert!((s.dz_m_per_s2 / dz_want - 1.0).abs() < 2e-3, "D_z {} vs {dz_want}", s.dz_m_per_s2);
     let big = |p: &[f64]| p.iter().filter(|&&a| a > 0.05 * scale).count();
     assert_eq!(big(&response_peaks(&got)), big(&peaks), "peaks above 5 % of the largest");
     assert!(peaks.len() > 40, "the train holds {} peaks", peaks.len());
+}
+
+/// A steady train of shocks gives the same D_z per shock whether or not
+/// its record starts mid-train. The spine filter starts from rest at the
+/// record's first sample: a record that starts on a shock's crest (the
+/// seat's acceleration steps from rest to 40 m/s^2) holds the filter's
+/// response to being switched on, which a record that began 10 s earlier
+/// does not. ISO 2631-5's statistics skip the spine filter's start-up
+/// ([`spine_start_up_s`]) by default, as ISO 2631-1's skip the weighting's
+/// (one rule, [`ridelab_comfort::statistics_start_s`]): the two records'
+/// windows over the same shocks then have the same peaks and D_z to 1e-5,
+/// where the record's dose from its first sample differs from the steady
+/// one by the start-up (measured: 6.5e-7 against 9.1e-4).
+#[test]
+fn a_steady_train_of_shocks_has_one_dose_per_shock_wherever_the_record_starts() {
+    let fs = 256.0;
+    let shock = |t: f64| if t < 0.2 { 40.0 * (PI * t / 0.2).sin() } else { 0.0 };
+    // One shock a second (256 samples, whole periods: the two records have
+    // one mean), 1 g of gravity on the seat. `mid` starts on a crest, 0.1 s
+    // into a shock; `early` holds 10 s more of the same train before it.
+    let train = |start_s: f64, periods: usize| -> Vec<f64> {
+        (0..periods * 256).map(|k| 9.80665 + shock((k as f64 / fs + start_s + 0.1).rem_euclid(1.0))).collect()
+    };
+    let (mid, early) = (train(0.0, 119), train(-10.0, 129));
+    let start_up = spine_start_up_s();
+    let opts = ShockOptions::default();
+    let b = assess_shocks(&mid, fs, &opts).unwrap();
+    let a = assess_shocks(&early, fs, &ShockOptions { stats_start_s: 10.0 + start_up, ..opts }).unwrap();
+    assert!((b.stats_start_s - start_up).abs() < 1.0 / fs, "{}", b.stats_start_s);
+    assert_eq!((a.peaks, a.measured_s), (b.peaks, b.measured_s));
+    assert!((b.dz_m_per_s2 / a.dz_m_per_s2 - 1.0).abs() < 1e-5, "D_z {} vs {}", b.dz_m_per_s2, a.dz_m_per_s2);
+    // From the record's first sample (the start-up kept) the same shocks
+    // read another dose than the steady train's.
+    let keep = ShockOptions { skip_start_up: false, ..opts };
+    let b = assess_shocks(&mid, fs, &keep).unwrap();
+    let a = assess_shocks(&early, fs, &ShockOptions { stats_start_s: 10.0, ..keep }).unwrap();
+    assert!((b.dz_m_per_s2 / a.dz_m_per_s2 - 1.0).abs() > 1e-4, "D_z {} vs {}", b.dz_m_per_s2, a.dz_m_per_s2);
 }

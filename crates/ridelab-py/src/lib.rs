@@ -465,9 +465,14 @@ fn evaluate(py: Python<'_>, request: &str, data: &[u8]) -> PyResult<String> {
                 )
                 .into());
             };
-            let k0 = ridelab_comfort::first_sample_at(opts.stats_start_s, fs).min(n);
-            let samples = &values[k * n + k0..(k + 1) * n];
-            let shock = ShockOptions { exposure_hours: hours, working_life };
+            let samples = &values[k * n..(k + 1) * n];
+            // The statistics start as ISO 2631-1's do: the caller's, or after the spine filter's start-up.
+            let shock = ShockOptions {
+                exposure_hours: hours,
+                working_life,
+                stats_start_s: opts.stats_start_s,
+                skip_start_up: opts.skip_start_up,
+            };
             let s = py
                 .detach(|| assess_shocks(samples, fs, &shock))
                 .map_err(|e| Failure::Input(format!("iso2631_5: {}", chain(&e))))?;

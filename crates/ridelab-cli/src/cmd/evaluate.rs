@@ -112,13 +112,17 @@ impl ShockArgs {
 pub fn assess_seat_shocks(
     file: &std::path::Path,
     m: &Measurement,
-    stats_start_s: f64,
+    window: &EvaluationOptions,
     opts: &ShockOptions,
 ) -> Result<Option<ShockAssessment>, MeasurementError> {
     let Some((name, samples)) = m.seat_z() else { return Ok(None) };
-    let k0 = ridelab_comfort::first_sample_at(stats_start_s, m.sample_rate_hz).min(samples.len());
-    assess_shocks(&samples[k0..], m.sample_rate_hz, opts).map(Some).map_err(|source| {
-        MeasurementError::Channel { file: file.to_path_buf(), name: name.to_string(), source }
+    // The statistics start as ISO 2631-1's do: the user's, or after the spine filter's start-up.
+    let opts =
+        ShockOptions { stats_start_s: window.stats_start_s, skip_start_up: window.skip_start_up, ..*opts };
+    assess_shocks(samples, m.sample_rate_hz, &opts).map(Some).map_err(|source| MeasurementError::Channel {
+        file: file.to_path_buf(),
+        name: name.to_string(),
+        source,
     })
 }
 
@@ -180,7 +184,7 @@ pub fn prepare(args: &Args) -> anyhow::Result<(Plan, Option<ShockOptions>)> {
                     "option --iso2631-5: map the seat's vertical channel, e.g. --channel az=seat:z"
                 );
             }
-            Some(ShockOptions { exposure_hours: args.exposure_hours, working_life })
+            Some(ShockOptions { exposure_hours: args.exposure_hours, working_life, ..Default::default() })
         }
         None => None,
     };
@@ -269,7 +273,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let (Plan { realisation, read, maps, options }, shocks) = prepare(&args)?;
     let m = evaluate_file(&args.file, &read, &maps, &options)?;
     let iso2631_5 = match shocks {
-        Some(opts) => assess_seat_shocks(&args.file, &m, options.stats_start_s, &opts)?,
+        Some(opts) => assess_seat_shocks(&args.file, &m, &options, &opts)?,
         None => None,
     };
     let seat_transmission = m.seat_transmission().transpose().map_err(|source| {

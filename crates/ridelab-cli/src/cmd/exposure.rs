@@ -137,8 +137,8 @@ fn operations(args: &Args) -> anyhow::Result<(Vec<Operation>, ShockConditions)> 
             ))
         })?;
         if let Some(working_life) = working_life {
-            let opts = ShockOptions { exposure_hours: hours, working_life };
-            let s = assess_seat_shocks(&file, &m, plan.options.stats_start_s, &opts)?.ok_or_else(|| {
+            let opts = ShockOptions { exposure_hours: hours, working_life, ..Default::default() };
+            let s = assess_seat_shocks(&file, &m, &plan.options, &opts)?.ok_or_else(|| {
                 super::UsageError(format!(
                     "operation `{name}` ({}): option --iso2631-5 needs a channel mapped to seat:z in every file",
                     file.display()
