@@ -193,3 +193,30 @@ fn bad_input_names_the_file_the_key_and_the_reason() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A day file's simulated operation carries its run's plausibility
+/// warnings (they reached only `simulate`): on stderr and in the day's
+/// `warnings`, naming the operation and the field.
+#[test]
+fn a_day_files_implausible_simulated_operation_warns_naming_it_and_the_field() {
+    let dir = scratch("day-plausible");
+    let vehicle = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/vehicles/cab_chassis.toml");
+    std::fs::write(
+        dir.join("day.toml"),
+        format!(
+            "[[operation]]\nname = \"travel\"\nhours = 2.0\nseat = {{ z = \"seat_heave\" }}\n\
+             [operation.simulate]\nvehicle = {{ file = '{}' }}\nduration_s = 3.0\nsettle_s = 1.0\nspeed_m_per_s = 1000.0\naccuracy_check = \"off\"\n",
+            vehicle.display()
+        ),
+    )
+    .unwrap();
+    let o = ridelab(&dir, &["exposure", "--day", "day.toml", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let want = "operation `travel`: run: `speed_m_per_s` = 1000 m/s is outside the plausible range 0..70 m/s (";
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains(&format!("warning: {want}")), "{stderr}");
+    let day: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let w: Vec<&str> = day["warnings"].as_array().unwrap().iter().map(|w| w.as_str().unwrap()).collect();
+    assert!(w.iter().any(|w| w.starts_with(want)), "{w:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -67,9 +67,12 @@ fn evaluate_reports_iso_2631_5_with_the_working_life_given() {
     let largest = num(&s["largest_peak_m_per_s2"]);
     assert!(largest > 9.80665 && largest < 4.0 * 9.80665, "largest peak {largest}");
     assert!(dz > 1.07 * largest * 15f64.powf(1.0 / 6.0) * 0.9, "D_z {dz}");
-    // Formula 4 for 4 h from a 60 s record.
+    // Formula 4 for 4 h from a 60 s record, its window after the spine
+    // filter's 1.06 s start-up (as ISO 2631-1's statistics skip the weighting's).
+    let (t0, t_m) = (num(&s["stats_start_s"]), num(&s["measured_s"]));
+    assert!((t0 - 1.0604).abs() < 1e-3 && (t_m - (60.0 - t0)).abs() < 0.01, "{t0} {t_m}");
     let dzd = num(&s["dzd_m_per_s2"]);
-    assert!((dzd / (dz * (4.0 * 3600.0 / 60.0f64).powf(1.0 / 6.0)) - 1.0).abs() < 1e-9);
+    assert!((dzd / (dz * (4.0 * 3600.0 / t_m).powf(1.0 / 6.0)) - 1.0).abs() < 1e-9);
     // Annex C re-computed: b = 25, n = 30, N = 200, S_stat 0.25 MPa.
     for (sex, m_z, slope, alpha, beta) in
         [("male", 0.029, 0.052, 1.613, 2.799), ("female", 0.025, 0.039, 0.959, 3.709)]

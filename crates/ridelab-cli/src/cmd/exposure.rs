@@ -94,7 +94,8 @@ fn lift_day(e: DayError) -> anyhow::Error {
 type ShockConditions = Vec<(String, DoseCondition)>;
 
 /// The operations of the day, and with --iso2631-5 each one's shock dose.
-fn operations(args: &Args) -> anyhow::Result<(Vec<Operation>, ShockConditions)> {
+/// The third: the warnings of a day file's simulated runs.
+fn operations(args: &Args) -> anyhow::Result<(Vec<Operation>, ShockConditions, Vec<String>)> {
     if let Some(path) = &args.day {
         let text = std::fs::read_to_string(path)
             .map_err(|e| super::UsageError(format!("--day {}: cannot read: {e}", path.display())))?;
@@ -102,10 +103,13 @@ fn operations(args: &Args) -> anyhow::Result<(Vec<Operation>, ShockConditions)> 
         let base = path.parent().unwrap_or(Path::new("."));
         // Progress on stderr, only on a terminal: simulated operations take a while.
         let bar = super::long_run::progress_bar(day.operation.len() as u64, 0, "operations");
-        let ops =
-            day.operations_with_progress(&path.display().to_string(), base, |k| bar.set_position(k as u64));
+        let mut warnings = Vec::new();
+        let ops = day.operations_with_progress(&path.display().to_string(), base, |k, w| {
+            bar.set_position(k as u64);
+            warnings.extend_from_slice(w);
+        });
         bar.finish_and_clear();
-        return Ok((ops.map_err(lift_day)?, Vec::new()));
+        return Ok((ops.map_err(lift_day)?, Vec::new(), warnings));
     }
     let plan = args.measurement.plan()?;
     let working_life = args.shocks.working_life()?;
@@ -158,14 +162,16 @@ fn operations(args: &Args) -> anyhow::Result<(Vec<Operation>, ShockConditions)> 
     if let Some(m) = plan.maps.iter().find(|m| !used.contains(&m.name)) {
         crate::usage!("option --channel: column `{}` is in none of the operations' files", m.name);
     }
-    Ok((ops, shocks))
+    Ok((ops, shocks, Vec::new()))
 }
 
 /// Runs `ridelab exposure`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     prepare(&args)?;
-    let (ops, shocks) = operations(&args)?;
+    let (ops, shocks, run_warnings) = operations(&args)?;
     let mut day = daily_exposure(&ops).map_err(|e| super::UsageError(e.to_string()))?;
+    // A simulated operation's run warnings (implausible parameters, accuracy) first.
+    day.warnings.splice(0..0, run_warnings);
     if let Some(life) = args.shocks.working_life()? {
         day.iso2631_5 = Some(daily_shock_dose(&shocks, &life).map_err(|e| super::UsageError(e.to_string()))?);
     }

@@ -121,16 +121,20 @@ impl DayFile {
     /// The day's operations, each measured file evaluated and each run
     /// made; relative paths are relative to `base_dir`.
     pub fn operations(&self, label: &str, base_dir: &Path) -> Result<Vec<Operation>, DayError> {
-        self.operations_with_progress(label, base_dir, |_| {})
+        self.operations_with_progress(label, base_dir, |_, _| {})
     }
 
-    /// [`DayFile::operations`], calling `done(k)` after the `k`-th
-    /// operation (1-based) is evaluated, for a progress display.
+    /// [`DayFile::operations`], calling `done(k, warnings)` after the
+    /// `k`-th operation (1-based) is evaluated, for a progress display and
+    /// its warnings: a simulated operation's run's
+    /// ([`crate::run_report::RunReport::warnings`], its parameters outside
+    /// their plausible ranges, and the solver's), each starting with
+    /// `` operation `NAME`: ``.
     pub fn operations_with_progress(
         &self,
         label: &str,
         base_dir: &Path,
-        mut done: impl FnMut(usize),
+        mut done: impl FnMut(usize, &[String]),
     ) -> Result<Vec<Operation>, DayError> {
         if self.operation.is_empty() {
             return Err(DayError {
@@ -142,15 +146,19 @@ impl DayFile {
         }
         let mut out = Vec::with_capacity(self.operation.len());
         for (i, o) in self.operation.iter().enumerate() {
-            out.push(o.evaluate(label, i, base_dir)?);
-            done(i + 1);
+            let (op, warnings) = o.evaluate(label, i, base_dir)?;
+            let warnings: Vec<String> =
+                warnings.iter().map(|w| format!("operation `{}`: {w}", o.name)).collect();
+            out.push(op);
+            done(i + 1, &warnings);
         }
         Ok(out)
     }
 }
 
 impl DayOperation {
-    fn evaluate(&self, label: &str, i: usize, base_dir: &Path) -> Result<Operation, DayError> {
+    /// The operation, and a simulated one's run's warnings.
+    fn evaluate(&self, label: &str, i: usize, base_dir: &Path) -> Result<(Operation, Vec<String>), DayError> {
         let err = |key: &str, reason: String, input: bool| DayError {
             file: label.into(),
             field: format!("operation[{i}]{}{key}", if key.is_empty() { "" } else { "." }),
@@ -164,7 +172,7 @@ impl DayOperation {
             (Some(_), Some(_)) | (None, None) => {
                 Err(err("", "give either `file` (a measurement) or `simulate` (a run request)".into(), true))
             }
-            (Some(file), None) => self.measured(&base_dir.join(file), &err),
+            (Some(file), None) => Ok((self.measured(&base_dir.join(file), &err)?, Vec::new())),
             (None, Some(s)) => self.simulated(s, base_dir, &err),
         }
     }
@@ -231,7 +239,7 @@ impl DayOperation {
         s: &Scenario,
         base_dir: &Path,
         err: &dyn Fn(&str, String, bool) -> DayError,
-    ) -> Result<Operation, DayError> {
+    ) -> Result<(Operation, Vec<String>), DayError> {
         let mut s = s.clone();
         if let VehicleSource::File(p) = &s.vehicle {
             s.vehicle = VehicleSource::File(base_dir.join(p));
@@ -292,7 +300,8 @@ impl DayOperation {
             crest[j] = r.crest_factor.unwrap_or(0.0);
             sufficient &= r.basic_method_sufficient.unwrap_or(true);
         }
-        Ok(Operation {
+        let warnings = report.warnings.iter().chain(&report.solver.warnings).cloned().collect();
+        let op = Operation {
             name: self.name.clone(),
             hours: self.hours,
             a_w_m_per_s2: a_w,
@@ -300,6 +309,7 @@ impl DayOperation {
             measured_s: s.duration_s - s.settle_s,
             crest_factor: crest,
             basic_method_sufficient: sufficient,
-        })
+        };
+        Ok((op, warnings))
     }
 }
