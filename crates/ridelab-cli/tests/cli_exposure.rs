@@ -212,7 +212,8 @@ fn a_day_files_implausible_simulated_operation_warns_naming_it_and_the_field() {
     .unwrap();
     let o = ridelab(&dir, &["exposure", "--day", "day.toml", "--json"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let want = "operation `travel`: run: `speed_m_per_s` = 1000 m/s is outside the plausible range 0..70 m/s (";
+    let want =
+        "operation `travel`: run: `speed_m_per_s` = 1000 m/s is outside the plausible range 0..70 m/s (";
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(stderr.contains(&format!("warning: {want}")), "{stderr}");
     let day: Value = serde_json::from_slice(&o.stdout).unwrap();

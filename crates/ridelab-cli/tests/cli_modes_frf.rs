@@ -93,3 +93,29 @@ fn frf_writes_a_csv_with_units_and_plots() {
     assert!(!dir.join("frf.csv.partial").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `modes` and `frf` warn of a vehicle's parameters outside their
+/// plausible ranges as a run does (they reached only `simulate`): a
+/// chassis of 5200 t typed as kg names the body, the field and the range.
+#[test]
+fn modes_and_frf_warn_of_an_implausible_body_mass() {
+    let dir = std::env::temp_dir().join(format!("ridelab-modes-plausible-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cab =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/vehicles/cab_chassis.toml");
+    let text = std::fs::read_to_string(cab).unwrap();
+    assert!(text.contains("mass_kg = 5200.0"));
+    let file = dir.join("heavy.toml");
+    std::fs::write(&file, text.replace("mass_kg = 5200.0", "mass_kg = 5.2e9")).unwrap();
+    let file = file.display().to_string();
+    let want =
+        "warning: body `chassis`: `mass_kg` = 5200000000 kg is outside the plausible range 1..100000 kg (";
+    let out = dir.join("frf").display().to_string();
+    for args in [vec!["modes", "--vehicle", &file, "--json"], vec!["frf", "--vehicle", &file, "--out", &out]]
+    {
+        let o = ridelab(&args);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success() && stderr.contains(want), "{}: {stderr}", args[0]);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

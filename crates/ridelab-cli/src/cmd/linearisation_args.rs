@@ -33,10 +33,15 @@ pub struct LinearisationArgs {
 }
 
 impl LinearisationArgs {
-    /// Loads the vehicle and assembles the chosen mount (input errors, exit code 2).
+    /// Loads the vehicle and assembles the chosen mount (input errors, exit
+    /// code 2); its parameters outside their plausible ranges warn on stderr
+    /// ([`Assembly::implausible`]), as a run's do.
     pub fn assemble(&self) -> anyhow::Result<(VehicleFile, Assembly)> {
         let (vehicle, label) = self.vehicle.load()?;
         let asm = Assembly::new(&vehicle, self.mount.as_deref(), &label)?;
+        for w in asm.implausible() {
+            eprintln!("warning: {w}");
+        }
         Ok((vehicle, asm))
     }
 
