@@ -163,3 +163,18 @@ fn compare_without_mounts_or_with_a_bad_baseline_says_why() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("`stiff`") && err.contains("rubber, soft, hydraulic"), "{err}");
 }
+
+/// `simulate --method spectral` carries the plausibility warnings the
+/// time-domain run gives (it had none): on stderr and in `--json`'s
+/// `warnings`, naming the field.
+#[test]
+fn the_spectral_method_warns_of_an_implausible_speed() {
+    let args =
+        ["simulate", "--vehicle", &example("cab_chassis.toml"), "--method", "spectral", "--speed", "1000"];
+    let o = ridelab(&[&args[..], &["--json"]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let want = "run: `speed_m_per_s` = 1000 m/s is outside the plausible range 0..70 m/s (";
+    assert!(String::from_utf8_lossy(&o.stderr).contains(&format!("warning: {want}")));
+    let doc: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(doc["warnings"][0].as_str().unwrap().starts_with(want), "{}", doc["warnings"]);
+}

@@ -61,6 +61,9 @@ fn run_spectral(args: &Args, prepared: &Prepared) -> anyhow::Result<()> {
     let asm = &prepared.assembly;
     let (lin, lin_text) = super::linearise_at::choose(args.velocity_rms, args.linearise_at.as_deref(), asm)?;
     let r = ridelab_study::spectral::spectral_report(prepared, &lin, &lin_text)?;
+    for w in &r.warnings {
+        eprintln!("warning: {w}");
+    }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&r)?);
         return Ok(());

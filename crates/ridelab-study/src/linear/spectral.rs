@@ -93,6 +93,10 @@ pub struct SpectralReport {
     pub method: String,
     /// Wall time, s (not reproducible).
     pub wall_time_s: f64,
+    /// Parameters outside their plausible ranges
+    /// ([`crate::scenario::Prepared::warnings`]); the method went on with them.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 /// The `config` block of a spectral summary.
@@ -143,6 +147,7 @@ pub fn spectral_report(
         responses: r.responses,
         method: r.method.into(),
         wall_time_s: wall.elapsed().as_secs_f64(),
+        warnings: prepared.warnings.clone(),
     })
 }
 
