@@ -105,3 +105,20 @@ fn seat_test_text_and_simulate_with_a_seat_variant() {
     assert!(lo < 0.0 && hi > 0.0 && lo < hi);
     assert!((stops["stroke_used_fraction"].as_f64().unwrap() - (hi - lo) / 0.1).abs() < 1e-12, "{stops}");
 }
+
+/// The seat rig warns of its parameters outside their plausible ranges as
+/// a run does (it had no such check): a test mass of 75 g (kg typed as t)
+/// names the rig's body, the field and the range.
+#[test]
+fn seat_test_warns_of_an_implausible_test_mass() {
+    let args = ["seat-test", "--seat", "suspension", "--duration", "20", "--runs", "1", "--no-damping-test"];
+    let (stdout, stderr, code) = ridelab(&[&args[..], &["--test-mass", "0.075", "--json"]].concat());
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let want = "body `mass`: `mass_kg` = 0.075 kg is outside the plausible range 1..100000 kg (";
+    assert!(v["warnings"][0].as_str().unwrap().starts_with(want), "{}", v["warnings"]);
+    // The text report lists its warnings.
+    let (stdout, _, code) = ridelab(&[&args[..], &["--test-mass", "0.075"]].concat());
+    assert_eq!(code, 0);
+    assert!(stdout.contains(&format!("  warning: {want}")), "{stdout}");
+}

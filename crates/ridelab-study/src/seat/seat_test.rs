@@ -479,7 +479,8 @@ pub fn seat_test(request: &SeatTestRequest) -> Result<SeatTestReport, SeatTestEr
     let mean = factors.iter().sum::<f64>() / factors.len() as f64;
     let (lo, hi) = factors.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
     let spread = if mean > 0.0 { (hi - lo) / mean } else { 0.0 };
-    let mut warnings = Vec::new();
+    // The rig's parameters outside their plausible ranges (the seat's element, the test mass).
+    let mut warnings = asm.implausible();
     if spread > RUNS_AGREEMENT {
         warnings.push(format!(
             "the {} runs' SEAT spread by {:.1} % (ISO 10326-1 asks for 5 %): lengthen --duration",
