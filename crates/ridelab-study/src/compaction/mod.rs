@@ -434,7 +434,7 @@ impl<'a> CompactionMeter<'a> {
         let (amplitude_harmonics, _) = self.compression.finish().map_err(signal)?;
         let amplitude = amplitude_harmonics.iter().find(|h| h.order == 1.0).map_or(0.0, |h| h.amplitude);
         let medians: [Option<f64>; MAX_PERIOD as usize] =
-            std::array::from_fn(|i| (section.changes[i].len() > 0).then(|| section.changes[i].median()));
+            std::array::from_fn(|i| (!section.changes[i].is_empty()).then(|| section.changes[i].median()));
         let PeriodTest { period, change } = period_of_changes(&medians, section.spread.std_dev());
         let mode = DrumMode::named(&DrumObservation {
             soil_can_lift: lift != 0,
