@@ -209,6 +209,12 @@ const CASES: &[Case] = &[
     // Verdicts (issue 31): one rule for the daily exposure, the one `simulate` has.
     Case { name: "evaluate_exposure_too_long", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--exposure-hours", "30"], code: 2, line: "option --exposure-hours: must be in (0, 24] h, got 30" },
     Case { name: "exposure_operation_too_long", args: &["exposure", "--operation", "a=signal.csv:30", "--channel", "az=seat:z"], code: 2, line: "option --operation `a=signal.csv:30`: must be in (0, 24] h, got 30" },
+
+    // File readers, second audit (docs/bad-input.md, "File readers").
+    Case { name: "study_endless_file", args: &["study", "/dev/zero"], code: 2, line: "/dev/zero: cannot read the study file: larger than 16 MiB; a study file is a few kB of TOML" },
+    Case { name: "exposure_day_endless_file", args: &["exposure", "--day", "/dev/zero"], code: 2, line: "--day /dev/zero: cannot read: larger than 16 MiB; a day file is a few kB of TOML" },
+    Case { name: "signal_overflow_after_unit", args: &["evaluate", "signal_overflow.csv", "--channel", "az=seat:z"], code: 2, line: "signal_overflow.csv: row 3, column `az [g]`: `1e308` is not a finite number once converted to m/s^2 (x 9.80665)" },
+    Case { name: "evaluate_rate_too_high_for_exact", args: &["evaluate", "signal_10mhz.csv", "--channel", "az=seat:z"], code: 2, line: "signal_10mhz.csv: channel `az`: sample rate 10000000 Hz is too high for the exact realisation of weighting Wk: its kernel would hold 268435456 samples (the limit, 16777216, is reached above 719377 Hz); check the time column's unit, or give --realisation iir" },
 ];
 
 /// The data folder copied to a fresh scratch directory, removed on drop.

@@ -431,6 +431,9 @@ pub fn read_csv(path: &Path, opts: &ReadOptions) -> Result<CsvSignals, CsvError>
         ))));
     }
     let bytes = std::fs::read(path).map_err(io)?;
+    if let Some(text) = utf16_text(&bytes) {
+        return parse_csv(&text, path, opts);
+    }
     let text = match String::from_utf8(bytes) {
         Ok(t) => t,
         Err(e) => {
@@ -444,6 +447,35 @@ pub fn read_csv(path: &Path, opts: &ReadOptions) -> Result<CsvSignals, CsvError>
         }
     };
     parse_csv(&text, path, opts)
+}
+
+/// The text of a file that starts with a UTF-16 byte-order mark (`FF FE`
+/// little-endian, `FE FF` big-endian, as spreadsheets on Windows save
+/// "Unicode text"), or None for any other file. A file is read as UTF-16
+/// only where it decodes whole (an even byte count, no unpaired surrogate)
+/// to text mostly of ASCII, as a table of numbers is: other bytes that
+/// happen to start with a mark are left to the UTF-8 reader's checks.
+fn utf16_text(bytes: &[u8]) -> Option<String> {
+    let little = match bytes {
+        [0xFF, 0xFE, ..] => true,
+        [0xFE, 0xFF, ..] => false,
+        _ => return None,
+    };
+    let body = &bytes[2..];
+    if body.len() % 2 == 1 {
+        return None;
+    }
+    let units = body.chunks_exact(2).map(|p| {
+        let pair = [p[0], p[1]];
+        if little {
+            u16::from_le_bytes(pair)
+        } else {
+            u16::from_be_bytes(pair)
+        }
+    });
+    let text: String = char::decode_utf16(units).collect::<Result<_, _>>().ok()?;
+    let ascii = text.chars().filter(char::is_ascii).count();
+    (10 * ascii >= 9 * text.chars().count()).then_some(text)
 }
 
 fn check_rate(opts: &ReadOptions) -> Result<(), CsvError> {
@@ -464,6 +496,19 @@ pub fn parse_csv(text: &str, path: &Path, opts: &ReadOptions) -> Result<CsvSigna
     let file = path.to_path_buf();
     check_rate(opts)?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    // A CR alone ends a line too (old Mac and some loggers' files): made a
+    // LF, byte for byte, so offsets and rows stay those of the file.
+    let lf_text;
+    let text = if text.as_bytes().windows(2).any(|w| w[0] == b'\r' && w[1] != b'\n') || text.ends_with('\r') {
+        let b = text.as_bytes();
+        lf_text = text
+            .char_indices()
+            .map(|(i, c)| if c == '\r' && b.get(i + 1) != Some(&b'\n') { '\n' } else { c })
+            .collect::<String>();
+        lf_text.as_str()
+    } else {
+        text
+    };
     // Lines to detect from: after --skip-rows, comments and blank lines dropped.
     let mut offsets = Vec::new();
     let mut start = 0usize;
@@ -709,11 +754,27 @@ pub fn parse_csv(text: &str, path: &Path, opts: &ReadOptions) -> Result<CsvSigna
                 },
             })
         };
+        // A number the unit's factor takes out of range (`1e308` g) is
+        // refused here, at its row, not later as an infinite sample.
+        let converted = |c: usize, factor: f64, unit: &str| -> Result<f64, CsvError> {
+            let v = cell(c)? * factor;
+            if v.is_finite() {
+                return Ok(v);
+            }
+            Err(CsvError::NotNumeric {
+                file: file.clone(),
+                row,
+                column: header[c].escape_debug().to_string(),
+                value: rec[c].escape_debug().to_string(),
+                hint: format!(" once converted to {unit} (x {factor})"),
+            })
+        };
         if let Some(c) = time_col {
-            times.push((row, cell(c)? * time_factor));
+            times.push((row, converted(c, time_factor, "s")?));
         }
         for (k, &c) in wanted.iter().enumerate() {
-            channels[k].push(cell(c)? * factors[k]);
+            let unit = if units[k] == "rad/s^2" { "rad/s^2" } else { "m/s^2" };
+            channels[k].push(converted(c, factors[k], unit)?);
         }
     }
     if channels[0].len() < 2 {
@@ -1097,5 +1158,59 @@ mod tests {
         assert!(e.contains("no time column") && e.contains("columns: x, az"), "{e}");
         let e = read("t [h],az\n0,1\n1,2\n", &ReadOptions::default()).unwrap_err().to_string();
         assert!(e.contains("no time column"), "{e}");
+    }
+
+    /// A file saved as UTF-16 (with its byte-order mark, either order) is
+    /// read as the same text: it was refused as "stream did not contain
+    /// valid UTF-8", naming no encoding.
+    #[test]
+    fn utf16_files_read_as_their_text() {
+        let text = "\u{feff}t,az [m/s\u{b2}]\n0,0.5\n0.001,0.25\n0.002,-0.5\n";
+        let dir = std::env::temp_dir().join(format!("ridelab-utf16-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for (name, bytes) in [
+            ("le.csv", text.encode_utf16().flat_map(u16::to_le_bytes).collect::<Vec<u8>>()),
+            ("be.csv", text.encode_utf16().flat_map(u16::to_be_bytes).collect()),
+        ] {
+            let p = dir.join(name);
+            std::fs::write(&p, bytes).unwrap();
+            let s = read_csv(&p, &ReadOptions::default()).unwrap();
+            assert_eq!(
+                (s.headers.clone(), s.channels.clone()),
+                (vec!["az [m/s\u{b2}]".to_string()], vec![vec![0.5, 0.25, -0.5]]),
+                "{name}"
+            );
+        }
+        // Bytes that start with a mark but are no UTF-16 text are refused as before.
+        let p = dir.join("garbage.csv");
+        std::fs::write(&p, [0xFF, 0xFE, 0x00, 0x41, 0x80, 0x0A, 0xC3, 0x28, 0x0A, 0x01]).unwrap();
+        let e = read_csv(&p, &ReadOptions::default()).unwrap_err().to_string();
+        assert!(e.ends_with("stream did not contain valid UTF-8"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// Lines ended by a CR alone are lines, with their rows: such a file
+    /// was "empty (need a header row and at least two data rows)".
+    #[test]
+    fn cr_only_line_ends_are_line_ends() {
+        let s = read("t,az\r0,1\r0.01,2\r0.02,3\r", &ReadOptions::default()).unwrap();
+        assert_eq!(s.channels, vec![vec![1.0, 2.0, 3.0]]);
+        let e = read("t,az\r0,1\r0.01,2\r0.02,x\r", &ReadOptions::default()).unwrap_err();
+        assert!(matches!(e, CsvError::NotNumeric { row: 4, .. }), "{e}");
+    }
+
+    /// A finite number that its unit's factor makes infinite (`1e308` g,
+    /// `1e307` min) is refused at its row and column: it was an infinite
+    /// sample reported by index ("sample 5 is not finite"), or a time that
+    /// "does not increase" at the wrong row.
+    #[test]
+    fn a_number_out_of_range_once_converted_names_its_row() {
+        let e = read("t,az [g]\n0,1\n0.01,1e308\n0.02,3\n", &ReadOptions::default()).unwrap_err();
+        assert_eq!(e.to_string(), "m.csv: row 3, column `az [g]`: `1e308` is not a finite number once converted to m/s^2 (x 9.80665)");
+        let e = read("t [min],az\n1e307,1\n1.1e307,2\n1.2e307,3\n", &ReadOptions::default()).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "m.csv: row 2, column `t [min]`: `1e307` is not a finite number once converted to s (x 60)"
+        );
     }
 }

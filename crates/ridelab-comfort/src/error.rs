@@ -27,6 +27,24 @@ pub enum ComfortError {
         /// The lowest sample rate accepted, Hz.
         minimum_hz: f64,
     },
+    /// The sample rate is so high that the exact realisation's kernel,
+    /// which spans the weighting's memory at that rate, would not fit the
+    /// bound [`crate::filter_exact::MAX_EXACT_FFT_LEN`].
+    #[error(
+        "sample rate {sample_rate_hz} Hz is too high for the exact realisation of weighting {weighting}: its kernel would hold {kernel} samples (the limit, {limit}, is reached above {maximum_hz:.0} Hz); check the time column's unit, or give --realisation iir"
+    )]
+    SampleRateTooHigh {
+        /// The weighting asked for.
+        weighting: Weighting,
+        /// The sample rate given, Hz.
+        sample_rate_hz: f64,
+        /// The kernel length it would need, samples.
+        kernel: u64,
+        /// The largest kernel made, samples.
+        limit: u64,
+        /// The highest sample rate within the limit, Hz.
+        maximum_hz: f64,
+    },
     /// A weighting name that is none of Wk, Wd, Wf, Wc, We, Wj, Wb, Wm, band.
     #[error("unknown weighting `{0}` (expected one of Wk, Wd, Wf, Wc, We, Wj, Wb, Wm, band)")]
     UnknownWeighting(String),

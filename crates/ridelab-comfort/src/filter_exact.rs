@@ -23,6 +23,32 @@ use realfft::RealFftPlanner;
 
 use crate::{ComfortError, Weighting};
 
+/// The longest FFT (samples) of an exact realisation: 2^24, a kernel
+/// and buffers of some 0.5 GB. Its length is twice the weighting's
+/// history at the sample rate (the slowest pole's decay to 1e-9), so the
+/// bound is a highest sample rate: about 719 kHz for Wk, 144 kHz for Wf.
+/// Above it the memory grew without a word (10 MHz took 17 GB for Wf).
+pub const MAX_EXACT_FFT_LEN: u64 = 1 << 24;
+
+/// The factor the history decays by: the slowest pole's `exp(-decay t)` to 1e-9.
+const HISTORY_DECAY: f64 = 1e9;
+
+/// The history (samples) an exact realisation keeps at `sample_rate_hz`
+/// for a response whose slowest pole decays at `decay` (1/s).
+fn history_len(sample_rate_hz: f64, decay: f64) -> usize {
+    ((sample_rate_hz * HISTORY_DECAY.ln() / decay).ceil() as usize).max(1)
+}
+
+/// The FFT length of that realisation (as u64, saturating: it is checked
+/// against [`MAX_EXACT_FFT_LEN`] before anything is allocated).
+fn fft_len(sample_rate_hz: f64, decay: f64) -> u64 {
+    (history_len(sample_rate_hz, decay) as u64)
+        .saturating_mul(2)
+        .max(4096)
+        .checked_next_power_of_two()
+        .unwrap_or(u64::MAX)
+}
+
 /// Weights `samples` (taken at `sample_rate_hz`, Hz) with the exact analog weighting.
 /// The same as pushing the record through an [`ExactWeightingStream`].
 pub fn weight_exact(
@@ -84,6 +110,17 @@ impl ExactWeightingStream {
     /// bit for bit.
     pub fn new(sample_rate_hz: f64, weighting: Weighting) -> Result<Self, ComfortError> {
         weighting.check_sample_rate(sample_rate_hz)?;
+        let decay = weighting.slowest_decay_per_s();
+        let kernel = fft_len(sample_rate_hz, decay);
+        if kernel > MAX_EXACT_FFT_LEN {
+            return Err(ComfortError::SampleRateTooHigh {
+                weighting,
+                sample_rate_hz,
+                kernel,
+                limit: MAX_EXACT_FFT_LEN,
+                maximum_hz: (MAX_EXACT_FFT_LEN / 2) as f64 * decay / HISTORY_DECAY.ln(),
+            });
+        }
         Ok(Self::from_realisation(Realisation::of(sample_rate_hz, weighting)))
     }
 
@@ -188,7 +225,7 @@ impl Realisation {
     /// The module's method for `response(f)` whose slowest pole decays at
     /// `slowest_decay_per_s` (1/s).
     fn new(sample_rate_hz: f64, slowest_decay_per_s: f64, response: impl Fn(f64) -> Complex64) -> Self {
-        let tail = ((sample_rate_hz * (1e9f64).ln() / slowest_decay_per_s).ceil() as usize).max(1);
+        let tail = history_len(sample_rate_hz, slowest_decay_per_s);
         let m = (2 * tail).max(4096).next_power_of_two();
         let df = sample_rate_hz / m as f64;
         let kernel: Vec<Complex64> = (0..=m / 2)
@@ -229,6 +266,19 @@ impl Realisation {
 
 #[cfg(test)]
 mod tests {
+    /// A sample rate whose realisation would exceed the FFT bound is
+    /// refused before anything is allocated (10 MHz took 17 GB for Wf and
+    /// did not end); the highest rate the error names is within the bound.
+    #[test]
+    fn a_sample_rate_too_high_for_the_exact_kernel_is_refused() {
+        let e = super::ExactWeightingStream::new(1e7, Weighting::Wf).err().expect("refused");
+        let ComfortError::SampleRateTooHigh { maximum_hz, kernel, limit, .. } = e else { panic!("{e}") };
+        assert!(kernel > limit && limit == super::MAX_EXACT_FFT_LEN, "{kernel} {limit}");
+        let decay = Weighting::Wf.slowest_decay_per_s();
+        assert!(super::fft_len(maximum_hz * (1.0 - 1e-9), decay) <= limit);
+        assert!(super::fft_len(maximum_hz * 1.01, decay) > limit);
+    }
+
     use super::*;
 
     /// A stream on the shared realisation (the second `new` of a weighting

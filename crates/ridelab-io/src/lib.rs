@@ -10,6 +10,10 @@
 //! [`journal`]: the one kind of file ridelab appends to instead (a study's
 //! `points.jsonl`): whole lines, each in one write, and a torn
 //! last line cut off on resume.
+//!
+//! [`read_text`]: the one way ridelab reads a small text input (a study
+//! file, a day file, a run's summary): at most a bound of bytes, so an
+//! endless input such as `/dev/zero` is refused instead of filling memory.
 #![deny(missing_docs)]
 
 pub mod journal;
@@ -55,6 +59,41 @@ fn without_temp_path(e: io::Error) -> io::Error {
     match text.split_once(" at path \"") {
         Some((cause, _)) => io::Error::new(e.kind(), cause.to_string()),
         None => e,
+    }
+}
+
+/// The most ridelab reads of a small text input with [`read_text`]
+/// (16 MiB, as for a vehicle file; these files are a few kB).
+pub const MAX_INPUT_TEXT_BYTES: u64 = 16 << 20;
+
+/// Reads the UTF-8 text of `path`, at most `max_bytes` of it: a larger
+/// file, or an endless one (`/dev/zero`, a pipe that never closes its
+/// end), is refused with an error saying so once `max_bytes + 1` bytes are
+/// read, instead of being read into memory without bound. `what` says what
+/// the file should hold (`a study file is a few kB of TOML`), for that
+/// error. Text that is not UTF-8 is an [`io::ErrorKind::InvalidData`] error
+/// naming the offset of the first bad byte.
+pub fn read_text(path: &Path, max_bytes: u64, what: &str) -> io::Result<String> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?.take(max_bytes + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(io::Error::other(format!("larger than {}; {what}", size_text(max_bytes))));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        io::Error::new(
+            io::ErrorKind::InvalidData,
+            format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()),
+        )
+    })
+}
+
+/// A byte count as MiB where it is a whole number of them, else in bytes.
+fn size_text(bytes: u64) -> String {
+    if bytes >= 1 << 20 && bytes % (1 << 20) == 0 {
+        format!("{} MiB", bytes >> 20)
+    } else {
+        format!("{bytes} bytes")
     }
 }
 
@@ -114,5 +153,25 @@ mod tests {
         assert!(!e.to_string().contains("partial"), "{e}");
         assert_eq!(entries(&d), Vec::<String>::new());
         let _ = std::fs::remove_dir_all(&d);
+    }
+
+    /// An endless input is refused after the bound, not read into memory
+    /// without end; a file within the bound is read whole; bad UTF-8 names
+    /// its offset.
+    #[test]
+    fn read_text_is_bounded() {
+        let e = read_text(Path::new("/dev/zero"), 1 << 20, "a study file is a few kB of TOML").unwrap_err();
+        assert_eq!(e.to_string(), "larger than 1 MiB; a study file is a few kB of TOML");
+        let d = scratch("read_text");
+        let p = d.join("a.toml");
+        std::fs::write(&p, "x = 1\n").unwrap();
+        assert_eq!(read_text(&p, 6, "").unwrap(), "x = 1\n");
+        assert_eq!(read_text(&p, 5, "small").unwrap_err().to_string(), "larger than 5 bytes; small");
+        std::fs::write(&p, b"ab\xffc").unwrap();
+        let e = read_text(&p, 100, "").unwrap_err();
+        assert_eq!(
+            (e.kind(), e.to_string()),
+            (io::ErrorKind::InvalidData, "not UTF-8 text (invalid byte at offset 2)".into())
+        );
     }
 }

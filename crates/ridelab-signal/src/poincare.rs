@@ -52,7 +52,8 @@ pub fn period_of_changes(medians: &[Option<f64>; MAX_PERIOD as usize], spread: f
         Some(m) if spread > 0.0 => m / spread,
         _ => 0.0,
     };
-    let period = (1..=MAX_PERIOD).find(|p| medians[*p as usize - 1].is_some_and(|m| m <= PERIOD_BOUND * spread));
+    let period =
+        (1..=MAX_PERIOD).find(|p| medians[*p as usize - 1].is_some_and(|m| m <= PERIOD_BOUND * spread));
     PeriodTest { period, change: [rel(medians[0]), rel(medians[1]), rel(medians[3])] }
 }
 

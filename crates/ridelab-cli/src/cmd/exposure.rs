@@ -96,7 +96,8 @@ type ShockConditions = Vec<(String, DoseCondition)>;
 /// The operations of the day, and with --iso2631-5 each one's shock dose.
 fn operations(args: &Args) -> anyhow::Result<(Vec<Operation>, ShockConditions)> {
     if let Some(path) = &args.day {
-        let text = std::fs::read_to_string(path)
+        let what = "a day file is a few kB of TOML";
+        let text = ridelab_io::read_text(path, ridelab_io::MAX_INPUT_TEXT_BYTES, what)
             .map_err(|e| super::UsageError(format!("--day {}: cannot read: {e}", path.display())))?;
         let day = DayFile::from_toml_str(&text, path).map_err(lift_day)?;
         let base = path.parent().unwrap_or(Path::new("."));

@@ -43,7 +43,8 @@ fn summary_path(path: &Path) -> PathBuf {
 pub fn read(path: &Path, asm: &Assembly) -> anyhow::Result<Linearisations> {
     let file = summary_path(path);
     let shown = file.display();
-    let text = match std::fs::read_to_string(&file) {
+    let what = "a run's summary is a few kB of JSON";
+    let text = match ridelab_io::read_text(&file, ridelab_io::MAX_INPUT_TEXT_BYTES, what) {
         Ok(t) => t,
         Err(e) => crate::usage!("--linearise-at {shown}: cannot read: {e}"),
     };

@@ -99,7 +99,8 @@ fn parse_shard(s: &str) -> Result<(usize, usize), String> {
 
 /// Reads and checks a study file (bad input: exit code 2).
 fn load(path: &Path) -> anyhow::Result<Study> {
-    let text = match std::fs::read_to_string(path) {
+    let what = "a study file is a few kB of TOML";
+    let text = match ridelab_io::read_text(path, ridelab_io::MAX_INPUT_TEXT_BYTES, what) {
         Ok(t) => t,
         Err(e) => crate::usage!("{}: cannot read the study file: {e}", path.display()),
     };

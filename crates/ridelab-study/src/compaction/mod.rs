@@ -55,8 +55,8 @@ use ridelab_signal::compaction::{
     ammann_soil_stiffness, CompactionValues, DrumObservation, HarmonicStream, HARMONIC_ORDERS,
 };
 use ridelab_signal::poincare::{
-    catmull_rom4, period_of_changes, FastPart, MedianSketch, PeriodTest, RunningSpread, MAX_PERIOD, MEDIAN_EXACT_VALUES,
-    MEDIAN_MAX_BUCKETS,
+    catmull_rom4, period_of_changes, FastPart, MedianSketch, PeriodTest, RunningSpread, MAX_PERIOD,
+    MEDIAN_EXACT_VALUES, MEDIAN_MAX_BUCKETS,
 };
 use ridelab_terrain::Profile;
 use serde::{Deserialize, Serialize};
@@ -593,8 +593,8 @@ mod streaming_tests {
             })
             .collect::<std::collections::BTreeMap<_, _>>();
         let contact_fraction = by_element.values().sum::<f64>() / by_element.len() as f64;
-        let tension_fraction =
-            (0..m.soil.len()).filter(|i| tension & (1 << i) != 0).map(share).sum::<f64>() / m.soil.len() as f64;
+        let tension_fraction = (0..m.soil.len()).filter(|i| tension & (1 << i) != 0).map(share).sum::<f64>()
+            / m.soil.len() as f64;
         let some_lifted = k.unloaded.iter().filter(|u| **u & lift != 0).count();
         let one_lifted = k.unloaded.iter().filter(|u| (**u & lift).count_ones() == 1).count();
         let mut tension_cycles = 0;
