@@ -271,7 +271,7 @@ mod tests {
     /// did not end); the highest rate the error names is within the bound.
     #[test]
     fn a_sample_rate_too_high_for_the_exact_kernel_is_refused() {
-        let e = super::ExactWeightingStream::new(1e7, Weighting::Wf).err().expect("refused");
+        let Err(e) = super::ExactWeightingStream::new(1e7, Weighting::Wf) else { panic!("not refused") };
         let ComfortError::SampleRateTooHigh { maximum_hz, kernel, limit, .. } = e else { panic!("{e}") };
         assert!(kernel > limit && limit == super::MAX_EXACT_FFT_LEN, "{kernel} {limit}");
         let decay = Weighting::Wf.slowest_decay_per_s();
