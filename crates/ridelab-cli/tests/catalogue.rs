@@ -215,6 +215,9 @@ const CASES: &[Case] = &[
     Case { name: "exposure_day_endless_file", args: &["exposure", "--day", "/dev/zero"], code: 2, line: "--day /dev/zero: cannot read: larger than 16 MiB; a day file is a few kB of TOML" },
     Case { name: "signal_overflow_after_unit", args: &["evaluate", "signal_overflow.csv", "--channel", "az=seat:z"], code: 2, line: "signal_overflow.csv: row 3, column `az [g]`: `1e308` is not a finite number once converted to m/s^2 (x 9.80665)" },
     Case { name: "evaluate_rate_too_high_for_exact", args: &["evaluate", "signal_10mhz.csv", "--channel", "az=seat:z"], code: 2, line: "signal_10mhz.csv: channel `az`: sample rate 10000000 Hz is too high for the exact realisation of weighting Wk: its kernel would hold 268435456 samples (the limit, 16777216, is reached above 719377 Hz); check the time column's unit, or give --realisation iir" },
+    // File readers and study files (second audit)
+    Case { name: "signal_sample_too_large", args: &["evaluate", "signal_too_large.csv", "--channel", "az=seat:z"], code: 2, line: "signal_too_large.csv: row 3, column `az`: `1e200` is 1e200 m/s^2, beyond the 1e70 m/s^2 the statistics can hold (the VDV sums fourth powers); check the column's unit" },
+    Case { name: "study_grid_too_large", args: &["study", "study_grid_too_large.toml"], code: 2, line: "study_grid_too_large.toml: parameter: the grid of the parameters' `values` has 10000000000000000 points; a study runs at most 1000000 (split it, or sample the ranges)" },
 ];
 
 /// The data folder copied to a fresh scratch directory, removed on drop.

@@ -232,6 +232,11 @@ fn find_column(name: &str, columns: &[Column<'_>]) -> Lookup {
     Lookup::Unknown
 }
 
+/// The largest acceleration sample the reader takes, m/s^2 or rad/s^2: its
+/// fourth power summed over a billion samples (the VDV) stays finite. A
+/// larger one is a wrong unit or a corrupt cell.
+pub const MAX_SAMPLE_MAGNITUDE: f64 = 1e70;
+
 /// Why a file could not be read. Rows are 1-based file lines.
 #[derive(Debug, thiserror::Error)]
 pub enum CsvError {
@@ -284,6 +289,23 @@ pub enum CsvError {
         value: String,
         /// A suggestion, with its leading separator, or empty.
         hint: String,
+    },
+    /// A sample too large for the statistics: its fourth power (the VDV's),
+    /// summed over a long record, would overflow.
+    #[error("{file}: row {row}, column `{column}`: `{value}` is {converted:e} {unit}, beyond the {MAX_SAMPLE_MAGNITUDE:e} {unit} the statistics can hold (the VDV sums fourth powers); check the column's unit")]
+    TooLarge {
+        /// File.
+        file: PathBuf,
+        /// Row.
+        row: u64,
+        /// Column name (control characters escaped).
+        column: String,
+        /// Cell text (control characters escaped, as shown to the user).
+        value: String,
+        /// The value in SI units.
+        converted: f64,
+        /// The SI unit, m/s^2 or rad/s^2.
+        unit: &'static str,
     },
     /// A unit is not one the reader converts.
     #[error(
@@ -774,7 +796,18 @@ pub fn parse_csv(text: &str, path: &Path, opts: &ReadOptions) -> Result<CsvSigna
         }
         for (k, &c) in wanted.iter().enumerate() {
             let unit = if units[k] == "rad/s^2" { "rad/s^2" } else { "m/s^2" };
-            channels[k].push(converted(c, factors[k], unit)?);
+            let v = converted(c, factors[k], unit)?;
+            if v.abs() > MAX_SAMPLE_MAGNITUDE {
+                return Err(CsvError::TooLarge {
+                    file: file.clone(),
+                    row,
+                    column: header[c].escape_debug().to_string(),
+                    value: rec[c].escape_debug().to_string(),
+                    converted: v,
+                    unit,
+                });
+            }
+            channels[k].push(v);
         }
     }
     if channels[0].len() < 2 {
@@ -1207,6 +1240,13 @@ mod tests {
     fn a_number_out_of_range_once_converted_names_its_row() {
         let e = read("t,az [g]\n0,1\n0.01,1e308\n0.02,3\n", &ReadOptions::default()).unwrap_err();
         assert_eq!(e.to_string(), "m.csv: row 3, column `az [g]`: `1e308` is not a finite number once converted to m/s^2 (x 9.80665)");
+        // Finite but beyond what the VDV's fourth powers can sum: refused at its row.
+        let big = "t,az\n0,0\n0.01,1e200\n0.02,0\n";
+        let e = read(big, &ReadOptions::default()).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "m.csv: row 3, column `az`: `1e200` is 1e200 m/s^2, beyond the 1e70 m/s^2 the statistics can hold (the VDV sums fourth powers); check the column's unit"
+        );
         let e = read("t [min],az\n1e307,1\n1.1e307,2\n1.2e307,3\n", &ReadOptions::default()).unwrap_err();
         assert_eq!(
             e.to_string(),

@@ -52,7 +52,8 @@ fn study_of(portable: &str) -> Result<Arc<Study>, Failure> {
 fn study_open(source: &str, is_path: bool, base_dir: &str) -> PyResult<(String, String)> {
     let (file, label) = if is_path {
         let path = Path::new(source);
-        let text = std::fs::read_to_string(path)
+        let what = "a study file is a few kB of TOML";
+        let text = ridelab_io::read_text(path, ridelab_io::MAX_INPUT_TEXT_BYTES, what)
             .map_err(|e| Failure::Input(format!("study {}: cannot read: {e}", path.display())))?;
         (StudyFile::from_toml_str(&text, path).map_err(study_failure)?, path.display().to_string())
     } else {

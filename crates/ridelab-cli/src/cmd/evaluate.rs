@@ -420,7 +420,8 @@ fn render(report: &EvaluationReport, realisation: &str) -> anyhow::Result<String
 /// A sample rate to 6 significant digits (a rate from a time column is
 /// rarely a round number in binary).
 fn sample_rate_text(fs: f64) -> String {
-    let digits = 6 - 1 - fs.abs().log10().floor().max(0.0) as usize;
+    // Six significant digits; none after the point from 100 kHz on.
+    let digits = 5usize.saturating_sub(fs.abs().log10().floor().max(0.0) as usize);
     let t = format!("{fs:.digits$}");
     if t.contains('.') {
         t.trim_end_matches('0').trim_end_matches('.').to_string()
@@ -517,5 +518,20 @@ fn emit(text: &str) -> anyhow::Result<()> {
     match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
         other => Ok(other?),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sample_rate_text;
+
+    /// Six significant digits, trailing zeros dropped, and no panic however
+    /// high the rate (it underflowed from 1 MHz on).
+    #[test]
+    fn sample_rate_text_keeps_six_digits_at_any_rate() {
+        assert_eq!(sample_rate_text(512.0), "512");
+        assert_eq!(sample_rate_text(1000.0 / 3.0), "333.333");
+        assert_eq!(sample_rate_text(2.0e6), "2000000");
+        assert_eq!(sample_rate_text(1.0e12), "1000000000000");
     }
 }

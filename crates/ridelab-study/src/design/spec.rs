@@ -466,13 +466,111 @@ impl StudyFile {
         if let Some(0) = self.study.samples {
             return bad("study.samples".into(), "must be at least 1".into());
         }
+        if let Some(b) = self.study.bootstrap.filter(|b| *b < 2) {
+            return bad(
+                "study.bootstrap".into(),
+                format!("must be at least 2 (the indices' spread needs two resamples or more), got {b}"),
+            );
+        }
+        self.check_size(grid, sampling).map_err(|(key, reason)| SpecError { file: file.into(), key, reason })
+    }
+
+    /// The design's size: at most [`MAX_DESIGN_POINTS`] points, and no more
+    /// parameters than the Sobol sequence has dimensions for
+    /// ([`MAX_SOBOL_DIMENSIONS`]; Saltelli's design takes two per parameter).
+    fn check_size(&self, grid: bool, sampling: Sampling) -> Result<(), (String, String)> {
+        let d = self.parameter.len();
+        let kind = self.study.kind;
+        let dims = match (kind, sampling) {
+            (StudyKind::Sensitivity, _) => 2 * d,
+            (StudyKind::Sweep, Sampling::Sobol) => d,
+            _ => 0,
+        };
+        if dims > MAX_SOBOL_DIMENSIONS {
+            return Err((
+                "parameter".into(),
+                format!(
+                    "{d} parameters need {dims} dimensions of the Sobol sequence, which has {MAX_SOBOL_DIMENSIONS}"
+                ),
+            ));
+        }
+        let points: f64 = if grid {
+            self.parameter.iter().map(|p| p.values.as_ref().map_or(1.0, |v| v.len() as f64)).product()
+        } else {
+            let n = self.study.samples.unwrap_or(0) as f64;
+            if kind == StudyKind::Sensitivity {
+                n * (d as f64 + 2.0)
+            } else {
+                n
+            }
+        };
+        if points > MAX_DESIGN_POINTS as f64 {
+            let (key, what) = if grid {
+                ("parameter", "the grid of the parameters' `values`")
+            } else {
+                ("study.samples", "the design")
+            };
+            return Err((
+                key.into(),
+                format!("{what} has {points:.0} points; a study runs at most {MAX_DESIGN_POINTS} (split it, or sample the ranges)"),
+            ));
+        }
         Ok(())
     }
 }
 
+/// The most points a study's design may have (a run of a few seconds each
+/// is days of work on a workstation; more is taken for a mistake).
+pub const MAX_DESIGN_POINTS: usize = 1_000_000;
+
+/// Dimensions of the scrambled Sobol sequence (`sobol_burley`).
+pub const MAX_SOBOL_DIMENSIONS: usize = 256;
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A study file that would hang or panic is refused up front, naming the
+    /// key: a grid of 10^16 points, more parameters than the Sobol
+    /// sequence's dimensions, a bootstrap of fewer than two resamples.
+    #[test]
+    fn a_design_too_large_or_a_bootstrap_too_small_is_refused() {
+        let grid: String = (0..8)
+            .map(|k| {
+                let values: Vec<String> = (0..100).map(|i| format!("{}.0", 1 + i + k)).collect();
+                format!("[[parameter]]\npath = \"run.speed_m_per_s\"\nvalues = [{}]\n", values.join(", "))
+            })
+            .collect();
+        let head = "[study]\nkind = \"sweep\"\nvehicle = \"v.toml\"\n";
+        let obj = "[[objective]]\nresponse = \"seat_heave\"\nmetric = \"weighted_rms\"\n";
+        let read = |t: String| {
+            StudyFile::from_toml_str(&t, Path::new("s.toml")).and_then(|f| f.check("s.toml").map(|_| f))
+        };
+        let e = read(format!("{head}{grid}{obj}")).unwrap_err();
+        assert_eq!(e.key, "parameter");
+        assert!(
+            e.reason.starts_with("the grid of the parameters' `values` has 10000000000000000 points"),
+            "{}",
+            e.reason
+        );
+        let ranges: String = (0..129)
+            .map(|_| "[[parameter]]\npath = \"run.speed_m_per_s\"\nrange = [0.5, 1.5]\n".to_string())
+            .collect();
+        let sens =
+            format!("[study]\nkind = \"sensitivity\"\nvehicle = \"v.toml\"\nsamples = 4\n{ranges}{obj}");
+        let e = read(sens.clone()).unwrap_err();
+        assert_eq!(
+            (e.key.as_str(), e.reason.as_str()),
+            ("parameter", "129 parameters need 258 dimensions of the Sobol sequence, which has 256")
+        );
+        let one = "[[parameter]]\npath = \"run.speed_m_per_s\"\nrange = [0.5, 1.5]\n";
+        let boot = format!(
+            "[study]\nkind = \"sensitivity\"\nvehicle = \"v.toml\"\nsamples = 4\nbootstrap = 0\n{one}{obj}"
+        );
+        let e = read(boot).unwrap_err();
+        assert_eq!(e.key, "study.bootstrap");
+        assert!(e.reason.contains("got 0"), "{}", e.reason);
+    }
 
     /// The US spellings `optimize`, `minimize` and `maximize` read as the
     /// British ones: the same study file, field for field.
