@@ -110,6 +110,9 @@ struct NormalSums {
     phi: Vec<f64>,
     /// Samples summed.
     n: usize,
+    /// Whether `gu` is summed here (false: a stream of the same sample
+    /// times sums it, [`HarmonicStream::finish_with_gram_of`]).
+    gram: bool,
 }
 
 impl NormalSums {
@@ -117,7 +120,16 @@ impl NormalSums {
         let m = 1 + 2 * orders.len();
         let omega: Vec<f64> = orders.iter().map(|h| 2.0 * PI * h * f_hz / fs).collect();
         let step = omega.iter().map(|w| w.sin_cos()).collect();
-        Self { omega, step, gu: vec![0.0; m * m], bu: vec![0.0; m], xx: 0.0, phi: vec![0.0; m], n: 0 }
+        Self {
+            omega,
+            step,
+            gu: vec![0.0; m * m],
+            bu: vec![0.0; m],
+            xx: 0.0,
+            phi: vec![0.0; m],
+            n: 0,
+            gram: true,
+        }
     }
 
     fn push(&mut self, xk: f64) {
@@ -137,8 +149,10 @@ impl NormalSums {
         }
         for (r, &pr) in self.phi.iter().enumerate() {
             self.bu[r] += pr * xk;
-            for (g, &pc) in self.gu[r * m + r..(r + 1) * m].iter_mut().zip(&self.phi[r..]) {
-                *g += pr * pc;
+            if self.gram {
+                for (g, &pc) in self.gu[r * m + r..(r + 1) * m].iter_mut().zip(&self.phi[r..]) {
+                    *g += pr * pc;
+                }
             }
         }
         self.n += 1;
@@ -246,9 +260,28 @@ impl HarmonicStream {
         }
     }
 
+    /// A stream of a second signal sampled at the same times as another,
+    /// whose basis's Gram matrix `ΦᵀΦ` (which depends on the sample times
+    /// alone) it does not sum: finish it with
+    /// [`HarmonicStream::finish_with_gram_of`] the other stream. Its fit is
+    /// the same, bit for bit, for about half the work of a stream.
+    pub fn new_sharing_gram(fs: f64, f_hz: f64) -> Self {
+        let mut s = Self::new(fs, f_hz);
+        s.sums.gram = false;
+        s
+    }
+
     /// The components and the sub-harmonic periods fitted, as
-    /// [`harmonics`] gives them for the samples taken (and its errors).
+    /// [`harmonics`] gives them for the samples taken (and its errors). A
+    /// stream made by [`HarmonicStream::new_sharing_gram`] is refused: it
+    /// needs the Gram matrix of [`HarmonicStream::finish_with_gram_of`].
     pub fn finish(&self) -> Result<(Vec<Harmonic>, usize), SignalError> {
+        self.finish_with_gram_of(self)
+    }
+
+    /// [`HarmonicStream::finish`] with the Gram matrix summed by `gram`, a
+    /// stream of the same sample times (itself, where it sums its own).
+    pub fn finish_with_gram_of(&self, gram: &HarmonicStream) -> Result<(Vec<Harmonic>, usize), SignalError> {
         let len = self.sums.n;
         if !(self.fs.is_finite() && self.fs > 0.0) {
             return Err(SignalError::BadSampleRate(self.fs));
@@ -258,7 +291,25 @@ impl HarmonicStream {
         }
         check_options(self.fs, self.f_hz)?;
         let (n, periods) = check_length(len, self.fs, self.f_hz)?;
-        let sums = if n == len {
+        let same_times = gram.sums.gram && gram.sums.n == len && gram.fs == self.fs && gram.f_hz == self.f_hz;
+        if !same_times {
+            return Err(SignalError::BadOption {
+                option: "gram",
+                reason: "the Gram matrix must come from a stream of the same sample times that sums it"
+                    .into(),
+            });
+        }
+        let mut sums = self.sums_at(n).clone();
+        if !sums.gram {
+            sums.gu.clone_from(&gram.sums_at(n).gu);
+        }
+        Ok((sums.solve(self.f_hz, &HARMONIC_ORDERS).0, periods))
+    }
+
+    /// The sums over the first `n` samples: the current ones, or those kept
+    /// at a whole number of sub-harmonic periods.
+    fn sums_at(&self, n: usize) -> &NormalSums {
+        if n == self.sums.n {
             &self.sums
         } else {
             self.at_periods
@@ -266,8 +317,7 @@ impl HarmonicStream {
                 .rev()
                 .find(|s| s.n == n)
                 .expect("the sums at the record's whole periods are kept")
-        };
-        Ok((sums.solve(self.f_hz, &HARMONIC_ORDERS).0, periods))
+        }
     }
 
     /// CMV, RMV and the harmonics of the samples taken, as
@@ -715,5 +765,36 @@ mod streaming_tests {
         let mut bad = HarmonicStream::new(fs, f);
         x.iter().chain(&[f64::NAN]).for_each(|v| bad.push(*v));
         assert!(matches!(bad.finish(), Err(SignalError::NonFinite { index: 4000, .. })));
+    }
+
+    /// A stream that shares another's Gram matrix fits its own signal as a
+    /// stream of its own does, bit for bit, at every length; alone, or with
+    /// a stream of other sample times, it is refused.
+    #[test]
+    fn a_stream_sharing_the_gram_matrix_fits_as_its_own() {
+        let (fs, f) = (512.0, 31.7);
+        let signal = |k: usize, a: f64| {
+            let t = k as f64 / fs;
+            a * (2.0 * PI * f * t).sin() + 3.0 * (PI * f * t + 1.0).cos() + 0.01 * k as f64
+        };
+        let (mut first, mut own, mut shared) =
+            (HarmonicStream::new(fs, f), HarmonicStream::new(fs, f), HarmonicStream::new_sharing_gram(fs, f));
+        for k in 0..3000 {
+            first.push(signal(k, 40.0));
+            own.push(signal(k, -7.0));
+            shared.push(signal(k, -7.0));
+            match (own.finish(), shared.finish_with_gram_of(&first)) {
+                (Ok(a), Ok(b)) => assert_eq!(a, b, "{} samples", k + 1),
+                (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+                (a, b) => panic!("{} samples: {a:?} vs {b:?}", k + 1),
+            }
+        }
+        assert!(matches!(shared.finish(), Err(SignalError::BadOption { option: "gram", .. })));
+        let mut other = HarmonicStream::new(fs, f);
+        other.push(1.0);
+        assert!(matches!(
+            shared.finish_with_gram_of(&other),
+            Err(SignalError::BadOption { option: "gram", .. })
+        ));
     }
 }

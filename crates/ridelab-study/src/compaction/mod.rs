@@ -356,7 +356,8 @@ impl<'a> CompactionMeter<'a> {
             drum_mass_kg,
             sample_rate_hz,
             acceleration: HarmonicStream::new(fs, f),
-            compression: HarmonicStream::new(fs, f),
+            // The same sample times as the acceleration: its Gram matrix is shared.
+            compression: HarmonicStream::new_sharing_gram(fs, f),
             fast: FastPart::new((2.0 * fs / f).round() as usize),
             section: Section::default(),
             samples: 0,
@@ -431,7 +432,8 @@ impl<'a> CompactionMeter<'a> {
         section.count(n);
         let t0 = self.first_t_s.unwrap_or(self.settle_s);
         let w = 2.0 * PI * self.frequency_hz;
-        let (amplitude_harmonics, _) = self.compression.finish().map_err(signal)?;
+        let (amplitude_harmonics, _) =
+            self.compression.finish_with_gram_of(&self.acceleration).map_err(signal)?;
         let amplitude = amplitude_harmonics.iter().find(|h| h.order == 1.0).map_or(0.0, |h| h.amplitude);
         let medians: [Option<f64>; MAX_PERIOD as usize] =
             std::array::from_fn(|i| (!section.changes[i].is_empty()).then(|| section.changes[i].median()));
