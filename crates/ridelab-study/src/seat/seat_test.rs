@@ -317,7 +317,7 @@ pub fn rig_vehicle(seat: &SeatUnderTest, mass_kg: f64) -> VehicleFile {
         vehicle: VehicleInfo {
             name: format!("seat rig ({})", seat.connection),
             description: "a seat on a rigid shaker platform".into(),
-            source: "ridelab seat test (crates/ridelab-study/src/seat_test.rs)".into(),
+            source: "ridelab seat test (crates/ridelab-study/src/seat/seat_test.rs)".into(),
             gravity_m_per_s2: seat.gravity_m_per_s2,
             track_start_m: 0.0,
             dof_order: Vec::new(),
