@@ -218,6 +218,7 @@ const CASES: &[Case] = &[
     // File readers and study files (second audit)
     Case { name: "signal_sample_too_large", args: &["evaluate", "signal_too_large.csv", "--channel", "az=seat:z"], code: 2, line: "signal_too_large.csv: row 3, column `az`: `1e200` is 1e200 m/s^2, beyond the 1e70 m/s^2 the statistics can hold (the VDV sums fourth powers); check the column's unit" },
     Case { name: "study_grid_too_large", args: &["study", "study_grid_too_large.toml"], code: 2, line: "study_grid_too_large.toml: parameter: the grid of the parameters' `values` has 10000000000000000 points; a study runs at most 1000000 (split it, or sample the ranges)" },
+    Case { name: "settle_window_too_short", args: &["simulate", "--vehicle", "car.toml", "--duration", "1", "--settle", "0.999", "--sample-rate", "256"], code: 2, line: "--settle: the statistics window from 0.999 s to --duration (1 s) holds 1 samples at 256 Hz; the statistics need at least 4: start them earlier or run longer" },
 ];
 
 /// The data folder copied to a fresh scratch directory, removed on drop.

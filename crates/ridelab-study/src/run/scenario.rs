@@ -103,6 +103,10 @@ pub struct Scenario {
 /// its value, the range and why). The drum's frequency and eccentric moment
 /// (`excitation`) are checked on the loads they set
 /// ([`ridelab_model::loads::RotatingEccentric::PLAUSIBLE`]).
+/// The fewest samples a run's statistics window may hold (its PSD needs a
+/// segment of two or more).
+pub const MIN_WINDOW_SAMPLES: usize = 4;
+
 impl Scenario {
     /// The ranges, one per physical run option.
     pub const PLAUSIBLE: &'static [Plausible<Scenario>] = &[
@@ -590,6 +594,18 @@ impl Scenario {
             return Err(f(
                 "settle_s",
                 format!("must be >= 0 and below `duration_s` ({duration} s), got {settle} s"),
+            ));
+        }
+        // The samples at k / rate within [settle, duration] (a nanosecond's
+        // grace for times written in decimal).
+        let window_samples =
+            ((duration * rate + 1e-9).floor() - (settle * rate - 1e-9).ceil() + 1.0).max(0.0);
+        if window_samples < MIN_WINDOW_SAMPLES as f64 {
+            return Err(f(
+                "settle_s",
+                format!(
+                    "the statistics window from {settle} s to `duration_s` ({duration} s) holds {window_samples} samples at {rate} Hz; the statistics need at least {MIN_WINDOW_SAMPLES}: start them earlier or run longer"
+                ),
             ));
         }
         let limit = self.max_terrain_memory_mb;
@@ -1107,8 +1123,12 @@ mod tests {
 
     #[test]
     fn bad_values_name_their_field() {
-        let cases: [(Scenario, &str); 6] = [
+        let cases: [(Scenario, &str); 7] = [
             (Scenario { duration_s: f64::NAN, ..Default::default() }, "duration_s: must be a finite"),
+            (
+                Scenario { settle_s: 59.999999, ..Default::default() },
+                "settle_s: the statistics window from 59.999999 s to `duration_s` (60 s) holds 1 samples at 512 Hz; the statistics need at least 4",
+            ),
             (
                 Scenario { settle_s: 70.0, ..Default::default() },
                 "settle_s: must be >= 0 and below `duration_s` (60 s)",
