@@ -826,6 +826,30 @@ mod tests {
         (v, asm)
     }
 
+    /// A 2 s run of the lift-off quarter car at 15 m/s with online
+    /// statistics from 0.5 s: `f` gets the run as the check sees it, the
+    /// solver's statistics and the run's responses.
+    fn with_quarter_car_run(f: impl FnOnce(&CheckedRun, &SolverStats, &BTreeMap<String, ResponseReport>)) {
+        let (v, asm) = quarter_car();
+        let config = RunConfig { duration_s: 2.0, speed_m_per_s: 15.0, ..Default::default() };
+        let (lo, hi) = asm.terrain_range_m(15.0, 2.0).unwrap();
+        let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
+        let settings = EvaluationSettings::default();
+        let run = CheckedRun {
+            asm: &asm,
+            responses: &v.responses,
+            profile: Some(&profile),
+            config: &config,
+            settle_s: 0.5,
+            evaluation: &settings,
+            cancel: None,
+        };
+        let mut sink = StreamingEvaluation::new(&asm, &v.responses, &config, 0.5, &settings, None).unwrap();
+        let out = ridelab_model::simulate_into(&asm, Some(&profile), &config, &mut sink).unwrap();
+        let (main, _, _) = sink.finish().unwrap();
+        f(&run, &out.stats, &main);
+    }
+
     fn report(rms: f64, weighted: Option<f64>) -> ResponseReport {
         ResponseReport {
             summary: crate::ResponseSummary {
@@ -889,75 +913,45 @@ mod tests {
 
     #[test]
     fn check_runs_when_asked_and_explains_when_not() {
-        let (v, asm) = quarter_car();
-        let config = RunConfig { duration_s: 2.0, speed_m_per_s: 15.0, ..Default::default() };
-        let (lo, hi) = asm.terrain_range_m(15.0, 2.0).unwrap();
-        let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
-        let settings = EvaluationSettings::default();
-        let run = CheckedRun {
-            asm: &asm,
-            responses: &v.responses,
-            profile: Some(&profile),
-            config: &config,
-            settle_s: 0.5,
-            evaluation: &settings,
-            cancel: None,
-        };
-        let mut sink = StreamingEvaluation::new(&asm, &v.responses, &config, 0.5, &settings, None).unwrap();
-        let out = ridelab_model::simulate_into(&asm, Some(&profile), &config, &mut sink).unwrap();
-        let (main, _, _) = sink.finish().unwrap();
-        // Below the auto threshold: explained, not run.
-        let at = |switches| SolverStats { contact_switches: switches, ..out.stats };
-        let auto = check(AccuracyCheck::Auto, &run, &at(3), 0, &main);
-        assert!(!auto.checked && auto.reason.starts_with("auto: not needed"), "{}", auto.reason);
-        assert_eq!(auto.contact_switch_rate_hz, 1.5);
-        assert!(auto.warning().is_none() && !auto.flagged());
-        // Above it: run, as with `always`; this quarter car is accurate.
-        let busy = check(AccuracyCheck::Auto, &run, &at(30), 0, &main);
-        let always = check(AccuracyCheck::Always, &run, &at(3), 0, &main);
-        for e in [&busy, &always] {
-            assert!(e.checked, "{}", e.reason);
-            assert_eq!(e.companion_rtol, Some(4e-2));
-            assert!(e.estimated_error.unwrap() < STATISTICS_TARGET, "{e:?}");
-            // The twin ran and the damped car forgot its start: no tight pair.
-            assert!(e.twin_difference.unwrap() <= 1e-6, "{e:?}");
-            assert!(e.tight_rtol.is_none(), "{e:?}");
-            assert_eq!(e.verdict, Some(AccuracyVerdict::WithinTarget));
-            assert!(e.verdict_reason.as_deref().unwrap().contains("within the target"), "{e:?}");
-            assert!(e.warning().is_none() && !e.flagged());
-        }
-        assert_eq!(busy.estimated_error, always.estimated_error);
-        let off = check(AccuracyCheck::Off, &run, &at(30), 0, &main);
-        assert!(!off.checked && off.estimated_error.is_none());
+        with_quarter_car_run(|run, stats, main| {
+            // Below the auto threshold: explained, not run.
+            let at = |switches| SolverStats { contact_switches: switches, ..*stats };
+            let auto = check(AccuracyCheck::Auto, run, &at(3), 0, main);
+            assert!(!auto.checked && auto.reason.starts_with("auto: not needed"), "{}", auto.reason);
+            assert_eq!(auto.contact_switch_rate_hz, 1.5);
+            assert!(auto.warning().is_none() && !auto.flagged());
+            // Above it: run, as with `always`; this quarter car is accurate.
+            let busy = check(AccuracyCheck::Auto, run, &at(30), 0, main);
+            let always = check(AccuracyCheck::Always, run, &at(3), 0, main);
+            for e in [&busy, &always] {
+                assert!(e.checked, "{}", e.reason);
+                assert_eq!(e.companion_rtol, Some(4e-2));
+                assert!(e.estimated_error.unwrap() < STATISTICS_TARGET, "{e:?}");
+                // The twin ran and the damped car forgot its start: no tight pair.
+                assert!(e.twin_difference.unwrap() <= 1e-6, "{e:?}");
+                assert!(e.tight_rtol.is_none(), "{e:?}");
+                assert_eq!(e.verdict, Some(AccuracyVerdict::WithinTarget));
+                assert!(e.verdict_reason.as_deref().unwrap().contains("within the target"), "{e:?}");
+                assert!(e.warning().is_none() && !e.flagged());
+            }
+            assert_eq!(busy.estimated_error, always.estimated_error);
+            let off = check(AccuracyCheck::Off, run, &at(30), 0, main);
+            assert!(!off.checked && off.estimated_error.is_none());
+        });
     }
 
     /// A suspension seat's end stops are unilateral too: their switches
     /// count for `auto` as the integrator's contact switches do.
     #[test]
     fn end_stop_switches_count_for_auto() {
-        let (v, asm) = quarter_car();
-        let config = RunConfig { duration_s: 2.0, speed_m_per_s: 15.0, ..Default::default() };
-        let (lo, hi) = asm.terrain_range_m(15.0, 2.0).unwrap();
-        let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
-        let settings = EvaluationSettings::default();
-        let run = CheckedRun {
-            asm: &asm,
-            responses: &v.responses,
-            profile: Some(&profile),
-            config: &config,
-            settle_s: 0.5,
-            evaluation: &settings,
-            cancel: None,
-        };
-        let mut sink = StreamingEvaluation::new(&asm, &v.responses, &config, 0.5, &settings, None).unwrap();
-        let out = ridelab_model::simulate_into(&asm, Some(&profile), &config, &mut sink).unwrap();
-        let (main, _, _) = sink.finish().unwrap();
-        let stats = SolverStats { contact_switches: 3, ..out.stats };
-        let e = check(AccuracyCheck::Auto, &run, &stats, 30, &main);
-        assert!(e.checked, "{}", e.reason);
-        assert_eq!((e.contact_switches, e.end_stop_switches), (3, 30));
-        assert_eq!(e.contact_switch_rate_hz, 16.5);
-        assert!(e.reason.contains("contact and end-stop switches"), "{}", e.reason);
+        with_quarter_car_run(|run, stats, main| {
+            let stats = SolverStats { contact_switches: 3, ..*stats };
+            let e = check(AccuracyCheck::Auto, run, &stats, 30, main);
+            assert!(e.checked, "{}", e.reason);
+            assert_eq!((e.contact_switches, e.end_stop_switches), (3, 30));
+            assert_eq!(e.contact_switch_rate_hz, 16.5);
+            assert!(e.reason.contains("contact and end-stop switches"), "{}", e.reason);
+        });
     }
 
     fn estimate() -> AccuracyEstimate {

@@ -521,8 +521,10 @@ impl SampleSink for CompactionMeter<'_> {
         if unloaded & !self.lift_mask != 0 {
             self.last_tension = Some(k);
         }
-        for (i, u) in self.unloaded_samples.iter_mut().enumerate() {
-            *u += (unloaded >> i) & 1;
+        if unloaded != 0 {
+            for (i, u) in self.unloaded_samples.iter_mut().enumerate() {
+                *u += (unloaded >> i) & 1;
+            }
         }
         self.samples += 1;
         self.open_cycles(t0);
