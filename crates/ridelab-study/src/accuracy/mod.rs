@@ -57,6 +57,8 @@
 //! to 4e-5). A model that amplifies errors without switching contacts
 //! that often is not checked in `auto`: use `always` for final numbers.
 
+pub mod escalation;
+
 use crate::response::{EvaluationSettings, ResponseReport};
 use crate::stream::StreamingEvaluation;
 use ridelab_model::assembly::Inputs;
@@ -267,6 +269,12 @@ pub struct AccuracyEstimate {
     /// The measurements the verdict follows from, in words.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub verdict_reason: Option<String>,
+    /// Where the run was made again at tighter tolerances to meet the
+    /// target ([`escalation`]): every attempt, the first (the requested
+    /// tolerance) included; the run's results and this estimate are the
+    /// last one's. Empty where one run sufficed.
+    #[serde(skip_serializing_if = "Vec::is_empty", default)]
+    pub attempts: Vec<escalation::Attempt>,
 }
 
 fn is_zero(n: &u64) -> bool {
@@ -305,6 +313,7 @@ impl AccuracyEstimate {
             tight_error: None,
             verdict: None,
             verdict_reason: None,
+            attempts: Vec::new(),
         }
     }
 
@@ -343,13 +352,28 @@ impl AccuracyEstimate {
                 ))
             }
             AccuracyVerdict::ToleranceLimited => Some(format!(
-                "the statistics may be off by about {:.2} % ({worst}; target {:.1} %): {why}. The tolerance is what limits them ({:.0} contact switches per second): tighten --rtol/--atol (e.g. 1e-7/1e-10) until the estimate is below the target",
+                "the statistics may be off by about {:.2} % ({worst}; target {:.1} %): {why}. The tolerance is what limits them ({:.0} contact switches per second){}: tighten --rtol/--atol (e.g. 1e-7/1e-10) until the estimate is below the target",
                 100.0 * err,
                 100.0 * self.target,
-                self.contact_switch_rate_hz
+                self.contact_switch_rate_hz,
+                self.attempts_note()
             )),
             AccuracyVerdict::WithinTarget => None,
         }
+    }
+
+    /// `; N runs at rtol ... (the budget)` where the run was tightened
+    /// ([`Self::attempts`]), else empty.
+    fn attempts_note(&self) -> String {
+        if self.attempts.len() < 2 {
+            return String::new();
+        }
+        let tols: Vec<String> = self.attempts.iter().map(|a| format!("{:.0e}", a.rtol)).collect();
+        format!(
+            "; the run was made {} times, at rtol {} (the budget, docs/accuracy.md)",
+            self.attempts.len(),
+            tols.join(", ")
+        )
     }
 }
 
@@ -521,6 +545,21 @@ pub fn check(
     end_stop_switches: u64,
     main: &BTreeMap<String, ResponseReport>,
 ) -> AccuracyEstimate {
+    check_with(mode, run, stats, end_stop_switches, main, true)
+}
+
+/// [`check`], with the twin (and so the tight pair) only where `twin`
+/// (a later attempt of [`escalation::until_within_target`] runs the
+/// companions only: the first attempt's twin and tight pair showed how the
+/// divergence goes with the tolerance).
+pub fn check_with(
+    mode: AccuracyCheck,
+    run: &CheckedRun<'_>,
+    stats: &SolverStats,
+    end_stop_switches: u64,
+    main: &BTreeMap<String, ResponseReport>,
+    twin: bool,
+) -> AccuracyEstimate {
     let mut est = AccuracyEstimate::unchecked(
         stats.contact_switches,
         end_stop_switches,
@@ -594,14 +633,16 @@ pub fn check(
         initial_velocity_perturbation: config.initial_velocity_perturbation + TWIN_PERTURBATION,
         ..config.clone()
     };
-    match companion_statistics(run, &twin_config(run.config)) {
-        Ok((reports, _)) => {
+    let twin_run = twin.then(|| companion_statistics(run, &twin_config(run.config)));
+    match twin_run {
+        None => {}
+        Some(Ok((reports, _))) => {
             if let Some((d, worst)) = statistics_difference(main, &reports) {
                 est.twin_difference = Some(d);
                 est.twin_worst = Some(worst);
             }
         }
-        Err(e) => est.twin_error = Some(e),
+        Some(Err(e)) => est.twin_error = Some(e),
     }
     // The tight pair, where the twin differs: is it the initial state or
     // the tolerance?

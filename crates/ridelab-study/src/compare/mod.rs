@@ -133,21 +133,84 @@ pub fn run_vehicle(
 ) -> Result<MountRun, CompareError> {
     let asm = Assembly::new(vehicle, mount, label)?;
     let mount = mount.or(vehicle.mounts.as_ref().map(|m| m.default.as_str())).unwrap_or("");
-    let cfg = &spec.run;
+    // A run at its default tolerance whose check finds it limited by the
+    // tolerance is made again at tighter ones ([`crate::accuracy::escalation`]).
+    let first = spec.run.integrator;
+    let escalate = crate::accuracy::escalation::escalates(&first);
+    let ((out, responses, time_s, series, wall_time_s), accuracy) =
+        crate::accuracy::escalation::until_within_target(&first, escalate, |integrator, k| {
+            let cfg = RunConfig { integrator: *integrator, ..spec.run.clone() };
+            let (out, responses, time_s, series, stop_switches, wall_time_s) =
+                one_mount_run(vehicle, &asm, mount, profile, spec, &cfg)?;
+            let checked = CheckedRun {
+                asm: &asm,
+                responses: &vehicle.responses,
+                profile,
+                config: &cfg,
+                settle_s: spec.settle_s,
+                evaluation: &spec.evaluation,
+                cancel: spec.cancel.clone(),
+            };
+            let accuracy = crate::accuracy::check_with(
+                spec.accuracy_check,
+                &checked,
+                &out.stats,
+                stop_switches,
+                &responses,
+                k == 0,
+            );
+            let steps = out.stats.steps;
+            Ok::<_, CompareError>(((out, responses, time_s, series, wall_time_s), accuracy, steps))
+        })?;
+    let mut warnings = out.warnings;
+    warnings.extend(accuracy.warning());
+    Ok(MountRun {
+        mount: mount.to_string(),
+        responses,
+        solver: out.stats,
+        warnings,
+        accuracy,
+        wall_time_s,
+        time_s,
+        series,
+    })
+}
+
+/// What one run of a mount gives: its summary, statistics, kept series
+/// (times and values), end-stop switches and wall time, s.
+type OneMountRun = (
+    ridelab_model::RunSummary,
+    BTreeMap<String, ResponseReport>,
+    Vec<f64>,
+    BTreeMap<String, Vec<f64>>,
+    u64,
+    f64,
+);
+
+/// One run of `asm` with `cfg` (the rest of `spec`), its statistics
+/// streamed.
+fn one_mount_run(
+    vehicle: &VehicleFile,
+    asm: &Assembly,
+    mount: &str,
+    profile: Option<&Profile>,
+    spec: &CompareSpec,
+    cfg: &RunConfig,
+) -> Result<OneMountRun, CompareError> {
     let eval_err = |source| CompareError::Evaluation { mount: mount.to_string(), source };
     let keep = spec.keep_series.then(|| spec.series_window_s.unwrap_or((f64::NEG_INFINITY, f64::INFINITY)));
     let mut sink =
-        StreamingEvaluation::new(&asm, &vehicle.responses, cfg, spec.settle_s, &spec.evaluation, keep)
+        StreamingEvaluation::new(asm, &vehicle.responses, cfg, spec.settle_s, &spec.evaluation, keep)
             .map_err(eval_err)?;
     if let Some(flag) = &spec.cancel {
         sink = sink.with_cancel(flag.clone());
     }
     // Only a vehicle with a suspension seat gets the end-stop counter.
-    let mut end_stops = crate::accuracy::EndStopSwitches::new(&asm);
+    let mut end_stops = crate::accuracy::EndStopSwitches::new(asm);
     let wall = std::time::Instant::now();
     let run = match end_stops.as_mut() {
-        None => ridelab_model::simulate_into(&asm, profile, cfg, &mut sink),
-        Some(c) => ridelab_model::simulate_into(&asm, profile, cfg, &mut crate::stream::Tee(&mut sink, c)),
+        None => ridelab_model::simulate_into(asm, profile, cfg, &mut sink),
+        Some(c) => ridelab_model::simulate_into(asm, profile, cfg, &mut crate::stream::Tee(&mut sink, c)),
     };
     let wall_time_s = wall.elapsed().as_secs_f64();
     let out = match run {
@@ -162,30 +225,8 @@ pub fn run_vehicle(
         Err(source) => return Err(CompareError::Run { mount: mount.to_string(), source }),
     };
     let (responses, time_s, series) = sink.finish().map_err(eval_err)?;
-    let checked = CheckedRun {
-        asm: &asm,
-        responses: &vehicle.responses,
-        profile,
-        config: cfg,
-        settle_s: spec.settle_s,
-        evaluation: &spec.evaluation,
-        cancel: spec.cancel.clone(),
-    };
     let stop_switches = end_stops.as_ref().map_or(0, crate::accuracy::EndStopSwitches::switches);
-    let accuracy =
-        crate::accuracy::check(spec.accuracy_check, &checked, &out.stats, stop_switches, &responses);
-    let mut warnings = out.warnings;
-    warnings.extend(accuracy.warning());
-    Ok(MountRun {
-        mount: mount.to_string(),
-        responses,
-        solver: out.stats,
-        warnings,
-        accuracy,
-        wall_time_s,
-        time_s,
-        series,
-    })
+    Ok((out, responses, time_s, series, stop_switches, wall_time_s))
 }
 
 /// Runs every mount of `spec` in parallel (rayon's global pool); results in

@@ -44,65 +44,58 @@ pub fn run(prepared: &Prepared, extra: Option<&mut dyn SampleSink>) -> Result<Ru
 
 /// As [`run`], on a terrain profile already built for it
 /// ([`Prepared::profile`]`(0, 1.0)`; a study reuses one across its points).
+///
+/// A run at its integrator's default tolerance whose accuracy check finds
+/// it limited by the tolerance is made again at tighter ones, within a
+/// budget ([`accuracy::escalation`]); the report is the last attempt's and
+/// `solver.accuracy.attempts` lists them. A run with an `extra` sink (a
+/// time series being written) is made once: the sink cannot take a
+/// second run's samples.
 pub fn run_on(
     prepared: &Prepared,
     terrain: Option<&ridelab_terrain::Profile>,
     extra: Option<&mut dyn SampleSink>,
 ) -> Result<RunReport, SimulateError> {
     let s = &prepared.scenario;
-    let asm = &prepared.assembly;
-    let config = s.run_config();
+    let base = s.run_config();
     let settings = EvaluationSettings::default();
     let responses = &prepared.vehicle.responses;
-    let mut stats = StreamingEvaluation::new(asm, responses, &config, s.settle_s, &settings, None)?;
-    let mut levels = ElementLevels::new(asm, terrain, s.speed_m_per_s, s.settle_s);
-    let mut meter = CompactionMeter::new(
-        asm,
-        &prepared.vehicle.loads,
-        terrain,
-        s.speed_m_per_s,
-        s.settle_s,
-        s.sample_rate_hz,
-    );
-    // Only a vehicle with a suspension seat gets the end-stop counter.
-    let mut end_stops = accuracy::EndStopSwitches::new(asm);
-    let wall = std::time::Instant::now();
-    let out = {
-        let mut both = Tee(&mut stats, &mut levels);
-        let mut none = NoSink;
-        let mut compaction: &mut dyn SampleSink = match meter.as_mut() {
-            Some(m) => m,
-            None => &mut none,
-        };
-        let mut with_stops;
-        if let Some(c) = end_stops.as_mut() {
-            with_stops = Tee(compaction, c);
-            compaction = &mut with_stops;
-        }
-        let mut three = Tee(&mut both, compaction);
-        let r = match extra {
-            None => ridelab_model::simulate_into(asm, terrain, &config, &mut three),
-            Some(x) => ridelab_model::simulate_into(asm, terrain, &config, &mut Tee(&mut three, x)),
-        };
-        match r {
-            // The statistics' own failure first, if it was theirs.
-            Err(e @ RunError::Sink { .. }) => return Err(stats.finish().err().map_or(e.into(), Into::into)),
-            other => other?,
-        }
-    };
-    let wall_time_s = wall.elapsed().as_secs_f64();
-    let (responses_report, _, _) = stats.finish()?;
-    let checked = CheckedRun {
-        asm,
-        responses,
-        profile: terrain,
-        config: &config,
-        settle_s: s.settle_s,
-        evaluation: &settings,
-        cancel: None,
-    };
-    let stop_switches = end_stops.as_ref().map_or(0, accuracy::EndStopSwitches::switches);
-    let accuracy = accuracy::check(s.accuracy_check, &checked, &out.stats, stop_switches, &responses_report);
+    let escalate = extra.is_none() && accuracy::escalation::escalates(&base.integrator);
+    let mut extra = extra;
+    let (one, accuracy) =
+        accuracy::escalation::until_within_target(&base.integrator, escalate, |integrator, k| {
+            let config = ridelab_model::RunConfig { integrator: *integrator, ..base.clone() };
+            let one = one_run(prepared, terrain, config, &settings, extra.take())?;
+            let checked = CheckedRun {
+                asm: &prepared.assembly,
+                responses,
+                profile: terrain,
+                config: &one.config,
+                settle_s: s.settle_s,
+                evaluation: &settings,
+                cancel: None,
+            };
+            let a = accuracy::check_with(
+                s.accuracy_check,
+                &checked,
+                &one.out.stats,
+                one.stop_switches,
+                &one.responses,
+                k == 0,
+            );
+            let steps = one.out.stats.steps;
+            Ok::<_, SimulateError>((one, a, steps))
+        })?;
+    let asm = &prepared.assembly;
+    let OneRun {
+        config,
+        out,
+        responses: responses_report,
+        levels,
+        compaction,
+        stop_switches: _,
+        wall_time_s,
+    } = one;
     let window = crate::operator::StatsWindow {
         start_s: s.settle_s,
         duration_s: s.duration_s - s.settle_s,
@@ -113,15 +106,15 @@ pub fn run_on(
     let mut warnings = out.warnings.clone();
     warnings.extend(accuracy.warning());
     // A drum on soil with an eccentric has a compaction report, or a warning why not.
-    let compaction = match meter.as_ref().map(CompactionMeter::finish) {
+    let compaction = match compaction {
         Some(Ok(report)) => Some(report),
         Some(Err(why)) => {
-            warnings.push(why.to_string());
+            warnings.push(why);
             None
         }
         None => None,
     };
-    let elements = levels.finish()?.into_iter().map(|l| (l.connection.clone(), l)).collect();
+    let elements = levels.into_iter().map(|l| (l.connection.clone(), l)).collect();
     let n = asm.n_dof();
     let equilibrium = (0..n).map(|i| (asm.dof_names[i].clone(), out.equilibrium.state[i])).collect();
     let internal = asm
@@ -130,7 +123,8 @@ pub fn run_on(
         .enumerate()
         .map(|(j, (name, _))| (name.clone(), out.equilibrium.state[2 * n + j]))
         .collect();
-    let tol = s.solver.tolerance();
+    // The last attempt's tolerance (the requested one where one run sufficed).
+    let tol = accuracy::escalation::tolerance_of(&config.integrator).unwrap_or_else(|| s.solver.tolerance());
     Ok(RunReport {
         compaction,
         warnings: prepared.warnings.clone(),
@@ -167,6 +161,79 @@ pub fn run_on(
             timing: (&out.timing).into(),
         },
         scenario: s.clone(),
+    })
+}
+
+/// One run's results, before the accuracy check.
+struct OneRun {
+    config: ridelab_model::RunConfig,
+    out: ridelab_model::RunSummary,
+    responses: std::collections::BTreeMap<String, crate::response::ResponseReport>,
+    levels: Vec<crate::element_levels::ElementLevel>,
+    /// The compaction report, or why there is none (as a warning).
+    compaction: Option<Result<crate::compaction::CompactionReport, String>>,
+    stop_switches: u64,
+    wall_time_s: f64,
+}
+
+/// One run with `config`: the statistics, element levels, compaction
+/// meter and end-stop counter fed from it (and `extra`, if given).
+fn one_run(
+    prepared: &Prepared,
+    terrain: Option<&ridelab_terrain::Profile>,
+    config: ridelab_model::RunConfig,
+    settings: &EvaluationSettings,
+    extra: Option<&mut dyn SampleSink>,
+) -> Result<OneRun, SimulateError> {
+    let s = &prepared.scenario;
+    let asm = &prepared.assembly;
+    let responses = &prepared.vehicle.responses;
+    let mut stats = StreamingEvaluation::new(asm, responses, &config, s.settle_s, settings, None)?;
+    let mut levels = ElementLevels::new(asm, terrain, s.speed_m_per_s, s.settle_s);
+    let mut meter = CompactionMeter::new(
+        asm,
+        &prepared.vehicle.loads,
+        terrain,
+        s.speed_m_per_s,
+        s.settle_s,
+        s.sample_rate_hz,
+    );
+    // Only a vehicle with a suspension seat gets the end-stop counter.
+    let mut end_stops = accuracy::EndStopSwitches::new(asm);
+    let wall = std::time::Instant::now();
+    let out = {
+        let mut both = Tee(&mut stats, &mut levels);
+        let mut none = NoSink;
+        let mut compaction: &mut dyn SampleSink = match meter.as_mut() {
+            Some(m) => m,
+            None => &mut none,
+        };
+        let mut with_stops;
+        if let Some(c) = end_stops.as_mut() {
+            with_stops = Tee(compaction, c);
+            compaction = &mut with_stops;
+        }
+        let mut three = Tee(&mut both, compaction);
+        let r = match extra {
+            None => ridelab_model::simulate_into(asm, terrain, &config, &mut three),
+            Some(x) => ridelab_model::simulate_into(asm, terrain, &config, &mut Tee(&mut three, x)),
+        };
+        match r {
+            // The statistics' own failure first, if it was theirs.
+            Err(e @ RunError::Sink { .. }) => return Err(stats.finish().err().map_or(e.into(), Into::into)),
+            other => other?,
+        }
+    };
+    let wall_time_s = wall.elapsed().as_secs_f64();
+    let (responses, _, _) = stats.finish()?;
+    Ok(OneRun {
+        compaction: meter.as_ref().map(|m| m.finish().map_err(|why| why.to_string())),
+        levels: levels.finish()?,
+        stop_switches: end_stops.as_ref().map_or(0, accuracy::EndStopSwitches::switches),
+        config,
+        out,
+        responses,
+        wall_time_s,
     })
 }
 

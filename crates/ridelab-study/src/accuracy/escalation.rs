@@ -1,0 +1,284 @@
+//! The default run meets its accuracy target by itself (issue 32): where
+//! the check ([`super::check`]) finds the statistics limited by the
+//! tolerance (`tolerance_limited`: the estimate above
+//! [`super::STATISTICS_TARGET`], the twin's divergence, if any, shrinking
+//! with the tolerance), the run is made again at a tighter tolerance and
+//! checked again, until the estimate is within the target or the budget
+//! is spent.
+//!
+//! Which runs: those at their integrator's default tolerance
+//! ([`escalates`]; a tolerance given explicitly is the user's and is kept,
+//! the check then only warns). The budget: at most [`MAX_ATTEMPTS`] runs,
+//! each at the tolerance (rtol and atol) of the one before divided by
+//! [`ESCALATION_FACTOR`], not below [`super::TIGHTEST_TOLERANCE`]. The
+//! first attempt's check runs the twin (and, where the twin differs, the
+//! tight pair at the same factor tighter, which already shows whether the
+//! divergence shrinks with the tolerance); a later attempt's check runs
+//! the companions only. The attempts are listed in
+//! [`super::AccuracyEstimate::attempts`]. A run whose verdict is
+//! `initial_state_sensitive` or `not_measured` is not tightened: no
+//! tolerance converges the first, and the second measured nothing to
+//! converge.
+
+use super::{AccuracyEstimate, AccuracyVerdict, TIGHTEST_TOLERANCE, TIGHT_TOLERANCE_FACTOR};
+use ridelab_model::solver::{
+    Dopri5Options, Integrator, Stepping, Tolerance, DEFAULT_DOPRI5_TOLERANCE, DEFAULT_TOLERANCE,
+};
+
+/// Most runs of one request, the first included: the default tolerance
+/// and up to three tighter ones (exponential: rtol 1e-2, 1e-4, 1e-6,
+/// 1e-8). Measured on the preset with drum lift-off (`docs/accuracy.md`,
+/// "The default meets its target"): the lift-off runs are within the
+/// target at rtol 1e-6 to 1e-8.
+pub const MAX_ATTEMPTS: usize = 4;
+
+/// Each attempt's tolerance (rtol and atol) is the one before divided by
+/// this: the check's tight pair's factor, so that the first attempt's
+/// tight pair already ran at the second attempt's tolerance (its twin
+/// difference there is the second attempt's).
+pub const ESCALATION_FACTOR: f64 = TIGHT_TOLERANCE_FACTOR;
+
+/// One run of the loop: its integrator and tolerance, what its check
+/// found, and its cost.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Attempt {
+    /// `exponential` or `dopri5`.
+    pub integrator: String,
+    /// Relative tolerance, dimensionless.
+    pub rtol: f64,
+    /// Absolute tolerance, in each state's unit.
+    pub atol: f64,
+    /// Steps of the run (accepted and rejected).
+    pub steps: u64,
+    /// The check's estimate, dimensionless (None: nothing measured).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub estimated_error: Option<f64>,
+    /// Where the estimate is largest (`response.statistic`).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub worst: Option<String>,
+    /// The check's verdict.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub verdict: Option<AccuracyVerdict>,
+    /// The twin's difference, where this attempt's check ran it.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub twin_difference: Option<f64>,
+    /// The run's failure, where it failed (the attempt before stands).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub error: Option<String>,
+    /// Wall time of the run and its check, s (not reproducible).
+    pub wall_time_s: f64,
+}
+
+/// The integrator's tolerance, if it is adaptive.
+pub fn tolerance_of(integrator: &Integrator) -> Option<Tolerance> {
+    match *integrator {
+        Integrator::Dopri5(o) => match o.stepping {
+            Stepping::Adaptive { rtol, atol } => Some(Tolerance { rtol, atol }),
+            Stepping::Fixed(_) => None,
+        },
+        Integrator::Exponential(o) => o.tolerance,
+    }
+}
+
+/// Whether a run with `integrator` is tightened where its check misses
+/// the target: it is adaptive at its integrator's default tolerance
+/// ([`DEFAULT_TOLERANCE`], [`DEFAULT_DOPRI5_TOLERANCE`]).
+pub fn escalates(integrator: &Integrator) -> bool {
+    let default = match integrator {
+        Integrator::Dopri5(_) => DEFAULT_DOPRI5_TOLERANCE,
+        Integrator::Exponential(_) => DEFAULT_TOLERANCE,
+    };
+    tolerance_of(integrator) == Some(default)
+}
+
+/// The next attempt's integrator: the tolerance divided by
+/// [`ESCALATION_FACTOR`], not below [`TIGHTEST_TOLERANCE`]; None where it
+/// is there already or has no tolerance.
+pub fn tighter(integrator: &Integrator) -> Option<Integrator> {
+    let t = tolerance_of(integrator)?;
+    let u = Tolerance {
+        rtol: (t.rtol / ESCALATION_FACTOR).max(TIGHTEST_TOLERANCE.rtol),
+        atol: (t.atol / ESCALATION_FACTOR).max(TIGHTEST_TOLERANCE.atol),
+    };
+    if u.rtol >= t.rtol && u.atol >= t.atol {
+        return None;
+    }
+    Some(match *integrator {
+        Integrator::Dopri5(o) => Integrator::Dopri5(Dopri5Options {
+            stepping: Stepping::Adaptive { rtol: u.rtol, atol: u.atol },
+            ..o
+        }),
+        Integrator::Exponential(o) => {
+            Integrator::Exponential(ridelab_model::solver::exprk::ExpRkOptions { tolerance: Some(u), ..o })
+        }
+    })
+}
+
+/// What one attempt returns: its outcome (the run's results), its check
+/// and its steps.
+pub type AttemptResult<T, E> = Result<(T, AccuracyEstimate, u64), E>;
+
+/// Runs `attempt(integrator, index)` (index 0 first: its check runs the
+/// twin; a later one's need not) from `first`, tightening while the
+/// check's verdict is `tolerance_limited` and `escalate` (the caller's
+/// [`escalates`]`(first)`, false where the run cannot be made twice),
+/// within the budget (module docs). Returns the last attempt's outcome and
+/// estimate, the estimate listing every attempt where there was more than
+/// one. A later attempt that fails leaves the one before standing (its
+/// failure is in the list); the first one's failure is the request's.
+pub fn until_within_target<T, E: std::fmt::Display>(
+    first: &Integrator,
+    escalate: bool,
+    mut attempt: impl FnMut(&Integrator, usize) -> AttemptResult<T, E>,
+) -> Result<(T, AccuracyEstimate), E> {
+    let mut integrator = *first;
+    let mut attempts: Vec<Attempt> = Vec::new();
+    let mut best: Option<(T, AccuracyEstimate)> = None;
+    loop {
+        let wall = std::time::Instant::now();
+        let tol = tolerance_of(&integrator).unwrap_or(Tolerance { rtol: f64::NAN, atol: f64::NAN });
+        let name = match integrator {
+            Integrator::Dopri5(_) => "dopri5",
+            Integrator::Exponential(_) => "exponential",
+        };
+        let mut record = Attempt {
+            integrator: name.into(),
+            rtol: tol.rtol,
+            atol: tol.atol,
+            steps: 0,
+            estimated_error: None,
+            worst: None,
+            verdict: None,
+            twin_difference: None,
+            error: None,
+            wall_time_s: 0.0,
+        };
+        match attempt(&integrator, attempts.len()) {
+            Ok((out, est, steps)) => {
+                record.steps = steps;
+                record.estimated_error = est.estimated_error;
+                record.worst = est.worst.clone();
+                record.verdict = est.verdict;
+                record.twin_difference = est.twin_difference;
+                record.wall_time_s = wall.elapsed().as_secs_f64();
+                attempts.push(record);
+                best = Some((out, est));
+            }
+            Err(e) if best.is_some() => {
+                record.error = Some(e.to_string());
+                record.wall_time_s = wall.elapsed().as_secs_f64();
+                attempts.push(record);
+                break;
+            }
+            Err(e) => return Err(e),
+        }
+        let limited =
+            best.as_ref().is_some_and(|(_, e)| e.verdict == Some(AccuracyVerdict::ToleranceLimited));
+        let next = tighter(&integrator).filter(|_| escalate && limited && attempts.len() < MAX_ATTEMPTS);
+        match next {
+            Some(n) => integrator = n,
+            None => break,
+        }
+    }
+    let (out, mut est) = best.expect("the first attempt succeeded");
+    if attempts.len() > 1 {
+        est.attempts = attempts;
+    }
+    Ok((out, est))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ridelab_model::solver::exprk::ExpRkOptions;
+
+    fn estimate(verdict: AccuracyVerdict, e: f64) -> AccuracyEstimate {
+        AccuracyEstimate {
+            checked: true,
+            estimated_error: Some(e),
+            verdict: Some(verdict),
+            ..AccuracyEstimate::unchecked(0, 0, 1.0, String::new())
+        }
+    }
+
+    #[test]
+    fn only_the_default_tolerance_is_tightened_and_not_below_the_tightest() {
+        assert!(escalates(&Integrator::default()));
+        assert!(escalates(&Integrator::dopri5(1e-6, 1e-9)));
+        assert!(!escalates(&Integrator::dopri5(1e-4, 1e-9)));
+        assert!(!escalates(&Integrator::exponential_fixed(1.0 / 256.0, 2)));
+        let t = tolerance_of(&tighter(&Integrator::default()).unwrap()).unwrap();
+        assert!((t.rtol / 1e-4 - 1.0).abs() < 1e-12 && (t.atol / 1e-7 - 1.0).abs() < 1e-12, "{t:?}");
+        let t = tighter(&Integrator::dopri5(1e-9, 1e-12)).unwrap();
+        assert_eq!(tolerance_of(&t), Some(TIGHTEST_TOLERANCE));
+        assert!(tighter(&t).is_none());
+    }
+
+    #[test]
+    fn the_loop_tightens_while_limited_by_the_tolerance_within_its_budget() {
+        // Limited at 1e-2 and 1e-4, within the target at 1e-6.
+        let mut seen = vec![];
+        let (out, est) = until_within_target(&Integrator::default(), true, |i, k| {
+            let r = tolerance_of(i).unwrap().rtol;
+            seen.push((k, r));
+            let v = if r > 1e-5 { AccuracyVerdict::ToleranceLimited } else { AccuracyVerdict::WithinTarget };
+            Ok::<_, String>((r, estimate(v, if r > 1e-5 { 0.05 } else { 0.001 }), 10))
+        })
+        .unwrap();
+        assert_eq!(seen.len(), 3);
+        assert!((out - 1e-6).abs() < 1e-18, "{out}");
+        assert_eq!(est.attempts.len(), 3);
+        assert_eq!(est.attempts[2].verdict, Some(AccuracyVerdict::WithinTarget));
+        assert!((est.attempts[1].rtol - 1e-4).abs() < 1e-16 && (est.attempts[1].atol - 1e-7).abs() < 1e-19);
+        // Never within the target: the budget ends it.
+        let (_, est) = until_within_target(&Integrator::default(), true, |_, _| {
+            Ok::<_, String>(((), estimate(AccuracyVerdict::ToleranceLimited, 0.05), 10))
+        })
+        .unwrap();
+        assert_eq!(est.attempts.len(), MAX_ATTEMPTS);
+        // Sensitive, not measured, within target: one attempt, no list.
+        for v in [
+            AccuracyVerdict::InitialStateSensitive,
+            AccuracyVerdict::NotMeasured,
+            AccuracyVerdict::WithinTarget,
+        ] {
+            let mut n = 0;
+            let (_, est) = until_within_target(&Integrator::default(), true, |_, _| {
+                n += 1;
+                Ok::<_, String>(((), estimate(v, 0.05), 10))
+            })
+            .unwrap();
+            assert_eq!((n, est.attempts.len()), (1, 0), "{v:?}");
+        }
+        // A tolerance given by the user is kept.
+        let user = Integrator::Exponential(ExpRkOptions {
+            tolerance: Some(Tolerance { rtol: 1e-3, atol: 1e-6 }),
+            ..Default::default()
+        });
+        let mut n = 0;
+        until_within_target(&user, escalates(&user), |_, _| {
+            n += 1;
+            Ok::<_, String>(((), estimate(AccuracyVerdict::ToleranceLimited, 0.05), 10))
+        })
+        .unwrap();
+        assert_eq!(n, 1);
+    }
+
+    #[test]
+    fn a_later_attempt_that_fails_leaves_the_one_before() {
+        let (out, est) = until_within_target(&Integrator::default(), true, |_, k| {
+            if k == 0 {
+                Ok(("first", estimate(AccuracyVerdict::ToleranceLimited, 0.05), 10))
+            } else {
+                Err("diverged".to_string())
+            }
+        })
+        .unwrap();
+        assert_eq!(out, "first");
+        assert_eq!(est.attempts.len(), 2);
+        assert_eq!(est.attempts[1].error.as_deref(), Some("diverged"));
+        let r: Result<((), _), String> =
+            until_within_target(&Integrator::default(), true, |_, _| Err("no".into()));
+        assert!(r.is_err());
+    }
+}
