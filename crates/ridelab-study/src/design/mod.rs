@@ -93,6 +93,12 @@ pub struct PointAccuracy {
     /// The run's accuracy warning, if it gave one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub warning: Option<String>,
+    /// The relative tolerance of each run the point took, where the
+    /// default tightened it to meet the target
+    /// ([`crate::accuracy::escalation`]; the point's values are the last
+    /// run's): empty where one run sufficed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub attempt_rtols: Vec<f64>,
 }
 
 impl PointAccuracy {
@@ -104,7 +110,13 @@ impl PointAccuracy {
             twin_difference: e.twin_difference,
             tight_twin_difference: e.tight_twin_difference,
             warning: e.warning(),
+            attempt_rtols: e.attempts.iter().map(|a| a.rtol).collect(),
         })
+    }
+
+    /// The tolerance the point was tightened to, where it was.
+    pub fn tightened_to(&self) -> Option<f64> {
+        self.attempt_rtols.last().copied().filter(|_| self.attempt_rtols.len() > 1)
     }
 
     /// True unless the verdict is `within_target`: the estimate misses the

@@ -323,7 +323,19 @@ fn tables(r: &StudyReport, baseline: Option<&Point>) -> Vec<Table> {
             row.push(p.status.clone());
             // The flagged accuracy verdicts (docs/accuracy.md), if any.
             let flags: Vec<&str> = p.accuracy_flags().iter().map(|v| v.name()).collect();
-            row.push(if flags.is_empty() { "-".into() } else { flags.join(", ") });
+            // And the tightest tolerance a run of the point was tightened to.
+            let tightened = p
+                .accuracy
+                .values()
+                .filter_map(|a| a.tightened_to())
+                .min_by(f64::total_cmp)
+                .map(|r| format!("tightened to rtol {r:.0e}"));
+            row.push(match (flags.is_empty(), tightened) {
+                (true, None) => "-".into(),
+                (true, Some(t)) => t,
+                (false, None) => flags.join(", "),
+                (false, Some(t)) => format!("{} ({t})", flags.join(", ")),
+            });
             row
         })
         .collect();

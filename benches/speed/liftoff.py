@@ -1,0 +1,110 @@
+"""The default's cost at its accuracy target, as ratios measured in one run
+(interleaved rounds, so that a shared host's drift affects both sides of
+each ratio alike):
+
+1. Lift-off: the preset with drum lift-off (`--mount tri --soil-contact
+   unilateral --duration 20`, its own terrain). ridelab's default (which
+   checks the run and tightens its tolerance until the check is within the
+   0.5 % target, docs/accuracy.md) against DOPRI5 at rtol 1e-4, atol 1e-7
+   without the check, whole-process wall time; and the default's last
+   attempt alone (`solver.wall_time_s`, the run at the tolerance it
+   settled on) against DOPRI5's `solver.wall_time_s`.
+2. Bilateral: the preset (`--mount hpi`, 30 s, the peers' terrain CSV)
+   at ridelab's default against the compiled explicit peer
+   (benches/peers/c: DOPRI5 in C at rtol 1e-6, atol 1e-9), each one's
+   own timing of its run (ridelab `solver.wall_time_s`, the C peer's
+   `wall_time_s`, best of its `--repeat 1`).
+
+    python3 benches/speed/liftoff.py [--rounds 9] [--bin target/release/ridelab]
+
+Builds the C peer under benches/peers/out/ (git-ignored). Prints the
+medians and ranges of the per-round ratios.
+"""
+
+import argparse
+import json
+import os
+import shlex
+import statistics
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+PEERS = os.path.join(ROOT, "benches", "peers")
+OUT = os.path.join(PEERS, "out", "liftoff_bench")
+
+
+def sh(cmd):
+    return subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+
+
+def timed_json(cmd):
+    start = time.perf_counter()
+    out = sh(cmd)
+    return time.perf_counter() - start, json.loads(out)
+
+
+def build_peer(ridelab):
+    os.makedirs(OUT, exist_ok=True)
+    vehicle = os.path.join(OUT, "roller.toml")
+    with open(vehicle, "w") as fh:
+        fh.write(sh([ridelab, "preset", "export", "jiao2020"]))
+    road = os.path.join(OUT, "road.csv")
+    # 30 s at 0.83 m/s, the track's wheelbase and a margin (as benches/peers/run.py).
+    sh([ridelab, "terrain", "--length", f"{0.76 + 2.1 + 0.83 * 30 + 5.0:.2f}", "--spacing", "0.01",
+        "--seed", "1", "--out", road])
+    sh([sys.executable, os.path.join(PEERS, "gen_header.py"), "--vehicle", vehicle, "--mount", "hpi",
+        "--out", os.path.join(OUT, "params.h")])
+    exe = os.path.join(OUT, "roller")
+    flags = shlex.split(os.environ.get("PEER_CFLAGS", "-O3 -march=native -flto -ffp-contract=off"))
+    sh(["gcc", *flags, "-I", OUT, "-I", os.path.join(PEERS, "c"), os.path.join(PEERS, "c", "roller.c"),
+        os.path.join(PEERS, "c", "dopri5.c"), "-lm", "-o", exe])
+    return vehicle, road, exe
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--rounds", type=int, default=9)
+    ap.add_argument("--bin", default=os.path.join(ROOT, "target", "release", "ridelab"))
+    a = ap.parse_args()
+    vehicle, road, exe = build_peer(a.bin)
+    lift = [a.bin, "simulate", "--mount", "tri", "--soil-contact", "unilateral", "--duration", "20", "--json"]
+    dopri = lift + ["--integrator", "dopri5", "--rtol", "1e-4", "--atol", "1e-7", "--accuracy-check", "off"]
+    bilateral = [a.bin, "simulate", "--vehicle", vehicle, "--mount", "hpi", "--terrain-csv", road,
+                 "--duration", "30", "--json"]
+    peer = [exe, "--terrain-csv", road, "--duration", "30", "--speed", "0.83", "--sample-rate", "512",
+            "--rtol", "1e-6", "--atol", "1e-9", "--repeat", "1"]
+    whole, single, peer_ratio = [], [], []
+    attempts = None
+    for r in range(a.rounds):
+        pair = [("default", lift), ("dopri5", dopri)]
+        if r % 2:
+            pair.reverse()
+        got = {name: timed_json(cmd) for name, cmd in pair}
+        (w_def, j_def), (w_dp, j_dp) = got["default"], got["dopri5"]
+        whole.append(w_def / w_dp)
+        single.append(j_def["solver"]["wall_time_s"] / j_dp["solver"]["wall_time_s"])
+        attempts = j_def["solver"]["accuracy"].get("attempts", [])
+        runs = [("ridelab", bilateral), ("peer", peer)]
+        if r % 2:
+            runs.reverse()
+        t = {}
+        for name, cmd in runs:
+            _, j = timed_json(cmd)
+            t[name] = j["solver"]["wall_time_s"] if name == "ridelab" else j["wall_time_s"]
+        peer_ratio.append(t["peer"] / t["ridelab"])
+
+    def show(label, xs):
+        print(f"{label}: median {statistics.median(xs):.2f} (range {min(xs):.2f}-{max(xs):.2f}, {len(xs)} rounds)")
+
+    print("lift-off tri 20 s, attempts of the default:",
+          ", ".join(f"rtol {t['rtol']:.0e} est {t.get('estimated_error', float('nan')):.1e} ({t['steps']} steps)"
+                    for t in attempts) or "one run")
+    show("lift-off: default (check and tightening included) / DOPRI5 rtol 1e-4, whole process", whole)
+    show("lift-off: default's last run alone / DOPRI5 rtol 1e-4 (solver.wall_time_s)", single)
+    show("bilateral hpi 30 s: C peer DOPRI5 / ridelab default (speed-up)", peer_ratio)
+
+
+if __name__ == "__main__":
+    main()
