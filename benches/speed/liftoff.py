@@ -6,16 +6,19 @@ each ratio alike):
    unilateral --duration 20`, its own terrain). ridelab's default (which
    checks the run and tightens its tolerance until the check is within the
    0.5 % target, docs/accuracy.md) against DOPRI5 at rtol 1e-4, atol 1e-7
-   without the check, whole-process wall time; and the default's last
+   without the check, whole-process CPU time; and the default's last
    attempt alone (`solver.wall_time_s`, the run at the tolerance it
-   settled on) against DOPRI5's `solver.wall_time_s`.
+   settled on) against DOPRI5's `solver.wall_time_s` (wall: noisy on a
+   shared host).
 2. Bilateral: the preset (`--mount hpi`, 30 s, the peers' terrain CSV)
    at ridelab's default against the compiled explicit peer
-   (benches/peers/c: DOPRI5 in C at rtol 1e-6, atol 1e-9), each one's
-   own timing of its run (ridelab `solver.wall_time_s`, the C peer's
-   `wall_time_s`, best of its `--repeat 1`).
+   (benches/peers/c: DOPRI5 in C at rtol 1e-6, atol 1e-9): CPU time,
+   ridelab's whole process (an upper bound) against the peer's timed
+   region (`cpu_time_s`); and in the peers' scope (benches/peers/README.md),
+   ridelab's `solver.wall_time_s - timing.sink_s` against the peer's
+   `wall_time_s`.
 
-    python3 benches/speed/liftoff.py [--rounds 9] [--bin target/release/ridelab]
+    python3 benches/speed/liftoff.py [--rounds 9] [--bin target/release/ridelab] [--python PY]
 
 Builds the C peer under benches/peers/out/ (git-ignored). Prints the
 medians and ranges of the per-round ratios.
@@ -24,11 +27,11 @@ medians and ranges of the per-round ratios.
 import argparse
 import json
 import os
+import resource
 import shlex
 import statistics
 import subprocess
 import sys
-import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 PEERS = os.path.join(ROOT, "benches", "peers")
@@ -40,12 +43,16 @@ def sh(cmd):
 
 
 def timed_json(cmd):
-    start = time.perf_counter()
+    """The command's whole-process CPU time (user + system, s: on a shared
+    host wall time depends on what else runs) and its JSON output."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     out = sh(cmd)
-    return time.perf_counter() - start, json.loads(out)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return cpu, json.loads(out)
 
 
-def build_peer(ridelab):
+def build_peer(ridelab, python):
     os.makedirs(OUT, exist_ok=True)
     vehicle = os.path.join(OUT, "roller.toml")
     with open(vehicle, "w") as fh:
@@ -54,7 +61,7 @@ def build_peer(ridelab):
     # 30 s at 0.83 m/s, the track's wheelbase and a margin (as benches/peers/run.py).
     sh([ridelab, "terrain", "--length", f"{0.76 + 2.1 + 0.83 * 30 + 5.0:.2f}", "--spacing", "0.01",
         "--seed", "1", "--out", road])
-    sh([sys.executable, os.path.join(PEERS, "gen_header.py"), "--vehicle", vehicle, "--mount", "hpi",
+    sh([python, os.path.join(PEERS, "gen_header.py"), "--vehicle", vehicle, "--mount", "hpi",
         "--out", os.path.join(OUT, "params.h")])
     exe = os.path.join(OUT, "roller")
     flags = shlex.split(os.environ.get("PEER_CFLAGS", "-O3 -march=native -flto -ffp-contract=off"))
@@ -67,15 +74,17 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--rounds", type=int, default=9)
     ap.add_argument("--bin", default=os.path.join(ROOT, "target", "release", "ridelab"))
+    ap.add_argument("--python", default=sys.executable,
+                    help="a Python with numpy, for benches/peers/gen_header.py (e.g. benches/peers/out/venv/bin/python)")
     a = ap.parse_args()
-    vehicle, road, exe = build_peer(a.bin)
+    vehicle, road, exe = build_peer(a.bin, a.python)
     lift = [a.bin, "simulate", "--mount", "tri", "--soil-contact", "unilateral", "--duration", "20", "--json"]
     dopri = lift + ["--integrator", "dopri5", "--rtol", "1e-4", "--atol", "1e-7", "--accuracy-check", "off"]
     bilateral = [a.bin, "simulate", "--vehicle", vehicle, "--mount", "hpi", "--terrain-csv", road,
                  "--duration", "30", "--json"]
     peer = [exe, "--terrain-csv", road, "--duration", "30", "--speed", "0.83", "--sample-rate", "512",
             "--rtol", "1e-6", "--atol", "1e-9", "--repeat", "1"]
-    whole, single, peer_ratio = [], [], []
+    whole, single, peer_ratio, peer_scope = [], [], [], []
     attempts = None
     for r in range(a.rounds):
         pair = [("default", lift), ("dopri5", dopri)]
@@ -89,11 +98,19 @@ def main():
         runs = [("ridelab", bilateral), ("peer", peer)]
         if r % 2:
             runs.reverse()
-        t = {}
+        t, scope = {}, {}
         for name, cmd in runs:
-            _, j = timed_json(cmd)
-            t[name] = j["solver"]["wall_time_s"] if name == "ridelab" else j["wall_time_s"]
+            cpu, j = timed_json(cmd)
+            # The peers' scope (benches/peers/README.md): ridelab's run
+            # without its sink against the peer's integration, wall time.
+            s = j["solver"] if name == "ridelab" else j
+            scope[name] = s["wall_time_s"] - s["timing"]["sink_s"] if name == "ridelab" else s["wall_time_s"]
+            # ridelab: the whole process (start-up, equilibrium, files and
+            # the ISO 2631-1 evaluation included: an upper bound); the peer:
+            # its timed region's CPU time.
+            t[name] = cpu if name == "ridelab" else j["cpu_time_s"]
         peer_ratio.append(t["peer"] / t["ridelab"])
+        peer_scope.append(scope["peer"] / scope["ridelab"])
 
     def show(label, xs):
         print(f"{label}: median {statistics.median(xs):.2f} (range {min(xs):.2f}-{max(xs):.2f}, {len(xs)} rounds)")
@@ -103,7 +120,8 @@ def main():
                     for t in attempts) or "one run")
     show("lift-off: default (check and tightening included) / DOPRI5 rtol 1e-4, whole process", whole)
     show("lift-off: default's last run alone / DOPRI5 rtol 1e-4 (solver.wall_time_s)", single)
-    show("bilateral hpi 30 s: C peer DOPRI5 / ridelab default (speed-up)", peer_ratio)
+    show("bilateral hpi 30 s: C peer DOPRI5 / ridelab default (speed-up), CPU, ridelab whole process", peer_ratio)
+    show("bilateral hpi 30 s: the same, wall, the peers' scope (ridelab without its sink)", peer_scope)
 
 
 if __name__ == "__main__":

@@ -1129,6 +1129,47 @@ pub fn merge(study: &Study, shards: Vec<Vec<Point>>) -> Result<StudyReport, Stud
 mod tests {
     use super::*;
 
+    /// A point whose run the default tightened keeps the tolerances (and
+    /// is not flagged where the last run is within the target); one still
+    /// limited by its tolerance after the budget is flagged.
+    #[test]
+    fn a_tightened_point_keeps_its_tolerances_and_a_missed_target_is_flagged() {
+        use crate::accuracy::{escalation::Attempt, AccuracyEstimate, AccuracyVerdict};
+        let attempt = |rtol: f64, verdict| Attempt {
+            integrator: "exponential".into(),
+            rtol,
+            atol: rtol * 1e-3,
+            steps: 1,
+            estimated_error: Some(0.01),
+            worst: None,
+            verdict: Some(verdict),
+            twin_difference: None,
+            error: None,
+            wall_time_s: 0.0,
+        };
+        let estimate = |verdict| AccuracyEstimate {
+            checked: true,
+            verdict: Some(verdict),
+            estimated_error: Some(0.001),
+            attempts: vec![attempt(1e-2, AccuracyVerdict::ToleranceLimited), attempt(1e-4, verdict)],
+            ..AccuracyEstimate::unchecked(100, 0, 1.0, String::new())
+        };
+        let ok = PointAccuracy::of(&estimate(AccuracyVerdict::WithinTarget)).unwrap();
+        assert_eq!(ok.attempt_rtols, vec![1e-2, 1e-4]);
+        assert_eq!(ok.tightened_to(), Some(1e-4));
+        assert!(!ok.flagged());
+        let missed = PointAccuracy::of(&estimate(AccuracyVerdict::ToleranceLimited)).unwrap();
+        assert!(missed.flagged());
+        // One run: nothing recorded, as in points written before.
+        let one = PointAccuracy::of(&AccuracyEstimate {
+            attempts: vec![],
+            ..estimate(AccuracyVerdict::WithinTarget)
+        })
+        .unwrap();
+        assert!(one.attempt_rtols.is_empty() && one.tightened_to().is_none());
+        assert!(!serde_json::to_string(&one).unwrap().contains("attempt_rtols"));
+    }
+
     #[test]
     fn the_optimiser_says_converged_only_when_it_did() {
         use cobyla::{FailStatus, SuccessStatus};
