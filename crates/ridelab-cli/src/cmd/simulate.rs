@@ -239,6 +239,17 @@ fn print_human(s: &serde_json::Value) {
         sv["rhs_evaluations"],
         sv["wall_time_s"].as_f64().unwrap_or(0.0)
     );
+    // Where the default tightened its tolerance to meet the accuracy target.
+    if let Some(attempts) = sv["accuracy"]["attempts"].as_array().filter(|a| a.len() > 1) {
+        let tols: Vec<String> =
+            attempts.iter().map(|a| format!("{:.0e}", a["rtol"].as_f64().unwrap_or(f64::NAN))).collect();
+        println!(
+            "  accuracy: {} runs at rtol {} to meet the target (estimate {}; solver.accuracy.attempts)",
+            attempts.len(),
+            tols.join(", "),
+            sv["accuracy"]["estimated_error"].as_f64().map_or("-".into(), |e| format!("{e:.1e}"))
+        );
+    }
     let count = |v: &serde_json::Value| v.as_array().map_or(0, Vec::len);
     let warnings = count(&s["warnings"]) + count(&sv["warnings"]);
     if warnings > 0 {
