@@ -16,7 +16,9 @@
 //!   `G_d(n)/(2 pi)`.
 //! - Generated profiles are sampled at `x = i*dx`, `i` integer, and the
 //!   elevation at a sample depends only on the [`TerrainSpec`] and `i`,
-//!   never on the requested range ([`synthesis`]).
+//!   never on the requested range ([`synthesis`]); a run reads them block
+//!   by block as it advances ([`Window`], [`Terrain`]), in memory that does
+//!   not depend on its length.
 #![deny(missing_docs)]
 
 pub mod check;
@@ -27,6 +29,8 @@ pub mod spec;
 pub mod spec_parse;
 pub mod spectrum;
 pub mod synthesis;
+pub mod terrain;
+pub mod window;
 
 pub use coherence::Coherence;
 pub use error::TerrainError;
@@ -34,3 +38,5 @@ pub use profile::{Profile, Track};
 pub use spec::{Roughness, TerrainSpec};
 pub use spectrum::{Band, IsoClass, PowerLawPsd};
 pub use synthesis::generate;
+pub use terrain::Terrain;
+pub use window::Window;

@@ -11,20 +11,22 @@
 //! convolution `z = h * w` with a symmetric FIR kernel `h` of `M + 1` taps
 //! designed from the target PSD (below); the convolution is computed by
 //! overlap-save FFT blocks whose boundaries are fixed in the global index:
-//! a central block `-M/2 .. M/2` (`M` outputs from a `2M`-point FFT, so that
-//! a short profile near `x = 0` costs one small block) and outer blocks of
-//! `3M` outputs (`4M`-point FFTs) on both sides of it
+//! block `b` holds the `M` outputs `-M/2 + b*M .. M/2 + b*M` (`b = 0` the
+//! central block around `x = 0`), each from a `2M`-point FFT
 //! ([`Synthesizer::block_of`]). Each block reads the noise of its outputs
-//! and `M/2` samples either side; the `M` noise samples two neighbouring
-//! blocks share are carried over, not drawn again (the same numbers). Every
-//! output sample thus comes from the same inputs through the same arithmetic
-//! whatever range is requested: the elevation at `x` does not depend on the
-//! requested length, a run generating `[0, 500]` m sees the same numbers as
-//! a 10 km file, and memory is linear in the length.
+//! and `M/2` samples either side; when a profile is generated whole, the `M`
+//! noise samples two neighbouring blocks share are carried over, not drawn
+//! again (the same numbers). Every output sample thus comes from the same
+//! inputs through the same arithmetic whatever range is requested: the
+//! elevation at `x` does not depend on the requested length, a run
+//! generating `[0, 500]` m sees the same numbers as a 10 km file, and one
+//! block can be generated alone ([`Synthesizer::block`]), which is how a run
+//! reads its terrain window by window ([`crate::window`]) in memory that does
+//! not depend on the length. A whole profile's memory is linear in its length.
 //!
 //! The FFTs use one `M`-point plan of rustfft's scalar planner (no run-time
-//! choice of SIMD code paths); the `2M`- and `4M`-point transforms are one
-//! radix-2 or radix-4 decimation step over it with phase factors from a
+//! choice of SIMD code paths); the `2M`-point transforms are one radix-2
+//! decimation step over it with phase factors from a
 //! two-level table (`e^{ia} e^{ib}`, within a few ulp), and the inverse is
 //! the forward transform between two swaps of real and imaginary parts. The
 //! result therefore does not depend on the CPU's features: rustfft's SSE
@@ -57,14 +59,13 @@
 //! `Var z = sum h^2 = sum_k S_k dn = integral of G_d over the band` exactly,
 //! and its PSD equals the bin average of `G_d` at the grid frequencies.
 //!
-//! The blocks need the taps' spectrum `G_q` on the `4M` grid (the central
-//! block its even bins). Writing `q = 4p + s`, `G_{4p+s}` is the `M`-point
+//! The blocks need the taps' spectrum `G_q` on the `2M` grid, the even bins
+//! of the `4M` grid. Writing `q = 4p + s`, `G_{4p+s}` is the `M`-point
 //! DFT of the taps times `e^{-2 pi i j s/(4M)}`, folded modulo `M`: for
-//! `s = 0` the fold is `h` itself, so `G_{4p} = H_p` exactly; `s = 1` and
-//! `s = 2` are the DFTs of Hermitian sequences (real), computed together as
-//! the real and imaginary part of one complex `M`-point FFT; `s = 3` is
-//! `s = 1` mirrored (`G_{4M-q} = G_q`). A kernel thus costs two `M`-point
-//! FFTs (the taps of two kernels share one).
+//! `s = 0` the fold is `h` itself, so `G_{4p} = H_p` exactly; `s = 2` (and
+//! `s = 1`) are the DFTs of Hermitian sequences (real), computed together as
+//! the real and imaginary part of one complex `M`-point FFT. A kernel thus
+//! costs two `M`-point FFTs (the taps of two kernels share one).
 //!
 //! Two tracks: with coherency `rho_k` ([`crate::coherence`]),
 //! `z_L = h * w1` and `z_R = h_c * w1 + h_s * w2` with `H_c = rho H` and
@@ -101,6 +102,29 @@ pub const MAX_PROFILE_SAMPLES: usize = 1 << 30;
 /// as the first samples of one generated for `[0, L']`, `L' > L`. Flat
 /// terrain gives a two-sample zero profile over `[start_m, end_m]`.
 pub fn generate(spec: &TerrainSpec, start_m: f64, end_m: f64) -> Result<Profile, TerrainError> {
+    let Some((synth, i0, i1)) = index_range(spec, start_m, end_m, true)? else {
+        return Profile::flat(start_m, end_m);
+    };
+    let dx = spec.spacing_m;
+    let (left, right) = synth.samples(i0, i1);
+    let profile = if i0 == 0 {
+        Profile::uniform(0.0, dx, left, right)?
+    } else {
+        Profile::new((i0..=i1).map(|i| i as f64 * dx).collect(), left, right)?
+    };
+    profile.scaled(spec.scale)
+}
+
+/// The generator of `spec` and the sample indices `i0..=i1` that cover
+/// `[start_m, end_m]` as [`generate`] defines them (None: flat terrain).
+/// `whole`: the samples will be held at once, so their number is limited
+/// to [`MAX_PROFILE_SAMPLES`].
+pub(crate) fn index_range(
+    spec: &TerrainSpec,
+    start_m: f64,
+    end_m: f64,
+    whole: bool,
+) -> Result<Option<(Synthesizer, i64, i64)>, TerrainError> {
     spec.validate()?;
     if !(start_m.is_finite() && end_m.is_finite() && start_m < end_m) {
         return Err(TerrainError::spec(
@@ -109,20 +133,21 @@ pub fn generate(spec: &TerrainSpec, start_m: f64, end_m: f64) -> Result<Profile,
         ));
     }
     let Some(psd) = spec.psd() else {
-        return Profile::flat(start_m, end_m);
+        return Ok(None);
     };
     let dx = spec.spacing_m;
     // One sample beyond the end, so that every x <= end_m has a segment to
     // its right (the slope at a sample is the right segment's): look-ups then
     // equal those of any longer profile.
     let (fi0, fi1) = ((start_m / dx).floor(), (end_m / dx).floor() + 1.0);
-    if fi0.abs() > 2f64.powi(52) || fi1.abs() > 2f64.powi(52) || fi1 - fi0 + 1.0 > MAX_PROFILE_SAMPLES as f64
-    {
+    let too_many = whole && fi1 - fi0 + 1.0 > MAX_PROFILE_SAMPLES as f64;
+    if fi0.abs() > 2f64.powi(52) || fi1.abs() > 2f64.powi(52) || too_many {
         return Err(TerrainError::spec(
             "terrain range",
             format!(
-                "{start_m} .. {end_m} m at spacing {dx} m needs {} samples; the limit is {MAX_PROFILE_SAMPLES}",
-                fi1 - fi0 + 1.0
+                "{start_m} .. {end_m} m at spacing {dx} m needs {} samples; the limit is {}",
+                fi1 - fi0 + 1.0,
+                if whole { MAX_PROFILE_SAMPLES as f64 } else { 2f64.powi(52) }
             ),
         ));
     }
@@ -134,17 +159,13 @@ pub fn generate(spec: &TerrainSpec, start_m: f64, end_m: f64) -> Result<Profile,
         i1 += 1;
     }
     let synth = Synthesizer::new(&psd, &spec.coherence, dx, spec.seed)?;
-    let (left, right) = synth.samples(i0, i1);
-    let profile = if i0 == 0 {
-        Profile::uniform(0.0, dx, left, right)?
-    } else {
-        Profile::new((i0..=i1).map(|i| i as f64 * dx).collect(), left, right)?
-    };
-    profile.scaled(spec.scale)
+    Ok(Some((synth, i0, i1)))
 }
 
 /// Two-track coupling in the frequency domain: each kernel's spectrum on the
-/// `4M` grid, divided by `4M` (the scaling of the unnormalised inverse FFT).
+/// `2M` grid (the even bins of the `4M` grid), divided by `4M`; a block's
+/// filter multiplies by 2 (exact) for the scaling `1/(2M)` of its
+/// unnormalised inverse FFT.
 enum Kernels {
     /// Both tracks filtered by `H` (independent), or the right one a copy.
     Same { h: Vec<f64>, identical: bool },
@@ -160,6 +181,12 @@ pub struct Synthesizer {
     kernels: Kernels,
     /// The M-point FFT and phase factors every transform is built on.
     dft: Dft,
+}
+
+impl std::fmt::Debug for Synthesizer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Synthesizer").field("seed", &self.seed).field("m", &self.m).finish_non_exhaustive()
+    }
 }
 
 impl Synthesizer {
@@ -223,34 +250,60 @@ impl Synthesizer {
     }
 
     /// The overlap-save block holding sample index `i`: its first index and
-    /// its number of output samples. The blocks are fixed in the global
-    /// index: a central block `-M/2 .. M/2` (`M` outputs from a `2M`-point
-    /// FFT) and outer blocks of `3M` outputs (`4M`-point FFTs) on both sides.
+    /// its number of output samples (`M`). The blocks are fixed in the
+    /// global index: block `b` starts at `-M/2 + b*M`, and each is filtered
+    /// by a `2M`-point FFT.
     pub fn block_of(&self, i: i64) -> (i64, usize) {
         self.bounds(self.block_id(i))
     }
 
-    /// Block number of index `i`: 0 the central block, `b > 0` the outer
-    /// blocks above it, `b < 0` those below.
-    fn block_id(&self, i: i64) -> i64 {
-        let (h, outer) = ((self.m / 2) as i64, 3 * self.m as i64);
-        if i >= h {
-            1 + (i - h) / outer
-        } else if i < -h {
-            (i + h).div_euclid(outer)
-        } else {
-            0
-        }
+    /// Block number of index `i`: 0 the central block `-M/2 .. M/2`, `b > 0`
+    /// the blocks above it, `b < 0` those below.
+    pub fn block_id(&self, i: i64) -> i64 {
+        let (h, m) = ((self.m / 2) as i64, self.m as i64);
+        (i + h).div_euclid(m)
     }
 
     /// First index and length of block `b`.
     fn bounds(&self, b: i64) -> (i64, usize) {
-        let (h, outer) = ((self.m / 2) as i64, 3 * self.m as i64);
-        match b {
-            0 => (-h, self.m),
-            b if b > 0 => (h + (b - 1) * outer, 3 * self.m),
-            b => (-h + b * outer, 3 * self.m),
-        }
+        let (h, m) = ((self.m / 2) as i64, self.m as i64);
+        (-h + b * m, self.m)
+    }
+
+    /// The kernel length `M`, samples (a power of two; the block length).
+    pub fn kernel_len(&self) -> usize {
+        self.m
+    }
+
+    /// Whether the right track is a copy of the left one.
+    pub fn identical_tracks(&self) -> bool {
+        matches!(self.kernels, Kernels::Same { identical: true, .. })
+    }
+
+    /// Bytes a generator keeps while it exists: its kernels' spectra, the
+    /// phase factors and the FFT plan's twiddles (about `M` complex numbers).
+    pub fn kept_bytes(&self) -> usize {
+        let kernels = match &self.kernels {
+            Kernels::Same { h, .. } => h.len(),
+            Kernels::Mixed { h, hc, hs } => h.len() + hc.len() + hs.len(),
+        };
+        8 * kernels + 16 * (self.dft.phase.len() + self.m)
+    }
+
+    /// Peak bytes of generating one block ([`Synthesizer::block`]) beyond
+    /// [`Synthesizer::kept_bytes`]: the `2M`-point buffer and its work
+    /// buffer (complex), the FFT scratch and the `M` outputs (both tracks).
+    pub fn block_bytes(&self) -> usize {
+        16 * (4 * self.m + self.dft.fft.get_outofplace_scratch_len()) + 16 * self.m
+    }
+
+    /// Block `b` ([`Synthesizer::block_id`]) alone: its first index and the
+    /// left and right elevations (m, unscaled) of its `M` outputs, bit for
+    /// bit the samples [`Synthesizer::samples`] gives at those indices.
+    pub fn block(&self, b: i64) -> (i64, Vec<f64>, Vec<f64>) {
+        let (start, len) = self.bounds(b);
+        let (l, r) = self.samples(start, start + len as i64 - 1);
+        (start, l, r)
     }
 
     /// Left and right elevations (m, unscaled) at indices `i0..=i1`.
@@ -262,9 +315,8 @@ impl Synthesizer {
         }
         let (m, half) = (self.m, self.m / 2);
         let zero = Complex64::new(0.0, 0.0);
-        let widest = (self.block_id(i0)..=self.block_id(i1)).map(|b| self.bounds(b).1).max().unwrap_or(0);
-        let mut buf: Vec<Complex64> = Vec::with_capacity(widest + m);
-        let mut work = vec![zero; widest + m];
+        let mut buf: Vec<Complex64> = Vec::with_capacity(2 * m);
+        let mut work = vec![zero; 2 * m];
         let mut scratch = vec![zero; self.dft.fft.get_outofplace_scratch_len()];
         // The noise of the last M window samples of the previous block: the
         // first M of the next one's window.
@@ -298,28 +350,27 @@ impl Synthesizer {
         (left, right)
     }
 
-    /// Filters one block's noise window `buf` (`w1 + i w2`, `2M` or `4M`
-    /// points) in place; `work` is as long. The inverse FFT is the forward
+    /// Filters one block's noise window `buf` (`w1 + i w2`, `2M` points) in
+    /// place; `work` is as long. The inverse FFT is the forward
     /// one between two swaps of the real and imaginary parts
     /// (`IDFT(x) = swap(DFT(swap(x)))`, exact): the first swap is folded into
     /// the product with the spectrum, the second is left to the caller.
     fn filter(&self, buf: &mut [Complex64], work: &mut [Complex64], scratch: &mut [Complex64]) {
         let n = buf.len();
         self.dft.forward(buf, work, scratch);
-        // Bin q of the n-point grid is bin stride*q of the 4M grid; the
-        // scaling 1/n is stride times the stored 1/(4M) (exact: a power of 2).
-        let stride = 4 * self.m / n;
-        let sc = stride as f64;
+        debug_assert_eq!(n, 2 * self.m);
+        // The scaling 1/(2M) is 2 times the stored 1/(4M) (exact: a power of 2).
+        let sc = 2.0;
         let swap = |c: Complex64| Complex64::new(c.im, c.re);
         match &self.kernels {
             Kernels::Same { h, .. } => {
                 for (q, c) in buf.iter_mut().enumerate() {
-                    *c = swap(*c * (sc * h[stride * q]));
+                    *c = swap(*c * (sc * h[q]));
                 }
             }
             Kernels::Mixed { h, hc, hs } => {
                 let i = Complex64::new(0.0, 1.0);
-                let g = |v: &[f64], k: usize| sc * v[stride * k];
+                let g = |v: &[f64], k: usize| sc * v[k];
                 for k in 0..=n / 2 {
                     let j = (n - k) % n;
                     let (xk, xj) = (buf[k], buf[j]);
@@ -337,8 +388,8 @@ impl Synthesizer {
     }
 }
 
-/// Forward DFTs of `M`, `2M` and `4M` points from one `M`-point plan (rustfft's
-/// scalar planner) and the phase factors `e^{-i pi j/(2M)}`, `j = 0..M`.
+/// Forward DFTs of `2M` points from one `M`-point plan (rustfft's scalar
+/// planner) and the phase factors `e^{-i pi j/(2M)}`, `j = 0..M`.
 struct Dft {
     m: usize,
     fft: Arc<dyn Fft<f64>>,
@@ -364,60 +415,40 @@ impl Dft {
         Dft { m, fft, phase }
     }
 
-    /// `e^{-i pi j/(2M)}` for `j < 4M`: the table rotated by a power of
-    /// `-i` (exact).
+    /// `e^{-i pi j/(2M)}` for `j < 2M`: the table rotated by `-i` (exact).
     fn w(&self, j: usize) -> Complex64 {
         let c = self.phase[j & (self.m - 1)];
-        match j / self.m {
-            0 => c,
-            1 => Complex64::new(c.im, -c.re),
-            2 => -c,
-            _ => Complex64::new(-c.im, c.re),
+        if j < self.m {
+            c
+        } else {
+            Complex64::new(c.im, -c.re)
         }
     }
 
-    /// Forward DFT of `buf` (`r*M` points, `r` = 2 or 4) in place, by one
-    /// decimation-in-time step over `r` M-point FFTs; `work` is as long and
-    /// `scratch` the plan's out-of-place scratch. One plan serves every
-    /// length, so its twiddles are computed once.
+    /// Forward DFT of `buf` (`2M` points) in place, by one decimation-in-time
+    /// step over two M-point FFTs; `work` is as long and `scratch` the plan's
+    /// out-of-place scratch. One plan serves every block, so its twiddles are
+    /// computed once.
     fn forward(&self, buf: &mut [Complex64], work: &mut [Complex64], scratch: &mut [Complex64]) {
-        let (m, n) = (self.m, buf.len());
-        let r = n / m;
-        debug_assert!(r == 2 || r == 4);
+        let m = self.m;
+        debug_assert_eq!(buf.len(), 2 * m);
         for (q, sub) in work.chunks_exact_mut(m).enumerate() {
             for (k, v) in sub.iter_mut().enumerate() {
-                *v = buf[r * k + q];
+                *v = buf[2 * k + q];
             }
         }
         self.fft.process_outofplace_with_scratch(work, buf, scratch);
-        let minus_i = |c: Complex64| Complex64::new(c.im, -c.re);
-        if r == 2 {
-            // X_k = E_k + w^k O_k, X_{k+M} = E_k - w^k O_k, w = e^{-2 pi i/(2M)}.
-            let (e, o) = buf.split_at_mut(m);
-            for (k, (e, o)) in e.iter_mut().zip(o.iter_mut()).enumerate() {
-                let t = self.w(2 * k) * *o;
-                (*e, *o) = (*e + t, *e - t);
-            }
-        } else {
-            let (y0, rest) = buf.split_at_mut(m);
-            let (y1, rest) = rest.split_at_mut(m);
-            let (y2, y3) = rest.split_at_mut(m);
-            for k in 0..m {
-                let a0 = y0[k];
-                let a1 = self.w(k) * y1[k];
-                let a2 = self.w(2 * k) * y2[k];
-                let a3 = self.w(3 * k) * y3[k];
-                let (s02, d02, s13, d13) = (a0 + a2, a0 - a2, a1 + a3, minus_i(a1 - a3));
-                y0[k] = s02 + s13;
-                y1[k] = d02 + d13;
-                y2[k] = s02 - s13;
-                y3[k] = d02 - d13;
-            }
+        // X_k = E_k + w^k O_k, X_{k+M} = E_k - w^k O_k, w = e^{-2 pi i/(2M)}.
+        let (e, o) = buf.split_at_mut(m);
+        for (k, (e, o)) in e.iter_mut().zip(o.iter_mut()).enumerate() {
+            let t = self.w(2 * k) * *o;
+            (*e, *o) = (*e + t, *e - t);
         }
     }
 
-    /// The spectra on the `4M` grid, divided by `4M`, of the kernels whose
-    /// `M`-grid spectra are `gains` (real, even).
+    /// The spectra on the `2M` grid (the even bins `G_{2r}` of the `4M`
+    /// grid), divided by `4M`, of the kernels whose `M`-grid spectra are
+    /// `gains` (real, even).
     ///
     /// `h = IDFT_M(gain)` (real, even; computed as a forward DFT, equal for
     /// an even input), two kernels per complex FFT. The taps are `h_j` for
@@ -425,9 +456,9 @@ impl Dft {
     /// `G_q = sum_j t_j e^{-2 pi i j q/(4M)}` is real and even; split
     /// `q = 4p + s`: `G_{4p+s}` is the M-point DFT of `t_j e^{-2 pi i j s/(4M)}`
     /// folded modulo M. For `s = 0` the fold is `h` itself, so `G_{4p}` is the
-    /// gain exactly; `s = 3` is `s = 1` mirrored (`G_{4M-q} = G_q`); the
-    /// sequences of `s = 1` and `s = 2` are Hermitian (real DFTs), so both go
-    /// into one complex FFT as its real and imaginary part.
+    /// gain exactly; the sequences of `s = 1` and `s = 2` are Hermitian (real
+    /// DFTs), so both go into one complex FFT as its real and imaginary part
+    /// (only `s = 2` is kept).
     fn spectra<const K: usize>(&self, gains: [Vec<f64>; K]) -> [Vec<f64>; K] {
         let (m, half) = (self.m, self.m / 2);
         let zero = Complex64::new(0.0, 0.0);
@@ -445,7 +476,7 @@ impl Dft {
         let inv4m = 1.0 / (4 * m) as f64;
         let i = Complex64::new(0.0, 1.0);
         let mut out: [Vec<f64>; K] = std::array::from_fn(|_| Vec::new());
-        for ((h, gain), g4) in taps.iter().zip(&gains).zip(out.iter_mut()) {
+        for ((h, gain), g2) in taps.iter().zip(&gains).zip(out.iter_mut()) {
             // y = x_(s=2) + i x_(s=1), indexed modulo M.
             let mut y = vec![zero; m];
             y[0] = Complex64::new(h[0], h[0]);
@@ -457,12 +488,10 @@ impl Dft {
             // s = 2: e^{-+i pi/2} cancel; s = 1: 2 cos(pi/4) h_{M/2}/2.
             y[half] = Complex64::new(0.0, h[half] * std::f64::consts::FRAC_1_SQRT_2);
             self.fft.process_with_scratch(&mut y, &mut scratch);
-            *g4 = vec![0.0; 4 * m];
+            *g2 = vec![0.0; 2 * m];
             for p in 0..m {
-                g4[4 * p] = gain[p] * inv4m;
-                g4[4 * p + 1] = y[p].im * inv4m;
-                g4[4 * p + 2] = y[p].re * inv4m;
-                g4[4 * p + 3] = y[m - 1 - p].im * inv4m;
+                g2[2 * p] = gain[p] * inv4m;
+                g2[2 * p + 1] = y[p].re * inv4m;
             }
         }
         out
@@ -519,10 +548,10 @@ mod tests {
             let (c0, m) = s.block_of(0);
             assert_eq!(s.block_of(c0 + m as i64 - 1), (c0, m));
             let (o1, l1) = s.block_of(c0 + m as i64);
-            assert_eq!((o1, l1), (c0 + m as i64, 3 * m));
+            assert_eq!((o1, l1), (c0 + m as i64, m));
             let (o2, _) = s.block_of(o1 + l1 as i64);
             let (om, lm) = s.block_of(c0 - 1);
-            assert_eq!((om + lm as i64, lm), (c0, 3 * m));
+            assert_eq!((om + lm as i64, lm), (c0, m));
             let (om2, lm2) = s.block_of(om - 1);
             assert_eq!(om2 + lm2 as i64, om);
             let (lo, hi) = (om2 + 3, o2 + 5);
@@ -542,11 +571,11 @@ mod tests {
     #[test]
     fn split_transforms_equal_the_planned_ffts() {
         // One decimation step over the M-point plan against rustfft's own
-        // 2M- and 4M-point plans, on noise.
+        // 2M-point plan, on noise.
         let m = 256;
         let dft = Dft::new(m);
         let mut rng = ChaCha8Rng::from_seed(key(5));
-        for r in [2, 4] {
+        for r in [2] {
             let x: Vec<Complex64> = (0..r * m).map(|_| normal_pair(&mut rng)).collect();
             let mut want = x.clone();
             FftPlannerScalar::<f64>::new().plan_fft_forward(r * m).process(&mut want);
@@ -562,11 +591,11 @@ mod tests {
     }
 
     /// The taps of a kernel recomputed directly from its gains on the M grid
-    /// (stored exactly at the bins 4p): `h_j = (1/M) sum_k A_k cos(2 pi j k/M)`
-    /// for `|j| <= M/2`, halved at `+-M/2`.
-    fn oracle_taps(g4: &[f64]) -> Vec<f64> {
-        let m = g4.len() / 4;
-        let gain: Vec<f64> = (0..m).map(|p| g4[4 * p] * (4 * m) as f64).collect();
+    /// (stored exactly at the bins 2p of the 2M grid):
+    /// `h_j = (1/M) sum_k A_k cos(2 pi j k/M)` for `|j| <= M/2`, halved at `+-M/2`.
+    fn oracle_taps(g2: &[f64]) -> Vec<f64> {
+        let m = g2.len() / 2;
+        let gain: Vec<f64> = (0..m).map(|p| g2[2 * p] * (4 * m) as f64).collect();
         (0..=m / 2)
             .map(|j| {
                 let v: f64 = (0..m)
@@ -594,16 +623,18 @@ mod tests {
     fn kernel_spectra_equal_the_direct_dft_of_the_taps() {
         let s = small_synth(Coherence::Isotropic { track_width_m: 1.5 });
         let Kernels::Mixed { h, hc, hs } = &s.kernels else { panic!("isotropic") };
-        for g4 in [h, hc, hs] {
-            let n = g4.len();
-            let t = oracle_taps(g4);
-            let gmax = g4.iter().fold(0.0f64, |a, g| a.max(g.abs()));
-            for (q, g) in g4.iter().enumerate() {
+        for g2 in [h, hc, hs] {
+            // Bin q of the 2M grid is bin 2q of the 4M grid.
+            let n = 2 * g2.len();
+            let t = oracle_taps(g2);
+            let gmax = g2.iter().fold(0.0f64, |a, g| a.max(g.abs()));
+            for (q, g) in g2.iter().enumerate() {
                 let direct = (t[0]
                     + 2.0
                         * (1..t.len())
                             .map(|j| {
-                                t[j] * (2.0 * std::f64::consts::PI * ((j * q) % n) as f64 / n as f64).cos()
+                                t[j] * (2.0 * std::f64::consts::PI * ((2 * j * q) % n) as f64 / n as f64)
+                                    .cos()
                             })
                             .sum::<f64>())
                     / n as f64;
