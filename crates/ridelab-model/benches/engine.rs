@@ -18,11 +18,11 @@ use std::hint::black_box;
 
 /// The preset's default random terrain (spec section 6, seed 1), written to
 /// CSV and read back, as a user's `--terrain-csv` run would see it.
-fn rough_profile() -> Profile {
+fn rough_profile() -> ridelab_terrain::Terrain {
     let p = ridelab_terrain::generate(&ridelab_terrain::TerrainSpec::jiao2020(), 0.0, 60.0).unwrap();
     let mut csv = Vec::new();
     p.write_csv(&mut csv).unwrap();
-    Profile::read_csv(&csv[..], std::path::Path::new("bench.csv")).unwrap()
+    Profile::read_csv(&csv[..], std::path::Path::new("bench.csv")).unwrap().into()
 }
 
 fn assembly(kind: &str) -> Assembly {

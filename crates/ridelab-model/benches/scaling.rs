@@ -63,11 +63,11 @@ fn chain(n: usize) -> Assembly {
 
 /// The preset's default random terrain (spec section 6, seed 1) over
 /// `0 .. len_m`, written to CSV and read back as a `--terrain-csv` run sees it.
-fn rough_profile(len_m: f64) -> Profile {
+fn rough_profile(len_m: f64) -> ridelab_terrain::Terrain {
     let p = ridelab_terrain::generate(&ridelab_terrain::TerrainSpec::jiao2020(), 0.0, len_m).unwrap();
     let mut csv = Vec::new();
     p.write_csv(&mut csv).unwrap();
-    Profile::read_csv(&csv[..], Path::new("bench.csv")).unwrap()
+    Profile::read_csv(&csv[..], Path::new("bench.csv")).unwrap().into()
 }
 
 fn bench_chain(c: &mut Criterion) {

@@ -18,7 +18,7 @@ use crate::elements::{Element, ElementJacobian, Kinematics, Linearisation, Linea
 use crate::error::VehicleError;
 use crate::loads::RotatingEccentric;
 use crate::vehicle::{BodyDef, EndDef, LoadLaw, Rotation, VehicleFile};
-use ridelab_terrain::{Profile, Track};
+use ridelab_terrain::{Terrain, Track};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -134,7 +134,7 @@ pub struct Load {
 #[derive(Debug, Clone, Copy)]
 pub struct Inputs<'a> {
     /// Terrain profile (None: flat, zero elevation).
-    pub terrain: Option<&'a Profile>,
+    pub terrain: Option<&'a Terrain>,
     /// Travel speed along the tracks, m/s.
     pub speed_m_per_s: f64,
     /// Whether time-dependent loads act (false for the static equilibrium).
@@ -416,7 +416,7 @@ impl Assembly {
     }
 
     /// The linear piece of the terrain under the lower end of connection
-    /// `ci` at time `t` (s) ([`Profile::piece`]; 0 on flat ground), `None`
+    /// `ci` at time `t` (s) ([`Terrain::piece`]; 0 on flat ground), `None`
     /// when that end is a body. Where it is the same at two times, the
     /// terrain input ([`Assembly::ground_input`]) is linear in time between
     /// them and its rate constant.

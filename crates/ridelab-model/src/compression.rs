@@ -79,7 +79,8 @@ mod tests {
         let v = by_name("jiao2020").unwrap();
         let asm = Assembly::new(&v, Some("hpi"), &VehicleFile::preset_label("jiao2020")).unwrap();
         let (lo, hi) = asm.terrain_range_m(0.83, 2.0).unwrap();
-        let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
+        let profile =
+            ridelab_terrain::Terrain::from(ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap());
         let inputs = Inputs { terrain: Some(&profile), speed_m_per_s: 0.83, loads_on: true };
         let y: Vec<f64> = (0..asm.n_state()).map(|i| 0.01 * ((i * 7) as f64).sin()).collect();
         let all: Vec<usize> = (0..asm.connections.len()).collect();

@@ -22,7 +22,7 @@ use crate::error::RunError;
 use crate::solver::exprk;
 use crate::solver::split::SplitAssembly;
 use crate::solver::{integrate, Integrator, OdeSystem, SolverStats};
-use ridelab_terrain::Profile;
+use ridelab_terrain::Terrain;
 
 /// Run parameters.
 #[derive(Debug, Clone, PartialEq)]
@@ -317,7 +317,7 @@ fn check_config(c: &RunConfig) -> Result<(), RunError> {
 /// of `config.record_dofs` in memory.
 pub fn simulate(
     asm: &Assembly,
-    terrain: Option<&Profile>,
+    terrain: Option<&Terrain>,
     config: &RunConfig,
 ) -> Result<RunOutput, RunError> {
     check_config(config)?;
@@ -339,7 +339,7 @@ pub fn simulate(
 /// the duration.
 pub fn simulate_into(
     asm: &Assembly,
-    terrain: Option<&Profile>,
+    terrain: Option<&Terrain>,
     config: &RunConfig,
     sink: &mut dyn SampleSink,
 ) -> Result<RunSummary, RunError> {

@@ -92,7 +92,7 @@ fn free_body_without_support_is_refused_before_integration() {
 fn profile_too_short_is_refused_before_the_run() {
     let v = VehicleFile::from_toml_str(&good(), Path::new("car.toml")).unwrap();
     let asm = Assembly::new(&v, None, Path::new("car.toml")).unwrap();
-    let p = ridelab_terrain::Profile::flat(0.0, 10.0).unwrap();
+    let p = ridelab_terrain::Terrain::from(ridelab_terrain::Profile::flat(0.0, 10.0).unwrap());
     let cfg = ridelab_model::RunConfig { duration_s: 20.0, speed_m_per_s: 1.0, ..Default::default() };
     let e = ridelab_model::simulate(&asm, Some(&p), &cfg).unwrap_err().to_string();
     assert!(e.contains("covers x = 0.000 .. 10.000 m") && e.contains("needs x = 0.000 .. 20.000 m"), "{e}");

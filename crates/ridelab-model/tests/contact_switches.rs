@@ -13,7 +13,8 @@ fn switches(file: &str, text: &str, integrator: Integrator) -> u64 {
     let asm = Assembly::new(&v, None, Path::new(file)).unwrap();
     let config = RunConfig { duration_s: 4.0, speed_m_per_s: 15.0, integrator, ..Default::default() };
     let (lo, hi) = asm.terrain_range_m(15.0, 4.0).unwrap();
-    let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
+    let profile =
+        ridelab_terrain::Terrain::from(ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap());
     simulate(&asm, Some(&profile), &config).unwrap().stats.contact_switches
 }
 

@@ -46,7 +46,9 @@ fn rhs_and_integration_loop_do_not_allocate() {
     let v = by_name("jiao2020").unwrap();
     for kind in ["tri", "hpi"] {
         let asm = Assembly::new(&v, Some(kind), &VehicleFile::preset_label("jiao2020")).unwrap();
-        let profile = ridelab_terrain::generate(&v.default_terrain(), 0.0, 8.0).unwrap();
+        let profile = ridelab_terrain::Terrain::from(
+            ridelab_terrain::generate(&v.default_terrain(), 0.0, 8.0).unwrap(),
+        );
         let inp = Inputs { terrain: Some(&profile), speed_m_per_s: 0.83, loads_on: true };
         let y = static_equilibrium(&asm, &inp).unwrap().state;
         let mut dy = vec![0.0; y.len()];

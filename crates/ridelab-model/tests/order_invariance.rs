@@ -11,7 +11,8 @@ use std::path::Path;
 
 fn run(v: &VehicleFile, integrator: Integrator) -> (Assembly, ridelab_model::RunOutput) {
     let asm = Assembly::new(v, Some("hpi"), Path::new("shuffled.toml")).unwrap();
-    let profile = ridelab_terrain::generate(&v.default_terrain(), 0.0, 6.0).unwrap();
+    let profile =
+        ridelab_terrain::Terrain::from(ridelab_terrain::generate(&v.default_terrain(), 0.0, 6.0).unwrap());
     let cfg = RunConfig { duration_s: 1.0, integrator, ..Default::default() };
     let out = simulate(&asm, Some(&profile), &cfg).unwrap();
     (asm, out)

@@ -73,7 +73,8 @@ fn over_a_bump(c: f64, max_excursion_m: f64) -> RunError {
     let asm = Assembly::new(&v, None, Path::new("qc.toml")).unwrap();
     let x: Vec<f64> = (0..=200).map(|i| i as f64 * 0.05).collect();
     let bump: Vec<f64> = x.iter().map(|&x| if (0.5..0.6).contains(&x) { 0.01 } else { 0.0 }).collect();
-    let profile = ridelab_terrain::Profile::new(x, bump.clone(), bump).unwrap();
+    let profile =
+        ridelab_terrain::Terrain::from(ridelab_terrain::Profile::new(x, bump.clone(), bump).unwrap());
     // The default exponential integrator: steps of at most 1/256 s, so it
     // cannot step over the bump (0.1 s long at 1 m/s).
     let cfg = RunConfig { duration_s: 9.0, speed_m_per_s: 1.0, max_excursion_m, ..Default::default() };

@@ -125,7 +125,7 @@ fn unilateral_soil_has_an_equilibrium_on_every_seed_that_failed() {
         let mut spec = unilateral.default_terrain();
         spec.seed = seed;
         let (lo, hi) = asm.terrain_range_m(0.83, 1.0).unwrap();
-        let profile = ridelab_terrain::generate(&spec, lo, hi).unwrap();
+        let profile = ridelab_terrain::Terrain::from(ridelab_terrain::generate(&spec, lo, hi).unwrap());
         let inputs = Inputs { terrain: Some(&profile), speed_m_per_s: 0.0, loads_on: false };
         let eq = static_equilibrium(&asm, &inputs).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
         assert!(eq.residual < 1e-6, "seed {seed}: residual {}", eq.residual);

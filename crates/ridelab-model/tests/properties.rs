@@ -89,7 +89,7 @@ fn assemble(text: &str) -> Assembly {
 }
 
 /// A 20 mm raised-cosine bump between x = 0.2 and 0.5 m on both tracks, flat elsewhere.
-fn bump() -> Profile {
+fn bump() -> ridelab_terrain::Terrain {
     let x: Vec<f64> = (0..=400).map(|i| i as f64 * 0.01).collect();
     let z: Vec<f64> = x
         .iter()
@@ -101,7 +101,7 @@ fn bump() -> Profile {
             }
         })
         .collect();
-    Profile::new(x, z.clone(), z).unwrap()
+    Profile::new(x, z.clone(), z).unwrap().into()
 }
 
 /// DOPRI5 at `rtol` (atol `rtol * 1e-3`), steps up to 5 ms: the

@@ -25,7 +25,7 @@ fn rms(x: &[f64]) -> f64 {
     (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
 }
 
-fn check(run: &str, mount: &str, terrain: Option<&Profile>) {
+fn check(run: &str, mount: &str, terrain: Option<&ridelab_terrain::Terrain>) {
     let refv = &reference()[run][mount]["rms"];
     let v = by_name("jiao2020").unwrap();
     let asm = Assembly::new(&v, Some(mount), &VehicleFile::preset_label("jiao2020")).unwrap();
@@ -52,7 +52,8 @@ fn flat_ground_tri_matches_python() {
 
 #[test]
 fn csv_terrain_tri_and_hpi_match_python() {
-    let p = Profile::read_csv_path(&tools().join("terrain_seed1.csv")).unwrap();
+    let p =
+        ridelab_terrain::Terrain::from(Profile::read_csv_path(&tools().join("terrain_seed1.csv")).unwrap());
     check("run_b_csv_seed1_35Hz_10s_settle2", "tri", Some(&p));
     check("run_b_csv_seed1_35Hz_10s_settle2", "hpi", Some(&p));
 }

@@ -23,7 +23,7 @@ struct Check<'a> {
 }
 
 impl<'a> Check<'a> {
-    fn new(asm: &'a Assembly, terrain: Option<&'a Profile>, speed_m_per_s: f64) -> Self {
+    fn new(asm: &'a Assembly, terrain: Option<&'a ridelab_terrain::Terrain>, speed_m_per_s: f64) -> Self {
         Self {
             asm,
             inputs: Inputs { terrain, speed_m_per_s, loads_on: true },
@@ -62,7 +62,8 @@ fn preset_sample_rates_equal_the_right_hand_side() {
         let asm = Assembly::new(&v, Some(mount), &label).unwrap();
         let cfg = RunConfig { duration_s: 4.0, ..Default::default() };
         let (lo, hi) = asm.terrain_range_m(cfg.speed_m_per_s, cfg.duration_s).unwrap();
-        let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
+        let profile =
+            ridelab_terrain::Terrain::from(ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap());
         let mut check = Check::new(&asm, Some(&profile), cfg.speed_m_per_s);
         let summary = simulate_into(&asm, Some(&profile), &cfg, &mut check).unwrap();
         assert_eq!(check.samples, 4 * 512 + 1);
@@ -96,7 +97,7 @@ element = { kind = "kelvin_voigt", stiffness_n_per_m = 1e5, damping_n_s_per_m = 
     let asm = Assembly::new(&v, None, Path::new("sdof.toml")).unwrap();
     let dx = 1.0 / 1800.0;
     let z: Vec<f64> = (0..8000).map(|i| 0.01 * (6.0 * std::f64::consts::PI * i as f64 * dx).sin()).collect();
-    let profile = Profile::uniform(0.0, dx, z.clone(), z).unwrap();
+    let profile = ridelab_terrain::Terrain::from(Profile::uniform(0.0, dx, z.clone(), z).unwrap());
     let cfg = RunConfig { duration_s: 3.0, speed_m_per_s: 1.0, sample_rate_hz: 600.0, ..Default::default() };
     let mut check = Check::new(&asm, Some(&profile), cfg.speed_m_per_s);
     simulate_into(&asm, Some(&profile), &cfg, &mut check).unwrap();

@@ -111,7 +111,7 @@ fn base_excitation_matches_transmissibility() {
     let dx = wavelength / 600.0; // linear interpolation loses (k*dx)^2/12 = 9e-6 of the amplitude
     let n = (30.0 / dx) as usize + 10;
     let z: Vec<f64> = (0..n).map(|i| a0 * (2.0 * PI * i as f64 * dx / wavelength).sin()).collect();
-    let profile = Profile::uniform(0.0, dx, z.clone(), z).unwrap();
+    let profile = ridelab_terrain::Terrain::from(Profile::uniform(0.0, dx, z.clone(), z).unwrap());
     // DOPRI5 at a tight tolerance and the exponential integrator at its defaults.
     for integrator in [Integrator::dopri5(1e-8, 1e-11), Integrator::default()] {
         let cfg = RunConfig {
@@ -159,7 +159,7 @@ fn ground_damper_on_a_kinked_profile_converges() {
     let dx = wavelength / 600.0;
     let n = (12.0 / dx) as usize + 10;
     let z: Vec<f64> = (0..n).map(|i| a0 * (2.0 * PI * i as f64 * dx / wavelength).sin()).collect();
-    let profile = Profile::uniform(0.0, dx, z.clone(), z).unwrap();
+    let profile = ridelab_terrain::Terrain::from(Profile::uniform(0.0, dx, z.clone(), z).unwrap());
     let run = |integrator| {
         let cfg = RunConfig {
             duration_s: 10.0,

@@ -20,7 +20,8 @@ fn element_by_element_remainder_equals_the_dense_form() {
     for kind in ["tri", "pi", "hi", "ahi", "hpi"] {
         let asm = Assembly::new(&v, Some(kind), &label).unwrap();
         let (lo, hi) = asm.terrain_range_m(0.83, 20.0).unwrap();
-        let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
+        let profile =
+            ridelab_terrain::Terrain::from(ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap());
         let inp = Inputs { terrain: Some(&profile), speed_m_per_s: 0.83, loads_on: true };
         let y_eq = static_equilibrium(&asm, &inp).unwrap().state;
         let split = SplitAssembly::new(&asm, &inp, &y_eq);
@@ -99,7 +100,8 @@ fn time_part_from_the_ground_terms_equals_three_evaluations() {
     for (name, v, mount, skips) in cases {
         let asm = Assembly::new(&v, mount, Path::new(name)).unwrap();
         let (lo, hi) = asm.terrain_range_m(0.83, 20.0).unwrap();
-        let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
+        let profile =
+            ridelab_terrain::Terrain::from(ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap());
         let inp = Inputs { terrain: Some(&profile), speed_m_per_s: 0.83, loads_on: true };
         let y_eq = static_equilibrium(&asm, &inp).unwrap().state;
         let split = SplitAssembly::new(&asm, &inp, &y_eq);

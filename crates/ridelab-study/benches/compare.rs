@@ -15,7 +15,8 @@ fn bench(c: &mut Criterion) {
     let label = VehicleFile::preset_label("jiao2020");
     let asm = Assembly::new(&v, Some("tri"), &label).unwrap();
     let (lo, hi) = asm.terrain_range_m(0.83, 60.0).unwrap();
-    let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
+    let profile =
+        ridelab_terrain::Terrain::from(ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap());
     let spec = CompareSpec {
         mounts: MOUNT_KINDS.map(String::from).to_vec(),
         run: RunConfig::default(),
@@ -31,7 +32,11 @@ fn bench(c: &mut Criterion) {
     for threads in [1usize, 2] {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         g.bench_function(format!("threads_{threads}"), |b| {
-            b.iter(|| pool.install(|| run_mounts(&v, &label, Some(&profile), &spec, &|_, _| {})))
+            b.iter(|| {
+                // A terrain serves one thread: the pool gets its own.
+                let (vehicle, path, request, mine) = (&v, &label, &spec, profile.clone());
+                pool.install(move || run_mounts(vehicle, path, Some(&mine), request, &|_, _| {}))
+            })
         });
     }
     g.finish();

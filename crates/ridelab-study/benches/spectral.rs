@@ -61,7 +61,8 @@ fn bench(c: &mut Criterion) {
     g.finish();
     let asm = Assembly::new(&v, Some("tri"), &label).unwrap();
     let (lo, hi) = asm.terrain_range_m(0.83, 60.0).unwrap();
-    let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
+    let profile =
+        ridelab_terrain::Terrain::from(ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap());
     let cfg = RunConfig { record_dofs: Some(vec![0, 5, 7]), ..Default::default() };
     let mut g = c.benchmark_group("time_domain");
     g.sample_size(10);

@@ -23,7 +23,7 @@ fn run(
     v: &VehicleFile,
     label: &std::path::Path,
     mount: &str,
-    profile: Option<&ridelab_terrain::Profile>,
+    profile: Option<&ridelab_terrain::Terrain>,
     cfg: RunConfig,
 ) -> (MountRun, f64) {
     let spec = CompareSpec {
@@ -80,7 +80,8 @@ fn main() {
     for mount in &mounts {
         let asm = Assembly::new(&v, Some(mount), &label).unwrap();
         let (lo, hi) = asm.terrain_range_m(base.speed_m_per_s, duration).unwrap();
-        let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
+        let profile =
+            ridelab_terrain::Terrain::from(ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap());
         let reference_cfg = RunConfig { integrator: Integrator::dopri5(1e-10, 1e-13), ..base.clone() };
         let (reference, t_ref) = run(&v, &label, mount, Some(&profile), reference_cfg);
         println!(

@@ -24,7 +24,7 @@ const REPEATS: usize = 3;
 
 fn run(
     v: &VehicleFile,
-    profile: &ridelab_terrain::Profile,
+    profile: &ridelab_terrain::Terrain,
     cfg: RunConfig,
     check: AccuracyCheck,
 ) -> (MountRun, f64) {
@@ -83,7 +83,8 @@ fn main() {
         let case = if lift_off { "preset, drum lift-off" } else { "preset" };
         let asm = Assembly::new(&v, Some("tri"), &VehicleFile::preset_label("jiao2020")).unwrap();
         let (lo, hi) = asm.terrain_range_m(base.speed_m_per_s, duration).unwrap();
-        let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
+        let profile =
+            ridelab_terrain::Terrain::from(ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap());
         let cfg = |integrator| RunConfig { integrator, ..base.clone() };
         let (reference, t) = run(&v, &profile, cfg(Integrator::dopri5(1e-10, 1e-13)), AccuracyCheck::Off);
         println!(

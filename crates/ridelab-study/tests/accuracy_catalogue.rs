@@ -88,7 +88,7 @@ fn run(c: &Case, integrator: Integrator) -> MountRun {
     let mut terrain = c.vehicle.default_terrain();
     terrain.scale = c.roughness_scale;
     let (lo, hi) = asm.terrain_range_m(c.speed_m_per_s, c.duration_s).unwrap();
-    let profile = ridelab_terrain::generate(&terrain, lo, hi).unwrap();
+    let profile = ridelab_terrain::Terrain::from(ridelab_terrain::generate(&terrain, lo, hi).unwrap());
     let spec = CompareSpec {
         mounts: vec![],
         run: RunConfig {

@@ -17,7 +17,8 @@ fn exponential_default_matches_dopri5_reference_on_all_mounts() {
     let duration = 10.0;
     let asm = Assembly::new(&v, Some("tri"), &label).unwrap();
     let (lo, hi) = asm.terrain_range_m(0.83, duration).unwrap();
-    let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
+    let profile =
+        ridelab_terrain::Terrain::from(ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap());
     let spec = |integrator| CompareSpec {
         mounts: vec![],
         run: RunConfig { duration_s: duration, integrator, ..Default::default() },

@@ -24,11 +24,14 @@ fn cancel_after_the_first_mount_keeps_it_and_marks_the_rest() {
     };
     let asm = ridelab_model::Assembly::new(&v, Some("tri"), &label).unwrap();
     let (lo, hi) = asm.terrain_range_m(0.83, 2.0).unwrap();
-    let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
+    let profile =
+        ridelab_terrain::Terrain::from(ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap());
     // One worker: the mounts run one after the other, in order.
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
     let on_done = |_: &str, _: bool| flag.store(true, Ordering::SeqCst);
-    let results = pool.install(|| run_mounts(&v, &label, Some(&profile), &spec, &on_done));
+    // A terrain serves one thread: the pool's worker gets its own.
+    let (vehicle, path, request, done, mine) = (&v, &label, &spec, &on_done, profile.clone());
+    let results = pool.install(move || run_mounts(vehicle, path, Some(&mine), request, done));
     let c = compare(results, "tri", &v.responses, v.published.as_ref());
     assert!(!c.complete);
     assert_eq!(c.mounts.len() + c.interrupted.len(), 2, "{:?} {:?}", c.mounts.keys(), c.interrupted);

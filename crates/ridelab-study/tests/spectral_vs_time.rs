@@ -53,7 +53,9 @@ fn spectral_rms_equals_long_time_domain_runs() {
     let mut mean_rms = 0.0;
     for s in 0..seeds {
         terrain.seed = 11 + s;
-        let profile = ridelab_terrain::generate(&terrain, 0.0, speed * duration + 1.0).unwrap();
+        let profile = ridelab_terrain::Terrain::from(
+            ridelab_terrain::generate(&terrain, 0.0, speed * duration + 1.0).unwrap(),
+        );
         let cfg = RunConfig {
             duration_s: duration,
             speed_m_per_s: speed,
@@ -114,7 +116,7 @@ fn preset_bands(scale: f64, duration: f64, settle: f64, seed: u64) -> Bands {
     let terrain = TerrainSpec { scale, seed, ..v.default_terrain() };
     let spec = spectral_response(&v, &asm, &terrain, speed, 4000, Linearisation::Tangent).unwrap();
     let (lo, hi) = asm.terrain_range_m(speed, duration).unwrap();
-    let profile = ridelab_terrain::generate(&terrain, lo, hi).unwrap();
+    let profile = ridelab_terrain::Terrain::from(ridelab_terrain::generate(&terrain, lo, hi).unwrap());
     let fs = 256.0;
     let dofs: Vec<usize> = v.responses.iter().map(|r| asm.dof_index(&r.dof).unwrap()).collect();
     let cfg = RunConfig {
@@ -285,7 +287,7 @@ fn scale_1_contact_loss_and_statistical_contacts() {
     for seed in 1..=seeds {
         let terrain = TerrainSpec { scale, seed, ..v.default_terrain() };
         let (lo, hi) = asm.terrain_range_m(speed, duration).unwrap();
-        let profile = ridelab_terrain::generate(&terrain, lo, hi).unwrap();
+        let profile = ridelab_terrain::Terrain::from(ridelab_terrain::generate(&terrain, lo, hi).unwrap());
         let cfg = RunConfig {
             duration_s: duration,
             speed_m_per_s: speed,

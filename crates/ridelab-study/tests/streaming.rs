@@ -118,7 +118,8 @@ fn check(duration_s: f64, settle_s: f64, realisation: Realisation) {
     let v = jiao2020::vehicle();
     let asm = Assembly::new(&v, Some("hpi"), &VehicleFile::preset_label("jiao2020")).unwrap();
     let (lo, hi) = asm.terrain_range_m(0.83, duration_s).unwrap();
-    let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
+    let profile =
+        ridelab_terrain::Terrain::from(ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap());
     let cfg = RunConfig { duration_s, ..Default::default() };
     let mut settings = EvaluationSettings::default();
     settings.comfort.realisation = realisation;
@@ -162,7 +163,8 @@ fn kept_window_holds_only_its_samples() {
     let v = jiao2020::vehicle();
     let asm = Assembly::new(&v, Some("tri"), &VehicleFile::preset_label("jiao2020")).unwrap();
     let (lo, hi) = asm.terrain_range_m(0.83, 3.0).unwrap();
-    let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
+    let profile =
+        ridelab_terrain::Terrain::from(ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap());
     let cfg = RunConfig { duration_s: 3.0, ..Default::default() };
     let mut stream =
         StreamingEvaluation::new(&asm, &v.responses, &cfg, 1.0, &Default::default(), Some((1.0, 2.0)))

@@ -162,6 +162,27 @@ pub(crate) fn index_range(
     Ok(Some((synth, i0, i1)))
 }
 
+/// The kernel length `M` (samples, a power of two, at least 16) of `psd`
+/// at spacing `dx_m` (m): at least [`KERNEL_WAVELENGTHS`] of the longest
+/// wavelength. Errors when the spectrum or spacing is invalid or `M` would
+/// exceed [`MAX_KERNEL_SAMPLES`].
+pub fn kernel_len(psd: &PowerLawPsd, dx_m: f64) -> Result<usize, TerrainError> {
+    psd.validate()?;
+    psd.band.check_spacing(dx_m)?;
+    let need = (KERNEL_WAVELENGTHS / (psd.band.n_min * dx_m)).ceil();
+    if need > MAX_KERNEL_SAMPLES as f64 {
+        return Err(TerrainError::spec(
+            "terrain band (--terrain-band / band_cycles_per_m)",
+            format!(
+                "n_min = {} cycle/m at spacing {dx_m} m needs a shaping filter of {need} samples \
+                 (limit {MAX_KERNEL_SAMPLES}); raise n_min or the spacing",
+                psd.band.n_min
+            ),
+        ));
+    }
+    Ok((need as usize).next_power_of_two().max(16))
+}
+
 /// Two-track coupling in the frequency domain: each kernel's spectrum on the
 /// `2M` grid (the even bins of the `4M` grid), divided by `4M`; a block's
 /// filter multiplies by 2 (exact) for the scaling `1/(2M)` of its
@@ -193,21 +214,8 @@ impl Synthesizer {
     /// Designs the kernels of `psd` (checked against the spacing `dx_m`, m)
     /// and `coherence`, for the noise stream of `seed`.
     pub fn new(psd: &PowerLawPsd, coherence: &Coherence, dx_m: f64, seed: u64) -> Result<Self, TerrainError> {
-        psd.validate()?;
-        psd.band.check_spacing(dx_m)?;
         coherence.validate()?;
-        let need = (KERNEL_WAVELENGTHS / (psd.band.n_min * dx_m)).ceil();
-        if need > MAX_KERNEL_SAMPLES as f64 {
-            return Err(TerrainError::spec(
-                "terrain band (--terrain-band / band_cycles_per_m)",
-                format!(
-                    "n_min = {} cycle/m at spacing {dx_m} m needs a shaping filter of {need} samples \
-                     (limit {MAX_KERNEL_SAMPLES}); raise n_min or the spacing",
-                    psd.band.n_min
-                ),
-            ));
-        }
-        let m = (need as usize).next_power_of_two().max(16);
+        let m = kernel_len(psd, dx_m)?;
 
         // Bin-averaged two-sided PSD on the M-point grid and its coherency.
         let dn = 1.0 / (m as f64 * dx_m);
@@ -280,21 +288,12 @@ impl Synthesizer {
         matches!(self.kernels, Kernels::Same { identical: true, .. })
     }
 
-    /// Bytes a generator keeps while it exists: its kernels' spectra, the
-    /// phase factors and the FFT plan's twiddles (about `M` complex numbers).
-    pub fn kept_bytes(&self) -> usize {
-        let kernels = match &self.kernels {
-            Kernels::Same { h, .. } => h.len(),
-            Kernels::Mixed { h, hc, hs } => h.len() + hc.len() + hs.len(),
-        };
-        8 * kernels + 16 * (self.dft.phase.len() + self.m)
-    }
-
-    /// Peak bytes of generating one block ([`Synthesizer::block`]) beyond
-    /// [`Synthesizer::kept_bytes`]: the `2M`-point buffer and its work
-    /// buffer (complex), the FFT scratch and the `M` outputs (both tracks).
-    pub fn block_bytes(&self) -> usize {
-        16 * (4 * self.m + self.dft.fft.get_outofplace_scratch_len()) + 16 * self.m
+    /// The number of kernels: 3 for correlated tracks, else 1.
+    pub fn kernel_count(&self) -> usize {
+        match &self.kernels {
+            Kernels::Same { .. } => 1,
+            Kernels::Mixed { .. } => 3,
+        }
     }
 
     /// Block `b` ([`Synthesizer::block_id`]) alone: its first index and the

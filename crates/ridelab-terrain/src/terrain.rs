@@ -40,6 +40,16 @@ impl Terrain {
         })
     }
 
+    /// The same terrain with every elevation multiplied by `factor`
+    /// (dimensionless, finite; [`Profile::scaled`]): a whole profile is
+    /// copied, a window scales the blocks it generates, bit for bit alike.
+    pub fn scaled(self, factor: f64) -> Result<Self, TerrainError> {
+        Ok(match self {
+            Terrain::Sampled(p) => Arc::unwrap_or_clone(p).scaled(factor)?.into(),
+            Terrain::Windowed(w) => Terrain::Windowed(w.scaled(factor)?),
+        })
+    }
+
     /// Elevation (m) and slope (m/m) of `track` at distance `x` (m)
     /// ([`Profile::elevation_and_slope`]).
     #[inline]

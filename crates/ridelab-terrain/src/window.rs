@@ -8,9 +8,9 @@
 //! whole profile), the same sample distances `x = i*dx`, the same segment
 //! choice, end values held outside the range and piece numbering
 //! ([`crate::Profile::piece`]). Its memory depends on the kernel length `M`
-//! only, not on the range: the generator ([`Synthesizer::kept_bytes`]), at
-//! most [`KEPT_BLOCKS`] blocks of `M` samples, and one block's working
-//! buffers while it is generated ([`Synthesizer::block_bytes`]).
+//! only, not on the range: the generator, at most [`KEPT_BLOCKS`] blocks of
+//! `M` samples, and one block's working buffers while it is generated
+//! ([`bytes_for`]).
 //!
 //! When a block is generated, the other kept block is cut to the samples at
 //! or after the look-up minus [`Window::behind_samples`] (a run's contacts
@@ -40,7 +40,9 @@ pub const BEHIND_MARGIN_SAMPLES: i64 = 1024;
 #[derive(Debug)]
 pub struct Window {
     synth: Arc<Synthesizer>,
-    scale: f64,
+    /// Factors every elevation is multiplied by, in order (the spec's scale,
+    /// then those of [`Window::scaled`]), as on a whole profile.
+    scales: Vec<f64>,
     dx_m: f64,
     /// The index range `i0..=i1` of the profile [`crate::generate`] gives.
     i0: i64,
@@ -90,7 +92,12 @@ impl Clone for Window {
     /// An empty window over the same generator (the samples it reads are the
     /// same; nothing generated is shared).
     fn clone(&self) -> Self {
-        Window { cache: RefCell::new(Vec::new()), synth: self.synth.clone(), ..*self }
+        Window {
+            synth: self.synth.clone(),
+            scales: self.scales.clone(),
+            cache: RefCell::new(Vec::new()),
+            ..*self
+        }
     }
 }
 
@@ -117,7 +124,7 @@ impl Window {
         let spread = if spread_m.is_finite() && spread_m > 0.0 { (spread_m / dx).ceil() as i64 } else { 0 };
         Window {
             synth,
-            scale: spec.scale,
+            scales: vec![spec.scale],
             dx_m: dx,
             i0,
             i1,
@@ -125,6 +132,18 @@ impl Window {
             behind: spread.saturating_add(BEHIND_MARGIN_SAMPLES),
             cache: RefCell::new(Vec::new()),
         }
+    }
+
+    /// The same window with every elevation multiplied by `factor`
+    /// (dimensionless, finite), as [`crate::Profile::scaled`] on the whole
+    /// profile: the same numbers bit for bit.
+    pub fn scaled(mut self, factor: f64) -> Result<Self, TerrainError> {
+        if !factor.is_finite() {
+            return Err(TerrainError::Invalid(format!("roughness scale must be finite, got {factor}")));
+        }
+        self.scales.push(factor);
+        self.cache = RefCell::new(Vec::new());
+        Ok(self)
     }
 
     /// Samples kept behind a look-up when a block is cut.
@@ -135,7 +154,7 @@ impl Window {
     /// Peak bytes the window takes, whatever the range: the generator, the
     /// kept blocks and one block being generated.
     pub fn max_bytes(&self) -> usize {
-        max_bytes(&self.synth)
+        bytes_for(self.synth.kernel_len(), self.synth.kernel_count())
     }
 
     /// Samples held now (both tracks), for tests of the bound.
@@ -234,15 +253,34 @@ impl Window {
         cache.retain(|b| !b.left.is_empty());
         // As `Profile::scaled` on a whole profile: every elevation times the scale.
         let (start, mut left, mut right) = self.synth.block(self.synth.block_id(i));
-        for z in left.iter_mut().chain(right.iter_mut()) {
-            *z *= self.scale;
+        for &k in &self.scales {
+            for z in left.iter_mut().chain(right.iter_mut()) {
+                *z *= k;
+            }
         }
         cache.insert(0, Block { start, left, right });
         cache[0].get(track, i)
     }
 }
 
-/// Peak bytes of a window over `synth` ([`Window::max_bytes`]).
-pub fn max_bytes(synth: &Synthesizer) -> usize {
-    synth.kept_bytes() + KEPT_BLOCKS * 16 * synth.kernel_len() + synth.block_bytes()
+/// Peak bytes of a window whose generator has a kernel of `m` samples
+/// ([`crate::synthesis::kernel_len`]) and `kernels` kernels (3 for
+/// correlated tracks, else 1), whatever the range: the kernels' spectra on
+/// the `2M` grid, the phase factors and the FFT plan's twiddles (`M` complex
+/// numbers each), [`KEPT_BLOCKS`] blocks of both tracks, and one block being
+/// generated (the `2M`-point buffer and its work buffer, complex, the plan's
+/// scratch counted at `M` complex numbers, and its outputs).
+pub fn bytes_for(m: usize, kernels: usize) -> usize {
+    let generator = 8 * 2 * m * kernels + 16 * 2 * m;
+    let kept = KEPT_BLOCKS * 16 * m;
+    let generating = 16 * (2 * m + 2 * m + m) + 16 * m;
+    generator + kept + generating
+}
+
+/// [`bytes_for`] the generator `spec` describes (None: flat terrain).
+pub fn bytes_for_spec(spec: &TerrainSpec) -> Result<Option<usize>, TerrainError> {
+    let Some(psd) = spec.psd() else { return Ok(None) };
+    let m = crate::synthesis::kernel_len(&psd, spec.spacing_m)?;
+    let kernels = if matches!(spec.coherence, crate::Coherence::Isotropic { .. }) { 3 } else { 1 };
+    Ok(Some(bytes_for(m, kernels)))
 }

@@ -82,10 +82,12 @@ pub struct RunArgs {
     /// where it exceeds 0.5 %.
     #[arg(long, value_enum, default_value_t = AccuracyCheckChoice::Auto, value_name = "WHEN")]
     pub accuracy_check: AccuracyCheckChoice,
-    /// Largest memory the generated terrain may take, MB (10^6 bytes). The
-    /// profile is held in memory (estimated at 64 bytes per sample position
-    /// while it is synthesised, both tracks); a run whose terrain would need
-    /// more is refused before it starts, with the size it would need.
+    /// Largest memory a run may keep, MB (10^6 bytes): the generated
+    /// terrain's window (generated block by block as the run advances; its
+    /// bound depends on the shaping filter, not on the run's length) and the
+    /// drum's compaction meter. A run that would need more is refused before
+    /// it starts, with the size it would need. A --terrain-csv profile is
+    /// read whole, as given, and not counted.
     #[arg(long, value_name = "MB", default_value_t = 2000.0, allow_negative_numbers = true)]
     pub max_memory_mb: f64,
     /// The operator's daily exposure, h: the run's comfort class, health zone and

@@ -75,12 +75,12 @@ pub fn lift(e: ScenarioError) -> anyhow::Error {
         }
         ScenarioError::RunMemory { needed_mb, terrain_mb, compaction_mb, limit_mb } => {
             anyhow::Error::new(UsageError(format!(
-                "the run needs about {needed_mb:.1} MB (terrain {terrain_mb:.1} MB while it is generated, the drum's compaction meter {compaction_mb:.1} MB); the limit is --max-memory-mb {limit_mb} MB. Raise --max-memory-mb"
+                "the run needs about {needed_mb:.1} MB (terrain window {terrain_mb:.1} MB, the drum's compaction meter {compaction_mb:.1} MB); the limit is --max-memory-mb {limit_mb} MB. Raise --max-memory-mb"
             )))
         }
-        ScenarioError::TerrainMemory { length_km, spacing_m, samples, needed_mb, limit_mb } => {
+        ScenarioError::TerrainMemory { kernel_samples, spacing_m, needed_mb, limit_mb } => {
             anyhow::Error::new(UsageError(format!(
-                "terrain: {length_km:.3} km at {spacing_m} m spacing is {samples:.0} samples per track and needs about {needed_mb:.0} MB while it is generated (64 bytes per sample); the limit is --max-memory-mb {limit_mb} MB. Shorten --duration or lower --speed, coarsen --terrain-spacing, or raise --max-memory-mb"
+                "terrain: its shaping filter of {kernel_samples} samples (at {spacing_m} m spacing) is generated in blocks of as many samples and needs about {needed_mb:.0} MB, whatever the run's length; the limit is --max-memory-mb {limit_mb} MB. Raise N_MIN of --terrain-band, coarsen --terrain-spacing, or raise --max-memory-mb"
             )))
         }
     }

@@ -65,7 +65,7 @@ use ridelab_model::elements::{Element, EndStop, SuspensionSeat};
 use ridelab_model::solver::{Dopri5Options, Integrator, SolverStats, Stepping, Tolerance};
 use ridelab_model::vehicle::ResponseDef;
 use ridelab_model::{Assembly, RunConfig, RunError, SampleSink};
-use ridelab_terrain::Profile;
+use ridelab_terrain::Terrain;
 use std::collections::BTreeMap;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
@@ -489,7 +489,7 @@ pub struct CheckedRun<'a> {
     /// Its named responses.
     pub responses: &'a [ResponseDef],
     /// The terrain (None: flat).
-    pub profile: Option<&'a Profile>,
+    pub profile: Option<&'a Terrain>,
     /// The run's configuration.
     pub config: &'a RunConfig,
     /// Statistics start, s.
@@ -833,7 +833,8 @@ mod tests {
         let (v, asm) = quarter_car();
         let config = RunConfig { duration_s: 2.0, speed_m_per_s: 15.0, ..Default::default() };
         let (lo, hi) = asm.terrain_range_m(15.0, 2.0).unwrap();
-        let profile = ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap();
+        let profile =
+            ridelab_terrain::Terrain::from(ridelab_terrain::generate(&v.default_terrain(), lo, hi).unwrap());
         let settings = EvaluationSettings::default();
         let run = CheckedRun {
             asm: &asm,

@@ -61,7 +61,7 @@ use ridelab_signal::poincare::{
     catmull_rom4, period_of_changes, FastPart, MedianSketch, PeriodTest, RunningSpread, MAX_PERIOD,
     MEDIAN_EXACT_VALUES, MEDIAN_MAX_BUCKETS,
 };
-use ridelab_terrain::Profile;
+use ridelab_terrain::Terrain;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 use std::f64::consts::PI;
@@ -316,7 +316,7 @@ impl<'a> CompactionMeter<'a> {
     pub fn new(
         asm: &'a Assembly,
         loads: &[ridelab_model::vehicle::LoadDef],
-        terrain: Option<&'a Profile>,
+        terrain: Option<&'a Terrain>,
         speed_m_per_s: f64,
         settle_s: f64,
         sample_rate_hz: f64,

@@ -31,7 +31,7 @@ use ridelab_model::published::{Published, ReductionStatistic};
 use ridelab_model::solver::SolverStats;
 use ridelab_model::vehicle::ResponseDef;
 use ridelab_model::{Assembly, RunConfig, RunError, VehicleError, VehicleFile};
-use ridelab_terrain::Profile;
+use ridelab_terrain::Terrain;
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
@@ -115,7 +115,7 @@ pub fn run_mount(
     vehicle: &VehicleFile,
     label: &Path,
     mount: &str,
-    profile: Option<&Profile>,
+    profile: Option<&Terrain>,
     spec: &CompareSpec,
 ) -> Result<MountRun, CompareError> {
     run_vehicle(vehicle, label, Some(mount), profile, spec)
@@ -128,7 +128,7 @@ pub fn run_vehicle(
     vehicle: &VehicleFile,
     label: &Path,
     mount: Option<&str>,
-    profile: Option<&Profile>,
+    profile: Option<&Terrain>,
     spec: &CompareSpec,
 ) -> Result<MountRun, CompareError> {
     let asm = Assembly::new(vehicle, mount, label)?;
@@ -193,14 +193,18 @@ pub fn run_vehicle(
 pub fn run_mounts(
     vehicle: &VehicleFile,
     label: &Path,
-    profile: Option<&Profile>,
+    profile: Option<&Terrain>,
     spec: &CompareSpec,
     on_done: &(dyn Fn(&str, bool) + Sync),
 ) -> Vec<(String, Result<MountRun, CompareError>)> {
+    // A terrain serves one thread: each mount gets its own (a whole profile
+    // shared, a generated one as an empty window over the same generator).
+    let terrains: Vec<Option<Terrain>> = spec.mounts.iter().map(|_| profile.cloned()).collect();
     spec.mounts
         .par_iter()
-        .map(|m| {
-            let r = run_mount(vehicle, label, m, profile, spec);
+        .zip(terrains)
+        .map(|(m, terrain)| {
+            let r = run_mount(vehicle, label, m, terrain.as_ref(), spec);
             on_done(m, r.is_ok());
             (m.clone(), r)
         })

@@ -31,7 +31,7 @@ use crate::param_path::{Edit, ParamPath};
 use crate::scenario::{Prepared, Scenario, ScenarioError, VehicleSource};
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
-use ridelab_terrain::{Profile, TerrainSpec};
+use ridelab_terrain::{Terrain, TerrainSpec};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use sobol_indices::SobolIndex;
@@ -165,27 +165,29 @@ fn scalars(v: &Value) -> BTreeMap<String, f64> {
         .unwrap_or_default()
 }
 
-/// Generated terrain profiles by specification and track range, shared by
-/// a study's points (most points drive on the same ground; generating it is
-/// most of a short run's cost otherwise).
+/// Generated terrains by specification and track range, shared by a
+/// study's points (most points drive on the same ground; designing its
+/// generator is much of a short run's cost otherwise). A point gets a clone:
+/// an empty window over the cached generator (a terrain serves one thread).
+/// A profile file is read for each point.
 #[derive(Debug, Default)]
 pub struct TerrainCache {
     entries: std::sync::Mutex<Vec<CachedTerrain>>,
 }
 
-/// A cached profile: its specification, track range (m) and samples.
-type CachedTerrain = (TerrainSpec, (f64, f64), Arc<Profile>);
+/// A cached terrain: its specification, track range (m) and window.
+type CachedTerrain = (TerrainSpec, (f64, f64), Terrain);
 
 impl TerrainCache {
     /// The profile a prepared run drives on, from the cache where it can be.
-    fn profile(&self, p: &Prepared) -> Result<Option<Arc<Profile>>, ScenarioError> {
+    fn profile(&self, p: &Prepared) -> Result<Option<Terrain>, ScenarioError> {
         let (Some(spec), Some(range)) = (p.terrain, p.terrain_range_m()) else {
-            return Ok(p.profile(0, 1.0)?.map(Arc::new));
+            return p.profile(0, 1.0);
         };
         if let Some(hit) = self.entries.lock().expect("cache").iter().find(|e| e.0 == spec && e.1 == range) {
             return Ok(Some(hit.2.clone()));
         }
-        let profile = Arc::new(p.profile(0, 1.0)?.expect("a range means a profile"));
+        let profile = p.profile(0, 1.0)?.expect("a range means a profile");
         let mut entries = self.entries.lock().expect("cache");
         if entries.len() >= 8 {
             entries.remove(0);
@@ -209,7 +211,7 @@ pub fn evaluate_with(
     let run = base.prepare_with_edits(&edits).map_err(crate::simulate::SimulateError::from).and_then(|p| {
         point.warnings = p.warnings.clone();
         let terrain = cache.profile(&p)?;
-        crate::simulate::run_on(&p, terrain.as_deref(), None)
+        crate::simulate::run_on(&p, terrain.as_ref(), None)
     });
     match run {
         Ok(r) => {

@@ -35,7 +35,7 @@ use ridelab_model::elements::{
 };
 use ridelab_model::run::{RunOutput, SampleSink};
 use ridelab_model::{Assembly, RunError};
-use ridelab_terrain::Profile;
+use ridelab_terrain::Terrain;
 
 /// The response level of one connection over the statistics window.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -219,7 +219,7 @@ pub struct ElementLevels<'a> {
 impl<'a> ElementLevels<'a> {
     /// An accumulator for a run of `asm` on `terrain` (None: flat) at
     /// `speed_m_per_s` (m/s), statistics from `settle_s` (s).
-    pub fn new(asm: &'a Assembly, terrain: Option<&'a Profile>, speed_m_per_s: f64, settle_s: f64) -> Self {
+    pub fn new(asm: &'a Assembly, terrain: Option<&'a Terrain>, speed_m_per_s: f64, settle_s: f64) -> Self {
         let sums: Vec<(usize, Sums)> = asm
             .connections
             .iter()
@@ -310,7 +310,7 @@ impl SampleSink for ElementLevels<'_> {
 pub fn element_levels(
     asm: &Assembly,
     out: &RunOutput,
-    terrain: Option<&Profile>,
+    terrain: Option<&Terrain>,
     speed_m_per_s: f64,
     settle_s: f64,
 ) -> Result<Vec<ElementLevel>, StudyError> {

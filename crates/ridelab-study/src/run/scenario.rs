@@ -42,15 +42,10 @@ use ridelab_model::vehicle::LoadLaw;
 use ridelab_model::{Assembly, RunConfig, VehicleError, VehicleFile};
 use ridelab_terrain::spec::Roughness;
 use ridelab_terrain::spec_parse::{parse_coherence, parse_roughness};
-use ridelab_terrain::{Band, Coherence, Profile, TerrainError, TerrainSpec};
+use ridelab_terrain::{Band, Coherence, Profile, Terrain, TerrainError, TerrainSpec};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 use std::sync::Arc;
-
-/// Estimated peak memory of generating a terrain profile, bytes per sample
-/// position (both tracks): `docs/performance.md` measured 43-52 bytes (10 km
-/// at 5 mm: 86.5 MB independent tracks, 103.3 MB isotropic).
-pub const TERRAIN_BYTES_PER_SAMPLE: f64 = 64.0;
 
 /// Most halvings of a step (`solver.refine_levels`, `solver.error_levels`):
 /// 1/256 s halved 20 times is 3.7 ns.
@@ -532,26 +527,24 @@ pub enum ScenarioError {
     },
     /// The run's terrain and analysis buffers together would need more
     /// memory than allowed ([`Prepared::memory_estimate`]).
-    #[error("the run needs about {needed_mb:.1} MB (terrain {terrain_mb:.1} MB while it is generated, the drum's compaction meter {compaction_mb:.1} MB); the limit is max_terrain_memory_mb = {limit_mb} MB. Raise the limit")]
+    #[error("the run needs about {needed_mb:.1} MB (terrain window {terrain_mb:.1} MB, the drum's compaction meter {compaction_mb:.1} MB); the limit is max_terrain_memory_mb = {limit_mb} MB. Raise the limit")]
     RunMemory {
         /// Everything counted, MB.
         needed_mb: f64,
-        /// The terrain's part, MB.
+        /// The terrain window's part, MB.
         terrain_mb: f64,
         /// The compaction meter's part, MB.
         compaction_mb: f64,
         /// The limit, MB.
         limit_mb: f64,
     },
-    /// The generated terrain would need more memory than allowed.
-    #[error("terrain: {length_km:.3} km at {spacing_m} m spacing is {samples:.0} samples per track and needs about {needed_mb:.0} MB while it is generated (64 bytes per sample); the limit is max_terrain_memory_mb = {limit_mb} MB. Shorten the run or lower the speed, coarsen the terrain spacing, or raise the limit")]
+    /// The generated terrain's window would need more memory than allowed.
+    #[error("terrain: its shaping filter of {kernel_samples} samples (at {spacing_m} m spacing) is generated in blocks of as many samples and needs about {needed_mb:.0} MB, whatever the run's length; the limit is max_terrain_memory_mb = {limit_mb} MB. Raise n_min of terrain.band_cycles_per_m, coarsen the terrain spacing, or raise the limit")]
     TerrainMemory {
-        /// Length of track to generate, km.
-        length_km: f64,
+        /// Kernel length `M`, samples (the block length).
+        kernel_samples: usize,
         /// Sample spacing, m.
         spacing_m: f64,
-        /// Samples per track.
-        samples: f64,
         /// Memory it would need, MB.
         needed_mb: f64,
         /// The limit, MB.
@@ -825,15 +818,16 @@ impl Scenario {
     }
 }
 
-/// A generated terrain's size ([`RunMemory`]).
+/// A generated terrain's window ([`RunMemory`]): its bound does not depend
+/// on the run's length ([`ridelab_terrain::window::bytes_for`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TerrainMemory {
-    /// Length of track generated, m.
-    pub length_m: f64,
+    /// Kernel length `M`, samples (the block length).
+    pub kernel_samples: usize,
     /// Sample spacing, m.
     pub spacing_m: f64,
-    /// Samples per track.
-    pub samples: f64,
+    /// The window's peak, bytes.
+    pub bytes: f64,
 }
 
 /// What a run keeps in memory, estimated before it starts
@@ -847,9 +841,9 @@ pub struct RunMemory {
 }
 
 impl RunMemory {
-    /// The terrain's peak while it is generated, bytes.
+    /// The terrain window's peak, bytes.
     pub fn terrain_bytes(&self) -> f64 {
-        self.terrain.map_or(0.0, |t| t.samples * TERRAIN_BYTES_PER_SAMPLE)
+        self.terrain.map_or(0.0, |t| t.bytes)
     }
 
     /// Everything counted, bytes.
@@ -883,19 +877,27 @@ impl Prepared {
         self.assembly.terrain_range_m(self.scenario.speed_m_per_s, self.scenario.duration_s)
     }
 
+    /// How far apart along the track the vehicle's ground contacts are, m
+    /// (its wheelbase; 0 without contacts).
+    pub fn contact_spread_m(&self) -> f64 {
+        self.assembly.terrain_range_m(0.0, 0.0).map_or(0.0, |(lo, hi)| hi - lo)
+    }
+
     /// What the run will keep in memory, estimated before it starts: the
-    /// generated terrain ([`TERRAIN_BYTES_PER_SAMPLE`] per sample position
-    /// while it is generated; none for a flat terrain or a profile file, read
-    /// as given) and the bound of the drum's compaction meter
+    /// generated terrain's window ([`ridelab_terrain::window::bytes_for`],
+    /// independent of the run's length; none for a flat terrain or a profile
+    /// file, read whole as given) and the bound of the drum's compaction meter
     /// ([`crate::compaction::CompactionMeter::max_bytes`]; for a vehicle with soil and an
     /// eccentric). The other analyses keep buffers independent of the run's
     /// length (a Welch segment and a filter block per response), not counted.
     pub fn memory_estimate(&self) -> RunMemory {
         let terrain = match (self.terrain, self.terrain_range_m()) {
-            (Some(spec), Some((lo, hi))) if spec.psd().is_some() => {
-                let samples = (hi - lo) / spec.spacing_m + 2.0;
-                Some(TerrainMemory { length_m: hi - lo, spacing_m: spec.spacing_m, samples })
-            }
+            (Some(spec), Some(_)) => spec.psd().and_then(|psd| {
+                // A kernel the generator would refuse fails in `profile` with its reason.
+                let m = ridelab_terrain::synthesis::kernel_len(&psd, spec.spacing_m).ok()?;
+                let bytes = ridelab_terrain::window::bytes_for_spec(&spec).ok()??;
+                Some(TerrainMemory { kernel_samples: m, spacing_m: spec.spacing_m, bytes: bytes as f64 })
+            }),
             _ => None,
         };
         let s = &self.scenario;
@@ -919,13 +921,11 @@ impl Prepared {
         let limit_mb = self.scenario.max_terrain_memory_mb;
         let m = self.memory_estimate();
         if let Some(t) = m.terrain {
-            let needed = t.samples * TERRAIN_BYTES_PER_SAMPLE;
-            if needed > limit_mb * 1e6 {
+            if t.bytes > limit_mb * 1e6 {
                 return Err(ScenarioError::TerrainMemory {
-                    length_km: t.length_m / 1e3,
+                    kernel_samples: t.kernel_samples,
                     spacing_m: t.spacing_m,
-                    samples: t.samples,
-                    needed_mb: needed / 1e6,
+                    needed_mb: t.bytes / 1e6,
                     limit_mb,
                 });
             }
@@ -942,19 +942,22 @@ impl Prepared {
     }
 
     /// The terrain the run drives on: the profile file (checked to cover the
-    /// run, then scaled) or the generated profile (None: nothing touches the
-    /// ground). `scale` multiplies the scenario's scale (calibration).
-    pub fn profile(&self, seed_offset: u64, scale: f64) -> Result<Option<Profile>, ScenarioError> {
+    /// run, then scaled; held whole) or the generated terrain, read window by
+    /// window as the run advances ([`Terrain::generated`]; the same numbers
+    /// as the whole generated profile, in memory independent of the run's
+    /// length). None: nothing touches the ground. `scale` multiplies the
+    /// scenario's scale (calibration).
+    pub fn profile(&self, seed_offset: u64, scale: f64) -> Result<Option<Terrain>, ScenarioError> {
         let Some((lo, hi)) = self.terrain_range_m() else { return Ok(None) };
         let p = match (&self.terrain, &self.scenario.terrain.csv) {
             (Some(spec), _) => {
                 let mut s = *spec;
                 s.seed = s.seed.wrapping_add(seed_offset);
                 s.scale *= scale;
-                ridelab_terrain::generate(&s, lo, hi)?
+                Terrain::generated(&s, lo, hi, self.contact_spread_m())?
             }
             (None, Some(path)) => {
-                read_profile(path, lo, hi, self.scenario.terrain.scale.unwrap_or(1.0) * scale)?
+                read_profile(path, lo, hi, self.scenario.terrain.scale.unwrap_or(1.0) * scale)?.into()
             }
             (None, None) => unreachable!("a scenario without a terrain spec has a profile file"),
         };

@@ -46,7 +46,7 @@ pub fn run(prepared: &Prepared, extra: Option<&mut dyn SampleSink>) -> Result<Ru
 /// ([`Prepared::profile`]`(0, 1.0)`; a study reuses one across its points).
 pub fn run_on(
     prepared: &Prepared,
-    terrain: Option<&ridelab_terrain::Profile>,
+    terrain: Option<&ridelab_terrain::Terrain>,
     extra: Option<&mut dyn SampleSink>,
 ) -> Result<RunReport, SimulateError> {
     let s = &prepared.scenario;

@@ -51,7 +51,7 @@ use ridelab_model::vehicle::{
 use ridelab_model::{Assembly, Recorder, RunConfig, RunError, VehicleError};
 use ridelab_signal::iso7096::{self, SpectralClass};
 use ridelab_signal::SignalError;
-use ridelab_terrain::{Profile, TerrainError, Track};
+use ridelab_terrain::{Profile, Terrain, TerrainError, Track};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -363,8 +363,8 @@ pub const PLATFORM_OVERSAMPLING: usize = 16;
 
 /// The platform under the rig: displacement samples `d` at `fs`, as a
 /// profile travelled at 1 m/s from x = 0.
-fn platform(d: Vec<f64>, fs: f64) -> Result<Profile, TerrainError> {
-    Profile::uniform(0.0, 1.0 / fs, d.clone(), d)
+fn platform(d: Vec<f64>, fs: f64) -> Result<Terrain, TerrainError> {
+    Profile::uniform(0.0, 1.0 / fs, d.clone(), d).map(Terrain::from)
 }
 
 /// What one rig run gives: the mass's acceleration samples and the stops.
@@ -382,7 +382,7 @@ struct RigSettings {
     settle_s: f64,
 }
 
-fn run_rig(asm: &Assembly, profile: &Profile, duration_s: f64, rig: RigSettings) -> Result<RigRun, RunError> {
+fn run_rig(asm: &Assembly, profile: &Terrain, duration_s: f64, rig: RigSettings) -> Result<RigRun, RunError> {
     let (fs, settle_s) = (rig.sample_rate_hz, rig.settle_s);
     let config = RunConfig {
         duration_s,
