@@ -201,7 +201,8 @@ const CASES: &[Case] = &[
     Case { name: "journal_merge_point_in_two_shards", args: &["study", "merge", "journal_shard", "journal_shard"], code: 2, line: "merge: journal_shard/points.jsonl: line 1: point 0 is also in journal_shard/points.jsonl (line 1): a point is in two shards" },
 
     // Memory (docs/bad-input.md, "Memory")
-    Case { name: "memory_run_buffers", args: &["simulate", "--max-memory-mb", "3", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "the run needs about 8.4 MB (terrain 0.0 MB while it is generated, the drum's compaction meter 8.4 MB); the limit is --max-memory-mb 3 MB. Raise --max-memory-mb" },
+    Case { name: "memory_run_buffers", args: &["simulate", "--max-memory-mb", "25", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "the run needs about 31.5 MB (terrain window 23.1 MB, the drum's compaction meter 8.4 MB); the limit is --max-memory-mb 25 MB. Raise --max-memory-mb" },
+    Case { name: "memory_terrain_window", args: &["simulate", "--max-memory-mb", "20", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 2, line: "terrain: its shaping filter of 131072 samples (at 0.01 m spacing) is generated in blocks of as many samples and needs about 23 MB, whatever the run's length; the limit is --max-memory-mb 20 MB. Raise N_MIN of --terrain-band, coarsen --terrain-spacing, or raise --max-memory-mb" },
 
     // Verdicts: the drum and the model (docs/bad-input.md).
     Case { name: "seat_spring_zero_names_the_seat", args: &["simulate", "--set", "connection.\"seat suspension\".element.stiffness_n_per_m=0", "--duration", "0.2", "--settle", "0.1", "--sample-rate", "256"], code: 1, line: "static equilibrium impossible: the stiffness is singular (no support for `z_s` of body `seat`)" },

@@ -44,14 +44,18 @@ fn a_lowered_limit_refuses_a_small_run_and_a_bad_limit_is_a_usage_error() {
 }
 
 #[test]
-fn over_limit_terrain_is_refused_with_its_size_in_simulate_and_compare() {
-    // 10^6 s at 0.83 m/s: 830 km of terrain at 0.01 m, 83,000,288 samples per track.
+fn over_limit_terrain_window_is_refused_with_its_size_in_simulate_and_compare() {
+    // n_min 2e-4 cycle/m at 0.01 m: a kernel of 10/(2e-6) = 5e6 samples,
+    // 2^23 = 8388608, and a window of 176 bytes per sample: 1476 MB.
     for cmd in ["simulate", "compare"] {
-        let out =
-            Command::new(env!("CARGO_BIN_EXE_ridelab")).args([cmd, "--duration", "1e6"]).output().unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_ridelab"))
+            .args([cmd, "--terrain-band", "0.0002,10", "--max-memory-mb", "1000"])
+            .output()
+            .unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{cmd}: {err}");
-        assert!(err.contains("83000288 samples per track and needs about 5312 MB"), "{cmd}: {err}");
-        assert!(err.contains("--max-memory-mb 2000 MB"), "{cmd}: {err}");
+        assert!(err.contains("shaping filter of 8388608 samples (at 0.01 m spacing)"), "{cmd}: {err}");
+        assert!(err.contains("needs about 1476 MB, whatever the run's length"), "{cmd}: {err}");
+        assert!(err.contains("--max-memory-mb 1000 MB"), "{cmd}: {err}");
     }
 }

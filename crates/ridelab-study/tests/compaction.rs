@@ -416,9 +416,10 @@ fn a_missing_compaction_report_is_explained() {
 }
 
 /// `max_terrain_memory_mb` (`--max-memory-mb`) bounds what a run keeps, not
-/// only the terrain: the compaction meter's bound is counted, is the same
-/// for 1 min and 8 h (it does not grow with the run), and a limit below the
-/// total is refused up front, the parts named.
+/// only the terrain: the compaction meter's bound is counted, and it and the
+/// terrain window's bound are the same for 1 min and 8 h (neither grows
+/// with the run); a limit below the total is refused up front, the parts
+/// named.
 #[test]
 fn the_memory_limit_counts_the_compaction_meter() {
     use ridelab_study::scenario::ScenarioError;
@@ -427,11 +428,13 @@ fn the_memory_limit_counts_the_compaction_meter() {
     // MAX_PERIOD = 8 bounded medians of about 1 MB each, and the fast part's window.
     assert!(minute.compaction_bytes > 8e6 && minute.compaction_bytes < 9e6, "{}", minute.compaction_bytes);
     assert_eq!(minute.compaction_bytes, day.compaction_bytes);
-    assert!(day.terrain_bytes() > 400.0 * minute.terrain_bytes());
-    let tight = Scenario { max_terrain_memory_mb: 3.0, ..Default::default() };
+    assert_eq!(minute.terrain_bytes(), day.terrain_bytes());
+    // The preset's window: blocks of M = 2^17 samples, 176 bytes per M.
+    assert_eq!(day.terrain_bytes(), 176.0 * 131_072.0);
+    let tight = Scenario { max_terrain_memory_mb: 25.0, ..Default::default() };
     match tight.prepare() {
         Err(e @ ScenarioError::RunMemory { .. }) => assert!(
-            e.to_string().starts_with("the run needs about 8.7 MB (terrain 0.3 MB while it is generated, the drum's compaction meter 8.4 MB); the limit is max_terrain_memory_mb = 3 MB"),
+            e.to_string().starts_with("the run needs about 31.5 MB (terrain window 23.1 MB, the drum's compaction meter 8.4 MB); the limit is max_terrain_memory_mb = 25 MB"),
             "{e}"
         ),
         other => panic!("{other:?}"),
@@ -439,7 +442,7 @@ fn the_memory_limit_counts_the_compaction_meter() {
     // Without an eccentric there is no meter, and nothing of it counted.
     let still = Scenario {
         excitation: Excitation { eccentric_moment_kg_m: Some(0.0), frequency_hz: None },
-        max_terrain_memory_mb: 3.0,
+        max_terrain_memory_mb: 25.0,
         ..Default::default()
     };
     assert_eq!(still.prepare().unwrap().memory_estimate().compaction_bytes, 0.0);

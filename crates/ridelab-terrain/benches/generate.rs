@@ -2,12 +2,14 @@
 //! samples per track): time (criterion) and peak heap (a counting allocator,
 //! printed once before the timing); and of the short profile a 60 s preset
 //! run needs (0 .. 55 m at the preset's 1 cm, 5,502 samples per track), where
-//! the fixed costs (kernel design, FFT plans, one block) dominate.
+//! the fixed costs (kernel design, FFT plans, one block) dominate; and the
+//! same 10 km read through a `Window` (every sample looked up once, in
+//! order, as a run reads it): time and peak heap, against the whole profile.
 //!
 //! `cargo bench -p ridelab-terrain --bench generate`
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use ridelab_terrain::{generate, Coherence, TerrainSpec};
+use ridelab_terrain::{generate, Coherence, TerrainSpec, Track, Window};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::hint::black_box;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -50,6 +52,20 @@ fn peak_of(s: &TerrainSpec) -> (usize, usize) {
     (PEAK.load(Ordering::Relaxed) - before, n)
 }
 
+/// Reads every sample of 10 km through a window; the sum keeps the reads.
+fn read_window(s: &TerrainSpec) -> f64 {
+    let w = Window::new(s, 0.0, 10_000.0, 3.0).expect("window").expect("rough");
+    let n = (10_000.0 / s.spacing_m) as usize;
+    (0..=n).map(|i| w.elevation_and_slope(Track::Left, i as f64 * s.spacing_m).0).sum()
+}
+
+fn window_peak_of(s: &TerrainSpec) -> usize {
+    let before = CURRENT.load(Ordering::Relaxed);
+    PEAK.store(before, Ordering::Relaxed);
+    black_box(read_window(s));
+    PEAK.load(Ordering::Relaxed) - before
+}
+
 fn bench(c: &mut Criterion) {
     let cases = [
         ("independent", spec(Coherence::Independent)),
@@ -63,11 +79,16 @@ fn bench(c: &mut Criterion) {
             peak as f64 / 1e6,
             out as f64 / 1e6
         );
+        println!(
+            "10 km at 5 mm through a window, {name}: peak heap {:.1} MB",
+            window_peak_of(s) as f64 / 1e6
+        );
     }
     let mut g = c.benchmark_group("generate_10km_5mm");
     g.sample_size(10);
     for (name, s) in &cases {
         g.bench_function(*name, |b| b.iter(|| generate(black_box(s), 0.0, 10_000.0).expect("generate")));
+        g.bench_function(format!("{name}_window"), |b| b.iter(|| read_window(black_box(s))));
     }
     g.finish();
     let mut g = c.benchmark_group("generate_55m_1cm");

@@ -117,3 +117,21 @@ fn the_memory_bound_does_not_depend_on_the_length() {
     let flat = TerrainSpec { roughness: Roughness::Flat, ..s };
     assert!(Window::new(&flat, 0.0, 50.0, 3.0).unwrap().is_none());
 }
+
+/// The central block (`|i| < M/2`, 655 m either side of x = 0 for the
+/// preset's terrain), which every default run reads, is the same terrain
+/// as before the outer blocks were made equal to it: samples recorded from
+/// `ridelab terrain --length 500` of the generator whose outer blocks were
+/// `3M` samples long (the central block's arithmetic is unchanged).
+#[test]
+fn the_preset_central_block_is_unchanged() {
+    let p = generate(&TerrainSpec::jiao2020(), 0.0, 500.0).unwrap();
+    let (l, r) = (p.track_m(Track::Left), p.track_m(Track::Right));
+    for (i, left, right) in [
+        (0, -0.06151880448229936, -0.05229988581472461),
+        (12345, -0.10134524389812491, -0.10320779627412406),
+        (50000, 0.03104453746933162, -0.05459488179580423),
+    ] {
+        assert_eq!((l[i], r[i]), (left, right), "sample {i}");
+    }
+}
