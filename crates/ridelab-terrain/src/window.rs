@@ -17,15 +17,23 @@
 //! move forward, the rear ones a wheelbase behind the front ones): only the
 //! part of the previous block the rear contacts still read stays.
 //!
-//! The cache sits behind a `RefCell`: a window serves one run (one thread);
-//! [`Window::clone`] gives an empty window over the same generator for
-//! another thread.
+//! The blocks are kept unscaled and the scale factors applied as a sample is
+//! read (the same multiplications in the same order as on a whole profile),
+//! so that the windows over one generator (its clones: the parallel mounts
+//! of `compare`, the calibration runs at other scales, a study's points)
+//! share the last block generated instead of generating it each: a window
+//! that needs a block first looks in the generator's store, which keeps the
+//! newest block only.
+//!
+//! A window's own cache sits behind a `RefCell`: a window serves one run
+//! (one thread); [`Window::clone`] gives an empty window over the same
+//! generator and store for another thread.
 
 use crate::spec::TerrainSpec;
 use crate::synthesis::{index_range, Synthesizer};
 use crate::{TerrainError, Track};
 use std::cell::RefCell;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 /// Most blocks a window keeps (the one the front contacts read and the end of
 /// the previous one, for the rear contacts).
@@ -39,7 +47,7 @@ pub const BEHIND_MARGIN_SAMPLES: i64 = 1024;
 /// by block as they are read.
 #[derive(Debug)]
 pub struct Window {
-    synth: Arc<Synthesizer>,
+    source: Arc<Source>,
     /// Factors every elevation is multiplied by, in order (the spec's scale,
     /// then those of [`Window::scaled`]), as on a whole profile.
     scales: Vec<f64>,
@@ -51,10 +59,19 @@ pub struct Window {
     inv_dx_per_m: f64,
     /// Samples kept behind a look-up when a block is cut.
     behind: i64,
-    cache: RefCell<Vec<Block>>,
+    /// The blocks this window reads, the last one read first.
+    cache: RefCell<Vec<Arc<Block>>>,
 }
 
-/// Kept samples of one block: indices `start .. start + left.len()`, scaled.
+/// A generator and the newest block it generated, shared by its windows.
+#[derive(Debug)]
+struct Source {
+    synth: Synthesizer,
+    newest: Mutex<Option<Arc<Block>>>,
+}
+
+/// Unscaled samples of a block (or of the end of one): indices
+/// `start .. start + left.len()`.
 #[derive(Debug)]
 struct Block {
     start: i64,
@@ -75,25 +92,27 @@ impl Block {
         }
     }
 
-    /// Drops the samples before index `from`, giving their memory back.
-    fn cut_before(&mut self, from: i64) {
+    /// The samples from index `from` on (a copy; the whole block if `from`
+    /// is before it).
+    fn from(self: &Arc<Self>, from: i64) -> Arc<Self> {
         let k = (from - self.start).clamp(0, self.left.len() as i64) as usize;
-        if k > 0 {
-            self.left.drain(..k);
-            self.right.drain(..k);
-            self.left.shrink_to_fit();
-            self.right.shrink_to_fit();
-            self.start += k as i64;
+        if k == 0 {
+            return self.clone();
         }
+        Arc::new(Block {
+            start: self.start + k as i64,
+            left: self.left[k..].to_vec(),
+            right: self.right[k..].to_vec(),
+        })
     }
 }
 
 impl Clone for Window {
-    /// An empty window over the same generator (the samples it reads are the
-    /// same; nothing generated is shared).
+    /// An empty window over the same generator and its store of the newest
+    /// block (the samples it reads are the same).
     fn clone(&self) -> Self {
         Window {
-            synth: self.synth.clone(),
+            source: self.source.clone(),
             scales: self.scales.clone(),
             cache: RefCell::new(Vec::new()),
             ..*self
@@ -114,16 +133,17 @@ impl Window {
         spread_m: f64,
     ) -> Result<Option<Self>, TerrainError> {
         let Some((synth, i0, i1)) = index_range(spec, start_m, end_m, false)? else { return Ok(None) };
-        Ok(Some(Self::over(Arc::new(synth), spec, i0, i1, spread_m)))
+        let source = Arc::new(Source { synth, newest: Mutex::new(None) });
+        Ok(Some(Self::over(source, spec, i0, i1, spread_m)))
     }
 
-    /// A window over a prepared generator `synth` (of `spec`'s spectrum,
-    /// coherence, spacing and seed), profile indices `i0..=i1`.
-    fn over(synth: Arc<Synthesizer>, spec: &TerrainSpec, i0: i64, i1: i64, spread_m: f64) -> Self {
+    /// A window over a prepared generator (of `spec`'s spectrum, coherence,
+    /// spacing and seed), profile indices `i0..=i1`.
+    fn over(source: Arc<Source>, spec: &TerrainSpec, i0: i64, i1: i64, spread_m: f64) -> Self {
         let dx = spec.spacing_m;
         let spread = if spread_m.is_finite() && spread_m > 0.0 { (spread_m / dx).ceil() as i64 } else { 0 };
         Window {
-            synth,
+            source,
             scales: vec![spec.scale],
             dx_m: dx,
             i0,
@@ -154,7 +174,7 @@ impl Window {
     /// Peak bytes the window takes, whatever the range: the generator, the
     /// kept blocks and one block being generated.
     pub fn max_bytes(&self) -> usize {
-        bytes_for(self.synth.kernel_len(), self.synth.kernel_count())
+        bytes_for(self.source.synth.kernel_len(), self.source.synth.kernel_count())
     }
 
     /// Samples held now (both tracks), for tests of the bound.
@@ -225,9 +245,20 @@ impl Window {
         Ok(())
     }
 
-    /// Samples `i` and `i + 1` of `track`.
+    /// Samples `i` and `i + 1` of `track`, scaled.
     #[inline]
     fn pair(&self, track: Track, i: i64) -> (f64, f64) {
+        let (mut z0, mut z1) = self.raw_pair(track, i);
+        for &k in &self.scales {
+            z0 *= k;
+            z1 *= k;
+        }
+        (z0, z1)
+    }
+
+    /// Samples `i` and `i + 1` of `track`, unscaled.
+    #[inline]
+    fn raw_pair(&self, track: Track, i: i64) -> (f64, f64) {
         let mut cache = self.cache.borrow_mut();
         if let Some(b) = cache.first() {
             if b.holds(i) && b.holds(i + 1) {
@@ -237,9 +268,9 @@ impl Window {
         (self.sample(&mut cache, track, i), self.sample(&mut cache, track, i + 1))
     }
 
-    /// Sample `i` of `track`, the block holding it moved first (generated if
-    /// not kept).
-    fn sample(&self, cache: &mut Vec<Block>, track: Track, i: i64) -> f64 {
+    /// Sample `i` of `track` (unscaled), the block holding it moved first
+    /// (from the generator's store, or generated, if this window lacks it).
+    fn sample(&self, cache: &mut Vec<Arc<Block>>, track: Track, i: i64) -> f64 {
         if let Some(k) = cache.iter().position(|b| b.holds(i)) {
             cache.swap(0, k);
             return cache[0].get(track, i);
@@ -248,18 +279,29 @@ impl Window {
         cache.sort_by_key(|b| (b.start - i).abs());
         cache.truncate(KEPT_BLOCKS - 1);
         for b in cache.iter_mut() {
-            b.cut_before(i - self.behind);
+            *b = b.from(i - self.behind);
         }
         cache.retain(|b| !b.left.is_empty());
-        // As `Profile::scaled` on a whole profile: every elevation times the scale.
-        let (start, mut left, mut right) = self.synth.block(self.synth.block_id(i));
-        for &k in &self.scales {
-            for z in left.iter_mut().chain(right.iter_mut()) {
-                *z *= k;
-            }
-        }
-        cache.insert(0, Block { start, left, right });
+        let block = self.block_of(i);
+        cache.insert(0, block);
         cache[0].get(track, i)
+    }
+
+    /// The block holding index `i`: the generator's newest if it is that
+    /// one, else generated (the store then drops the newest it held, so its
+    /// memory goes as soon as no window reads it, and keeps this one).
+    fn block_of(&self, i: i64) -> Arc<Block> {
+        let synth = &self.source.synth;
+        let b = synth.block_id(i);
+        let mut newest = self.source.newest.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some(n) = newest.as_ref().filter(|n| synth.block_id(n.start) == b) {
+            return n.clone();
+        }
+        *newest = None;
+        let (start, left, right) = synth.block(b);
+        let block = Arc::new(Block { start, left, right });
+        *newest = Some(block.clone());
+        block
     }
 }
 
