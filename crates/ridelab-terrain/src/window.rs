@@ -200,11 +200,20 @@ impl Window {
         let n = self.i1 - self.i0 + 1;
         let f = (x - self.x(self.i0)) * self.inv_dx_per_m;
         let mut i = if f <= 0.0 { 0 } else { (f as u64).min((n - 2) as u64) as i64 };
-        while i > 0 && x < self.x(self.i0 + i) {
+        // The guess is right or one off; the loops run only otherwise (a
+        // loop entered at once is vectorised into 16-sample strides, several
+        // times the cost of the look-up).
+        if i > 0 && x < self.x(self.i0 + i) {
             i -= 1;
+            while i > 0 && x < self.x(self.i0 + i) {
+                i -= 1;
+            }
         }
-        while i + 2 < n && x >= self.x(self.i0 + i + 1) {
+        if i + 2 < n && x >= self.x(self.i0 + i + 1) {
             i += 1;
+            while i + 2 < n && x >= self.x(self.i0 + i + 1) {
+                i += 1;
+            }
         }
         self.i0 + i
     }
