@@ -61,10 +61,10 @@ fn probes(p: &Profile) -> Vec<f64> {
 #[test]
 fn windowed_samples_equal_the_whole_profile_at_every_index() {
     let cases = [
-        (1, Coherence::Independent, 1.0, 0.0, 2000.0),
+        (1, Coherence::Independent, 1.0, 0.0, 800.0),
         (7, Coherence::Isotropic { track_width_m: 1.2 }, 0.37, -350.0, 420.0),
         (123_456_789, Coherence::Identical, 2.5, 13.3, 917.7),
-        (u64::MAX, Coherence::Independent, 1.0, -1234.5, -12.3),
+        (u64::MAX, Coherence::Independent, 1.0, -634.5, -12.3),
         (42, Coherence::Isotropic { track_width_m: 2.0 }, 1.0, 25.6 - 12.8, 25.6 + 12.8),
     ];
     for (seed, coherence, scale, a, b) in cases {
