@@ -53,7 +53,7 @@ pub fn run(prepared: &Prepared, extra: Option<&mut dyn SampleSink>) -> Result<Ru
 /// second run's samples.
 pub fn run_on(
     prepared: &Prepared,
-    terrain: Option<&ridelab_terrain::Profile>,
+    terrain: Option<&ridelab_terrain::Terrain>,
     extra: Option<&mut dyn SampleSink>,
 ) -> Result<RunReport, SimulateError> {
     let s = &prepared.scenario;
