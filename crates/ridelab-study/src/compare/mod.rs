@@ -193,7 +193,7 @@ fn one_mount_run(
     vehicle: &VehicleFile,
     asm: &Assembly,
     mount: &str,
-    profile: Option<&Profile>,
+    profile: Option<&Terrain>,
     spec: &CompareSpec,
     cfg: &RunConfig,
 ) -> Result<OneMountRun, CompareError> {

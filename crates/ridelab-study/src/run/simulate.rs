@@ -180,7 +180,7 @@ struct OneRun {
 /// meter and end-stop counter fed from it (and `extra`, if given).
 fn one_run(
     prepared: &Prepared,
-    terrain: Option<&ridelab_terrain::Profile>,
+    terrain: Option<&ridelab_terrain::Terrain>,
     config: ridelab_model::RunConfig,
     settings: &EvaluationSettings,
     extra: Option<&mut dyn SampleSink>,
