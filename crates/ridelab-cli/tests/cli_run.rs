@@ -200,15 +200,18 @@ fn accuracy_check_reports_its_estimate_or_why_it_did_not_run() {
     assert_eq!(rms_of(&auto), rms_of(&off));
 }
 
-/// The preset with drum lift-off (unilateral soil) is sensitive: the
-/// default run warns on stderr and in the JSON with the estimate.
+/// Drum lift-off on the preset's own terrain: the default run's first
+/// attempt misses the accuracy target, so the default tightens its tolerance
+/// and runs again until the estimate is within it, listing the attempts and
+/// leaving no accuracy warning; the same run at a looser `--rtol` of the
+/// user's is made once and warns with its estimated error.
 #[test]
-fn drum_lift_off_run_warns_with_its_estimated_error() {
+fn drum_lift_off_run_tightens_itself_and_an_explicit_tolerance_warns() {
     let dir = Scratch::new("liftoff");
     let text = ok_stdout(&["preset", "export", "jiao2020"]);
     assert_eq!(text.matches("unilateral = false").count(), 2, "the two soil halves");
     let file = dir.write("lift.toml", &text.replace("unilateral = false", "unilateral = true"));
-    let args = [
+    let mut args = vec![
         "simulate",
         "--vehicle",
         file.to_str().unwrap(),
@@ -226,6 +229,21 @@ fn drum_lift_off_run_warns_with_its_estimated_error() {
     let a = &v["solver"]["accuracy"];
     assert_eq!(a["checked"], true, "{a}");
     assert!(f64_at(a, &["contact_switch_rate_hz"]) > 10.0, "{a}");
+    let attempts = a["attempts"].as_array().expect("attempts listed");
+    assert!(attempts.len() >= 2, "{a}");
+    let first = f64_at(&attempts[0], &["estimated_error"]);
+    assert!(first > 0.005, "the first attempt misses the target: {a}");
+    assert!(f64_at(a, &["estimated_error"]) <= 0.005, "{a}");
+    assert_eq!(a["verdict"], "within_target", "{a}");
+    let warnings = v["solver"]["warnings"].as_array().unwrap();
+    assert!(!warnings.iter().any(|w| w.as_str().unwrap().contains("may be off by")), "{warnings:?}");
+
+    // A tolerance other than the default is the user's: kept, and warned of.
+    args.extend_from_slice(&["--rtol", "0.02"]);
+    let o = ridelab(&args);
+    assert!(o.status.success(), "{}", describe(&args, &o));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let a = &v["solver"]["accuracy"];
     let e = f64_at(a, &["estimated_error"]);
     assert!(e > 0.005, "{a}");
     let warnings = v["solver"]["warnings"].as_array().unwrap();

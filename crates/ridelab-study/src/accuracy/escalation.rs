@@ -1,4 +1,4 @@
-//! The default run meets its accuracy target by itself (issue 32): where
+//! The default run meets its accuracy target by itself: where
 //! the check ([`super::check`]) finds the statistics limited by the
 //! tolerance (`tolerance_limited`: the estimate above
 //! [`super::STATISTICS_TARGET`], the twin's divergence, if any, shrinking
@@ -7,7 +7,7 @@
 //! is spent.
 //!
 //! Which runs: those at their integrator's default tolerance
-//! ([`escalates`]; a tolerance given explicitly is the user's and is kept,
+//! ([`escalates`]; a tolerance other than the default is the user's and is kept,
 //! the check then only warns). The budget: at most [`MAX_ATTEMPTS`] runs,
 //! each at the tolerance (rtol and atol) of the one before divided by
 //! [`ESCALATION_FACTOR`], not below [`super::TIGHTEST_TOLERANCE`]. The
