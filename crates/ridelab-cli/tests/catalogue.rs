@@ -154,7 +154,7 @@ const CASES: &[Case] = &[
     Case { name: "simulate_soil_contact_unknown", args: &["simulate", "--soil-contact", "sideways"], code: 2, line: "invalid value 'sideways' for '--soil-contact <bilateral|unilateral>'" },
     Case { name: "evaluate_psd_unwritable", args: &["evaluate", "signal.csv", "--channel", "az=seat:z", "--psd", "car.toml/psd.csv"], code: 1, line: "option --psd: writing car.toml/psd.csv: Not a directory (os error 20)" },
     Case { name: "seat_test_unknown_class", args: &["seat-test", "--class", "EM10"], code: 2, line: "option --class: no input spectral class `EM10`; the classes are EM1, EM2, EM3, EM4, EM5, EM6, EM7, EM8, EM9" },
-    Case { name: "seat_test_unknown_seat", args: &["seat-test", "--seat", "comfy"], code: 2, line: "<preset jiao2020>: unknown seat `comfy`; this vehicle has: linear, suspension" },
+    Case { name: "seat_test_unknown_seat", args: &["seat-test", "--seat", "comfy"], code: 2, line: "<preset jiao2020>: unknown seat `comfy`; this vehicle has: linear, suspension, tuned" },
     Case { name: "seat_test_no_seat_connection", args: &["seat-test", "--vehicle", "car.toml"], code: 2, line: "option --connection: name the seat's connection (--connection); this vehicle has: `suspension`, `tyre`" },
     Case { name: "seat_test_unknown_connection", args: &["seat-test", "--vehicle", "car.toml", "--connection", "tire"], code: 2, line: "option --connection: no connection named `tire`; this vehicle has: `suspension`, `tyre`" },
     Case { name: "seat_test_zero_runs", args: &["seat-test", "--runs", "0"], code: 2, line: "option --runs: must be 1 to 100, got 0" },

@@ -68,7 +68,7 @@ pub(crate) use run::vehicle_edit;
 pub use run::{
     element_levels, param_path, response, run_options, run_report, scenario, simulate, stream, timeseries,
 };
-pub use seat::seat_test;
+pub use seat::{seat_floor, seat_test};
 
 pub use response::{EvaluationError, EvaluationSettings, ResponseReport, ResponseSummary, StudyError};
 pub use stream::evaluate_responses;

@@ -121,6 +121,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 };
                 eprintln!("warning: mount {m}{seed}: {w}");
             }
+            for w in r.seat_floor.iter().flat_map(|f| &f.warnings) {
+                eprintln!("warning: mount {m}: {w}");
+            }
         }
     }
     let doc = serde_json::to_value(&report)?;
@@ -248,6 +251,7 @@ fn print_tables(report: &CompareReport, pc: &PreparedComparison) {
     );
     let tables = std::iter::once(compare_report::weighted_rms_table(c))
         .chain(compare_report::published_reductions_table(c))
+        .chain(compare_report::seat_floor_table(c))
         .chain([compare_report::resonance_table(c), compare_report::details_table(c)]);
     for t in tables {
         println!();

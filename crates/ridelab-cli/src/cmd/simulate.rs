@@ -231,6 +231,11 @@ fn print_human(s: &serde_json::Value) {
             );
         }
     }
+    if let Ok(f) =
+        serde_json::from_value::<ridelab_study::seat_floor::SeatFloorReport>(s["seat_floor"].clone())
+    {
+        println!("  {}", seat_floor_line(&f));
+    }
     let sv = &s["solver"];
     println!(
         "  solver: {} steps ({} rejected), {} RHS evaluations, {:.3} s wall",
@@ -278,4 +283,24 @@ fn print_human(s: &serde_json::Value) {
                 .map_or(String::new(), |k| format!(", soil stiffness k_B {:.1} MN/m", k / 1e6))
         );
     }
+}
+
+/// The floor under the seat and the in-vehicle SEAT in one line (also `compare`'s).
+pub fn seat_floor_line(f: &ridelab_study::seat_floor::SeatFloorReport) -> String {
+    let num = |x: Option<f64>, d: usize| x.map_or("-".to_string(), |v| format!("{v:.d$}"));
+    format!(
+        "{} (the floor under `{}`: `{}` at x {} m, y {} m, vertical, Wk): a_w {} m/s^2; in-vehicle SEAT {} = {} {} / floor; seat f_n {} Hz with {:.0} kg, {} % of the floor's weighted energy above sqrt(2) f_n",
+        ridelab_study::seat_floor::SEAT_FLOOR_RESPONSE,
+        f.connection,
+        f.body,
+        f.x_m,
+        f.y_m,
+        num(f.floor_aw_m_per_s2, 5),
+        num(f.seat_factor, 3),
+        f.seat_response.as_deref().unwrap_or("(no seat response)"),
+        num(f.seat_aw_m_per_s2, 5),
+        num(f.seat_natural_frequency_hz, 2),
+        f.payload_kg,
+        num(f.floor_weighted_energy_above_isolation_fraction.map(|x| 100.0 * x), 1),
+    )
 }

@@ -108,7 +108,7 @@ fn tyre() -> Element {
 }
 
 /// The seat variants: the paper's linear seat first.
-pub const SEAT_KINDS: [&str; 2] = ["linear", "suspension"];
+pub const SEAT_KINDS: [&str; 3] = ["linear", "suspension", "tuned"];
 
 /// The `suspension` seat variant: a mechanical suspension seat with
 /// friction and end stops on the paper's spring k_s = 12 kN/m [T1]. The
@@ -133,7 +133,38 @@ pub fn suspension_seat() -> Element {
     })
 }
 
+/// The `tuned` seat variant: a low-frequency suspension seat of the kind
+/// of an air-spring seat, tuned to this machine's cab floor, whose
+/// Wk-weighted energy lies at 4-10 Hz (the cab modes, `ridelab compare`'s
+/// seat-floor table): f_n = 1.20 Hz with the 85 kg seat body (k = 4830 N/m,
+/// `k = m (2 pi f_n)^2`), damping ratio 0.30 (385 N s/m in compression and
+/// rebound, `c = 2 zeta sqrt(k m)`), 10 N of friction smoothed over
+/// 0.01 m/s, and the `suspension` seat's 100 mm stroke and buffers. These
+/// are ridelab's engineering choice (issue 34's design point), not a
+/// measured seat; the usual ranges quoted for air seats (about 1-1.5 Hz)
+/// are general figures not checked against a primary source.
+pub fn tuned_seat() -> Element {
+    Element::SuspensionSeat(SuspensionSeat {
+        stiffness_n_per_m: Some(4830.0),
+        spring_table: None,
+        compression_damping_n_s_per_m: 385.0,
+        rebound_damping_n_s_per_m: 385.0,
+        friction_n: 10.0,
+        friction_smoothing_m_per_s: Some(0.01),
+        stroke_m: 0.1,
+        height_adjustment_m: 0.0,
+        stop_stiffness_n_per_m: 2.0e5,
+        stop_damping_n_s_per_m: 400.0,
+        ride_compression_m: None,
+    })
+}
+
 fn seats() -> MountVariants {
+    let tuned = MountVariant {
+        description: "low-frequency suspension seat (of the air-spring kind) tuned to the cab floor: f_n 1.2 Hz with 85 kg, damping ratio 0.3, 10 N friction, 100 mm stroke with end stops".into(),
+        source: "ridelab's engineering choice for this machine's floor (issue 34): k = 85 kg (2 pi 1.2 Hz)^2, c = 2 (0.3) sqrt(k m); stroke and stops as `suspension`; not a measured seat".into(),
+        elements: BTreeMap::from([("seat suspension".to_string(), tuned_seat())]),
+    };
     let suspension = MountVariant {
         description: "suspension seat: the paper's spring, compression/rebound damping, friction, 100 mm stroke with end stops".into(),
         source: "[A] k_s [T1]; damping, friction, stroke and stops illustrative of mechanical suspension seats (ridelab, issue 20), not a measured seat".into(),
@@ -142,7 +173,10 @@ fn seats() -> MountVariants {
     MountVariants {
         default: SEAT_KINDS[0].into(),
         order: SEAT_KINDS.map(String::from).to_vec(),
-        variants: BTreeMap::from([(SEAT_KINDS[1].to_string(), suspension)]),
+        variants: BTreeMap::from([
+            (SEAT_KINDS[1].to_string(), suspension),
+            (SEAT_KINDS[2].to_string(), tuned),
+        ]),
     }
 }
 

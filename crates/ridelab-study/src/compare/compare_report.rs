@@ -88,6 +88,51 @@ pub fn weighted_rms_table(c: &Comparison) -> Table {
     }
 }
 
+/// The floor under the seat per mount: its a_w, the seat's, the
+/// in-vehicle SEAT and what sets them ([`crate::seat_floor`]); None where
+/// no mount has a seat on a body.
+pub fn seat_floor_table(c: &Comparison) -> Option<Table> {
+    let floors: Vec<(&String, &crate::seat_floor::SeatFloorReport)> =
+        c.order.iter().filter_map(|m| c.mounts.get(m)?.seat_floor.as_ref().map(|f| (m, f))).collect();
+    let (_, first) = floors.first()?;
+    let header = [
+        "mount",
+        "floor a_w (m/s²)",
+        "seat a_w (m/s²)",
+        "in-vehicle SEAT",
+        "seat f_n (Hz)",
+        "floor Wk energy above √2 f_n %",
+        "floor modes (Hz)",
+        "warnings",
+    ]
+    .map(String::from)
+    .to_vec();
+    let rows = floors
+        .iter()
+        .map(|(m, f)| {
+            let modes: Vec<String> = f.floor_modes_hz.iter().map(|x| format!("{x:.2}")).collect();
+            vec![
+                (*m).clone(),
+                fmt(f.floor_aw_m_per_s2, 4),
+                fmt(f.seat_aw_m_per_s2, 4),
+                fmt(f.seat_factor, 3),
+                fmt(f.seat_natural_frequency_hz, 2),
+                fmt(f.floor_weighted_energy_above_isolation_fraction.map(|x| 100.0 * x), 1),
+                modes.join(" "),
+                f.warnings.len().to_string(),
+            ]
+        })
+        .collect();
+    Some(Table {
+        caption: format!(
+            "The floor under the seat (`{}`'s lower end on `{}` at x {} m, y {} m, vertical, Wk) and the in-vehicle SEAT = seat a_w / floor a_w",
+            first.connection, first.body, first.x_m, first.y_m
+        ),
+        header,
+        rows,
+    })
+}
+
 /// Unweighted r.m.s., max PSD below 4 Hz and changes against the baseline,
 /// for every response.
 pub fn details_table(c: &Comparison) -> Table {
@@ -350,7 +395,10 @@ pub fn write_report(
             Section {
                 heading: "Weighted r.m.s.".into(),
                 paragraphs: ctx.notes.clone(),
-                tables: std::iter::once(weighted_rms_table(c)).chain(published_reductions_table(c)).collect(),
+                tables: std::iter::once(weighted_rms_table(c))
+                    .chain(published_reductions_table(c))
+                    .chain(seat_floor_table(c))
+                    .collect(),
                 figures: rest.iter().filter(|f| f.file_stem.starts_with("rms_")).cloned().collect(),
             },
             Section {

@@ -101,6 +101,10 @@ pub struct MountRun {
     pub accuracy: AccuracyEstimate,
     /// Wall time of the integration, s (not reproducible; excluded from comparisons of runs).
     pub wall_time_s: f64,
+    /// The floor under the seat and the in-vehicle SEAT ([`crate::seat_floor`];
+    /// None: the vehicle has no seat on a body).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seat_floor: Option<crate::seat_floor::SeatFloorReport>,
     /// Sample times, s (empty unless series were kept).
     #[serde(skip)]
     pub time_s: Vec<f64>,
@@ -144,10 +148,33 @@ pub fn run_vehicle(
     }
     // Only a vehicle with a suspension seat gets the end-stop counter.
     let mut end_stops = crate::accuracy::EndStopSwitches::new(&asm);
+    // Only a vehicle with a seat on a body gets the floor under it.
+    let floor_point = crate::seat_floor::SeatFloorPoint::find(vehicle, &asm);
+    let mut floor = match &floor_point {
+        Some(p) => Some(
+            crate::seat_floor::SeatFloorMeter::new(p, &asm, cfg, spec.settle_s, &spec.evaluation)
+                .map_err(eval_err)?,
+        ),
+        None => None,
+    };
     let wall = std::time::Instant::now();
-    let run = match end_stops.as_mut() {
-        None => ridelab_model::simulate_into(&asm, profile, cfg, &mut sink),
-        Some(c) => ridelab_model::simulate_into(&asm, profile, cfg, &mut crate::stream::Tee(&mut sink, c)),
+    let run = {
+        let mut none = NoSink;
+        let extra: &mut dyn ridelab_model::SampleSink = match floor.as_mut() {
+            Some(f) => f,
+            None => &mut none,
+        };
+        match end_stops.as_mut() {
+            None => {
+                ridelab_model::simulate_into(&asm, profile, cfg, &mut crate::stream::Tee(&mut sink, extra))
+            }
+            Some(c) => ridelab_model::simulate_into(
+                &asm,
+                profile,
+                cfg,
+                &mut crate::stream::Tee(&mut crate::stream::Tee(&mut sink, c), extra),
+            ),
+        }
     };
     let wall_time_s = wall.elapsed().as_secs_f64();
     let out = match run {
@@ -162,6 +189,12 @@ pub fn run_vehicle(
         Err(source) => return Err(CompareError::Run { mount: mount.to_string(), source }),
     };
     let (responses, time_s, series) = sink.finish().map_err(eval_err)?;
+    let seat_floor = match (floor_point, floor) {
+        (Some(p), Some(f)) => {
+            Some(crate::seat_floor::seat_floor_report(&asm, &p, f.finish().map_err(eval_err)?, &responses))
+        }
+        _ => None,
+    };
     let checked = CheckedRun {
         asm: &asm,
         responses: &vehicle.responses,
@@ -183,9 +216,19 @@ pub fn run_vehicle(
         warnings,
         accuracy,
         wall_time_s,
+        seat_floor,
         time_s,
         series,
     })
+}
+
+/// A sink that takes nothing (where an optional sink is absent).
+struct NoSink;
+
+impl ridelab_model::SampleSink for NoSink {
+    fn push(&mut self, _t_s: f64, _y: &[f64], _dy: &[f64]) -> Result<(), RunError> {
+        Ok(())
+    }
 }
 
 /// Runs every mount of `spec` in parallel (rayon's global pool); results in

@@ -10,8 +10,10 @@
 //! `equilibrium_newton_iterations`, `responses` (name ->
 //! [`ResponseReport`]), `elements` (connection name -> [`ElementLevel`]),
 //! `elements_note`, `solver` ([`SolverReport`]), `scenario` (the request,
-//! [`crate::scenario::Scenario`]), `warnings` (about the input and the
-//! verdicts; the accuracy's are in `solver.warnings`).
+//! [`crate::scenario::Scenario`]), `seat_floor` (the floor under the seat
+//! and the in-vehicle SEAT, [`crate::seat_floor::SeatFloorReport`]),
+//! `warnings` (about the input and the verdicts; the accuracy's are in
+//! `solver.warnings`).
 
 use crate::accuracy::AccuracyEstimate;
 use crate::element_levels::ElementLevel;
@@ -73,6 +75,10 @@ pub struct RunReport {
     /// harmonics above the Nyquist frequency or a window too short for them).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub compaction: Option<crate::compaction::CompactionReport>,
+    /// The floor under the seat and the in-vehicle SEAT
+    /// ([`crate::seat_floor`]; None: the vehicle has no seat on a body).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seat_floor: Option<crate::seat_floor::SeatFloorReport>,
     /// Warnings about the run's input and what its verdicts can mean:
     /// parameters outside their plausible ranges, a bilateral soil in
     /// tension (also printed on stderr; the accuracy's are in

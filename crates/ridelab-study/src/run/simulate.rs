@@ -10,6 +10,7 @@ use crate::element_levels::ElementLevels;
 use crate::response::{EvaluationError, EvaluationSettings, StudyError};
 use crate::run_report::{self, RunReport, RunSettings, SolverReport};
 use crate::scenario::{Prepared, Scenario, ScenarioError};
+use crate::seat_floor::{seat_floor_report, SeatFloorMeter, SeatFloorPoint};
 use crate::stream::{StreamingEvaluation, Tee};
 use ridelab_model::{RunError, SampleSink};
 
@@ -66,6 +67,12 @@ pub fn run_on(
     );
     // Only a vehicle with a suspension seat gets the end-stop counter.
     let mut end_stops = accuracy::EndStopSwitches::new(asm);
+    // Only a vehicle with a seat on a body gets the floor under it.
+    let floor_point = SeatFloorPoint::find(&prepared.vehicle, asm);
+    let mut floor = match &floor_point {
+        Some(p) => Some(SeatFloorMeter::new(p, asm, &config, s.settle_s, &settings)?),
+        None => None,
+    };
     let wall = std::time::Instant::now();
     let out = {
         let mut both = Tee(&mut stats, &mut levels);
@@ -78,6 +85,11 @@ pub fn run_on(
         if let Some(c) = end_stops.as_mut() {
             with_stops = Tee(compaction, c);
             compaction = &mut with_stops;
+        }
+        let mut with_floor;
+        if let Some(f) = floor.as_mut() {
+            with_floor = Tee(compaction, f);
+            compaction = &mut with_floor;
         }
         let mut three = Tee(&mut both, compaction);
         let r = match extra {
@@ -92,6 +104,10 @@ pub fn run_on(
     };
     let wall_time_s = wall.elapsed().as_secs_f64();
     let (responses_report, _, _) = stats.finish()?;
+    let seat_floor = match (floor_point, floor) {
+        (Some(p), Some(f)) => Some(seat_floor_report(asm, &p, f.finish()?, &responses_report)),
+        _ => None,
+    };
     let checked = CheckedRun {
         asm,
         responses,
@@ -131,9 +147,12 @@ pub fn run_on(
         .map(|(j, (name, _))| (name.clone(), out.equilibrium.state[2 * n + j]))
         .collect();
     let tol = s.solver.tolerance();
+    let mut report_warnings = prepared.warnings.clone();
+    report_warnings.extend(seat_floor.iter().flat_map(|f| f.warnings.iter().cloned()));
     Ok(RunReport {
         compaction,
-        warnings: prepared.warnings.clone(),
+        seat_floor,
+        warnings: report_warnings,
         operator,
         ridelab_version: env!("CARGO_PKG_VERSION").into(),
         vehicle: asm.name.clone(),
