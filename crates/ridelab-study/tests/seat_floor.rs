@@ -189,8 +189,8 @@ fn preset_seat_warnings_name_the_floor_modes_near_it_and_its_isolation_region() 
     let floor_sum: f64 = f.weighted_energy_bands.iter().map(|b| b.floor_share.unwrap()).sum();
     let seat_sum: f64 = f.weighted_energy_bands.iter().map(|b| b.seat_share.unwrap()).sum();
     assert!((floor_sum - 1.0).abs() < 1e-12 && (seat_sum - 1.0).abs() < 1e-12, "{floor_sum} {seat_sum}");
-    // The run's warnings carry them too.
-    assert!(f.warnings.iter().all(|w| r.warnings.contains(w)));
+    // The run's own warnings (about its input) do not carry them.
+    assert!(f.warnings.iter().all(|w| !r.warnings.contains(w)));
 }
 
 #[test]

@@ -144,6 +144,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for w in &report.solver.warnings {
         eprintln!("warning: {w}");
     }
+    // What the floor under the seat means for the seat's design.
+    for w in report.seat_floor.iter().flat_map(|f| &f.warnings) {
+        eprintln!("warning: {w}");
+    }
     // What limits the operator's verdict, as for a measured record.
     for w in report.operator.iter().flat_map(|j| &j.warnings) {
         eprintln!("warning: operator: {w}");

@@ -147,12 +147,10 @@ pub fn run_on(
         .map(|(j, (name, _))| (name.clone(), out.equilibrium.state[2 * n + j]))
         .collect();
     let tol = s.solver.tolerance();
-    let mut report_warnings = prepared.warnings.clone();
-    report_warnings.extend(seat_floor.iter().flat_map(|f| f.warnings.iter().cloned()));
     Ok(RunReport {
         compaction,
         seat_floor,
-        warnings: report_warnings,
+        warnings: prepared.warnings.clone(),
         operator,
         ridelab_version: env!("CARGO_PKG_VERSION").into(),
         vehicle: asm.name.clone(),

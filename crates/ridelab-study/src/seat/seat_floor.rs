@@ -33,7 +33,8 @@
 //!   among those of the bodies other than the seat's (the largest entry of
 //!   the normalised shape) is one of the floor body's: the modes in which
 //!   the floor moves most, the seat's own motion left aside (a seat tuned
-//!   near a floor mode dominates that mode's shape).
+//!   near a floor mode dominates that mode's shape), and whose largest
+//!   kinetic-energy share is not the seat body's (not the seat's own mode).
 //!
 //! [`seat_floor_warnings`] turns these into warnings.
 
@@ -59,7 +60,7 @@ pub const MODE_PROXIMITY: f64 = 0.2;
 pub const ISOLATION_SHARE: f64 = 0.5;
 
 /// What `seat_floor` holds (`seat_floor.note`).
-pub const SEAT_FLOOR_NOTE: &str = "floor = the vertical acceleration (m/s^2) of the point of `body` at (x_m, y_m) where the seat connection's lower end sits, evaluated as the seat's response (Wk); seat_factor = seat_aw_m_per_s2 / floor_aw_m_per_s2, the in-vehicle SEAT; seat_natural_frequency_hz = sqrt(k/m)/(2 pi) of the seat's static stiffness k (N/m) at the static equilibrium and the payload m (kg) above it on a rigid floor; floor_weighted_energy_above_isolation_fraction = share of the floor's Wk-weighted mean square above isolation_frequency_hz = sqrt(2) f_n (Welch PSD times |Wk|^2); weighted_energy_bands = the floor's and the seat's shares of their Wk-weighted mean square per band [low, high) Hz (Welch PSD times |Wk|^2); floor_modes_hz = modes whose dominant DOF (largest normalised shape entry) outside the seat's body is one of `body`'s";
+pub const SEAT_FLOOR_NOTE: &str = "floor = the vertical acceleration (m/s^2) of the point of `body` at (x_m, y_m) where the seat connection's lower end sits, evaluated as the seat's response (Wk); seat_factor = seat_aw_m_per_s2 / floor_aw_m_per_s2, the in-vehicle SEAT; seat_natural_frequency_hz = sqrt(k/m)/(2 pi) of the seat's static stiffness k (N/m) at the static equilibrium and the payload m (kg) above it on a rigid floor; floor_weighted_energy_above_isolation_fraction = share of the floor's Wk-weighted mean square above isolation_frequency_hz = sqrt(2) f_n (Welch PSD times |Wk|^2); weighted_energy_bands = the floor's and the seat's shares of their Wk-weighted mean square per band [low, high) Hz (Welch PSD times |Wk|^2); floor_modes_hz = modes whose dominant DOF (largest normalised shape entry) outside the seat's body is one of `body`'s and whose largest kinetic-energy share is not the seat body's";
 
 /// Where the seat sits in a vehicle: its connection and the floor point.
 #[derive(Debug, Clone, PartialEq)]
@@ -262,11 +263,19 @@ fn stiffness_and_modes(asm: &Assembly, point: &SeatFloorPoint) -> (Option<f64>, 
         m.modes
             .iter()
             .filter(|md| {
-                md.shape
+                // Not the seat's own mode: the seat's body holds not the largest kinetic energy.
+                let seat_mode = md
+                    .kinetic_energy
                     .iter()
-                    .filter(|e| e.body != point.seat_body)
-                    .max_by(|a, b| a.re.hypot(a.im).total_cmp(&b.re.hypot(b.im)))
-                    .is_some_and(|e| e.body == point.body)
+                    .max_by(|a, b| a.share.total_cmp(&b.share))
+                    .is_some_and(|s| s.name == point.seat_body);
+                !seat_mode
+                    && md
+                        .shape
+                        .iter()
+                        .filter(|e| e.body != point.seat_body)
+                        .max_by(|a, b| a.re.hypot(a.im).total_cmp(&b.re.hypot(b.im)))
+                        .is_some_and(|e| e.body == point.body)
             })
             .map(|md| md.frequency_hz)
             .collect()
