@@ -114,15 +114,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     for (k, c) in report.per_seed.iter().enumerate() {
         for (m, r) in &c.mounts {
+            let seed = match &report.seeds {
+                Some(s) => format!(" (seed {})", s.seeds[k]),
+                None => String::new(),
+            };
             for w in &r.warnings {
-                let seed = match &report.seeds {
-                    Some(s) => format!(" (seed {})", s.seeds[k]),
-                    None => String::new(),
-                };
                 eprintln!("warning: mount {m}{seed}: {w}");
             }
             for w in r.seat_floor.iter().flat_map(|f| &f.warnings) {
-                eprintln!("warning: mount {m}: {w}");
+                eprintln!("warning: mount {m}{seed}: {w}");
             }
         }
     }
