@@ -101,6 +101,10 @@ pub struct MountRun {
     pub accuracy: AccuracyEstimate,
     /// Wall time of the integration, s (not reproducible; excluded from comparisons of runs).
     pub wall_time_s: f64,
+    /// The floor under the seat and the in-vehicle SEAT ([`crate::seat_floor`];
+    /// None: the vehicle has no seat on a body).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seat_floor: Option<crate::seat_floor::SeatFloorReport>,
     /// Sample times, s (empty unless series were kept).
     #[serde(skip)]
     pub time_s: Vec<f64>,
@@ -137,11 +141,10 @@ pub fn run_vehicle(
     // tolerance is made again at tighter ones ([`crate::accuracy::escalation`]).
     let first = spec.run.integrator;
     let escalate = crate::accuracy::escalation::escalates(&first);
-    let ((out, responses, time_s, series, wall_time_s), accuracy) =
+    let (one, accuracy) =
         crate::accuracy::escalation::until_within_target(&first, escalate, |integrator, k| {
             let cfg = RunConfig { integrator: *integrator, ..spec.run.clone() };
-            let (out, responses, time_s, series, stop_switches, wall_time_s) =
-                one_mount_run(vehicle, &asm, mount, profile, spec, &cfg)?;
+            let one = one_mount_run(vehicle, &asm, mount, profile, spec, &cfg)?;
             let checked = CheckedRun {
                 asm: &asm,
                 responses: &vehicle.responses,
@@ -154,14 +157,15 @@ pub fn run_vehicle(
             let accuracy = crate::accuracy::check_with(
                 spec.accuracy_check,
                 &checked,
-                &out.stats,
-                stop_switches,
-                &responses,
+                &one.out.stats,
+                one.stop_switches,
+                &one.responses,
                 k == 0,
             );
-            let steps = out.stats.steps;
-            Ok::<_, CompareError>(((out, responses, time_s, series, wall_time_s), accuracy, steps))
+            let steps = one.out.stats.steps;
+            Ok::<_, CompareError>((one, accuracy, steps))
         })?;
+    let OneMountRun { out, responses, time_s, series, seat_floor, stop_switches: _, wall_time_s } = one;
     let mut warnings = out.warnings;
     warnings.extend(accuracy.warning());
     Ok(MountRun {
@@ -171,21 +175,29 @@ pub fn run_vehicle(
         warnings,
         accuracy,
         wall_time_s,
+        seat_floor,
         time_s,
         series,
     })
 }
 
-/// What one run of a mount gives: its summary, statistics, kept series
-/// (times and values), end-stop switches and wall time, s.
-type OneMountRun = (
-    ridelab_model::RunSummary,
-    BTreeMap<String, ResponseReport>,
-    Vec<f64>,
-    BTreeMap<String, Vec<f64>>,
-    u64,
-    f64,
-);
+/// What one run of a mount gives.
+struct OneMountRun {
+    /// The run's summary.
+    out: ridelab_model::RunSummary,
+    /// The responses' statistics.
+    responses: BTreeMap<String, ResponseReport>,
+    /// The kept series' times, s.
+    time_s: Vec<f64>,
+    /// The kept series' values, by response.
+    series: BTreeMap<String, Vec<f64>>,
+    /// The floor under the seat, for a vehicle with a seat on a body.
+    seat_floor: Option<crate::seat_floor::SeatFloorReport>,
+    /// The suspension seats' end-stop switches.
+    stop_switches: u64,
+    /// The run's wall time, s.
+    wall_time_s: f64,
+}
 
 /// One run of `asm` with `cfg` (the rest of `spec`), its statistics
 /// streamed.
@@ -207,10 +219,33 @@ fn one_mount_run(
     }
     // Only a vehicle with a suspension seat gets the end-stop counter.
     let mut end_stops = crate::accuracy::EndStopSwitches::new(asm);
+    // Only a vehicle with a seat on a body gets the floor under it.
+    let floor_point = crate::seat_floor::SeatFloorPoint::find(vehicle, asm);
+    let mut floor = match &floor_point {
+        Some(p) => Some(
+            crate::seat_floor::SeatFloorMeter::new(p, asm, cfg, spec.settle_s, &spec.evaluation)
+                .map_err(eval_err)?,
+        ),
+        None => None,
+    };
     let wall = std::time::Instant::now();
-    let run = match end_stops.as_mut() {
-        None => ridelab_model::simulate_into(asm, profile, cfg, &mut sink),
-        Some(c) => ridelab_model::simulate_into(asm, profile, cfg, &mut crate::stream::Tee(&mut sink, c)),
+    let run = {
+        let mut none = NoSink;
+        let extra: &mut dyn ridelab_model::SampleSink = match floor.as_mut() {
+            Some(f) => f,
+            None => &mut none,
+        };
+        match end_stops.as_mut() {
+            None => {
+                ridelab_model::simulate_into(asm, profile, cfg, &mut crate::stream::Tee(&mut sink, extra))
+            }
+            Some(c) => ridelab_model::simulate_into(
+                asm,
+                profile,
+                cfg,
+                &mut crate::stream::Tee(&mut crate::stream::Tee(&mut sink, c), extra),
+            ),
+        }
     };
     let wall_time_s = wall.elapsed().as_secs_f64();
     let out = match run {
@@ -225,8 +260,23 @@ fn one_mount_run(
         Err(source) => return Err(CompareError::Run { mount: mount.to_string(), source }),
     };
     let (responses, time_s, series) = sink.finish().map_err(eval_err)?;
+    let seat_floor = match (floor_point, floor) {
+        (Some(p), Some(f)) => {
+            Some(crate::seat_floor::seat_floor_report(asm, &p, f.finish().map_err(eval_err)?, &responses))
+        }
+        _ => None,
+    };
     let stop_switches = end_stops.as_ref().map_or(0, crate::accuracy::EndStopSwitches::switches);
-    Ok((out, responses, time_s, series, stop_switches, wall_time_s))
+    Ok(OneMountRun { out, responses, time_s, series, seat_floor, stop_switches, wall_time_s })
+}
+
+/// A sink that takes nothing (where an optional sink is absent).
+struct NoSink;
+
+impl ridelab_model::SampleSink for NoSink {
+    fn push(&mut self, _t_s: f64, _y: &[f64], _dy: &[f64]) -> Result<(), RunError> {
+        Ok(())
+    }
 }
 
 /// Runs every mount of `spec` in parallel (rayon's global pool); results in

@@ -10,6 +10,7 @@ use crate::element_levels::ElementLevels;
 use crate::response::{EvaluationError, EvaluationSettings, StudyError};
 use crate::run_report::{self, RunReport, RunSettings, SolverReport};
 use crate::scenario::{Prepared, Scenario, ScenarioError};
+use crate::seat_floor::{seat_floor_report, SeatFloorMeter, SeatFloorPoint};
 use crate::stream::{StreamingEvaluation, Tee};
 use ridelab_model::{RunError, SampleSink};
 
@@ -93,6 +94,7 @@ pub fn run_on(
         responses: responses_report,
         levels,
         compaction,
+        seat_floor,
         stop_switches: _,
         wall_time_s,
     } = one;
@@ -127,6 +129,7 @@ pub fn run_on(
     let tol = accuracy::escalation::tolerance_of(&config.integrator).unwrap_or_else(|| s.solver.tolerance());
     Ok(RunReport {
         compaction,
+        seat_floor,
         warnings: prepared.warnings.clone(),
         operator,
         ridelab_version: env!("CARGO_PKG_VERSION").into(),
@@ -172,6 +175,8 @@ struct OneRun {
     levels: Vec<crate::element_levels::ElementLevel>,
     /// The compaction report, or why there is none (as a warning).
     compaction: Option<Result<crate::compaction::CompactionReport, String>>,
+    /// The floor under the seat, for a vehicle with a seat on a body.
+    seat_floor: Option<crate::seat_floor::SeatFloorReport>,
     stop_switches: u64,
     wall_time_s: f64,
 }
@@ -200,6 +205,12 @@ fn one_run(
     );
     // Only a vehicle with a suspension seat gets the end-stop counter.
     let mut end_stops = accuracy::EndStopSwitches::new(asm);
+    // Only a vehicle with a seat on a body gets the floor under it.
+    let floor_point = SeatFloorPoint::find(&prepared.vehicle, asm);
+    let mut floor = match &floor_point {
+        Some(p) => Some(SeatFloorMeter::new(p, asm, &config, s.settle_s, settings)?),
+        None => None,
+    };
     let wall = std::time::Instant::now();
     let out = {
         let mut both = Tee(&mut stats, &mut levels);
@@ -212,6 +223,11 @@ fn one_run(
         if let Some(c) = end_stops.as_mut() {
             with_stops = Tee(compaction, c);
             compaction = &mut with_stops;
+        }
+        let mut with_floor;
+        if let Some(f) = floor.as_mut() {
+            with_floor = Tee(compaction, f);
+            compaction = &mut with_floor;
         }
         let mut three = Tee(&mut both, compaction);
         let r = match extra {
@@ -226,7 +242,12 @@ fn one_run(
     };
     let wall_time_s = wall.elapsed().as_secs_f64();
     let (responses, _, _) = stats.finish()?;
+    let seat_floor = match (floor_point, floor) {
+        (Some(p), Some(f)) => Some(seat_floor_report(asm, &p, f.finish()?, &responses)),
+        _ => None,
+    };
     Ok(OneRun {
+        seat_floor,
         compaction: meter.as_ref().map(|m| m.finish().map_err(|why| why.to_string())),
         levels: levels.finish()?,
         stop_switches: end_stops.as_ref().map_or(0, accuracy::EndStopSwitches::switches),
