@@ -215,6 +215,8 @@ def compare(
     baseline: Optional[str] = None,
     seeds: int = 1,
     calibrate: Optional[str] = None,
+    controls: Optional[Sequence[str]] = None,
+    control_mount: Optional[str] = None,
     set: Optional[Mapping[str, Any]] = None,
     **run_options: Any,
 ) -> Dict[str, Any]:
@@ -229,7 +231,12 @@ def compare(
             when its own terrain is used), ``"off"``, or
             ``"RESPONSE.METRIC=VALUE"`` (the baseline's statistic to this value,
             by the roughness scale).
-        preset, vehicle, set, **run_options: as for :func:`simulate` (no ``mount``).
+        controls: compare these control variants (the vehicle's ``[controls]``)
+            on the one mount ``control_mount`` instead of mounts
+            (``ridelab compare --controls ... --mount ...``).
+        control_mount: the mount of a comparison of ``controls``.
+        preset, vehicle, set, **run_options: as for :func:`simulate` (no
+            ``mount``; ``control`` runs every mount under that controller).
     """
     req = _vehicle("compare", preset, vehicle, set)
     opts = _options("compare", run_options, [o for o in RUN_OPTIONS if o != "mount"])
@@ -241,7 +248,19 @@ def compare(
         raise TypeError(f"compare(): seeds must be an int, got {type(seeds).__name__}")
     if seeds < 1:
         raise ValueError(f"seeds: must be at least 1, got {seeds}")
-    req.update(options=opts, mounts=mounts, baseline=baseline, seeds=seeds, calibrate=calibrate)
+    if controls is not None:
+        if isinstance(controls, str) or not all(isinstance(c, str) for c in controls):
+            raise TypeError("compare(): controls must be a list of control variant names (str)")
+        controls = list(controls)
+    req.update(
+        options=opts,
+        mounts=mounts,
+        baseline=baseline,
+        seeds=seeds,
+        calibrate=calibrate,
+        controls=controls,
+        control_mount=control_mount,
+    )
     return json.loads(_ridelab.compare(_dumps(req)))
 
 

@@ -14,6 +14,7 @@
 //! maps the element force back: `Q_j += c_j*F` at U, `Q_j -= c_j*F` at L. A
 //! DOF the body lacks is simply absent from the row (held at zero).
 
+use crate::control::{Controller, SensorValues};
 use crate::elements::{Element, ElementJacobian, Kinematics, Linearisation, Linearisations};
 use crate::error::VehicleError;
 use crate::loads::RotatingEccentric;
@@ -116,6 +117,9 @@ pub struct Connection {
     /// in the contact signature ([`Assembly::rhs_with_contacts`]): its index
     /// among the contacts, modulo 64. `None` for other elements.
     pub contact_bit: Option<u32>,
+    /// Its controller's index in [`Assembly::controllers`], if a
+    /// controller sets one of its parameters.
+    pub control: Option<usize>,
 }
 
 /// A compiled load.
@@ -169,6 +173,9 @@ pub struct Assembly {
     /// The bodies as the vehicle describes them (for their plausibility
     /// check, [`Self::implausible`]).
     pub bodies: Vec<BodyDef>,
+    /// The valves of the controllers in force ([`crate::control`]); their
+    /// states follow the elements' in the internal-state block.
+    pub controllers: Vec<Controller>,
 }
 
 impl Assembly {
@@ -252,8 +259,10 @@ impl Assembly {
                     contacts += 1;
                     (contacts - 1) % 64
                 }),
+                control: None,
             });
         }
+        let controllers = compile_controllers(v, mount, &mut connections, &mut state_names, &end_row, path)?;
         let loads = v
             .loads
             .iter()
@@ -280,6 +289,7 @@ impl Assembly {
             state_names,
             track_start_m: v.vehicle.track_start_m,
             bodies: v.bodies.clone(),
+            controllers,
         };
         asm.resolve_ride_positions(path)?;
         Ok(asm)
@@ -481,7 +491,13 @@ impl Assembly {
             let k = self.kinematics(c, q, qd, t, inp);
             let ns = c.element.n_states();
             let o = c.state_offset;
-            let f = c.element.force(&k, &ev[o..o + ns], &mut dev[o..o + ns]);
+            let f = match c.control {
+                None => c.element.force(&k, &ev[o..o + ns], &mut dev[o..o + ns]),
+                Some(i) => {
+                    let ctl = &self.controllers[i];
+                    ctl.parameter.force(&c.element, &k, &ev[o..o + ns], &mut dev[o..o + ns], ev[ctl.state])
+                }
+            };
             if let Some(bit) = c.contact_bit {
                 signature ^= u64::from(f > 0.0) << bit;
             }
@@ -498,7 +514,84 @@ impl Assembly {
         for (a, im) in acc.iter_mut().zip(&self.inv_mass) {
             *a *= im;
         }
+        if !self.controllers.is_empty() {
+            signature ^= self.valve_rates(t, q, qd, acc, ev, dev, inp);
+        }
         signature
+    }
+
+    /// The sensor values of controller `ctl` at a state (`acc`: the DOF
+    /// accelerations, read only by a law that needs them).
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn sensor_values(
+        &self,
+        ctl: &Controller,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        acc: &[f64],
+        inp: &Inputs,
+    ) -> SensorValues {
+        let velocity = |e: &End| self.lower_kinematics(e, q, qd, t, inp).1;
+        let rel = self.kinematics(&self.connections[ctl.relative], q, qd, t, inp);
+        let body_acceleration_m_per_s2 = match (&ctl.body, ctl.law.needs_acceleration()) {
+            (End::Body(r), true) => r.dot(acc),
+            _ => 0.0,
+        };
+        SensorValues {
+            body_velocity_m_per_s: velocity(&ctl.body),
+            body_acceleration_m_per_s2,
+            base_velocity_m_per_s: velocity(&ctl.base),
+            relative_velocity_m_per_s: -rel.delta_dot(),
+        }
+    }
+
+    /// Writes each valve's rate `(command - c)/tau` into `dev` and returns
+    /// the controllers' switching bits.
+    #[allow(clippy::too_many_arguments)]
+    fn valve_rates(
+        &self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        acc: &[f64],
+        ev: &[f64],
+        dev: &mut [f64],
+        inp: &Inputs,
+    ) -> u64 {
+        let mut bits = 0u64;
+        for ctl in &self.controllers {
+            let (cmd, b) = ctl.command(&self.sensor_values(ctl, t, q, qd, acc, inp));
+            dev[ctl.state] = (cmd - ev[ctl.state]) / ctl.tau_s;
+            bits ^= b;
+        }
+        bits
+    }
+
+    /// Each controller's command (in its parameter's unit) and its
+    /// switching bits at state `y` with rate `dy` (the accelerations in
+    /// `dy[n..2n]`), in [`Assembly::controllers`] order, into `out`.
+    pub fn valve_commands(&self, t: f64, y: &[f64], dy: &[f64], inp: &Inputs, out: &mut [(f64, u64)]) {
+        let n = self.n_dof();
+        let (q, qd, acc) = (&y[..n], &y[n..2 * n], &dy[n..2 * n]);
+        for (o, ctl) in out.iter_mut().zip(&self.controllers) {
+            *o = ctl.command(&self.sensor_values(ctl, t, q, qd, acc, inp));
+        }
+    }
+
+    /// The element of connection `ci` as it acts at internal states `ev`:
+    /// with its controller's valve value in place of the parameter.
+    fn acting_element(&self, ci: usize, ev: &[f64]) -> std::borrow::Cow<'_, Element> {
+        let c = &self.connections[ci];
+        match c.control {
+            None => std::borrow::Cow::Borrowed(&c.element),
+            Some(i) => {
+                let ctl = &self.controllers[i];
+                let e = crate::control::with_parameter(&c.element, ctl.parameter, ev[ctl.state]);
+                std::borrow::Cow::Owned(e.expect("checked when the assembly was built"))
+            }
+        }
     }
 
     /// Kinematics of connection `ci` (index into [`Assembly::connections`])
@@ -528,7 +621,8 @@ impl Assembly {
         let c = &self.connections[ci];
         let k = self.connection_kinematics(ci, t, y, inp);
         let o = 2 * self.n_dof() + c.state_offset;
-        c.element.jacobian_with(&k, &y[o..o + c.element.n_states()], lin)
+        let e = self.acting_element(ci, &y[2 * self.n_dof()..]);
+        e.jacobian_with(&k, &y[o..o + c.element.n_states()], lin)
     }
 
     /// Inverse mass or inertia of each DOF, 1/kg or 1/(kg m^2).
@@ -607,6 +701,26 @@ impl Assembly {
                     jac[o + s][j] += g;
                 }
             }
+            // A valve's column: dF/dc on the force rows.
+            if let Some(i) = c.control {
+                let ctl = &self.controllers[i];
+                let dfdc = ctl.parameter.force_derivative(&self.connection_kinematics(ci, t, y, inp));
+                let col = 2 * n + ctl.state;
+                for (i, ci_) in c.upper.terms() {
+                    jac[n + i][col] += ci_ * dfdc * self.inv_mass[i];
+                }
+                if let End::Body(r) = &c.lower {
+                    for (i, ci_) in r.terms() {
+                        jac[n + i][col] -= ci_ * dfdc * self.inv_mass[i];
+                    }
+                }
+            }
+        }
+        // Valve rows: d(c')/dc = -1/tau; the command's dependence on the
+        // sensors is left out (piecewise constant for the on-off laws).
+        for ctl in &self.controllers {
+            let row = 2 * n + ctl.state;
+            jac[row][row] -= 1.0 / ctl.tau_s;
         }
         jac
     }
@@ -622,7 +736,13 @@ impl Assembly {
                 let k = self.kinematics(c, q, qd, t, inp);
                 let ns = c.element.n_states();
                 let o = c.state_offset;
-                c.element.force(&k, &ev[o..o + ns], &mut scratch[..ns])
+                match c.control {
+                    None => c.element.force(&k, &ev[o..o + ns], &mut scratch[..ns]),
+                    Some(i) => {
+                        let ctl = &self.controllers[i];
+                        ctl.parameter.force(&c.element, &k, &ev[o..o + ns], &mut scratch[..ns], ev[ctl.state])
+                    }
+                }
             })
             .collect()
     }
@@ -639,6 +759,9 @@ impl Assembly {
             let ns = c.element.n_states();
             let o = 2 * n + c.state_offset;
             c.element.initial_states(&k, &mut y[o..o + ns]);
+        }
+        for ctl in &self.controllers {
+            y[2 * n + ctl.state] = ctl.c_min;
         }
         y
     }
@@ -664,4 +787,86 @@ impl Assembly {
         }
         e
     }
+}
+
+/// The valves of the vehicle's controllers in force (`v.controllers`), each
+/// a state appended to `state_names` and marked on its connection; the
+/// error names the controller's key where a connection (of this mount)
+/// lacks the parameter.
+fn compile_controllers(
+    v: &VehicleFile,
+    mount: Option<&str>,
+    connections: &mut [Connection],
+    state_names: &mut Vec<(String, &'static str)>,
+    end_row: &dyn Fn(&EndDef) -> End,
+    path: &Path,
+) -> Result<Vec<Controller>, VehicleError> {
+    use crate::control::ControlledParameter;
+    let index: HashMap<String, usize> =
+        connections.iter().enumerate().map(|(i, c)| (c.name.clone(), i)).collect();
+    let mut out = Vec::new();
+    let mut bits = 0u32;
+    for (i, def) in v.controllers.iter().enumerate() {
+        let field = |k: &str| format!("controller[{i}] `{}`.{k}", def.name);
+        let bad = |k: &str, reason: String| VehicleError::Invalid {
+            path: path.to_path_buf(),
+            field: field(k),
+            reason,
+        };
+        let (c_min, c_max) = def.limits().map_err(|(k, r)| bad(&k, r))?;
+        let parameter = ControlledParameter::from_key(&def.parameter).expect("checked by limits");
+        let point = |p: &crate::control::PointDef| {
+            end_row(&EndDef {
+                body: Some(p.body.clone()),
+                x_m: Some(p.x_m),
+                y_m: Some(p.y_m),
+                ..Default::default()
+            })
+        };
+        for name in &def.connections {
+            let ci = index[name.as_str()];
+            let conn = &connections[ci];
+            let passive = parameter.value_in(&conn.element).ok_or_else(|| {
+                bad(
+                    "parameter",
+                    format!(
+                        "connection `{name}` has a `{}` element{}, which has no `{}` (a `{}` element's parameter)",
+                        conn.element.kind_name(),
+                        match (mount, &v.mounts) {
+                            (Some(m), _) => format!(" on mount `{m}`"),
+                            (None, Some(m)) => format!(" on mount `{}`", m.default),
+                            (None, None) => String::new(),
+                        },
+                        def.parameter,
+                        parameter.element_kind()
+                    ),
+                )
+            })?;
+            let relative = match &def.sensors.relative {
+                Some(r) => index[r.as_str()],
+                None => ci,
+            };
+            let ctl = Controller {
+                name: format!("{}/{name}", def.name),
+                controller: def.name.clone(),
+                connection: ci,
+                parameter,
+                law: def.law,
+                c_min,
+                c_max,
+                passive,
+                tau_s: def.valve_time_constant_s,
+                body: def.sensors.body.as_ref().map_or(End::Body(conn.upper), point),
+                base: def.sensors.base.as_ref().map_or(conn.lower, point),
+                relative,
+                state: state_names.len(),
+                first_bit: 32 + bits % 30,
+            };
+            bits += ctl.law.switch_bits();
+            state_names.push((format!("{name}.{}", def.parameter), parameter.unit()));
+            connections[ci].control = Some(out.len());
+            out.push(ctl);
+        }
+    }
+    Ok(out)
 }

@@ -51,6 +51,16 @@ pub enum VehicleError {
         /// Comma-separated list of the seats the vehicle defines.
         available: String,
     },
+    /// The requested control variant does not exist.
+    #[error("{path}: unknown control `{requested}`; this vehicle has: {available}")]
+    UnknownControl {
+        /// The file (or `<preset NAME>`).
+        path: PathBuf,
+        /// What was asked for.
+        requested: String,
+        /// Comma-separated list of the control variants the vehicle defines.
+        available: String,
+    },
 }
 
 /// A run (equilibrium or integration) that failed.

@@ -31,6 +31,7 @@
 
 pub mod assembly;
 pub mod compression;
+pub mod control;
 pub mod elements;
 pub mod equilibrium;
 pub mod error;

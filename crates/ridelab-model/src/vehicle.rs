@@ -59,6 +59,14 @@ pub struct VehicleFile {
     /// whichever mount is run ([`VehicleFile::with_seat`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seats: Option<MountVariants>,
+    /// Controller variants (`[controls]`, docs/control.md): a variant
+    /// replaces the controllers in force ([`VehicleFile::with_control`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub controls: Option<crate::control::ControlVariants>,
+    /// The controllers in force (`[[controller]]`; empty: none, the
+    /// default run): the default control variant's, or the chosen one's.
+    #[serde(rename = "controller", default, skip_serializing_if = "Vec::is_empty")]
+    pub controllers: Vec<crate::control::ControllerDef>,
     /// Default terrain of the vehicle (used when a run names none).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub terrain: Option<TerrainDefault>,
@@ -459,6 +467,38 @@ impl VehicleFile {
         self.seats.as_ref().map_or_else(Vec::new, MountVariants::kinds)
     }
 
+    /// Names of the control variants: the default first, then the others
+    /// (empty when the vehicle has no `[controls]`).
+    pub fn control_kinds(&self) -> Vec<String> {
+        self.controls.as_ref().map_or_else(Vec::new, crate::control::ControlVariants::kinds)
+    }
+
+    /// This vehicle with control variant `control`: its controllers replace
+    /// those in force (`[[controller]]`). The default variant returns the
+    /// vehicle unchanged; so does `passive` on a vehicle without
+    /// `[controls]` and without controllers.
+    pub fn with_control(&self, control: &str, path: &Path) -> Result<VehicleFile, VehicleError> {
+        let unknown = || VehicleError::UnknownControl {
+            path: path.to_path_buf(),
+            requested: control.to_string(),
+            available: listed(&self.control_kinds(), "(no control variants; `passive` only)"),
+        };
+        let Some(m) = self.controls.as_ref() else {
+            return if control == crate::control::PASSIVE && self.controllers.is_empty() {
+                Ok(self.clone())
+            } else {
+                Err(unknown())
+            };
+        };
+        if control == m.default {
+            return Ok(self.clone());
+        }
+        let var = m.variants.get(control).ok_or_else(unknown)?;
+        let mut v = self.clone();
+        v.controllers = var.controllers.clone();
+        Ok(v)
+    }
+
     /// This vehicle with seat variant `seat`: its elements replace those of
     /// the connections it names, in the base connections and in every mount
     /// variant that names them too (so the seat holds on every mount). The
@@ -655,6 +695,7 @@ impl VehicleFile {
                 m.validate(set, &conn_names).map_err(|(field, reason)| bad(field, reason))?;
             }
         }
+        self.validate_controls(&body_names, &conn_names).map_err(|(field, reason)| bad(field, reason))?;
         let mut load_names = HashSet::new();
         for (i, l) in self.loads.iter().enumerate() {
             let f = |k: &str| format!("load[{i}] `{}`.{k}", l.name);
@@ -677,6 +718,44 @@ impl VehicleFile {
             }
             if !dof_names.contains(&r.dof) {
                 return Err(bad(format!("response[{i}].dof"), format!("no DOF named `{}`", r.dof)));
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks `[controls]` and `[[controller]]` against the bodies and
+    /// connections: (field, reason) of the first fault.
+    fn validate_controls(
+        &self,
+        bodies: &HashMap<&str, &BodyDef>,
+        conns: &HashSet<&str>,
+    ) -> Result<(), (String, String)> {
+        use crate::control::validate_controllers;
+        validate_controllers(&self.controllers, "controller", bodies, conns)?;
+        let Some(m) = &self.controls else { return Ok(()) };
+        for (k, v) in &m.variants {
+            if *k == m.default {
+                return Err((
+                    format!("controls.variants.{k}"),
+                    "a variant may not repeat the default's name".into(),
+                ));
+            }
+            if !m.order.is_empty() && !m.order.contains(k) {
+                return Err(("controls.order".into(), format!("does not list variant `{k}`")));
+            }
+            validate_controllers(
+                &v.controllers,
+                &format!("controls.variants.{k}.controllers"),
+                bodies,
+                conns,
+            )?;
+        }
+        for k in &m.order {
+            if *k != m.default && !m.variants.contains_key(k) {
+                return Err((
+                    "controls.order".into(),
+                    format!("names `{k}`, which is neither the default nor a variant"),
+                ));
             }
         }
         Ok(())

@@ -181,6 +181,10 @@ struct CompareCall {
     seeds: Option<u64>,
     #[serde(default)]
     calibrate: Option<String>,
+    #[serde(default)]
+    controls: Option<Vec<String>>,
+    #[serde(default)]
+    control_mount: Option<String>,
 }
 
 /// Mount variants on the same terrain (`ridelab compare --json`).
@@ -206,6 +210,8 @@ fn compare(py: Python<'_>, request: &str) -> PyResult<String> {
         seeds: call.seeds.unwrap_or(1),
         calibration,
         keep_series: false,
+        controls: call.controls,
+        control_mount: call.control_mount,
     };
     let fail = |e: CompareRunError| match e {
         CompareRunError::Scenario(s) => scenario_failure(s),

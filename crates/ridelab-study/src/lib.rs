@@ -66,7 +66,8 @@ pub use exposure::{exposure_day, operator};
 pub use linear::{linear_report, spectral};
 pub(crate) use run::vehicle_edit;
 pub use run::{
-    element_levels, param_path, response, run_options, run_report, scenario, simulate, stream, timeseries,
+    control_levels, element_levels, param_path, response, run_options, run_report, scenario, simulate,
+    stream, timeseries,
 };
 pub use seat::seat_test;
 

@@ -23,7 +23,17 @@ pub struct Args {
     /// Mount kinds to compare, comma-separated (default: all of the vehicle's, jiao2020: tri,pi,hi,ahi,hpi).
     #[arg(long, value_delimiter = ',', value_name = "KINDS")]
     mounts: Option<Vec<String>>,
-    /// Baseline of the reductions and of --calibrate (default: the vehicle's default mount, jiao2020: tri).
+    /// Compare control variants of the vehicle's `[controls]` (comma-separated, e.g.
+    /// passive,skyhook,groundhook,hybrid) on the one mount `--mount` instead of mounts:
+    /// rows with reductions against `--baseline` (default: the default control, passive);
+    /// the calibration is made on the passive vehicle.
+    #[arg(long, value_delimiter = ',', value_name = "NAMES", requires = "mount", conflicts_with = "mounts")]
+    controls: Option<Vec<String>>,
+    /// The mount of a comparison of `--controls` (jiao2020: hpi).
+    #[arg(long, value_name = "KIND", requires = "controls")]
+    mount: Option<String>,
+    /// Baseline of the reductions and of --calibrate (default: the vehicle's default mount, jiao2020: tri;
+    /// with --controls the default control, passive).
     #[arg(long, value_name = "KIND")]
     baseline: Option<String>,
     /// Repeat over N terrain realisations (seeds SEED .. SEED+N-1) and report mean and spread.
@@ -69,6 +79,8 @@ pub fn request(args: &Args) -> anyhow::Result<CompareRequest> {
         seeds: args.seeds,
         calibration,
         keep_series: args.out.is_some(),
+        controls: args.controls.clone(),
+        control_mount: args.mount.clone(),
     })
 }
 

@@ -31,6 +31,11 @@ pub struct RunArgs {
     /// friction and end stops).
     #[arg(long, value_name = "NAME")]
     pub seat: Option<String>,
+    /// Control variant of the vehicle's `[controls]`, on top of mount and seat
+    /// (default: the vehicle's default, `passive`: no controller; jiao2020:
+    /// `skyhook`, `groundhook` or `hybrid` on the HPI mounts' c_h, with `--mount hpi`).
+    #[arg(long, value_name = "NAME")]
+    pub control: Option<String>,
     /// Terrain options.
     #[command(flatten)]
     pub terrain: TerrainOptions,
@@ -159,6 +164,7 @@ impl RunArgs {
             vehicle: vehicle.source(),
             mount,
             seat: self.seat.clone(),
+            control: self.control.clone(),
             duration_s: self.duration,
             speed_m_per_s: self.speed,
             sample_rate_hz: self.sample_rate,

@@ -146,6 +146,85 @@ fn seats() -> MountVariants {
     }
 }
 
+/// The preset's control variants, in display order: `passive` (the
+/// default, no controller), then `skyhook`, `groundhook`, `hybrid`.
+pub const CONTROL_KINDS: [&str; 4] = ["passive", "skyhook", "groundhook", "hybrid"];
+
+/// Fractions of a mount's passive c_h ([T2]) that bound a controller:
+/// c_min = 0.2 c_h, c_max = 5 c_h (ridelab's choice, issue 33).
+pub const CONTROL_LIMITS: (f64, f64) = (0.2, 5.0);
+
+/// Valve time constant of the preset's controllers, s: 10 ms, within the
+/// 5-20 ms of semi-active valves and MR dampers (ridelab's choice, issue 33).
+pub const VALVE_TIME_CONSTANT_S: f64 = 0.01;
+
+/// Blend alpha of the preset's `hybrid` variant: 0.5, halfway between
+/// skyhook and groundhook (ridelab's choice, issue 33).
+pub const HYBRID_ALPHA: f64 = 0.5;
+
+/// The controllers of one law on the HPI mounts: one per mount set (front
+/// 1-2, rear 3-4), each on the mount's orifice damping c_h with limits
+/// [`CONTROL_LIMITS`] times the set's passive c_h and the default sensors
+/// (v_b at the mount's cab-side point, v_f at its frame-side point, v_rel
+/// across the mount).
+fn hpi_controllers(law: crate::control::ControlLaw) -> Vec<crate::control::ControllerDef> {
+    let (lo, hi) = CONTROL_LIMITS;
+    [("front", &CAB_MOUNTS[..2], 20e3), ("rear", &CAB_MOUNTS[2..], 4.5e3)]
+        .into_iter()
+        .map(|(name, mounts, ch)| crate::control::ControllerDef {
+            name: name.into(),
+            connections: mounts.iter().map(|m| m.to_string()).collect(),
+            parameter: "orifice_damping_n_s2_per_m2".into(),
+            law,
+            c_min_n_s2_per_m2: Some(lo * ch),
+            c_max_n_s2_per_m2: Some(hi * ch),
+            c_min_n_s_per_m: None,
+            c_max_n_s_per_m: None,
+            valve_time_constant_s: VALVE_TIME_CONSTANT_S,
+            sensors: Default::default(),
+        })
+        .collect()
+}
+
+fn controls() -> crate::control::ControlVariants {
+    use crate::control::{ControlLaw, ControlVariant};
+    let v = |description: &str, source: &str, law| ControlVariant {
+        description: description.into(),
+        source: source.into(),
+        controllers: hpi_controllers(law),
+    };
+    crate::control::ControlVariants {
+        default: CONTROL_KINDS[0].into(),
+        order: CONTROL_KINDS.map(String::from).to_vec(),
+        variants: BTreeMap::from([
+            (
+                "skyhook".to_string(),
+                v(
+                    "on-off skyhook on each HPI mount's c_h: c_max when v_c*(v_c - v_f) > 0, else c_min; c in [0.2, 5] x the passive c_h through a 10 ms valve (run with --mount hpi)",
+                    "law: Karnopp, Crosby, Harwood 1974; limits and valve: ridelab's choice (issue 33); passive c_h [T2]",
+                    ControlLaw::OnOffSkyhook,
+                ),
+            ),
+            (
+                "groundhook".to_string(),
+                v(
+                    "on-off groundhook on each HPI mount's c_h: c_max when -v_f*(v_c - v_f) > 0, else c_min; the skyhook's limits and valve (run with --mount hpi)",
+                    "law: Valasek, Novak, Sika, Vaculin 1997; limits and valve: ridelab's choice (issue 33); passive c_h [T2]",
+                    ControlLaw::OnOffGroundhook,
+                ),
+            ),
+            (
+                "hybrid".to_string(),
+                v(
+                    "on-off hybrid on each HPI mount's c_h: 0.5 x the skyhook's command + 0.5 x the groundhook's; the skyhook's limits and valve (run with --mount hpi)",
+                    "law: Goncalves, Ahmadian 2003; alpha, limits and valve: ridelab's choice (issue 33); passive c_h [T2]",
+                    ControlLaw::Hybrid { alpha: HYBRID_ALPHA },
+                ),
+            ),
+        ]),
+    }
+}
+
 /// The preset vehicle, default mount kind `tri`.
 pub fn vehicle() -> VehicleFile {
     let bodies = vec![
@@ -304,6 +383,8 @@ pub fn vehicle() -> VehicleFile {
             variants,
         }),
         seats: Some(seats()),
+        controls: Some(controls()),
+        controllers: Vec::new(),
         // model §6: ISO 8608 form, G_d(n0) = 3782.5e-6 m^3 [T3], w = 2.14 [T3], band
         // 0.01-10 cycle/m, independent tracks, seeded.
         terrain: Some(TerrainDefault { default: ridelab_terrain::TerrainSpec::jiao2020() }),

@@ -306,13 +306,15 @@ impl SemilinearSystem for SplitAssembly<'_> {
         let n = self.asm.n_dof();
         let (fy, rest) = out.split_at_mut(ns);
         rest.iter_mut().for_each(|v| *v = 0.0);
-        if self.ground_dampers.is_empty() {
+        if self.ground_dampers.is_empty() && self.asm.controllers.is_empty() {
             fy[..n].iter_mut().for_each(|v| *v = 0.0);
             let mut memo = self.ground.borrow_mut();
             let ground = memo.at(self.asm, t, &self.inputs);
             return self.residuals[branch].eval(self.asm, t, zy, &self.inputs, ground, &mut fy[n..]);
         }
-        // N = [G, q'' - G' - J_s z, e' - ...]: the rhs at y = [q, v^ + G, e].
+        // N = [G, q'' - G' - J_s z, e' - ...]: the rhs at y = [q, v^ + G, e]
+        // (also for a controlled vehicle: its valves' commands and their
+        // switching bits come from the whole right-hand side).
         self.nonlinear_dense(branch, t, z, out)
     }
 
@@ -326,8 +328,9 @@ impl SemilinearSystem for SplitAssembly<'_> {
         out: &mut [f64],
         scratch: &mut [Vec<f64>; 2],
     ) -> bool {
-        if !self.ground_dampers.is_empty() {
-            // N holds G(t) and G'(t) there: the whole N at three times.
+        if !self.ground_dampers.is_empty() || !self.asm.controllers.is_empty() {
+            // N holds G(t) and G'(t) there (or a controlled vehicle's N is
+            // the dense one): the whole N at three times.
             super::exprk::frozen_second_difference(self, branch, t, h, z, n_t, out, scratch);
             return true;
         }

@@ -17,7 +17,7 @@ use crate::calibrate::{calibrate_scale, Calibration, CalibrationError, Calibrati
 use crate::compare::{compare, run_mount, run_mounts, CompareSpec, Comparison};
 use crate::scenario::{LoadReport, Prepared, Scenario, ScenarioError, TerrainReport};
 use crate::seeds::ResponseSpread;
-use ridelab_model::Assembly;
+use ridelab_model::{Assembly, VehicleFile};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -50,6 +50,15 @@ pub struct CompareRequest {
     pub calibration: CalibrationRequest,
     /// Keep the first seconds of the time series ([`FIGURE_WINDOW_S`]) for figures.
     pub keep_series: bool,
+    /// Compare control variants (the vehicle's `[controls]`) on the one
+    /// mount `control_mount` instead of mounts: the rows are these
+    /// variants, the baseline the default (`passive`), and the calibration
+    /// is made on the passive vehicle (docs/control.md). None: mounts.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub controls: Option<Vec<String>>,
+    /// The mount of a comparison of `controls` (required with it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub control_mount: Option<String>,
 }
 
 impl Default for CompareRequest {
@@ -61,6 +70,8 @@ impl Default for CompareRequest {
             seeds: 1,
             calibration: CalibrationRequest::Published,
             keep_series: false,
+            controls: None,
+            control_mount: None,
         }
     }
 }
@@ -282,6 +293,9 @@ pub fn prepare(request: &CompareRequest) -> Result<PreparedComparison, CompareRu
     if kinds.is_empty() {
         return Err(CompareRunError::NoVariants { label });
     }
+    if let Some(controls) = &request.controls {
+        return prepare_controls(request, controls, vehicle, label);
+    }
     let mounts = request.mounts.clone().unwrap_or_else(|| kinds.clone());
     if let Some(m) = mounts.iter().find(|m| !kinds.contains(m)) {
         let reason = format!("unknown mount kind `{m}`; this vehicle has: {}", kinds.join(", "));
@@ -328,6 +342,89 @@ pub fn prepare(request: &CompareRequest) -> Result<PreparedComparison, CompareRu
     Ok(PreparedComparison { request: request.clone(), prepared, mounts, baseline, calibration, warnings })
 }
 
+/// [`prepare`] of a comparison of control variants on one mount.
+fn prepare_controls(
+    request: &CompareRequest,
+    controls: &[String],
+    vehicle: VehicleFile,
+    label: std::path::PathBuf,
+) -> Result<PreparedComparison, CompareRunError> {
+    let field = |k: &'static str, r: String| CompareRunError::from(ScenarioError::field(k, r));
+    let Some(mount) = request.control_mount.clone() else {
+        return Err(field("control_mount", "a comparison of controls runs on one mount; name it".into()));
+    };
+    let kinds = vehicle.mount_kinds();
+    if !kinds.contains(&mount) {
+        return Err(field(
+            "control_mount",
+            format!("unknown mount kind `{mount}`; this vehicle has: {}", kinds.join(", ")),
+        ));
+    }
+    if request.scenario.control.is_some() {
+        return Err(field(
+            "scenario.control",
+            "a comparison of controls runs the variants in `controls`; leave it unset".into(),
+        ));
+    }
+    if request.mounts.is_some() {
+        return Err(field(
+            "mounts",
+            "a comparison of controls runs one mount (`control_mount`); leave it unset".into(),
+        ));
+    }
+    let ckinds = vehicle.control_kinds();
+    let passive = ckinds.first().cloned().unwrap_or_else(|| ridelab_model::control::PASSIVE.to_string());
+    for c in controls {
+        vehicle.with_control(c, &label).map_err(|e| field("controls", e.to_string()))?;
+    }
+    if controls.is_empty() {
+        return Err(field("controls", "names no control variant".into()));
+    }
+    let baseline = request.baseline.clone().unwrap_or(passive);
+    if !controls.contains(&baseline) {
+        return Err(field(
+            "baseline",
+            format!("`{baseline}` is not among the controls compared ({})", controls.join(", ")),
+        ));
+    }
+    let mounts_request =
+        CompareRequest { controls: None, control_mount: None, baseline: None, ..request.clone() };
+    let mut pc = prepare(&mounts_request)?;
+    pc.warnings =
+        plausibility_warnings(&pc.prepared.scenario, &vehicle, &pc.prepared.label, &[mount.clone()])?;
+    pc.request = request.clone();
+    pc.mounts = controls.to_vec();
+    pc.baseline = baseline;
+    Ok(pc)
+}
+
+/// The runs of one seed: each mount, or each control variant on the
+/// request's `control_mount`.
+fn run_rows(
+    pc: &PreparedComparison,
+    profile: Option<&ridelab_terrain::Profile>,
+    spec: &CompareSpec,
+    on_done: &(dyn Fn(&str, bool) + Sync),
+) -> Vec<(String, Result<crate::compare::MountRun, crate::compare::CompareError>)> {
+    use rayon::prelude::*;
+    let vehicle = &pc.prepared.vehicle;
+    let label = &pc.prepared.label;
+    let Some(mount) = pc.request.control_mount.as_deref().filter(|_| pc.request.controls.is_some()) else {
+        return run_mounts(vehicle, label, profile, spec, on_done);
+    };
+    pc.mounts
+        .par_iter()
+        .map(|c| {
+            let r = vehicle
+                .with_control(c, label)
+                .map_err(crate::compare::CompareError::from)
+                .and_then(|v| crate::compare::run_mount(&v, label, mount, profile, spec));
+            on_done(c, r.is_ok());
+            (c.clone(), r)
+        })
+        .collect()
+}
+
 /// Called as each variant of each seed finishes: `(variant, ok)`.
 pub type OnDone<'a> = &'a (dyn Fn(&str, bool) + Sync);
 
@@ -371,9 +468,14 @@ pub fn run(pc: &PreparedComparison, hooks: &CompareHooks<'_>) -> Result<CompareR
             .and(vehicle.seats.as_ref())
             .map(|m| m.default.clone())
             .filter(|d| s.seat.as_ref() != Some(d));
-        let on_default_seat = match &default_seat {
-            Some(_) => Some(crate::scenario::Scenario { seat: None, ..s.clone() }.load_vehicle()?.0),
-            None => None,
+        // And on the passive vehicle (the calibration mount need not have
+        // the controlled parameter).
+        let on_default_seat = match (&default_seat, &s.control) {
+            (None, None) => None,
+            _ => {
+                let seat = if default_seat.is_some() { None } else { s.seat.clone() };
+                Some(crate::scenario::Scenario { seat, control: None, ..s.clone() }.load_vehicle()?.0)
+            }
         };
         let calibration_vehicle = on_default_seat.as_ref().unwrap_or(vehicle);
         let single = CompareSpec { keep_series: false, ..spec.clone() };
@@ -406,7 +508,7 @@ pub fn run(pc: &PreparedComparison, hooks: &CompareHooks<'_>) -> Result<CompareR
     let mut per_seed: Vec<Comparison> = Vec::new();
     for k in 0..request.seeds {
         let p = pc.prepared.profile(k, scale)?;
-        let results = run_mounts(vehicle, label, p.as_ref(), &spec, on_done);
+        let results = run_rows(pc, p.as_ref(), &spec, on_done);
         per_seed.push(compare(results, &pc.baseline, &vehicle.responses, vehicle.published.as_ref()));
         if cancelled() {
             break;

@@ -257,6 +257,8 @@ pub fn evaluate_compare(
             seeds: 1,
             calibration: CalibrationRequest::Off,
             keep_series: false,
+            controls: None,
+            control_mount: None,
         };
         let pc = compare_run::prepare(&request).map_err(|e| e.to_string())?;
         point.warnings = pc.warnings.clone();

@@ -3,11 +3,13 @@
 //! by [`param_path`]; run options by the command line's names in
 //! [`run_options`]), the run itself ([`simulate`]), its statistics computed
 //! online as samples arrive ([`stream`], over the named responses of
-//! [`response`]; each force element's levels in [`element_levels`]), its
+//! [`response`]; each force element's levels in [`element_levels`], each valve's in
+//! [`control_levels`]), its
 //! time series as CSV ([`timeseries`]) and its typed summary
 //! ([`run_report::RunReport`], what `simulate --json` prints). The other
 //! workflows (compare, design, seat, exposure, accuracy) build on these.
 
+pub mod control_levels;
 pub mod element_levels;
 pub mod param_path;
 pub mod response;

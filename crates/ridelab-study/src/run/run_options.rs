@@ -16,6 +16,7 @@ use serde_json::{Map, Value};
 pub const RUN_OPTIONS: &[(&str, &str)] = &[
     ("mount", "mount"),
     ("seat", "seat"),
+    ("control", "control"),
     ("duration", "duration_s"),
     ("speed", "speed_m_per_s"),
     ("sample_rate", "sample_rate_hz"),

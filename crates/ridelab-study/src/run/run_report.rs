@@ -73,6 +73,11 @@ pub struct RunReport {
     /// harmonics above the Nyquist frequency or a window too short for them).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub compaction: Option<crate::compaction::CompactionReport>,
+    /// What each valve of a controlled vehicle did, by
+    /// `controller/connection` ([`crate::control_levels`]; empty, and not
+    /// written, without a controller).
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub control: BTreeMap<String, crate::control_levels::ControlLevel>,
     /// Warnings about the run's input and what its verdicts can mean:
     /// parameters outside their plausible ranges, a bilateral soil in
     /// tension (also printed on stderr; the accuracy's are in

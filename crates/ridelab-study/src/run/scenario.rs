@@ -17,6 +17,7 @@
 //! | `vehicle` | `{ preset = "NAME" }`, `{ file = "PATH" }` or `{ inline = { ...vehicle file... } }` | `{ preset = "jiao2020" }` |
 //! | `mount` | mount variant (None: the vehicle's default) | None |
 //! | `seat` | seat variant (`[seats]`, on top of the mount; None: the vehicle's default seat) | None |
+//! | `control` | control variant (`[controls]`, on top of mount and seat; None: the vehicle's default, `passive`: no controller) | None |
 //! | `duration_s` | simulated time, s | 60 |
 //! | `speed_m_per_s` | travel speed, m/s | 0.83 |
 //! | `sample_rate_hz` | output sample rate, Hz | 512 |
@@ -66,6 +67,10 @@ pub struct Scenario {
     pub mount: Option<String>,
     /// Seat variant (the vehicle's `[seats]`; None: its default seat).
     pub seat: Option<String>,
+    /// Control variant (the vehicle's `[controls]`; None: its default,
+    /// `passive`: no controller; docs/control.md).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub control: Option<String>,
     /// Simulated time, s.
     pub duration_s: f64,
     /// Travel speed, m/s.
@@ -183,6 +188,7 @@ impl Default for Scenario {
             vehicle: VehicleSource::default(),
             mount: None,
             seat: None,
+            control: None,
             duration_s: 60.0,
             speed_m_per_s: 0.83,
             sample_rate_hz: 512.0,
@@ -649,6 +655,9 @@ impl Scenario {
     ) -> Result<VehicleFile, ScenarioError> {
         if let Some(seat) = &self.seat {
             v = v.with_seat(seat, label)?;
+        }
+        if let Some(control) = &self.control {
+            v = v.with_control(control, label)?;
         }
         self.apply_excitation(&mut v)?;
         self.apply_soil_contact(&mut v)?;

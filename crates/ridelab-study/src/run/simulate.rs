@@ -66,6 +66,8 @@ pub fn run_on(
     );
     // Only a vehicle with a suspension seat gets the end-stop counter.
     let mut end_stops = accuracy::EndStopSwitches::new(asm);
+    // Only a controlled vehicle gets the valves' meter.
+    let mut valves = crate::control_levels::ControlMeter::new(asm, terrain, s.speed_m_per_s, s.settle_s);
     let wall = std::time::Instant::now();
     let out = {
         let mut both = Tee(&mut stats, &mut levels);
@@ -78,6 +80,11 @@ pub fn run_on(
         if let Some(c) = end_stops.as_mut() {
             with_stops = Tee(compaction, c);
             compaction = &mut with_stops;
+        }
+        let mut with_valves;
+        if let Some(v) = valves.as_mut() {
+            with_valves = Tee(compaction, v);
+            compaction = &mut with_valves;
         }
         let mut three = Tee(&mut both, compaction);
         let r = match extra {
@@ -131,8 +138,10 @@ pub fn run_on(
         .map(|(j, (name, _))| (name.clone(), out.equilibrium.state[2 * n + j]))
         .collect();
     let tol = s.solver.tolerance();
+    let control = valves.as_ref().map(crate::control_levels::ControlMeter::finish).unwrap_or_default();
     Ok(RunReport {
         compaction,
+        control,
         warnings: prepared.warnings.clone(),
         operator,
         ridelab_version: env!("CARGO_PKG_VERSION").into(),

@@ -346,6 +346,8 @@ pub fn rig_vehicle(seat: &SeatUnderTest, mass_kg: f64) -> VehicleFile {
         }],
         mounts: None,
         seats: None,
+        controls: None,
+        controllers: Vec::new(),
         terrain: None,
         published: None,
     }
