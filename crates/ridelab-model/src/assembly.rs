@@ -807,7 +807,11 @@ fn compile_controllers(
     let mut out = Vec::new();
     let mut bits = 0u32;
     for (i, def) in v.controllers.iter().enumerate() {
-        let field = |k: &str| format!("controller[{i}] `{}`.{k}", def.name);
+        let list = match &v.active_control {
+            Some(k) => format!("controls.variants.{k}.controllers"),
+            None => "controller".into(),
+        };
+        let field = |k: &str| format!("{list}[{i}] `{}`.{k}", def.name);
         let bad = |k: &str, reason: String| VehicleError::Invalid {
             path: path.to_path_buf(),
             field: field(k),

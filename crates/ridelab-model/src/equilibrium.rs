@@ -95,7 +95,13 @@ fn newton(asm: &Assembly, mut y: Vec<f64>, inp: &Inputs) -> Result<Equilibrium, 
         }
         let lu = jac.partial_piv_lu();
         asm.rhs(0.0, &y, &mut f, &inp);
-        let step = newton_step(&lu, &f);
+        let mut step = newton_step(&lu, &f);
+        if !asm.controllers.is_empty() {
+            // At rest the velocities are zero; a round-off velocity would
+            // flip an on-off controller's command (its sign at rest).
+            let d = asm.n_dof();
+            step[d..2 * d].iter_mut().for_each(|v| *v = 0.0);
+        }
         check_step(asm, &step, &y, &inp)?;
         let norm0 = norm(&step);
         if norm0 <= 1e-13 * (1.0 + norm(&y)) {

@@ -67,6 +67,11 @@ pub struct VehicleFile {
     /// default run): the default control variant's, or the chosen one's.
     #[serde(rename = "controller", default, skip_serializing_if = "Vec::is_empty")]
     pub controllers: Vec<crate::control::ControllerDef>,
+    /// The control variant whose controllers are in force (set by
+    /// [`VehicleFile::with_control`]; not part of the file): errors about a
+    /// controller then name its key under `controls.variants`.
+    #[serde(skip)]
+    pub active_control: Option<String>,
     /// Default terrain of the vehicle (used when a run names none).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub terrain: Option<TerrainDefault>,
@@ -496,6 +501,7 @@ impl VehicleFile {
         let var = m.variants.get(control).ok_or_else(unknown)?;
         let mut v = self.clone();
         v.controllers = var.controllers.clone();
+        v.active_control = Some(control.to_string());
         Ok(v)
     }
 

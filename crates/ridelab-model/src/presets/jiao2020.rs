@@ -385,6 +385,7 @@ pub fn vehicle() -> VehicleFile {
         seats: Some(seats()),
         controls: Some(controls()),
         controllers: Vec::new(),
+        active_control: None,
         // model §6: ISO 8608 form, G_d(n0) = 3782.5e-6 m^3 [T3], w = 2.14 [T3], band
         // 0.01-10 cycle/m, independent tracks, seeded.
         terrain: Some(TerrainDefault { default: ridelab_terrain::TerrainSpec::jiao2020() }),

@@ -348,6 +348,7 @@ pub fn rig_vehicle(seat: &SeatUnderTest, mass_kg: f64) -> VehicleFile {
         seats: None,
         controls: None,
         controllers: Vec::new(),
+        active_control: None,
         terrain: None,
         published: None,
     }
