@@ -21,8 +21,15 @@ fn short(control: Option<&str>) -> Scenario {
 fn passive_is_the_default_run_bit_for_bit() {
     let default = simulate(&short(None)).unwrap();
     let passive = simulate(&short(Some("passive"))).unwrap();
-    assert_eq!(default.responses, passive.responses);
-    assert_eq!(default.elements, passive.elements);
+    // The same numbers, bit for bit: the JSON of responses and element levels.
+    assert_eq!(
+        serde_json::to_string(&default.responses).unwrap(),
+        serde_json::to_string(&passive.responses).unwrap()
+    );
+    assert_eq!(
+        serde_json::to_string(&default.elements).unwrap(),
+        serde_json::to_string(&passive.elements).unwrap()
+    );
     assert_eq!(default.solver.stats, passive.solver.stats);
     assert!(default.control.is_empty() && passive.control.is_empty());
     // No `control` key in the default run's JSON, nor in its scenario.
