@@ -390,8 +390,12 @@ fn prepare_controls(
     let mounts_request =
         CompareRequest { controls: None, control_mount: None, baseline: None, ..request.clone() };
     let mut pc = prepare(&mounts_request)?;
-    pc.warnings =
-        plausibility_warnings(&pc.prepared.scenario, &vehicle, &pc.prepared.label, &[mount.clone()])?;
+    pc.warnings = plausibility_warnings(
+        &pc.prepared.scenario,
+        &vehicle,
+        &pc.prepared.label,
+        std::slice::from_ref(&mount),
+    )?;
     pc.request = request.clone();
     pc.mounts = controls.to_vec();
     pc.baseline = baseline;
