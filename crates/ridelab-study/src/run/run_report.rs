@@ -79,6 +79,11 @@ pub struct RunReport {
     /// ([`crate::seat_floor`]; None: the vehicle has no seat on a body).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seat_floor: Option<crate::seat_floor::SeatFloorReport>,
+    /// What each valve of a controlled vehicle did, by
+    /// `controller/connection` ([`crate::control_levels`]; empty, and not
+    /// written, without a controller).
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub control: BTreeMap<String, crate::control_levels::ControlLevel>,
     /// Warnings about the run's input and what its verdicts can mean:
     /// parameters outside their plausible ranges, a bilateral soil in
     /// tension (also printed on stderr; the accuracy's are in

@@ -95,6 +95,7 @@ pub fn run_on(
         levels,
         compaction,
         seat_floor,
+        control,
         stop_switches: _,
         wall_time_s,
     } = one;
@@ -130,6 +131,7 @@ pub fn run_on(
     Ok(RunReport {
         compaction,
         seat_floor,
+        control,
         warnings: prepared.warnings.clone(),
         operator,
         ridelab_version: env!("CARGO_PKG_VERSION").into(),
@@ -177,6 +179,8 @@ struct OneRun {
     compaction: Option<Result<crate::compaction::CompactionReport, String>>,
     /// The floor under the seat, for a vehicle with a seat on a body.
     seat_floor: Option<crate::seat_floor::SeatFloorReport>,
+    /// What each valve of a controlled vehicle did (empty without one).
+    control: std::collections::BTreeMap<String, crate::control_levels::ControlLevel>,
     stop_switches: u64,
     wall_time_s: f64,
 }
@@ -211,6 +215,8 @@ fn one_run(
         Some(p) => Some(SeatFloorMeter::new(p, asm, &config, s.settle_s, settings)?),
         None => None,
     };
+    // Only a controlled vehicle gets the valves' meter.
+    let mut valves = crate::control_levels::ControlMeter::new(asm, terrain, s.speed_m_per_s, s.settle_s);
     let wall = std::time::Instant::now();
     let out = {
         let mut both = Tee(&mut stats, &mut levels);
@@ -228,6 +234,11 @@ fn one_run(
         if let Some(f) = floor.as_mut() {
             with_floor = Tee(compaction, f);
             compaction = &mut with_floor;
+        }
+        let mut with_valves;
+        if let Some(v) = valves.as_mut() {
+            with_valves = Tee(compaction, v);
+            compaction = &mut with_valves;
         }
         let mut three = Tee(&mut both, compaction);
         let r = match extra {
@@ -248,6 +259,7 @@ fn one_run(
     };
     Ok(OneRun {
         seat_floor,
+        control: valves.as_ref().map(crate::control_levels::ControlMeter::finish).unwrap_or_default(),
         compaction: meter.as_ref().map(|m| m.finish().map_err(|why| why.to_string())),
         levels: levels.finish()?,
         stop_switches: end_stops.as_ref().map_or(0, accuracy::EndStopSwitches::switches),

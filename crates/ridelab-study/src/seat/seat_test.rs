@@ -346,6 +346,9 @@ pub fn rig_vehicle(seat: &SeatUnderTest, mass_kg: f64) -> VehicleFile {
         }],
         mounts: None,
         seats: None,
+        controls: None,
+        controllers: Vec::new(),
+        active_control: None,
         terrain: None,
         published: None,
     }
