@@ -15,6 +15,8 @@ pub fn flag_of(field: &str) -> &str {
         "mount" => "--mount",
         "mounts" => "--mounts",
         "seat" => "--seat",
+        "control" => "--control",
+        "controls" => "--controls",
         "baseline" => "--baseline",
         "seeds" => "--seeds",
         "duration_s" => "--duration",
