@@ -161,7 +161,10 @@ fn a_whole_line_that_is_not_a_point_is_an_error_naming_the_file_and_line() {
     // A point recorded twice.
     std::fs::write(&p, format!("{}\n{}\n{}\n", lines[0], lines[1], lines[0])).unwrap();
     let e = journal::read(&p).unwrap_err();
-    assert!(matches!(e, JournalError::Twice { line: 3, first: 1, index: 0, .. }), "{e}");
+    // The points are written as they finish (in parallel): line 1 holds either one.
+    let first: serde_json::Value = serde_json::from_str(lines[0]).unwrap();
+    let first_index = first["index"].as_u64().expect("a point's index") as usize;
+    assert!(matches!(e, JournalError::Twice { line: 3, first: 1, index, .. } if index == first_index), "{e}");
 
     // Another study's points (other parameter values at the same index).
     std::fs::write(&p, format!("{}\n", lines[1])).unwrap();
