@@ -28,25 +28,10 @@ source = "test"
 
 [mounts.variants.stiff.elements]
 suspension = { kind = "kelvin_voigt", stiffness_n_per_m = 32000.0, damping_n_s_per_m = 1000.0 }
-
-[controls]
-default = "passive"
-
-[controls.variants.on]
-source = "test"
-
-[[controls.variants.on.controllers]]
-name = "sky"
-connections = ["suspension"]
-parameter = "damping_n_s_per_m"
-law = { kind = "on_off_skyhook" }
-c_min_n_s_per_m = 200.0
-c_max_n_s_per_m = 3000.0
-valve_time_constant_s = 0.01
 "#;
 
 fn vehicle_toml() -> String {
-    QuarterCar::default().with_toml(EXTRA).toml()
+    QuarterCar::default().with_toml(EXTRA).with_skyhook(200.0, 3000.0, 0.01).toml()
 }
 
 fn setup() -> FmuSetup {

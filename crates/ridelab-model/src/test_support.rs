@@ -8,6 +8,11 @@
 //! suspension (`suspension`) over a wheel (`wheel`, heave DOF `z_u`) on a
 //! Kelvin-Voigt tyre (`tyre`) to the left track at `x = 0`. Its vehicle file
 //! text is fixed line by line (tests name lines of it in parse errors).
+//!
+//! [`Valve`] is a semi-active valve on one of its connections' damping,
+//! written as the control variant [`VALVE_VARIANT`]
+//! ([`QuarterCar::with_valve`], [`QuarterCar::with_skyhook`]), so the
+//! tests of control, stepping and the FMU share one controlled car.
 
 use crate::{Assembly, VehicleError, VehicleFile};
 use std::path::Path;
@@ -15,6 +20,88 @@ use std::path::Path;
 /// The label a [`QuarterCar`]'s vehicle file is read under in
 /// [`QuarterCar::vehicle`] and [`QuarterCar::assembly`].
 pub const QUARTER_CAR_LABEL: &str = "qc.toml";
+
+/// The control variant a [`Valve`] is written as (the other one,
+/// `passive`, is the car without it and the default).
+pub const VALVE_VARIANT: &str = "on";
+
+/// A semi-active valve on one connection's `damping_n_s_per_m` (see the
+/// module docs); every parameter SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Valve {
+    /// The control law as a TOML inline table, e.g. `{ kind = "on_off_skyhook" }`.
+    pub law_toml: String,
+    /// The connection whose damping it sets (and whose relative velocity
+    /// its law reads).
+    pub connection: String,
+    /// Lower limit of the damping, N s/m.
+    pub c_min_n_s_per_m: f64,
+    /// Upper limit of the damping, N s/m.
+    pub c_max_n_s_per_m: f64,
+    /// The valve's first-order time constant, s.
+    pub time_constant_s: f64,
+    /// Further keys of the controller's table (e.g. `sensors = { delay_s = 0.01 }`).
+    pub extra_toml: String,
+}
+
+impl Valve {
+    /// The law `law_toml` on the suspension between `c_min` and `c_max`
+    /// (N s/m) with time constant `tau` (s); no further keys.
+    pub fn new(law_toml: &str, c_min: f64, c_max: f64, tau: f64) -> Self {
+        Self {
+            law_toml: law_toml.to_string(),
+            connection: "suspension".to_string(),
+            c_min_n_s_per_m: c_min,
+            c_max_n_s_per_m: c_max,
+            time_constant_s: tau,
+            extra_toml: String::new(),
+        }
+    }
+
+    /// An on-off skyhook (Karnopp et al. 1974) on the suspension.
+    pub fn on_off_skyhook(c_min: f64, c_max: f64, tau: f64) -> Self {
+        Self::new(r#"{ kind = "on_off_skyhook" }"#, c_min, c_max, tau)
+    }
+
+    /// The same on the connection `name`.
+    pub fn on(mut self, name: &str) -> Self {
+        self.connection = name.to_string();
+        self
+    }
+
+    /// The same with `keys` added to the controller's table.
+    pub fn with_keys(mut self, keys: &str) -> Self {
+        self.extra_toml.push_str(keys);
+        self
+    }
+
+    /// The `[controls]` tables: `passive` the default, the valve (named
+    /// after its connection) the variant [`VALVE_VARIANT`].
+    pub fn toml(&self) -> String {
+        let (law, connection) = (&self.law_toml, &self.connection);
+        let (c_min, c_max, tau) = (self.c_min_n_s_per_m, self.c_max_n_s_per_m, self.time_constant_s);
+        format!(
+            r#"
+[controls]
+default = "passive"
+
+[controls.variants.{VALVE_VARIANT}]
+source = "test"
+
+[[controls.variants.{VALVE_VARIANT}.controllers]]
+name = "{connection}"
+connections = ["{connection}"]
+parameter = "damping_n_s_per_m"
+law = {law}
+c_min_n_s_per_m = {c_min:?}
+c_max_n_s_per_m = {c_max:?}
+valve_time_constant_s = {tau:?}
+{}
+"#,
+            self.extra_toml
+        )
+    }
+}
 
 /// A two-mass quarter car (see the module docs); every parameter SI.
 #[derive(Debug, Clone, PartialEq)]
@@ -63,6 +150,17 @@ impl QuarterCar {
         self
     }
 
+    /// The same with `valve` as its control variant [`VALVE_VARIANT`].
+    pub fn with_valve(self, valve: &Valve) -> Self {
+        self.with_toml(&valve.toml())
+    }
+
+    /// The same with an on-off skyhook on the suspension between `c_min`
+    /// and `c_max` (N s/m), valve time constant `tau` (s).
+    pub fn with_skyhook(self, c_min: f64, c_max: f64, tau: f64) -> Self {
+        self.with_valve(&Valve::on_off_skyhook(c_min, c_max, tau))
+    }
+
     /// The vehicle file text (numbers in Rust's `{:?}` form, which reads
     /// back to the same `f64`).
     pub fn toml(&self) -> String {
@@ -108,6 +206,12 @@ element = {{ kind = "kelvin_voigt", stiffness_n_per_m = {kt:?}, damping_n_s_per_
     /// The assembled vehicle (no mount variants).
     pub fn assembly(&self) -> Result<Assembly, VehicleError> {
         Assembly::new(&self.vehicle()?, None, Path::new(QUARTER_CAR_LABEL))
+    }
+
+    /// The assembled vehicle with its control variant [`VALVE_VARIANT`].
+    pub fn controlled_assembly(&self) -> Result<Assembly, VehicleError> {
+        let label = Path::new(QUARTER_CAR_LABEL);
+        Assembly::new(&self.vehicle()?.with_control(VALVE_VARIANT, label)?, None, label)
     }
 }
 

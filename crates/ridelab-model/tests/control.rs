@@ -13,7 +13,7 @@
 
 use ridelab_model::solver::exprk::ExpRkOptions;
 use ridelab_model::solver::{Integrator, Tolerance};
-use ridelab_model::test_support::{Cx, QuarterCar, QUARTER_CAR_LABEL};
+use ridelab_model::test_support::{Cx, QuarterCar, Valve, QUARTER_CAR_LABEL};
 use ridelab_model::{simulate_into, Assembly, RunConfig, RunError, SampleSink, VehicleFile};
 use ridelab_terrain::{Profile, Terrain};
 use std::f64::consts::PI;
@@ -34,28 +34,6 @@ impl SampleSink for All {
         self.dy.push(dy.to_vec());
         Ok(())
     }
-}
-
-fn controls(law: &str, c_min: f64, c_max: f64, extra: &str) -> String {
-    format!(
-        r#"
-[controls]
-default = "passive"
-
-[controls.variants.on]
-source = "test"
-
-[[controls.variants.on.controllers]]
-name = "suspension"
-connections = ["suspension"]
-parameter = "damping_n_s_per_m"
-law = {law}
-c_min_n_s_per_m = {c_min:?}
-c_max_n_s_per_m = {c_max:?}
-valve_time_constant_s = 0.01
-{extra}
-"#
-    )
 }
 
 fn assembly(v: &VehicleFile, control: &str) -> Assembly {
@@ -81,11 +59,7 @@ fn sines(length_m: f64, dx: f64, amplitude_m: f64, wavelengths_m: &[f64]) -> Ter
 #[test]
 fn equal_limits_at_the_passive_damping_equal_the_passive_run_to_round_off() {
     let qc = QuarterCar::default();
-    let v = qc
-        .clone()
-        .with_toml(&controls(r#"{ kind = "on_off_skyhook" }"#, 1000.0, 1000.0, ""))
-        .vehicle()
-        .unwrap();
+    let v = qc.clone().with_skyhook(1000.0, 1000.0, 0.01).vehicle().unwrap();
     let profile = sines(30.0, 0.01, 0.01, &[5.0, 1.3, 0.37]);
     let config = RunConfig { duration_s: 10.0, speed_m_per_s: 2.0, ..Default::default() };
     let passive = run(&assembly(&v, "passive"), Some(&profile), &config);
@@ -121,11 +95,7 @@ fn stored_energy(qc: &QuarterCar, y: &[f64]) -> f64 {
 #[test]
 fn dissipated_energy_equals_the_drop_of_the_stored_energy() {
     let qc = QuarterCar::default();
-    let v = qc
-        .clone()
-        .with_toml(&controls(r#"{ kind = "on_off_skyhook" }"#, 200.0, 3000.0, ""))
-        .vehicle()
-        .unwrap();
+    let v = qc.clone().with_skyhook(200.0, 3000.0, 0.01).vehicle().unwrap();
     let asm = assembly(&v, "on");
     let tight = Tolerance { rtol: 1e-9, atol: 1e-12 };
     let config = RunConfig {
@@ -201,9 +171,8 @@ lower = { track = "right", x_m = 0.0 }
 element = { kind = "kelvin_voigt", stiffness_n_per_m = 0.0, damping_n_s_per_m = 0.0 }
 "#;
     let law = format!("{{ kind = \"skyhook\", gain_n_s_per_m = {c_sky:?} }}");
-    let text = controls(&law, 0.0, 2.0 * c_sky, "")
-        .replace("connections = [\"suspension\"]", "connections = [\"sky\"]");
-    let v = qc.clone().with_toml(&format!("{sky}{text}")).vehicle().unwrap();
+    let valve = Valve::new(&law, 0.0, 2.0 * c_sky, 0.01).on("sky");
+    let v = qc.clone().with_toml(sky).with_valve(&valve).vehicle().unwrap();
     let asm = assembly(&v, "on");
     let speed = 1.0;
     for f_hz in [0.7, 1.3, 3.0, 9.0] {
@@ -258,11 +227,11 @@ fn phasor(t: &[f64], x: &[f64], f_hz: f64) -> Cx {
 #[test]
 fn zero_delay_and_zero_noise_are_the_run_without_them_bit_for_bit() {
     let qc = QuarterCar::default();
-    let law = r#"{ kind = "on_off_skyhook" }"#;
-    let plain = qc.clone().with_toml(&controls(law, 200.0, 3000.0, "")).vehicle().unwrap();
+    let plain = qc.clone().with_skyhook(200.0, 3000.0, 0.01).vehicle().unwrap();
     let zero =
         "sensors = { delay_s = 0.0, noise_rms_m_per_s = 0.0, noise_rms_m_per_s2 = 0.0, noise_seed = 11 }";
-    let zeroed = qc.with_toml(&controls(law, 200.0, 3000.0, zero)).vehicle().unwrap();
+    let zeroed =
+        qc.with_valve(&Valve::on_off_skyhook(200.0, 3000.0, 0.01).with_keys(zero)).vehicle().unwrap();
     let profile = sines(30.0, 0.01, 0.01, &[5.0, 1.3, 0.37]);
     let config = RunConfig { duration_s: 6.0, speed_m_per_s: 2.0, ..Default::default() };
     let (a, b) = (assembly(&plain, "on"), assembly(&zeroed, "on"));
@@ -281,8 +250,7 @@ fn a_delayed_sensor_reads_the_pade_delay_of_the_true_signal() {
     let qc = QuarterCar::default();
     let delay = 0.02;
     let extra = format!("sensors = {{ delay_s = {delay:?} }}");
-    let v =
-        qc.with_toml(&controls(r#"{ kind = "on_off_skyhook" }"#, 1000.0, 1000.0, &extra)).vehicle().unwrap();
+    let v = qc.with_valve(&Valve::on_off_skyhook(1000.0, 1000.0, 0.01).with_keys(&extra)).vehicle().unwrap();
     let asm = assembly(&v, "on");
     let (f_hz, speed, amp) = (3.0, 1.0, 0.002);
     let wavelength = speed / f_hz;
@@ -408,7 +376,8 @@ fn a_delayed_skyhook_matches_an_independent_recomputation() {
     let law = format!("{{ kind = \"skyhook\", gain_n_s_per_m = {g:?} }}");
     let build = |d: f64| {
         let extra = format!("sensors = {{ delay_s = {d:?} }}");
-        let v = qc.clone().with_toml(&controls(&law, c_min, c_max, &extra)).vehicle().unwrap();
+        let v =
+            qc.clone().with_valve(&Valve::new(&law, c_min, c_max, tau).with_keys(&extra)).vehicle().unwrap();
         assembly(&v, "on")
     };
     let (speed, fs, duration) = (2.0, 512.0, 4.0);
@@ -463,7 +432,7 @@ fn sensor_noise_is_seeded_and_has_its_rms() {
             format!("sensors = {{ noise_rms_m_per_s = 0.01, noise_seed = {seed}, noise_hold_s = 0.002 }}");
         let v = qc
             .clone()
-            .with_toml(&controls(r#"{ kind = "on_off_skyhook" }"#, 200.0, 3000.0, &extra))
+            .with_valve(&Valve::on_off_skyhook(200.0, 3000.0, 0.01).with_keys(&extra))
             .vehicle()
             .unwrap();
         assembly(&v, "on")
@@ -509,7 +478,7 @@ fn the_delay_states_rows_of_the_jacobian_equal_finite_differences() {
     for law in [r#"{ kind = "acceleration_driven" }"#, r#"{ kind = "skyhook", gain_n_s_per_m = 1500.0 }"#] {
         let v = qc
             .clone()
-            .with_toml(&controls(law, 200.0, 3000.0, "sensors = { delay_s = 0.01 }"))
+            .with_valve(&Valve::new(law, 200.0, 3000.0, 0.01).with_keys("sensors = { delay_s = 0.01 }"))
             .vehicle()
             .unwrap();
         let asm = assembly(&v, "on");
@@ -548,8 +517,10 @@ fn add_lowers_the_sprung_acceleration_above_the_body_mode_and_switches_by_its_ru
     // 1000 N s/m (body mode 1.27 Hz, damping ratio 0.25), one sine of the
     // track at a time (amplitude 2 mm per m of wavelength).
     let qc = QuarterCar::default();
-    let v =
-        qc.with_toml(&controls(r#"{ kind = "acceleration_driven" }"#, 300.0, 3000.0, "")).vehicle().unwrap();
+    let v = qc
+        .with_valve(&Valve::new(r#"{ kind = "acceleration_driven" }"#, 300.0, 3000.0, 0.01))
+        .vehicle()
+        .unwrap();
     let (passive_asm, add_asm) = (assembly(&v, "passive"), assembly(&v, "on"));
     let speed = 2.0;
     for f_hz in [1.3, 3.0, 8.0] {
@@ -587,7 +558,7 @@ fn add_dissipates_the_drop_of_the_stored_energy() {
     let qc = QuarterCar::default();
     let v = qc
         .clone()
-        .with_toml(&controls(r#"{ kind = "acceleration_driven" }"#, 200.0, 3000.0, ""))
+        .with_valve(&Valve::new(r#"{ kind = "acceleration_driven" }"#, 200.0, 3000.0, 0.01))
         .vehicle()
         .unwrap();
     let asm = assembly(&v, "on");

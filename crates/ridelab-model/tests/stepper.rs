@@ -8,11 +8,10 @@
 use ridelab_model::control::ExternalCommand;
 use ridelab_model::run::Stepper;
 use ridelab_model::solver::Integrator;
-use ridelab_model::test_support::{QuarterCar, QUARTER_CAR_LABEL};
+use ridelab_model::test_support::QuarterCar;
 use ridelab_model::{simulate_into, Assembly, RunConfig, RunError, SampleSink};
 use ridelab_terrain::{Profile, Terrain};
 use std::f64::consts::PI;
-use std::path::Path;
 
 /// Every sample's time, state and rate.
 #[derive(Default)]
@@ -103,27 +102,7 @@ fn a_run_that_cannot_start_returns_its_error_from_start() {
 }
 
 fn controlled(c_min: f64, c_max: f64) -> Assembly {
-    let text = format!(
-        r#"
-[controls]
-default = "passive"
-
-[controls.variants.on]
-source = "test"
-
-[[controls.variants.on.controllers]]
-name = "suspension"
-connections = ["suspension"]
-parameter = "damping_n_s_per_m"
-law = {{ kind = "on_off_skyhook" }}
-c_min_n_s_per_m = {c_min:?}
-c_max_n_s_per_m = {c_max:?}
-valve_time_constant_s = 0.01
-"#
-    );
-    let v = QuarterCar::default().with_toml(&text).vehicle().unwrap();
-    let label = Path::new(QUARTER_CAR_LABEL);
-    Assembly::new(&v.with_control("on", label).unwrap(), None, label).unwrap()
+    QuarterCar::default().with_skyhook(c_min, c_max, 0.01).controlled_assembly().unwrap()
 }
 
 #[test]

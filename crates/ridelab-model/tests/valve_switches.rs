@@ -10,11 +10,10 @@
 //! acceleration and of the valve state.
 
 use ridelab_model::solver::{Integrator, SolverStats};
-use ridelab_model::test_support::{QuarterCar, QUARTER_CAR_LABEL};
+use ridelab_model::test_support::QuarterCar;
 use ridelab_model::{simulate_into, Assembly, RunConfig, RunError, SampleSink};
 use ridelab_terrain::{Profile, Terrain};
 use std::f64::consts::PI;
-use std::path::Path;
 
 /// The r.m.s. over `t >= 2 s` of the sprung mass's acceleration (m/s^2)
 /// and of the valve state (N s/m).
@@ -38,25 +37,7 @@ impl SampleSink for Rms {
 }
 
 fn skyhook_quarter_car() -> Assembly {
-    let text = r#"
-[controls]
-default = "passive"
-
-[controls.variants.on]
-source = "test: on-off skyhook between 200 and 3000 N s/m"
-
-[[controls.variants.on.controllers]]
-name = "suspension"
-connections = ["suspension"]
-parameter = "damping_n_s_per_m"
-law = { kind = "on_off_skyhook" }
-c_min_n_s_per_m = 200.0
-c_max_n_s_per_m = 3000.0
-valve_time_constant_s = 0.01
-"#;
-    let v = QuarterCar::default().with_toml(text).vehicle().unwrap();
-    let label = Path::new(QUARTER_CAR_LABEL);
-    Assembly::new(&v.with_control("on", label).unwrap(), None, label).unwrap()
+    QuarterCar::default().with_skyhook(200.0, 3000.0, 0.01).controlled_assembly().unwrap()
 }
 
 /// Three sines of 1 cm on the left track (the quarter car's), the right flat.

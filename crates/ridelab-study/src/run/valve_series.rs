@@ -138,22 +138,7 @@ mod tests {
 
     #[test]
     fn the_recorder_keeps_the_window_only_and_the_figure_is_written() {
-        let text = r#"
-[controls]
-default = "passive"
-[controls.variants.on]
-[[controls.variants.on.controllers]]
-name = "strut"
-connections = ["suspension"]
-parameter = "damping_n_s_per_m"
-law = { kind = "on_off_skyhook" }
-c_min_n_s_per_m = 200.0
-c_max_n_s_per_m = 3000.0
-valve_time_constant_s = 0.01
-"#;
-        let label = Path::new(ridelab_model::test_support::QUARTER_CAR_LABEL);
-        let v = QuarterCar::default().with_toml(text).vehicle().unwrap().with_control("on", label).unwrap();
-        let asm = Assembly::new(&v, None, label).unwrap();
+        let asm = QuarterCar::default().with_skyhook(200.0, 3000.0, 0.01).controlled_assembly().unwrap();
         let config = ridelab_model::RunConfig {
             duration_s: 4.0,
             speed_m_per_s: 0.0,
@@ -164,7 +149,7 @@ valve_time_constant_s = 0.01
         let mut rec = ValveRecorder::new(&asm, None, 0.0, (1.0, 1.0 + VALVE_WINDOW_S)).unwrap();
         ridelab_model::simulate_into(&asm, None, &config, &mut rec).unwrap();
         let valves = rec.finish();
-        let s = &valves["strut/suspension"];
+        let s = &valves["suspension/suspension"];
         assert_eq!(s.time_s.len(), 2 * 256 + 1);
         assert!(s.time_s[0] >= 1.0 && *s.time_s.last().unwrap() <= 3.0);
         assert!(s.command.iter().all(|&c| c == 200.0 || c == 3000.0));
@@ -178,7 +163,7 @@ valve_time_constant_s = 0.01
         let dir = std::env::temp_dir().join(format!("ridelab-valves-{}", std::process::id()));
         let fig = write_valve_figure(&[("on".into(), &valves)], &dir).unwrap().unwrap();
         assert!(fig.svg_path.exists() && fig.png_path.exists());
-        assert!(fig.svg.contains("strut/suspension"));
+        assert!(fig.svg.contains("suspension/suspension"));
         std::fs::remove_dir_all(&dir).unwrap();
         // No valve, no figure.
         assert!(write_valve_figure(&[("passive".into(), &BTreeMap::new())], &dir).unwrap().is_none());
