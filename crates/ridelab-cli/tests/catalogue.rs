@@ -232,6 +232,10 @@ const CASES: &[Case] = &[
     // File readers, second audit (docs/bad-input.md, "File readers").
     Case { name: "study_endless_file", args: &["study", "/dev/zero"], code: 2, line: "/dev/zero: cannot read the study file: larger than 16 MiB; a study file is a few kB of TOML" },
     Case { name: "exposure_day_endless_file", args: &["exposure", "--day", "/dev/zero"], code: 2, line: "--day /dev/zero: cannot read: larger than 16 MiB; a day file is a few kB of TOML" },
+    // A day file's reading options, checked by the one rule of `csv_input::ReadFields`.
+    Case { name: "exposure_day_unit_unmapped", args: &["exposure", "--day", "day_unit_unmapped.toml"], code: 2, line: "day_unit_unmapped.toml: operation[0].units: `ax` is not one of the operation's channels" },
+    Case { name: "exposure_day_unit_unknown", args: &["exposure", "--day", "day_unit_unknown.toml"], code: 2, line: "day_unit_unknown.toml: operation[0].units: unit `furlong` of `az` is not one of m/s^2, g, mm/s^2, cm/s^2, rad/s^2" },
+    Case { name: "exposure_day_decimal_comma_with_comma", args: &["exposure", "--day", "day_comma_comma.toml"], code: 2, line: "day_comma_comma.toml: operation[0].decimal: the decimal comma and the delimiter `,` exclude each other" },
     Case { name: "signal_overflow_after_unit", args: &["evaluate", "signal_overflow.csv", "--channel", "az=seat:z"], code: 2, line: "signal_overflow.csv: row 3, column `az [g]`: `1e308` is not a finite number once converted to m/s^2 (x 9.80665)" },
     Case { name: "evaluate_rate_too_high_for_exact", args: &["evaluate", "signal_10mhz.csv", "--channel", "az=seat:z"], code: 2, line: "signal_10mhz.csv: channel `az`: sample rate 10000000 Hz is too high for the exact realisation of weighting Wk: its kernel would hold 268435456 samples (the limit, 16777216, is reached above 719377 Hz); check the time column's unit, or give --realisation iir" },
     // File readers and study files (second audit)

@@ -18,6 +18,9 @@
 //!   units row, converted to m/s^2 (`m/s^2`, `g` = 9.80665 m/s^2, `mm/s^2`,
 //!   `cm/s^2`; `rad/s^2` for rotations), or from [`ReadOptions::units`].
 //!
+//! A request's or a command line's reading options in text, and their one
+//! conversion to [`ReadOptions`], are [`ReadFields`].
+//!
 //! Cells are split by the `csv` crate (quotes, BOM and CRLF handled). Only
 //! the time column and the channels asked for are read: an empty or
 //! non-numeric cell elsewhere does not matter. A stated sample rate that
@@ -27,6 +30,9 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+
+mod read_fields;
+pub use read_fields::{ReadFieldError, ReadFields};
 
 /// How the sample rate is found.
 #[derive(Debug, Clone, PartialEq)]

@@ -625,7 +625,7 @@ struct FitCall {
     /// The measured file's reading options (`time_column`, `delimiter`,
     /// `decimal`, `skip_rows`, `units`).
     #[serde(default)]
-    measured_read: Option<ridelab_study::fit::request::MeasuredRead>,
+    measured_read: Option<ridelab_comfort::csv_input::ReadFields>,
     /// `[column, response]` pairs.
     channels: Vec<(String, String)>,
     /// `[path, lo, hi]` triples.

@@ -163,7 +163,7 @@ pub fn request(args: &Args) -> anyhow::Result<FitRequest> {
         parameters,
     );
     req.measured_sample_rate_hz = args.measured_sample_rate;
-    req.measured_read = fit::request::MeasuredRead {
+    req.measured_read = ridelab_comfort::csv_input::ReadFields {
         time_column: args.measured_time_column.clone(),
         delimiter: args.measured_delimiter.clone(),
         decimal: args.measured_decimal.clone(),

@@ -1,8 +1,8 @@
 //! How a measurement file is read (shared by `evaluate`, `exposure` and
 //! `compaction`): the time base, the dialect options and the channels'
-//! units, lowered into [`ReadOptions`].
+//! units, lowered through [`ReadFields`] into [`ReadOptions`].
 
-use ridelab_comfort::csv_input::{parse_decimal, parse_delimiter, Decimal, ReadOptions, TimeBase};
+use ridelab_comfort::csv_input::{ReadFieldError, ReadFields, ReadOptions};
 use std::collections::BTreeMap;
 
 /// The reading options of a measurement file.
@@ -49,49 +49,46 @@ impl ReadArgs {
     }
 
     /// The checked reading options for the columns `channels` (usage errors,
-    /// exit code 2, before the file is read).
+    /// exit code 2, before the file is read): [`ReadFields::options`], its
+    /// errors spelled as these flags.
     pub fn options(&self, channels: Vec<String>) -> anyhow::Result<ReadOptions> {
-        let time = match (&self.time_column, self.sample_rate) {
-            (Some(_), Some(_)) => crate::usage!("options --time-column and --sample-rate exclude each other"),
-            (Some(c), None) => TimeBase::Column(c.clone()),
-            (None, Some(fs)) => TimeBase::SampleRate(fs),
-            (None, None) => TimeBase::Auto,
-        };
-        let delimiter = match self.delimiter.as_deref().map(parse_delimiter).transpose() {
-            Ok(d) => d,
-            Err(e) => crate::usage!("option --delimiter: {e}"),
-        };
-        let decimal = match self.decimal.as_deref().map(parse_decimal).transpose() {
-            Ok(d) => d,
-            Err(e) => crate::usage!("option --decimal: {e}"),
-        };
-        if decimal == Some(Decimal::Comma) && delimiter == Some(b',') {
-            crate::usage!("options --decimal comma and --delimiter , exclude each other");
-        }
         let mut units = BTreeMap::new();
         for spec in &self.units {
             let Some((name, unit)) = spec.rsplit_once('=') else {
                 crate::usage!("option --unit: `{spec}` is not NAME=UNIT (e.g. az=g)");
             };
-            if ridelab_comfort::csv_input::accel_unit_factor(unit).is_none() {
-                crate::usage!(
-                    "option --unit `{spec}`: unit `{unit}` is not one of m/s^2, g, mm/s^2, cm/s^2, rad/s^2"
-                );
-            }
-            let name = name.trim().to_string();
-            if !channels.contains(&name) {
-                crate::usage!("option --unit: `{name}` is not a channel given with --channel");
-            }
-            units.insert(name, unit.trim().to_string());
+            units.insert(name.trim().to_string(), unit.trim().to_string());
         }
-        Ok(ReadOptions {
-            time,
-            ignore_time_column: self.ignore_time_column,
-            delimiter,
-            decimal,
+        let fields = ReadFields {
+            time_column: self.time_column.clone(),
+            delimiter: self.delimiter.clone(),
+            decimal: self.decimal.clone(),
             skip_rows: self.skip_rows,
             units,
-            channels: Some(channels),
-        })
+        };
+        match fields.options(self.sample_rate, Some(channels)) {
+            Ok(read) => Ok(ReadOptions { ignore_time_column: self.ignore_time_column, ..read }),
+            Err(e) => crate::usage!("{}", flag_message(&e)),
+        }
+    }
+}
+
+/// A reading option's error as these flags spell it.
+fn flag_message(e: &ReadFieldError) -> String {
+    match e {
+        ReadFieldError::TimeColumnAndRate { .. } => {
+            "options --time-column and --sample-rate exclude each other".into()
+        }
+        ReadFieldError::Delimiter { reason, .. } => format!("option --delimiter: {reason}"),
+        ReadFieldError::Decimal { reason, .. } => format!("option --decimal: {reason}"),
+        ReadFieldError::CommaWithCommaDelimiter => {
+            "options --decimal comma and --delimiter , exclude each other".into()
+        }
+        ReadFieldError::UnitNotAChannel { name } => {
+            format!("option --unit: `{name}` is not a channel given with --channel")
+        }
+        ReadFieldError::UnknownUnit { name, unit } => {
+            format!("option --unit `{name}={unit}`: unit `{unit}` is not one of m/s^2, g, mm/s^2, cm/s^2, rad/s^2")
+        }
     }
 }

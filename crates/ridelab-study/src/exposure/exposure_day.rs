@@ -29,7 +29,7 @@
 //! (`duration_s - settle_s`), scaled to the operation's hours.
 
 use crate::scenario::{Scenario, VehicleSource};
-use ridelab_comfort::csv_input::{parse_decimal, parse_delimiter, ReadOptions, TimeBase};
+use ridelab_comfort::csv_input::{ReadFieldError, ReadFields};
 use ridelab_comfort::exposure::Operation;
 use ridelab_comfort::measurement::{evaluate_file, ChannelMap};
 use ridelab_comfort::total_value::ChannelPlace;
@@ -75,7 +75,9 @@ pub struct DayOperation {
     /// Lines skipped before the header is looked for.
     #[serde(default)]
     pub skip_rows: usize,
-    /// Channel units by name (`g`, `m/s^2`, ...).
+    /// Channel units by name, each a channel of `channels` (`g`, `m/s^2`,
+    /// ...). These reading fields are checked as
+    /// [`ridelab_comfort::csv_input::ReadFields`] checks them.
     #[serde(default)]
     pub units: BTreeMap<String, String>,
     /// A run request instead of a file.
@@ -204,30 +206,27 @@ impl DayOperation {
                 place.default_weighting().map_err(|e| err(&format!("channels[{k}]"), e.to_string(), true))?;
             maps.push(ChannelMap { name: name.trim().into(), place, weighting });
         }
-        let delimiter = self
-            .delimiter
-            .as_deref()
-            .map(parse_delimiter)
-            .transpose()
-            .map_err(|e| err("delimiter", e, true))?;
-        let decimal =
-            self.decimal.as_deref().map(parse_decimal).transpose().map_err(|e| err("decimal", e, true))?;
-        let time = match (&self.time_column, self.sample_rate_hz) {
-            (Some(_), Some(_)) => {
-                return Err(err("sample_rate_hz", "and `time_column` exclude each other".into(), true));
-            }
-            (Some(c), None) => TimeBase::Column(c.clone()),
-            (None, Some(fs)) => TimeBase::SampleRate(fs),
-            (None, None) => TimeBase::Auto,
-        };
-        let read = ReadOptions {
-            time,
-            delimiter,
-            decimal,
+        let fields = ReadFields {
+            time_column: self.time_column.clone(),
+            delimiter: self.delimiter.clone(),
+            decimal: self.decimal.clone(),
             skip_rows: self.skip_rows,
             units: self.units.clone(),
-            ..Default::default()
         };
+        let names = maps.iter().map(|m| m.name.clone()).collect();
+        let read = fields.options(self.sample_rate_hz, Some(names)).map_err(|e| match e {
+            ReadFieldError::TimeColumnAndRate { .. } => {
+                err("sample_rate_hz", "and `time_column` exclude each other".into(), true)
+            }
+            ReadFieldError::Delimiter { reason, .. } => err("delimiter", reason, true),
+            e @ (ReadFieldError::Decimal { .. } | ReadFieldError::CommaWithCommaDelimiter) => {
+                err("decimal", e.to_string(), true)
+            }
+            ReadFieldError::UnitNotAChannel { name } => {
+                err("units", format!("`{name}` is not one of the operation's channels"), true)
+            }
+            e @ ReadFieldError::UnknownUnit { .. } => err("units", e.to_string(), true),
+        })?;
         let m = evaluate_file(path, &read, &maps, &EvaluationOptions::default())
             .map_err(|e| err("file", crate::error_chain(&e), true))?;
         m.operation(&self.name, self.hours)

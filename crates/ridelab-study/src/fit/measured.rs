@@ -37,7 +37,10 @@ pub fn read(
 ) -> Result<Measured, FitError> {
     let s = &req.scenario;
     let columns: Vec<String> = req.channels.iter().map(|c| c.column.clone()).collect();
-    let opts = req.measured_read.options(columns.clone(), req.measured_sample_rate_hz)?;
+    let opts = req
+        .measured_read
+        .options(req.measured_sample_rate_hz, Some(columns.clone()))
+        .map_err(super::request::measured_read_error)?;
     let signals = read_csv(&req.measured, &opts)?;
     let fs = signals.sample_rate_hz;
     let n_all = signals.channels.first().map_or(0, Vec::len);

@@ -2,9 +2,7 @@
 //! ([`FitError`], each naming the field and the value that is wrong).
 
 use crate::scenario::{Scenario, ScenarioError};
-use ridelab_comfort::csv_input::{
-    accel_unit_factor, parse_decimal, parse_delimiter, Decimal, ReadOptions, TimeBase,
-};
+use ridelab_comfort::csv_input::{ReadFieldError, ReadFields};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -97,9 +95,11 @@ pub struct FitRequest {
     pub measured_sample_rate_hz: Option<f64>,
     /// How the measured file is read where detection cannot know: its
     /// time column's name, delimiter, decimal mark, preamble and channel
-    /// units (the options `evaluate` takes; default: all detected).
+    /// units (the options `evaluate` takes; default: all detected). A
+    /// unit is for a column mapped by a channel; the sample rate is
+    /// `measured_sample_rate_hz`.
     #[serde(default)]
-    pub measured_read: MeasuredRead,
+    pub measured_read: ReadFields,
     /// Measured columns and the responses they are compared with.
     pub channels: Vec<ChannelMapping>,
     /// The parameters fitted, with their ranges.
@@ -132,85 +132,30 @@ pub struct FitRequest {
     pub max_runs: usize,
 }
 
-/// The measured file's reading options that detection cannot know (the
-/// ones `evaluate` takes as `--time-column`, `--delimiter`, `--decimal`,
-/// `--skip-rows`, `--unit`); each None or empty is detected.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MeasuredRead {
-    /// Name of the time column, if the reader does not recognise it (its
-    /// unit from the header, default s).
-    #[serde(default)]
-    pub time_column: Option<String>,
-    /// The delimiter: `,`, `;` or `tab`.
-    #[serde(default)]
-    pub delimiter: Option<String>,
-    /// The decimal mark: `point` or `comma`.
-    #[serde(default)]
-    pub decimal: Option<String>,
-    /// Lines skipped before the reader looks for the header.
-    #[serde(default)]
-    pub skip_rows: usize,
-    /// A mapped column's unit where the file does not state it or states
-    /// it wrongly: `m/s^2`, `g` (9.80665 m/s^2), `mm/s^2`, `cm/s^2`.
-    #[serde(default)]
-    pub units: std::collections::BTreeMap<String, String>,
-}
-
-impl MeasuredRead {
-    /// The reader's options for `columns` at a stated sample rate (None:
-    /// from the time column), checked: the field named on an error.
-    pub fn options(
-        &self,
-        columns: Vec<String>,
-        sample_rate_hz: Option<f64>,
-    ) -> Result<ReadOptions, FitError> {
-        let syntax =
-            |field, text: &str, expected| FitError::Syntax { field, text: text.to_string(), expected };
-        let time = match (&self.time_column, sample_rate_hz) {
-            (Some(c), Some(_)) => {
-                return Err(syntax(
-                    "measured_read.time_column",
-                    c,
-                    "given with measured_sample_rate_hz (they exclude each other)",
-                ))
-            }
-            (Some(c), None) => TimeBase::Column(c.clone()),
-            (None, Some(fs)) => TimeBase::SampleRate(fs),
-            (None, None) => TimeBase::Auto,
-        };
-        let delimiter = match &self.delimiter {
-            Some(d) => Some(
-                parse_delimiter(d).map_err(|_| syntax("measured_read.delimiter", d, "`,`, `;` or `tab`"))?,
-            ),
-            None => None,
-        };
-        let decimal = match &self.decimal {
-            Some(d) => {
-                Some(parse_decimal(d).map_err(|_| syntax("measured_read.decimal", d, "`point` or `comma`"))?)
-            }
-            None => None,
-        };
-        if decimal == Some(Decimal::Comma) && delimiter == Some(b',') {
-            return Err(syntax("measured_read.decimal", "comma", "possible with the delimiter `,`"));
+/// A [`ReadFieldError`] of the request's `measured_read` as the request
+/// spells its fields (`measured_read.delimiter`, ...; the sample rate is
+/// `measured_sample_rate_hz`).
+pub fn measured_read_error(e: ReadFieldError) -> FitError {
+    let syntax = |field, text: String, expected| FitError::Syntax { field, text, expected };
+    match e {
+        ReadFieldError::TimeColumnAndRate { time_column } => syntax(
+            "measured_read.time_column",
+            time_column,
+            "given with measured_sample_rate_hz (they exclude each other)",
+        ),
+        ReadFieldError::Delimiter { text, .. } => {
+            syntax("measured_read.delimiter", text, "`,`, `;` or `tab`")
         }
-        for (name, unit) in &self.units {
-            if !columns.contains(name) {
-                return Err(syntax("measured_read.units", name, "a column mapped by a channel"));
-            }
-            if accel_unit_factor(unit).is_none() {
-                return Err(syntax("measured_read.units", unit, "one of m/s^2, g, mm/s^2, cm/s^2"));
-            }
+        ReadFieldError::Decimal { text, .. } => syntax("measured_read.decimal", text, "`point` or `comma`"),
+        ReadFieldError::CommaWithCommaDelimiter => {
+            syntax("measured_read.decimal", "comma".into(), "possible with the delimiter `,`")
         }
-        Ok(ReadOptions {
-            time,
-            ignore_time_column: false,
-            delimiter,
-            decimal,
-            skip_rows: self.skip_rows,
-            units: self.units.clone(),
-            channels: Some(columns),
-        })
+        ReadFieldError::UnitNotAChannel { name } => {
+            syntax("measured_read.units", name, "a column mapped by a channel")
+        }
+        ReadFieldError::UnknownUnit { unit, .. } => {
+            syntax("measured_read.units", unit, "one of m/s^2, g, mm/s^2, cm/s^2")
+        }
     }
 }
 
@@ -242,7 +187,7 @@ impl FitRequest {
             scenario,
             measured,
             measured_sample_rate_hz: None,
-            measured_read: MeasuredRead::default(),
+            measured_read: ReadFields::default(),
             channels,
             parameters,
             band_hz: default_band(),
