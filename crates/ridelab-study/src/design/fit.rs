@@ -4,7 +4,10 @@
 //!
 //! Each iteration evaluates the Jacobian by forward differences (step
 //! [`FD_STEP`] in the unit cube, backwards at the upper bound), its `d`
-//! runs in parallel, then one trial step. At the end, the standard errors
+//! runs in parallel, then trial steps until one lowers the residual: the
+//! pieces of [`crate::fit::lm`] (the one damping rule and damped step of
+//! both fits), over this study's points, which a resumed study replays
+//! from its journal in the order they are asked for. At the end, the standard errors
 //! of the parameters come from the Jacobian at the best point:
 //! `cov = s^2 (J^T J)^-1` with `s^2 = |r|^2/(m - d)` for `m` targets and `d`
 //! parameters (only when `m > d`: with as many targets as parameters the
@@ -12,6 +15,7 @@
 //! cube to each parameter's unit.
 
 use super::{summarise, Point, RunOptions, Study, StudyError, StudyReport};
+use crate::fit::lm::{self, sum_sq};
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 use rayon::prelude::*;
@@ -111,25 +115,31 @@ fn residuals(study: &Study, p: &Point) -> Option<Vec<f64>> {
         .collect()
 }
 
-fn sum_sq(r: &[f64]) -> f64 {
-    r.iter().map(|x| x * x).sum()
+/// `J` (m x d) by forward differences (step [`FD_STEP`]) around `u` with
+/// residuals `r0`, its `d` points one batch of the evaluator.
+fn jacobian(ev: &mut Evaluator<'_>, u: &[f64], r0: &[f64]) -> Option<Mat<f64>> {
+    lm::forward_jacobian(u, r0, FD_STEP, |batch| {
+        let pts = ev.run(batch);
+        pts.iter().map(|p| residuals(ev.study, p)).collect()
+    })
 }
 
-/// `J` (m x d) by forward differences around `u` with residuals `r0`.
-fn jacobian(ev: &mut Evaluator<'_>, u: &[f64], r0: &[f64]) -> Option<Mat<f64>> {
-    let d = u.len();
-    let steps: Vec<f64> = u.iter().map(|&x| if x + FD_STEP <= 1.0 { FD_STEP } else { -FD_STEP }).collect();
-    let batch: Vec<Vec<f64>> = (0..d)
-        .map(|k| {
-            let mut v = u.to_vec();
-            v[k] += steps[k];
-            v
-        })
-        .collect();
-    let pts = ev.run(&batch);
-    let cols: Option<Vec<Vec<f64>>> = pts.iter().map(|p| residuals(ev.study, p)).collect();
-    let cols = cols?;
-    Some(Mat::from_fn(r0.len(), d, |i, k| (cols[k][i] - r0[i]) / steps[k]))
+/// The trial runs of one damped step: one point a batch, while the
+/// budget holds and nothing cancelled.
+struct StudyTrials<'e, 'a> {
+    ev: &'e mut Evaluator<'a>,
+    max_runs: usize,
+}
+
+impl lm::Trials for StudyTrials<'_, '_> {
+    fn may_run(&mut self) -> bool {
+        self.ev.points.len() < self.max_runs && !self.ev.cancelled()
+    }
+
+    fn residuals(&mut self, u: &[f64]) -> Option<Vec<f64>> {
+        let p = self.ev.run(std::slice::from_ref(&u.to_vec()));
+        residuals(self.ev.study, &p[0])
+    }
 }
 
 /// Runs a fit; refuses resumed points that are not the ones it asks for
@@ -155,7 +165,7 @@ fn fit_with(ev: &mut Evaluator<'_>) -> StudyReport {
         rep.note = Some("the starting point's run failed; nothing to fit from".into());
         return rep;
     };
-    let (mut best_index, mut lambda, mut iterations) = (0usize, 1e-2, 0usize);
+    let (mut best_index, mut damping, mut iterations) = (0usize, lm::Damping::default(), 0usize);
     let mut stopped = format!("the run budget (max_runs = {max_runs})");
     let mut jac: Option<(Vec<f64>, Mat<f64>)> = None;
     while ev.points.len() + d < max_runs && !ev.cancelled() {
@@ -163,48 +173,25 @@ fn fit_with(ev: &mut Evaluator<'_>) -> StudyReport {
             stopped = "a run of the Jacobian failed".into();
             break;
         };
-        let jtj = j.transpose() * &j;
-        let g = j.transpose() * Mat::from_fn(r.len(), 1, |i, _| r[i]);
+        let (jtj, g) = lm::normal_equations(&j, &r);
         jac = Some((u.clone(), j.clone()));
-        // Why the trial steps ended without improving: the damped step
-        // stopped moving (converged), or the budget or a cancel cut them off.
-        let (mut improved, mut stalled) = (false, false);
-        while ev.points.len() < max_runs && !ev.cancelled() {
-            let a = Mat::from_fn(d, d, |i, k| {
-                jtj[(i, k)] + if i == k { lambda * jtj[(i, i)].max(1e-12) } else { 0.0 }
-            });
-            let mut step = Mat::from_fn(d, 1, |i, _| -g[(i, 0)]);
-            a.partial_piv_lu().solve_in_place(&mut step);
-            let trial: Vec<f64> = (0..d).map(|i| (u[i] + step[(i, 0)]).clamp(0.0, 1.0)).collect();
-            let moved = trial.iter().zip(&u).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-            if moved < 1e-6 {
-                stalled = true;
-                break;
-            }
-            let p = ev.run(std::slice::from_ref(&trial));
-            match residuals(study, &p[0]) {
-                Some(rt) if sum_sq(&rt) < sum_sq(&r) => {
-                    let gain = 1.0 - sum_sq(&rt) / sum_sq(&r).max(f64::MIN_POSITIVE);
-                    (u, r, best_index) = (trial, rt, p[0].index);
-                    lambda = (lambda / 3.0).max(1e-9);
-                    improved = true;
-                    iterations += 1;
-                    if gain < 1e-6 || moved < 1e-4 {
-                        stopped = "converged (the step no longer reduces the residual)".into();
-                    }
+        let mut trials = StudyTrials { ev, max_runs };
+        match lm::damped_step(&jtj, &g, &mut u, &mut r, &mut damping, &mut trials) {
+            lm::Step::Accepted { converged } => {
+                // The accepted trial is the last point run.
+                best_index = ev.points.last().expect("a trial ran").index;
+                iterations += 1;
+                if converged {
+                    stopped = "converged (the step no longer reduces the residual)".into();
                     break;
                 }
-                _ => lambda *= 4.0,
             }
-        }
-        if !improved {
-            if stalled {
+            lm::Step::Stalled => {
                 stopped = "converged (no step reduces the residual)".into();
+                break;
             }
-            break;
-        }
-        if stopped.starts_with("converged") {
-            break;
+            // The budget or a cancel cut the trial steps off.
+            lm::Step::OutOfRuns => break,
         }
     }
     if ev.cancelled() && !stopped.starts_with("converged") {

@@ -1,10 +1,17 @@
-//! Bounded Levenberg-Marquardt on the unit box, the scheme of
-//! [`crate::design::fit`] (Marquardt's diagonal scaling of `J^T J`, damping
-//! `lambda` from 1e-2, divided by 3 after a step that lowers `|r|^2` and
-//! multiplied by 4 after one that does not, forward differences of step
-//! [`FD_STEP`], backwards at the upper bound) with the trial point projected
-//! onto the box, over any batch evaluator: the `d` runs of a Jacobian are
-//! one batch, run in parallel by the caller.
+//! Bounded Levenberg-Marquardt on the unit box: Marquardt's diagonal
+//! scaling of `J^T J`, damping `lambda` from 1e-2, divided by 3 after a
+//! step that lowers `|r|^2` and multiplied by 4 after one that does not,
+//! forward differences backwards at the upper bound, the trial point
+//! projected onto the box.
+//!
+//! The pieces are the one scheme of both of ridelab's fits: the Jacobian
+//! by forward differences of a given step over a batch ([`forward_jacobian`]),
+//! the damping rule ([`Damping`]) and the damped step, its trial runs until
+//! one lowers the residual ([`damped_step`], over any [`Trials`]: a budget
+//! and a run). [`descend`] is `fit`'s descent over a parallel batch
+//! evaluator (the `d` runs of a Jacobian one batch, step [`FD_STEP`]);
+//! [`crate::design::fit`] drives the same pieces over its resumable point
+//! journal, with its own step and budget.
 
 use faer::linalg::solvers::Solve;
 use faer::Mat;
@@ -40,10 +47,18 @@ pub fn sum_sq(r: &[f64]) -> f64 {
     r.iter().map(|x| x * x).sum()
 }
 
-/// `J` by forward differences around `u` with residuals `r0` (d runs, one batch).
-fn jacobian(eval: &Batch<'_>, u: &[f64], r0: &[f64]) -> Option<Mat<f64>> {
+/// `J` (m x d) by forward differences of step `fd_step` around `u` with
+/// residuals `r0` (backwards where a forward step would leave the box):
+/// the `d` shifted points handed to `residuals` as one batch, which gives
+/// their residuals in order (None: a run failed).
+pub fn forward_jacobian(
+    u: &[f64],
+    r0: &[f64],
+    fd_step: f64,
+    residuals: impl FnOnce(&[Vec<f64>]) -> Option<Vec<Vec<f64>>>,
+) -> Option<Mat<f64>> {
     let d = u.len();
-    let steps: Vec<f64> = u.iter().map(|&x| if x + FD_STEP <= 1.0 { FD_STEP } else { -FD_STEP }).collect();
+    let steps: Vec<f64> = u.iter().map(|&x| if x + fd_step <= 1.0 { fd_step } else { -fd_step }).collect();
     let batch: Vec<Vec<f64>> = (0..d)
         .map(|k| {
             let mut v = u.to_vec();
@@ -51,9 +66,62 @@ fn jacobian(eval: &Batch<'_>, u: &[f64], r0: &[f64]) -> Option<Mat<f64>> {
             v
         })
         .collect();
-    let cols: Option<Vec<Vec<f64>>> = eval(&batch).into_iter().collect();
-    let cols = cols?;
+    let cols = residuals(&batch)?;
     Some(Mat::from_fn(r0.len(), d, |i, k| (cols[k][i] - r0[i]) / steps[k]))
+}
+
+/// `J` of [`descend`]: step [`FD_STEP`], the batch through `eval`.
+fn jacobian(eval: &Batch<'_>, u: &[f64], r0: &[f64]) -> Option<Mat<f64>> {
+    forward_jacobian(u, r0, FD_STEP, |batch| eval(batch).into_iter().collect())
+}
+
+/// The damping `lambda` of the step and its rule.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Damping {
+    /// The factor on the diagonal of `J^T J` added to it (dimensionless).
+    pub lambda: f64,
+}
+
+impl Default for Damping {
+    /// `lambda` = 1e-2.
+    fn default() -> Self {
+        Self { lambda: 1e-2 }
+    }
+}
+
+impl Damping {
+    /// After a step that lowered the residual: divided by 3, not below 1e-9.
+    pub fn accepted(&mut self) {
+        self.lambda = (self.lambda / 3.0).max(1e-9);
+    }
+
+    /// After a step that did not (or whose run failed): multiplied by 4.
+    pub fn rejected(&mut self) {
+        self.lambda *= 4.0;
+    }
+}
+
+/// Where a descent's trial points are run.
+pub trait Trials {
+    /// Whether one more run may be made (its budget, a cancel).
+    fn may_run(&mut self) -> bool;
+    /// The residuals at `u` (one run; None where it failed).
+    fn residuals(&mut self, u: &[f64]) -> Option<Vec<f64>>;
+}
+
+/// How a [`damped_step`] ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Step {
+    /// A trial lowered the residual and is the new point; `converged` when
+    /// it gained less than 1e-6 of `|r|^2` or moved less than 1e-4.
+    Accepted {
+        /// The descent has converged.
+        converged: bool,
+    },
+    /// The damped step no longer moves (by less than 1e-6): converged.
+    Stalled,
+    /// No more runs may be made.
+    OutOfRuns,
 }
 
 /// One damped Gauss-Newton step from `u`, projected onto the box.
@@ -66,11 +134,65 @@ fn trial_point(jtj: &Mat<f64>, g: &Mat<f64>, u: &[f64], lambda: f64) -> Vec<f64>
     (0..d).map(|i| (u[i] + step[(i, 0)]).clamp(0.0, 1.0)).collect()
 }
 
+/// The normal equations' `J^T J` and gradient `J^T r`.
+pub fn normal_equations(j: &Mat<f64>, r: &[f64]) -> (Mat<f64>, Mat<f64>) {
+    (j.transpose() * j, j.transpose() * Mat::from_fn(r.len(), 1, |i, _| r[i]))
+}
+
+/// Trial steps from `u` (residuals `r`, normal equations `jtj`, `g`),
+/// `damping` updated after each, until one lowers `|r|^2` (then `u` and
+/// `r` are that trial's), the step stalls, or `trials` may run no more.
+pub fn damped_step(
+    jtj: &Mat<f64>,
+    g: &Mat<f64>,
+    u: &mut Vec<f64>,
+    r: &mut Vec<f64>,
+    damping: &mut Damping,
+    trials: &mut dyn Trials,
+) -> Step {
+    while trials.may_run() {
+        let trial = trial_point(jtj, g, u, damping.lambda);
+        let moved = trial.iter().zip(u.iter()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        if moved < 1e-6 {
+            return Step::Stalled;
+        }
+        match trials.residuals(&trial) {
+            Some(rt) if sum_sq(&rt) < sum_sq(r) => {
+                let gain = 1.0 - sum_sq(&rt) / sum_sq(r).max(f64::MIN_POSITIVE);
+                (*u, *r) = (trial, rt);
+                damping.accepted();
+                return Step::Accepted { converged: gain < 1e-6 || moved < 1e-4 };
+            }
+            _ => damping.rejected(),
+        }
+    }
+    Step::OutOfRuns
+}
+
+/// [`descend`]'s trial runs: one point a batch, within its budget.
+struct Budgeted<'a, 'b> {
+    eval: &'a Batch<'b>,
+    runs: &'a mut usize,
+    max_runs: usize,
+}
+
+impl Trials for Budgeted<'_, '_> {
+    fn may_run(&mut self) -> bool {
+        *self.runs < self.max_runs
+    }
+
+    fn residuals(&mut self, u: &[f64]) -> Option<Vec<f64>> {
+        *self.runs += 1;
+        (self.eval)(&[u.to_vec()]).pop().flatten()
+    }
+}
+
 /// Descends from `u` (residuals `r`) within `max_runs` runs.
 pub fn descend(eval: &Batch<'_>, mut u: Vec<f64>, mut r: Vec<f64>, max_runs: usize) -> Descent {
     let d = u.len();
-    let (mut lambda, mut iterations, mut runs) = (1e-2, 0usize, 0usize);
+    let (mut damping, mut iterations, mut runs) = (Damping::default(), 0usize, 0usize);
     let mut stopped = format!("the run budget ({max_runs} runs)");
+    let converged = "converged (no step lowers the residual)";
     let mut jac: Option<Mat<f64>> = None;
     while runs + d <= max_runs {
         runs += d;
@@ -78,38 +200,29 @@ pub fn descend(eval: &Batch<'_>, mut u: Vec<f64>, mut r: Vec<f64>, max_runs: usi
             stopped = "a run of the Jacobian failed".into();
             break;
         };
-        let jtj = j.transpose() * &j;
-        let g = j.transpose() * Mat::from_fn(r.len(), 1, |i, _| r[i]);
+        let (jtj, g) = normal_equations(&j, &r);
         jac = Some(j);
-        let (mut improved, mut converged) = (false, false);
-        while runs < max_runs {
-            let trial = trial_point(&jtj, &g, &u, lambda);
-            let moved = trial.iter().zip(&u).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-            if moved < 1e-6 {
-                converged = true;
-                break;
-            }
-            runs += 1;
-            match eval(std::slice::from_ref(&trial)).pop().flatten() {
-                Some(rt) if sum_sq(&rt) < sum_sq(&r) => {
-                    let gain = 1.0 - sum_sq(&rt) / sum_sq(&r).max(f64::MIN_POSITIVE);
-                    (u, r) = (trial, rt);
-                    lambda = (lambda / 3.0).max(1e-9);
-                    improved = true;
-                    iterations += 1;
-                    converged = gain < 1e-6 || moved < 1e-4;
-                    // The Jacobian is of the old point now.
-                    jac = None;
+        let mut trials = Budgeted { eval, runs: &mut runs, max_runs };
+        match damped_step(&jtj, &g, &mut u, &mut r, &mut damping, &mut trials) {
+            Step::Accepted { converged: done } => {
+                iterations += 1;
+                // The Jacobian is of the old point now.
+                jac = None;
+                if done {
+                    stopped = converged.into();
                     break;
                 }
-                _ => lambda *= 4.0,
             }
-        }
-        if converged || !improved {
-            if converged || lambda > 1e12 {
-                stopped = "converged (no step lowers the residual)".into();
+            Step::Stalled => {
+                stopped = converged.into();
+                break;
             }
-            break;
+            Step::OutOfRuns => {
+                if damping.lambda > 1e12 {
+                    stopped = converged.into();
+                }
+                break;
+            }
         }
     }
     if jac.is_none() {
