@@ -172,6 +172,23 @@ mod tests {
         assert!(ReadFields::default().is_default() && !f.is_default());
     }
 
+    /// The JSON a request (fit's `measured_read`, Python's keyword
+    /// argument) carries: the field names as declared, an unknown key refused.
+    #[test]
+    fn the_fields_read_from_a_requests_json() {
+        let json = r#"{"time_column": "Zeit", "delimiter": ";", "decimal": "comma", "skip_rows": 2, "units": {"az": "g"}}"#;
+        let f: ReadFields = serde_json::from_str(json).unwrap();
+        assert_eq!(f.time_column.as_deref(), Some("Zeit"));
+        assert_eq!(
+            (f.delimiter.as_deref(), f.decimal.as_deref(), f.skip_rows),
+            (Some(";"), Some("comma"), 2)
+        );
+        assert_eq!(f.units["az"], "g");
+        assert_eq!(serde_json::from_str::<ReadFields>("{}").unwrap(), ReadFields::default());
+        let e = serde_json::from_str::<ReadFields>(r#"{"delimeter": ";"}"#).unwrap_err().to_string();
+        assert!(e.contains("unknown field `delimeter`"), "{e}");
+    }
+
     #[test]
     fn each_bad_field_is_its_own_error() {
         let e = |f: ReadFields, fs: Option<f64>| f.options(fs, Some(vec!["az".into()])).unwrap_err();
