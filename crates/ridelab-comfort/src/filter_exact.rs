@@ -19,7 +19,6 @@ use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
 use realfft::num_complex::Complex64;
-use realfft::RealFftPlanner;
 
 use crate::{ComfortError, Weighting};
 
@@ -238,9 +237,8 @@ impl Realisation {
                 }
             })
             .collect();
-        let mut planner = RealFftPlanner::<f64>::new();
-        let fwd = planner.plan_fft_forward(m);
-        let inv = planner.plan_fft_inverse(m);
+        let fwd = ridelab_signal::fft_plans::forward(m);
+        let inv = ridelab_signal::fft_plans::inverse(m);
         Self { tail, m, kernel, fwd, inv }
     }
 

@@ -176,33 +176,44 @@ impl Weighting {
 
     /// The analog stages in cascade order (high-pass, low-pass, transition, step), without `K`.
     pub fn stages(self) -> Vec<AnalogStage> {
+        let (stages, len) = self.stage_array();
+        stages[..len].to_vec()
+    }
+
+    /// [`Weighting::stages`] without allocating: the stages in the first
+    /// `len` entries (at most four: band limiting, a-v transition, upward step).
+    fn stage_array(self) -> ([AnalogStage; 4], usize) {
         let p = self.parameters();
         let q1 = std::f64::consts::FRAC_1_SQRT_2;
         let w1 = TWO_PI * p.f1_hz;
         let w2 = TWO_PI * p.f2_hz;
-        let mut stages = vec![
-            AnalogStage { num: [0.0, 0.0, 1.0], den: [w1 * w1, w1 / q1, 1.0] },
-            AnalogStage { num: [w2 * w2, 0.0, 0.0], den: [w2 * w2, w2 / q1, 1.0] },
-        ];
+        let none = AnalogStage { num: [0.0; 3], den: [1.0, 0.0, 0.0] };
+        let mut stages = [none; 4];
+        stages[0] = AnalogStage { num: [0.0, 0.0, 1.0], den: [w1 * w1, w1 / q1, 1.0] };
+        stages[1] = AnalogStage { num: [w2 * w2, 0.0, 0.0], den: [w2 * w2, w2 / q1, 1.0] };
+        let mut len = 2;
         if let Some(f4) = p.f4_hz {
             let w4 = TWO_PI * f4;
             let n1 = match p.f3_hz {
                 Some(f3) => w4 * w4 / (TWO_PI * f3),
                 None => 0.0,
             };
-            stages.push(AnalogStage { num: [w4 * w4, n1, 0.0], den: [w4 * w4, w4 / p.q4, 1.0] });
+            stages[len] = AnalogStage { num: [w4 * w4, n1, 0.0], den: [w4 * w4, w4 / p.q4, 1.0] };
+            len += 1;
         }
         if let (Some(f5), Some(f6)) = (p.f5_hz, p.f6_hz) {
             let (w5, w6) = (TWO_PI * f5, TWO_PI * f6);
-            stages.push(AnalogStage { num: [w5 * w5, w5 / p.q5, 1.0], den: [w6 * w6, w6 / p.q6, 1.0] });
+            stages[len] = AnalogStage { num: [w5 * w5, w5 / p.q5, 1.0], den: [w6 * w6, w6 / p.q6, 1.0] };
+            len += 1;
         }
-        stages
+        (stages, len)
     }
 
     /// Complex analog response `W(j 2π f)` at `f_hz` (Hz), including `K`.
     pub fn response(self, f_hz: f64) -> Complex64 {
         let k = self.parameters().k;
-        self.stages().iter().fold(Complex64::new(k, 0.0), |acc, s| acc * s.response(f_hz))
+        let (stages, len) = self.stage_array();
+        stages[..len].iter().fold(Complex64::new(k, 0.0), |acc, s| acc * s.response(f_hz))
     }
 
     /// Weighting factor `|W(j 2π f)|` at `f_hz` (Hz), dimensionless.

@@ -24,6 +24,7 @@
 pub mod compaction;
 pub mod drum_contact;
 mod error;
+pub mod fft_plans;
 pub mod floor_motion;
 pub mod iso7096;
 mod peaks;

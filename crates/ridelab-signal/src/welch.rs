@@ -1,6 +1,5 @@
 //! Welch's averaged-periodogram estimate of a one-sided power spectral density.
 
-use realfft::RealFftPlanner;
 use serde::{Deserialize, Serialize};
 
 use crate::SignalError;
@@ -150,8 +149,7 @@ impl WelchAccumulator {
             Window::Rectangular => vec![1.0; n],
         };
         let window_power: f64 = window.iter().map(|w| w * w).sum();
-        let mut planner = RealFftPlanner::<f64>::new();
-        let fft = planner.plan_fft_forward(n);
+        let fft = crate::fft_plans::forward(n);
         let input = fft.make_input_vec();
         let spectrum = fft.make_output_vec();
         let scratch = fft.make_scratch_vec();

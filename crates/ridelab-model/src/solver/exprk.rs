@@ -704,6 +704,11 @@ struct BranchTables {
     /// Rows where `N_b` can be non-zero ([`SemilinearSystem::nonlinear_support`]).
     support: std::ops::Range<usize>,
     tabs: Vec<Option<(f64, Tableau)>>,
+    /// The phi-functions of `h A_b / 2^l` (index `l`) computed for the
+    /// continuous extension or a level, kept while they can still serve:
+    /// level `l`'s tableau, or level `l - 1`'s by one doubling
+    /// ([`super::phi::phi_pair_from_finer`]).
+    phis: Vec<Option<super::phi::PhiPair>>,
     /// `dense[j - 1]`: the continuous extension at `j` sample intervals
     /// after a step's start, `j = 1 .. samples_per_step - 1`.
     dense: Vec<DenseOut>,
@@ -723,20 +728,54 @@ impl BranchTables {
         let a = sys.linear_part(b);
         assert!(a.nrows() == n && a.ncols() == n, "linear part must be {n} x {n}");
         let ha = Mat::from_fn(n, n, |i, j| h * a[(i, j)]);
+        let derivative = Dense::block(a, sys.derivative_rows(), 0..n);
+        let mut t = Self {
+            ha,
+            support,
+            tabs: (0..=levels).map(|_| None).collect(),
+            phis: (0..=levels).map(|_| None).collect(),
+            dense: Vec::new(),
+            derivative,
+        };
         // Each offset's own evaluation: equal bit for bit to the ladder's
         // level there (`phi::phi_ladder`), so a level computed later
-        // agrees with it.
-        let dense = (1..m)
+        // agrees with it; an offset of `h / 2^l` is level `l`'s and kept
+        // for it.
+        t.dense = (1..m)
             .map(|j| {
                 let f = j as f64 / m as f64;
-                let phi = super::phi::phi_pair(&Mat::from_fn(n, n, |r, c| f * ha[(r, c)])).full;
-                DenseOut::new(&phi, f * h, &support)
+                let level =
+                    (m % j == 0 && (m / j).is_power_of_two()).then(|| (m / j).trailing_zeros() as usize);
+                match level.filter(|&l| l <= levels) {
+                    Some(l) => {
+                        t.phi_at(l);
+                        DenseOut::new(&t.phis[l].as_ref().expect("just computed").full, f * h, &t.support)
+                    }
+                    None => {
+                        let phi = super::phi::phi_pair(&t.scaled(f)).full;
+                        DenseOut::new(&phi, f * h, &t.support)
+                    }
+                }
             })
             .collect();
-        let derivative = Dense::block(a, sys.derivative_rows(), 0..n);
-        let mut t = Self { ha, support, tabs: (0..=levels).map(|_| None).collect(), dense, derivative };
         t.ensure_level(0, h, scheme);
         t
+    }
+
+    /// `f h A_b`.
+    fn scaled(&self, f: f64) -> Mat<f64> {
+        Mat::from_fn(self.ha.nrows(), self.ha.ncols(), |i, j| f * self.ha[(i, j)])
+    }
+
+    /// Computes (unless kept) the phi-functions at level `l`, from level
+    /// `l + 1`'s where those are kept.
+    fn phi_at(&mut self, l: usize) {
+        if self.phis[l].is_some() {
+            return;
+        }
+        let z = self.scaled(0.5f64.powi(l as i32));
+        let p = super::phi::phi_pair_from_finer(&z, self.phis.get(l + 1).and_then(Option::as_ref));
+        self.phis[l] = Some(p);
     }
 
     /// The tableau at level `l` (`h / 2^l`), computed now if not yet;
@@ -745,12 +784,18 @@ impl BranchTables {
         if self.tabs[l].is_some() {
             return false;
         }
-        let scale = 0.5f64.powi(l as i32);
-        let p = super::phi::phi_pair(&Mat::from_fn(self.ha.nrows(), self.ha.ncols(), |i, j| {
-            scale * self.ha[(i, j)]
-        }));
+        self.phi_at(l);
+        let p = self.phis[l].as_ref().expect("just computed");
         let hl = h / f64::from(1u32 << l);
-        self.tabs[l] = Some((hl, Tableau::from_phi(&p, hl, scheme, self.support.clone())));
+        self.tabs[l] = Some((hl, Tableau::from_phi(p, hl, scheme, self.support.clone())));
+        // Phi-functions no longer needed: those of a level whose tableau and
+        // coarser neighbour's tableau are both made.
+        for k in 0..self.phis.len() {
+            let coarser_done = k == 0 || self.tabs[k - 1].is_some();
+            if self.tabs[k].is_some() && coarser_done {
+                self.phis[k] = None;
+            }
+        }
         true
     }
 }

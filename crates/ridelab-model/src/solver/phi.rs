@@ -147,23 +147,26 @@ pub fn phi_pair(z: &Mat<f64>) -> PhiPair {
 /// doubling each) are evaluated directly. Extra doublings beyond those would
 /// each double the relative rounding error of `e^Z`.
 pub fn phi_ladder(z: &Mat<f64>, levels: usize) -> Vec<PhiPair> {
-    let norm = one_norm(z);
-    let at = |l: usize| {
-        let scale = 0.5f64.powi(l as i32);
-        phi_pair(&Mat::from_fn(z.nrows(), z.ncols(), |i, j| scale * z[(i, j)]))
-    };
     let mut ladder: Vec<PhiPair> = Vec::with_capacity(levels + 1);
     for l in (0..=levels).rev() {
-        let next = match ladder.last() {
-            Some(f) if norm * 0.5f64.powi(l as i32) > 1.0 => {
-                PhiPair { half: f.full.clone(), full: double(&f.full) }
-            }
-            _ => at(l),
-        };
+        let scale = 0.5f64.powi(l as i32);
+        let zl = Mat::from_fn(z.nrows(), z.ncols(), |i, j| scale * z[(i, j)]);
+        let next = phi_pair_from_finer(&zl, ladder.last());
         ladder.push(next);
     }
     ladder.reverse();
     ladder
+}
+
+/// [`phi_pair`] of `z`, equal to it bit for bit, given (if known) `finer`
+/// `= phi_pair(z / 2)`: where `||z||_1 > 1` the direct evaluation is
+/// `finer`'s followed by one more doubling (the same Taylor argument), so
+/// it costs one doubling; otherwise `z` is evaluated directly.
+pub fn phi_pair_from_finer(z: &Mat<f64>, finer: Option<&PhiPair>) -> PhiPair {
+    match finer {
+        Some(f) if one_norm(z) > 1.0 => PhiPair { half: f.full.clone(), full: double(&f.full) },
+        _ => phi_pair(z),
+    }
 }
 
 #[cfg(test)]

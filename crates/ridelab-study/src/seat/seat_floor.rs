@@ -301,32 +301,59 @@ pub struct BandShare {
     pub seat_share: Option<f64>,
 }
 
+/// The Wk-weighted mean square of a PSD bin by bin, `G(f) |Wk(f)|^2`,
+/// evaluated once for the several shares taken of it.
+pub struct WeightedEnergy<'a> {
+    frequency_hz: &'a [f64],
+    energy: Vec<f64>,
+}
+
+impl<'a> WeightedEnergy<'a> {
+    /// The bins of `psd` weighted by `|Wk|^2`.
+    pub fn of(psd: &'a ridelab_signal::Psd) -> Self {
+        let energy = psd
+            .frequency_hz
+            .iter()
+            .zip(&psd.density)
+            .map(|(f, g)| {
+                let w = Weighting::Wk.magnitude(*f);
+                g * w * w
+            })
+            .collect();
+        Self { frequency_hz: &psd.frequency_hz, energy }
+    }
+
+    /// The share of the bins where `inside(f)` holds (None: no energy).
+    fn share(&self, inside: impl Fn(f64) -> bool) -> Option<f64> {
+        let (mut part, mut all) = (0.0, 0.0);
+        for (f, e) in self.frequency_hz.iter().zip(&self.energy) {
+            all += e;
+            if inside(*f) {
+                part += e;
+            }
+        }
+        (all > 0.0).then_some(part / all)
+    }
+
+    /// Share at `lo <= f < hi` (Hz).
+    pub fn share_in(&self, lo: f64, hi: f64) -> Option<f64> {
+        self.share(|f| f >= lo && f < hi)
+    }
+
+    /// Share at `f > f_hz`.
+    pub fn share_above(&self, f_hz: f64) -> Option<f64> {
+        self.share(|f| f > f_hz)
+    }
+}
+
 /// Share of the Wk-weighted mean square of `psd` at `lo <= f < hi` (Hz).
 pub fn weighted_share_in(psd: &ridelab_signal::Psd, lo: f64, hi: f64) -> Option<f64> {
-    let (mut inside, mut all) = (0.0, 0.0);
-    for (f, g) in psd.frequency_hz.iter().zip(&psd.density) {
-        let w = Weighting::Wk.magnitude(*f);
-        let e = g * w * w;
-        all += e;
-        if *f >= lo && *f < hi {
-            inside += e;
-        }
-    }
-    (all > 0.0).then_some(inside / all)
+    WeightedEnergy::of(psd).share_in(lo, hi)
 }
 
 /// Share of the Wk-weighted mean square of `psd` at `f > f_hz`.
 pub fn weighted_share_above(psd: &ridelab_signal::Psd, f_hz: f64) -> Option<f64> {
-    let (mut above, mut all) = (0.0, 0.0);
-    for (f, g) in psd.frequency_hz.iter().zip(&psd.density) {
-        let w = Weighting::Wk.magnitude(*f);
-        let e = g * w * w;
-        all += e;
-        if *f > f_hz {
-            above += e;
-        }
-    }
-    (all > 0.0).then_some(above / all)
+    WeightedEnergy::of(psd).share_above(f_hz)
 }
 
 /// The block of a run of `asm` whose floor evaluated to `floor` and whose
@@ -342,20 +369,22 @@ pub fn seat_floor_report(
         .filter(|k| *k > 0.0 && point.payload_kg > 0.0)
         .map(|k| (k / point.payload_kg).sqrt() / (2.0 * std::f64::consts::PI));
     let isolation = f_n.map(|f| std::f64::consts::SQRT_2 * f);
-    let above = isolation.and_then(|f| weighted_share_above(&floor.psd, f));
+    let floor_energy = WeightedEnergy::of(&floor.psd);
+    let above = isolation.and_then(|f| floor_energy.share_above(f));
     let seat_aw = point.seat_response.as_ref().and_then(|r| responses.get(r)).and_then(|r| r.weighted_rms);
     let floor_aw = floor.weighted_rms;
     let seat_factor = match (seat_aw, floor_aw) {
         (Some(s), Some(f)) if f > 0.0 => Some(s / f),
         _ => None,
     };
-    let seat_psd = point.seat_response.as_ref().and_then(|r| responses.get(r)).map(|r| &r.psd);
+    let seat_energy =
+        point.seat_response.as_ref().and_then(|r| responses.get(r)).map(|r| WeightedEnergy::of(&r.psd));
     let weighted_energy_bands = ENERGY_BANDS_HZ
         .iter()
         .map(|&[lo, hi]| BandShare {
             band_hz: [Some(lo), hi.is_finite().then_some(hi)],
-            floor_share: weighted_share_in(&floor.psd, lo, hi),
-            seat_share: seat_psd.and_then(|p| weighted_share_in(p, lo, hi)),
+            floor_share: floor_energy.share_in(lo, hi),
+            seat_share: seat_energy.as_ref().and_then(|e| e.share_in(lo, hi)),
         })
         .collect();
     let mut report = SeatFloorReport {
