@@ -12,17 +12,31 @@ each ratio alike):
    shared host).
 2. Bilateral: the preset (`--mount hpi`, 30 s, the peers' terrain CSV)
    at ridelab's default against the compiled explicit peer
-   (benches/peers/c: DOPRI5 in C at rtol 1e-6, atol 1e-9): CPU time,
-   ridelab's whole process (an upper bound) against the peer's timed
-   region (`cpu_time_s`); and in the peers' scope (benches/peers/README.md),
-   ridelab's `solver.wall_time_s - timing.sink_s` against the peer's
-   `wall_time_s`.
+   (benches/peers/c: DOPRI5 in C at rtol 1e-6, atol 1e-9), in four scopes:
+   - "CPU scope": ridelab's whole process (start-up, reading the files,
+     equilibrium, set-up, integration, every sink and its set-up, the
+     report) against the peer's timed region (`cpu_time_s`: its
+     integration with sampling, from its equilibrium state), CPU time: an
+     upper bound of ridelab's side;
+   - "whole process on both sides": both processes' CPU time (`getrusage`
+     of the child: start-up, reading the CSV, equilibrium, integration;
+     ridelab also its sinks and report);
+   - "peers' scope" (benches/peers/README.md): ridelab's
+     `solver.wall_time_s - timing.sink_s` (equilibrium, set-up,
+     integration with sampling) against the peer's `wall_time_s`
+     (integration with sampling), wall time;
+   - "same scope": the peers' scope without ridelab's equilibrium
+     (`timing.setup_s + timing.integration_s`: from the equilibrium state
+     to the last sample, the integrator's set-up and phi-functions
+     included) against the peer's `wall_time_s`, the region the peer
+     times, wall time.
 3. Control (issue 33): the preset with semi-active control (`--mount hpi
    --control skyhook`, 60 s) at ridelab's default (its accuracy check in
    `auto`) against the passive run (`--mount hpi`) at the default,
    whole-process CPU time, and `solver.wall_time_s`.
 
     python3 benches/speed/liftoff.py [--rounds 9] [--bin target/release/ridelab] [--python PY]
+        [--parts liftoff,bilateral,control]
 
 Builds the C peer under benches/peers/out/ (git-ignored). Prints the
 medians and ranges of the per-round ratios.
@@ -80,7 +94,10 @@ def main():
     ap.add_argument("--bin", default=os.path.join(ROOT, "target", "release", "ridelab"))
     ap.add_argument("--python", default=sys.executable,
                     help="a Python with numpy, for benches/peers/gen_header.py (e.g. benches/peers/out/venv/bin/python)")
+    ap.add_argument("--parts", default="liftoff,bilateral,control",
+                    help="which of the three comparisons to run (comma-separated)")
     a = ap.parse_args()
+    parts = set(a.parts.split(","))
     vehicle, road, exe = build_peer(a.bin, a.python)
     lift = [a.bin, "simulate", "--mount", "tri", "--soil-contact", "unilateral", "--duration", "20", "--json"]
     dopri = lift + ["--integrator", "dopri5", "--rtol", "1e-4", "--atol", "1e-7", "--accuracy-check", "off"]
@@ -91,57 +108,91 @@ def main():
     controlled = [a.bin, "simulate", "--mount", "hpi", "--control", "skyhook", "--json"]
     passive = [a.bin, "simulate", "--mount", "hpi", "--json"]
     whole, single, peer_ratio, peer_scope, ctl_cpu, ctl_wall = [], [], [], [], [], []
+    peer_both, peer_same, abs_times = [], [], []
     ctl_info = None
     attempts = None
     for r in range(a.rounds):
-        pair = [("default", lift), ("dopri5", dopri)]
-        if r % 2:
-            pair.reverse()
-        got = {name: timed_json(cmd) for name, cmd in pair}
-        (w_def, j_def), (w_dp, j_dp) = got["default"], got["dopri5"]
-        whole.append(w_def / w_dp)
-        single.append(j_def["solver"]["wall_time_s"] / j_dp["solver"]["wall_time_s"])
-        attempts = j_def["solver"]["accuracy"].get("attempts", [])
-        runs = [("ridelab", bilateral), ("peer", peer)]
-        if r % 2:
-            runs.reverse()
-        t, scope = {}, {}
-        for name, cmd in runs:
-            cpu, j = timed_json(cmd)
-            # The peers' scope (benches/peers/README.md): ridelab's run
-            # without its sink against the peer's integration, wall time.
-            s = j["solver"] if name == "ridelab" else j
-            scope[name] = s["wall_time_s"] - s["timing"]["sink_s"] if name == "ridelab" else s["wall_time_s"]
-            # ridelab: the whole process (start-up, equilibrium, files and
-            # the ISO 2631-1 evaluation included: an upper bound); the peer:
-            # its timed region's CPU time.
-            t[name] = cpu if name == "ridelab" else j["cpu_time_s"]
-        peer_ratio.append(t["peer"] / t["ridelab"])
-        peer_scope.append(scope["peer"] / scope["ridelab"])
-        pair = [("controlled", controlled), ("passive", passive)]
-        if r % 2:
-            pair.reverse()
-        got = {name: timed_json(cmd) for name, cmd in pair}
-        (c_ctl, j_ctl), (c_pas, j_pas) = got["controlled"], got["passive"]
-        ctl_cpu.append(c_ctl / c_pas)
-        ctl_wall.append(j_ctl["solver"]["wall_time_s"] / j_pas["solver"]["wall_time_s"])
-        s = j_ctl["solver"]
-        ctl_info = (s["steps"], j_pas["solver"]["steps"], s.get("valve_switches", 0),
-                    s["accuracy"]["checked"], len(s["accuracy"].get("attempts", [])) or 1)
+        if "liftoff" in parts:
+            liftoff_round(r, lift, dopri, whole, single)
+            attempts = LAST_ATTEMPTS[0]
+        if "bilateral" in parts:
+            bilateral_round(r, bilateral, peer, peer_ratio, peer_scope, peer_both, peer_same, abs_times)
+        if "control" in parts:
+            ctl_info = control_round(r, controlled, passive, ctl_cpu, ctl_wall)
 
     def show(label, xs):
-        print(f"{label}: median {statistics.median(xs):.2f} (range {min(xs):.2f}-{max(xs):.2f}, {len(xs)} rounds)")
+        if xs:
+            print(f"{label}: median {statistics.median(xs):.2f} (range {min(xs):.2f}-{max(xs):.2f}, {len(xs)} rounds)")
 
-    print("lift-off tri 20 s, attempts of the default:",
-          ", ".join(f"rtol {t['rtol']:.0e} est {t.get('estimated_error', float('nan')):.1e} ({t['steps']} steps)"
-                    for t in attempts) or "one run")
+    if "liftoff" in parts:
+        print("lift-off tri 20 s, attempts of the default:",
+              ", ".join(f"rtol {t['rtol']:.0e} est {t.get('estimated_error', float('nan')):.1e} ({t['steps']} steps)"
+                        for t in attempts) or "one run")
     show("lift-off: default (check and tightening included) / DOPRI5 rtol 1e-4, whole process", whole)
     show("lift-off: default's last run alone / DOPRI5 rtol 1e-4 (solver.wall_time_s)", single)
-    show("bilateral hpi 30 s: C peer DOPRI5 / ridelab default (speed-up), CPU, ridelab whole process", peer_ratio)
+    show("bilateral hpi 30 s: C peer DOPRI5 / ridelab default (speed-up), CPU scope (ridelab whole process, "
+         "the peer's timed region)", peer_ratio)
+    show("bilateral hpi 30 s: the same, whole process on both sides, CPU", peer_both)
     show("bilateral hpi 30 s: the same, wall, the peers' scope (ridelab without its sink)", peer_scope)
-    print("control hpi 60 s: skyhook {} steps against passive {}, {} valve switches, checked {}, {} run(s)".format(*ctl_info))
+    show("bilateral hpi 30 s: the same, wall, same scope (both from the equilibrium state to the last sample)",
+         peer_same)
+    if abs_times:
+        names = ["ridelab whole-process CPU", "C whole-process CPU", "C timed-region CPU",
+                 "ridelab peers' scope (wall)", "ridelab same scope (wall)", "C timed region (wall)"]
+        print("bilateral medians, ms: " + ", ".join(
+            f"{n} {1e3 * statistics.median(x[i] for x in abs_times):.1f}" for i, n in enumerate(names)))
+    if ctl_info:
+        print("control hpi 60 s: skyhook {} steps against passive {}, {} valve switches, checked {}, {} run(s)".format(
+            *ctl_info))
     show("control hpi 60 s: skyhook / passive, both at the default, whole process CPU", ctl_cpu)
     show("control hpi 60 s: the same, solver.wall_time_s", ctl_wall)
+
+
+LAST_ATTEMPTS = [None]
+
+
+def liftoff_round(r, lift, dopri, whole, single):
+    """One round of the lift-off comparison."""
+    pair = [("default", lift), ("dopri5", dopri)]
+    if r % 2:
+        pair.reverse()
+    got = {name: timed_json(cmd) for name, cmd in pair}
+    (w_def, j_def), (w_dp, j_dp) = got["default"], got["dopri5"]
+    whole.append(w_def / w_dp)
+    single.append(j_def["solver"]["wall_time_s"] / j_dp["solver"]["wall_time_s"])
+    LAST_ATTEMPTS[0] = j_def["solver"]["accuracy"].get("attempts", [])
+
+
+def bilateral_round(r, bilateral, peer, peer_ratio, peer_scope, peer_both, peer_same, abs_times):
+    """One round of the bilateral comparison, in the four scopes of the module docs."""
+    runs = [("ridelab", bilateral), ("peer", peer)]
+    if r % 2:
+        runs.reverse()
+    got = {name: timed_json(cmd) for name, cmd in runs}
+    (r_cpu, rj), (p_cpu, pj) = got["ridelab"], got["peer"]
+    s = rj["solver"]
+    tm = s["timing"]
+    scope = s["wall_time_s"] - tm["sink_s"]
+    same = tm["setup_s"] + tm["integration_s"]
+    peer_ratio.append(pj["cpu_time_s"] / r_cpu)
+    peer_both.append(p_cpu / r_cpu)
+    peer_scope.append(pj["wall_time_s"] / scope)
+    peer_same.append(pj["wall_time_s"] / same)
+    abs_times.append((r_cpu, p_cpu, pj["cpu_time_s"], scope, same, pj["wall_time_s"]))
+
+
+def control_round(r, controlled, passive, ctl_cpu, ctl_wall):
+    """One round of the control comparison; returns its counters."""
+    pair = [("controlled", controlled), ("passive", passive)]
+    if r % 2:
+        pair.reverse()
+    got = {name: timed_json(cmd) for name, cmd in pair}
+    (c_ctl, j_ctl), (c_pas, j_pas) = got["controlled"], got["passive"]
+    ctl_cpu.append(c_ctl / c_pas)
+    ctl_wall.append(j_ctl["solver"]["wall_time_s"] / j_pas["solver"]["wall_time_s"])
+    s = j_ctl["solver"]
+    return (s["steps"], j_pas["solver"]["steps"], s.get("valve_switches", 0),
+            s["accuracy"]["checked"], len(s["accuracy"].get("attempts", [])) or 1)
 
 
 if __name__ == "__main__":

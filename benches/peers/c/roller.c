@@ -7,7 +7,9 @@
  *          [--sample-rate 512] [--rtol 1e-6] [--atol 1e-9] [--fixed-step H]
  *          [--repeat N] [--out samples.csv] [--rhs-bench N_EVALS]
  *
- * Prints one JSON line (timing, counters); writes the response
+ * Prints one JSON line (timing, counters): `wall_time_s` and `cpu_time_s`
+ * are the integration with its sampling from the equilibrium state (best
+ * of --repeat), the equilibrium timed apart (`equilibrium_*_time_s`); writes the response
  * accelerations at t_k = k/fs (m/s^2, rad/s^2) to --out. */
 #include <math.h>
 #include <stdio.h>
@@ -365,7 +367,9 @@ int main(int argc, char **argv) {
     return 2;
   }
   double y0[NS], y[NS];
+  double eq_t0 = now(), eq_c0 = cpu_now();
   int iters = equilibrium(&m, y0);
+  double eq_wall = now() - eq_t0, eq_cpu = cpu_now() - eq_c0;
   if (iters < 0) {
     fprintf(stderr, "equilibrium did not converge\n");
     return 1;
@@ -420,8 +424,10 @@ int main(int argc, char **argv) {
   }
   printf("{\"peer\": \"c\", \"method\": \"%s\", \"rtol\": %g, \"atol\": %g, \"duration_s\": %g, "
          "\"steps\": %llu, \"rejected\": %llu, \"rhs_evaluations\": %llu, \"wall_time_s\": %.6f, \"cpu_time_s\": %.6f, "
-         "\"repeats\": %d, \"equilibrium_iterations\": %d, \"z_s_eq\": %.17g}\n",
+         "\"repeats\": %d, \"equilibrium_iterations\": %d, \"equilibrium_wall_time_s\": %.6f, "
+         "\"equilibrium_cpu_time_s\": %.6f, \"z_s_eq\": %.17g}\n",
          hfix > 0 ? "DOPRI5-fixed" : "DOPRI5", rtol, atol, T, (unsigned long long)st.steps,
-         (unsigned long long)st.rejected, (unsigned long long)st.rhs_evaluations, best, best_cpu, repeat, iters, y0[0]);
+         (unsigned long long)st.rejected, (unsigned long long)st.rhs_evaluations, best, best_cpu, repeat, iters, eq_wall,
+         eq_cpu, y0[0]);
   return 0;
 }

@@ -79,11 +79,6 @@ pub struct ExactWeightingStream {
     /// The sampled response and the FFT plans: shared by every stream of
     /// the same weighting and sample rate ([`Realisation::of`]).
     realisation: Arc<Realisation>,
-    buf: Vec<f64>,
-    spec: Vec<Complex64>,
-    out_buf: Vec<f64>,
-    scratch_f: Vec<Complex64>,
-    scratch_i: Vec<Complex64>,
     /// The `tail` input samples before the current block (zeros before the record).
     history: Vec<f64>,
     /// Input samples of the current block.
@@ -140,19 +135,7 @@ impl ExactWeightingStream {
     fn from_realisation(r: Arc<Realisation>) -> Self {
         let (tail, m) = (r.tail, r.m);
         let block = m - tail;
-        Self {
-            tail,
-            m,
-            block,
-            buf: r.fwd.make_input_vec(),
-            spec: r.fwd.make_output_vec(),
-            out_buf: r.inv.make_output_vec(),
-            scratch_f: r.fwd.make_scratch_vec(),
-            scratch_i: r.inv.make_scratch_vec(),
-            realisation: r,
-            history: vec![0.0; tail],
-            current: Vec::with_capacity(block),
-        }
+        Self { tail, m, block, realisation: r, history: vec![0.0; tail], current: Vec::with_capacity(block) }
     }
 
     /// Adds one input sample; when a block is full its outputs are appended to `out`.
@@ -177,21 +160,31 @@ impl ExactWeightingStream {
         let count = self.current.len();
         let fft_err =
             |e: realfft::FftError| ComfortError::BadOption { option: "samples", reason: format!("FFT: {e}") };
-        self.buf.iter_mut().for_each(|v| *v = 0.0);
-        self.buf[..tail].copy_from_slice(&self.history);
-        self.buf[tail..tail + count].copy_from_slice(&self.current);
         let r = &*self.realisation;
-        r.fwd.process_with_scratch(&mut self.buf, &mut self.spec, &mut self.scratch_f).map_err(fft_err)?;
-        for (c, k) in self.spec.iter_mut().zip(&r.kernel) {
-            *c *= *k;
-        }
-        self.spec[0].im = 0.0;
-        self.spec[m / 2].im = 0.0;
-        r.inv
-            .process_with_scratch(&mut self.spec, &mut self.out_buf, &mut self.scratch_i)
-            .map_err(fft_err)?;
-        let scale = 1.0 / m as f64;
-        out.extend(self.out_buf[tail..tail + count].iter().map(|v| v * scale));
+        FLUSH_BUFFERS.with(|cell| {
+            let mut all = cell.borrow_mut();
+            let i = match all.iter().position(|(len, _)| *len == m) {
+                Some(i) => i,
+                None => {
+                    all.push((m, FlushBuffers::new(r)));
+                    all.len() - 1
+                }
+            };
+            let b = &mut all[i].1;
+            b.buf.iter_mut().for_each(|v| *v = 0.0);
+            b.buf[..tail].copy_from_slice(&self.history);
+            b.buf[tail..tail + count].copy_from_slice(&self.current);
+            r.fwd.process_with_scratch(&mut b.buf, &mut b.spec, &mut b.scratch_f).map_err(fft_err)?;
+            for (c, k) in b.spec.iter_mut().zip(&r.kernel) {
+                *c *= *k;
+            }
+            b.spec[0].im = 0.0;
+            b.spec[m / 2].im = 0.0;
+            r.inv.process_with_scratch(&mut b.spec, &mut b.out_buf, &mut b.scratch_i).map_err(fft_err)?;
+            let scale = 1.0 / m as f64;
+            out.extend(b.out_buf[tail..tail + count].iter().map(|v| v * scale));
+            Ok::<_, ComfortError>(())
+        })?;
         // New history: the last `tail` samples of history ++ current (block >= tail).
         if count >= tail {
             self.history.copy_from_slice(&self.current[count - tail..]);
@@ -202,6 +195,35 @@ impl ExactWeightingStream {
         self.current.clear();
         Ok(())
     }
+}
+
+/// The work arrays of a block's transforms at one FFT length: every
+/// field is written before it is read in a flush, so the streams of a
+/// thread share them (per length, [`FLUSH_BUFFERS`]) instead of each
+/// holding its own (about 2 MB for Wf at 512 Hz).
+struct FlushBuffers {
+    buf: Vec<f64>,
+    spec: Vec<Complex64>,
+    out_buf: Vec<f64>,
+    scratch_f: Vec<Complex64>,
+    scratch_i: Vec<Complex64>,
+}
+
+impl FlushBuffers {
+    fn new(r: &Realisation) -> Self {
+        Self {
+            buf: r.fwd.make_input_vec(),
+            spec: r.fwd.make_output_vec(),
+            out_buf: r.inv.make_output_vec(),
+            scratch_f: r.fwd.make_scratch_vec(),
+            scratch_i: r.inv.make_scratch_vec(),
+        }
+    }
+}
+
+thread_local! {
+    /// This thread's [`FlushBuffers`], by FFT length.
+    static FLUSH_BUFFERS: std::cell::RefCell<Vec<(usize, FlushBuffers)>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
 /// What a stream of one weighting at one sample rate needs besides its

@@ -228,14 +228,22 @@ impl Profile {
     /// Reads a profile CSV from any reader; `path` names it in errors.
     pub fn read_csv<R: Read>(reader: R, path: &Path) -> Result<Self, TerrainError> {
         let err = |reason: String| TerrainError::Csv { path: path.to_path_buf(), reason };
-        let mut rdr = csv::ReaderBuilder::new()
-            .has_headers(true)
-            .flexible(true)
-            .trim(csv::Trim::All)
-            .from_reader(LineBreaks { inner: reader, read: 0, breaks: Vec::new(), newlines: 0 });
-        let header = rdr.headers().map_err(|e| err(format!("cannot read header: {e}")))?.clone();
+        let mut rdr = csv::ReaderBuilder::new().has_headers(true).flexible(true).from_reader(LineBreaks {
+            inner: reader,
+            read: 0,
+            breaks: Vec::new(),
+            newlines: 0,
+        });
+        // Every cell is trimmed (`str::trim`, what the csv crate's `Trim::All`
+        // does, without its two allocations per record).
+        let header: Vec<String> = rdr
+            .headers()
+            .map_err(|e| err(format!("cannot read header: {e}")))?
+            .iter()
+            .map(|h| h.trim().to_string())
+            .collect();
         let expected = ["x_m", "left_m", "right_m"];
-        if header.iter().all(str::is_empty) {
+        if header.iter().all(String::is_empty) {
             return Err(err(
                 "file is empty: expected the header `x_m,left_m,right_m` and at least 2 data rows".into(),
             ));
@@ -243,7 +251,7 @@ impl Profile {
         if header.len() != 3 || header.iter().zip(expected).any(|(h, e)| h != e) {
             return Err(err(format!(
                 "header must be `x_m,left_m,right_m` (distance and elevations in metres), found `{}`",
-                header.iter().collect::<Vec<_>>().join(",").escape_debug()
+                header.join(",").escape_debug()
             )));
         }
         let (mut x, mut l, mut r) = (Vec::new(), Vec::new(), Vec::new());
@@ -259,7 +267,7 @@ impl Profile {
                 return Err(err(format!("line {line}: expected 3 columns, found {}", rec.len())));
             }
             let mut vals = [0.0; 3];
-            for (j, cell) in rec.iter().enumerate() {
+            for (j, cell) in rec.iter().map(str::trim).enumerate() {
                 let v: f64 = cell.parse().map_err(|_| {
                     err(format!(
                         "line {line}, column `{}`: `{}` is not a number",
