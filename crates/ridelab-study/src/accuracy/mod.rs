@@ -57,6 +57,7 @@
 //! to 4e-5). A model that amplifies errors without switching contacts
 //! that often is not checked in `auto`: use `always` for final numbers.
 
+pub mod concurrent;
 pub mod escalation;
 
 use crate::response::{EvaluationSettings, ResponseReport};
@@ -522,6 +523,10 @@ pub struct CheckedRun<'a> {
     pub evaluation: &'a EvaluationSettings,
     /// Stops the companion (Ctrl-C).
     pub cancel: Option<Arc<AtomicBool>>,
+    /// Whether the check may make two of its runs at once, the second on
+    /// a second thread ([`concurrent`]; the same results either way): the
+    /// caller's decision ([`concurrent::allowed`]).
+    pub concurrent: bool,
 }
 
 /// Decides whether to check, runs the companion if so and compares its
@@ -545,7 +550,7 @@ pub fn check(
     end_stop_switches: u64,
     main: &BTreeMap<String, ResponseReport>,
 ) -> AccuracyEstimate {
-    check_with(mode, run, stats, end_stop_switches, main, true, None)
+    check_with(mode, run, stats, end_stop_switches, main, true, None, None)
 }
 
 /// Makes the check's tight run ([`check_with`]) for its caller, who may
@@ -563,7 +568,12 @@ pub type TightRun<'f> =
 /// companions only: the first attempt's twin and tight pair showed how the
 /// divergence goes with the tolerance). `tight_run`, if given, makes the
 /// tight run (not its twin) in the check's stead ([`TightRun`]); the
-/// estimate is the same.
+/// estimate is the same. `ahead`, if given, is the companion already made
+/// (beside the run, [`companion_beside`]); it is used where the check
+/// runs and dropped where it does not. Where `run.concurrent`, the
+/// companion and the twin, and the tight run and its twin, are made two at
+/// a time ([`concurrent`]).
+#[allow(clippy::too_many_arguments)]
 pub fn check_with(
     mode: AccuracyCheck,
     run: &CheckedRun<'_>,
@@ -572,6 +582,7 @@ pub fn check_with(
     main: &BTreeMap<String, ResponseReport>,
     twin: bool,
     tight_run: Option<TightRun<'_>>,
+    ahead: Option<concurrent::CheckRun>,
 ) -> AccuracyEstimate {
     let mut est = AccuracyEstimate::unchecked(
         stats.contact_switches,
@@ -607,7 +618,23 @@ pub fn check_with(
     // steps, the step companion's.
     let mut measured: Option<(f64, String)> = None;
     let config = RunConfig { integrator, ..run.config.clone() };
-    match companion_statistics(run, &config) {
+    let twin_config = |config: &RunConfig| RunConfig {
+        initial_velocity_perturbation: config.initial_velocity_perturbation + TWIN_PERTURBATION,
+        ..config.clone()
+    };
+    // The companion (unless made ahead) and the twin at the run's
+    // tolerance: independent runs, two at a time where allowed.
+    let (companion_run, twin_run) = match (ahead, twin) {
+        (Some(made), true) => (made, Some(companion_statistics(run, &twin_config(run.config)))),
+        (Some(made), false) => (made, None),
+        (None, true) => {
+            let (c, t) =
+                concurrent::beside(run, &twin_config(run.config), || companion_statistics(run, &config));
+            (c, Some(t))
+        }
+        (None, false) => (companion_statistics(run, &config), None),
+    };
+    match companion_run {
         Ok((reports, cstats)) => {
             est.companion_steps = Some(cstats.steps);
             if let Some((d, worst)) = statistics_difference(main, &reports) {
@@ -641,12 +668,6 @@ pub fn check_with(
         est.estimated_error = Some(*d);
         est.worst = Some(w.clone());
     }
-    // The twin at the run's tolerance.
-    let twin_config = |config: &RunConfig| RunConfig {
-        initial_velocity_perturbation: config.initial_velocity_perturbation + TWIN_PERTURBATION,
-        ..config.clone()
-    };
-    let twin_run = twin.then(|| companion_statistics(run, &twin_config(run.config)));
     match twin_run {
         None => {}
         Some(Ok((reports, _))) => {
@@ -664,11 +685,12 @@ pub fn check_with(
             est.tight_rtol = Some(t.rtol);
             est.tight_atol = Some(t.atol);
             let tight = RunConfig { integrator, ..run.config.clone() };
-            let first = match tight_run {
+            // The tight run here, its twin beside it where allowed.
+            let (first, second) = concurrent::beside(run, &twin_config(&tight), || match tight_run {
                 Some(f) => f(&tight),
                 None => companion_statistics(run, &tight),
-            };
-            let pair = first.and_then(|(a, _)| Ok((a, companion_statistics(run, &twin_config(&tight))?.0)));
+            });
+            let pair = first.and_then(|(a, _)| Ok((a, second?.0)));
             match pair {
                 Ok((a, b)) => {
                     if let Some((d, worst)) = statistics_difference(main, &a) {
@@ -689,6 +711,30 @@ pub fn check_with(
     est.verdict = Some(v);
     est.verdict_reason = Some(why);
     est
+}
+
+/// `here()` (the run to be checked) and, beside it where `run.concurrent`
+/// and `mode` is not `off`, that run's companion ([`companion_integrator`]
+/// of `run.config`), made ahead for [`check_with`] (its `ahead`): a
+/// tightened attempt of [`escalation::until_within_target`], whose check
+/// runs the companion whatever the run gives (its attempt before was
+/// checked). Where `auto` then finds no check needed, the companion is
+/// dropped and the estimate is the one without it. None where it was not made.
+pub fn companion_beside<T>(
+    mode: AccuracyCheck,
+    run: &CheckedRun<'_>,
+    here: impl FnOnce() -> T,
+) -> (T, Option<concurrent::CheckRun>) {
+    let companion =
+        companion_integrator(&run.config.integrator).filter(|_| run.concurrent && mode != AccuracyCheck::Off);
+    match companion {
+        Some((integrator, _)) => {
+            let config = RunConfig { integrator, ..run.config.clone() };
+            let (out, made) = concurrent::beside(run, &config, here);
+            (out, Some(made))
+        }
+        None => (here(), None),
+    }
 }
 
 /// The verdict and the measurements it follows from, in words, from the
@@ -901,6 +947,7 @@ mod tests {
             settle_s: 0.5,
             evaluation: &settings,
             cancel: None,
+            concurrent: false,
         };
         let mut sink = StreamingEvaluation::new(&asm, &v.responses, &config, 0.5, &settings, None).unwrap();
         let out = ridelab_model::simulate_into(&asm, Some(&profile), &config, &mut sink).unwrap();

@@ -172,6 +172,8 @@ pub fn run_vehicle(
                 settle_s: spec.settle_s,
                 evaluation: &spec.evaluation,
                 cancel: spec.cancel.clone(),
+                // Mounts (and studies' points) run in parallel already.
+                concurrent: false,
             };
             let accuracy = crate::accuracy::check_with(
                 spec.accuracy_check,
@@ -181,6 +183,7 @@ pub fn run_vehicle(
                 &one.responses,
                 k == 0,
                 tight_run,
+                None,
             );
             let steps = one.out.stats.steps;
             Ok::<_, CompareError>((one, accuracy, steps, reused))

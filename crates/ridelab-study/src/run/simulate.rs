@@ -63,15 +63,37 @@ pub fn run_on(
     let responses = &prepared.vehicle.responses;
     let escalate = extra.is_none() && accuracy::escalation::escalates(&base.integrator);
     let mut extra = extra;
+    // The check's runs two at a time where a second thread is free and a
+    // second terrain window fits (the same results either way).
+    let concurrent = accuracy::concurrent::allowed(&prepared.memory_estimate(), s.max_terrain_memory_mb);
     // The first attempt's check's tight run, kept whole: the second
     // attempt's run where the loop tightens (the same configuration).
     let mut kept: Option<OneRun> = None;
     let (one, accuracy) =
         accuracy::escalation::until_within_target(&base.integrator, escalate, |integrator, k| {
             let config = ridelab_model::RunConfig { integrator: *integrator, ..base.clone() };
-            let (one, reused) = match kept.take() {
-                Some(run) if run.config == config => (run, true),
-                _ => (one_run(prepared, terrain, config, &settings, extra.take())?, false),
+            let checked = CheckedRun {
+                asm: &prepared.assembly,
+                responses,
+                profile: terrain,
+                config: &config,
+                settle_s: s.settle_s,
+                evaluation: &settings,
+                cancel: None,
+                concurrent,
+            };
+            let (one, reused, ahead) = match kept.take() {
+                Some(run) if run.config == config => (run, true, None),
+                _ => {
+                    let mut make = || one_run(prepared, terrain, config.clone(), &settings, extra.take());
+                    // A tightened attempt's companion beside it.
+                    let (one, ahead) = if k > 0 {
+                        accuracy::companion_beside(s.accuracy_check, &checked, make)
+                    } else {
+                        (make(), None)
+                    };
+                    (one?, false, ahead)
+                }
             };
             let mut keep = |c: &ridelab_model::RunConfig| {
                 let run =
@@ -82,15 +104,6 @@ pub fn run_on(
             };
             // Only a run that may be tightened keeps its tight run.
             let tight_run: Option<accuracy::TightRun<'_>> = (escalate && k == 0).then_some(&mut keep);
-            let checked = CheckedRun {
-                asm: &prepared.assembly,
-                responses,
-                profile: terrain,
-                config: &one.config,
-                settle_s: s.settle_s,
-                evaluation: &settings,
-                cancel: None,
-            };
             let a = accuracy::check_with(
                 s.accuracy_check,
                 &checked,
@@ -99,6 +112,7 @@ pub fn run_on(
                 &one.responses,
                 k == 0,
                 tight_run,
+                ahead,
             );
             let steps = one.out.stats.steps;
             Ok::<_, SimulateError>((one, a, steps, reused))
@@ -359,6 +373,7 @@ mod tests {
             settle_s: p.scenario.settle_s,
             evaluation: &settings,
             cancel: None,
+            concurrent: false,
         };
         let mut kept = None;
         let mut keep = |c: &ridelab_model::RunConfig| {
@@ -376,6 +391,7 @@ mod tests {
                 &first.responses,
                 true,
                 tight,
+                None,
             )
         };
         let with = check(Some(&mut keep));
@@ -391,5 +407,100 @@ mod tests {
         let fresh = one_run(&p, terrain, kept.config.clone(), &settings, None).unwrap();
         assert_eq!(results(&kept), results(&fresh));
         assert!(kept.out.stats.steps > first.out.stats.steps, "a tighter run takes more steps");
+    }
+
+    /// The check of the chaotic `drum_frame` run (companion, step
+    /// companion, twin, tight pair with the kept tight run) made two runs
+    /// at a time, the second on a second thread, is the check made one run
+    /// after the other: the same estimate and verdict, the same kept run.
+    #[test]
+    fn the_check_two_runs_at_a_time_is_the_check_one_after_the_other_bit_for_bit() {
+        let p = drum_frame();
+        let terrain = p.profile(0, 1.0).unwrap();
+        let terrain = terrain.as_ref();
+        let settings = EvaluationSettings::default();
+        let first = one_run(&p, terrain, p.scenario.run_config(), &settings, None).unwrap();
+        let check = |concurrent: bool| {
+            let checked = CheckedRun {
+                asm: &p.assembly,
+                responses: &p.vehicle.responses,
+                profile: terrain,
+                config: &first.config,
+                settle_s: p.scenario.settle_s,
+                evaluation: &settings,
+                cancel: None,
+                concurrent,
+            };
+            let mut kept = None;
+            let mut keep = |c: &ridelab_model::RunConfig| {
+                let run = one_run(&p, terrain, c.clone(), &settings, None).map_err(|e| e.to_string())?;
+                let read = (run.responses.clone(), run.out.stats);
+                kept = Some(run);
+                Ok(read)
+            };
+            let e = accuracy::check_with(
+                AccuracyCheck::Always,
+                &checked,
+                &first.out.stats,
+                first.stop_switches,
+                &first.responses,
+                true,
+                Some(&mut keep),
+                None,
+            );
+            (estimate(e), results(&kept.expect("the tight run was kept")))
+        };
+        let (one_after_the_other, kept) = check(false);
+        assert!(one_after_the_other.contains("initial_state_sensitive"), "{one_after_the_other}");
+        assert!(one_after_the_other.contains("step_companion_difference"), "{one_after_the_other}");
+        assert_eq!(check(true), (one_after_the_other, kept));
+    }
+
+    /// A tightened attempt made with its companion beside it (a second
+    /// thread) is the same run, and its check with that companion the same
+    /// check, as the run made alone and checked after it.
+    #[test]
+    fn an_attempt_with_its_companion_beside_it_is_the_attempt_checked_after_it() {
+        let p = drum_frame();
+        let terrain = p.profile(0, 1.0).unwrap();
+        let terrain = terrain.as_ref();
+        let settings = EvaluationSettings::default();
+        let base = p.scenario.run_config();
+        let integrator = accuracy::escalation::tighter(&base.integrator).unwrap();
+        let config = ridelab_model::RunConfig { integrator, ..base };
+        let checked = |concurrent: bool| CheckedRun {
+            asm: &p.assembly,
+            responses: &p.vehicle.responses,
+            profile: terrain,
+            config: &config,
+            settle_s: p.scenario.settle_s,
+            evaluation: &settings,
+            cancel: None,
+            concurrent,
+        };
+        let check = |run: &OneRun, concurrent: bool, ahead| {
+            estimate(accuracy::check_with(
+                AccuracyCheck::Always,
+                &checked(concurrent),
+                &run.out.stats,
+                run.stop_switches,
+                &run.responses,
+                false,
+                None,
+                ahead,
+            ))
+        };
+        let alone = one_run(&p, terrain, config.clone(), &settings, None).unwrap();
+        let after = check(&alone, false, None);
+        let (beside, ahead) = accuracy::companion_beside(AccuracyCheck::Always, &checked(true), || {
+            one_run(&p, terrain, config.clone(), &settings, None).unwrap()
+        });
+        assert!(ahead.is_some(), "the companion was made beside the run");
+        assert_eq!(results(&beside), results(&alone));
+        assert_eq!(check(&beside, true, ahead), after);
+        // Not allowed, or the check off: nothing is made ahead.
+        let (_, none) = accuracy::companion_beside(AccuracyCheck::Always, &checked(false), || ());
+        let (_, off) = accuracy::companion_beside(AccuracyCheck::Off, &checked(true), || ());
+        assert!(none.is_none() && off.is_none());
     }
 }
