@@ -503,4 +503,32 @@ mod tests {
         let (_, off) = accuracy::companion_beside(AccuracyCheck::Off, &checked(true), || ());
         assert!(none.is_none() && off.is_none());
     }
+
+    /// `run_on` outside a rayon pool (the check's runs two at a time where
+    /// two cores are there) and on a pool's thread (one after the other,
+    /// as a study's point): the same report but for its wall times.
+    #[test]
+    fn simulate_gives_the_same_report_with_its_check_two_at_a_time_or_not() {
+        let p = drum_frame();
+        let report = |r: RunReport| {
+            let mut j = serde_json::to_value(&r).unwrap();
+            fn strip(v: &mut serde_json::Value) {
+                match v {
+                    serde_json::Value::Object(m) => {
+                        m.retain(|k, _| !k.contains("wall_time") && k != "timing");
+                        m.values_mut().for_each(strip);
+                    }
+                    serde_json::Value::Array(a) => a.iter_mut().for_each(strip),
+                    _ => {}
+                }
+            }
+            strip(&mut j);
+            j
+        };
+        let here = report(run(&p, None).unwrap());
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        let on_pool = report(pool.install(|| run(&p, None)).unwrap());
+        assert_eq!(here, on_pool);
+        assert_eq!(here["solver"]["accuracy"]["verdict"], "initial_state_sensitive", "{here}");
+    }
 }
