@@ -131,6 +131,20 @@ pub struct Load {
     pub row: Row,
     /// Law.
     pub eccentric: RotatingEccentric,
+    /// A gate set from outside the run (None: always on): the load's force
+    /// times the gate's value (1 on, 0 off; an FMU's `eccentric_on` input,
+    /// [`crate::control::ExternalCommand`]). The eccentric's phase runs on
+    /// from t = 0 whatever the gate: switched on again at t, the force is
+    /// `m_e e omega^2 sin(omega t + phase)` from there.
+    pub gate: Option<crate::control::ExternalCommand>,
+}
+
+impl Load {
+    /// The gate's value now (1 without a gate).
+    #[inline]
+    pub fn gate_value(&self) -> f64 {
+        self.gate.as_ref().map_or(1.0, |g| g.get())
+    }
 }
 
 /// What drives the model besides its state: the terrain, the travel speed,
@@ -272,6 +286,7 @@ impl Assembly {
                     name: l.name.clone(),
                     row: point_row(body_index[l.body.as_str()], l.x_m, l.y_m),
                     eccentric: *e,
+                    gate: None,
                 }
             })
             .collect();
@@ -515,7 +530,11 @@ impl Assembly {
         }
         if inp.loads_on {
             for l in &self.loads {
-                l.row.scatter(l.eccentric.force(t), acc);
+                let f = match &l.gate {
+                    None => l.eccentric.force(t),
+                    Some(g) => g.get() * l.eccentric.force(t),
+                };
+                l.row.scatter(f, acc);
             }
         }
         for (a, im) in acc.iter_mut().zip(&self.inv_mass) {

@@ -21,7 +21,7 @@ use crate::equilibrium::{static_equilibrium, Equilibrium};
 use crate::error::RunError;
 use crate::solver::exprk;
 use crate::solver::split::SplitAssembly;
-use crate::solver::{integrate, Integrator, OdeSystem, SolverStats};
+use crate::solver::{integrate_with_breaks, Integrator, OdeSystem, SolverStats};
 use ridelab_terrain::Terrain;
 
 mod stepper;
@@ -351,17 +351,82 @@ pub fn simulate_into(
     config: &RunConfig,
     sink: &mut dyn SampleSink,
 ) -> Result<RunSummary, RunError> {
-    run_into(asm, terrain, config, sink, SAMPLE_BATCH)
+    run_into(asm, terrain, config, sink, SAMPLE_BATCH, &mut NoRunBreaks)
+}
+
+/// Times at which a run's integrator must land exactly (a co-simulation
+/// master's communication points off the sample grid, and the points where
+/// an outside input changes: [`Stepper`]), in the model's terms: at a break
+/// the handler gets the model state `y = [q, q', e]` and its rate
+/// `f(t, y)`, and says whether an input changed there
+/// ([`crate::solver::Breaks`]).
+pub(crate) trait RunBreaks {
+    /// The next break, s (None: none pending).
+    fn next(&self) -> Option<f64>;
+    /// The run is at the break `t` (s) with state `y` and rate `dy`;
+    /// returns whether an input changed there.
+    fn reached(&mut self, t: f64, y: &[f64], dy: &[f64]) -> Result<bool, RunError>;
+}
+
+/// No breaks.
+struct NoRunBreaks;
+
+impl RunBreaks for NoRunBreaks {
+    fn next(&self) -> Option<f64> {
+        None
+    }
+    fn reached(&mut self, _t: f64, _y: &[f64], _dy: &[f64]) -> Result<bool, RunError> {
+        Ok(false)
+    }
+}
+
+/// A run's breaks for the integrator: its state turned into the model's
+/// (`split`: the exponential integrator's state) and the rate evaluated.
+struct ModelBreaks<'a, 'b> {
+    inner: &'a mut dyn RunBreaks,
+    asm: &'a Assembly,
+    inputs: Inputs<'b>,
+    split: Option<&'a SplitAssembly<'b>>,
+    y: Vec<f64>,
+    dy: Vec<f64>,
+}
+
+impl<'a, 'b> ModelBreaks<'a, 'b> {
+    fn new(
+        inner: &'a mut dyn RunBreaks,
+        asm: &'a Assembly,
+        inputs: Inputs<'b>,
+        split: Option<&'a SplitAssembly<'b>>,
+    ) -> Self {
+        let n = asm.n_state();
+        Self { inner, asm, inputs, split, y: vec![0.0; n], dy: vec![0.0; n] }
+    }
+}
+
+impl crate::solver::Breaks for ModelBreaks<'_, '_> {
+    fn next(&self) -> Option<f64> {
+        self.inner.next()
+    }
+    fn reached(&mut self, t: f64, state: &[f64]) -> Result<bool, RunError> {
+        match self.split {
+            Some(split) => split.model_state_into(t, state, &mut self.y),
+            None => self.y.copy_from_slice(state),
+        }
+        self.asm.rhs(t, &self.y, &mut self.dy, &self.inputs);
+        self.inner.reached(t, &self.y, &self.dy)
+    }
 }
 
 /// [`simulate_into`], handing the samples to `sink` in batches of `batch`
-/// (1: each sample as soon as it is integrated, what [`Stepper`] needs).
+/// (1: each sample as soon as it is integrated, what [`Stepper`] needs),
+/// landing on `breaks`.
 pub(crate) fn run_into(
     asm: &Assembly,
     terrain: Option<&Terrain>,
     config: &RunConfig,
     sink: &mut dyn SampleSink,
     batch: usize,
+    breaks: &mut dyn RunBreaks,
 ) -> Result<RunSummary, RunError> {
     check_config(config)?;
     if let (Some(p), Some((lo, hi))) = (terrain, asm.terrain_range_m(config.speed_m_per_s, config.duration_s))
@@ -421,17 +486,22 @@ pub(crate) fn run_into(
         Ok(())
     };
     let stats = match config.integrator {
-        Integrator::Dopri5(opts) => integrate(&sys, 0.0, &mut y, config.duration_s, dt, &opts, |t, ys| {
-            asm.rhs(t, ys, &mut dy, &inputs);
-            observe(t, ys, &dy)
-        }),
+        Integrator::Dopri5(opts) => {
+            let mut breaks = ModelBreaks::new(breaks, asm, inputs, None);
+            let observe = |t: f64, ys: &[f64]| {
+                asm.rhs(t, ys, &mut dy, &inputs);
+                observe(t, ys, &dy)
+            };
+            integrate_with_breaks(&sys, 0.0, &mut y, config.duration_s, dt, &opts, observe, &mut breaks)
+        }
         Integrator::Exponential(opts) => {
             let split = SplitAssembly::new(asm, &inputs, &y);
+            let mut breaks = ModelBreaks::new(breaks, asm, inputs, Some(&split));
             let ns = split.model_state_len();
             let mut z = split.initial_state(0.0, &y);
             let mut ys = vec![0.0; ns];
             let mut t_last = 0.0;
-            let r = exprk::integrate(&split, 0.0, &mut z, config.duration_s, dt, &opts, |t, zs, dzs| {
+            let r = exprk::integrate_with_breaks(&split, 0.0, &mut z, config.duration_s, dt, &opts, |t, zs, dzs| {
                 t_last = t;
                 split.model_state_into(t, zs, &mut ys);
                 match dzs {
@@ -439,7 +509,7 @@ pub(crate) fn run_into(
                     None => asm.rhs(t, &ys, &mut dy, &inputs),
                 }
                 observe(t, &ys, &dy)
-            });
+            }, &mut breaks);
             let t_end = if r.is_ok() { config.duration_s } else { t_last };
             split.model_state_into(t_end, &z, &mut y);
             r

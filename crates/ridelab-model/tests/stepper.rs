@@ -1,7 +1,8 @@
 //! `run::Stepper`, a run advanced in communication steps: on the quarter
 //! car of `test_support`, the samples at the communication points of a
 //! run stepped in steps of any size (on the sample grid) are the samples
-//! of one `simulate_into` run, bit for bit, with either integrator; an
+//! of one `simulate_into` run, bit for bit, with either integrator
+//! (points off the grid: `stepper_off_grid.rs`); an
 //! outside valve command ([`ExternalCommand`]) held at a value is the
 //! passive damper of that value.
 
@@ -80,11 +81,11 @@ fn stepping_in_communication_steps_of_any_size_gives_the_samples_of_one_run() {
 }
 
 #[test]
-fn a_communication_point_off_the_grid_before_the_run_or_after_its_end_is_refused() {
+fn a_communication_point_before_the_run_or_after_its_end_is_refused() {
     let config = RunConfig { duration_s: 1.0, speed_m_per_s: 2.0, ..Default::default() };
     let mut st = Stepper::start(quarter_car(), Some(sines(30.0, 0.01, 0.01)), config).unwrap();
-    let msg = st.advance_to(0.3 / 512.0).unwrap_err().to_string();
-    assert!(msg.contains("not on the run's sample grid"), "{msg}");
+    // Off the grid is a point like any other (tests/stepper_off_grid.rs).
+    assert_eq!(st.advance_to(0.3 / 512.0).unwrap().t_s, 0.3 / 512.0);
     st.advance_to(0.5).unwrap();
     let msg = st.advance_to(0.25).unwrap_err().to_string();
     assert!(msg.contains("before the run's time 0.5 s"), "{msg}");

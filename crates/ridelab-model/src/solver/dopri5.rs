@@ -9,7 +9,7 @@
 // The stage kernels index several arrays in lock-step, as the tableau reads.
 #![allow(clippy::needless_range_loop)]
 
-use super::{OdeSystem, SolverStats};
+use super::{Breaks, NoBreaks, OdeSystem, SolverStats, BREAK_TOLERANCE};
 use crate::error::RunError;
 
 /// Fixed or adaptive stepping.
@@ -101,7 +101,31 @@ pub fn integrate<S: OdeSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
     t_end: f64,
     dt_sample: f64,
     opts: &Dopri5Options,
+    observe: F,
+) -> Result<SolverStats, RunError> {
+    integrate_with_breaks(sys, t0, y0, t_end, dt_sample, opts, observe, &mut NoBreaks)
+}
+
+/// [`integrate`], landing exactly on each of `breaks` ([`Breaks`]): a step
+/// that would cross the next break is clipped to end on it (or, where the
+/// break was asked for while the integrator was held at a sample inside an
+/// accepted step, that step is retaken to end on it); at the break
+/// [`Breaks::reached`] gets the state there, and where it returns true
+/// the first stage `f(t, y)` is evaluated again. After a clipped step the
+/// step size goes back to the controller's proposal from before the
+/// clip (unless the clipped step's own estimate asks for a smaller one);
+/// at a fixed step, to the fixed step. With no breaks the run is
+/// [`integrate`]'s, bit for bit.
+#[allow(clippy::too_many_arguments)]
+pub fn integrate_with_breaks<S: OdeSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
+    sys: &S,
+    t0: f64,
+    y0: &mut [f64],
+    t_end: f64,
+    dt_sample: f64,
+    opts: &Dopri5Options,
     mut observe: F,
+    breaks: &mut dyn Breaks,
 ) -> Result<SolverStats, RunError> {
     let n = sys.state_len();
     assert_eq!(y0.len(), n, "state length");
@@ -145,15 +169,35 @@ pub fn integrate<S: OdeSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
         }
     };
     h = h.min(opts.max_step_s);
+    let h_fixed = h;
     let mut facold: f64 = 1e-4;
     let mut reject = false;
-    while t < t_end {
+    let tol_break = BREAK_TOLERANCE * dt_sample;
+    // The step proposed before a step was clipped to a break.
+    let mut h_resume: Option<f64> = None;
+    loop {
+        // Breaks at the current time (several: one may ask for another).
+        while let Some(b) = breaks.next().filter(|&b| b <= t + tol_break) {
+            if breaks.reached(b, y)? {
+                sig = sys.rhs_with_contacts(t, y, &mut ws.k1);
+                stats.rhs_evaluations += 1;
+            }
+        }
+        if !(t < t_end) {
+            break;
+        }
         if stats.steps >= opts.max_steps {
             return Err(RunError::StepLimit { max_steps: opts.max_steps, t_s: t });
         }
         let last = t + h >= t_end - 1e-12 * t_end.abs().max(1.0);
         if last {
             h = t_end - t;
+        }
+        // A break inside the step: the step ends on it.
+        let clip = breaks.next().filter(|&b| b < t + h - tol_break);
+        if let Some(b) = clip {
+            h_resume.get_or_insert(h);
+            h = b - t;
         }
         if h < 1e-14 * t.abs().max(1.0) {
             return Err(RunError::StepUnderflow { t_s: t, h_s: h, state: sys.state_name(ws.worst) });
@@ -172,7 +216,12 @@ pub fn integrate<S: OdeSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
         if err <= 1.0 {
             // Accept: dense output, samples, then advance.
             ws.dense_coefficients(y, h);
-            let t_new = if last { t_end } else { t + h };
+            let t_new = match clip {
+                Some(b) => b,
+                None if last => t_end,
+                None => t + h,
+            };
+            let mut retake = false;
             loop {
                 let ts = sample_at(k_sample);
                 if !(ts <= t_new + 1e-9 * dt_sample && last_sample_ok(ts)) {
@@ -182,6 +231,17 @@ pub fn integrate<S: OdeSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
                 ws.interpolate(theta);
                 observe(ts, &ws.yi)?;
                 k_sample += 1;
+                // A break asked for while held at this sample, inside the step.
+                if breaks.next().is_some_and(|b| b < t_new - tol_break) {
+                    retake = true;
+                    break;
+                }
+            }
+            if retake {
+                // Retaken from its start to end on the break (clipped at the
+                // loop's head; the samples observed so far stand).
+                stats.rejected += 1;
+                continue;
             }
             y.copy_from_slice(&ws.ynew);
             std::mem::swap(&mut ws.k1, &mut ws.k7);
@@ -201,7 +261,18 @@ pub fn integrate<S: OdeSystem, F: FnMut(f64, &[f64]) -> Result<(), RunError>>(
                     hnew = hnew.min(h);
                 }
                 reject = false;
+                if clip.is_some() && hnew >= h {
+                    // The clipped step's estimate asks for no smaller step:
+                    // back to the proposal from before the clip.
+                    hnew = hnew.max(h_resume.unwrap_or(hnew));
+                }
                 h = hnew;
+            }
+            if clip.is_some() {
+                h_resume = None;
+                if fixed {
+                    h = h_fixed;
+                }
             }
         } else {
             stats.rejected += 1;

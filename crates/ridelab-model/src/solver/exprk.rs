@@ -76,7 +76,7 @@
 
 use super::dense::Dense;
 use super::phi::PhiPair;
-use super::{SolverStats, Tolerance, DEFAULT_TOLERANCE};
+use super::{Breaks, NoBreaks, SolverStats, Tolerance, BREAK_TOLERANCE, DEFAULT_TOLERANCE};
 use crate::error::RunError;
 use faer::Mat;
 
@@ -139,6 +139,14 @@ pub trait SemilinearSystem {
     /// A readable name for state `i` (for error messages).
     fn state_name(&self, i: usize) -> String {
         format!("z[{i}]")
+    }
+    /// An outside input changed at time `t` (a break where
+    /// [`Breaks::reached`] returned true): the system sets the parts of
+    /// the state `z` that the input determines (the exact load rotation
+    /// states scaled by a load's gate: [`super::split`]); the integrator
+    /// then evaluates `N` there again. Default: nothing.
+    fn inputs_changed(&self, t: f64, z: &mut [f64]) {
+        let _ = (t, z);
     }
     /// The forcing's second difference at the fixed state `z`,
     /// `D = N_b(t, z) - 2 N_b(t + h/2, z) + N_b(t + h, z)`, into `out`
@@ -877,6 +885,109 @@ struct Drive<'a, F> {
     contacts: u64,
     clock: SampleClock,
     observe: F,
+    /// Where the integration must land exactly ([`Breaks`]).
+    breaks: &'a mut dyn Breaks,
+    /// The refinement levels of a piece cut at a break (those of a whole
+    /// step: `refine_levels` and the error levels).
+    piece_levels: (usize, usize),
+    /// The weights of the pieces' lengths last used.
+    pieces: PieceCache,
+}
+
+impl<F> Drive<'_, F> {
+    /// Within this of the integrator's time, a break is reached there, s.
+    fn break_tolerance(&self) -> f64 {
+        BREAK_TOLERANCE * self.clock.dt
+    }
+}
+
+/// The weights of steps cut at breaks (off the step grid), by the piece's
+/// length: a master's constant communication step off the grid cuts the
+/// same few lengths over and over, and each new one costs the
+/// phi-functions of its linear parts ([`super::phi`]).
+struct PieceCache {
+    /// (length's bits, its weights), the newest last.
+    entries: Vec<(u64, Levels)>,
+}
+
+/// Piece lengths whose weights are kept.
+const PIECE_CACHE: usize = 16;
+
+impl PieceCache {
+    /// The weights for a piece of `len` s (the kept ones, or new ones
+    /// whose branches are computed at their first visit).
+    fn take<S: SemilinearSystem>(&mut self, sys: &S, len: f64, levels: usize, opts: &ExpRkOptions) -> Levels {
+        match self.entries.iter().position(|e| e.0 == len.to_bits()) {
+            Some(i) => self.entries.remove(i).1,
+            None => Levels::new(sys, len, levels, 1, opts),
+        }
+    }
+
+    /// Keeps the weights of a piece of `len` s.
+    fn put(&mut self, len: f64, levels: Levels) {
+        if self.entries.len() >= PIECE_CACHE {
+            self.entries.remove(0);
+        }
+        self.entries.push((len.to_bits(), levels));
+    }
+}
+
+/// Reaches the breaks at the integrator's time ([`Breaks::reached`]);
+/// where an input changed there, the system sets the states it determines
+/// and `N` is evaluated again (a restart from that state).
+fn reach_breaks<S: SemilinearSystem, F>(
+    sys: &S,
+    cur: &mut Current,
+    drive: &mut Drive<F>,
+) -> Result<(), RunError> {
+    let tol = drive.break_tolerance();
+    while let Some(b) = drive.breaks.next().filter(|&b| b <= cur.t + tol) {
+        if drive.breaks.reached(b, cur.z)? {
+            sys.inputs_changed(cur.t, cur.z);
+            cur.sig = sys.nonlinear(cur.branch, cur.t, cur.z, &mut cur.n1);
+            drive.stats.rhs_evaluations += 1;
+        }
+    }
+    Ok(())
+}
+
+/// Advances `cur` to `t_end` (the end of a step of the grid that a break
+/// falls inside) in pieces cut at every sample time and every break on the
+/// way, each piece a step of its own length (weights from [`PieceCache`]),
+/// refined as a whole step is; a sample at a piece's end is its end point.
+fn pieces<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> Result<(), RunError>>(
+    sys: &S,
+    cur: &mut Current,
+    t_end: f64,
+    drive: &mut Drive<F>,
+) -> Result<(), RunError> {
+    let saved = (drive.finest, drive.finest_error, drive.preferred);
+    let tol_sample = 1e-6 * drive.clock.dt;
+    loop {
+        reach_breaks(sys, cur, drive)?;
+        if cur.t >= t_end - drive.break_tolerance() {
+            break;
+        }
+        let mut cut = t_end;
+        if let Some(tk) = drive.clock.next_time().filter(|&tk| tk < cut - tol_sample) {
+            cut = tk;
+        }
+        let tol = drive.break_tolerance();
+        if let Some(b) = drive.breaks.next().filter(|&b| b < cut - tol) {
+            cut = b;
+        }
+        let len = cut - cur.t;
+        let (refine, by_error) = drive.piece_levels;
+        let mut lv = drive.pieces.take(sys, len, by_error, drive.opts);
+        (drive.finest, drive.finest_error, drive.preferred) = (refine, by_error, 0);
+        let r = advance(sys, &mut lv, 0, cur, drive);
+        drive.pieces.put(len, lv);
+        r?;
+        cur.t = cut;
+    }
+    cur.t = t_end;
+    (drive.finest, drive.finest_error, drive.preferred) = saved;
+    Ok(())
 }
 
 /// Safety factor of the error controller: a step is taken at twice the
@@ -900,6 +1011,12 @@ fn advance<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> Result<
 ) -> Result<(), RunError> {
     if drive.stats.steps >= drive.opts.max_steps {
         return Err(RunError::StepLimit { max_steps: drive.opts.max_steps, t_s: cur.t });
+    }
+    reach_breaks(sys, cur, drive)?;
+    let step_end = cur.t + levels.grid.h / f64::from(1u32 << level);
+    if drive.breaks.next().is_some_and(|b| b < step_end - drive.break_tolerance()) {
+        // A break inside the step: cut there.
+        return pieces(sys, cur, step_end, drive);
     }
     if level < drive.preferred.min(drive.finest_error) {
         let t_end = cur.t + levels.grid.h / f64::from(1u32 << level);
@@ -979,6 +1096,13 @@ fn advance<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> Result<
         drive.clock.next += 1;
         // No N there: the observer evaluates z' if it needs it.
         (drive.observe)(tk, &levels.dense_work.z, None)?;
+        if drive.breaks.next().is_some_and(|b| b < t_end - drive.break_tolerance()) {
+            // A break asked for while held at this sample, inside the step:
+            // the step is retaken from its start in pieces (the samples
+            // observed so far stand).
+            drive.stats.rejected += 1;
+            return pieces(sys, cur, t_end, drive);
+        }
     }
     let w = &levels.works[level];
     cur.z.copy_from_slice(&w.znew);
@@ -1059,7 +1183,35 @@ pub fn integrate<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> R
     t_end: f64,
     dt_sample: f64,
     opts: &ExpRkOptions,
+    observe: F,
+) -> Result<SolverStats, RunError> {
+    integrate_with_breaks(sys, t0, z0, t_end, dt_sample, opts, observe, &mut NoBreaks)
+}
+
+/// [`integrate`], landing exactly on each of `breaks` ([`Breaks`]): a step
+/// of the grid that a break falls inside (or, where the break was asked for
+/// while the integrator was held at a sample inside a step, that step
+/// retaken from its start) is taken in pieces cut at the break and at the
+/// sample times on the way, each piece a step of its own length with
+/// weights computed for it (the phi-functions of the branches it visits,
+/// kept for the last [`PIECE_CACHE`] lengths) and refined as a whole step
+/// is. At the break [`Breaks::reached`] gets the state; where it returns
+/// true, [`SemilinearSystem::inputs_changed`] sets the states the inputs
+/// determine and `N` is evaluated again. The steps after the piece are on
+/// the grid again. With no breaks the run is [`integrate`]'s, bit for bit.
+#[allow(clippy::too_many_arguments)]
+pub fn integrate_with_breaks<
+    S: SemilinearSystem,
+    F: FnMut(f64, &[f64], Option<&[f64]>) -> Result<(), RunError>,
+>(
+    sys: &S,
+    t0: f64,
+    z0: &mut [f64],
+    t_end: f64,
+    dt_sample: f64,
+    opts: &ExpRkOptions,
     mut observe: F,
+    breaks: &mut dyn Breaks,
 ) -> Result<SolverStats, RunError> {
     let n = sys.state_len();
     assert_eq!(z0.len(), n, "state length");
@@ -1117,6 +1269,9 @@ pub fn integrate<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> R
         contacts: sys.contact_bits(),
         clock,
         observe,
+        breaks,
+        piece_levels: (refine, by_error),
+        pieces: PieceCache { entries: Vec::new() },
     };
     let m = grid.samples_per_step;
     for i in 0..n_intervals / m {
@@ -1147,7 +1302,9 @@ pub fn integrate<S: SemilinearSystem, F: FnMut(f64, &[f64], Option<&[f64]>) -> R
             cur.t = t_grid + j as f64 * gr.step_s;
             advance(sys, &mut levels_r, 0, &mut cur, &mut drive)?;
         }
+        cur.t = t_end;
     }
+    reach_breaks(sys, &mut cur, &mut drive)?;
     Ok(stats)
 }
 

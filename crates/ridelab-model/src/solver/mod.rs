@@ -52,7 +52,7 @@ pub mod phi;
 mod residual;
 pub mod split;
 
-pub use dopri5::{integrate, Dopri5Options, Stepping};
+pub use dopri5::{integrate, integrate_with_breaks, Dopri5Options, Stepping};
 
 /// Which integrator a run uses, with its own options (so that no setting
 /// of one integrator is silently ignored by the other).
@@ -134,6 +134,46 @@ pub const DEFAULT_EXPONENTIAL_STEP_S: f64 = 1.0 / 256.0;
 impl Default for Integrator {
     fn default() -> Self {
         Integrator::Exponential(exprk::ExpRkOptions::default())
+    }
+}
+
+/// Times at which an integration must land exactly, and what happens
+/// there: a co-simulation master's communication point off the sample
+/// grid, or the point where an outside input changes
+/// ([`crate::run::Stepper`]). The integrator clips (or retakes) the step
+/// that would cross the next break so that a step ends on it, calls
+/// [`Breaks::reached`] there with its state, and, when that returns true
+/// (an input changed: the right-hand side is another from there on),
+/// restarts from that state: it evaluates the right-hand side again
+/// before its next step. The run's own samples `t_k` go on as before.
+/// A break may be asked for while the integrator is held inside a sample
+/// or a break (that is when the master gives the next point), so the
+/// integrator asks for it again after each.
+pub trait Breaks {
+    /// The next break, s (None: none pending). At or after the
+    /// integrator's time; within [`BREAK_TOLERANCE`] of a sample interval
+    /// of the integrator's time it is reached there.
+    fn next(&self) -> Option<f64>;
+    /// The integration is at the break `t` (s, the value [`Breaks::next`]
+    /// gave) with the integrator's state `y`; returns whether the
+    /// right-hand side changed there.
+    fn reached(&mut self, t: f64, y: &[f64]) -> Result<bool, crate::error::RunError>;
+}
+
+/// Within this fraction of a sample interval, a break is at the
+/// integrator's time (or a step's end) and no step is taken to it.
+pub const BREAK_TOLERANCE: f64 = 1e-9;
+
+/// No breaks: a run as it always was.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoBreaks;
+
+impl Breaks for NoBreaks {
+    fn next(&self) -> Option<f64> {
+        None
+    }
+    fn reached(&mut self, _t: f64, _y: &[f64]) -> Result<bool, crate::error::RunError> {
+        Ok(false)
     }
 }
 

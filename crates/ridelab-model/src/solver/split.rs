@@ -249,12 +249,35 @@ impl<'a> SplitAssembly<'a> {
         let mut z = y0.to_vec();
         let n = self.asm.n_dof();
         self.add_ground_shift(t0, false, -1.0, &mut z[n..2 * n]);
-        for &(omega, phase) in &self.loads {
+        for (l, &(omega, phase)) in self.loads.iter().enumerate() {
             let arg = omega * t0 + phase;
-            z.push(arg.cos());
-            z.push(arg.sin());
+            let g = self.asm.loads[l].gate_value();
+            // Without a gate (or at 1) the rotation state itself, bit for bit.
+            if g == 1.0 {
+                z.push(arg.cos());
+                z.push(arg.sin());
+            } else {
+                z.push(g * arg.cos());
+                z.push(g * arg.sin());
+            }
         }
         z
+    }
+
+    /// The load rotation states of `z` at time `t` set from each load's
+    /// gate: `g (cos, sin)(omega t + phase)`. The linear part is the same
+    /// for any gate (the rotation block `R` and the coupling `B` to the
+    /// body rows); the gate scales the rotating vector, so the force
+    /// `amplitude * s_l` is `g` times the eccentric's from there on, and a
+    /// gate of 0 holds the vector at 0 (the eccentric off).
+    fn gate_rotation_states(&self, t: f64, z: &mut [f64]) {
+        let ns = self.asm.n_state();
+        for (l, &(omega, phase)) in self.loads.iter().enumerate() {
+            let arg = omega * t + phase;
+            let g = self.asm.loads[l].gate_value();
+            z[ns + 2 * l] = g * arg.cos();
+            z[ns + 2 * l + 1] = g * arg.sin();
+        }
     }
 
     /// `N_b(t, z)` as `f(t, y) - A_b z` from the whole right-hand side and
@@ -368,6 +391,10 @@ impl SemilinearSystem for SplitAssembly<'_> {
     fn nonlinear_support(&self) -> std::ops::Range<usize> {
         let start = if self.ground_dampers.is_empty() { self.asm.n_dof() } else { 0 };
         start..self.asm.n_state()
+    }
+
+    fn inputs_changed(&self, t: f64, z: &mut [f64]) {
+        self.gate_rotation_states(t, z);
     }
 
     fn state_name(&self, i: usize) -> String {
