@@ -501,15 +501,24 @@ pub(crate) fn run_into(
             let mut z = split.initial_state(0.0, &y);
             let mut ys = vec![0.0; ns];
             let mut t_last = 0.0;
-            let r = exprk::integrate_with_breaks(&split, 0.0, &mut z, config.duration_s, dt, &opts, |t, zs, dzs| {
-                t_last = t;
-                split.model_state_into(t, zs, &mut ys);
-                match dzs {
-                    Some(dzs) => split.model_derivative_into(t, &ys, dzs, &mut dy),
-                    None => asm.rhs(t, &ys, &mut dy, &inputs),
-                }
-                observe(t, &ys, &dy)
-            }, &mut breaks);
+            let r = exprk::integrate_with_breaks(
+                &split,
+                0.0,
+                &mut z,
+                config.duration_s,
+                dt,
+                &opts,
+                |t, zs, dzs| {
+                    t_last = t;
+                    split.model_state_into(t, zs, &mut ys);
+                    match dzs {
+                        Some(dzs) => split.model_derivative_into(t, &ys, dzs, &mut dy),
+                        None => asm.rhs(t, &ys, &mut dy, &inputs),
+                    }
+                    observe(t, &ys, &dy)
+                },
+                &mut breaks,
+            );
             let t_end = if r.is_ok() { config.duration_s } else { t_last };
             split.model_state_into(t_end, &z, &mut y);
             r
