@@ -8,14 +8,14 @@
 //! logging is on or not; warnings (`logStatusWarning`) only with logging on.
 //! The functions of the interface types this FMU does not have (model
 //! exchange, scheduled execution) and of the features it does not offer
-//! (FMU state, directional derivatives, clocks, event mode, other variable
+//! (serialized FMU state, directional derivatives, clocks, event mode, other variable
 //! types) exist, as the standard's header declares them, and return
 //! `fmi3Error` with a logged reason (the instantiation functions of the
 //! other interface types return NULL).
 
 #![allow(non_snake_case, clippy::missing_safety_doc)]
 
-use crate::instance::{FmuError, Instance};
+use crate::instance::{FmuError, Instance, SavedState};
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -103,22 +103,27 @@ unsafe fn with(
     }
 }
 
-/// A C array as a slice (empty for a NULL pointer or length 0).
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
-    if p.is_null() || n == 0 {
-        &[]
-    } else {
-        std::slice::from_raw_parts(p, n)
+/// A C array of `n` elements as a slice: empty for `n` = 0; a NULL
+/// pointer with `n` > 0 is an error naming the argument `what`.
+unsafe fn array<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], FmuError> {
+    match (n, p.is_null()) {
+        (0, _) => Ok(&[]),
+        (_, true) => Err(null_array(what, n)),
+        _ => Ok(std::slice::from_raw_parts(p, n)),
     }
 }
 
-/// A mutable C array as a slice (empty for a NULL pointer or length 0).
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
-    if p.is_null() || n == 0 {
-        &mut []
-    } else {
-        std::slice::from_raw_parts_mut(p, n)
+/// A mutable C array of `n` elements, as [`array`].
+unsafe fn array_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], FmuError> {
+    match (n, p.is_null()) {
+        (0, _) => Ok(&mut []),
+        (_, true) => Err(null_array(what, n)),
+        _ => Ok(std::slice::from_raw_parts_mut(p, n)),
     }
+}
+
+fn null_array(what: &str, n: usize) -> FmuError {
+    FmuError::Value { name: what.into(), reason: format!("is NULL but its count is {n}") }
 }
 
 /// A C string (None: NULL or not UTF-8).
@@ -301,114 +306,57 @@ pub unsafe extern "C" fn fmi3Reset(instance: Fmi3Instance) -> Fmi3Status {
     })
 }
 
-/// `fmi3GetFloat64`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetFloat64(
-    instance: Fmi3Instance,
-    vrs: *const u32,
-    nvr: usize,
-    values: *mut f64,
-    nvalues: usize,
-) -> Fmi3Status {
-    with(instance, "fmi3GetFloat64", |h| {
-        counts(nvr, nvalues)?;
-        for (vr, out) in slice(vrs, nvr).iter().zip(slice_mut(values, nvalues)) {
-            *out = h.inner.get_f64(*vr)?;
+/// The typed get and set functions of this FMU's scalar types, one pair
+/// per type: the counts checked, each value reference read or set in turn
+/// (the first refused one ends the call with its error). `$in as $read`:
+/// the values' C type, and the type they are read as.
+macro_rules! get_and_set {
+    ($($get:ident, $set:ident: $out:ty, $in:ty as $read:ty, $getter:ident, $setter:ident, $conv:expr;)*) => {$(
+        #[doc = concat!("`", stringify!($get), "`.")]
+        #[no_mangle]
+        pub unsafe extern "C" fn $get(
+            instance: Fmi3Instance,
+            vrs: *const u32,
+            nvr: usize,
+            values: *mut $out,
+            nvalues: usize,
+        ) -> Fmi3Status {
+            with(instance, stringify!($get), |h| {
+                counts(nvr, nvalues)?;
+                let vrs = array(vrs, nvr, "valueReferences")?;
+                for (vr, out) in vrs.iter().zip(array_mut(values, nvalues, "values")?) {
+                    *out = h.inner.$getter(*vr)?;
+                }
+                Ok(FMI3_OK)
+            })
         }
-        Ok(FMI3_OK)
-    })
+
+        #[doc = concat!("`", stringify!($set), "`.")]
+        #[no_mangle]
+        pub unsafe extern "C" fn $set(
+            instance: Fmi3Instance,
+            vrs: *const u32,
+            nvr: usize,
+            values: *const $in,
+            nvalues: usize,
+        ) -> Fmi3Status {
+            with(instance, stringify!($set), |h| {
+                counts(nvr, nvalues)?;
+                let vrs = array(vrs, nvr, "valueReferences")?;
+                for (vr, x) in vrs.iter().zip(array(values as *const $read, nvalues, "values")?) {
+                    h.inner.$setter(*vr, $conv(x))?;
+                }
+                Ok(FMI3_OK)
+            })
+        }
+    )*};
 }
 
-/// `fmi3SetFloat64`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetFloat64(
-    instance: Fmi3Instance,
-    vrs: *const u32,
-    nvr: usize,
-    values: *const f64,
-    nvalues: usize,
-) -> Fmi3Status {
-    with(instance, "fmi3SetFloat64", |h| {
-        counts(nvr, nvalues)?;
-        for (vr, x) in slice(vrs, nvr).iter().zip(slice(values, nvalues)) {
-            h.inner.set_f64(*vr, *x)?;
-        }
-        Ok(FMI3_OK)
-    })
-}
-
-/// `fmi3GetUInt64`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetUInt64(
-    instance: Fmi3Instance,
-    vrs: *const u32,
-    nvr: usize,
-    values: *mut u64,
-    nvalues: usize,
-) -> Fmi3Status {
-    with(instance, "fmi3GetUInt64", |h| {
-        counts(nvr, nvalues)?;
-        for (vr, out) in slice(vrs, nvr).iter().zip(slice_mut(values, nvalues)) {
-            *out = h.inner.get_u64(*vr)?;
-        }
-        Ok(FMI3_OK)
-    })
-}
-
-/// `fmi3SetUInt64`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetUInt64(
-    instance: Fmi3Instance,
-    vrs: *const u32,
-    nvr: usize,
-    values: *const u64,
-    nvalues: usize,
-) -> Fmi3Status {
-    with(instance, "fmi3SetUInt64", |h| {
-        counts(nvr, nvalues)?;
-        for (vr, x) in slice(vrs, nvr).iter().zip(slice(values, nvalues)) {
-            h.inner.set_u64(*vr, *x)?;
-        }
-        Ok(FMI3_OK)
-    })
-}
-
-/// `fmi3GetBoolean`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetBoolean(
-    instance: Fmi3Instance,
-    vrs: *const u32,
-    nvr: usize,
-    values: *mut bool,
-    nvalues: usize,
-) -> Fmi3Status {
-    with(instance, "fmi3GetBoolean", |h| {
-        counts(nvr, nvalues)?;
-        for (vr, out) in slice(vrs, nvr).iter().zip(slice_mut(values, nvalues)) {
-            *out = h.inner.get_bool(*vr)?;
-        }
-        Ok(FMI3_OK)
-    })
-}
-
-/// `fmi3SetBoolean`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetBoolean(
-    instance: Fmi3Instance,
-    vrs: *const u32,
-    nvr: usize,
-    values: *const bool,
-    nvalues: usize,
-) -> Fmi3Status {
-    with(instance, "fmi3SetBoolean", |h| {
-        counts(nvr, nvalues)?;
-        // Read as bytes: a master may pass any non-zero byte for true.
-        let bytes = slice(values as *const u8, nvalues);
-        for (vr, b) in slice(vrs, nvr).iter().zip(bytes) {
-            h.inner.set_bool(*vr, *b != 0)?;
-        }
-        Ok(FMI3_OK)
-    })
+get_and_set! {
+    fmi3GetFloat64, fmi3SetFloat64: f64, f64 as f64, get_f64, set_f64, |x: &f64| *x;
+    fmi3GetUInt64, fmi3SetUInt64: u64, u64 as u64, get_u64, set_u64, |x: &u64| *x;
+    // A Boolean is read as a byte: a master may pass any non-zero byte for true.
+    fmi3GetBoolean, fmi3SetBoolean: bool, bool as u8, get_bool, set_bool, |b: &u8| *b != 0;
 }
 
 /// `fmi3GetString`: the strings stay valid until the next call on the instance.
@@ -423,10 +371,11 @@ pub unsafe extern "C" fn fmi3GetString(
     with(instance, "fmi3GetString", |h| {
         counts(nvr, nvalues)?;
         let mut strings = Vec::new();
-        for vr in slice(vrs, nvr) {
+        let out = array_mut(values, nvalues, "values")?;
+        for vr in array(vrs, nvr, "valueReferences")? {
             strings.push(CString::new(h.inner.get_string(*vr)?).unwrap_or_default());
         }
-        for (s, out) in strings.iter().zip(slice_mut(values, nvalues)) {
+        for (s, out) in strings.iter().zip(out) {
             *out = s.as_ptr();
         }
         h.strings = strings;
@@ -445,12 +394,56 @@ pub unsafe extern "C" fn fmi3SetString(
 ) -> Fmi3Status {
     with(instance, "fmi3SetString", |h| {
         counts(nvr, nvalues)?;
-        for (vr, p) in slice(vrs, nvr).iter().zip(slice(values, nvalues)) {
+        let vrs = array(vrs, nvr, "valueReferences")?;
+        for (vr, p) in vrs.iter().zip(array(values, nvalues, "values")?) {
             let s = text(*p).ok_or_else(|| FmuError::Value {
                 name: format!("value reference {vr}"),
                 reason: "NULL or not UTF-8".into(),
             })?;
             h.inner.set_string(*vr, &s)?;
+        }
+        Ok(FMI3_OK)
+    })
+}
+
+/// `fmi3GetFMUState`: a new state in `*state` (NULL there), or the state
+/// there overwritten (`crate::instance::SavedState`).
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetFMUState(instance: Fmi3Instance, state: *mut *mut c_void) -> Fmi3Status {
+    with(instance, "fmi3GetFMUState", |h| {
+        if state.is_null() {
+            return Err(null_array("FMUState", 1));
+        }
+        let saved = h.inner.get_state();
+        if (*state).is_null() {
+            *state = Box::into_raw(Box::new(saved)) as *mut c_void;
+        } else {
+            *(*state as *mut SavedState) = saved;
+        }
+        Ok(FMI3_OK)
+    })
+}
+
+/// `fmi3SetFMUState`: back to `state` (in step mode the run is built again
+/// and replayed to the saved time: `crate::instance::SavedState`).
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetFMUState(instance: Fmi3Instance, state: *mut c_void) -> Fmi3Status {
+    with(instance, "fmi3SetFMUState", |h| {
+        if state.is_null() {
+            return Err(null_array("FMUState", 1));
+        }
+        h.inner.set_state(&*(state as *const SavedState))?;
+        Ok(FMI3_OK)
+    })
+}
+
+/// `fmi3FreeFMUState`: frees `*state` and sets it to NULL (nothing for NULL).
+#[no_mangle]
+pub unsafe extern "C" fn fmi3FreeFMUState(instance: Fmi3Instance, state: *mut *mut c_void) -> Fmi3Status {
+    with(instance, "fmi3FreeFMUState", |_| {
+        if !state.is_null() && !(*state).is_null() {
+            drop(Box::from_raw(*state as *mut SavedState));
+            *state = std::ptr::null_mut();
         }
         Ok(FMI3_OK)
     })
@@ -474,7 +467,7 @@ macro_rules! no_variables_of_type {
             _values: $ty,
             _nvalues: usize,
         ) -> Fmi3Status {
-            with(instance, stringify!($name), |_| match slice(vrs, nvr).first() {
+            with(instance, stringify!($name), |_| match array(vrs, nvr, "valueReferences")?.first() {
                 None => Ok(FMI3_OK),
                 Some(vr) => Err(FmuError::ValueReference {
                     vr: *vr,
@@ -524,9 +517,6 @@ not_offered! {
     fmi3SetClock(vrs: *const u32, nvr: usize, values: *const bool) => "this FMU has no clocks";
     fmi3GetNumberOfVariableDependencies(vr: u32, n: *mut usize) => "the model structure lists no dependencies";
     fmi3GetVariableDependencies(dependent: u32, element_of_dependent: *mut usize, independents: *mut u32, element_of_independents: *mut usize, kinds: *mut i32, n: usize) => "the model structure lists no dependencies";
-    fmi3GetFMUState(state: *mut *mut c_void) => "canGetAndSetFMUState is false";
-    fmi3SetFMUState(state: *mut c_void) => "canGetAndSetFMUState is false";
-    fmi3FreeFMUState(state: *mut *mut c_void) => "canGetAndSetFMUState is false";
     fmi3SerializedFMUStateSize(state: *mut c_void, size: *mut usize) => "canSerializeFMUState is false";
     fmi3SerializeFMUState(state: *mut c_void, bytes: *mut u8, size: usize) => "canSerializeFMUState is false";
     fmi3DeserializeFMUState(bytes: *const u8, size: usize, state: *mut *mut c_void) => "canSerializeFMUState is false";

@@ -9,9 +9,18 @@
 //!   which builds the run: the [`Scenario`] of the vehicle with the
 //!   parameters (`terrain_csv` read as `--terrain-csv` reads it), the
 //!   terrain, the equilibrium, and a [`Stepper`] held at t = 0.
-//! - `do_step(t, h)` advances the run to `t + h` (on the sample grid
-//!   `k/fs`); the outputs are the sample's there. Inputs set between steps
-//!   command the valves ([`ExternalCommand`]) from the next integrator step on.
+//! - `do_step(t, h)` advances the run to `t + h`, any time of the run
+//!   (on the sample grid `k/fs` the run's sample there, off it the
+//!   integrator landed there: [`Stepper`]); the outputs are the state's
+//!   there. Inputs set between steps (the valves' commands and the
+//!   eccentrics' gate, [`ExternalCommand`]) act from the point where they
+//!   were set on.
+//! - The FMU state ([`saved`]): every value, and for a run the values it
+//!   started with and each step's end with the inputs set before it;
+//!   setting it back replays that history.
+
+mod saved;
+pub use saved::SavedState;
 
 use crate::resources::FmuResources;
 use crate::variables::{Param, Role, Start, Variables};
@@ -74,11 +83,29 @@ pub enum FmuError {
 /// A running run.
 struct Running {
     stepper: Stepper,
+    /// The master's stop time (None: `duration_s`), s.
+    stop_time_s: Option<f64>,
+    /// Every value when the run was built (its parameters and first inputs).
+    init_values: Vec<Option<Value>>,
+    /// Each communication step: its end (s after the start) and the inputs'
+    /// values set before it where they changed ([`saved`]).
+    history: Vec<(f64, Option<Vec<(u32, Value)>>)>,
     asm: Assembly,
     terrain: Option<Terrain>,
     speed_m_per_s: f64,
     start_time_s: f64,
     commands: Vec<ExternalCommand>,
+    /// The eccentrics' gate (the `eccentric_on` input), if the vehicle has any.
+    gate: Option<ExternalCommand>,
+}
+
+/// The gate's value of `eccentric_on`: 1 on, 0 off.
+fn gate_value(on: bool) -> f64 {
+    if on {
+        1.0
+    } else {
+        0.0
+    }
 }
 
 enum State {
@@ -249,9 +276,6 @@ impl Instance {
         let max_step = self.f64_param(Param::MaxStep);
         s.solver.max_step_s =
             (max_step != ridelab_model::solver::DEFAULT_EXPONENTIAL_STEP_S).then_some(max_step);
-        if !self.bool_param(Param::EccentricOn, true) {
-            s.excitation.eccentric_moment_kg_m = Some(0.0);
-        }
         s
     }
 
@@ -276,17 +300,31 @@ impl Instance {
                 commands.push(c);
             }
         }
+        let gate = (!asm.loads.is_empty()).then(|| ExternalCommand::new(gate_value(self.eccentric_on())));
+        for load in &mut asm.loads {
+            load.gate = gate.clone();
+        }
         let stepper = Stepper::start(asm.clone(), terrain.clone(), scenario.run_config())?;
         self.warnings = prepared.warnings.clone();
         self.state = State::Step(Box::new(Running {
             stepper,
+            stop_time_s,
+            init_values: self.values.clone(),
+            history: Vec::new(),
             asm,
             terrain,
             speed_m_per_s: scenario.speed_m_per_s,
             start_time_s,
             commands,
+            gate,
         }));
         Ok(())
+    }
+
+    /// The `eccentric_on` input's value (true without one).
+    fn eccentric_on(&self) -> bool {
+        let vr = self.variables.list.iter().find(|v| v.role == Role::EccentricOn).map(|v| v.vr);
+        !matches!(vr.and_then(|vr| self.values[vr as usize].as_ref()), Some(Value::Boolean(false)))
     }
 
     /// The input value of controller `i`'s command.
@@ -316,8 +354,32 @@ impl Instance {
                 reason: format!("is {t_s} s but the FMU is at {now} s"),
             });
         }
-        run.stepper.advance_to(t_s + h_s - run.start_time_s)?;
+        let to_s = t_s + h_s - run.start_time_s;
+        self.step_to(to_s)
+    }
+
+    /// Advances the run to `to_s` (s after its start), keeping the step in
+    /// the run's history with the inputs set before it where they changed.
+    fn step_to(&mut self, to_s: f64) -> Result<(), FmuError> {
+        let inputs = self.input_values(&self.values);
+        let State::Step(run) = &self.state else {
+            return Err(FmuError::State { call: "fmi3DoStep", state: self.state.words() });
+        };
+        let last = match run.history.iter().rev().find_map(|(_, i)| i.clone()) {
+            Some(last) => last,
+            None => self.input_values(&run.init_values),
+        };
+        let changed = (inputs != last).then_some(inputs);
+        let State::Step(run) = &mut self.state else { unreachable!("matched above") };
+        run.stepper.advance_to(to_s)?;
+        run.history.push((to_s, changed));
         Ok(())
+    }
+
+    /// The inputs' values in `values`, by value reference.
+    fn input_values(&self, values: &[Option<Value>]) -> Vec<(u32, Value)> {
+        let inputs = self.variables.list.iter().filter(|v| v.causality == "input");
+        inputs.filter_map(|v| values[v.vr as usize].clone().map(|x| (v.vr, x))).collect()
     }
 
     /// Terminated: the run stopped.
@@ -422,8 +484,13 @@ impl Instance {
 
     /// Sets Boolean variable `vr`.
     pub fn set_bool(&mut self, vr: u32, b: bool) -> Result<(), FmuError> {
-        self.variable(vr, crate::variables::Kind::Boolean)?;
+        let role = self.variable(vr, crate::variables::Kind::Boolean)?.role;
         self.check_settable(vr)?;
+        if let (Role::EccentricOn, State::Step(run)) = (role, &self.state) {
+            if let Some(g) = &run.gate {
+                g.set(gate_value(b));
+            }
+        }
         self.values[vr as usize] = Some(Value::Boolean(b));
         Ok(())
     }
@@ -496,7 +563,7 @@ impl Running {
                 ridelab_model::assembly::End::Body(r) => r.dot(&s.y[n..2 * n]),
                 ridelab_model::assembly::End::Terrain { .. } => f64::NAN,
             },
-            Role::Param(_) | Role::Command(_) => f64::NAN,
+            Role::Param(_) | Role::Command(_) | Role::EccentricOn => f64::NAN,
         }
     }
 }

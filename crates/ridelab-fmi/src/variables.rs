@@ -7,7 +7,8 @@
 //! | variables | causality | from |
 //! |---|---|---|
 //! | `time` (s) | independent | the run's time |
-//! | `terrain_csv`, `speed_m_per_s`, `roughness_scale`, `terrain_seed`, `sample_rate_hz`, `max_step_s`, `duration_s`, `eccentric_on`, `external_control` | parameter (fixed) | the run's options ([`Param`]) |
+//! | `terrain_csv`, `speed_m_per_s`, `roughness_scale`, `terrain_seed`, `sample_rate_hz`, `max_step_s`, `duration_s`, `external_control` | parameter (fixed) | the run's options ([`Param`]) |
+//! | `eccentric_on` | input (discrete) | the rotating eccentrics' gate ([`ridelab_model::assembly::Load::gate`]) |
 //! | each vehicle response by its name (`seat_heave`, ...) | output | its DOF's displacement, velocity or acceleration (SI) |
 //! | `seat_floor` (m/s^2) | output | the vertical acceleration of the body point under the seat (`ridelab_study::seat_floor`) |
 //! | `CONNECTION.deflection` (m), `CONNECTION.deflection_rate` (m/s) | output | each mount connection's compression `delta = w_L - w_U` and its rate |
@@ -71,14 +72,13 @@ pub enum Param {
     RoughnessScale,
     /// Seed of the generated terrain (not with a profile file).
     Seed,
-    /// The run's sample rate, Hz: communication points lie on its grid `k/fs`.
+    /// The run's sample rate, Hz (the run's own samples `k/fs`; a
+    /// communication point on that grid is the run's sample there).
     SampleRate,
     /// The exponential integrator's largest step, s.
     MaxStep,
     /// Run length when the master gives no stop time, s.
     Duration,
-    /// Whether the rotating eccentrics run (false: their moment is 0).
-    EccentricOn,
     /// Whether the inputs drive the valves (false: the vehicle's control law does).
     ExternalControl,
 }
@@ -109,6 +109,8 @@ pub enum Role {
     BodyVelocity(usize),
     /// A valve's command (controller index): an input.
     Command(usize),
+    /// Whether the rotating eccentrics run: an input (their gate).
+    EccentricOn,
 }
 
 /// One variable.
@@ -309,7 +311,7 @@ impl Builder {
             "sample_rate_hz",
             Kind::Float64,
             Some("Hz"),
-            "the run's sample rate: every communication point must lie on its grid k/fs",
+            "the run's sample rate: its own samples k/fs (a communication point off that grid is landed on exactly by the integrator)",
             Start::Float64(run.sample_rate_hz),
             Param::SampleRate,
         );
@@ -317,7 +319,7 @@ impl Builder {
             "max_step_s",
             Kind::Float64,
             Some("s"),
-            "the exponential integrator's largest step (a sample interval times a power of two or divided by an integer); an input change takes effect at the first step that starts at or after it is set",
+            "the exponential integrator's largest step (a sample interval times a power of two or divided by an integer)",
             Start::Float64(ridelab_model::solver::DEFAULT_EXPONENTIAL_STEP_S),
             Param::MaxStep,
         );
@@ -330,13 +332,15 @@ impl Builder {
             Param::Duration,
         );
         if !vehicle.loads.is_empty() {
-            self.param(
+            self.push(
                 "eccentric_on",
                 Kind::Boolean,
+                "input",
+                "discrete",
                 None,
-                "whether the rotating eccentrics run (false: their moment is 0 kg m)",
-                Start::Boolean(true),
-                Param::EccentricOn,
+                "whether the rotating eccentrics act (false: their force is 0); set at a communication point, it acts from that point on, the eccentrics' phase running on from t = 0".into(),
+                Some(Start::Boolean(true)),
+                Role::EccentricOn,
             );
         }
         if !asm.controllers.is_empty() {

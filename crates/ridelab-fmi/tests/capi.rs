@@ -2,7 +2,7 @@
 //! car of `ridelab_model::test_support` with a mount variant and a valve:
 //! a run stepped through `fmi3DoStep` gives the samples of one
 //! `simulate_into` run; a missing terrain file, an unknown value
-//! reference, a wrong type, a wrong token and a call out of order are
+//! reference, a wrong type, a wrong token, a point after the run's end and a call out of order are
 //! `fmi3Error` (or NULL) with a logged message, never a crash.
 
 use ridelab_fmi::capi::*;
@@ -263,10 +263,6 @@ fn an_unknown_value_reference_or_a_wrong_type_is_an_error_status() {
     assert_eq!(fmu.set_f64("body_heave", 1.0), FMI3_ERROR);
     let (s, _) = fmu.get_f64(fmu.vr("body_heave"));
     assert_eq!(s, FMI3_ERROR);
-    // The FMU state is not offered.
-    let mut state = std::ptr::null_mut();
-    assert_eq!(unsafe { fmi3GetFMUState(fmu.instance, &mut state) }, FMI3_ERROR);
-    assert!(fmu.logged("canGetAndSetFMUState is false"), "{:?}", fmu.log);
 }
 
 #[test]
@@ -277,11 +273,11 @@ fn a_wrong_instantiation_token_gives_null_with_a_logged_message() {
 }
 
 #[test]
-fn a_communication_point_off_the_sample_grid_is_an_error_status() {
+fn a_communication_point_after_the_run_is_an_error_status() {
     let fmu = Fmu::new(None);
     assert_eq!(fmu.init(1.0), FMI3_OK, "{:?}", fmu.log);
-    assert_eq!(fmu.step(0.0, 0.001), FMI3_ERROR);
-    assert!(fmu.logged("not on the run's sample grid"), "{:?}", fmu.log);
+    assert_eq!(fmu.step(0.0, 1.5), FMI3_ERROR);
+    assert!(fmu.logged("after the run's end 1 s"), "{:?}", fmu.log);
     // Reset: back to instantiated; a new run starts.
     assert_eq!(unsafe { fmi3Reset(fmu.instance) }, FMI3_OK);
     assert_eq!(fmu.init(1.0), FMI3_OK, "{:?}", fmu.log);
