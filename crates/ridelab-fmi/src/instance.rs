@@ -80,6 +80,10 @@ pub enum FmuError {
     Run(#[from] ridelab_model::RunError),
 }
 
+/// One communication step of a run: its end (s after the start) and the
+/// inputs' values set before it, by value reference (None: as before).
+type StepRecord = (f64, Option<Vec<(u32, Value)>>);
+
 /// A running run.
 struct Running {
     stepper: Stepper,
@@ -89,7 +93,7 @@ struct Running {
     init_values: Vec<Option<Value>>,
     /// Each communication step: its end (s after the start) and the inputs'
     /// values set before it where they changed ([`saved`]).
-    history: Vec<(f64, Option<Vec<(u32, Value)>>)>,
+    history: Vec<StepRecord>,
     asm: Assembly,
     terrain: Option<Terrain>,
     speed_m_per_s: f64,

@@ -17,7 +17,7 @@
 //! file (`terrain_csv`) is read again when the state is set: it must not
 //! have changed in between.
 
-use super::{FmuError, Instance, State, Value};
+use super::{FmuError, Instance, State, StepRecord, Value};
 
 /// A saved instance (see the module docs).
 #[derive(Debug, Clone)]
@@ -37,7 +37,7 @@ enum Mode {
         start_time_s: f64,
         stop_time_s: Option<f64>,
         init: Vec<Option<Value>>,
-        history: Vec<(f64, Option<Vec<(u32, Value)>>)>,
+        history: Vec<StepRecord>,
     },
     Terminated,
 }
@@ -97,7 +97,7 @@ impl Instance {
     }
 
     /// Builds the run and takes the steps of `history` with their inputs.
-    fn replay(&mut self, history: &[(f64, Option<Vec<(u32, Value)>>)]) -> Result<(), FmuError> {
+    fn replay(&mut self, history: &[StepRecord]) -> Result<(), FmuError> {
         self.exit_initialization_mode()?;
         for (to_s, inputs) in history {
             for (vr, x) in inputs.iter().flatten() {
