@@ -157,8 +157,8 @@ def skyhook_limits(cli):
 
 def test_a_skyhook_in_python_through_fmpy_gives_the_run_of_control_skyhook(cli, work, skyhook_fmu, profile_csv):
     step_s = 1.0 / FS_HZ
-    # The exponential integrator's step set to one sample interval: every
-    # communication point is a step's end, so a command set there acts at once.
+    # The exponential integrator's step set to one sample interval, as the
+    # reference's --step (a command set at a point acts from there at any step).
     summary, _ = simulate_cli(cli, work, "skyhook", profile_csv, "--control", "skyhook", "--step", step_s)
     limits = skyhook_limits(cli)
     md = read_model_description(str(skyhook_fmu))
