@@ -57,7 +57,7 @@ pub fn describe(vehicle_toml: &str, setup: &FmuSetup) -> Result<FmuSummary, Pack
     let variables = Variables::of(&prepared.vehicle, &prepared.assembly);
     let token = instantiation_token(&setup.model_name, &variables);
     let description = format!(
-        "ridelab vehicle `{}` ({}): responses, seat floor, mount deflections and valve values as outputs, valve commands as inputs; integrated by ridelab's own integrator",
+        "ridelab vehicle `{}` ({}): responses, seat floor, mount deflections and valve values as outputs, valve commands (and, with an eccentric, eccentric_on) as inputs; integrated by ridelab's own integrator",
         prepared.vehicle.vehicle.name, setup.model_name
     );
     let text = model_description(

@@ -29,16 +29,8 @@ pub struct SavedState {
 #[derive(Debug, Clone)]
 enum Mode {
     Instantiated,
-    Initialization {
-        start_time_s: f64,
-        stop_time_s: Option<f64>,
-    },
-    Step {
-        start_time_s: f64,
-        stop_time_s: Option<f64>,
-        init: Vec<Option<Value>>,
-        history: Vec<StepRecord>,
-    },
+    Initialization { start_time_s: f64, stop_time_s: Option<f64> },
+    Step { start_time_s: f64, stop_time_s: Option<f64>, init: Vec<Option<Value>>, history: Vec<StepRecord> },
     Terminated,
 }
 
