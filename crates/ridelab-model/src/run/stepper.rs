@@ -275,6 +275,8 @@ impl Stepper {
         if let Some(m) = &self.ended {
             return Err(ended_error(m.clone()));
         }
+        // Within round-off beyond the end: the end, which the run lands on.
+        let t_s = if k.is_none() && t_s > self.end_s { self.end_s } else { t_s };
         let apply = self.inputs.iter().any(ExternalCommand::pending);
         let sent = self.orders.as_ref().is_some_and(|o| o.send(Order { t_s, k, apply }).is_ok());
         if !sent {
