@@ -20,6 +20,7 @@
 //!   setting it back replays that history.
 
 mod saved;
+pub mod tolerance;
 pub use saved::SavedState;
 
 use crate::resources::FmuResources;
@@ -78,6 +79,9 @@ pub enum FmuError {
     /// The run failed (equilibrium, divergence, a communication point off its grid).
     #[error("{0}")]
     Run(#[from] ridelab_model::RunError),
+    /// The accuracy check's runs that choose the tolerance failed.
+    #[error("the accuracy check that chooses the tolerance failed (set `accuracy_check` to `off` to skip it): {0}")]
+    Check(#[from] ridelab_study::simulate::SimulateError),
 }
 
 /// One communication step of a run: its end (s after the start) and the
@@ -101,6 +105,8 @@ struct Running {
     commands: Vec<ExternalCommand>,
     /// The eccentrics' gate (the `eccentric_on` input), if the vehicle has any.
     gate: Option<ExternalCommand>,
+    /// The integrator's tolerance the run integrates at.
+    tolerance: ridelab_model::solver::Tolerance,
 }
 
 /// The gate's value of `eccentric_on`: 1 on, 0 off.
@@ -151,6 +157,10 @@ pub struct Instance {
     state: State,
     /// Warnings the run gave at its start (for the log).
     pub warnings: Vec<String>,
+    /// The tolerance the accuracy check last chose ([`tolerance`]), with
+    /// the values and run length it was chosen for: a run built again with
+    /// them (reset, an FMU state set back) reuses it.
+    chosen: Option<(Vec<Option<Value>>, f64, tolerance::Chosen)>,
 }
 
 impl std::fmt::Debug for Instance {
@@ -198,6 +208,7 @@ impl Instance {
             values,
             state: State::Instantiated,
             warnings: Vec::new(),
+            chosen: None,
         })
     }
 
@@ -280,7 +291,41 @@ impl Instance {
         let max_step = self.f64_param(Param::MaxStep);
         s.solver.max_step_s =
             (max_step != ridelab_model::solver::DEFAULT_EXPONENTIAL_STEP_S).then_some(max_step);
+        let default = s.solver.tolerance();
+        let (rtol, atol) = (self.f64_param(Param::Rtol), self.f64_param(Param::Atol));
+        s.solver.rtol = (rtol != default.rtol).then_some(rtol);
+        s.solver.atol = (atol != default.atol).then_some(atol);
         s
+    }
+
+    /// Whether `accuracy_check` is `auto`.
+    fn accuracy_auto(&self) -> bool {
+        !matches!(self.param(Param::AccuracyCheck), Some(Value::String(t)) if t == crate::variables::ACCURACY_OFF)
+    }
+
+    /// The tolerance the accuracy check chooses for `prepared` on `asm`
+    /// (None: it does not apply, [`tolerance::applies`]); the log's lines
+    /// about it are added to the warnings.
+    fn chosen_tolerance(
+        &mut self,
+        prepared: &Prepared,
+        asm: &Assembly,
+        terrain: Option<&Terrain>,
+    ) -> Result<Option<ridelab_model::solver::Tolerance>, FmuError> {
+        if !tolerance::applies(prepared, self.accuracy_auto()) {
+            return Ok(None);
+        }
+        let duration = prepared.scenario.duration_s;
+        let chosen = match &self.chosen {
+            Some((values, d, c)) if *values == self.values && *d == duration => c.clone(),
+            _ => {
+                let c = tolerance::choose(prepared, asm, terrain)?;
+                self.chosen = Some((self.values.clone(), duration, c.clone()));
+                c
+            }
+        };
+        self.warnings.extend(chosen.messages.iter().cloned());
+        Ok(Some(chosen.tolerance))
     }
 
     /// Builds the run and holds it at its start (step mode).
@@ -292,7 +337,7 @@ impl Instance {
             Some(stop) => stop - start_time_s,
             None => self.f64_param(Param::Duration),
         };
-        let scenario = self.scenario(duration);
+        let mut scenario = self.scenario(duration);
         let prepared = scenario.prepare()?;
         let terrain = prepared.profile(0, 1.0)?;
         let mut asm = prepared.assembly.clone();
@@ -308,8 +353,12 @@ impl Instance {
         for load in &mut asm.loads {
             load.gate = gate.clone();
         }
-        let stepper = Stepper::start(asm.clone(), terrain.clone(), scenario.run_config())?;
         self.warnings = prepared.warnings.clone();
+        if let Some(t) = self.chosen_tolerance(&prepared, &asm, terrain.as_ref())? {
+            scenario.solver.rtol = Some(t.rtol);
+            scenario.solver.atol = Some(t.atol);
+        }
+        let stepper = Stepper::start(asm.clone(), terrain.clone(), scenario.run_config())?;
         self.state = State::Step(Box::new(Running {
             stepper,
             stop_time_s,
@@ -321,8 +370,18 @@ impl Instance {
             start_time_s,
             commands,
             gate,
+            tolerance: scenario.solver.tolerance(),
         }));
         Ok(())
+    }
+
+    /// The integrator's tolerance of the run (None before step mode): the
+    /// parameters' `rtol`, `atol`, or the one the accuracy check chose.
+    pub fn run_tolerance(&self) -> Option<ridelab_model::solver::Tolerance> {
+        match &self.state {
+            State::Step(run) => Some(run.tolerance),
+            _ => None,
+        }
     }
 
     /// The `eccentric_on` input's value (true without one).
@@ -446,6 +505,9 @@ impl Instance {
         if !x.is_finite() {
             return Err(FmuError::Value { name, reason: format!("must be finite, got {x}") });
         }
+        if matches!(role, Role::Param(Param::Rtol | Param::Atol)) && x <= 0.0 {
+            return Err(FmuError::Value { name, reason: format!("must be > 0, got {x}") });
+        }
         if let (Role::Command(i), State::Step(run)) = (role, &self.state) {
             if let Some(c) = run.commands.get(i) {
                 c.set(x);
@@ -527,8 +589,13 @@ impl Instance {
 
     /// Sets String variable `vr`.
     pub fn set_string(&mut self, vr: u32, s: &str) -> Result<(), FmuError> {
-        self.variable(vr, crate::variables::Kind::String)?;
+        let v = self.variable(vr, crate::variables::Kind::String)?;
+        let (name, role) = (v.name.clone(), v.role);
         self.check_settable(vr)?;
+        let known = [crate::variables::ACCURACY_AUTO, crate::variables::ACCURACY_OFF];
+        if role == Role::Param(Param::AccuracyCheck) && !known.contains(&s) {
+            return Err(FmuError::Value { name, reason: format!("must be `auto` or `off`, got `{s}`") });
+        }
         self.values[vr as usize] = Some(Value::String(s.to_string()));
         Ok(())
     }

@@ -7,7 +7,7 @@
 //! | variables | causality | from |
 //! |---|---|---|
 //! | `time` (s) | independent | the run's time |
-//! | `terrain_csv`, `speed_m_per_s`, `roughness_scale`, `terrain_seed`, `sample_rate_hz`, `max_step_s`, `duration_s`, `external_control` | parameter (fixed) | the run's options ([`Param`]) |
+//! | `terrain_csv`, `speed_m_per_s`, `roughness_scale`, `terrain_seed`, `sample_rate_hz`, `max_step_s`, `duration_s`, `rtol`, `atol`, `accuracy_check`, `external_control` | parameter (fixed) | the run's options ([`Param`]) |
 //! | `eccentric_on` | input (discrete) | the rotating eccentrics' gate ([`ridelab_model::assembly::Load::gate`]) |
 //! | each vehicle response by its name (`seat_heave`, ...) | output | its DOF's displacement, velocity or acceleration (SI) |
 //! | `seat_floor` (m/s^2) | output | the vertical acceleration of the body point under the seat (`ridelab_study::seat_floor`) |
@@ -81,7 +81,20 @@ pub enum Param {
     Duration,
     /// Whether the inputs drive the valves (false: the vehicle's control law does).
     ExternalControl,
+    /// The integrator's relative local tolerance (dimensionless), as `simulate --rtol`.
+    Rtol,
+    /// The integrator's absolute local tolerance (each state's unit), as `simulate --atol`.
+    Atol,
+    /// `auto` (default): a vehicle with unilateral contacts at the default
+    /// tolerance has its tolerance chosen by the accuracy check and its
+    /// escalation at `fmi3ExitInitializationMode`; `off`: not.
+    AccuracyCheck,
 }
+
+/// `accuracy_check`'s default value: the check chooses the tolerance.
+pub const ACCURACY_AUTO: &str = "auto";
+/// `accuracy_check`'s value that skips the check.
+pub const ACCURACY_OFF: &str = "off";
 
 /// What a variable is in a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -330,6 +343,31 @@ impl Builder {
             "run length when the master gives no stop time (with one: stop time - start time)",
             Start::Float64(run.duration_s),
             Param::Duration,
+        );
+        let tol = run.solver.tolerance();
+        self.param(
+            "rtol",
+            Kind::Float64,
+            None,
+            "the integrator's relative local tolerance (dimensionless), as `ridelab simulate --rtol`: each step's error estimate within atol + rtol*|y| of every state; > 0",
+            Start::Float64(tol.rtol),
+            Param::Rtol,
+        );
+        self.param(
+            "atol",
+            Kind::Float64,
+            None,
+            "the integrator's absolute local tolerance, in each state's unit (m, rad, m/s, rad/s, internal states), as `ridelab simulate --atol`; > 0",
+            Start::Float64(tol.atol),
+            Param::Atol,
+        );
+        self.param(
+            "accuracy_check",
+            Kind::String,
+            None,
+            "`auto`: with unilateral contacts and rtol, atol at their defaults, the tolerance is chosen at fmi3ExitInitializationMode by ridelab's accuracy check and its escalation, on the run with the inputs at their start values (a few runs); `off`: the tolerance as set",
+            Start::String(ACCURACY_AUTO.into()),
+            Param::AccuracyCheck,
         );
         if !vehicle.loads.is_empty() {
             self.push(

@@ -268,3 +268,21 @@ fn a_communication_point_after_the_run_is_an_error_status() {
     assert_eq!(fmu.init(1.0), FMI3_OK, "{:?}", fmu.log);
     assert_eq!(fmu.step(0.0, 1.0), FMI3_OK, "{:?}", fmu.log);
 }
+
+#[test]
+fn a_tolerance_not_above_zero_or_an_unknown_accuracy_check_is_an_error_status() {
+    let fmu = Fmu::new(None);
+    for (name, x) in [("rtol", 0.0), ("rtol", -1e-3), ("atol", 0.0), ("atol", f64::NAN)] {
+        assert_eq!(fmu.set_f64(name, x), FMI3_ERROR, "{name} = {x}");
+    }
+    assert!(fmu.logged("`rtol`: must be > 0, got 0"), "{:?}", fmu.log);
+    assert!(fmu.logged("`rtol`: must be > 0, got -0.001"), "{:?}", fmu.log);
+    assert!(fmu.logged("`atol`: must be > 0, got 0"), "{:?}", fmu.log);
+    assert!(fmu.logged("`atol`: must be finite, got NaN"), "{:?}", fmu.log);
+    assert_eq!(fmu.set_string("accuracy_check", "always"), FMI3_ERROR);
+    assert!(fmu.logged("`accuracy_check`: must be `auto` or `off`, got `always`"), "{:?}", fmu.log);
+    // Good values are taken, and the run starts with them.
+    assert_eq!(fmu.set_f64("rtol", 1e-4), FMI3_OK);
+    assert_eq!(fmu.set_string("accuracy_check", "off"), FMI3_OK);
+    assert_eq!(fmu.init(0.5), FMI3_OK, "{:?}", fmu.log);
+}
