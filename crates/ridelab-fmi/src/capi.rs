@@ -236,8 +236,9 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
     })
 }
 
-/// `fmi3EnterInitializationMode` (the tolerance is not used: the run's
-/// integrator tolerance is ridelab's default).
+/// `fmi3EnterInitializationMode` (the master's tolerance is not used: the
+/// run's integrator tolerance is the parameters' `rtol`, `atol`, or the
+/// one the accuracy check chooses, [`crate::instance::tolerance`]).
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterInitializationMode(
     instance: Fmi3Instance,

@@ -8,7 +8,9 @@
 //! - Parameters and inputs may be set until `exit_initialization_mode`,
 //!   which builds the run: the [`Scenario`] of the vehicle with the
 //!   parameters (`terrain_csv` read as `--terrain-csv` reads it), the
-//!   terrain, the equilibrium, and a [`Stepper`] held at t = 0.
+//!   terrain, the equilibrium, and a [`Stepper`] held at t = 0, at the
+//!   tolerance of `rtol`, `atol` or the one the accuracy check chooses
+//!   ([`tolerance`]).
 //! - `do_step(t, h)` advances the run to `t + h`, any time of the run
 //!   (on the sample grid `k/fs` the run's sample there, off it the
 //!   integrator landed there: [`Stepper`]); the outputs are the state's
