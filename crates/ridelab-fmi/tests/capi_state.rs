@@ -23,21 +23,6 @@ weighting = "Wk"
 name = "eccentric"
 body = "wheel"
 law = { kind = "rotating_eccentric", eccentric_moment_kg_m = 0.05, frequency_hz = 12.0, phase_rad = 0.0 }
-
-[controls]
-default = "passive"
-
-[controls.variants.on]
-source = "test"
-
-[[controls.variants.on.controllers]]
-name = "sky"
-connections = ["suspension"]
-parameter = "damping_n_s_per_m"
-law = { kind = "on_off_skyhook" }
-c_min_n_s_per_m = 200.0
-c_max_n_s_per_m = 3000.0
-valve_time_constant_s = 0.01
 "#;
 
 type Log = Vec<(i32, String)>;
@@ -57,7 +42,7 @@ struct Fmu {
 
 impl Fmu {
     fn new() -> Self {
-        let toml = QuarterCar::default().with_toml(EXTRA).toml();
+        let toml = QuarterCar::default().with_toml(EXTRA).with_skyhook(200.0, 3000.0, 0.01).toml();
         let setup = FmuSetup { model_name: "qc".into(), mount: None, seat: None, control: Some("on".into()) };
         let dir = tempfile::tempdir().unwrap();
         write_resources(dir.path(), &toml, &setup).unwrap();

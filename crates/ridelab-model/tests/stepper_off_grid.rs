@@ -10,11 +10,10 @@ use ridelab_model::control::ExternalCommand;
 use ridelab_model::equilibrium::static_equilibrium;
 use ridelab_model::run::Stepper;
 use ridelab_model::solver::{integrate, Dopri5Options, Integrator, Stepping};
-use ridelab_model::test_support::{QuarterCar, QUARTER_CAR_LABEL};
+use ridelab_model::test_support::QuarterCar;
 use ridelab_model::{simulate_into, Assembly, AssemblyOde, Inputs, RunConfig, RunError, SampleSink};
 use ridelab_terrain::{Profile, Terrain};
 use std::f64::consts::PI;
-use std::path::Path;
 
 /// Every sample's time, state and rate.
 #[derive(Default)]
@@ -173,25 +172,7 @@ fn off_grid_points_are_as_accurate_as_the_standalone_run_with_either_integrator(
 /// The quarter car with an on-off skyhook valve on its damper
 /// (200-3000 N s/m, tau 10 ms), commanded from outside by `command`.
 fn controlled(command: &ExternalCommand) -> Assembly {
-    let text = r#"
-[controls]
-default = "passive"
-
-[controls.variants.on]
-source = "test"
-
-[[controls.variants.on.controllers]]
-name = "suspension"
-connections = ["suspension"]
-parameter = "damping_n_s_per_m"
-law = { kind = "on_off_skyhook" }
-c_min_n_s_per_m = 200.0
-c_max_n_s_per_m = 3000.0
-valve_time_constant_s = 0.01
-"#;
-    let v = QuarterCar::default().with_toml(text).vehicle().unwrap();
-    let label = Path::new(QUARTER_CAR_LABEL);
-    let mut asm = Assembly::new(&v.with_control("on", label).unwrap(), None, label).unwrap();
+    let mut asm = QuarterCar::default().with_skyhook(200.0, 3000.0, 0.01).controlled_assembly().unwrap();
     asm.controllers[0].external = Some(command.clone());
     asm
 }
