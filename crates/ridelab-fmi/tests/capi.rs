@@ -8,8 +8,9 @@
 use ridelab_fmi::capi::*;
 use ridelab_fmi::package::{describe, write_resources};
 use ridelab_fmi::{FmuSetup, FmuSummary};
+use ridelab_model::test_support::AllSamples as All;
 use ridelab_model::test_support::QuarterCar;
-use ridelab_model::{simulate_into, Assembly, RunConfig, RunError, SampleSink, VehicleFile};
+use ridelab_model::{simulate_into, Assembly, RunConfig, VehicleFile};
 use ridelab_terrain::{Profile, Terrain};
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::path::Path;
@@ -138,20 +139,6 @@ fn profile_file(dir: &Path) -> (std::path::PathBuf, Terrain) {
     p.write_csv_path(&path).unwrap();
     let read = Profile::read_csv_path(&path).unwrap();
     (path, Terrain::from(read))
-}
-
-#[derive(Default)]
-struct All {
-    dy: Vec<Vec<f64>>,
-    y: Vec<Vec<f64>>,
-}
-
-impl SampleSink for All {
-    fn push(&mut self, _t: f64, y: &[f64], dy: &[f64]) -> Result<(), RunError> {
-        self.y.push(y.to_vec());
-        self.dy.push(dy.to_vec());
-        Ok(())
-    }
 }
 
 #[test]

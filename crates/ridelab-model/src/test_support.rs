@@ -13,9 +13,34 @@
 //! written as the control variant [`VALVE_VARIANT`]
 //! ([`QuarterCar::with_valve`], [`QuarterCar::with_skyhook`]), so the
 //! tests of control, stepping and the FMU share one controlled car.
+//!
+//! [`AllSamples`] keeps every sample of a run whole (time, state, rate),
+//! for tests that compare runs state by state.
 
-use crate::{Assembly, VehicleError, VehicleFile};
+use crate::{Assembly, RunError, SampleSink, VehicleError, VehicleFile};
 use std::path::Path;
+
+/// Every sample of a run as the run hands it to its sink: the time, the
+/// whole state (DOF displacements and velocities, then the elements' and
+/// valves' internal states, in the assembly's order) and its rate.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct AllSamples {
+    /// Sample times, s.
+    pub t: Vec<f64>,
+    /// The state at each sample (SI, each state's own unit).
+    pub y: Vec<Vec<f64>>,
+    /// The state's rate at each sample (each state's unit per second).
+    pub dy: Vec<Vec<f64>>,
+}
+
+impl SampleSink for AllSamples {
+    fn push(&mut self, t: f64, y: &[f64], dy: &[f64]) -> Result<(), RunError> {
+        self.t.push(t);
+        self.y.push(y.to_vec());
+        self.dy.push(dy.to_vec());
+        Ok(())
+    }
+}
 
 /// The label a [`QuarterCar`]'s vehicle file is read under in
 /// [`QuarterCar::vehicle`] and [`QuarterCar::assembly`].

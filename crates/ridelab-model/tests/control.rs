@@ -13,28 +13,12 @@
 
 use ridelab_model::solver::exprk::ExpRkOptions;
 use ridelab_model::solver::{Integrator, Tolerance};
+use ridelab_model::test_support::AllSamples as All;
 use ridelab_model::test_support::{Cx, QuarterCar, Valve, QUARTER_CAR_LABEL};
-use ridelab_model::{simulate_into, Assembly, RunConfig, RunError, SampleSink, VehicleFile};
+use ridelab_model::{simulate_into, Assembly, RunConfig, VehicleFile};
 use ridelab_terrain::{Profile, Terrain};
 use std::f64::consts::PI;
 use std::path::Path;
-
-/// Every sample's time, state and rate.
-#[derive(Default)]
-struct All {
-    t: Vec<f64>,
-    y: Vec<Vec<f64>>,
-    dy: Vec<Vec<f64>>,
-}
-
-impl SampleSink for All {
-    fn push(&mut self, t: f64, y: &[f64], dy: &[f64]) -> Result<(), RunError> {
-        self.t.push(t);
-        self.y.push(y.to_vec());
-        self.dy.push(dy.to_vec());
-        Ok(())
-    }
-}
 
 fn assembly(v: &VehicleFile, control: &str) -> Assembly {
     let label = Path::new(QUARTER_CAR_LABEL);

@@ -13,26 +13,9 @@ use ridelab_model::control::ExternalCommand;
 use ridelab_model::equilibrium::static_equilibrium;
 use ridelab_model::run::Stepper;
 use ridelab_model::solver::{integrate, Dopri5Options, Integrator, Stepping};
-use ridelab_model::{
-    simulate_into, Assembly, AssemblyOde, Inputs, RunConfig, RunError, SampleSink, VehicleFile,
-};
+use ridelab_model::test_support::AllSamples as All;
+use ridelab_model::{simulate_into, Assembly, AssemblyOde, Inputs, RunConfig, SampleSink, VehicleFile};
 use std::path::Path;
-
-#[derive(Default)]
-struct All {
-    t: Vec<f64>,
-    y: Vec<Vec<f64>>,
-    dy: Vec<Vec<f64>>,
-}
-
-impl SampleSink for All {
-    fn push(&mut self, t: f64, y: &[f64], dy: &[f64]) -> Result<(), RunError> {
-        self.t.push(t);
-        self.y.push(y.to_vec());
-        self.dy.push(dy.to_vec());
-        Ok(())
-    }
-}
 
 const DURATION_S: f64 = 1.5;
 

@@ -9,27 +9,11 @@
 use ridelab_model::control::ExternalCommand;
 use ridelab_model::run::Stepper;
 use ridelab_model::solver::Integrator;
+use ridelab_model::test_support::AllSamples as All;
 use ridelab_model::test_support::QuarterCar;
-use ridelab_model::{simulate_into, Assembly, RunConfig, RunError, SampleSink};
+use ridelab_model::{simulate_into, Assembly, RunConfig, RunError};
 use ridelab_terrain::{Profile, Terrain};
 use std::f64::consts::PI;
-
-/// Every sample's time, state and rate.
-#[derive(Default)]
-struct All {
-    t: Vec<f64>,
-    y: Vec<Vec<f64>>,
-    dy: Vec<Vec<f64>>,
-}
-
-impl SampleSink for All {
-    fn push(&mut self, t: f64, y: &[f64], dy: &[f64]) -> Result<(), RunError> {
-        self.t.push(t);
-        self.y.push(y.to_vec());
-        self.dy.push(dy.to_vec());
-        Ok(())
-    }
-}
 
 /// A smooth two-track profile: three sines on the left track, the right flat.
 fn sines(length_m: f64, dx: f64, amplitude_m: f64) -> Terrain {
